@@ -1,0 +1,19 @@
+//! # cfree — sampling-based motion planning
+//!
+//! The low-level routines every sampling-based planner stands on, and (as they land) the
+//! planners built from them:
+//!
+//! - [`space`]: configuration spaces and their metrics — R^n with L1/L2/L∞/Lp, SO(2), SO(3),
+//!   weighted compounds, SE(2) and SE(3).
+//! - [`sample`]: random engines (the C `rand()` LCG, minstd, MT19937, PCG64, xoshiro256++),
+//!   quasi-random sequences (Halton, Hammersley, Sobol), samplers that map any of them into
+//!   any space, and quality measures (dispersion, L2-star discrepancy).
+//!
+//! Configurations are `&[f64]` views; containers store them flat with stride `dim`.
+//! Every random choice flows from a seeded engine: same seed, same answer.
+
+pub mod error;
+pub mod sample;
+pub mod space;
+
+pub use error::{Error, Result};

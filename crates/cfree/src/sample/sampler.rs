@@ -1,0 +1,185 @@
+//! Samplers: any engine or sequence, mapped into any space.
+//!
+//! A [`PointSource`] yields points of the unit cube [0, 1)^k. Every [`Engine`] is one, of
+//! any dimension (k independent draws per point); a quasi-random sequence has a fixed k.
+//! [`SpaceSampler`] feeds the points through [`Space::from_unit`], so uniform in R^n
+//! bounds, angles, SO(3) (Shoemake) and compounds all come from the same two lines, and a
+//! low-discrepancy sequence stays low-discrepancy in the space. [`AnySource`] selects the
+//! source by name for the command line and for planners configured by name.
+//! Cost: one `from_unit` per sample plus the source's own cost; no allocation per sample.
+
+use super::{AnyEngine, Engine, Halton, Hammersley, Sobol};
+use crate::space::Space;
+use crate::{Error, Result};
+
+/// The names accepted by [`AnySource::new`].
+pub const SAMPLER_NAMES: [&str; 4] = ["random", "halton", "hammersley", "sobol"];
+
+/// A source of points in the unit cube.
+pub trait PointSource {
+    /// The fixed dimension of the points, or `None` when any dimension can be drawn.
+    fn dim(&self) -> Option<usize>;
+
+    /// Writes the next point (`out.len()` coordinates, each in [0, 1)).
+    fn next_point(&mut self, out: &mut [f64]);
+}
+
+impl<E: Engine> PointSource for E {
+    fn dim(&self) -> Option<usize> {
+        None
+    }
+
+    #[inline]
+    fn next_point(&mut self, out: &mut [f64]) {
+        for o in out {
+            *o = self.next_unit();
+        }
+    }
+}
+
+/// Draws configurations of a space from a point source.
+#[derive(Debug, Clone)]
+pub struct SpaceSampler<S, P> {
+    space: S,
+    source: P,
+    unit: Vec<f64>,
+}
+
+impl<S: Space, P: PointSource> SpaceSampler<S, P> {
+    /// Samples `space` from `source`; errors when a fixed-dimension source does not match
+    /// the space's [`Space::unit_dim`].
+    pub fn new(space: S, source: P) -> Result<Self> {
+        let k = space.unit_dim();
+        if let Some(d) = source.dim() {
+            if d != k {
+                return Err(Error::invalid(
+                    "sampler dimension",
+                    d,
+                    format!("{} needs {k} unit coordinates per sample", space.name()),
+                ));
+            }
+        }
+        Ok(SpaceSampler {
+            space,
+            source,
+            unit: vec![0.0; k],
+        })
+    }
+
+    /// Writes the next configuration (length `space.dim()`).
+    #[inline]
+    pub fn sample(&mut self, out: &mut [f64]) {
+        self.source.next_point(&mut self.unit);
+        self.space.from_unit(&self.unit, out);
+    }
+
+    /// `n` configurations, flat with stride `dim`.
+    pub fn sample_n(&mut self, n: usize) -> Vec<f64> {
+        let d = self.space.dim();
+        let mut out = vec![0.0; n * d];
+        for q in out.chunks_exact_mut(d) {
+            self.sample(q);
+        }
+        out
+    }
+
+    /// The space being sampled.
+    pub fn space(&self) -> &S {
+        &self.space
+    }
+}
+
+/// Options of [`AnySource::new`] beyond the names.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SourceOptions {
+    /// Seed of the engine, and of the scramble of a scrambled sequence.
+    pub seed: u64,
+    /// First index of a Halton or Sobol sequence.
+    pub start: u64,
+    /// Scramble Halton (digit permutations) or Sobol (matrix scramble + shift).
+    pub scramble: bool,
+    /// Number of points of a Hammersley set (it must be known in advance).
+    pub n: u64,
+}
+
+/// Any point source, selected by name.
+#[derive(Debug, Clone)]
+pub enum AnySource {
+    /// `random`: independent draws from an engine.
+    Random(AnyEngine),
+    /// `halton`
+    Halton(Halton),
+    /// `hammersley`
+    Hammersley(Hammersley),
+    /// `sobol`
+    Sobol(Sobol),
+}
+
+impl AnySource {
+    /// The source `sampler` (one of [`SAMPLER_NAMES`]) in `dim` dimensions; `rng` names the
+    /// engine (one of [`super::ENGINE_NAMES`]) and is used by `random` only.
+    pub fn new(sampler: &str, rng: &str, dim: usize, opts: SourceOptions) -> Result<Self> {
+        if dim == 0 {
+            return Err(Error::invalid("dim", dim, "need at least one dimension"));
+        }
+        Ok(match sampler {
+            "random" | "uniform" => AnySource::Random(AnyEngine::new(rng, opts.seed)?),
+            "halton" => {
+                let h = Halton::new(dim)?.with_start(opts.start);
+                AnySource::Halton(if opts.scramble {
+                    h.scrambled(opts.seed)
+                } else {
+                    h
+                })
+            }
+            "hammersley" => AnySource::Hammersley(Hammersley::new(opts.n, dim)?),
+            "sobol" => {
+                let s = Sobol::new(dim)?;
+                let s = if opts.scramble {
+                    s.scrambled(opts.seed)
+                } else {
+                    s
+                };
+                AnySource::Sobol(s.with_start(opts.start))
+            }
+            _ => {
+                return Err(Error::UnknownName {
+                    what: "sampler".into(),
+                    name: sampler.into(),
+                    expected: SAMPLER_NAMES.join(", "),
+                })
+            }
+        })
+    }
+
+    /// A readable label, e.g. `random(lcg)` or `halton`.
+    pub fn label(&self) -> String {
+        match self {
+            AnySource::Random(e) => format!("random({})", e.name()),
+            AnySource::Halton(_) => "halton".into(),
+            AnySource::Hammersley(_) => "hammersley".into(),
+            AnySource::Sobol(_) => "sobol".into(),
+        }
+    }
+}
+
+impl PointSource for AnySource {
+    fn dim(&self) -> Option<usize> {
+        match self {
+            AnySource::Random(_) => None,
+            AnySource::Halton(h) => h.dim(),
+            AnySource::Hammersley(h) => h.dim(),
+            AnySource::Sobol(s) => s.dim(),
+        }
+    }
+
+    #[inline]
+    fn next_point(&mut self, out: &mut [f64]) {
+        match self {
+            AnySource::Random(e) => e.next_point(out),
+            AnySource::Halton(h) => h.next_point(out),
+            AnySource::Hammersley(h) => h.next_point(out),
+            AnySource::Sobol(s) => s.next_point(out),
+        }
+    }
+}

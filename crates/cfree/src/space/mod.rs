@@ -1,0 +1,130 @@
+//! Configuration spaces: topology, metric, geodesic interpolation, uniform sampling, bounds.
+//!
+//! A [`Space`] is what every other layer asks about configurations. Configurations are
+//! `&[f64]` views of length [`Space::dim`]; containers keep them in one flat `Vec<f64>` with
+//! stride `dim`.
+//!
+//! | space | coordinates | metric ρ | `max_extent` |
+//! |---|---|---|---|
+//! | [`RealVector`] | `x_1 … x_n` in a box | Lp norm of the difference, p ∈ [1, ∞] | Lp norm of the box diagonal |
+//! | [`So2`] | `θ` in [−π, π) | min(\|θ1 − θ2\|, 2π − \|θ1 − θ2\|) | π |
+//! | [`So3`] | unit quaternion `x y z w` | rotation angle of q1⁻¹q2, in [0, π] (q ≡ −q) | π |
+//! | [`Compound`] | the parts' coordinates, concatenated | (Σ c_i ρ_i^p)^{1/p} | same formula over the parts' extents |
+//! | [`Se2`] | `x y θ` | √(c_t (Δx² + Δy²) + c_r ρ_SO2²) | |
+//! | [`Se3`] | `x y z qx qy qz qw` | √(c_t \|Δp\|² + c_r ρ_SO3²) | |
+//!
+//! Sampling goes through the unit cube: [`Space::from_unit`] maps a point of [0, 1)^k
+//! (k = [`Space::unit_dim`]) to a configuration, uniformly for the space's natural measure.
+//! That is how any random engine *or* quasi-random sequence drives any space (see
+//! [`crate::sample`]): low-discrepancy points stay well spread after the map (Shoemake's map
+//! for SO(3) is measure-preserving).
+//!
+//! Every metric here satisfies the metric axioms; the property tests check them with an
+//! absolute tolerance of 1e-9 on the triangle inequality. Cost: one distance is O(dim) with
+//! no allocation and no branch on the part type for the named spaces ([`Se2`], [`Se3`]);
+//! [`Compound`] pays one virtual call per part.
+
+mod compound;
+mod real;
+mod se;
+mod so2;
+mod so3;
+
+pub use compound::Compound;
+pub use real::{Norm, RealVector};
+pub use se::{Se2, Se3, DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT};
+pub use so2::{wrap_angle, So2};
+pub use so3::{So3, QUATERNION_NORM_TOLERANCE};
+
+use crate::{Error, Result};
+
+/// A configuration space: dimension, bounds, metric, geodesic interpolation and sampling.
+///
+/// Implementations must make `distance` a metric (ρ ≥ 0, ρ(a, a) = 0, symmetric, triangle
+/// inequality) and `interpolate` a constant-speed geodesic: ρ(a, γ(t)) = t ρ(a, b).
+pub trait Space: Send + Sync + std::fmt::Debug {
+    /// Number of coordinates of a configuration.
+    fn dim(&self) -> usize;
+
+    /// Number of unit-interval numbers [`Space::from_unit`] consumes (4-coordinate SO(3)
+    /// needs 3).
+    fn unit_dim(&self) -> usize;
+
+    /// The distance ρ(a, b).
+    fn distance(&self, a: &[f64], b: &[f64]) -> f64;
+
+    /// The point a fraction `t` ∈ [0, 1] of the way along the geodesic from `a` to `b`.
+    fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]);
+
+    /// Maps `u` ∈ [0, 1)^unit_dim to a configuration; uniform `u` gives uniform samples.
+    fn from_unit(&self, u: &[f64], out: &mut [f64]);
+
+    /// Brings `q` back into range: clamps bounded coordinates, wraps angles, renormalises
+    /// quaternions.
+    fn enforce_bounds(&self, q: &mut [f64]);
+
+    /// Whether `q` lies within the bounds (angles in [−π, π], quaternions of unit norm).
+    fn satisfies_bounds(&self, q: &[f64]) -> bool;
+
+    /// The largest distance between two configurations of the space (or its bounded box).
+    fn max_extent(&self) -> f64;
+
+    /// A short human-readable description, e.g. `R^3(L2)` or `SE(2)`.
+    fn name(&self) -> String;
+
+    /// A copy behind a box, so compounds and planners can own spaces of any type.
+    fn boxed_clone(&self) -> Box<dyn Space>;
+
+    /// Checks a configuration supplied from outside: dimension, finite coordinates, and the
+    /// space's own constraints (unit quaternions). The error names the coordinate and value.
+    fn check(&self, q: &[f64]) -> Result<()> {
+        check_finite(self.dim(), q)
+    }
+}
+
+impl Clone for Box<dyn Space> {
+    fn clone(&self) -> Self {
+        self.boxed_clone()
+    }
+}
+
+/// Checks the length of `q` and that every coordinate is finite.
+pub fn check_finite(dim: usize, q: &[f64]) -> Result<()> {
+    if q.len() != dim {
+        return Err(Error::invalid(
+            "configuration length",
+            q.len(),
+            format!("the space has dimension {dim}"),
+        ));
+    }
+    if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(Error::invalid(
+            format!("coordinate q[{i}]"),
+            v,
+            "coordinates must be finite",
+        ));
+    }
+    Ok(())
+}
+
+/// Draws a uniform configuration with any engine: fills `unit_dim` numbers and maps them.
+pub fn sample_uniform<S: Space + ?Sized, E: crate::sample::Engine + ?Sized>(
+    space: &S,
+    rng: &mut E,
+    out: &mut [f64],
+) {
+    let k = space.unit_dim();
+    let mut buf = [0.0f64; 32];
+    if k <= buf.len() {
+        for u in &mut buf[..k] {
+            *u = rng.next_unit();
+        }
+        space.from_unit(&buf[..k], out);
+    } else {
+        let u: Vec<f64> = (0..k).map(|_| rng.next_unit()).collect();
+        space.from_unit(&u, out);
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests;
