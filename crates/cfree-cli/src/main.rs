@@ -1,1 +1,63 @@
-fn main() {}
+//! `cfree`, the command line: `cfree sample` draws and measures point sets.
+//!
+//! Every error is one line on stderr naming the flag (or file) and the value, with exit
+//! status 2; nothing panics on user input.
+
+mod render;
+mod sample_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// cfree — fast, trustworthy sampling-based motion planning.
+#[derive(Parser, Debug)]
+#[command(name = "cfree", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Draw a point set with a random engine or a quasi-random sequence, print its dispersion
+    /// and discrepancy, and write it as CSV, SVG or PNG.
+    Sample(sample_cmd::SampleArgs),
+}
+
+/// A user-facing error: one line, exit status 2.
+#[derive(Debug)]
+pub struct CliError(pub String);
+
+impl<E: std::fmt::Display> From<E> for CliError {
+    fn from(e: E) -> Self {
+        CliError(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand)
+            {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            }
+            let msg = e.render().to_string();
+            let first = msg.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("{first}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Sample(args) => sample_cmd::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}

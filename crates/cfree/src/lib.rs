@@ -12,6 +12,8 @@
 //! Configurations are `&[f64]` views; containers store them flat with stride `dim`.
 //! Every random choice flows from a seeded engine: same seed, same answer.
 
+#![allow(clippy::needless_range_loop)] // index loops read best in numeric kernels
+
 pub mod error;
 pub mod sample;
 pub mod space;

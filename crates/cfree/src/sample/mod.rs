@@ -11,7 +11,7 @@
 //!   (Joe–Kuo direction numbers, optional linear matrix scramble + digital shift).
 //!
 //! [`SpaceSampler`] maps any source into any [`crate::space::Space`] through
-//! [`crate::space::Space::from_unit`]; [`AnySource`] picks source and engine by name.
+//! [`crate::space::Space::map_unit`]; [`AnySource`] picks source and engine by name.
 //! [`quality`] measures the result: dispersion (largest empty ball) and L2-star discrepancy.
 
 pub mod engine;

@@ -2,11 +2,11 @@
 //!
 //! A [`PointSource`] yields points of the unit cube [0, 1)^k. Every [`Engine`] is one, of
 //! any dimension (k independent draws per point); a quasi-random sequence has a fixed k.
-//! [`SpaceSampler`] feeds the points through [`Space::from_unit`], so uniform in R^n
+//! [`SpaceSampler`] feeds the points through [`Space::map_unit`], so uniform in R^n
 //! bounds, angles, SO(3) (Shoemake) and compounds all come from the same two lines, and a
 //! low-discrepancy sequence stays low-discrepancy in the space. [`AnySource`] selects the
 //! source by name for the command line and for planners configured by name.
-//! Cost: one `from_unit` per sample plus the source's own cost; no allocation per sample.
+//! Cost: one `map_unit` per sample plus the source's own cost; no allocation per sample.
 
 use super::{AnyEngine, Engine, Halton, Hammersley, Sobol};
 use crate::space::Space;
@@ -70,7 +70,7 @@ impl<S: Space, P: PointSource> SpaceSampler<S, P> {
     #[inline]
     pub fn sample(&mut self, out: &mut [f64]) {
         self.source.next_point(&mut self.unit);
-        self.space.from_unit(&self.unit, out);
+        self.space.map_unit(&self.unit, out);
     }
 
     /// `n` configurations, flat with stride `dim`.

@@ -135,11 +135,11 @@ impl Space for Compound {
         }
     }
 
-    fn from_unit(&self, u: &[f64], out: &mut [f64]) {
+    fn map_unit(&self, u: &[f64], out: &mut [f64]) {
         for p in &self.parts {
             let r = p.offset..p.offset + p.space.dim();
             let ru = p.unit_offset..p.unit_offset + p.space.unit_dim();
-            p.space.from_unit(&u[ru], &mut out[r]);
+            p.space.map_unit(&u[ru], &mut out[r]);
         }
     }
 

@@ -13,7 +13,7 @@
 //! | [`Se2`] | `x y θ` | √(c_t (Δx² + Δy²) + c_r ρ_SO2²) | |
 //! | [`Se3`] | `x y z qx qy qz qw` | √(c_t \|Δp\|² + c_r ρ_SO3²) | |
 //!
-//! Sampling goes through the unit cube: [`Space::from_unit`] maps a point of [0, 1)^k
+//! Sampling goes through the unit cube: [`Space::map_unit`] maps a point of [0, 1)^k
 //! (k = [`Space::unit_dim`]) to a configuration, uniformly for the space's natural measure.
 //! That is how any random engine *or* quasi-random sequence drives any space (see
 //! [`crate::sample`]): low-discrepancy points stay well spread after the map (Shoemake's map
@@ -46,7 +46,7 @@ pub trait Space: Send + Sync + std::fmt::Debug {
     /// Number of coordinates of a configuration.
     fn dim(&self) -> usize;
 
-    /// Number of unit-interval numbers [`Space::from_unit`] consumes (4-coordinate SO(3)
+    /// Number of unit-interval numbers [`Space::map_unit`] consumes (4-coordinate SO(3)
     /// needs 3).
     fn unit_dim(&self) -> usize;
 
@@ -57,7 +57,7 @@ pub trait Space: Send + Sync + std::fmt::Debug {
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]);
 
     /// Maps `u` ∈ [0, 1)^unit_dim to a configuration; uniform `u` gives uniform samples.
-    fn from_unit(&self, u: &[f64], out: &mut [f64]);
+    fn map_unit(&self, u: &[f64], out: &mut [f64]);
 
     /// Brings `q` back into range: clamps bounded coordinates, wraps angles, renormalises
     /// quaternions.
@@ -85,6 +85,44 @@ pub trait Space: Send + Sync + std::fmt::Debug {
 impl Clone for Box<dyn Space> {
     fn clone(&self) -> Self {
         self.boxed_clone()
+    }
+}
+
+/// A boxed space is a space, so generic code (`SpaceSampler<S>`, planners) takes spaces
+/// chosen at run time.
+impl Space for Box<dyn Space> {
+    fn dim(&self) -> usize {
+        self.as_ref().dim()
+    }
+    fn unit_dim(&self) -> usize {
+        self.as_ref().unit_dim()
+    }
+    fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.as_ref().distance(a, b)
+    }
+    fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+        self.as_ref().interpolate(a, b, t, out)
+    }
+    fn map_unit(&self, u: &[f64], out: &mut [f64]) {
+        self.as_ref().map_unit(u, out)
+    }
+    fn enforce_bounds(&self, q: &mut [f64]) {
+        self.as_ref().enforce_bounds(q)
+    }
+    fn satisfies_bounds(&self, q: &[f64]) -> bool {
+        self.as_ref().satisfies_bounds(q)
+    }
+    fn max_extent(&self) -> f64 {
+        self.as_ref().max_extent()
+    }
+    fn name(&self) -> String {
+        self.as_ref().name()
+    }
+    fn boxed_clone(&self) -> Box<dyn Space> {
+        self.as_ref().boxed_clone()
+    }
+    fn check(&self, q: &[f64]) -> Result<()> {
+        self.as_ref().check(q)
     }
 }
 
@@ -119,10 +157,10 @@ pub fn sample_uniform<S: Space + ?Sized, E: crate::sample::Engine + ?Sized>(
         for u in &mut buf[..k] {
             *u = rng.next_unit();
         }
-        space.from_unit(&buf[..k], out);
+        space.map_unit(&buf[..k], out);
     } else {
         let u: Vec<f64> = (0..k).map(|_| rng.next_unit()).collect();
-        space.from_unit(&u, out);
+        space.map_unit(&u, out);
     }
 }
 

@@ -206,7 +206,7 @@ impl Space for RealVector {
         }
     }
 
-    fn from_unit(&self, u: &[f64], out: &mut [f64]) {
+    fn map_unit(&self, u: &[f64], out: &mut [f64]) {
         for (i, o) in out.iter_mut().enumerate() {
             *o = self.lower[i] + u[i] * (self.upper[i] - self.lower[i]);
         }

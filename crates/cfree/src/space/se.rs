@@ -107,11 +107,11 @@ impl Space for Se2 {
         So2.interpolate(&a[2..3], &b[2..3], t, &mut out[2..3]);
     }
 
-    fn from_unit(&self, u: &[f64], out: &mut [f64]) {
+    fn map_unit(&self, u: &[f64], out: &mut [f64]) {
         for i in 0..2 {
             out[i] = self.lower[i] + u[i] * (self.upper[i] - self.lower[i]);
         }
-        So2.from_unit(&u[2..3], &mut out[2..3]);
+        So2.map_unit(&u[2..3], &mut out[2..3]);
     }
 
     fn enforce_bounds(&self, q: &mut [f64]) {
@@ -212,7 +212,7 @@ impl Space for Se3 {
         slerp(&a[3..7], &b[3..7], t, &mut out[3..7]);
     }
 
-    fn from_unit(&self, u: &[f64], out: &mut [f64]) {
+    fn map_unit(&self, u: &[f64], out: &mut [f64]) {
         for i in 0..3 {
             out[i] = self.lower[i] + u[i] * (self.upper[i] - self.lower[i]);
         }

@@ -65,7 +65,7 @@ impl Space for So2 {
         out[0] = wrap_angle(a[0] + t * d);
     }
 
-    fn from_unit(&self, u: &[f64], out: &mut [f64]) {
+    fn map_unit(&self, u: &[f64], out: &mut [f64]) {
         out[0] = -PI + TAU * u[0];
     }
 

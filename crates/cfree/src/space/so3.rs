@@ -124,7 +124,7 @@ impl Space for So3 {
         slerp(a, b, t, out);
     }
 
-    fn from_unit(&self, u: &[f64], out: &mut [f64]) {
+    fn map_unit(&self, u: &[f64], out: &mut [f64]) {
         shoemake(u, out);
     }
 

@@ -60,7 +60,7 @@ fn spaces() -> Vec<Box<dyn Space>> {
 
 fn config(space: &dyn Space, u: &[f64]) -> Vec<f64> {
     let mut q = vec![0.0; space.dim()];
-    space.from_unit(&u[..space.unit_dim()], &mut q);
+    space.map_unit(&u[..space.unit_dim()], &mut q);
     q
 }
 
@@ -274,7 +274,7 @@ fn bad_input_is_named() {
 fn huge_and_degenerate_boxes() {
     let r = RealVector::new(&[-1e300, 5.0], &[1e300, 5.0], 2.0).unwrap();
     let mut q = [0.0; 2];
-    r.from_unit(&[0.75, 0.3], &mut q);
+    r.map_unit(&[0.75, 0.3], &mut q);
     assert!(r.satisfies_bounds(&q) && q[1] == 5.0);
     assert_eq!(r.max_extent(), 2e300);
     assert!(r.check(&[f64::INFINITY, 5.0]).is_err());
