@@ -111,7 +111,12 @@ impl Drawing {
             None => "fill=\"none\"".into(),
         };
         let stroke = match st.stroke {
-            Some(c) => format!(" stroke=\"{}\" stroke-opacity=\"{:.3}\" stroke-width=\"{}\"", c.svg(), c.opacity(), st.width),
+            Some(c) => format!(
+                " stroke=\"{}\" stroke-opacity=\"{:.3}\" stroke-width=\"{}\"",
+                c.svg(),
+                c.opacity(),
+                st.width
+            ),
             None => String::new(),
         };
         fill + &stroke
@@ -130,15 +135,28 @@ impl Drawing {
             match it {
                 Item::Line(a, b, st) => {
                     let ((x0, y0), (x1, y1)) = (self.px(*a), self.px(*b));
-                    let _ = writeln!(s, "<line x1=\"{x0:.2}\" y1=\"{y0:.2}\" x2=\"{x1:.2}\" y2=\"{y1:.2}\" {}/>", Self::svg_style(st));
+                    let _ = writeln!(
+                        s,
+                        "<line x1=\"{x0:.2}\" y1=\"{y0:.2}\" x2=\"{x1:.2}\" y2=\"{y1:.2}\" {}/>",
+                        Self::svg_style(st)
+                    );
                 }
                 Item::Circle(c, r, st) => {
                     let (x, y) = self.px(*c);
-                    let _ = writeln!(s, "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"{:.2}\" {}/>", r * scale, Self::svg_style(st));
+                    let _ = writeln!(
+                        s,
+                        "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"{:.2}\" {}/>",
+                        r * scale,
+                        Self::svg_style(st)
+                    );
                 }
                 Item::Dot(c, r, st) => {
                     let (x, y) = self.px(*c);
-                    let _ = writeln!(s, "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"{r:.2}\" {}/>", Self::svg_style(st));
+                    let _ = writeln!(
+                        s,
+                        "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"{r:.2}\" {}/>",
+                        Self::svg_style(st)
+                    );
                 }
                 Item::Polygon(pts, st) => {
                     let p: Vec<String> = pts
@@ -193,7 +211,11 @@ impl Drawing {
                 }
                 Item::Circle(c, r, st) => {
                     let (x, y) = self.px(*c);
-                    draw(&mut pm, PathBuilder::from_circle(x as f32, y as f32, (r * scale).max(0.1) as f32), st);
+                    draw(
+                        &mut pm,
+                        PathBuilder::from_circle(x as f32, y as f32, (r * scale).max(0.1) as f32),
+                        st,
+                    );
                 }
                 Item::Dot(c, r, st) => {
                     let (x, y) = self.px(*c);

@@ -98,10 +98,15 @@ pub fn run(a: SampleArgs) -> Result<(), CliError> {
         return Err(CliError("--dim: 0 is out of range (need at least 1)".into()));
     }
     let norm = parse_metric(&a.metric)?;
-    let lower = a.lower.as_deref().map(|s| parse_list("lower", s, a.dim)).transpose()?.unwrap_or(vec![0.0; a.dim]);
-    let upper = a.upper.as_deref().map(|s| parse_list("upper", s, a.dim)).transpose()?.unwrap_or(vec![1.0; a.dim]);
+    let lower =
+        a.lower.as_deref().map(|s| parse_list("lower", s, a.dim)).transpose()?.unwrap_or(vec![0.0; a.dim]);
+    let upper =
+        a.upper.as_deref().map(|s| parse_list("upper", s, a.dim)).transpose()?.unwrap_or(vec![1.0; a.dim]);
     if let Some(k) = (0..a.dim).find(|&k| lower[k] >= upper[k]) {
-        return Err(CliError(format!("--lower/--upper: coordinate {k} has lower {} ≥ upper {}", lower[k], upper[k])));
+        return Err(CliError(format!(
+            "--lower/--upper: coordinate {k} has lower {} ≥ upper {}",
+            lower[k], upper[k]
+        )));
     }
     let opts = SourceOptions { seed: a.seed, start: a.start, scramble: a.scramble, n: a.n };
     let mut src = AnySource::new(&a.sampler, &a.rng, a.dim, opts).map_err(|e| {
@@ -123,7 +128,11 @@ pub fn run(a: SampleArgs) -> Result<(), CliError> {
     }
 
     let disp = dispersion(&pts, a.dim, &lower, &upper, norm)?;
-    let disc = if n <= DISCREPANCY_AUTO_MAX || a.discrepancy { Some(discrepancy_l2_star(&pts, a.dim, &lower, &upper)?) } else { None };
+    let disc = if n <= DISCREPANCY_AUTO_MAX || a.discrepancy {
+        Some(discrepancy_l2_star(&pts, a.dim, &lower, &upper)?)
+    } else {
+        None
+    };
 
     if let Some(path) = &a.csv {
         write_csv(path, &pts, a.dim)?;
@@ -152,7 +161,8 @@ pub fn run(a: SampleArgs) -> Result<(), CliError> {
     if a.svg.is_some() || a.png.is_some() {
         let d = draw(&a, &pts, &lower, &upper, &disp, norm)?;
         if let Some(path) = &a.svg {
-            std::fs::write(path, d.to_svg()).map_err(|e| CliError(format!("--svg: cannot write '{path}': {e}")))?;
+            std::fs::write(path, d.to_svg())
+                .map_err(|e| CliError(format!("--svg: cannot write '{path}': {e}")))?;
         }
         if let Some(path) = &a.png {
             let png = d.to_png().map_err(|e| CliError(format!("--png: {e}")))?;
@@ -178,15 +188,28 @@ fn write_csv(path: &str, pts: &[f64], dim: usize) -> Result<(), CliError> {
         out.push('\n');
     }
     if path == "-" {
-        std::io::stdout().write_all(out.as_bytes()).map_err(|e| CliError(format!("--csv: cannot write to standard output: {e}")))
+        std::io::stdout()
+            .write_all(out.as_bytes())
+            .map_err(|e| CliError(format!("--csv: cannot write to standard output: {e}")))
     } else {
         std::fs::write(path, out).map_err(|e| CliError(format!("--csv: cannot write '{path}': {e}")))
     }
 }
 
-fn draw(a: &SampleArgs, pts: &[f64], lower: &[f64], upper: &[f64], disp: &cfree::sample::Dispersion, norm: Norm) -> Result<Drawing, CliError> {
+fn draw(
+    a: &SampleArgs,
+    pts: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    disp: &cfree::sample::Dispersion,
+    norm: Norm,
+) -> Result<Drawing, CliError> {
     let dim = a.dim;
-    let (lo, hi) = if dim >= 2 { ([lower[0], lower[1]], [upper[0], upper[1]]) } else { ([lower[0], -0.05], [upper[0], 0.05]) };
+    let (lo, hi) = if dim >= 2 {
+        ([lower[0], lower[1]], [upper[0], upper[1]])
+    } else {
+        ([lower[0], -0.05], [upper[0], 0.05])
+    };
     let mut d = Drawing::new(lo, hi, 640);
     d.rect(lo, hi, Style::stroke(Color::BLACK, 1.0));
     if dim == 2 && a.voronoi {
@@ -203,15 +226,27 @@ fn draw(a: &SampleArgs, pts: &[f64], lower: &[f64], upper: &[f64], disp: &cfree:
         let c = [disp.center[0], disp.center[1]];
         match norm {
             Norm::L2 => d.circle(c, disp.radius, Style::stroke(Color::RED, 2.0)),
-            Norm::LInf => d.rect([c[0] - disp.radius, c[1] - disp.radius], [c[0] + disp.radius, c[1] + disp.radius], Style::stroke(Color::RED, 2.0)),
+            Norm::LInf => d.rect(
+                [c[0] - disp.radius, c[1] - disp.radius],
+                [c[0] + disp.radius, c[1] + disp.radius],
+                Style::stroke(Color::RED, 2.0),
+            ),
             Norm::L1 => d.polygon(
-                vec![[c[0] + disp.radius, c[1]], [c[0], c[1] + disp.radius], [c[0] - disp.radius, c[1]], [c[0], c[1] - disp.radius]],
+                vec![
+                    [c[0] + disp.radius, c[1]],
+                    [c[0], c[1] + disp.radius],
+                    [c[0] - disp.radius, c[1]],
+                    [c[0], c[1] - disp.radius],
+                ],
                 Style::stroke(Color::RED, 2.0),
             ),
             Norm::Lp(_) => d.circle(c, disp.radius, Style::stroke(Color::RED, 2.0)),
         }
         d.dot(c, 3.0, Style::fill(Color::RED));
     }
-    d.text([lo[0], hi[1]], format!("{} — {} points, dispersion {:.4}", a.sampler, pts.len() / dim, disp.radius));
+    d.text(
+        [lo[0], hi[1]],
+        format!("{} — {} points, dispersion {:.4}", a.sampler, pts.len() / dim, disp.radius),
+    );
     Ok(d)
 }

@@ -4,7 +4,11 @@ use std::process::Command;
 
 fn cfree(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_cfree")).args(args).output().expect("run cfree");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
@@ -13,8 +17,18 @@ fn sample_writes_csv_svg_png_and_reports() {
     std::fs::create_dir_all(&dir).unwrap();
     let (csv, svg, png) = (dir.join("p.csv"), dir.join("p.svg"), dir.join("p.png"));
     let (code, out, err) = cfree(&[
-        "sample", "--sampler", "halton", "--n", "64", "--csv", csv.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--png",
-        png.to_str().unwrap(), "--voronoi",
+        "sample",
+        "--sampler",
+        "halton",
+        "--n",
+        "64",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--voronoi",
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("dispersion (l2, exact)") && out.contains("L2-star discrepancy"), "{out}");

@@ -13,7 +13,11 @@ fn configs(space: &dyn Space) -> Vec<f64> {
     s.sample_n(N + 1)
 }
 
-fn run<S: Space>(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, name: &str, space: S) {
+fn run<S: Space>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    space: S,
+) {
     let d = space.dim();
     let q = configs(&space);
     g.bench_function(name, |b| {
@@ -40,7 +44,8 @@ fn bench(c: &mut Criterion) {
     run(&mut g, "SE2", Se2::new(&[0.0; 2], &[1.0; 2]).unwrap());
     run(&mut g, "SE3", Se3::new(&[0.0; 3], &[1.0; 3]).unwrap());
     let compound =
-        Compound::new(vec![(Box::new(RealVector::unit_cube(3).unwrap()), 1.0), (Box::new(So3), 0.25)], 2.0).unwrap();
+        Compound::new(vec![(Box::new(RealVector::unit_cube(3).unwrap()), 1.0), (Box::new(So3), 0.25)], 2.0)
+            .unwrap();
     run(&mut g, "SE3-as-Compound", compound);
     g.finish();
 }

@@ -8,12 +8,17 @@ const BATCH: u64 = 1024;
 
 fn sources(dim: usize) -> Vec<(String, AnySource)> {
     let opts = SourceOptions { seed: 1, n: 1 << 20, ..Default::default() };
-    let mut v: Vec<(String, AnySource)> =
-        ENGINE_NAMES.iter().map(|e| (format!("random-{e}"), AnySource::new("random", e, dim, opts).unwrap())).collect();
+    let mut v: Vec<(String, AnySource)> = ENGINE_NAMES
+        .iter()
+        .map(|e| (format!("random-{e}"), AnySource::new("random", e, dim, opts).unwrap()))
+        .collect();
     for s in ["halton", "hammersley", "sobol"] {
         v.push((s.to_string(), AnySource::new(s, "pcg64", dim, opts).unwrap()));
     }
-    v.push(("halton-scrambled".into(), AnySource::new("halton", "pcg64", dim, SourceOptions { scramble: true, ..opts }).unwrap()));
+    v.push((
+        "halton-scrambled".into(),
+        AnySource::new("halton", "pcg64", dim, SourceOptions { scramble: true, ..opts }).unwrap(),
+    ));
     v
 }
 

@@ -29,16 +29,8 @@ pub enum Error {
 
 impl Error {
     /// Shorthand for [`Error::Invalid`].
-    pub fn invalid(
-        what: impl Into<String>,
-        value: impl std::fmt::Display,
-        why: impl Into<String>,
-    ) -> Self {
-        Error::Invalid {
-            what: what.into(),
-            value: value.to_string(),
-            why: why.into(),
-        }
+    pub fn invalid(what: impl Into<String>, value: impl std::fmt::Display, why: impl Into<String>) -> Self {
+        Error::Invalid { what: what.into(), value: value.to_string(), why: why.into() }
     }
 }
 

@@ -45,9 +45,7 @@ impl Lcg {
     /// Seeded as `srand(seed)`; seeds are taken mod 2^31.
     pub fn new(seed: u64) -> Self {
         let s = (seed % Self::MODULUS as u64) as u32;
-        Lcg {
-            state: if s == 0 { 1 } else { s },
-        }
+        Lcg { state: if s == 0 { 1 } else { s } }
     }
 
     /// The next raw output in [0, 2^31), exactly as `rand()` returns it.
@@ -104,10 +102,7 @@ impl MinStd {
 
     fn with_multiplier(seed: u64, a: u64) -> Self {
         let s = (seed % Self::MODULUS as u64) as u32;
-        MinStd {
-            state: if s == 0 { 1 } else { s },
-            a,
-        }
+        MinStd { state: if s == 0 { 1 } else { s }, a }
     }
 
     /// The next raw output in [1, 2^31 − 2].
@@ -163,17 +158,11 @@ impl Mt19937 {
     /// Seeded with `init_genrand(seed)`; a seed above 2^32 − 1 is folded to 32 bits by XOR
     /// of its halves.
     pub fn new(seed: u64) -> Self {
-        let s = if seed <= u32::MAX as u64 {
-            seed as u32
-        } else {
-            (seed ^ (seed >> 32)) as u32
-        };
+        let s = if seed <= u32::MAX as u64 { seed as u32 } else { (seed ^ (seed >> 32)) as u32 };
         let mut mt = Box::new([0u32; 624]);
         mt[0] = s;
         for i in 1..624 {
-            mt[i] = 1_812_433_253u32
-                .wrapping_mul(mt[i - 1] ^ (mt[i - 1] >> 30))
-                .wrapping_add(i as u32);
+            mt[i] = 1_812_433_253u32.wrapping_mul(mt[i - 1] ^ (mt[i - 1] >> 30)).wrapping_add(i as u32);
         }
         Mt19937 { mt, index: 624 }
     }

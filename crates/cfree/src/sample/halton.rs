@@ -90,11 +90,7 @@ impl DigitPermutations {
 
 fn check_dim(what: &str, dim: usize) -> Result<()> {
     if dim == 0 || dim > MAX_HALTON_DIM {
-        return Err(Error::invalid(
-            "dim",
-            dim,
-            format!("{what} supports 1 to {MAX_HALTON_DIM} dimensions"),
-        ));
+        return Err(Error::invalid("dim", dim, format!("{what} supports 1 to {MAX_HALTON_DIM} dimensions")));
     }
     Ok(())
 }
@@ -111,11 +107,7 @@ impl Halton {
     /// Unscrambled Halton in `dim` dimensions, starting at index 0.
     pub fn new(dim: usize) -> Result<Self> {
         check_dim("Halton", dim)?;
-        Ok(Halton {
-            bases: first_primes(dim),
-            index: 0,
-            scramble: None,
-        })
+        Ok(Halton { bases: first_primes(dim), index: 0, scramble: None })
     }
 
     /// Starts at index `start` (the next point is point `start`).
@@ -175,18 +167,10 @@ impl Hammersley {
     /// `n` ≥ 1 points in `dim` ≥ 1 dimensions.
     pub fn new(n: u64, dim: usize) -> Result<Self> {
         if n == 0 {
-            return Err(Error::invalid(
-                "n",
-                n,
-                "Hammersley needs at least one point",
-            ));
+            return Err(Error::invalid("n", n, "Hammersley needs at least one point"));
         }
         check_dim("Hammersley", dim)?;
-        Ok(Hammersley {
-            n,
-            bases: first_primes(dim - 1),
-            index: 0,
-        })
+        Ok(Hammersley { n, bases: first_primes(dim - 1), index: 0 })
     }
 
     /// The number of points in the set.

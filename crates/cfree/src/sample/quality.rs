@@ -77,11 +77,7 @@ pub fn dispersion(
 ) -> Result<Dispersion> {
     check_points(points, dim, lower, upper)?;
     if dim == 2 && norm == Norm::L2 {
-        Ok(dispersion_2d_exact(
-            points,
-            [lower[0], lower[1]],
-            [upper[0], upper[1]],
-        ))
+        Ok(dispersion_2d_exact(points, [lower[0], lower[1]], [upper[0], upper[1]]))
     } else {
         Ok(dispersion_estimate(points, dim, lower, upper, norm))
     }
@@ -114,16 +110,8 @@ impl Grid2 {
         let cell = w / side;
         let nx = (((hi[0] - lo[0]) / cell) as usize + 1).min(1 << 15);
         let ny = (((hi[1] - lo[1]) / cell) as usize + 1).min(1 << 15);
-        let mut g = Grid2 {
-            lo,
-            inv_cell: 1.0 / cell,
-            cell,
-            nx,
-            ny,
-            start: vec![0; nx * ny + 1],
-            items: vec![],
-            pts,
-        };
+        let mut g =
+            Grid2 { lo, inv_cell: 1.0 / cell, cell, nx, ny, start: vec![0; nx * ny + 1], items: vec![], pts };
         let cells: Vec<usize> = g.pts.iter().map(|p| g.cell_of(p).1).collect();
         for &c in &cells {
             g.start[c + 1] += 1;
@@ -171,11 +159,7 @@ impl Grid2 {
                 if y < 0 || y >= self.ny as isize {
                     continue;
                 }
-                let step = if y == cy - ring || y == cy + ring {
-                    1
-                } else {
-                    (2 * ring).max(1)
-                };
+                let step = if y == cy - ring || y == cy + ring { 1 } else { (2 * ring).max(1) };
                 let mut x = cx - ring;
                 while x <= cx + ring {
                     if x >= 0 && x < self.nx as isize {
@@ -235,10 +219,7 @@ fn circumcenter(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<[f64; 2]> {
 /// The Delaunay edges of a 2D point set (all consecutive pairs along the line when the
 /// points are collinear), as index pairs, and its triangles.
 fn delaunay(pts: &[[f64; 2]]) -> (Vec<(usize, usize)>, Vec<[usize; 3]>) {
-    let dp: Vec<delaunator::Point> = pts
-        .iter()
-        .map(|p| delaunator::Point { x: p[0], y: p[1] })
-        .collect();
+    let dp: Vec<delaunator::Point> = pts.iter().map(|p| delaunator::Point { x: p[0], y: p[1] }).collect();
     let t = delaunator::triangulate(&dp);
     if t.triangles.is_empty() {
         // Collinear (or fewer than three distinct points): the Voronoi edges separate
@@ -258,11 +239,7 @@ fn delaunay(pts: &[[f64; 2]]) -> (Vec<(usize, usize)>, Vec<[usize; 3]>) {
             edges.push((t.triangles[e], t.triangles[next]));
         }
     }
-    let tris = t
-        .triangles
-        .chunks_exact(3)
-        .map(|c| [c[0], c[1], c[2]])
-        .collect();
+    let tris = t.triangles.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     (edges, tris)
 }
 
@@ -288,11 +265,7 @@ fn dispersion_2d_exact(points: &[f64], lo: [f64; 2], hi: [f64; 2]) -> Dispersion
             best = (d, c);
         }
     }
-    Dispersion {
-        radius: best.0,
-        center: best.1.to_vec(),
-        exact: true,
-    }
+    Dispersion { radius: best.0, center: best.1.to_vec(), exact: true }
 }
 
 /// The Voronoi diagram of 2D points clipped to the box, as segments `[x0, y0, x1, y1]`.
@@ -300,18 +273,11 @@ pub fn voronoi_edges_2d(points: &[f64], lower: &[f64], upper: &[f64]) -> Result<
     check_points(points, 2, lower, upper)?;
     let (lo, hi) = ([lower[0], lower[1]], [upper[0], upper[1]]);
     let pts: Vec<[f64; 2]> = points.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
-    let dp: Vec<delaunator::Point> = pts
-        .iter()
-        .map(|p| delaunator::Point { x: p[0], y: p[1] })
-        .collect();
+    let dp: Vec<delaunator::Point> = pts.iter().map(|p| delaunator::Point { x: p[0], y: p[1] }).collect();
     let t = delaunator::triangulate(&dp);
     let big = 4.0 * ((hi[0] - lo[0]) + (hi[1] - lo[1])).max(1.0);
     let centre = |tri: usize| {
-        circumcenter(
-            pts[t.triangles[3 * tri]],
-            pts[t.triangles[3 * tri + 1]],
-            pts[t.triangles[3 * tri + 2]],
-        )
+        circumcenter(pts[t.triangles[3 * tri]], pts[t.triangles[3 * tri + 1]], pts[t.triangles[3 * tri + 2]])
     };
     let mut out = Vec::new();
     for e in 0..t.triangles.len() {
@@ -329,12 +295,7 @@ pub fn voronoi_edges_2d(points: &[f64], lower: &[f64], upper: &[f64]) -> Result<
                 n = [-n[0], -n[1]];
             }
             let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
-            [
-                c0[0],
-                c0[1],
-                c0[0] + big * n[0] / len,
-                c0[1] + big * n[1] / len,
-            ]
+            [c0[0], c0[1], c0[0] + big * n[0] / len, c0[1] + big * n[1] / len]
         } else if e < opp {
             let Some(c1) = centre(opp / 3) else { continue };
             [c0[0], c0[1], c1[0], c1[1]]
@@ -352,12 +313,7 @@ pub fn voronoi_edges_2d(points: &[f64], lower: &[f64], upper: &[f64]) -> Result<
 fn clip_segment(s: [f64; 4], lo: [f64; 2], hi: [f64; 2]) -> Option<[f64; 4]> {
     let (dx, dy) = (s[2] - s[0], s[3] - s[1]);
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-dx, s[0] - lo[0]),
-        (dx, hi[0] - s[0]),
-        (-dy, s[1] - lo[1]),
-        (dy, hi[1] - s[1]),
-    ] {
+    for (p, q) in [(-dx, s[0] - lo[0]), (dx, hi[0] - s[0]), (-dy, s[1] - lo[1]), (dy, hi[1] - s[1])] {
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -371,65 +327,30 @@ fn clip_segment(s: [f64; 4], lo: [f64; 2], hi: [f64; 2]) -> Option<[f64; 4]> {
             }
         }
     }
-    (t0 <= t1).then(|| {
-        [
-            s[0] + t0 * dx,
-            s[1] + t0 * dy,
-            s[0] + t1 * dx,
-            s[1] + t1 * dy,
-        ]
-    })
+    (t0 <= t1).then(|| [s[0] + t0 * dx, s[1] + t0 * dy, s[0] + t1 * dx, s[1] + t1 * dy])
 }
 
 fn nearest_brute(points: &[f64], dim: usize, q: &[f64], norm: Norm) -> f64 {
-    points
-        .chunks_exact(dim)
-        .map(|p| norm.distance(p, q))
-        .fold(f64::INFINITY, f64::min)
+    points.chunks_exact(dim).map(|p| norm.distance(p, q)).fold(f64::INFINITY, f64::min)
 }
 
-fn dispersion_estimate(
-    points: &[f64],
-    dim: usize,
-    lower: &[f64],
-    upper: &[f64],
-    norm: Norm,
-) -> Dispersion {
+fn dispersion_estimate(points: &[f64], dim: usize, lower: &[f64], upper: &[f64], norm: Norm) -> Dispersion {
     let n = points.len() / dim;
     let m = ((2.0e8 / (n * dim) as f64) as usize).clamp(2048, 65_536);
     let mut probes: Vec<Vec<f64>> = Vec::with_capacity(m + 4096);
     if dim <= 12 {
         for mask in 0..(1usize << dim) {
-            probes.push(
-                (0..dim)
-                    .map(|k| {
-                        if mask >> k & 1 == 1 {
-                            upper[k]
-                        } else {
-                            lower[k]
-                        }
-                    })
-                    .collect(),
-            );
+            probes.push((0..dim).map(|k| if mask >> k & 1 == 1 { upper[k] } else { lower[k] }).collect());
         }
     }
-    let mut h = Halton::new(dim.min(super::MAX_HALTON_DIM))
-        .expect("dim checked")
-        .with_start(1);
+    let mut h = Halton::new(dim.min(super::MAX_HALTON_DIM)).expect("dim checked").with_start(1);
     let mut u = vec![0.0; dim];
     for _ in 0..m {
         h.next_point(&mut u);
-        probes.push(
-            (0..dim)
-                .map(|k| lower[k] + u[k] * (upper[k] - lower[k]))
-                .collect(),
-        );
+        probes.push((0..dim).map(|k| lower[k] + u[k] * (upper[k] - lower[k])).collect());
     }
-    let mut scored: Vec<(f64, usize)> = probes
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (nearest_brute(points, dim, p, norm), i))
-        .collect();
+    let mut scored: Vec<(f64, usize)> =
+        probes.iter().enumerate().map(|(i, p)| (nearest_brute(points, dim, p, norm), i)).collect();
     scored.sort_by(|a, b| b.0.total_cmp(&a.0));
     let extent = (0..dim).map(|k| upper[k] - lower[k]).fold(0.0, f64::max);
     let mut best = (scored[0].0, probes[scored[0].1].clone());
@@ -462,11 +383,7 @@ fn dispersion_estimate(
             best = (fx, x);
         }
     }
-    Dispersion {
-        radius: best.0,
-        center: best.1,
-        exact: false,
-    }
+    Dispersion { radius: best.0, center: best.1, exact: false }
 }
 
 #[cfg(test)]
@@ -482,12 +399,7 @@ pub(crate) fn dispersion_estimate_for_tests(
 
 /// The L2-star discrepancy T of `points` (flat, stride `dim`) scaled from `[lower, upper]`
 /// into the unit cube (Warnock's formula). Points outside the box are clamped onto it.
-pub fn discrepancy_l2_star(
-    points: &[f64],
-    dim: usize,
-    lower: &[f64],
-    upper: &[f64],
-) -> Result<f64> {
+pub fn discrepancy_l2_star(points: &[f64], dim: usize, lower: &[f64], upper: &[f64]) -> Result<f64> {
     let n = check_points(points, dim, lower, upper)?;
     let x: Vec<f64> = points
         .chunks_exact(dim)
@@ -503,10 +415,7 @@ pub fn discrepancy_l2_star(
         })
         .collect();
     let t1 = 3f64.powi(-(dim as i32));
-    let s2: f64 = x
-        .chunks_exact(dim)
-        .map(|p| p.iter().map(|v| 1.0 - v * v).product::<f64>())
-        .sum();
+    let s2: f64 = x.chunks_exact(dim).map(|p| p.iter().map(|v| 1.0 - v * v).product::<f64>()).sum();
     let t2 = 2f64.powi(1 - dim as i32) / n as f64 * s2;
     let mut s3 = 0.0;
     for i in 0..n {

@@ -59,11 +59,7 @@ impl<S: Space, P: PointSource> SpaceSampler<S, P> {
                 ));
             }
         }
-        Ok(SpaceSampler {
-            space,
-            source,
-            unit: vec![0.0; k],
-        })
+        Ok(SpaceSampler { space, source, unit: vec![0.0; k] })
     }
 
     /// Writes the next configuration (length `space.dim()`).
@@ -126,20 +122,12 @@ impl AnySource {
             "random" | "uniform" => AnySource::Random(AnyEngine::new(rng, opts.seed)?),
             "halton" => {
                 let h = Halton::new(dim)?.with_start(opts.start);
-                AnySource::Halton(if opts.scramble {
-                    h.scrambled(opts.seed)
-                } else {
-                    h
-                })
+                AnySource::Halton(if opts.scramble { h.scrambled(opts.seed) } else { h })
             }
             "hammersley" => AnySource::Hammersley(Hammersley::new(opts.n, dim)?),
             "sobol" => {
                 let s = Sobol::new(dim)?;
-                let s = if opts.scramble {
-                    s.scrambled(opts.seed)
-                } else {
-                    s
-                };
+                let s = if opts.scramble { s.scrambled(opts.seed) } else { s };
                 AnySource::Sobol(s.with_start(opts.start))
             }
             _ => {

@@ -42,10 +42,7 @@ fn direction_numbers(dim: usize) -> Vec<[u32; BITS]> {
     }
     out.push(first);
     for row in JOE_KUO.split('|').take(dim.saturating_sub(1)) {
-        let nums: Vec<u32> = row
-            .split_whitespace()
-            .map(|t| t.parse().expect("table is valid"))
-            .collect();
+        let nums: Vec<u32> = row.split_whitespace().map(|t| t.parse().expect("table is valid")).collect();
         let (s, a) = (nums[0] as usize, nums[1]);
         let m = &nums[2..];
         let mut v = [0u32; BITS];
@@ -85,12 +82,7 @@ impl Sobol {
                 format!("Sobol supports 1 to {MAX_SOBOL_DIM} dimensions"),
             ));
         }
-        Ok(Sobol {
-            v: direction_numbers(dim),
-            shift: vec![0; dim],
-            x: vec![0; dim],
-            index: 0,
-        })
+        Ok(Sobol { v: direction_numbers(dim), shift: vec![0; dim], x: vec![0; dim], index: 0 })
     }
 
     /// Linear matrix scramble and digital shift drawn from `seed`; restarts at index 0.
@@ -100,11 +92,7 @@ impl Sobol {
             // Lower-triangular L with unit diagonal; row r acts on digit r (bit 31 − r).
             let mut rows = [0u32; BITS];
             for (r, row) in rows.iter_mut().enumerate() {
-                let below: u32 = if r == 0 {
-                    0
-                } else {
-                    rng.next_u32() & (u32::MAX << (BITS - r))
-                };
+                let below: u32 = if r == 0 { 0 } else { rng.next_u32() & (u32::MAX << (BITS - r)) };
                 *row = below | (1u32 << (31 - r));
             }
             for col in v.iter_mut() {
@@ -125,9 +113,7 @@ impl Sobol {
     pub fn with_start(mut self, start: u64) -> Self {
         let g = start ^ (start >> 1);
         for (x, v) in self.x.iter_mut().zip(&self.v) {
-            *x = (0..BITS)
-                .filter(|&k| (g >> k) & 1 == 1)
-                .fold(0, |acc, k| acc ^ v[k]);
+            *x = (0..BITS).filter(|&k| (g >> k) & 1 == 1).fold(0, |acc, k| acc ^ v[k]);
         }
         self.index = start;
         self

@@ -19,19 +19,9 @@ fn lcg_matches_the_c_standard_rand() {
     // 16838, 5758, 10113, 17515, 31051 for seed 1.
     let mut l = Lcg::new(1);
     let raw: Vec<u32> = (0..5).map(|_| l.next_raw()).collect();
-    assert_eq!(
-        raw,
-        [1103527590, 377401575, 662824084, 1147902781, 2035015474]
-    );
-    assert_eq!(
-        raw.iter().map(|x| x >> 16).collect::<Vec<_>>(),
-        [16838, 5758, 10113, 17515, 31051]
-    );
-    assert_eq!(
-        Lcg::new(0),
-        Lcg::new(1),
-        "seed 0 behaves as seed 1, as glibc"
-    );
+    assert_eq!(raw, [1103527590, 377401575, 662824084, 1147902781, 2035015474]);
+    assert_eq!(raw.iter().map(|x| x >> 16).collect::<Vec<_>>(), [16838, 5758, 10113, 17515, 31051]);
+    assert_eq!(Lcg::new(0), Lcg::new(1), "seed 0 behaves as seed 1, as glibc");
     let mut l = Lcg::new(1);
     assert_eq!(l.next_unit(), 1103527590.0 / 2147483648.0);
 }
@@ -97,10 +87,7 @@ fn engines_by_name_are_seeded_and_in_range() {
         let xc: Vec<f64> = (0..1000).map(|_| c.next_unit()).collect();
         assert_eq!(xa, xb, "{name}: same seed, same numbers");
         assert_ne!(xa, xc, "{name}: another seed, other numbers");
-        assert!(
-            xa.iter().all(|&x| (0.0..1.0).contains(&x)),
-            "{name}: unit floats in [0, 1)"
-        );
+        assert!(xa.iter().all(|&x| (0.0..1.0).contains(&x)), "{name}: unit floats in [0, 1)");
         let mean = xa.iter().sum::<f64>() / 1000.0;
         assert!((mean - 0.5).abs() < 0.05, "{name}: mean {mean}");
         assert_eq!(a.name(), name);
@@ -116,17 +103,7 @@ fn engines_by_name_are_seeded_and_in_range() {
 fn halton_matches_published_radical_inverses() {
     let mut h = Halton::new(3).unwrap();
     let b2 = [0.0, 0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875, 0.0625];
-    let b3 = [
-        0.0,
-        1.0 / 3.0,
-        2.0 / 3.0,
-        1.0 / 9.0,
-        4.0 / 9.0,
-        7.0 / 9.0,
-        2.0 / 9.0,
-        5.0 / 9.0,
-        8.0 / 9.0,
-    ];
+    let b3 = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0 / 9.0, 4.0 / 9.0, 7.0 / 9.0, 2.0 / 9.0, 5.0 / 9.0, 8.0 / 9.0];
     let b5 = [0.0, 0.2, 0.4, 0.6, 0.8, 0.04, 0.24, 0.44, 0.64];
     let mut p = [0.0; 3];
     for i in 0..9 {
@@ -135,11 +112,8 @@ fn halton_matches_published_radical_inverses() {
     }
     assert_eq!(radical_inverse(2, 0b1011), 0.8125);
     assert_eq!(radical_inverse(3, 10), 1.0 / 3.0 + 1.0 / 27.0); // 10 = 101₃
-    assert_eq!(
-        radical_inverse(7, 1234),
-        (2.0 * 343.0 + 1.0 * 49.0 + 4.0 * 7.0 + 3.0) / 2401.0
-    ); // 1234 = 3412₇
-       // 32 and more dimensions: the 32nd base is 131, the 100th 541.
+    assert_eq!(radical_inverse(7, 1234), (2.0 * 343.0 + 1.0 * 49.0 + 4.0 * 7.0 + 3.0) / 2401.0); // 1234 = 3412₇
+                                                                                                 // 32 and more dimensions: the 32nd base is 131, the 100th 541.
     let h = Halton::new(100).unwrap();
     assert_eq!(h.bases()[31], 131);
     assert_eq!(h.bases()[99], 541);
@@ -188,14 +162,7 @@ fn hammersley_first_coordinate_is_i_over_n() {
     let mut p = [0.0; 3];
     for i in 0..10u64 {
         h.next_point(&mut p);
-        assert_eq!(
-            p,
-            [
-                i as f64 / 10.0,
-                radical_inverse(2, i),
-                radical_inverse(3, i)
-            ]
-        );
+        assert_eq!(p, [i as f64 / 10.0, radical_inverse(2, i), radical_inverse(3, i)]);
     }
     h.next_point(&mut p);
     assert_eq!(p[0], 0.0, "starts over after n points");
@@ -242,11 +209,9 @@ fn is_02_net(points: &[[f64; 2]], m: u32) -> bool {
 
 #[test]
 fn sobol_2d_is_a_0_m_2_net_scrambled_or_not() {
-    for s in [
-        Sobol::new(2).unwrap(),
-        Sobol::new(2).unwrap().scrambled(11),
-        Sobol::new(2).unwrap().scrambled(12),
-    ] {
+    for s in
+        [Sobol::new(2).unwrap(), Sobol::new(2).unwrap().scrambled(11), Sobol::new(2).unwrap().scrambled(12)]
+    {
         let mut s = s;
         let pts: Vec<[f64; 2]> = (0..256)
             .map(|_| {
@@ -273,11 +238,7 @@ fn sobol_2d_is_a_0_m_2_net_scrambled_or_not() {
 
 #[test]
 fn sources_by_name() {
-    let opts = SourceOptions {
-        seed: 1,
-        n: 16,
-        ..Default::default()
-    };
+    let opts = SourceOptions { seed: 1, n: 16, ..Default::default() };
     for name in SAMPLER_NAMES {
         let mut s = AnySource::new(name, "pcg64", 3, opts).unwrap();
         let mut p = [0.0; 3];
@@ -286,9 +247,7 @@ fn sources_by_name() {
             assert!(p.iter().all(|x| (0.0..1.0).contains(x)), "{name}");
         }
     }
-    let e = AnySource::new("latin", "pcg64", 2, opts)
-        .unwrap_err()
-        .to_string();
+    let e = AnySource::new("latin", "pcg64", 2, opts).unwrap_err().to_string();
     assert!(e.contains("latin") && e.contains("halton"), "{e}");
     assert!(AnySource::new("sobol", "pcg64", 41, opts).is_err());
     assert!(AnySource::new("random", "pcg64", 0, opts).is_err());
@@ -302,10 +261,7 @@ fn space_sampler_maps_every_source_into_the_space() {
             name,
             "xoshiro256pp",
             se3.unit_dim(),
-            SourceOptions {
-                n: 100,
-                ..Default::default()
-            },
+            SourceOptions { n: 100, ..Default::default() },
         )
         .unwrap();
         let mut s = SpaceSampler::new(se3.clone(), src).unwrap();
@@ -314,9 +270,7 @@ fn space_sampler_maps_every_source_into_the_space() {
             assert!(se3.satisfies_bounds(q), "{name}: {q:?}");
         }
     }
-    let e = SpaceSampler::new(se3.clone(), Halton::new(7).unwrap())
-        .unwrap_err()
-        .to_string();
+    let e = SpaceSampler::new(se3.clone(), Halton::new(7).unwrap()).unwrap_err().to_string();
     assert!(e.contains("needs 6"), "{e}");
 }
 
@@ -351,10 +305,7 @@ fn grid_dispersion(points: &[f64], h: usize) -> f64 {
     for i in 0..=h {
         for j in 0..=h {
             let q = [i as f64 / h as f64, j as f64 / h as f64];
-            let d = points
-                .chunks_exact(2)
-                .map(|p| Norm::L2.distance(p, &q))
-                .fold(f64::INFINITY, f64::min);
+            let d = points.chunks_exact(2).map(|p| Norm::L2.distance(p, &q)).fold(f64::INFINITY, f64::min);
             best = best.max(d);
         }
     }
@@ -377,17 +328,10 @@ fn exact_2d_dispersion_matches_a_grid_oracle() {
         assert!(d.exact);
         let g = grid_dispersion(&pts, h);
         assert!(g <= d.radius + 1e-12, "grid {g} beats exact {}", d.radius);
-        assert!(
-            d.radius <= g + 0.5f64.sqrt() / h as f64 + 1e-12,
-            "exact {} vs grid {g}",
-            d.radius
-        );
+        assert!(d.radius <= g + 0.5f64.sqrt() / h as f64 + 1e-12, "exact {} vs grid {g}", d.radius);
         // The centre is a point of the box with that distance to the nearest point.
         let c = &d.center;
-        let nn = pts
-            .chunks_exact(2)
-            .map(|p| Norm::L2.distance(p, c))
-            .fold(f64::INFINITY, f64::min);
+        let nn = pts.chunks_exact(2).map(|p| Norm::L2.distance(p, c)).fold(f64::INFINITY, f64::min);
         assert!((nn - d.radius).abs() < 1e-12);
     }
     let one = dispersion(&[0.5, 0.5], 2, &[0.0, 0.0], &[1.0, 1.0], Norm::L2).unwrap();
@@ -398,23 +342,14 @@ fn exact_2d_dispersion_matches_a_grid_oracle() {
 fn dispersion_estimate_is_a_close_lower_bound() {
     let mut rng = Pcg64::seed_from_u64(5);
     let pts: Vec<f64> = (0..80).map(|_| rng.next_unit()).collect();
-    let exact = dispersion(&pts, 2, &[0.0; 2], &[1.0; 2], Norm::L2)
-        .unwrap()
-        .radius;
-    let est =
-        super::quality::dispersion_estimate_for_tests(&pts, 2, &[0.0; 2], &[1.0; 2], Norm::L2);
-    assert!(
-        est <= exact + 1e-12 && est >= 0.97 * exact,
-        "estimate {est} vs exact {exact}"
-    );
+    let exact = dispersion(&pts, 2, &[0.0; 2], &[1.0; 2], Norm::L2).unwrap().radius;
+    let est = super::quality::dispersion_estimate_for_tests(&pts, 2, &[0.0; 2], &[1.0; 2], Norm::L2);
+    assert!(est <= exact + 1e-12 && est >= 0.97 * exact, "estimate {est} vs exact {exact}");
     // L∞ in 2D and L2 in 3D go through the estimate.
     let d = dispersion(&pts, 2, &[0.0; 2], &[1.0; 2], Norm::LInf).unwrap();
     assert!(!d.exact && d.radius > 0.0 && d.radius <= exact + 1e-12);
     let d3 = dispersion(&[0.5, 0.5, 0.5], 3, &[0.0; 3], &[1.0; 3], Norm::L2).unwrap();
-    assert!(
-        (d3.radius - 0.75f64.sqrt()).abs() < 1e-12,
-        "one point in the centre: corner at √3/2"
-    );
+    assert!((d3.radius - 0.75f64.sqrt()).abs() < 1e-12, "one point in the centre: corner at √3/2");
 }
 
 #[test]
@@ -430,11 +365,7 @@ fn discrepancy_matches_closed_forms_and_brute_force() {
     for i in 0..m {
         for j in 0..m {
             let (tx, ty) = ((i as f64 + 0.5) / m as f64, (j as f64 + 0.5) / m as f64);
-            let inside = pts
-                .chunks_exact(2)
-                .filter(|p| p[0] < tx && p[1] < ty)
-                .count() as f64
-                / 10.0;
+            let inside = pts.chunks_exact(2).filter(|p| p[0] < tx && p[1] < ty).count() as f64 / 10.0;
             s += (inside - tx * ty).powi(2);
         }
     }
@@ -453,17 +384,9 @@ fn low_discrepancy_beats_rand_as_the_lecture_says() {
     let sets: Vec<(&str, Vec<f64>)> = ["random", "halton", "hammersley", "sobol"]
         .iter()
         .map(|&name| {
-            let mut s = AnySource::new(
-                name,
-                "lcg",
-                2,
-                SourceOptions {
-                    seed: 1,
-                    n: n as u64,
-                    ..Default::default()
-                },
-            )
-            .unwrap();
+            let mut s =
+                AnySource::new(name, "lcg", 2, SourceOptions { seed: 1, n: n as u64, ..Default::default() })
+                    .unwrap();
             let mut v = vec![0.0; 2 * n];
             for p in v.chunks_exact_mut(2) {
                 s.next_point(p);
@@ -471,26 +394,12 @@ fn low_discrepancy_beats_rand_as_the_lecture_says() {
             (name, v)
         })
         .collect();
-    let disp: Vec<f64> = sets
-        .iter()
-        .map(|(_, v)| {
-            dispersion(v, 2, &[0.0; 2], &[1.0; 2], Norm::L2)
-                .unwrap()
-                .radius
-        })
-        .collect();
-    let disc: Vec<f64> = sets
-        .iter()
-        .map(|(_, v)| discrepancy_l2_star(v, 2, &[0.0; 2], &[1.0; 2]).unwrap())
-        .collect();
+    let disp: Vec<f64> =
+        sets.iter().map(|(_, v)| dispersion(v, 2, &[0.0; 2], &[1.0; 2], Norm::L2).unwrap().radius).collect();
+    let disc: Vec<f64> =
+        sets.iter().map(|(_, v)| discrepancy_l2_star(v, 2, &[0.0; 2], &[1.0; 2]).unwrap()).collect();
     for k in 1..4 {
-        assert!(
-            disp[k] < disp[0],
-            "{}: dispersion {} not below lcg's {}",
-            sets[k].0,
-            disp[k],
-            disp[0]
-        );
+        assert!(disp[k] < disp[0], "{}: dispersion {} not below lcg's {}", sets[k].0, disp[k], disp[0]);
         assert!(
             disc[k] < disc[0] / 2.0,
             "{}: discrepancy {} not well below lcg's {}",
@@ -503,13 +412,9 @@ fn low_discrepancy_beats_rand_as_the_lecture_says() {
 
 #[test]
 fn quality_rejects_bad_input() {
-    let e = dispersion(&[], 2, &[0.0; 2], &[1.0; 2], Norm::L2)
-        .unwrap_err()
-        .to_string();
+    let e = dispersion(&[], 2, &[0.0; 2], &[1.0; 2], Norm::L2).unwrap_err().to_string();
     assert!(e.contains("at least one point"), "{e}");
-    let e = dispersion(&[0.1, f64::NAN], 2, &[0.0; 2], &[1.0; 2], Norm::L2)
-        .unwrap_err()
-        .to_string();
+    let e = dispersion(&[0.1, f64::NAN], 2, &[0.0; 2], &[1.0; 2], Norm::L2).unwrap_err().to_string();
     assert!(e.contains("points[0][1]") && e.contains("NaN"), "{e}");
     assert!(dispersion(&[0.1, 0.2, 0.3], 2, &[0.0; 2], &[1.0; 2], Norm::L2).is_err());
     assert!(dispersion(&[0.1, 0.2], 2, &[1.0; 2], &[0.0; 2], Norm::L2).is_err());
@@ -529,10 +434,7 @@ fn voronoi_edges_lie_in_the_box_and_are_equidistant() {
         }
         // The midpoint of a Voronoi edge has two nearest points at the same distance.
         let m = [(e[0] + e[2]) / 2.0, (e[1] + e[3]) / 2.0];
-        let mut d: Vec<f64> = pts
-            .chunks_exact(2)
-            .map(|p| Norm::L2.distance(p, &m))
-            .collect();
+        let mut d: Vec<f64> = pts.chunks_exact(2).map(|p| Norm::L2.distance(p, &m)).collect();
         d.sort_by(f64::total_cmp);
         assert!((d[1] - d[0]).abs() < 1e-9, "{:?}", &d[..2]);
     }
@@ -542,16 +444,8 @@ fn voronoi_edges_lie_in_the_box_and_are_equidistant() {
 fn se3_sampler_is_deterministic_per_seed() {
     let se3 = Se3::new(&[0.0; 3], &[1.0; 3]).unwrap();
     let draw = |seed| {
-        let src = AnySource::new(
-            "random",
-            "mt19937",
-            6,
-            SourceOptions {
-                seed,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let src =
+            AnySource::new("random", "mt19937", 6, SourceOptions { seed, ..Default::default() }).unwrap();
         SpaceSampler::new(se3.clone(), src).unwrap().sample_n(10)
     };
     assert_eq!(draw(1), draw(1));

@@ -33,45 +33,23 @@ impl Compound {
     /// The product of `parts` (space, weight c_i ≥ 0) under exponent `p` ≥ 1 (or ∞).
     pub fn new(parts: Vec<(Box<dyn Space>, f64)>, p: f64) -> Result<Self> {
         if parts.is_empty() {
-            return Err(Error::invalid(
-                "parts",
-                "[]",
-                "a compound needs at least one part",
-            ));
+            return Err(Error::invalid("parts", "[]", "a compound needs at least one part"));
         }
         if p.is_nan() || p < 1.0 {
-            return Err(Error::invalid(
-                "p",
-                p,
-                "the compound exponent must be ≥ 1 (or inf)",
-            ));
+            return Err(Error::invalid("p", p, "the compound exponent must be ≥ 1 (or inf)"));
         }
         let mut out = Vec::with_capacity(parts.len());
         let (mut dim, mut unit_dim) = (0, 0);
         for (i, (space, weight)) in parts.into_iter().enumerate() {
             if !(weight >= 0.0 && weight.is_finite()) {
-                return Err(Error::invalid(
-                    format!("weight[{i}]"),
-                    weight,
-                    "weights must be finite and ≥ 0",
-                ));
+                return Err(Error::invalid(format!("weight[{i}]"), weight, "weights must be finite and ≥ 0"));
             }
             let (d, u) = (space.dim(), space.unit_dim());
-            out.push(Part {
-                space,
-                weight,
-                offset: dim,
-                unit_offset: unit_dim,
-            });
+            out.push(Part { space, weight, offset: dim, unit_offset: unit_dim });
             dim += d;
             unit_dim += u;
         }
-        Ok(Compound {
-            parts: out,
-            p,
-            dim,
-            unit_dim,
-        })
+        Ok(Compound { parts: out, p, dim, unit_dim })
     }
 
     /// Number of parts.
@@ -103,10 +81,7 @@ impl Compound {
         } else if self.p.is_infinite() {
             values.fold(0.0, |m, (c, d)| f64::max(m, c * d))
         } else {
-            values
-                .map(|(c, d)| c * d.powf(self.p))
-                .sum::<f64>()
-                .powf(1.0 / self.p)
+            values.map(|(c, d)| c * d.powf(self.p)).sum::<f64>().powf(1.0 / self.p)
         }
     }
 }
@@ -130,8 +105,7 @@ impl Space for Compound {
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
         for p in &self.parts {
             let r = p.offset..p.offset + p.space.dim();
-            p.space
-                .interpolate(&a[r.clone()], &b[r.clone()], t, &mut out[r]);
+            p.space.interpolate(&a[r.clone()], &b[r.clone()], t, &mut out[r]);
         }
     }
 
@@ -145,16 +119,12 @@ impl Space for Compound {
 
     fn enforce_bounds(&self, q: &mut [f64]) {
         for p in &self.parts {
-            p.space
-                .enforce_bounds(&mut q[p.offset..p.offset + p.space.dim()]);
+            p.space.enforce_bounds(&mut q[p.offset..p.offset + p.space.dim()]);
         }
     }
 
     fn satisfies_bounds(&self, q: &[f64]) -> bool {
-        self.parts.iter().all(|p| {
-            p.space
-                .satisfies_bounds(&q[p.offset..p.offset + p.space.dim()])
-        })
+        self.parts.iter().all(|p| p.space.satisfies_bounds(&q[p.offset..p.offset + p.space.dim()]))
     }
 
     fn max_extent(&self) -> f64 {
@@ -162,11 +132,8 @@ impl Space for Compound {
     }
 
     fn name(&self) -> String {
-        let parts: Vec<String> = self
-            .parts
-            .iter()
-            .map(|p| format!("{}·{}", p.weight, p.space.name()))
-            .collect();
+        let parts: Vec<String> =
+            self.parts.iter().map(|p| format!("{}·{}", p.weight, p.space.name())).collect();
         format!("Compound[{}; p={}]", parts.join(" × "), self.p)
     }
 
@@ -177,16 +144,12 @@ impl Space for Compound {
     fn check(&self, q: &[f64]) -> Result<()> {
         super::check_finite(self.dim, q)?;
         for p in &self.parts {
-            p.space
-                .check(&q[p.offset..p.offset + p.space.dim()])
-                .map_err(|e| match e {
-                    Error::Invalid { what, value, why } => Error::Invalid {
-                        what: format!("{what} of part at offset {}", p.offset),
-                        value,
-                        why,
-                    },
-                    other => other,
-                })?;
+            p.space.check(&q[p.offset..p.offset + p.space.dim()]).map_err(|e| match e {
+                Error::Invalid { what, value, why } => {
+                    Error::Invalid { what: format!("{what} of part at offset {}", p.offset), value, why }
+                }
+                other => other,
+            })?;
         }
         Ok(())
     }

@@ -136,11 +136,7 @@ pub fn check_finite(dim: usize, q: &[f64]) -> Result<()> {
         ));
     }
     if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(Error::invalid(
-            format!("coordinate q[{i}]"),
-            v,
-            "coordinates must be finite",
-        ));
+        return Err(Error::invalid(format!("coordinate q[{i}]"), v, "coordinates must be finite"));
     }
     Ok(())
 }

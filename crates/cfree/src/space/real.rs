@@ -24,11 +24,7 @@ impl Norm {
     /// The norm for exponent `p` ≥ 1 (`f64::INFINITY` for L∞).
     pub fn from_p(p: f64) -> Result<Norm> {
         if p.is_nan() || p < 1.0 {
-            return Err(Error::invalid(
-                "p",
-                p,
-                "the Lp exponent must be ≥ 1 (or inf)",
-            ));
+            return Err(Error::invalid("p", p, "the Lp exponent must be ≥ 1 (or inf)"));
         }
         Ok(if p == 1.0 {
             Norm::L1
@@ -69,16 +65,8 @@ impl Norm {
                 }
             }
             Norm::L1 => a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum(),
-            Norm::LInf => a
-                .iter()
-                .zip(b)
-                .fold(0.0, |m, (x, y)| f64::max(m, (x - y).abs())),
-            Norm::Lp(p) => a
-                .iter()
-                .zip(b)
-                .map(|(x, y)| (x - y).abs().powf(p))
-                .sum::<f64>()
-                .powf(1.0 / p),
+            Norm::LInf => a.iter().zip(b).fold(0.0, |m, (x, y)| f64::max(m, (x - y).abs())),
+            Norm::Lp(p) => a.iter().zip(b).map(|(x, y)| (x - y).abs().powf(p)).sum::<f64>().powf(1.0 / p),
         }
     }
 }
@@ -86,19 +74,11 @@ impl Norm {
 /// The Euclidean norm of `a − b` without overflow, for differences beyond ~1e154.
 #[cold]
 fn scaled_l2(a: &[f64], b: &[f64]) -> f64 {
-    let m = a
-        .iter()
-        .zip(b)
-        .fold(0.0, |m, (x, y)| f64::max(m, (x - y).abs()));
+    let m = a.iter().zip(b).fold(0.0, |m, (x, y)| f64::max(m, (x - y).abs()));
     if !m.is_finite() || m == 0.0 {
         return m;
     }
-    m * a
-        .iter()
-        .zip(b)
-        .map(|(x, y)| ((x - y) / m).powi(2))
-        .sum::<f64>()
-        .sqrt()
+    m * a.iter().zip(b).map(|(x, y)| ((x - y) / m).powi(2)).sum::<f64>().sqrt()
 }
 
 /// R^n restricted to the box `[lower, upper]`, measured with an Lp [`Norm`].
@@ -116,11 +96,7 @@ impl RealVector {
     /// (`lower[i] > upper[i]`), or when p < 1.
     pub fn new(lower: &[f64], upper: &[f64], p: f64) -> Result<Self> {
         check_box(lower, upper)?;
-        Ok(RealVector {
-            lower: lower.to_vec(),
-            upper: upper.to_vec(),
-            norm: Norm::from_p(p)?,
-        })
+        Ok(RealVector { lower: lower.to_vec(), upper: upper.to_vec(), norm: Norm::from_p(p)? })
     }
 
     /// The unit cube [0, 1]^n with the Euclidean metric.
@@ -147,11 +123,7 @@ impl RealVector {
 /// Validates a bounding box given as two corner lists.
 pub(crate) fn check_box(lower: &[f64], upper: &[f64]) -> Result<()> {
     if lower.is_empty() {
-        return Err(Error::invalid(
-            "bounds",
-            "[]",
-            "need at least one dimension",
-        ));
+        return Err(Error::invalid("bounds", "[]", "need at least one dimension"));
     }
     if lower.len() != upper.len() {
         return Err(Error::invalid(
@@ -162,18 +134,10 @@ pub(crate) fn check_box(lower: &[f64], upper: &[f64]) -> Result<()> {
     }
     for (i, (&l, &u)) in lower.iter().zip(upper).enumerate() {
         if !l.is_finite() {
-            return Err(Error::invalid(
-                format!("lower[{i}]"),
-                l,
-                "bounds must be finite",
-            ));
+            return Err(Error::invalid(format!("lower[{i}]"), l, "bounds must be finite"));
         }
         if !u.is_finite() {
-            return Err(Error::invalid(
-                format!("upper[{i}]"),
-                u,
-                "bounds must be finite",
-            ));
+            return Err(Error::invalid(format!("upper[{i}]"), u, "bounds must be finite"));
         }
         if l > u {
             return Err(Error::invalid(
@@ -219,9 +183,7 @@ impl Space for RealVector {
     }
 
     fn satisfies_bounds(&self, q: &[f64]) -> bool {
-        q.iter()
-            .enumerate()
-            .all(|(i, &x)| x >= self.lower[i] && x <= self.upper[i])
+        q.iter().enumerate().all(|(i, &x)| x >= self.lower[i] && x <= self.upper[i])
     }
 
     fn max_extent(&self) -> f64 {

@@ -35,8 +35,7 @@ fn check_weights(wt: f64, wr: f64) -> Result<()> {
 }
 
 fn fixed<const N: usize>(what: &str, v: &[f64]) -> Result<[f64; N]> {
-    v.try_into()
-        .map_err(|_| Error::invalid(what, v.len(), format!("need exactly {N} values")))
+    v.try_into().map_err(|_| Error::invalid(what, v.len(), format!("need exactly {N} values")))
 }
 
 /// Planar rigid-body poses `[x, y, θ]`, position bounded by a box.
@@ -51,12 +50,7 @@ pub struct Se2 {
 impl Se2 {
     /// SE(2) with positions in `[lower, upper]` (2 values each) and the default weights.
     pub fn new(lower: &[f64], upper: &[f64]) -> Result<Self> {
-        Self::with_weights(
-            lower,
-            upper,
-            DEFAULT_TRANSLATION_WEIGHT,
-            DEFAULT_ROTATION_WEIGHT,
-        )
+        Self::with_weights(lower, upper, DEFAULT_TRANSLATION_WEIGHT, DEFAULT_ROTATION_WEIGHT)
     }
 
     /// SE(2) with explicit weights c_t (translation) and c_r (rotation).
@@ -65,12 +59,7 @@ impl Se2 {
         let upper = fixed::<2>("upper bounds of SE(2)", upper)?;
         check_box(&lower, &upper)?;
         check_weights(wt, wr)?;
-        Ok(Se2 {
-            lower,
-            upper,
-            wt,
-            wr,
-        })
+        Ok(Se2 { lower, upper, wt, wr })
     }
 
     /// The weights (c_t, c_r).
@@ -122,8 +111,7 @@ impl Space for Se2 {
     }
 
     fn satisfies_bounds(&self, q: &[f64]) -> bool {
-        (0..2).all(|i| q[i] >= self.lower[i] && q[i] <= self.upper[i])
-            && So2.satisfies_bounds(&q[2..3])
+        (0..2).all(|i| q[i] >= self.lower[i] && q[i] <= self.upper[i]) && So2.satisfies_bounds(&q[2..3])
     }
 
     fn max_extent(&self) -> f64 {
@@ -154,12 +142,7 @@ pub struct Se3 {
 impl Se3 {
     /// SE(3) with positions in `[lower, upper]` (3 values each) and the default weights.
     pub fn new(lower: &[f64], upper: &[f64]) -> Result<Self> {
-        Self::with_weights(
-            lower,
-            upper,
-            DEFAULT_TRANSLATION_WEIGHT,
-            DEFAULT_ROTATION_WEIGHT,
-        )
+        Self::with_weights(lower, upper, DEFAULT_TRANSLATION_WEIGHT, DEFAULT_ROTATION_WEIGHT)
     }
 
     /// SE(3) with explicit weights c_t (translation) and c_r (rotation).
@@ -168,12 +151,7 @@ impl Se3 {
         let upper = fixed::<3>("upper bounds of SE(3)", upper)?;
         check_box(&lower, &upper)?;
         check_weights(wt, wr)?;
-        Ok(Se3 {
-            lower,
-            upper,
-            wt,
-            wr,
-        })
+        Ok(Se3 { lower, upper, wt, wr })
     }
 
     /// The weights (c_t, c_r).
@@ -232,9 +210,7 @@ impl Space for Se3 {
     }
 
     fn max_extent(&self) -> f64 {
-        let d2: f64 = (0..3)
-            .map(|i| (self.upper[i] - self.lower[i]).powi(2))
-            .sum();
+        let d2: f64 = (0..3).map(|i| (self.upper[i] - self.lower[i]).powi(2)).sum();
         let pi = std::f64::consts::PI;
         (self.wt * d2 + self.wr * pi * pi).sqrt()
     }

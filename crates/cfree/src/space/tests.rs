@@ -23,10 +23,7 @@ fn spaces() -> Vec<Box<dyn Space>> {
         Box::new(
             Compound::new(
                 vec![
-                    (
-                        Box::new(RealVector::new(&[0.0, 0.0], &[1.0, 1.0], 1.0).unwrap()),
-                        2.0,
-                    ),
+                    (Box::new(RealVector::new(&[0.0, 0.0], &[1.0, 1.0], 1.0).unwrap()), 2.0),
                     (Box::new(So2), 0.5),
                     (Box::new(So3), 1.0),
                 ],
@@ -37,20 +34,14 @@ fn spaces() -> Vec<Box<dyn Space>> {
         Box::new(Compound::new(vec![(Box::new(So2), 1.0), (Box::new(So2), 3.0)], 1.0).unwrap()),
         Box::new(
             Compound::new(
-                vec![
-                    (Box::new(So3), 1.0),
-                    (Box::new(RealVector::unit_cube(2).unwrap()), 0.0),
-                ],
+                vec![(Box::new(So3), 1.0), (Box::new(RealVector::unit_cube(2).unwrap()), 0.0)],
                 3.0,
             )
             .unwrap(),
         ),
         Box::new(
             Compound::new(
-                vec![
-                    (Box::new(Se2::new(&[0.0, 0.0], &[1.0, 1.0]).unwrap()), 1.0),
-                    (Box::new(So2), 2.0),
-                ],
+                vec![(Box::new(Se2::new(&[0.0, 0.0], &[1.0, 1.0]).unwrap()), 1.0), (Box::new(So2), 2.0)],
                 f64::INFINITY,
             )
             .unwrap(),
@@ -186,11 +177,7 @@ fn known_distances() {
     assert!((So2.distance(&[0.0], &[PI]) - PI).abs() < 1e-12);
     let mut g = [0.0];
     So2.interpolate(&[3.0], &[-3.0], 0.5, &mut g);
-    assert!(
-        (g[0].abs() - PI).abs() < 1e-12,
-        "midpoint of 3 and −3 is ±π, got {}",
-        g[0]
-    );
+    assert!((g[0].abs() - PI).abs() < 1e-12, "midpoint of 3 and −3 is ±π, got {}", g[0]);
     // SO(3): 90° about z, and q ≡ −q.
     let id = [0.0, 0.0, 0.0, 1.0];
     let h = std::f64::consts::FRAC_1_SQRT_2;
@@ -225,45 +212,29 @@ fn slerp_halfway_about_z() {
 
 #[test]
 fn bad_input_is_named() {
-    let e = RealVector::new(&[0.0, 1.0], &[1.0, 0.5], 2.0)
-        .unwrap_err()
-        .to_string();
+    let e = RealVector::new(&[0.0, 1.0], &[1.0, 0.5], 2.0).unwrap_err().to_string();
     assert!(e.contains("bounds[1]") && e.contains("[1, 0.5]"), "{e}");
-    let e = RealVector::new(&[f64::NAN], &[1.0], 2.0)
-        .unwrap_err()
-        .to_string();
+    let e = RealVector::new(&[f64::NAN], &[1.0], 2.0).unwrap_err().to_string();
     assert!(e.contains("lower[0]") && e.contains("NaN"), "{e}");
-    let e = RealVector::new(&[0.0], &[1.0, 2.0], 2.0)
-        .unwrap_err()
-        .to_string();
+    let e = RealVector::new(&[0.0], &[1.0, 2.0], 2.0).unwrap_err().to_string();
     assert!(e.contains("same length"), "{e}");
     assert!(RealVector::new(&[], &[], 2.0).is_err());
-    let e = RealVector::new(&[0.0], &[1.0], 0.5)
-        .unwrap_err()
-        .to_string();
+    let e = RealVector::new(&[0.0], &[1.0], 0.5).unwrap_err().to_string();
     assert!(e.contains("p") && e.contains("0.5"), "{e}");
     assert!(RealVector::new(&[0.0], &[1.0], f64::NAN).is_err());
-    let e = Compound::new(vec![(Box::new(So2), -1.0)], 2.0)
-        .unwrap_err()
-        .to_string();
+    let e = Compound::new(vec![(Box::new(So2), -1.0)], 2.0).unwrap_err().to_string();
     assert!(e.contains("weight[0]"), "{e}");
     assert!(Compound::new(vec![], 2.0).is_err());
     assert!(Se2::with_weights(&[0.0, 0.0], &[1.0, 1.0], f64::INFINITY, 1.0).is_err());
     assert!(Se3::new(&[0.0, 0.0], &[1.0, 1.0]).is_err());
     let e = So3.check(&[0.0, 0.0, 0.0, 2.0]).unwrap_err().to_string();
     assert!(e.contains("unit norm") && e.contains("norm 2"), "{e}");
-    let e = So3
-        .check(&[0.0, 0.0, f64::NAN, 1.0])
-        .unwrap_err()
-        .to_string();
+    let e = So3.check(&[0.0, 0.0, f64::NAN, 1.0]).unwrap_err().to_string();
     assert!(e.contains("q[2]"), "{e}");
     let e = So2.check(&[0.0, 1.0]).unwrap_err().to_string();
     assert!(e.contains("dimension 1"), "{e}");
     let se3 = Se3::new(&[0.0; 3], &[1.0; 3]).unwrap();
-    let e = se3
-        .check(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5])
-        .unwrap_err()
-        .to_string();
+    let e = se3.check(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5]).unwrap_err().to_string();
     assert!(e.contains("q[3..7]"), "{e}");
     let c = Compound::new(vec![(Box::new(So2), 1.0), (Box::new(So3), 1.0)], 2.0).unwrap();
     let e = c.check(&[0.0, 0.0, 0.0, 0.0, 3.0]).unwrap_err().to_string();
