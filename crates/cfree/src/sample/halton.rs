@@ -26,7 +26,26 @@ pub const MAX_HALTON_DIM: usize = 1000;
 
 /// The radical inverse φ_b(i) of `i` in base `b` ≥ 2.
 #[inline]
-pub fn radical_inverse(b: u64, mut i: u64) -> f64 {
+pub fn radical_inverse(b: u64, i: u64) -> f64 {
+    if b == 2 {
+        // Bit reversal; exact for i < 2^53 (the reversed bits fit a double's mantissa).
+        return i.reverse_bits() as f64 * (1.0 / 18_446_744_073_709_551_616.0);
+    }
+    let (mut rev, mut den, mut j) = (0u64, 1u64, i);
+    while j > 0 {
+        if den > u64::MAX / b {
+            return radical_inverse_wide(b, i);
+        }
+        rev = rev * b + j % b;
+        den *= b;
+        j /= b;
+    }
+    rev as f64 / den as f64
+}
+
+/// [`radical_inverse`] in 128-bit arithmetic, for indices whose digits overflow 64 bits.
+#[cold]
+fn radical_inverse_wide(b: u64, mut i: u64) -> f64 {
     let b128 = b as u128;
     let mut rev: u128 = 0;
     let mut den: u128 = 1;

@@ -3,7 +3,7 @@
 
 use super::quality::voronoi_edges_2d;
 use super::*;
-use crate::space::{Norm, RealVector, Se3, So3, Space};
+use crate::space::{Metric, Norm, RealVector, Se3, So3, Space};
 use rand_core::{RngCore, SeedableRng};
 
 fn nth<R: RngCore>(mut r: R, n: usize) -> u32 {
@@ -451,4 +451,24 @@ fn se3_sampler_is_deterministic_per_seed() {
     assert_eq!(draw(1), draw(1));
     assert_ne!(draw(1), draw(2));
     let _ = So3;
+}
+
+#[test]
+fn radical_inverse_fast_paths_agree_with_exact_rationals() {
+    // Base 2 by bit reversal, other bases in 64-bit, the widest in 128-bit.
+    for i in [0u64, 1, 2, 3, 1000, 123_456_789, (1 << 52) + 12345] {
+        let mut rev = 0u128;
+        let mut den = 1u128;
+        let mut j = i;
+        while j > 0 {
+            rev = rev * 2 + (j % 2) as u128;
+            den *= 2;
+            j /= 2;
+        }
+        assert_eq!(radical_inverse(2, i), rev as f64 / den as f64, "i = {i}");
+    }
+    let big = u64::MAX - 5;
+    let v = radical_inverse(7919, big);
+    assert!((0.0..1.0).contains(&v));
+    assert_eq!(radical_inverse(3, 3u64.pow(40)), 3f64.powi(-41));
 }

@@ -8,7 +8,7 @@
 //! Cost: one virtual call per part per distance; use [`super::Se2`] / [`super::Se3`] for the
 //! common rigid-body spaces, which are specialised.
 
-use super::Space;
+use super::{Metric, Space};
 use crate::{Error, Result};
 
 /// One factor of a [`Compound`] space with its weight.
@@ -86,13 +86,16 @@ impl Compound {
     }
 }
 
-impl Space for Compound {
-    fn dim(&self) -> usize {
-        self.dim
+impl Metric for Compound {
+    fn topology(&self) -> super::Topology {
+        super::Topology::Product {
+            parts: self.parts.iter().map(|p| (p.space.topology(), p.weight)).collect(),
+            p: self.p,
+        }
     }
 
-    fn unit_dim(&self) -> usize {
-        self.unit_dim
+    fn dim(&self) -> usize {
+        self.dim
     }
 
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
@@ -100,6 +103,25 @@ impl Space for Compound {
             let r = p.offset..p.offset + p.space.dim();
             (p.weight, p.space.distance(&a[r.clone()], &b[r]))
         }))
+    }
+
+    fn check(&self, q: &[f64]) -> Result<()> {
+        super::check_finite(self.dim, q)?;
+        for p in &self.parts {
+            p.space.check(&q[p.offset..p.offset + p.space.dim()]).map_err(|e| match e {
+                Error::Invalid { what, value, why } => {
+                    Error::Invalid { what: format!("{what} of part at offset {}", p.offset), value, why }
+                }
+                other => other,
+            })?;
+        }
+        Ok(())
+    }
+}
+
+impl Space for Compound {
+    fn unit_dim(&self) -> usize {
+        self.unit_dim
     }
 
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
@@ -139,18 +161,5 @@ impl Space for Compound {
 
     fn boxed_clone(&self) -> Box<dyn Space> {
         Box::new(self.clone())
-    }
-
-    fn check(&self, q: &[f64]) -> Result<()> {
-        super::check_finite(self.dim, q)?;
-        for p in &self.parts {
-            p.space.check(&q[p.offset..p.offset + p.space.dim()]).map_err(|e| match e {
-                Error::Invalid { what, value, why } => {
-                    Error::Invalid { what: format!("{what} of part at offset {}", p.offset), value, why }
-                }
-                other => other,
-            })?;
-        }
-        Ok(())
     }
 }

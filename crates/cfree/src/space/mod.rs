@@ -33,25 +33,131 @@ mod so3;
 pub use compound::Compound;
 pub use real::{Norm, RealVector};
 pub use se::{Se2, Se3, DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT};
+pub use so2::angle_distance;
 pub use so2::{wrap_angle, So2};
+pub use so3::quaternion_angle;
 pub use so3::{So3, QUATERNION_NORM_TOLERANCE};
 
 use crate::{Error, Result};
 
-/// A configuration space: dimension, bounds, metric, geodesic interpolation and sampling.
+/// A distance on configurations of a fixed dimension: all a nearest-neighbour structure needs.
 ///
-/// Implementations must make `distance` a metric (ρ ≥ 0, ρ(a, a) = 0, symmetric, triangle
-/// inequality) and `interpolate` a constant-speed geodesic: ρ(a, γ(t)) = t ρ(a, b).
-pub trait Space: Send + Sync + std::fmt::Debug {
+/// Every [`Space`] is a metric; a user-supplied distance implements only this trait (see
+/// [`FnMetric`]). `topology` tells structures that prune by coordinates (the kd-tree) how the
+/// distance is built; the default, [`Topology::Opaque`], says "only call `distance`".
+pub trait Metric: Send + Sync {
     /// Number of coordinates of a configuration.
     fn dim(&self) -> usize;
 
+    /// The distance ρ(a, b).
+    fn distance(&self, a: &[f64], b: &[f64]) -> f64;
+
+    /// Checks a configuration supplied from outside: dimension, finite coordinates, and the
+    /// space's own constraints (unit quaternions). The error names the coordinate and value.
+    fn check(&self, q: &[f64]) -> Result<()> {
+        check_finite(self.dim(), q)
+    }
+
+    /// How the distance is composed from the coordinates.
+    fn topology(&self) -> Topology {
+        Topology::Opaque { len: self.dim() }
+    }
+}
+
+/// How a metric is built from coordinate blocks, so that structures which prune by
+/// coordinate ranges (the kd-tree) can bound distances to a box of configurations.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Topology {
+    /// `len` coordinates of R^n under an Lp norm.
+    Real {
+        /// Number of coordinates.
+        len: usize,
+        /// The norm.
+        norm: Norm,
+    },
+    /// One SO(2) angle, ρ = min(|Δ|, 2π − |Δ|).
+    Angle,
+    /// A unit quaternion `x y z w` (4 coordinates), ρ = rotation angle, q ≡ −q.
+    Quaternion,
+    /// The weighted product (Σ c_i ρ_i^p)^{1/p} of consecutive parts.
+    Product {
+        /// Each part's topology and weight c_i.
+        parts: Vec<(Topology, f64)>,
+        /// The exponent p ∈ [1, ∞].
+        p: f64,
+    },
+    /// Nothing is known but the distance itself.
+    Opaque {
+        /// Number of coordinates.
+        len: usize,
+    },
+}
+
+impl Topology {
+    /// Number of coordinates this topology covers.
+    pub fn len(&self) -> usize {
+        match self {
+            Topology::Real { len, .. } | Topology::Opaque { len } => *len,
+            Topology::Angle => 1,
+            Topology::Quaternion => 4,
+            Topology::Product { parts, .. } => parts.iter().map(|(t, _)| t.len()).sum(),
+        }
+    }
+
+    /// Whether it covers no coordinates.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Whether any part is opaque.
+    pub fn has_opaque(&self) -> bool {
+        match self {
+            Topology::Opaque { .. } => true,
+            Topology::Product { parts, .. } => parts.iter().any(|(t, _)| t.has_opaque()),
+            _ => false,
+        }
+    }
+}
+
+/// A user-supplied distance function on `dim` coordinates (checked for finiteness only).
+/// It must be a metric for GNAT's pruning to be exact.
+pub struct FnMetric<F> {
+    dim: usize,
+    f: F,
+}
+
+impl<F: Fn(&[f64], &[f64]) -> f64 + Send + Sync> FnMetric<F> {
+    /// Wraps `f` as a metric on `dim`-coordinate configurations.
+    pub fn new(dim: usize, f: F) -> Self {
+        FnMetric { dim, f }
+    }
+}
+
+impl<F> std::fmt::Debug for FnMetric<F> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "FnMetric {{ dim: {} }}", self.dim)
+    }
+}
+
+impl<F: Fn(&[f64], &[f64]) -> f64 + Send + Sync> Metric for FnMetric<F> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    #[inline]
+    fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        (self.f)(a, b)
+    }
+}
+
+/// A configuration space: a [`Metric`] with bounds, geodesic interpolation and sampling.
+///
+/// Implementations must make `distance` a metric (ρ ≥ 0, ρ(a, a) = 0, symmetric, triangle
+/// inequality) and `interpolate` a constant-speed geodesic: ρ(a, γ(t)) = t ρ(a, b).
+pub trait Space: Metric + std::fmt::Debug {
     /// Number of unit-interval numbers [`Space::map_unit`] consumes (4-coordinate SO(3)
     /// needs 3).
     fn unit_dim(&self) -> usize;
-
-    /// The distance ρ(a, b).
-    fn distance(&self, a: &[f64], b: &[f64]) -> f64;
 
     /// The point a fraction `t` ∈ [0, 1] of the way along the geodesic from `a` to `b`.
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]);
@@ -74,12 +180,6 @@ pub trait Space: Send + Sync + std::fmt::Debug {
 
     /// A copy behind a box, so compounds and planners can own spaces of any type.
     fn boxed_clone(&self) -> Box<dyn Space>;
-
-    /// Checks a configuration supplied from outside: dimension, finite coordinates, and the
-    /// space's own constraints (unit quaternions). The error names the coordinate and value.
-    fn check(&self, q: &[f64]) -> Result<()> {
-        check_finite(self.dim(), q)
-    }
 }
 
 impl Clone for Box<dyn Space> {
@@ -90,39 +190,55 @@ impl Clone for Box<dyn Space> {
 
 /// A boxed space is a space, so generic code (`SpaceSampler<S>`, planners) takes spaces
 /// chosen at run time.
-impl Space for Box<dyn Space> {
+impl Metric for Box<dyn Space> {
     fn dim(&self) -> usize {
         self.as_ref().dim()
     }
-    fn unit_dim(&self) -> usize {
-        self.as_ref().unit_dim()
-    }
+
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
         self.as_ref().distance(a, b)
     }
+
+    fn check(&self, q: &[f64]) -> Result<()> {
+        self.as_ref().check(q)
+    }
+
+    fn topology(&self) -> Topology {
+        self.as_ref().topology()
+    }
+}
+
+impl Space for Box<dyn Space> {
+    fn unit_dim(&self) -> usize {
+        self.as_ref().unit_dim()
+    }
+
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
         self.as_ref().interpolate(a, b, t, out)
     }
+
     fn map_unit(&self, u: &[f64], out: &mut [f64]) {
         self.as_ref().map_unit(u, out)
     }
+
     fn enforce_bounds(&self, q: &mut [f64]) {
         self.as_ref().enforce_bounds(q)
     }
+
     fn satisfies_bounds(&self, q: &[f64]) -> bool {
         self.as_ref().satisfies_bounds(q)
     }
+
     fn max_extent(&self) -> f64 {
         self.as_ref().max_extent()
     }
+
     fn name(&self) -> String {
         self.as_ref().name()
     }
+
     fn boxed_clone(&self) -> Box<dyn Space> {
         self.as_ref().boxed_clone()
-    }
-    fn check(&self, q: &[f64]) -> Result<()> {
-        self.as_ref().check(q)
     }
 }
 

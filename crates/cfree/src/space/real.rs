@@ -4,7 +4,7 @@
 //! general p calls `powf` per coordinate. Interpolation is the straight segment, which is a
 //! constant-speed geodesic for every Lp norm.
 
-use super::{check_finite, Space};
+use super::{check_finite, Metric, Space};
 use crate::{Error, Result};
 
 /// Which Lp norm measures distance in a [`RealVector`].
@@ -150,18 +150,28 @@ pub(crate) fn check_box(lower: &[f64], upper: &[f64]) -> Result<()> {
     Ok(())
 }
 
-impl Space for RealVector {
-    fn dim(&self) -> usize {
-        self.lower.len()
+impl Metric for RealVector {
+    fn topology(&self) -> super::Topology {
+        super::Topology::Real { len: self.lower.len(), norm: self.norm }
     }
 
-    fn unit_dim(&self) -> usize {
+    fn dim(&self) -> usize {
         self.lower.len()
     }
 
     #[inline]
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
         self.norm.distance(a, b)
+    }
+
+    fn check(&self, q: &[f64]) -> Result<()> {
+        check_finite(self.dim(), q)
+    }
+}
+
+impl Space for RealVector {
+    fn unit_dim(&self) -> usize {
+        self.lower.len()
     }
 
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
@@ -202,9 +212,5 @@ impl Space for RealVector {
 
     fn boxed_clone(&self) -> Box<dyn Space> {
         Box::new(self.clone())
-    }
-
-    fn check(&self, q: &[f64]) -> Result<()> {
-        check_finite(self.dim(), q)
     }
 }

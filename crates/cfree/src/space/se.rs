@@ -17,7 +17,7 @@
 use super::real::check_box;
 use super::so2::{angle_distance, So2};
 use super::so3::{check_quaternion, normalize, quaternion_angle, shoemake, slerp};
-use super::{check_finite, Space};
+use super::{check_finite, Metric, Space};
 use crate::{Error, Result};
 
 /// Default weight c_t on squared translation distance.
@@ -73,12 +73,18 @@ impl Se2 {
     }
 }
 
-impl Space for Se2 {
-    fn dim(&self) -> usize {
-        3
+impl Metric for Se2 {
+    fn topology(&self) -> super::Topology {
+        super::Topology::Product {
+            parts: vec![
+                (super::Topology::Real { len: 2, norm: super::Norm::L2 }, self.wt),
+                (super::Topology::Angle, self.wr),
+            ],
+            p: 2.0,
+        }
     }
 
-    fn unit_dim(&self) -> usize {
+    fn dim(&self) -> usize {
         3
     }
 
@@ -88,6 +94,12 @@ impl Space for Se2 {
         let dy = a[1] - b[1];
         let dr = angle_distance(a[2], b[2]);
         (self.wt * (dx * dx + dy * dy) + self.wr * dr * dr).sqrt()
+    }
+}
+
+impl Space for Se2 {
+    fn unit_dim(&self) -> usize {
+        3
     }
 
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
@@ -165,13 +177,19 @@ impl Se3 {
     }
 }
 
-impl Space for Se3 {
-    fn dim(&self) -> usize {
-        7
+impl Metric for Se3 {
+    fn topology(&self) -> super::Topology {
+        super::Topology::Product {
+            parts: vec![
+                (super::Topology::Real { len: 3, norm: super::Norm::L2 }, self.wt),
+                (super::Topology::Quaternion, self.wr),
+            ],
+            p: 2.0,
+        }
     }
 
-    fn unit_dim(&self) -> usize {
-        6
+    fn dim(&self) -> usize {
+        7
     }
 
     #[inline]
@@ -181,6 +199,17 @@ impl Space for Se3 {
         let dz = a[2] - b[2];
         let dr = quaternion_angle(&a[3..7], &b[3..7]);
         (self.wt * (dx * dx + dy * dy + dz * dz) + self.wr * dr * dr).sqrt()
+    }
+
+    fn check(&self, q: &[f64]) -> Result<()> {
+        check_finite(7, q)?;
+        check_quaternion(&q[3..7], 3)
+    }
+}
+
+impl Space for Se3 {
+    fn unit_dim(&self) -> usize {
+        6
     }
 
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
@@ -221,10 +250,5 @@ impl Space for Se3 {
 
     fn boxed_clone(&self) -> Box<dyn Space> {
         Box::new(self.clone())
-    }
-
-    fn check(&self, q: &[f64]) -> Result<()> {
-        check_finite(7, q)?;
-        check_quaternion(&q[3..7], 3)
     }
 }

@@ -4,7 +4,7 @@
 //! so any finite angles are accepted). Interpolation takes the short way round and wraps the
 //! result; for antipodal angles (ρ = π) it turns counter-clockwise. O(1).
 
-use super::{check_finite, Space};
+use super::{check_finite, Metric, Space};
 use crate::Result;
 use std::f64::consts::{PI, TAU};
 
@@ -44,18 +44,28 @@ impl So2 {
     }
 }
 
-impl Space for So2 {
-    fn dim(&self) -> usize {
-        1
+impl Metric for So2 {
+    fn topology(&self) -> super::Topology {
+        super::Topology::Angle
     }
 
-    fn unit_dim(&self) -> usize {
+    fn dim(&self) -> usize {
         1
     }
 
     #[inline]
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
         angle_distance(a[0], b[0])
+    }
+
+    fn check(&self, q: &[f64]) -> Result<()> {
+        check_finite(1, q)
+    }
+}
+
+impl Space for So2 {
+    fn unit_dim(&self) -> usize {
+        1
     }
 
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
@@ -87,9 +97,5 @@ impl Space for So2 {
 
     fn boxed_clone(&self) -> Box<dyn Space> {
         Box::new(*self)
-    }
-
-    fn check(&self, q: &[f64]) -> Result<()> {
-        check_finite(1, q)
     }
 }

@@ -11,7 +11,7 @@
 //!   quasi-random points stay low-discrepancy on SO(3).
 //! - Bounds: unit norm within [`QUATERNION_NORM_TOLERANCE`]; `enforce_bounds` renormalises.
 
-use super::{check_finite, Space};
+use super::{check_finite, Metric, Space};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -106,18 +106,29 @@ pub(crate) fn check_quaternion(q: &[f64], offset: usize) -> Result<()> {
     Ok(())
 }
 
-impl Space for So3 {
-    fn dim(&self) -> usize {
-        4
+impl Metric for So3 {
+    fn topology(&self) -> super::Topology {
+        super::Topology::Quaternion
     }
 
-    fn unit_dim(&self) -> usize {
-        3
+    fn dim(&self) -> usize {
+        4
     }
 
     #[inline]
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
         quaternion_angle(a, b)
+    }
+
+    fn check(&self, q: &[f64]) -> Result<()> {
+        check_finite(4, q)?;
+        check_quaternion(q, 0)
+    }
+}
+
+impl Space for So3 {
+    fn unit_dim(&self) -> usize {
+        3
     }
 
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
@@ -146,10 +157,5 @@ impl Space for So3 {
 
     fn boxed_clone(&self) -> Box<dyn Space> {
         Box::new(*self)
-    }
-
-    fn check(&self, q: &[f64]) -> Result<()> {
-        check_finite(4, q)?;
-        check_quaternion(q, 0)
     }
 }
