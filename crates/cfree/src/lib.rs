@@ -15,6 +15,7 @@
 #![allow(clippy::needless_range_loop)] // index loops read best in numeric kernels
 
 pub mod error;
+pub mod nn;
 pub mod sample;
 pub mod space;
 

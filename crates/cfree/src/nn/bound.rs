@@ -1,0 +1,179 @@
+//! Distance lower bounds from a box of configurations, for the kd-tree's pruning, built from
+//! a metric's [`Topology`].
+//!
+//! For a box B (per-coordinate intervals of *canonical* coordinates: angles wrapped into
+//! [−π, π), quaternions flipped to w ≥ 0) and a query q, `lower_bound` returns a value
+//! ≤ ρ(q, x) for every x ∈ B:
+//! - R^n with Lp: the Lp norm of the per-coordinate gaps to the box;
+//! - SO(2): 0 if q's angle lies in the interval, else the circular distance to the nearer end
+//!   (the nearest point of an arc to a point outside it is an endpoint);
+//! - SO(3): with c the Euclidean distance from ±q to the box (the smaller), the rotation angle
+//!   is at least 4·asin(c/2) (chord c between unit quaternions at angle φ is 2 sin(φ/2), and
+//!   the rotation angle is 2φ), minus 4e-6 for quaternions normalised only to 1e-6;
+//! - products: the same weighted Lp combination of the parts' bounds (monotone in each).
+//!
+//! `scale` gives each coordinate's contribution to distance per unit of spread, which picks
+//! the split coordinate. Cost O(dim) per bound.
+
+use crate::space::{angle_distance, wrap_angle, Norm, Topology};
+
+#[derive(Debug, Clone)]
+enum Block {
+    Real { off: usize, len: usize, norm: Norm },
+    Angle { off: usize },
+    Quat { off: usize },
+    Product { parts: Vec<(Block, f64)>, p: f64 },
+}
+
+/// A compiled topology: bounds, canonical coordinates, split scales.
+#[derive(Debug, Clone)]
+pub(crate) struct Bounder {
+    root: Option<Block>,
+    /// Per-coordinate scale for choosing split coordinates.
+    pub scale: Vec<f64>,
+    angles: Vec<usize>,
+    quats: Vec<usize>,
+}
+
+fn compile(
+    t: &Topology,
+    off: usize,
+    factor: f64,
+    scale: &mut [f64],
+    angles: &mut Vec<usize>,
+    quats: &mut Vec<usize>,
+) -> Block {
+    match t {
+        Topology::Real { len, norm } => {
+            scale[off..off + len].fill(factor);
+            Block::Real { off, len: *len, norm: *norm }
+        }
+        Topology::Angle => {
+            scale[off] = factor;
+            angles.push(off);
+            Block::Angle { off }
+        }
+        Topology::Quaternion => {
+            scale[off..off + 4].fill(2.0 * factor);
+            quats.push(off);
+            Block::Quat { off }
+        }
+        Topology::Product { parts, p } => {
+            let mut o = off;
+            let mut out = Vec::with_capacity(parts.len());
+            for (part, w) in parts {
+                let f = if p.is_infinite() { *w } else { w.powf(1.0 / p) };
+                out.push((compile(part, o, factor * f, scale, angles, quats), *w));
+                o += part.len();
+            }
+            Block::Product { parts: out, p: *p }
+        }
+        Topology::Opaque { .. } => unreachable!("opaque topologies are not compiled"),
+    }
+}
+
+impl Bounder {
+    /// Compiles `t`; `None` bounds (an opaque part) mean no pruning is possible.
+    pub fn new(t: &Topology) -> Self {
+        let n = t.len();
+        let (mut scale, mut angles, mut quats) = (vec![1.0; n], vec![], vec![]);
+        let root = (!t.has_opaque()).then(|| compile(t, 0, 1.0, &mut scale, &mut angles, &mut quats));
+        Bounder { root, scale, angles, quats }
+    }
+
+    /// Whether the metric can be bounded at all.
+    pub fn prunes(&self) -> bool {
+        self.root.is_some()
+    }
+
+    /// Writes the canonical coordinates of `q` into `out`.
+    #[inline]
+    pub fn canonical(&self, q: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(q);
+        for &a in &self.angles {
+            out[a] = wrap_angle(out[a]);
+        }
+        for &o in &self.quats {
+            if out[o + 3] < 0.0 {
+                for v in &mut out[o..o + 4] {
+                    *v = -*v;
+                }
+            }
+        }
+    }
+
+    /// A lower bound on the distance from canonical `q` to any point of the box `[lo, hi]`.
+    #[inline]
+    pub fn lower_bound(&self, q: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+        match &self.root {
+            Some(b) => block_bound(b, q, lo, hi),
+            None => 0.0,
+        }
+    }
+}
+
+#[inline]
+fn gap(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo - x
+    } else if x > hi {
+        x - hi
+    } else {
+        0.0
+    }
+}
+
+fn block_bound(b: &Block, q: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+    match b {
+        Block::Real { off, len, norm } => {
+            let r = *off..off + len;
+            let (q, lo, hi) = (&q[r.clone()], &lo[r.clone()], &hi[r]);
+            match norm {
+                Norm::L2 => {
+                    let mut s = 0.0;
+                    for k in 0..q.len() {
+                        let g = gap(q[k], lo[k], hi[k]);
+                        s += g * g;
+                    }
+                    s.sqrt()
+                }
+                Norm::L1 => (0..q.len()).map(|k| gap(q[k], lo[k], hi[k])).sum(),
+                Norm::LInf => (0..q.len()).fold(0.0, |m, k| f64::max(m, gap(q[k], lo[k], hi[k]))),
+                Norm::Lp(p) => {
+                    (0..q.len()).map(|k| gap(q[k], lo[k], hi[k]).powf(*p)).sum::<f64>().powf(1.0 / p)
+                }
+            }
+        }
+        Block::Angle { off } => {
+            let (x, l, h) = (q[*off], lo[*off], hi[*off]);
+            if x >= l && x <= h {
+                0.0
+            } else {
+                angle_distance(x, l).min(angle_distance(x, h))
+            }
+        }
+        Block::Quat { off } => {
+            let (mut dp, mut dm) = (0.0, 0.0);
+            for k in *off..off + 4 {
+                let gp = gap(q[k], lo[k], hi[k]);
+                let gm = gap(-q[k], lo[k], hi[k]);
+                dp += gp * gp;
+                dm += gm * gm;
+            }
+            let c = dp.min(dm).sqrt();
+            (4.0 * (c / 2.0).min(1.0).asin() - 4e-6).max(0.0)
+        }
+        Block::Product { parts, p } => {
+            let vals = parts.iter().map(|(b, w)| (*w, block_bound(b, q, lo, hi)));
+            if *p == 2.0 {
+                vals.map(|(w, v)| w * v * v).sum::<f64>().sqrt()
+            } else if *p == 1.0 {
+                vals.map(|(w, v)| w * v).sum()
+            } else if p.is_infinite() {
+                vals.fold(0.0, |m, (w, v)| f64::max(m, w * v))
+            } else {
+                vals.map(|(w, v)| w * v.powf(*p)).sum::<f64>().powf(1.0 / p)
+            }
+        }
+    }
+}

@@ -1,0 +1,430 @@
+//! GNAT, Brin's geometric near-neighbour access tree (VLDB 1995), for any metric.
+//!
+//! Each inner node holds m pivots c_1 … c_m (data points) and one child per pivot; a point
+//! belongs to the cluster of its nearest pivot. For every pair (i, j) the node keeps the range
+//! table R_ij = [min, max] of ρ(c_i, x) over x in cluster j ∪ {c_j}. A query with current
+//! radius r (the k-th best distance, or the search radius) computes e_i = ρ(q, c_i) and
+//! discards cluster j whenever [e_i − r, e_i + r] ∩ R_ij = ∅ — the triangle inequality says
+//! no point of cluster j can then lie within r. Surviving clusters are searched nearest pivot
+//! first. Leaves are buckets of up to `leaf_size` points scanned linearly.
+//!
+//! Parameters, as in the lecture and OMPL: degree m (default 8, 4 … 12) and leaf size
+//! (default 50). Pivots are chosen by farthest-first traversal (greedy k-centres), starting
+//! from the first point of the bucket, so a build is deterministic.
+//! - Build: O(n m log_m n) distance evaluations on average.
+//! - Insert: m evaluations per level to find the nearest pivot, widening R_·j on the way;
+//!   an overflowing leaf is split into m clusters. As OMPL does, the tree is rebuilt from
+//!   scratch each time it doubles, which keeps pivots well spread (amortised O(m log n)).
+//! - Remove: the point leaves its bucket, or, if it is a pivot, stays as a routing point that
+//!   is never reported; ranges stay valid (they bound a superset). Rebuilt once half of the
+//!   tree has been removed.
+//!
+//! Exactness needs only the metric axioms, so any [`Metric`] works, including a
+//! user-supplied [`crate::space::FnMetric`]. It does not need n ≫ 2^d, which is why GNAT is
+//! the structure of choice in high dimension and on clustered (RRT-shaped) data.
+
+use super::{
+    better, check_batch, check_k, check_radius, slack, sort_neighbors, KBest, NearestNeighbors, Neighbor,
+    Store,
+};
+use crate::space::Metric;
+use crate::{Error, Result};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Default number of pivots per node.
+pub const GNAT_DEFAULT_DEGREE: usize = 8;
+/// Smallest accepted degree.
+pub const GNAT_MIN_DEGREE: usize = 4;
+/// Largest accepted degree.
+pub const GNAT_MAX_DEGREE: usize = 12;
+/// Default bucket size of a leaf.
+pub const GNAT_DEFAULT_LEAF_SIZE: usize = 50;
+
+const NONE: u32 = u32::MAX;
+
+#[derive(Debug, Clone, Default)]
+struct GNode {
+    pivots: Vec<u32>,
+    children: Vec<u32>,
+    /// `ranges[i * m + j]` = [min, max] of ρ(c_i, x), x ∈ cluster j ∪ {c_j}.
+    ranges: Vec<[f64; 2]>,
+    bucket: Vec<u32>,
+    /// Do not try to split the bucket again below this size (all points coincide).
+    no_split_below: usize,
+}
+
+/// Brin's GNAT over any metric.
+pub struct Gnat<M> {
+    metric: M,
+    store: Store,
+    degree: usize,
+    leaf_size: usize,
+    nodes: Vec<GNode>,
+    /// Node whose bucket holds each id (NONE for pivots and removed points).
+    bucket_of: Vec<u32>,
+    built: usize,
+    removed_since_build: usize,
+    evals: AtomicU64,
+}
+
+impl<M: Metric> Gnat<M> {
+    /// An empty GNAT with degree 8 and leaves of 50 points.
+    pub fn new(metric: M) -> Self {
+        Self::with_params(metric, GNAT_DEFAULT_DEGREE, GNAT_DEFAULT_LEAF_SIZE).expect("defaults are valid")
+    }
+
+    /// An empty GNAT with `degree` pivots per node (4 … 12) and leaves of `leaf_size` ≥ 1.
+    pub fn with_params(metric: M, degree: usize, leaf_size: usize) -> Result<Self> {
+        if !(GNAT_MIN_DEGREE..=GNAT_MAX_DEGREE).contains(&degree) {
+            return Err(Error::invalid(
+                "degree",
+                degree,
+                format!("must be {GNAT_MIN_DEGREE} to {GNAT_MAX_DEGREE}"),
+            ));
+        }
+        if leaf_size == 0 {
+            return Err(Error::invalid("leaf_size", leaf_size, "must be at least 1"));
+        }
+        let d = metric.dim();
+        Ok(Gnat {
+            metric,
+            store: Store::new(d),
+            degree,
+            leaf_size,
+            nodes: vec![GNode::default()],
+            bucket_of: vec![],
+            built: 0,
+            removed_since_build: 0,
+            evals: AtomicU64::new(0),
+        })
+    }
+
+    #[inline]
+    fn dist_q(&self, q: &[f64], id: u32) -> f64 {
+        self.metric.distance(q, self.store.get(id as usize))
+    }
+
+    #[inline]
+    fn dist(&self, a: u32, b: u32) -> f64 {
+        self.metric.distance(self.store.get(a as usize), self.store.get(b as usize))
+    }
+
+    /// Splits node `n`'s bucket into clusters around up to `degree` pivots.
+    fn split(&mut self, n: usize, evals: &mut u64) {
+        let ids = std::mem::take(&mut self.nodes[n].bucket);
+        let len = ids.len();
+        // Farthest-first pivots; rows[i][x] = ρ(c_i, ids[x]).
+        let mut pivots: Vec<usize> = vec![0];
+        let mut rows: Vec<Vec<f64>> = vec![];
+        let mut nearest = vec![f64::INFINITY; len];
+        while pivots.len() <= self.degree {
+            let c = ids[*pivots.last().unwrap()];
+            let row: Vec<f64> = ids.iter().map(|&x| self.dist(c, x)).collect();
+            *evals += len as u64;
+            for (m, r) in nearest.iter_mut().zip(&row) {
+                *m = m.min(*r);
+            }
+            rows.push(row);
+            if pivots.len() == self.degree {
+                break;
+            }
+            let (far, fd) =
+                nearest.iter().enumerate().fold((0, -1.0), |b, (x, &v)| if v > b.1 { (x, v) } else { b });
+            if fd <= 0.0 {
+                break;
+            }
+            pivots.push(far);
+        }
+        if pivots.len() < 2 {
+            // Every point coincides with the first: nothing to split.
+            let node = &mut self.nodes[n];
+            node.bucket = ids;
+            node.no_split_below = 2 * len;
+            return;
+        }
+        let m = pivots.len();
+        let is_pivot: Vec<bool> = {
+            let mut v = vec![false; len];
+            for &p in &pivots {
+                v[p] = true;
+            }
+            v
+        };
+        let mut clusters: Vec<Vec<u32>> = vec![vec![]; m];
+        let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; m * m];
+        let widen = |r: &mut [f64; 2], v: f64| {
+            r[0] = r[0].min(v);
+            r[1] = r[1].max(v);
+        };
+        for x in 0..len {
+            let j = if is_pivot[x] {
+                pivots.iter().position(|&p| p == x).unwrap()
+            } else {
+                (0..m).fold(0, |b, i| if rows[i][x] < rows[b][x] { i } else { b })
+            };
+            if !is_pivot[x] {
+                clusters[j].push(ids[x]);
+            }
+            for i in 0..m {
+                widen(&mut ranges[i * m + j], rows[i][x]);
+            }
+        }
+        let first_child = self.nodes.len() as u32;
+        for (j, cl) in clusters.into_iter().enumerate() {
+            for &x in &cl {
+                self.bucket_of[x as usize] = first_child + j as u32;
+            }
+            self.nodes.push(GNode { bucket: cl, ..Default::default() });
+        }
+        for &p in &pivots {
+            self.bucket_of[ids[p] as usize] = NONE;
+        }
+        let node = &mut self.nodes[n];
+        node.pivots = pivots.iter().map(|&p| ids[p]).collect();
+        node.children = (0..m as u32).map(|j| first_child + j).collect();
+        node.ranges = ranges;
+        for j in 0..m {
+            let c = (first_child + j as u32) as usize;
+            if self.nodes[c].bucket.len() > self.leaf_size {
+                self.split(c, evals);
+            }
+        }
+    }
+
+    /// Inserts stored point `id`.
+    fn insert(&mut self, id: u32, evals: &mut u64) {
+        let mut n = 0usize;
+        loop {
+            let m = self.nodes[n].pivots.len();
+            if m == 0 {
+                let node = &mut self.nodes[n];
+                node.bucket.push(id);
+                self.bucket_of[id as usize] = n as u32;
+                if node.bucket.len() > self.leaf_size && node.bucket.len() >= node.no_split_below {
+                    self.split(n, evals);
+                }
+                return;
+            }
+            let mut e = [0.0f64; GNAT_MAX_DEGREE];
+            let mut best = 0;
+            for i in 0..m {
+                e[i] = self.dist(self.nodes[n].pivots[i], id);
+                if e[i] < e[best] {
+                    best = i;
+                }
+            }
+            *evals += m as u64;
+            let node = &mut self.nodes[n];
+            for i in 0..m {
+                let r = &mut node.ranges[i * m + best];
+                r[0] = r[0].min(e[i]);
+                r[1] = r[1].max(e[i]);
+            }
+            n = node.children[best] as usize;
+        }
+    }
+
+    fn rebuild(&mut self) {
+        let live: Vec<u32> =
+            (0..self.store.alive.len() as u32).filter(|&i| self.store.alive[i as usize]).collect();
+        self.nodes = vec![GNode::default()];
+        self.bucket_of = vec![NONE; self.store.alive.len()];
+        for &i in &live {
+            self.bucket_of[i as usize] = 0;
+        }
+        self.nodes[0].bucket = live;
+        let mut evals = 0;
+        if self.nodes[0].bucket.len() > self.leaf_size {
+            self.split(0, &mut evals);
+        }
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        self.built = self.store.live;
+        self.removed_since_build = 0;
+    }
+
+    fn maybe_rebuild(&mut self) {
+        let floor = self.leaf_size * self.degree;
+        if self.store.live > 2 * self.built.max(floor)
+            || self.removed_since_build > self.built / 2 + self.leaf_size
+        {
+            self.rebuild();
+        }
+    }
+
+    /// Exact search: `offer(id, d)` for candidates, pruning clusters beyond `threshold()`.
+    fn search(&self, q: &[f64], offer: &mut impl FnMut(usize, f64), threshold: &impl Fn() -> f64) -> u64 {
+        let mut evals = 0u64;
+        let mut stack: Vec<u32> = vec![0];
+        while let Some(n) = stack.pop() {
+            let node = &self.nodes[n as usize];
+            let m = node.pivots.len();
+            if m == 0 {
+                for &x in &node.bucket {
+                    offer(x as usize, self.dist_q(q, x));
+                }
+                evals += node.bucket.len() as u64;
+                continue;
+            }
+            let mut e = [f64::NAN; GNAT_MAX_DEGREE];
+            let mut active = [false; GNAT_MAX_DEGREE];
+            active[..m].fill(true);
+            for i in 0..m {
+                if !active[i] {
+                    continue;
+                }
+                let c = node.pivots[i];
+                e[i] = self.dist_q(q, c);
+                evals += 1;
+                if self.store.alive[c as usize] {
+                    offer(c as usize, e[i]);
+                }
+                let r = slack(threshold());
+                for j in 0..m {
+                    if active[j] {
+                        let [lo, hi] = node.ranges[i * m + j];
+                        if e[i] - r > hi || e[i] + r < lo {
+                            active[j] = false;
+                        }
+                    }
+                }
+            }
+            // Lower bound of each surviving cluster from every pivot distance computed.
+            let mut order: Vec<(f64, f64, usize)> = Vec::with_capacity(m);
+            for j in 0..m {
+                if !active[j] {
+                    continue;
+                }
+                let mut lb: f64 = 0.0;
+                for i in 0..m {
+                    if !e[i].is_nan() {
+                        let [lo, hi] = node.ranges[i * m + j];
+                        lb = lb.max(lo - e[i]).max(e[i] - hi);
+                    }
+                }
+                order.push((lb, e[j], j));
+            }
+            // Nearest pivot last on the stack, so it is searched first.
+            order.sort_by(|a, b| b.1.total_cmp(&a.1));
+            let r = slack(threshold());
+            for (lb, _, j) in order {
+                if lb <= r {
+                    stack.push(node.children[j]);
+                }
+            }
+        }
+        evals
+    }
+}
+
+impl<M: Metric> NearestNeighbors for Gnat<M> {
+    fn dim(&self) -> usize {
+        self.store.dim
+    }
+
+    fn add(&mut self, q: &[f64]) -> Result<usize> {
+        self.metric.check(q)?;
+        let id = self.store.push(q);
+        self.bucket_of.push(NONE);
+        let mut evals = 0;
+        self.insert(id as u32, &mut evals);
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        self.maybe_rebuild();
+        Ok(id)
+    }
+
+    fn add_many(&mut self, points: &[f64]) -> Result<Vec<usize>> {
+        check_batch(&self.metric, points)?;
+        let ids: Vec<usize> = points.chunks_exact(self.store.dim).map(|q| self.store.push(q)).collect();
+        self.bucket_of.resize(self.store.alive.len(), NONE);
+        self.rebuild();
+        Ok(ids)
+    }
+
+    fn remove(&mut self, id: usize) -> Result<()> {
+        self.store.kill(id)?;
+        let b = self.bucket_of[id];
+        if b != NONE {
+            let bucket = &mut self.nodes[b as usize].bucket;
+            let pos = bucket.iter().position(|&x| x as usize == id).expect("bucket_of is kept in sync");
+            bucket.swap_remove(pos);
+            self.bucket_of[id] = NONE;
+        }
+        self.removed_since_build += 1;
+        self.maybe_rebuild();
+        Ok(())
+    }
+
+    fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
+        self.metric.check(q)?;
+        let best = std::cell::Cell::new((f64::INFINITY, usize::MAX));
+        let evals = self.search(
+            q,
+            &mut |id, d| {
+                let (bd, bi) = best.get();
+                if better(d, id, bd, bi) {
+                    best.set((d, id));
+                }
+            },
+            &|| best.get().0,
+        );
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        let (d, id) = best.get();
+        Ok((id != usize::MAX).then_some(Neighbor { id, distance: d }))
+    }
+
+    fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
+        self.metric.check(q)?;
+        check_k(k)?;
+        let best = std::cell::RefCell::new(KBest::new(k));
+        let evals = self.search(
+            q,
+            &mut |id, d| {
+                let mut b = best.borrow_mut();
+                if d <= b.threshold() {
+                    b.offer(id, d);
+                }
+            },
+            &|| best.borrow().threshold(),
+        );
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        Ok(best.into_inner().into_vec())
+    }
+
+    fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
+        self.metric.check(q)?;
+        check_radius(r)?;
+        let mut out = vec![];
+        let evals = self.search(
+            q,
+            &mut |id, d| {
+                if d <= r {
+                    out.push(Neighbor { id, distance: d });
+                }
+            },
+            &|| r,
+        );
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        sort_neighbors(&mut out);
+        Ok(out)
+    }
+
+    fn len(&self) -> usize {
+        self.store.live
+    }
+
+    fn clear(&mut self) {
+        self.store.clear();
+        self.nodes = vec![GNode::default()];
+        self.bucket_of.clear();
+        self.built = 0;
+        self.removed_since_build = 0;
+    }
+
+    fn point(&self, id: usize) -> Option<&[f64]> {
+        self.store.point(id)
+    }
+
+    fn distance_evaluations(&self) -> u64 {
+        self.evals.load(Ordering::Relaxed)
+    }
+}

@@ -1,0 +1,467 @@
+//! A kd-tree with bucket leaves and tight bounding boxes, for every cfree space.
+//!
+//! **Construction** splits at the median of the coordinate with the largest weighted spread
+//! (`select_nth_unstable`, O(d n log n) in all). Every node keeps the tight box of its points
+//! in *canonical* coordinates (angles wrapped, quaternions with w ≥ 0); queries prune a
+//! subtree when the lower bound of [`super::bound`] from the query to its box exceeds the
+//! current best. Bounds come from the metric's [`Topology`], so the tree is exact for SO(2)
+//! wrap-around (an arc bound, not a line), for q ≡ −q quaternions (both signs bounded, as in
+//! Ichnowski & Alterovitz's SE(3) kd-tree), and for weighted compounds. Distances themselves
+//! are always the metric's own, on the points as given, so results are bit-identical to the
+//! linear scan.
+//!
+//! **Insertion** walks down by the split values, widens the boxes on the way (O(d log n)),
+//! and splits a leaf at its median when it overflows. Leaves split where the data is, so the
+//! tree follows the order an RRT inserts in (each point near an older one) without
+//! degenerating; as a safeguard the whole tree is rebuilt each time it doubles in size
+//! (amortised O(log n) per insert), which also re-chooses the split coordinates.
+//! **Removal** takes the point out of its leaf in O(leaf size); boxes stay valid (they only
+//! become looser) and the tree is rebuilt once half of it has been removed.
+//!
+//! **Where it falls back.** A metric with an [`Topology::Opaque`] part gives no bound, so the
+//! tree keeps one leaf and scans it (use [`super::Gnat`] for such metrics). Like every
+//! kd-tree it needs n ≫ 2^d to beat the scan (past ~16 dimensions of uniform data it visits
+//! most leaves), and clustered data widens boxes less than it would a cell-based tree but
+//! still costs more than uniform data.
+
+use super::bound::Bounder;
+use super::{
+    better, check_batch, check_k, check_radius, slack, sort_neighbors, KBest, NearestNeighbors, Neighbor,
+    Store,
+};
+use crate::space::{Metric, Topology};
+use crate::Result;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Default bucket size of a leaf.
+pub const KDTREE_DEFAULT_LEAF_SIZE: usize = 12;
+
+const NONE: u32 = u32::MAX;
+
+#[derive(Debug, Clone)]
+enum Node {
+    Inner { axis: u32, split: f64, left: u32, right: u32 },
+    Leaf { ids: Vec<u32>, pts: Vec<f64>, no_split_below: usize },
+}
+
+/// A dynamic kd-tree over a metric with a known [`Topology`].
+pub struct KdTree<M> {
+    metric: M,
+    bounder: Bounder,
+    store: Store,
+    /// Canonical coordinates by id.
+    canon: Vec<f64>,
+    nodes: Vec<Node>,
+    /// Per node: `dim` lower then `dim` upper canonical coordinates.
+    boxes: Vec<f64>,
+    leaf_of: Vec<u32>,
+    root: u32,
+    leaf_size: usize,
+    built: usize,
+    removed_since_build: usize,
+    evals: AtomicU64,
+}
+
+impl<M: Metric> KdTree<M> {
+    /// An empty tree over `metric` with the default leaf size.
+    pub fn new(metric: M) -> Self {
+        Self::with_leaf_size(metric, KDTREE_DEFAULT_LEAF_SIZE)
+    }
+
+    /// An empty tree with leaves of up to `leaf_size` (≥ 1) points.
+    pub fn with_leaf_size(metric: M, leaf_size: usize) -> Self {
+        let topo = metric.topology();
+        let d = metric.dim();
+        let bounder =
+            if topo.len() == d { Bounder::new(&topo) } else { Bounder::new(&Topology::Opaque { len: d }) };
+        let leaf_size = if bounder.prunes() { leaf_size.max(1) } else { usize::MAX };
+        KdTree {
+            metric,
+            bounder,
+            store: Store::new(d),
+            canon: vec![],
+            nodes: vec![],
+            boxes: vec![],
+            leaf_of: vec![],
+            root: NONE,
+            leaf_size,
+            built: 0,
+            removed_since_build: 0,
+            evals: AtomicU64::new(0),
+        }
+    }
+
+    /// Whether the metric's topology lets the tree prune (false: it scans one leaf).
+    pub fn prunes(&self) -> bool {
+        self.bounder.prunes()
+    }
+
+    /// Depth of the deepest leaf (0 for a single leaf).
+    pub fn depth(&self) -> usize {
+        fn rec(t: &[Node], n: u32) -> usize {
+            match &t[n as usize] {
+                Node::Leaf { .. } => 0,
+                Node::Inner { left, right, .. } => 1 + rec(t, *left).max(rec(t, *right)),
+            }
+        }
+        if self.root == NONE {
+            0
+        } else {
+            rec(&self.nodes, self.root)
+        }
+    }
+
+    fn dim(&self) -> usize {
+        self.store.dim
+    }
+
+    fn canonical_of(&self, q: &[f64]) -> Vec<f64> {
+        let mut c = vec![0.0; q.len()];
+        self.bounder.canonical(q, &mut c);
+        c
+    }
+
+    fn new_node(&mut self, node: Node, lo: &[f64], hi: &[f64]) -> u32 {
+        self.nodes.push(node);
+        self.boxes.extend_from_slice(lo);
+        self.boxes.extend_from_slice(hi);
+        (self.nodes.len() - 1) as u32
+    }
+
+    fn node_box(&self, n: u32) -> (&[f64], &[f64]) {
+        let d = self.dim();
+        let b = &self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
+        b.split_at(d)
+    }
+
+    /// Tight box of the canonical points with the given ids.
+    fn bbox(&self, ids: &[u32]) -> (Vec<f64>, Vec<f64>) {
+        let canon = &self.canon;
+        let d = self.dim();
+        let mut lo = vec![f64::INFINITY; d];
+        let mut hi = vec![f64::NEG_INFINITY; d];
+        for &i in ids {
+            let c = &canon[i as usize * d..(i as usize + 1) * d];
+            for k in 0..d {
+                lo[k] = lo[k].min(c[k]);
+                hi[k] = hi[k].max(c[k]);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// The coordinate of largest weighted spread, or None when all points coincide.
+    fn split_axis(&self, lo: &[f64], hi: &[f64]) -> Option<usize> {
+        let mut best = (0.0, None);
+        for k in 0..self.dim() {
+            let s = (hi[k] - lo[k]) * self.bounder.scale[k];
+            if s > best.0 {
+                best = (s, Some(k));
+            }
+        }
+        best.1
+    }
+
+    /// Builds a subtree over `ids`.
+    fn build(&mut self, ids: &mut [u32]) -> u32 {
+        let d = self.dim();
+        let (lo, hi) = self.bbox(ids);
+        let axis = if ids.len() > self.leaf_size { self.split_axis(&lo, &hi) } else { None };
+        let Some(axis) = axis else {
+            let mut pts = Vec::with_capacity(ids.len() * d);
+            for &i in ids.iter() {
+                pts.extend_from_slice(self.store.get(i as usize));
+            }
+            let n =
+                self.new_node(Node::Leaf { ids: ids.to_vec(), pts, no_split_below: 2 * ids.len() }, &lo, &hi);
+            for &i in ids.iter() {
+                self.leaf_of[i as usize] = n;
+            }
+            return n;
+        };
+        let split = self.median_split(ids, axis);
+        let n = self.new_node(Node::Inner { axis: axis as u32, split, left: NONE, right: NONE }, &lo, &hi);
+        let mid = ids.len() / 2;
+        let (l, r) = ids.split_at_mut(mid);
+        let left = self.build(l);
+        let right = self.build(r);
+        self.nodes[n as usize] = Node::Inner { axis: axis as u32, split, left, right };
+        n
+    }
+
+    /// Puts the lower half (by coordinate `axis`) of `ids` first; returns the median value.
+    fn median_split(&self, ids: &mut [u32], axis: usize) -> f64 {
+        let d = self.dim();
+        let canon = &self.canon;
+        let mid = ids.len() / 2;
+        ids.select_nth_unstable_by(mid, |a, b| {
+            canon[*a as usize * d + axis].total_cmp(&canon[*b as usize * d + axis])
+        });
+        canon[ids[mid] as usize * d + axis]
+    }
+
+    /// Rebuilds the whole tree from the live points.
+    fn rebuild(&mut self) {
+        let mut ids: Vec<u32> =
+            (0..self.store.alive.len() as u32).filter(|&i| self.store.alive[i as usize]).collect();
+        self.nodes.clear();
+        self.boxes.clear();
+        self.leaf_of.resize(self.store.alive.len(), NONE);
+        self.root = if ids.is_empty() { NONE } else { self.build(&mut ids) };
+        self.built = ids.len();
+        self.removed_since_build = 0;
+    }
+
+    fn widen(&mut self, n: u32, c: &[f64]) {
+        let d = self.dim();
+        let b = &mut self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
+        for k in 0..d {
+            b[k] = b[k].min(c[k]);
+            b[d + k] = b[d + k].max(c[k]);
+        }
+    }
+
+    /// Stores `q` under a new id, with its canonical coordinates.
+    fn push(&mut self, q: &[f64]) -> usize {
+        let id = self.store.push(q);
+        let d = self.dim();
+        self.canon.resize(self.store.coords.len(), 0.0);
+        let (store, canon) = (&self.store, &mut self.canon);
+        self.bounder.canonical(store.get(id), &mut canon[id * d..(id + 1) * d]);
+        self.leaf_of.resize(self.store.alive.len(), NONE);
+        id
+    }
+
+    /// Inserts stored point `id` into the tree.
+    fn insert(&mut self, id: usize) {
+        let d = self.dim();
+        let q = self.store.get(id).to_vec();
+        let c = self.canon[id * d..(id + 1) * d].to_vec();
+        if self.root == NONE {
+            self.root = self.new_node(Node::Leaf { ids: vec![], pts: vec![], no_split_below: 0 }, &c, &c);
+        }
+        let mut n = self.root;
+        loop {
+            self.widen(n, &c);
+            match &self.nodes[n as usize] {
+                Node::Inner { axis, split, left, right } => {
+                    n = if c[*axis as usize] < *split { *left } else { *right };
+                }
+                Node::Leaf { .. } => break,
+            }
+        }
+        let Node::Leaf { ids, pts, no_split_below } = &mut self.nodes[n as usize] else { unreachable!() };
+        ids.push(id as u32);
+        pts.extend_from_slice(&q);
+        self.leaf_of[id] = n;
+        if ids.len() > self.leaf_size && ids.len() >= *no_split_below {
+            self.split_leaf(n);
+        }
+    }
+
+    /// Splits an overflowing leaf at the median of its widest coordinate.
+    fn split_leaf(&mut self, n: u32) {
+        let Node::Leaf { ids, .. } = &self.nodes[n as usize] else { return };
+        let mut ids = ids.clone();
+        let (lo, hi) = self.bbox(&ids);
+        let Some(axis) = self.split_axis(&lo, &hi) else {
+            if let Node::Leaf { no_split_below, ids, .. } = &mut self.nodes[n as usize] {
+                *no_split_below = 2 * ids.len();
+            }
+            return;
+        };
+        let split = self.median_split(&mut ids, axis);
+        let mid = ids.len() / 2;
+        let (l, r) = ids.split_at_mut(mid);
+        let left = self.build(l);
+        let right = self.build(r);
+        self.nodes[n as usize] = Node::Inner { axis: axis as u32, split, left, right };
+    }
+
+    fn maybe_rebuild(&mut self) {
+        if self.store.live > 2 * self.built.max(self.leaf_size)
+            || self.removed_since_build > self.built / 2 + 16
+        {
+            self.rebuild();
+        }
+    }
+
+    /// Visits leaves in best-first order while their bound is within `threshold()`.
+    #[inline]
+    fn search(
+        &self,
+        q: &[f64],
+        c: &[f64],
+        visit: &mut impl FnMut(usize, f64),
+        threshold: &impl Fn() -> f64,
+    ) -> u64 {
+        if self.root == NONE {
+            return 0;
+        }
+        let d = self.dim();
+        let mut evals = 0u64;
+        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
+        let (lo, hi) = self.node_box(self.root);
+        stack.push((self.root, self.bounder.lower_bound(c, lo, hi)));
+        while let Some((n, lb)) = stack.pop() {
+            if lb > slack(threshold()) {
+                continue;
+            }
+            match &self.nodes[n as usize] {
+                Node::Leaf { ids, pts, .. } => {
+                    for (p, &id) in pts.chunks_exact(d).zip(ids) {
+                        visit(id as usize, self.metric.distance(q, p));
+                    }
+                    evals += ids.len() as u64;
+                }
+                Node::Inner { left, right, .. } => {
+                    let (l0, h0) = self.node_box(*left);
+                    let (l1, h1) = self.node_box(*right);
+                    let bl = self.bounder.lower_bound(c, l0, h0);
+                    let br = self.bounder.lower_bound(c, l1, h1);
+                    // Push the farther child first so the nearer one is searched first.
+                    if bl <= br {
+                        stack.push((*right, br));
+                        stack.push((*left, bl));
+                    } else {
+                        stack.push((*left, bl));
+                        stack.push((*right, br));
+                    }
+                }
+            }
+        }
+        evals
+    }
+
+    fn query_canon(&self, q: &[f64]) -> Result<Vec<f64>> {
+        self.metric.check(q)?;
+        Ok(self.canonical_of(q))
+    }
+}
+
+impl<M: Metric> NearestNeighbors for KdTree<M> {
+    fn dim(&self) -> usize {
+        self.store.dim
+    }
+
+    fn add(&mut self, q: &[f64]) -> Result<usize> {
+        self.metric.check(q)?;
+        let id = self.push(q);
+        self.insert(id);
+        self.maybe_rebuild();
+        Ok(id)
+    }
+
+    fn add_many(&mut self, points: &[f64]) -> Result<Vec<usize>> {
+        check_batch(&self.metric, points)?;
+        let ids: Vec<usize> = points.chunks_exact(self.store.dim).map(|q| self.push(q)).collect();
+        if ids.len() > 16 || self.root == NONE {
+            self.rebuild();
+        } else {
+            for &id in &ids {
+                self.insert(id);
+            }
+            self.maybe_rebuild();
+        }
+        Ok(ids)
+    }
+
+    fn remove(&mut self, id: usize) -> Result<()> {
+        self.store.kill(id)?;
+        let d = self.store.dim;
+        let n = self.leaf_of[id];
+        if let Node::Leaf { ids, pts, .. } = &mut self.nodes[n as usize] {
+            let pos = ids.iter().position(|&i| i as usize == id).expect("leaf_of is kept in sync");
+            let last = ids.len() - 1;
+            ids.swap_remove(pos);
+            if pos != last {
+                pts.copy_within(last * d..(last + 1) * d, pos * d);
+            }
+            pts.truncate(last * d);
+        }
+        self.leaf_of[id] = NONE;
+        self.removed_since_build += 1;
+        self.maybe_rebuild();
+        Ok(())
+    }
+
+    fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
+        let c = self.query_canon(q)?;
+        let best = std::cell::Cell::new((f64::INFINITY, usize::MAX));
+        let evals = self.search(
+            q,
+            &c,
+            &mut |id, d| {
+                let (bd, bi) = best.get();
+                if better(d, id, bd, bi) {
+                    best.set((d, id));
+                }
+            },
+            &|| best.get().0,
+        );
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        let (d, id) = best.get();
+        Ok((id != usize::MAX).then_some(Neighbor { id, distance: d }))
+    }
+
+    fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
+        check_k(k)?;
+        let c = self.query_canon(q)?;
+        let best = std::cell::RefCell::new(KBest::new(k));
+        let evals = self.search(
+            q,
+            &c,
+            &mut |id, d| {
+                let mut b = best.borrow_mut();
+                if d <= b.threshold() {
+                    b.offer(id, d);
+                }
+            },
+            &|| best.borrow().threshold(),
+        );
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        Ok(best.into_inner().into_vec())
+    }
+
+    fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
+        check_radius(r)?;
+        let c = self.query_canon(q)?;
+        let mut out = vec![];
+        let evals = self.search(
+            q,
+            &c,
+            &mut |id, d| {
+                if d <= r {
+                    out.push(Neighbor { id, distance: d });
+                }
+            },
+            &|| r,
+        );
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        sort_neighbors(&mut out);
+        Ok(out)
+    }
+
+    fn len(&self) -> usize {
+        self.store.live
+    }
+
+    fn clear(&mut self) {
+        self.store.clear();
+        self.canon.clear();
+        self.nodes.clear();
+        self.boxes.clear();
+        self.leaf_of.clear();
+        self.root = NONE;
+        self.built = 0;
+        self.removed_since_build = 0;
+    }
+
+    fn point(&self, id: usize) -> Option<&[f64]> {
+        self.store.point(id)
+    }
+
+    fn distance_evaluations(&self) -> u64 {
+        self.evals.load(Ordering::Relaxed)
+    }
+}

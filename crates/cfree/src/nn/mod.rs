@@ -1,0 +1,306 @@
+//! Nearest-neighbour search over any cfree metric: linear scan, kd-tree and GNAT.
+//!
+//! One trait, [`NearestNeighbors`], three structures with one contract: the same answers
+//! as the linear scan, exactly, with ties broken by id (smaller id first). Results are
+//! sorted by (distance, id). Ids are stable integers handed out by `add` in insertion order;
+//! `clear` empties the structure and starts ids at 0 again.
+//!
+//! | structure | build | `add` | `remove` | query | when |
+//! |---|---|---|---|---|---|
+//! | [`Linear`] | O(n) | O(1) | O(1) | O(n) | small n, or any metric at all |
+//! | [`KdTree`] | O(d n log n) | O(log n) amortised | O(leaf) | ~O(log n) for n ≫ 2^d | R^n, SO(2), SO(3), SE(2), SE(3), compounds |
+//! | [`Gnat`] | O(n m log_m n) | O(m log_m n) | O(1) + amortised rebuild | ~logarithmic in practice | any metric, high dimension, clustered data |
+//!
+//! Every query checks its input first: a point of the wrong dimension, NaN or infinite
+//! coordinates, an unnormalised quaternion, k = 0, a negative or NaN radius, or an unknown
+//! id is a clear [`crate::Error`], and the structure is left as it was.
+
+mod bound;
+mod gnat;
+mod kdtree;
+mod linear;
+
+pub use gnat::{Gnat, GNAT_DEFAULT_DEGREE, GNAT_DEFAULT_LEAF_SIZE, GNAT_MAX_DEGREE, GNAT_MIN_DEGREE};
+pub use kdtree::{KdTree, KDTREE_DEFAULT_LEAF_SIZE};
+pub use linear::Linear;
+
+use crate::space::Metric;
+use crate::{Error, Result};
+
+/// A point found by a query: its id and its distance to the query.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Neighbor {
+    /// The id `add` returned for the point.
+    pub id: usize,
+    /// Its distance to the query.
+    pub distance: f64,
+}
+
+/// The names accepted by [`AnyNearestNeighbors::new`].
+pub const NN_NAMES: [&str; 3] = ["linear", "kdtree", "gnat"];
+
+/// A nearest-neighbour structure over a metric.
+pub trait NearestNeighbors {
+    /// Dimension of the points.
+    fn dim(&self) -> usize;
+
+    /// Inserts one point; returns its id.
+    fn add(&mut self, q: &[f64]) -> Result<usize>;
+
+    /// Inserts many points (flat, stride `dim`), building in bulk where the structure can;
+    /// returns their ids in order. Nothing is inserted if any point is invalid.
+    fn add_many(&mut self, points: &[f64]) -> Result<Vec<usize>>;
+
+    /// Removes the point with id `id`.
+    fn remove(&mut self, id: usize) -> Result<()>;
+
+    /// The nearest point to `q`, or `None` when the structure is empty.
+    fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>>;
+
+    /// The `k` ≥ 1 nearest points to `q`, sorted by (distance, id); fewer when `len() < k`.
+    fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>>;
+
+    /// Every point within distance `r` ≥ 0 of `q` (inclusive), sorted by (distance, id).
+    fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>>;
+
+    /// Number of points stored.
+    fn len(&self) -> usize;
+
+    /// Whether no point is stored.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Removes every point; ids start at 0 again.
+    fn clear(&mut self);
+
+    /// The coordinates of point `id`, if it is stored.
+    fn point(&self, id: usize) -> Option<&[f64]>;
+
+    /// Distance evaluations made by queries and insertions so far (a cost counter).
+    fn distance_evaluations(&self) -> u64;
+}
+
+/// Shared point storage: coordinates by id and which ids are alive.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Store {
+    pub dim: usize,
+    pub coords: Vec<f64>,
+    pub alive: Vec<bool>,
+    pub live: usize,
+}
+
+impl Store {
+    pub fn new(dim: usize) -> Self {
+        Store { dim, coords: vec![], alive: vec![], live: 0 }
+    }
+
+    pub fn push(&mut self, q: &[f64]) -> usize {
+        self.coords.extend_from_slice(q);
+        self.alive.push(true);
+        self.live += 1;
+        self.alive.len() - 1
+    }
+
+    #[inline]
+    pub fn get(&self, id: usize) -> &[f64] {
+        &self.coords[id * self.dim..(id + 1) * self.dim]
+    }
+
+    pub fn point(&self, id: usize) -> Option<&[f64]> {
+        (id < self.alive.len() && self.alive[id]).then(|| self.get(id))
+    }
+
+    pub fn kill(&mut self, id: usize) -> Result<()> {
+        if id >= self.alive.len() || !self.alive[id] {
+            return Err(Error::invalid(
+                "id",
+                id,
+                if id >= self.alive.len() {
+                    "no point was added with this id"
+                } else {
+                    "this point was removed already"
+                },
+            ));
+        }
+        self.alive[id] = false;
+        self.live -= 1;
+        Ok(())
+    }
+
+    pub fn clear(&mut self) {
+        self.coords.clear();
+        self.alive.clear();
+        self.live = 0;
+    }
+}
+
+/// Validates a batch of points before anything is inserted.
+pub(crate) fn check_batch<M: Metric + ?Sized>(metric: &M, points: &[f64]) -> Result<()> {
+    let d = metric.dim();
+    if points.len() % d != 0 {
+        return Err(Error::invalid(
+            "points",
+            points.len(),
+            format!("length must be a multiple of dim = {d}"),
+        ));
+    }
+    for (i, q) in points.chunks_exact(d).enumerate() {
+        metric.check(q).map_err(|e| match e {
+            Error::Invalid { what, value, why } => {
+                Error::Invalid { what: format!("point {i}: {what}"), value, why }
+            }
+            other => other,
+        })?;
+    }
+    Ok(())
+}
+
+pub(crate) fn check_k(k: usize) -> Result<()> {
+    if k == 0 {
+        return Err(Error::invalid("k", k, "k must be at least 1"));
+    }
+    Ok(())
+}
+
+pub(crate) fn check_radius(r: f64) -> Result<()> {
+    if !(r >= 0.0) {
+        return Err(Error::invalid("radius", r, "the radius must be ≥ 0 (and not NaN)"));
+    }
+    Ok(())
+}
+
+/// Lexicographic (distance, id) order: the tie-break every structure uses.
+#[inline]
+pub(crate) fn better(d: f64, id: usize, than_d: f64, than_id: usize) -> bool {
+    d < than_d || (d == than_d && id < than_id)
+}
+
+/// Slack added to pruning thresholds so that rounding in a lower bound never prunes a point
+/// whose computed distance ties the current best.
+#[inline]
+pub(crate) fn slack(t: f64) -> f64 {
+    t + 1e-12 * (1.0 + t)
+}
+
+/// The k best (distance, id) pairs seen so far, kept sorted.
+#[derive(Debug, Clone)]
+pub(crate) struct KBest {
+    k: usize,
+    items: Vec<Neighbor>,
+}
+
+impl KBest {
+    pub fn new(k: usize) -> Self {
+        KBest { k, items: Vec::with_capacity(k.min(1024) + 1) }
+    }
+
+    /// The pruning threshold: the k-th best distance, or ∞ while fewer than k are known.
+    #[inline]
+    pub fn threshold(&self) -> f64 {
+        if self.items.len() < self.k {
+            f64::INFINITY
+        } else {
+            self.items[self.k - 1].distance
+        }
+    }
+
+    #[inline]
+    pub fn offer(&mut self, id: usize, d: f64) {
+        if self.items.len() == self.k {
+            let w = self.items[self.k - 1];
+            if !better(d, id, w.distance, w.id) {
+                return;
+            }
+            self.items.pop();
+        }
+        let pos = self.items.partition_point(|n| better(n.distance, n.id, d, id));
+        self.items.insert(pos, Neighbor { id, distance: d });
+    }
+
+    pub fn into_vec(self) -> Vec<Neighbor> {
+        self.items
+    }
+}
+
+/// Sorts radius results by (distance, id).
+pub(crate) fn sort_neighbors(v: &mut [Neighbor]) {
+    v.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance).then(a.id.cmp(&b.id)));
+}
+
+/// Any of the three structures, chosen by name (one of [`NN_NAMES`]).
+pub enum AnyNearestNeighbors<M: Metric + Clone> {
+    /// `linear`
+    Linear(Linear<M>),
+    /// `kdtree`
+    KdTree(KdTree<M>),
+    /// `gnat`
+    Gnat(Gnat<M>),
+}
+
+impl<M: Metric + Clone> AnyNearestNeighbors<M> {
+    /// The structure called `name` over `metric`, with default parameters.
+    pub fn new(name: &str, metric: M) -> Result<Self> {
+        Ok(match name {
+            "linear" => AnyNearestNeighbors::Linear(Linear::new(metric)),
+            "kdtree" => AnyNearestNeighbors::KdTree(KdTree::new(metric)),
+            "gnat" => AnyNearestNeighbors::Gnat(Gnat::new(metric)),
+            _ => {
+                return Err(Error::UnknownName {
+                    what: "nn".into(),
+                    name: name.into(),
+                    expected: NN_NAMES.join(", "),
+                })
+            }
+        })
+    }
+}
+
+macro_rules! any_nn {
+    ($self:ident, $s:ident => $e:expr) => {
+        match $self {
+            AnyNearestNeighbors::Linear($s) => $e,
+            AnyNearestNeighbors::KdTree($s) => $e,
+            AnyNearestNeighbors::Gnat($s) => $e,
+        }
+    };
+}
+
+impl<M: Metric + Clone> NearestNeighbors for AnyNearestNeighbors<M> {
+    fn dim(&self) -> usize {
+        any_nn!(self, s => s.dim())
+    }
+    fn add(&mut self, q: &[f64]) -> Result<usize> {
+        any_nn!(self, s => s.add(q))
+    }
+    fn add_many(&mut self, points: &[f64]) -> Result<Vec<usize>> {
+        any_nn!(self, s => s.add_many(points))
+    }
+    fn remove(&mut self, id: usize) -> Result<()> {
+        any_nn!(self, s => s.remove(id))
+    }
+    fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
+        any_nn!(self, s => s.nearest(q))
+    }
+    fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
+        any_nn!(self, s => s.k_nearest(q, k))
+    }
+    fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
+        any_nn!(self, s => s.within_radius(q, r))
+    }
+    fn len(&self) -> usize {
+        any_nn!(self, s => s.len())
+    }
+    fn clear(&mut self) {
+        any_nn!(self, s => s.clear())
+    }
+    fn point(&self, id: usize) -> Option<&[f64]> {
+        any_nn!(self, s => s.point(id))
+    }
+    fn distance_evaluations(&self) -> u64 {
+        any_nn!(self, s => s.distance_evaluations())
+    }
+}
+
+#[cfg(test)]
+mod tests;
