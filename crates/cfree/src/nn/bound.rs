@@ -81,6 +81,11 @@ impl Bounder {
         Bounder { root, scale, angles, quats }
     }
 
+    /// Whether the metric is the plain Euclidean norm on every coordinate.
+    pub fn is_euclidean(&self) -> bool {
+        matches!(self.root, Some(Block::Real { norm: Norm::L2, .. }))
+    }
+
     /// Whether the metric can be bounded at all.
     pub fn prunes(&self) -> bool {
         self.root.is_some()
@@ -112,15 +117,9 @@ impl Bounder {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn gap(x: f64, lo: f64, hi: f64) -> f64 {
-    if x < lo {
-        lo - x
-    } else if x > hi {
-        x - hi
-    } else {
-        0.0
-    }
+    (lo - x).max(x - hi).max(0.0)
 }
 
 fn block_bound(b: &Block, q: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
@@ -131,8 +130,8 @@ fn block_bound(b: &Block, q: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
             match norm {
                 Norm::L2 => {
                     let mut s = 0.0;
-                    for k in 0..q.len() {
-                        let g = gap(q[k], lo[k], hi[k]);
+                    for ((x, l), h) in q.iter().zip(lo).zip(hi) {
+                        let g = gap(*x, *l, *h);
                         s += g * g;
                     }
                     s.sqrt()

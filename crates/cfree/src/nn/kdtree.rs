@@ -34,7 +34,7 @@ use crate::Result;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Default bucket size of a leaf.
-pub const KDTREE_DEFAULT_LEAF_SIZE: usize = 12;
+pub const KDTREE_DEFAULT_LEAF_SIZE: usize = 24;
 
 const NONE: u32 = u32::MAX;
 
@@ -300,12 +300,20 @@ impl<M: Metric> KdTree<M> {
         }
         let d = self.dim();
         let mut evals = 0u64;
-        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
+        // (node, lower bound, whether the bound is the node's own or inherited from its parent)
+        let mut stack: Vec<(u32, f64, bool)> = Vec::with_capacity(64);
         let (lo, hi) = self.node_box(self.root);
-        stack.push((self.root, self.bounder.lower_bound(c, lo, hi)));
-        while let Some((n, lb)) = stack.pop() {
-            if lb > slack(threshold()) {
+        stack.push((self.root, self.bounder.lower_bound(c, lo, hi), true));
+        while let Some((n, lb, own)) = stack.pop() {
+            let t = slack(threshold());
+            if lb > t {
                 continue;
+            }
+            if !own && t.is_finite() {
+                let (lo, hi) = self.node_box(n);
+                if self.bounder.lower_bound(c, lo, hi) > t {
+                    continue;
+                }
             }
             match &self.nodes[n as usize] {
                 Node::Leaf { ids, pts, .. } => {
@@ -314,23 +322,83 @@ impl<M: Metric> KdTree<M> {
                     }
                     evals += ids.len() as u64;
                 }
-                Node::Inner { left, right, .. } => {
-                    let (l0, h0) = self.node_box(*left);
-                    let (l1, h1) = self.node_box(*right);
-                    let bl = self.bounder.lower_bound(c, l0, h0);
-                    let br = self.bounder.lower_bound(c, l1, h1);
-                    // Push the farther child first so the nearer one is searched first.
-                    if bl <= br {
-                        stack.push((*right, br));
-                        stack.push((*left, bl));
-                    } else {
-                        stack.push((*left, bl));
-                        stack.push((*right, br));
-                    }
+                Node::Inner { axis, split, left, right } => {
+                    // The near child inherits the parent's bound (its box is inside the
+                    // parent's); only the far child's box bound is computed.
+                    let (near, far) =
+                        if c[*axis as usize] < *split { (*left, *right) } else { (*right, *left) };
+                    let (l1, h1) = self.node_box(far);
+                    let bf = self.bounder.lower_bound(c, l1, h1);
+                    stack.push((far, bf, true));
+                    stack.push((near, lb, false));
                 }
             }
         }
         evals
+    }
+
+    /// Euclidean fast path (Arya & Mount's incremental distance): squared distances, and the
+    /// bound of a far child updated in O(1) from its parent's along the split coordinate.
+    /// `visit(id, squared distance)`; `threshold()` is in squared units too. The squared sum
+    /// is accumulated in the same order as [`crate::space::Norm::distance`], so its square
+    /// root is bit-identical to the metric's distance.
+    fn search_l2(&self, q: &[f64], visit: &mut impl FnMut(usize, f64), threshold: &impl Fn() -> f64) -> u64 {
+        if self.root == NONE {
+            return 0;
+        }
+        let mut off = [0.0f64; 32];
+        let mut off_vec;
+        let off: &mut [f64] = if q.len() <= 32 {
+            &mut off[..q.len()]
+        } else {
+            off_vec = vec![0.0; q.len()];
+            &mut off_vec
+        };
+        let mut evals = 0;
+        self.rec_l2(self.root, 0.0, off, q, visit, threshold, &mut evals);
+        evals
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn rec_l2(
+        &self,
+        n: u32,
+        rd: f64,
+        off: &mut [f64],
+        q: &[f64],
+        visit: &mut impl FnMut(usize, f64),
+        threshold: &impl Fn() -> f64,
+        evals: &mut u64,
+    ) {
+        match &self.nodes[n as usize] {
+            Node::Leaf { ids, pts, .. } => {
+                let d = q.len();
+                for (p, &id) in pts.chunks_exact(d).zip(ids) {
+                    let mut s = 0.0;
+                    for k in 0..d {
+                        let t = q[k] - p[k];
+                        s += t * t;
+                    }
+                    visit(id as usize, s);
+                }
+                *evals += ids.len() as u64;
+            }
+            Node::Inner { axis, split, left, right } => {
+                let a = *axis as usize;
+                let diff = q[a] - split;
+                let (near, far) = if diff < 0.0 { (*left, *right) } else { (*right, *left) };
+                self.rec_l2(near, rd, off, q, visit, threshold, evals);
+                let old = off[a];
+                let nrd = rd - old * old + diff * diff;
+                // Rounding of the incremental update, bounded by the magnitudes involved.
+                let err = 1e-13 * (rd + old * old + diff * diff);
+                if nrd <= slack(threshold()) + err {
+                    off[a] = diff.abs();
+                    self.rec_l2(far, nrd, off, q, visit, threshold, evals);
+                    off[a] = old;
+                }
+            }
+        }
     }
 
     fn query_canon(&self, q: &[f64]) -> Result<Vec<f64>> {
@@ -386,6 +454,27 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
     }
 
     fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
+        if self.bounder.is_euclidean() {
+            self.metric.check(q)?;
+            // (squared, distance, id)
+            let best = std::cell::Cell::new((f64::INFINITY, f64::INFINITY, usize::MAX));
+            let evals = self.search_l2(
+                q,
+                &mut |id, s| {
+                    let (bs, bd, bi) = best.get();
+                    if s <= bs {
+                        let d = s.sqrt();
+                        if better(d, id, bd, bi) {
+                            best.set((s, d, id));
+                        }
+                    }
+                },
+                &|| best.get().0,
+            );
+            self.evals.fetch_add(evals, Ordering::Relaxed);
+            let (_, d, id) = best.get();
+            return Ok((id != usize::MAX).then_some(Neighbor { id, distance: d }));
+        }
         let c = self.query_canon(q)?;
         let best = std::cell::Cell::new((f64::INFINITY, usize::MAX));
         let evals = self.search(
@@ -406,6 +495,26 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
 
     fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
         check_k(k)?;
+        if self.bounder.is_euclidean() {
+            self.metric.check(q)?;
+            let best = std::cell::RefCell::new(KBest::new(k));
+            let evals = self.search_l2(
+                q,
+                &mut |id, s| {
+                    let d = s.sqrt();
+                    let mut b = best.borrow_mut();
+                    if d <= b.threshold() {
+                        b.offer(id, d);
+                    }
+                },
+                &|| {
+                    let t = best.borrow().threshold();
+                    t * t
+                },
+            );
+            self.evals.fetch_add(evals, Ordering::Relaxed);
+            return Ok(best.into_inner().into_vec());
+        }
         let c = self.query_canon(q)?;
         let best = std::cell::RefCell::new(KBest::new(k));
         let evals = self.search(
@@ -425,6 +534,26 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
         check_radius(r)?;
+        if self.bounder.is_euclidean() {
+            self.metric.check(q)?;
+            let mut out = vec![];
+            let rs = r * r;
+            let evals = self.search_l2(
+                q,
+                &mut |id, s| {
+                    if s <= slack(rs) {
+                        let d = s.sqrt();
+                        if d <= r {
+                            out.push(Neighbor { id, distance: d });
+                        }
+                    }
+                },
+                &|| rs,
+            );
+            self.evals.fetch_add(evals, Ordering::Relaxed);
+            sort_neighbors(&mut out);
+            return Ok(out);
+        }
         let c = self.query_canon(q)?;
         let mut out = vec![];
         let evals = self.search(

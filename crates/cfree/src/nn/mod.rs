@@ -138,7 +138,7 @@ impl Store {
 /// Validates a batch of points before anything is inserted.
 pub(crate) fn check_batch<M: Metric + ?Sized>(metric: &M, points: &[f64]) -> Result<()> {
     let d = metric.dim();
-    if points.len() % d != 0 {
+    if !points.len().is_multiple_of(d) {
         return Err(Error::invalid(
             "points",
             points.len(),
@@ -164,7 +164,7 @@ pub(crate) fn check_k(k: usize) -> Result<()> {
 }
 
 pub(crate) fn check_radius(r: f64) -> Result<()> {
-    if !(r >= 0.0) {
+    if r.is_nan() || r < 0.0 {
         return Err(Error::invalid("radius", r, "the radius must be ≥ 0 (and not NaN)"));
     }
     Ok(())

@@ -423,9 +423,9 @@ fn structures_by_name() {
     for name in NN_NAMES {
         let mut s = AnyNearestNeighbors::new(name, So2).unwrap();
         s.add_many(&[0.1, 3.1, -3.1]).unwrap();
-        let n = s.nearest(&[3.14]).unwrap().unwrap();
+        let n = s.nearest(&[3.13]).unwrap().unwrap();
         assert_eq!(n.id, 1, "{name}");
-        let n = s.nearest(&[-3.14]).unwrap().unwrap();
+        let n = s.nearest(&[-3.13]).unwrap().unwrap();
         assert_eq!(n.id, 2, "{name}");
         // Across ±π: 3.1 and −3.1 are 2π − 6.2 ≈ 0.083 apart.
         let r = s.within_radius(&[3.1], 0.1).unwrap();

@@ -42,7 +42,7 @@ fn check_points(points: &[f64], dim: usize, lower: &[f64], upper: &[f64]) -> Res
     if points.is_empty() {
         return Err(Error::invalid("points", "[]", "need at least one point"));
     }
-    if points.len() % dim != 0 {
+    if !points.len().is_multiple_of(dim) {
         return Err(Error::invalid(
             "points",
             points.len(),
