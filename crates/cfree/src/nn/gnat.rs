@@ -260,7 +260,11 @@ impl<M: Metric> Gnat<M> {
             let m = node.pivots.len();
             if m == 0 {
                 for &x in &node.bucket {
-                    offer(x as usize, self.dist_q(q, x));
+                    if let Some(d) =
+                        self.metric.distance_within(q, self.store.get(x as usize), slack(threshold()))
+                    {
+                        offer(x as usize, d);
+                    }
                 }
                 evals += node.bucket.len() as u64;
                 continue;
@@ -289,7 +293,8 @@ impl<M: Metric> Gnat<M> {
                 }
             }
             // Lower bound of each surviving cluster from every pivot distance computed.
-            let mut order: Vec<(f64, f64, usize)> = Vec::with_capacity(m);
+            let mut order = [(0.0f64, 0.0f64, 0usize); GNAT_MAX_DEGREE];
+            let mut len = 0;
             for j in 0..m {
                 if !active[j] {
                     continue;
@@ -301,12 +306,13 @@ impl<M: Metric> Gnat<M> {
                         lb = lb.max(lo - e[i]).max(e[i] - hi);
                     }
                 }
-                order.push((lb, e[j], j));
+                order[len] = (lb, e[j], j);
+                len += 1;
             }
             // Nearest pivot last on the stack, so it is searched first.
-            order.sort_by(|a, b| b.1.total_cmp(&a.1));
+            order[..len].sort_unstable_by(|a, b| b.1.total_cmp(&a.1));
             let r = slack(threshold());
-            for (lb, _, j) in order {
+            for &(lb, _, j) in &order[..len] {
                 if lb <= r {
                     stack.push(node.children[j]);
                 }

@@ -318,7 +318,9 @@ impl<M: Metric> KdTree<M> {
             match &self.nodes[n as usize] {
                 Node::Leaf { ids, pts, .. } => {
                     for (p, &id) in pts.chunks_exact(d).zip(ids) {
-                        visit(id as usize, self.metric.distance(q, p));
+                        if let Some(dist) = self.metric.distance_within(q, p, slack(threshold())) {
+                            visit(id as usize, dist);
+                        }
                     }
                     evals += ids.len() as u64;
                 }
@@ -501,10 +503,13 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
             let evals = self.search_l2(
                 q,
                 &mut |id, s| {
-                    let d = s.sqrt();
                     let mut b = best.borrow_mut();
-                    if d <= b.threshold() {
-                        b.offer(id, d);
+                    let t = b.threshold();
+                    if s <= slack(t * t) {
+                        let d = s.sqrt();
+                        if d <= t {
+                            b.offer(id, d);
+                        }
                     }
                 },
                 &|| {

@@ -52,6 +52,16 @@ pub trait Metric: Send + Sync {
     /// The distance ρ(a, b).
     fn distance(&self, a: &[f64], b: &[f64]) -> f64;
 
+    /// `Some(ρ(a, b))`, bit-identical to [`Metric::distance`], when ρ(a, b) ≤ `limit`;
+    /// `None` when it is certainly larger. Metrics made of parts stop as soon as the parts
+    /// summed so far exceed the limit (SE(3) skips its rotation angle for most rejected
+    /// points), which is what nearest-neighbour scans want.
+    #[inline]
+    fn distance_within(&self, a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
+        let d = self.distance(a, b);
+        (d <= limit).then_some(d)
+    }
+
     /// Checks a configuration supplied from outside: dimension, finite coordinates, and the
     /// space's own constraints (unit quaternions). The error names the coordinate and value.
     fn check(&self, q: &[f64]) -> Result<()> {
@@ -199,6 +209,10 @@ impl Metric for Box<dyn Space> {
         self.as_ref().distance(a, b)
     }
 
+    fn distance_within(&self, a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
+        self.as_ref().distance_within(a, b, limit)
+    }
+
     fn check(&self, q: &[f64]) -> Result<()> {
         self.as_ref().check(q)
     }
@@ -240,6 +254,13 @@ impl Space for Box<dyn Space> {
     fn boxed_clone(&self) -> Box<dyn Space> {
         self.as_ref().boxed_clone()
     }
+}
+
+/// Whether a partial sum `part` of squared terms already puts a distance beyond `limit`
+/// (with a margin, so that rounding never rejects a distance equal to the limit).
+#[inline]
+pub(crate) fn beyond(part: f64, limit: f64) -> bool {
+    part > limit * limit * (1.0 + 1e-12) + 1e-300
 }
 
 /// Checks the length of `q` and that every coordinate is finite.

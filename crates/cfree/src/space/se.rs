@@ -95,6 +95,17 @@ impl Metric for Se2 {
         let dr = angle_distance(a[2], b[2]);
         (self.wt * (dx * dx + dy * dy) + self.wr * dr * dr).sqrt()
     }
+
+    #[inline]
+    fn distance_within(&self, a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
+        let dx = a[0] - b[0];
+        let dy = a[1] - b[1];
+        if super::beyond(self.wt * (dx * dx + dy * dy), limit) {
+            return None;
+        }
+        let d = self.distance(a, b);
+        (d <= limit).then_some(d)
+    }
 }
 
 impl Space for Se2 {
@@ -199,6 +210,18 @@ impl Metric for Se3 {
         let dz = a[2] - b[2];
         let dr = quaternion_angle(&a[3..7], &b[3..7]);
         (self.wt * (dx * dx + dy * dy + dz * dz) + self.wr * dr * dr).sqrt()
+    }
+
+    #[inline]
+    fn distance_within(&self, a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
+        let dx = a[0] - b[0];
+        let dy = a[1] - b[1];
+        let dz = a[2] - b[2];
+        if super::beyond(self.wt * (dx * dx + dy * dy + dz * dz), limit) {
+            return None;
+        }
+        let d = self.distance(a, b);
+        (d <= limit).then_some(d)
     }
 
     fn check(&self, q: &[f64]) -> Result<()> {

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Side-by-side nearest-neighbour comparison in one script: cfree and kiddo (one process),
+# OMPL's GNAT (C++, Debian libompl-dev), scipy cKDTree and pykdtree (Python), on the same
+# datasets. Usage: bench/nn/run.sh [N list] [spaces]   e.g. bench/nn/run.sh 10000,100000 r3,r7,se2,se3
+# Installs what it needs on a Debian machine (libompl-dev; numpy scipy pykdtree via pip).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+NS=${1:-10000,100000}
+SPACES=${2:-r3,r7,se2,se3}
+DATA=$(mktemp -d)
+trap 'rm -rf "$DATA"' EXIT
+if ! [ -f /usr/include/ompl-1.5/ompl/datastructures/NearestNeighborsGNAT.h ]; then
+  apt-get install -y libompl-dev >/dev/null
+fi
+python3 -c "import scipy, pykdtree" 2>/dev/null || pip install -q numpy scipy pykdtree
+cargo build --release -q -p cfree-bench-nn
+g++ -O3 -march=native -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 bench/nn/ompl_gnat.cpp -o "$DATA/ompl_gnat" -lompl
+echo "# nearest-neighbour comparison — $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+echo "# command: bench/nn/run.sh $NS $SPACES   (µs per query or per iteration; ratios: peer / cfree, > 1 means cfree is faster)"
+echo
+./target/release/nn-compare --n "$NS" --spaces "$SPACES" --dump "$DATA" | tee "$DATA/cfree.md"
+KEYS=()
+for s in ${SPACES//,/ }; do for n in ${NS//,/ }; do KEYS+=("$s-$n"); done; done
+"$DATA/ompl_gnat" "$DATA" "${KEYS[@]}" | tee "$DATA/ompl.md"
+python3 bench/nn/py_compare.py "$DATA" "${KEYS[@]}" | tee "$DATA/py.md"
+echo
+echo "## ratios: OMPL GNAT / cfree GNAT, OMPL GNAT / cfree KdTree"
+python3 - "$DATA" <<'PY'
+import sys
+d = sys.argv[1]
+def rows(path):
+    out = {}
+    for line in open(path):
+        c = [x.strip() for x in line.strip().strip('|').split('|')]
+        if len(c) >= 9 and c[1].isdigit() and not any('×' in x for x in c):
+            out[(c[0], c[1], c[2])] = [float(x) if x not in ('—', '') else None for x in c[3:9]]
+    return out
+ours, ompl = rows(f"{d}/cfree.md"), rows(f"{d}/ompl.md")
+cols = ["RRT-like", "after incremental", "build", "nearest", "knn(10)", "radius"]
+print("| space | N | peer / cfree | " + " | ".join(cols) + " |")
+print("|---|---|---|" + "---|" * len(cols))
+for (s, n, name), v in sorted(ompl.items()):
+    for mine in ("cfree GNAT", "cfree KdTree"):
+        m = ours.get((s, n, mine))
+        if m:
+            r = [f"{a / b:.2f}×" if a and b else "—" for a, b in zip(v, m)]
+            print(f"| {s} | {n} | {name} / {mine} | " + " | ".join(r) + " |")
+PY
