@@ -46,14 +46,26 @@ fn workloads<S: Space + Clone + 'static>(c: &mut Criterion, name: &str, s: S) {
         t.add_many(&pts).unwrap();
         g.throughput(Throughput::Elements(Q as u64));
         g.bench_function(BenchmarkId::new("nearest", sname), |b| {
-            b.iter(|| qs.chunks_exact(d).for_each(|q| drop(black_box(t.nearest(q).unwrap()))))
+            b.iter(|| {
+                qs.chunks_exact(d).for_each(|q| {
+                    black_box(t.nearest(q).unwrap());
+                })
+            })
         });
         g.bench_function(BenchmarkId::new("knn10", sname), |b| {
-            b.iter(|| qs.chunks_exact(d).for_each(|q| drop(black_box(t.k_nearest(q, 10).unwrap()))))
+            b.iter(|| {
+                qs.chunks_exact(d).for_each(|q| {
+                    black_box(t.k_nearest(q, 10).unwrap());
+                })
+            })
         });
         let r = t.k_nearest(&qs[..d], 10).unwrap()[9].distance;
         g.bench_function(BenchmarkId::new("radius", sname), |b| {
-            b.iter(|| qs.chunks_exact(d).for_each(|q| drop(black_box(t.within_radius(q, r).unwrap()))))
+            b.iter(|| {
+                qs.chunks_exact(d).for_each(|q| {
+                    black_box(t.within_radius(q, r).unwrap());
+                })
+            })
         });
     }
     g.finish();
