@@ -14,9 +14,9 @@ fn draw<S: Space + Clone>(s: &S, n: usize, seed: u64) -> Vec<f64> {
     SpaceSampler::new(s.clone(), AnyEngine::new("pcg64", seed).unwrap()).unwrap().sample_n(n)
 }
 
-fn structures<S: Space + Clone + 'static>(
-    s: &S,
-) -> Vec<(&'static str, Box<dyn Fn() -> Box<dyn NearestNeighbors>>)> {
+type Maker = Box<dyn Fn() -> Box<dyn NearestNeighbors>>;
+
+fn structures<S: Space + Clone + 'static>(s: &S) -> Vec<(&'static str, Maker)> {
     let (a, b, c) = (s.clone(), s.clone(), s.clone());
     vec![
         ("kdtree", Box::new(move || Box::new(KdTree::new(a.clone())) as Box<dyn NearestNeighbors>)),
