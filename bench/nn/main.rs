@@ -242,7 +242,7 @@ fn run_space<S: Space + Clone + 'static>(sname: &str, sp: S, o: &Opts) {
             rows.push(("kiddo 6.3 mutable".into(), m.clone()));
             rows.push(("kiddo 6.3 immutable".into(), im.clone()));
         }
-        let f = |x: f64| if x > 0.0 { format!("{x:.2}") } else { "—".into() };
+        let f = |x: f64| if x > 0.0 { format!("{x:.2}") } else { "—".to_string() };
         for (name, r) in &rows {
             println!(
                 "| {sname} | {n} | {name} | {} | {} | {} | {} | {} | {} |",

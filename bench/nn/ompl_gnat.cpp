@@ -5,6 +5,7 @@
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -48,17 +49,22 @@ template <class NN>
 void run(const char *label, const std::string &space, size_t n, size_t nq, double r,
          const std::function<double(const int &, const int &)> &dist) {
   volatile int sink = 0;
-  NN rrt;
-  rrt.setDistanceFunction(dist);
+  const char *rrt_max = std::getenv("RRT_MAX");
+  double rrt_us = 0, after = 0;
   auto t = Clock::now();
-  for (size_t i = 0; i < n; ++i) {
-    if (i > 0) sink = sink + rrt.nearest((int)i);
-    rrt.add((int)i);
+  if (!rrt_max || n <= std::stoul(rrt_max)) {
+    NN rrt;
+    rrt.setDistanceFunction(dist);
+    t = Clock::now();
+    for (size_t i = 0; i < n; ++i) {
+      if (i > 0) sink = sink + rrt.nearest((int)i);
+      rrt.add((int)i);
+    }
+    rrt_us = us_since(t, n);
+    t = Clock::now();
+    for (size_t q = 0; q < nq; ++q) sink = sink + rrt.nearest((int)(n + q));
+    after = us_since(t, nq);
   }
-  double rrt_us = us_since(t, n);
-  t = Clock::now();
-  for (size_t q = 0; q < nq; ++q) sink = sink + rrt.nearest((int)(n + q));
-  double after = us_since(t, nq);
 
   NN b;
   b.setDistanceFunction(dist);

@@ -7,6 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 NS=${1:-10000,100000}
 SPACES=${2:-r3,r7,se2,se3}
+# The RRT-like workload (N single inserts, each after a query) is skipped above this N.
+export RRT_MAX=${RRT_MAX:-100000}
 DATA=$(mktemp -d)
 trap 'rm -rf "$DATA"' EXIT
 if ! [ -f /usr/include/ompl-1.5/ompl/datastructures/NearestNeighborsGNAT.h ]; then
@@ -16,9 +18,9 @@ python3 -c "import scipy, pykdtree" 2>/dev/null || pip install -q numpy scipy py
 cargo build --release -q -p cfree-bench-nn
 g++ -O3 -march=native -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 bench/nn/ompl_gnat.cpp -o "$DATA/ompl_gnat" -lompl
 echo "# nearest-neighbour comparison — $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-echo "# command: bench/nn/run.sh $NS $SPACES   (µs per query or per iteration; ratios: peer / cfree, > 1 means cfree is faster)"
+echo "# command: RRT_MAX=$RRT_MAX bench/nn/run.sh $NS $SPACES   (µs per query or per iteration; ratios: peer / cfree, > 1 means cfree is faster)"
 echo
-./target/release/nn-compare --n "$NS" --spaces "$SPACES" --dump "$DATA" | tee "$DATA/cfree.md"
+./target/release/nn-compare --n "$NS" --spaces "$SPACES" --rrt-max "$RRT_MAX" --dump "$DATA" | tee "$DATA/cfree.md"
 KEYS=()
 for s in ${SPACES//,/ }; do for n in ${NS//,/ }; do KEYS+=("$s-$n"); done; done
 "$DATA/ompl_gnat" "$DATA" "${KEYS[@]}" | tee "$DATA/ompl.md"

@@ -8,6 +8,8 @@
 //! - [`sample`]: random engines (the C `rand()` LCG, minstd, MT19937, PCG64, xoshiro256++),
 //!   quasi-random sequences (Halton, Hammersley, Sobol), samplers that map any of them into
 //!   any space, and quality measures (dispersion, L2-star discrepancy).
+//! - [`nn`]: nearest-neighbour search — linear scan, kd-tree (exact on every space above,
+//!   wrap-around and antipodal quaternions included) and GNAT (any metric).
 //!
 //! Configurations are `&[f64]` views; containers store them flat with stride `dim`.
 //! Every random choice flows from a seeded engine: same seed, same answer.

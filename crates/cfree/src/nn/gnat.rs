@@ -9,7 +9,8 @@
 //! first. Leaves are buckets of up to `leaf_size` points scanned linearly.
 //!
 //! Parameters, as in the lecture and OMPL: degree m (default 8, 4 … 12) and leaf size
-//! (default 50). Pivots are chosen by farthest-first traversal (greedy k-centres), starting
+//! (default 50). As in OMPL (following Brin), the root has m pivots and each child gets a
+//! degree proportional to its share of its parent's points, clamped to 4 … 12. Pivots are chosen by farthest-first traversal (greedy k-centres), starting
 //! from the first point of the bucket, so a build is deterministic.
 //! - Build: O(n m log_m n) distance evaluations on average.
 //! - Insert: m evaluations per level to find the nearest pivot, widening R_·j on the way;
@@ -51,6 +52,8 @@ struct GNode {
     bucket: Vec<u32>,
     /// Do not try to split the bucket again below this size (all points coincide).
     no_split_below: usize,
+    /// Number of pivots this node gets when its bucket is split.
+    degree: u8,
 }
 
 /// Brin's GNAT over any metric.
@@ -91,7 +94,7 @@ impl<M: Metric> Gnat<M> {
             store: Store::new(d),
             degree,
             leaf_size,
-            nodes: vec![GNode::default()],
+            nodes: vec![GNode { degree: degree as u8, ..Default::default() }],
             bucket_of: vec![],
             built: 0,
             removed_since_build: 0,
@@ -113,27 +116,36 @@ impl<M: Metric> Gnat<M> {
     fn split(&mut self, n: usize, evals: &mut u64) {
         let ids = std::mem::take(&mut self.nodes[n].bucket);
         let len = ids.len();
-        // Farthest-first pivots; rows[i][x] = ρ(c_i, ids[x]).
+        let degree = self.nodes[n].degree as usize;
+        // Farthest-first pivots; dm[x * degree + i] = ρ(c_i, ids[x]) (point-major, so that
+        // assigning a point reads one contiguous row).
+        // The bucket's points gathered once, so the m passes below read memory in order.
+        let dim = self.store.dim;
+        let mut local = Vec::with_capacity(len * dim);
+        for &id in &ids {
+            local.extend_from_slice(self.store.get(id as usize));
+        }
         let mut pivots: Vec<usize> = vec![0];
-        let mut rows: Vec<Vec<f64>> = vec![];
+        let mut dm = vec![0.0f64; len * degree];
         let mut nearest = vec![f64::INFINITY; len];
-        while pivots.len() <= self.degree {
-            let c = ids[*pivots.last().unwrap()];
-            let row: Vec<f64> = ids.iter().map(|&x| self.dist(c, x)).collect();
+        loop {
+            let k = pivots.len() - 1;
+            let c = &local[pivots[k] * dim..(pivots[k] + 1) * dim];
+            let mut far = (0usize, -1.0f64);
+            for (x, p) in local.chunks_exact(dim).enumerate() {
+                let v = self.metric.distance(c, p);
+                dm[x * degree + k] = v;
+                let m = nearest[x].min(v);
+                nearest[x] = m;
+                if m > far.1 {
+                    far = (x, m);
+                }
+            }
             *evals += len as u64;
-            for (m, r) in nearest.iter_mut().zip(&row) {
-                *m = m.min(*r);
-            }
-            rows.push(row);
-            if pivots.len() == self.degree {
+            if pivots.len() == degree || far.1 <= 0.0 {
                 break;
             }
-            let (far, fd) =
-                nearest.iter().enumerate().fold((0, -1.0), |b, (x, &v)| if v > b.1 { (x, v) } else { b });
-            if fd <= 0.0 {
-                break;
-            }
-            pivots.push(far);
+            pivots.push(far.0);
         }
         if pivots.len() < 2 {
             // Every point coincides with the first: nothing to split.
@@ -143,30 +155,25 @@ impl<M: Metric> Gnat<M> {
             return;
         }
         let m = pivots.len();
-        let is_pivot: Vec<bool> = {
-            let mut v = vec![false; len];
-            for &p in &pivots {
-                v[p] = true;
-            }
-            v
-        };
+        let mut pivot_of = vec![usize::MAX; len];
+        for (j, &p) in pivots.iter().enumerate() {
+            pivot_of[p] = j;
+        }
         let mut clusters: Vec<Vec<u32>> = vec![vec![]; m];
         let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; m * m];
-        let widen = |r: &mut [f64; 2], v: f64| {
-            r[0] = r[0].min(v);
-            r[1] = r[1].max(v);
-        };
         for x in 0..len {
-            let j = if is_pivot[x] {
-                pivots.iter().position(|&p| p == x).unwrap()
+            let row = &dm[x * degree..x * degree + m];
+            let j = if pivot_of[x] != usize::MAX {
+                pivot_of[x]
             } else {
-                (0..m).fold(0, |b, i| if rows[i][x] < rows[b][x] { i } else { b })
-            };
-            if !is_pivot[x] {
+                let j = (0..m).fold(0, |b, i| if row[i] < row[b] { i } else { b });
                 clusters[j].push(ids[x]);
-            }
+                j
+            };
             for i in 0..m {
-                widen(&mut ranges[i * m + j], rows[i][x]);
+                let r = &mut ranges[i * m + j];
+                r[0] = r[0].min(row[i]);
+                r[1] = r[1].max(row[i]);
             }
         }
         let first_child = self.nodes.len() as u32;
@@ -174,7 +181,9 @@ impl<M: Metric> Gnat<M> {
             for &x in &cl {
                 self.bucket_of[x as usize] = first_child + j as u32;
             }
-            self.nodes.push(GNode { bucket: cl, ..Default::default() });
+            // As OMPL (after Brin): a child's degree grows with its share of the points.
+            let child_degree = (degree * (cl.len() + 1) / len).clamp(GNAT_MIN_DEGREE, GNAT_MAX_DEGREE);
+            self.nodes.push(GNode { bucket: cl, degree: child_degree as u8, ..Default::default() });
         }
         for &p in &pivots {
             self.bucket_of[ids[p] as usize] = NONE;
@@ -227,7 +236,7 @@ impl<M: Metric> Gnat<M> {
     fn rebuild(&mut self) {
         let live: Vec<u32> =
             (0..self.store.alive.len() as u32).filter(|&i| self.store.alive[i as usize]).collect();
-        self.nodes = vec![GNode::default()];
+        self.nodes = vec![GNode { degree: self.degree as u8, ..Default::default() }];
         self.bucket_of = vec![NONE; self.store.alive.len()];
         for &i in &live {
             self.bucket_of[i as usize] = 0;
@@ -420,7 +429,7 @@ impl<M: Metric> NearestNeighbors for Gnat<M> {
 
     fn clear(&mut self) {
         self.store.clear();
-        self.nodes = vec![GNode::default()];
+        self.nodes = vec![GNode { degree: self.degree as u8, ..Default::default() }];
         self.bucket_of.clear();
         self.built = 0;
         self.removed_since_build = 0;

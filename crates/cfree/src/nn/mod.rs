@@ -11,6 +11,21 @@
 //! | [`KdTree`] | O(d n log n) | O(log n) amortised | O(leaf) | ~O(log n) for n ≫ 2^d | R^n, SO(2), SO(3), SE(2), SE(3), compounds |
 //! | [`Gnat`] | O(n m log_m n) | O(m log_m n) | O(1) + amortised rebuild | ~logarithmic in practice | any metric, high dimension, clustered data |
 //!
+//! ```
+//! use cfree::nn::{KdTree, NearestNeighbors};
+//! use cfree::space::Se3;
+//! let mut tree = KdTree::new(Se3::new(&[0.0; 3], &[1.0; 3])?);
+//! let a = tree.add(&[0.5, 0.5, 0.5, 0.0, 0.0, 0.0, 1.0])?; // ids are stable integers
+//! let b = tree.add(&[0.9, 0.9, 0.9, 0.0, 0.0, 0.0, 1.0])?;
+//! // −q is the same rotation as q.
+//! let near = tree.nearest(&[0.4, 0.5, 0.5, 0.0, 0.0, 0.0, -1.0])?.unwrap();
+//! assert_eq!(near.id, a);
+//! let knn = tree.k_nearest(&[0.8, 0.9, 0.9, 0.0, 0.0, 0.0, 1.0], 10)?; // sorted by (distance, id)
+//! assert_eq!(knn.iter().map(|n| n.id).collect::<Vec<_>>(), vec![b, a]);
+//! assert!(tree.k_nearest(&[0.5; 7], 0).is_err()); // k = 0 (and the quaternion) is bad input
+//! # Ok::<(), cfree::Error>(())
+//! ```
+//!
 //! Every query checks its input first: a point of the wrong dimension, NaN or infinite
 //! coordinates, an unnormalised quaternion, k = 0, a negative or NaN radius, or an unknown
 //! id is a clear [`crate::Error`], and the structure is left as it was.
