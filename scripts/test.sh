@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Every test cfree has, from a fresh checkout: formatting, lints, unit/property/CLI tests,
+# the Python package (built with `pip install .` into target/py-venv, tested with pytest),
 # and a compile of the criterion benchmarks (they are run by hand, see bench/).
+# Needs: cargo, python3 (with venv); everything else comes from crates.io and PyPI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +17,13 @@ echo "== cargo clippy --all-targets -D warnings"
 cargo clippy --workspace --all-targets --release -- -D warnings
 echo "== cargo test"
 cargo test --workspace --release
+echo "== Python package: pip install . (maturin), then pytest"
+PY=${PYTHON:-python3}
+VENV=target/py-venv
+[ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
+"$VENV/bin/pip" install -q --disable-pip-version-check -r python/requirements-test.txt
+"$VENV/bin/pip" install -q --disable-pip-version-check .
+(cd python/tests && "../../$VENV/bin/python" -m pytest -q)
 echo "== criterion benchmarks compile"
 cargo bench --workspace --no-run
 echo "== all tests passed"

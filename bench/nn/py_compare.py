@@ -49,6 +49,19 @@ def main():
             rows.append(("pykdtree (batch)", tb * 1e3, t1 / nq * 1e6, t10 / nq * 1e6, float("nan"), to / len(one) * 1e6))
         except ImportError:
             pass
+        try:
+            import cfree
+
+            space = cfree.RealVector([0.0] * pts.shape[1], [1.0] * pts.shape[1])
+            tree = cfree.KDTree(space)
+            tb, _ = timed(lambda: tree.add(pts))
+            t1, _ = timed(lambda: tree.nearest(qs))
+            t10, _ = timed(lambda: tree.knn(qs, 10))
+            tr, _ = timed(lambda: tree.radius(qs, r))
+            to, _ = timed(lambda: [tree.nearest(q) for q in one])
+            rows.append(("cfree.KDTree (Python)", tb * 1e3, t1 / nq * 1e6, t10 / nq * 1e6, tr / nq * 1e6, to / len(one) * 1e6))
+        except ImportError:
+            pass
         for name, b, a, k, rad, o in rows:
             print(f"| {space} | {n} | {name} | — | — | {b:.2f} | {a:.2f} | {k:.2f} | {rad:.2f} | one query per call: {o:.2f} µs |")
 

@@ -20,11 +20,18 @@ g++ -O3 -march=native -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 b
 echo "# nearest-neighbour comparison — $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 echo "# command: RRT_MAX=$RRT_MAX bench/nn/run.sh $NS $SPACES   (µs per query or per iteration; ratios: peer / cfree, > 1 means cfree is faster)"
 echo
-./target/release/nn-compare --n "$NS" --spaces "$SPACES" --rrt-max "$RRT_MAX" --dump "$DATA" | tee "$DATA/cfree.md"
-KEYS=()
-for s in ${SPACES//,/ }; do for n in ${NS//,/ }; do KEYS+=("$s-$n"); done; done
-"$DATA/ompl_gnat" "$DATA" "${KEYS[@]}" | tee "$DATA/ompl.md"
-python3 bench/nn/py_compare.py "$DATA" "${KEYS[@]}" | tee "$DATA/py.md"
+# One dataset at a time, cfree and its peers back to back, so that a slow spell of a shared
+# machine hits both sides of a ratio alike.
+for s in ${SPACES//,/ }; do
+  for n in ${NS//,/ }; do
+    ./target/release/nn-compare --n "$n" --spaces "$s" --rrt-max "$RRT_MAX" --dump "$DATA" | grep -v '^| space\|^|---' >> "$DATA/cfree.md"
+    "$DATA/ompl_gnat" "$DATA" "$s-$n" >> "$DATA/ompl.md"
+    python3 bench/nn/py_compare.py "$DATA" "$s-$n" >> "$DATA/py.md"
+  done
+done
+echo "| space | N | structure | RRT-like µs/iter | nearest after incremental µs | build ms | nearest µs | knn(10) µs | radius µs |"
+echo "|---|---|---|---|---|---|---|---|---|"
+cat "$DATA/cfree.md" "$DATA/ompl.md" "$DATA/py.md"
 echo
 echo "## ratios: OMPL GNAT / cfree GNAT, OMPL GNAT / cfree KdTree"
 python3 - "$DATA" <<'PY'

@@ -24,12 +24,14 @@
 //! no allocation and no branch on the part type for the named spaces ([`Se2`], [`Se3`]);
 //! [`Compound`] pays one virtual call per part.
 
+mod any;
 mod compound;
 mod real;
 mod se;
 mod so2;
 mod so3;
 
+pub use any::AnySpace;
 pub use compound::Compound;
 pub use real::{Norm, RealVector};
 pub use se::{Se2, Se3, DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT};

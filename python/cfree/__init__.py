@@ -1,0 +1,50 @@
+"""cfree — fast, trustworthy sampling-based motion planning (Rust core, numpy in and out).
+
+Spaces: RealVector, SO2, SO3, SE2, SE3, Compound.
+Sampling: halton, hammersley, sobol, Rng, dispersion, largest_empty_ball, discrepancy.
+Nearest neighbours: Linear, KDTree, GNAT.
+
+Every configuration argument takes one configuration (shape (dim,)) or the rows of an
+(n, dim) array; bad input raises ValueError/TypeError naming the argument and the value.
+"""
+
+from ._cfree import (  # noqa: F401
+    GNAT,
+    SE2,
+    SE3,
+    SO2,
+    SO3,
+    Compound,
+    KDTree,
+    Linear,
+    RealVector,
+    Rng,
+    Space,
+    __version__,
+    discrepancy,
+    dispersion,
+    halton,
+    hammersley,
+    largest_empty_ball,
+    sobol,
+)
+
+__all__ = [
+    "Space",
+    "RealVector",
+    "SO2",
+    "SO3",
+    "SE2",
+    "SE3",
+    "Compound",
+    "Rng",
+    "halton",
+    "hammersley",
+    "sobol",
+    "dispersion",
+    "largest_empty_ball",
+    "discrepancy",
+    "Linear",
+    "KDTree",
+    "GNAT",
+]

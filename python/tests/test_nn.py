@@ -1,0 +1,111 @@
+"""Nearest neighbours from Python against scipy's cKDTree (boxsize for SO(2) wrap) and the
+linear scan, property tests with hypothesis, and bad input."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial import cKDTree
+
+import cfree
+
+R3 = cfree.RealVector([0] * 3, [1] * 3)
+
+
+@pytest.mark.parametrize("cls", [cfree.KDTree, cfree.GNAT, cfree.Linear])
+def test_matches_scipy_ckdtree_in_r3(cls):
+    pts = R3.sample(2000, seed=1)
+    qs = R3.sample(200, seed=2)
+    t = cls(R3)
+    ids = t.add(pts)
+    np.testing.assert_array_equal(ids, np.arange(2000))
+    ref = cKDTree(pts)
+    d, i = t.nearest(qs)
+    rd, ri = ref.query(qs, k=1)
+    np.testing.assert_allclose(d, rd, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(i, ri)
+    dk, ik = t.knn(qs, 10)
+    rdk, rik = ref.query(qs, k=10)
+    assert dk.shape == (200, 10)
+    np.testing.assert_allclose(dk, rdk, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(ik, rik)
+    r = float(np.median(rdk[:, 4]))
+    for q in qs[:20]:
+        rdist, rid = t.radius(q, r)
+        want = sorted(ref.query_ball_point(q, r), key=lambda j: (np.linalg.norm(pts[j] - q), j))
+        np.testing.assert_array_equal(rid, want)
+    dist, idx = t.nearest(qs[0])
+    assert isinstance(dist, float) and isinstance(idx, int) and idx == ri[0]
+    assert len(t) == t.len() == 2000
+
+
+def test_so2_wrap_matches_ckdtree_with_boxsize():
+    so2 = cfree.SO2()
+    pts = so2.sample(500, seed=3)
+    qs = so2.sample(100, seed=4)
+    t = cfree.KDTree(so2)
+    t.add(pts)
+    ref = cKDTree(pts + np.pi, boxsize=2 * np.pi)
+    d, i = t.nearest(qs)
+    rd, ri = ref.query(qs + np.pi, k=1)
+    np.testing.assert_allclose(d, rd, atol=1e-12)
+    np.testing.assert_array_equal(i, ri)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.sampled_from(["r3", "so3", "se2", "se3"]),
+    st.integers(1, 300),
+    st.integers(0, 10_000),
+    st.integers(1, 12),
+)
+def test_all_structures_agree_with_the_linear_scan(name, n, seed, k):
+    space = {
+        "r3": R3,
+        "so3": cfree.SO3(),
+        "se2": cfree.SE2([0, 0], [1, 1]),
+        "se3": cfree.SE3([0] * 3, [1] * 3),
+    }[name]
+    pts = space.sample(n, seed=seed)
+    qs = space.sample(20, seed=seed + 1)
+    lin = cfree.Linear(space)
+    lin.add(pts)
+    for t in (cfree.KDTree(space), cfree.GNAT(space, degree=4, leaf_size=5)):
+        for q in pts:
+            t.add(q)
+        for v in range(0, n, 7):
+            t.remove(v)
+        ref = cfree.Linear(space)
+        ref.add(pts)
+        ref.remove(list(range(0, n, 7)))
+        if len(ref) == 0:
+            continue
+        np.testing.assert_array_equal(t.knn(qs, k)[1], ref.knn(qs, k)[1])
+        np.testing.assert_array_equal(t.nearest(qs)[0], ref.nearest(qs)[0])
+
+
+def test_bad_input_is_rejected_and_the_tree_still_answers():
+    t = cfree.KDTree(cfree.SE3([0] * 3, [1] * 3))
+    pts = t.space.sample(100, seed=5)
+    t.add(pts)
+    with pytest.raises(ValueError, match="shape"):
+        t.add(np.zeros(6))
+    with pytest.raises(ValueError, match="NaN"):
+        t.add([0.5, np.nan, 0.5, 0, 0, 0, 1])
+    with pytest.raises(ValueError, match="unit norm"):
+        t.nearest([0.5, 0.5, 0.5, 0, 0, 0, 1.5])
+    with pytest.raises(ValueError, match="k"):
+        t.knn(pts[0], 0)
+    with pytest.raises(ValueError, match="radius"):
+        t.radius(pts[0], -1.0)
+    with pytest.raises(ValueError, match="12345"):
+        t.remove(12345)
+    with pytest.raises(ValueError, match="negative"):
+        t.remove(-1)
+    with pytest.raises(ValueError, match="degree"):
+        cfree.GNAT(R3, degree=13)
+    with pytest.raises(ValueError, match="empty"):
+        cfree.KDTree(R3).nearest([0.5, 0.5, 0.5])
+    assert len(t) == 100
+    d, i = t.nearest(pts[7])
+    assert i == 7 and d == 0.0
