@@ -36,8 +36,8 @@ fn as_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArra
 }
 
 /// The array's values in row-major order, and its shape.
-fn flat<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>) -> (Cow<'a, [f64]>, Vec<usize>) {
-    let shape = a.shape().to_vec();
+fn flat<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>) -> (Cow<'a, [f64]>, &'a [usize]) {
+    let shape = a.shape();
     match a.as_slice() {
         Ok(s) => (Cow::Borrowed(s), shape),
         Err(_) => (Cow::Owned(a.as_array().iter().copied().collect()), shape),
@@ -53,9 +53,9 @@ struct Points<'a> {
 
 fn points<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, dim: usize, name: &str) -> PyResult<Points<'a>> {
     let (data, shape) = flat(a);
-    match shape.as_slice() {
-        [d] if *d == dim => Ok(Points { data, rows: 1, single: true }),
-        [n, d] if *d == dim => Ok(Points { data, rows: *n, single: false }),
+    match *shape {
+        [d] if d == dim => Ok(Points { data, rows: 1, single: true }),
+        [n, d] if d == dim => Ok(Points { data, rows: n, single: false }),
         _ => Err(PyValueError::new_err(format!(
             "{name}: shape {shape:?} does not fit dimension {dim} (expected ({dim},) or (n, {dim}))"
         ))),
@@ -407,8 +407,8 @@ fn bounds(lower: Option<Vec<f64>>, upper: Option<Vec<f64>>, dim: usize) -> (Vec<
 
 fn point_set<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>) -> PyResult<(Cow<'a, [f64]>, usize)> {
     let (data, shape) = flat(a);
-    match shape.as_slice() {
-        [_, d] if *d > 0 => Ok((data, *d)),
+    match *shape {
+        [_, d] if d > 0 => Ok((data, d)),
         _ => Err(PyValueError::new_err(format!("points: shape {shape:?} is not (n, dim)"))),
     }
 }
