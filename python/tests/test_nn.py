@@ -109,3 +109,55 @@ def test_bad_input_is_rejected_and_the_tree_still_answers():
     assert len(t) == 100
     d, i = t.nearest(pts[7])
     assert i == 7 and d == 0.0
+
+
+def test_python_metric_in_gnat_and_linear():
+    def l1(a, b):
+        return float(np.abs(a - b).sum())
+
+    pts = R3.sample(300, seed=8)
+    qs = R3.sample(20, seed=9)
+    ref = cfree.Linear(cfree.RealVector([0] * 3, [1] * 3, p=1))
+    ref.add(pts)
+    for t in (cfree.GNAT(l1, dim=3), cfree.Linear(l1, dim=3)):
+        t.add(pts)
+        np.testing.assert_array_equal(t.knn(qs, 5)[1], ref.knn(qs, 5)[1])
+        np.testing.assert_allclose(t.nearest(qs)[0], ref.nearest(qs)[0], atol=1e-12)
+        assert t.space is None and len(t) == 300
+    with pytest.raises(TypeError, match="KDTree needs a cfree space"):
+        cfree.KDTree(l1)
+    with pytest.raises(ValueError, match="dim"):
+        cfree.GNAT(l1)
+    with pytest.raises(TypeError, match="callable"):
+        cfree.GNAT(42, dim=3)
+
+
+def test_exception_in_python_metric_propagates_and_the_structure_survives():
+    calls = {"n": 0, "fail": False}
+
+    def metric(a, b):
+        calls["n"] += 1
+        if calls["fail"]:
+            raise RuntimeError("metric exploded")
+        return float(np.linalg.norm(a - b))
+
+    g = cfree.GNAT(metric, dim=3, degree=4, leaf_size=5)
+    pts = R3.sample(100, seed=10)
+    g.add(pts)
+    calls["fail"] = True
+    with pytest.raises(RuntimeError, match="metric exploded"):
+        g.nearest(pts[0])
+    with pytest.raises(RuntimeError, match="metric exploded"):
+        g.add(pts[1])
+    calls["fail"] = False
+    assert len(g) == 100
+    d, i = g.nearest(pts[3])
+    assert i == 3 and d == 0.0
+
+    def negative(a, b):
+        return -1.0
+
+    bad = cfree.Linear(negative, dim=3)
+    bad.add(pts[:3])
+    with pytest.raises(ValueError, match="must be ≥ 0"):
+        bad.nearest(pts[0])

@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 use rand_core::RngCore;
 use std::borrow::Cow;
+use std::sync::{Arc, Mutex};
 
 fn value_err(e: cfree::Error) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -488,13 +489,141 @@ fn ids_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
         .collect()
 }
 
+/// A distance computed by a Python callable `metric(a, b) -> float` (numpy arrays in).
+/// The first exception it raises is kept in `error` and re-raised when the call returns;
+/// until then every distance is NaN, which no query reports.
+struct PyMetric {
+    dim: usize,
+    func: Py<PyAny>,
+    error: Arc<Mutex<Option<PyErr>>>,
+}
+
+impl Metric for PyMetric {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        Python::with_gil(|py| {
+            if self.error.lock().expect("metric error slot").is_some() {
+                return f64::NAN;
+            }
+            let call = || -> PyResult<f64> {
+                let (aa, bb) = (numpy::PyArray1::from_slice(py, a), numpy::PyArray1::from_slice(py, b));
+                let d: f64 = self.func.call1(py, (aa, bb))?.extract(py)?;
+                if d.is_nan() || d < 0.0 {
+                    return Err(PyValueError::new_err(format!(
+                        "metric: returned {d}; a distance must be ≥ 0"
+                    )));
+                }
+                Ok(d)
+            };
+            match call() {
+                Ok(d) => d,
+                Err(e) => {
+                    *self.error.lock().expect("metric error slot") = Some(e);
+                    f64::NAN
+                }
+            }
+        })
+    }
+}
+
+enum SpaceOrMetric {
+    Space(PySpace),
+    Metric(PyMetric, Arc<Mutex<Option<PyErr>>>),
+}
+
+fn space_or_metric(obj: &Bound<'_, PyAny>, dim: Option<usize>) -> PyResult<SpaceOrMetric> {
+    if let Ok(s) = obj.extract::<PyRef<'_, PySpace>>() {
+        return Ok(SpaceOrMetric::Space(s.clone()));
+    }
+    if !obj.is_callable() {
+        return Err(PyTypeError::new_err(
+            "space: expected a cfree space or a callable metric(a, b) -> float",
+        ));
+    }
+    let dim = match dim {
+        Some(d) if d > 0 => d,
+        _ => return Err(PyValueError::new_err("dim: a Python metric needs dim=<number of coordinates ≥ 1>")),
+    };
+    let slot = Arc::new(Mutex::new(None));
+    Ok(SpaceOrMetric::Metric(PyMetric { dim, func: obj.clone().unbind(), error: slot.clone() }, slot))
+}
+
+/// One of two structures, dispatched per call.
+enum Either<A, B> {
+    A(A),
+    B(B),
+}
+
+macro_rules! either {
+    ($self:ident, $s:ident => $e:expr) => {
+        match $self {
+            Either::A($s) => $e,
+            Either::B($s) => $e,
+        }
+    };
+}
+
+impl<A: NearestNeighbors, B: NearestNeighbors> NearestNeighbors for Either<A, B> {
+    fn dim(&self) -> usize {
+        either!(self, s => s.dim())
+    }
+    fn add(&mut self, q: &[f64]) -> cfree::Result<usize> {
+        either!(self, s => s.add(q))
+    }
+    fn add_many(&mut self, points: &[f64]) -> cfree::Result<Vec<usize>> {
+        either!(self, s => s.add_many(points))
+    }
+    fn remove(&mut self, id: usize) -> cfree::Result<()> {
+        either!(self, s => s.remove(id))
+    }
+    fn nearest(&self, q: &[f64]) -> cfree::Result<Option<Neighbor>> {
+        either!(self, s => s.nearest(q))
+    }
+    fn k_nearest(&self, q: &[f64], k: usize) -> cfree::Result<Vec<Neighbor>> {
+        either!(self, s => s.k_nearest(q, k))
+    }
+    fn within_radius(&self, q: &[f64], r: f64) -> cfree::Result<Vec<Neighbor>> {
+        either!(self, s => s.within_radius(q, r))
+    }
+    fn len(&self) -> usize {
+        either!(self, s => s.len())
+    }
+    fn clear(&mut self) {
+        either!(self, s => s.clear())
+    }
+    fn point(&self, id: usize) -> Option<&[f64]> {
+        either!(self, s => s.point(id))
+    }
+    fn distance_evaluations(&self) -> u64 {
+        either!(self, s => s.distance_evaluations())
+    }
+}
+
 macro_rules! nn_class {
     ($py_name:literal, $rust:ident, $inner:ty, $doc:literal, { $($ctor:tt)* }) => {
         #[doc = $doc]
         #[pyclass(name = $py_name, module = "cfree")]
         struct $rust {
             inner: $inner,
-            space: PySpace,
+            space: Option<PySpace>,
+            /// The first exception raised by a Python metric during the current call.
+            metric_error: Option<Arc<Mutex<Option<PyErr>>>>,
+        }
+
+        impl $rust {
+            /// Raises the Python metric's exception, if one was raised during the call.
+            fn raise_metric_error(&self) -> PyResult<()> {
+                match &self.metric_error {
+                    Some(slot) => match slot.lock().expect("metric error slot").take() {
+                        Some(e) => Err(e),
+                        None => Ok(()),
+                    },
+                    None => Ok(()),
+                }
+            }
         }
 
         #[pymethods]
@@ -509,9 +638,21 @@ macro_rules! nn_class {
                 let p = points_of(&a, d)?;
                 if p.single {
                     let id = self.inner.add(&p.data).map_err(|e| PyValueError::new_err(format!("points: {e}")))?;
+                    if let Err(e) = self.raise_metric_error() {
+                        let _ = self.inner.remove(id);
+                        let _ = self.raise_metric_error();
+                        return Err(e);
+                    }
                     return Ok(id.into_pyobject(py)?.into_any().unbind());
                 }
                 let ids = self.inner.add_many(&p.data).map_err(|e| PyValueError::new_err(format!("points: {e}")))?;
+                if let Err(e) = self.raise_metric_error() {
+                    for &id in &ids {
+                        let _ = self.inner.remove(id);
+                    }
+                    let _ = self.raise_metric_error();
+                    return Err(e);
+                }
                 let ids: Vec<i64> = ids.into_iter().map(|i| i as i64).collect();
                 let n = ids.len();
                 Ok(array2(py, ids, n, 1)?.reshape(vec![n])?.into_any().unbind())
@@ -535,14 +676,18 @@ macro_rules! nn_class {
                     return Err(PyValueError::new_err("nearest: the structure is empty"));
                 }
                 if p.single {
-                    let n = self.inner.nearest(&p.data).map_err(|e| PyValueError::new_err(format!("q: {e}")))?.expect("not empty");
+                    let n = self.inner.nearest(&p.data).map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+                    self.raise_metric_error()?;
+                    let n = n.ok_or_else(no_nearest)?;
                     return Ok((n.distance, n.id as i64).into_pyobject(py)?.into_any().unbind());
                 }
                 let inner = &self.inner;
                 let data = &p.data;
-                let res: Result<Vec<Neighbor>, cfree::Error> =
-                    py.allow_threads(|| data.chunks_exact(d).map(|q| inner.nearest(q).map(|n| n.expect("not empty"))).collect());
+                let res: Result<Vec<Option<Neighbor>>, cfree::Error> =
+                    py.allow_threads(|| data.chunks_exact(d).map(|q| inner.nearest(q)).collect());
                 let res = res.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+                self.raise_metric_error()?;
+                let res: Vec<Neighbor> = res.into_iter().map(|n| n.ok_or_else(no_nearest)).collect::<PyResult<_>>()?;
                 let dists: Vec<f64> = res.iter().map(|n| n.distance).collect();
                 let ids: Vec<i64> = res.iter().map(|n| n.id as i64).collect();
                 Ok((array1(py, dists), array2(py, ids, p.rows, 1)?.reshape(vec![p.rows])?).into_pyobject(py)?.into_any().unbind())
@@ -560,6 +705,7 @@ macro_rules! nn_class {
                 let res: Result<Vec<Vec<Neighbor>>, cfree::Error> =
                     py.allow_threads(|| data.chunks_exact(d).map(|q| inner.k_nearest(q, k)).collect());
                 let res = res.map_err(|e| PyValueError::new_err(format!("q/k: {e}")))?;
+                self.raise_metric_error()?;
                 if p.single {
                     let r = &res[0];
                     let dists: Vec<f64> = r.iter().map(|n| n.distance).collect();
@@ -589,6 +735,7 @@ macro_rules! nn_class {
                 let res: Result<Vec<Vec<Neighbor>>, cfree::Error> =
                     py.allow_threads(|| data.chunks_exact(d).map(|q| inner.within_radius(q, r)).collect());
                 let res = res.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
+                self.raise_metric_error()?;
                 let mut ds = vec![];
                 let mut is = vec![];
                 for r in &res {
@@ -631,17 +778,22 @@ macro_rules! nn_class {
                 self.inner.distance_evaluations()
             }
 
-            /// The space the points live in.
+            /// The space the points live in (None for a Python metric).
             #[getter]
-            fn space(&self) -> PySpace {
+            fn space(&self) -> Option<PySpace> {
                 self.space.clone()
             }
 
             fn __repr__(&self) -> String {
-                format!("cfree.{}({}, {} points)", $py_name, self.space.__repr__(), self.inner.len())
+                let what = self.space.as_ref().map_or("python metric".to_string(), |s| s.__repr__());
+                format!("cfree.{}({}, {} points)", $py_name, what, self.inner.len())
             }
         }
     };
+}
+
+fn no_nearest() -> PyErr {
+    PyValueError::new_err("nearest: no point has a finite distance to the query")
 }
 
 fn points_of<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, dim: usize) -> PyResult<Points<'a>> {
@@ -651,12 +803,16 @@ fn points_of<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, dim: usize) -> PyResult<Poi
 nn_class!(
     "Linear",
     PyLinear,
-    Linear<AnySpace>,
-    "Exhaustive nearest-neighbour search: the reference, fastest for small n.",
+    Either<Linear<AnySpace>, Linear<PyMetric>>,
+    "Exhaustive nearest-neighbour search: the reference, fastest for small n.\n\nLinear(space) or Linear(metric, dim=d) with a Python callable metric(a, b) -> float (slow: one Python call per distance).",
     {
         #[new]
-        fn new(space: PyRef<'_, PySpace>) -> Self {
-            PyLinear { inner: Linear::new(space.inner.clone()), space: space.clone() }
+        #[pyo3(signature = (space, dim = None))]
+        fn new(space: &Bound<'_, PyAny>, dim: Option<usize>) -> PyResult<Self> {
+            match space_or_metric(space, dim)? {
+                SpaceOrMetric::Space(s) => Ok(PyLinear { inner: Either::A(Linear::new(s.inner.clone())), space: Some(s), metric_error: None }),
+                SpaceOrMetric::Metric(m, slot) => Ok(PyLinear { inner: Either::B(Linear::new(m)), space: None, metric_error: Some(slot) }),
+            }
         }
     }
 );
@@ -668,24 +824,38 @@ nn_class!(
     {
     #[new]
     #[pyo3(signature = (space, leaf_size = cfree::nn::KDTREE_DEFAULT_LEAF_SIZE))]
-    fn new(space: PyRef<'_, PySpace>, leaf_size: usize) -> PyResult<Self> {
+    fn new(space: &Bound<'_, PyAny>, leaf_size: usize) -> PyResult<Self> {
+        let space: PyRef<'_, PySpace> = space.extract().map_err(|_| {
+            PyTypeError::new_err("space: KDTree needs a cfree space (a Python metric has no coordinates to split on; use GNAT or Linear)")
+        })?;
         if leaf_size == 0 {
             return Err(PyValueError::new_err("leaf_size: 0 is out of range (need at least 1)"));
         }
-        Ok(PyKdTree { inner: KdTree::with_leaf_size(space.inner.clone(), leaf_size), space: space.clone() })
+        Ok(PyKdTree { inner: KdTree::with_leaf_size(space.inner.clone(), leaf_size), space: Some(space.clone()), metric_error: None })
     }
     }
 );
 nn_class!(
     "GNAT",
     PyGnat,
-    Gnat<AnySpace>,
-    "Brin's geometric near-neighbour access tree, for any metric.\n\nGNAT(space, degree=8, leaf_size=50); degree in 4..12.",
+    Either<Gnat<AnySpace>, Gnat<PyMetric>>,
+    "Brin's geometric near-neighbour access tree, for any metric.\n\nGNAT(space, degree=8, leaf_size=50), degree in 4..12; or GNAT(metric, dim=d) with a Python callable metric(a, b) -> float (slow: one Python call per distance; it must be a metric for results to be exact).",
     {
     #[new]
-    #[pyo3(signature = (space, degree = 8, leaf_size = 50))]
-    fn new(space: PyRef<'_, PySpace>, degree: usize, leaf_size: usize) -> PyResult<Self> {
-        Ok(PyGnat { inner: Gnat::with_params(space.inner.clone(), degree, leaf_size).map_err(value_err)?, space: space.clone() })
+    #[pyo3(signature = (space, degree = 8, leaf_size = 50, dim = None))]
+    fn new(space: &Bound<'_, PyAny>, degree: usize, leaf_size: usize, dim: Option<usize>) -> PyResult<Self> {
+        match space_or_metric(space, dim)? {
+            SpaceOrMetric::Space(s) => Ok(PyGnat {
+                inner: Either::A(Gnat::with_params(s.inner.clone(), degree, leaf_size).map_err(value_err)?),
+                space: Some(s),
+                metric_error: None,
+            }),
+            SpaceOrMetric::Metric(m, slot) => Ok(PyGnat {
+                inner: Either::B(Gnat::with_params(m, degree, leaf_size).map_err(value_err)?),
+                space: None,
+                metric_error: Some(slot),
+            }),
+        }
     }
     }
 );
