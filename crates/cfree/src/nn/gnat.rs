@@ -25,7 +25,7 @@
 //! the structure of choice in high dimension and on clustered (RRT-shaped) data.
 
 use super::{
-    better, check_batch, check_k, check_radius, slack, sort_neighbors, KBest, NearestNeighbors, Neighbor,
+    check_batch, k_nearest_by, nearest_by, slack, within_radius_by, Collect, NearestNeighbors, Neighbor,
     Store,
 };
 use crate::space::Metric;
@@ -261,7 +261,7 @@ impl<M: Metric> Gnat<M> {
     }
 
     /// Exact search: `offer(id, d)` for candidates, pruning clusters beyond `threshold()`.
-    fn search(&self, q: &[f64], offer: &mut impl FnMut(usize, f64), threshold: &impl Fn() -> f64) -> u64 {
+    fn search<C: Collect>(&self, q: &[f64], col: &C) -> u64 {
         let mut evals = 0u64;
         let mut stack: Vec<u32> = vec![0];
         while let Some(n) = stack.pop() {
@@ -270,9 +270,9 @@ impl<M: Metric> Gnat<M> {
             if m == 0 {
                 for &x in &node.bucket {
                     if let Some(d) =
-                        self.metric.distance_within(q, self.store.get(x as usize), slack(threshold()))
+                        self.metric.distance_within(q, self.store.get(x as usize), slack(col.threshold()))
                     {
-                        offer(x as usize, d);
+                        col.offer(x as usize, d);
                     }
                 }
                 evals += node.bucket.len() as u64;
@@ -289,9 +289,9 @@ impl<M: Metric> Gnat<M> {
                 e[i] = self.dist_q(q, c);
                 evals += 1;
                 if self.store.alive[c as usize] {
-                    offer(c as usize, e[i]);
+                    col.offer(c as usize, e[i]);
                 }
-                let r = slack(threshold());
+                let r = slack(col.threshold());
                 for j in 0..m {
                     if active[j] {
                         let [lo, hi] = node.ranges[i * m + j];
@@ -320,7 +320,7 @@ impl<M: Metric> Gnat<M> {
             }
             // Nearest pivot last on the stack, so it is searched first.
             order[..len].sort_unstable_by(|a, b| b.1.total_cmp(&a.1));
-            let r = slack(threshold());
+            let r = slack(col.threshold());
             for &(lb, _, j) in &order[..len] {
                 if lb <= r {
                     stack.push(node.children[j]);
@@ -328,6 +328,16 @@ impl<M: Metric> Gnat<M> {
             }
         }
         evals
+    }
+}
+
+impl<M: Metric> Gnat<M> {
+    /// Checks `q`, searches and counts.
+    fn collect<C: Collect>(&self, q: &[f64], col: &C) -> Result<()> {
+        self.metric.check(q)?;
+        let evals = self.search(q, col);
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        Ok(())
     }
 }
 
@@ -370,57 +380,15 @@ impl<M: Metric> NearestNeighbors for Gnat<M> {
     }
 
     fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
-        self.metric.check(q)?;
-        let best = std::cell::Cell::new((f64::INFINITY, usize::MAX));
-        let evals = self.search(
-            q,
-            &mut |id, d| {
-                let (bd, bi) = best.get();
-                if better(d, id, bd, bi) {
-                    best.set((d, id));
-                }
-            },
-            &|| best.get().0,
-        );
-        self.evals.fetch_add(evals, Ordering::Relaxed);
-        let (d, id) = best.get();
-        Ok((id != usize::MAX).then_some(Neighbor { id, distance: d }))
+        nearest_by(|c| self.collect(q, c))
     }
 
     fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
-        self.metric.check(q)?;
-        check_k(k)?;
-        let best = std::cell::RefCell::new(KBest::new(k));
-        let evals = self.search(
-            q,
-            &mut |id, d| {
-                let mut b = best.borrow_mut();
-                if d <= b.threshold() {
-                    b.offer(id, d);
-                }
-            },
-            &|| best.borrow().threshold(),
-        );
-        self.evals.fetch_add(evals, Ordering::Relaxed);
-        Ok(best.into_inner().into_vec())
+        k_nearest_by(k, |c| self.collect(q, c))
     }
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
-        self.metric.check(q)?;
-        check_radius(r)?;
-        let mut out = vec![];
-        let evals = self.search(
-            q,
-            &mut |id, d| {
-                if d <= r {
-                    out.push(Neighbor { id, distance: d });
-                }
-            },
-            &|| r,
-        );
-        self.evals.fetch_add(evals, Ordering::Relaxed);
-        sort_neighbors(&mut out);
-        Ok(out)
+        within_radius_by(r, |c| self.collect(q, c))
     }
 
     fn len(&self) -> usize {

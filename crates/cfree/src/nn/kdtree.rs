@@ -26,7 +26,7 @@
 
 use super::bound::Bounder;
 use super::{
-    better, check_batch, check_k, check_radius, slack, sort_neighbors, KBest, NearestNeighbors, Neighbor,
+    check_batch, k_nearest_by, nearest_by, slack, within_radius_by, Collect, NearestNeighbors, Neighbor,
     Store,
 };
 use crate::space::{Metric, Topology};
@@ -288,13 +288,7 @@ impl<M: Metric> KdTree<M> {
 
     /// Visits leaves in best-first order while their bound is within `threshold()`.
     #[inline]
-    fn search(
-        &self,
-        q: &[f64],
-        c: &[f64],
-        visit: &mut impl FnMut(usize, f64),
-        threshold: &impl Fn() -> f64,
-    ) -> u64 {
+    fn search<C: Collect>(&self, q: &[f64], c: &[f64], col: &C) -> u64 {
         if self.root == NONE {
             return 0;
         }
@@ -305,7 +299,7 @@ impl<M: Metric> KdTree<M> {
         let (lo, hi) = self.node_box(self.root);
         stack.push((self.root, self.bounder.lower_bound(c, lo, hi), true));
         while let Some((n, lb, own)) = stack.pop() {
-            let t = slack(threshold());
+            let t = slack(col.threshold());
             if lb > t {
                 continue;
             }
@@ -318,8 +312,8 @@ impl<M: Metric> KdTree<M> {
             match &self.nodes[n as usize] {
                 Node::Leaf { ids, pts, .. } => {
                     for (p, &id) in pts.chunks_exact(d).zip(ids) {
-                        if let Some(dist) = self.metric.distance_within(q, p, slack(threshold())) {
-                            visit(id as usize, dist);
+                        if let Some(dist) = self.metric.distance_within(q, p, slack(col.threshold())) {
+                            col.offer(id as usize, dist);
                         }
                     }
                     evals += ids.len() as u64;
@@ -344,7 +338,7 @@ impl<M: Metric> KdTree<M> {
     /// `visit(id, squared distance)`; `threshold()` is in squared units too. The squared sum
     /// is accumulated in the same order as [`crate::space::Norm::distance`], so its square
     /// root is bit-identical to the metric's distance.
-    fn search_l2(&self, q: &[f64], visit: &mut impl FnMut(usize, f64), threshold: &impl Fn() -> f64) -> u64 {
+    fn search_l2<C: Collect>(&self, q: &[f64], col: &C) -> u64 {
         if self.root == NONE {
             return 0;
         }
@@ -357,21 +351,11 @@ impl<M: Metric> KdTree<M> {
             &mut off_vec
         };
         let mut evals = 0;
-        self.rec_l2(self.root, 0.0, off, q, visit, threshold, &mut evals);
+        self.rec_l2(self.root, 0.0, off, q, col, &mut evals);
         evals
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn rec_l2(
-        &self,
-        n: u32,
-        rd: f64,
-        off: &mut [f64],
-        q: &[f64],
-        visit: &mut impl FnMut(usize, f64),
-        threshold: &impl Fn() -> f64,
-        evals: &mut u64,
-    ) {
+    fn rec_l2<C: Collect>(&self, n: u32, rd: f64, off: &mut [f64], q: &[f64], col: &C, evals: &mut u64) {
         match &self.nodes[n as usize] {
             Node::Leaf { ids, pts, .. } => {
                 let d = q.len();
@@ -381,7 +365,7 @@ impl<M: Metric> KdTree<M> {
                         let t = q[k] - p[k];
                         s += t * t;
                     }
-                    visit(id as usize, s);
+                    col.offer_squared(id as usize, s);
                 }
                 *evals += ids.len() as u64;
             }
@@ -389,23 +373,32 @@ impl<M: Metric> KdTree<M> {
                 let a = *axis as usize;
                 let diff = q[a] - split;
                 let (near, far) = if diff < 0.0 { (*left, *right) } else { (*right, *left) };
-                self.rec_l2(near, rd, off, q, visit, threshold, evals);
+                self.rec_l2(near, rd, off, q, col, evals);
                 let old = off[a];
                 let nrd = rd - old * old + diff * diff;
                 // Rounding of the incremental update, bounded by the magnitudes involved.
                 let err = 1e-13 * (rd + old * old + diff * diff);
-                if nrd <= slack(threshold()) + err {
+                let t = col.threshold();
+                if nrd <= slack(t * t) + err {
                     off[a] = diff.abs();
-                    self.rec_l2(far, nrd, off, q, visit, threshold, evals);
+                    self.rec_l2(far, nrd, off, q, col, evals);
                     off[a] = old;
                 }
             }
         }
     }
 
-    fn query_canon(&self, q: &[f64]) -> Result<Vec<f64>> {
+    /// Checks `q`, searches (Euclidean fast path or topology bounds) and counts.
+    fn collect<C: Collect>(&self, q: &[f64], col: &C) -> Result<()> {
         self.metric.check(q)?;
-        Ok(self.canonical_of(q))
+        let evals = if self.bounder.is_euclidean() {
+            self.search_l2(q, col)
+        } else {
+            let c = self.canonical_of(q);
+            self.search(q, &c, col)
+        };
+        self.evals.fetch_add(evals, Ordering::Relaxed);
+        Ok(())
     }
 }
 
@@ -456,124 +449,15 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
     }
 
     fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
-        if self.bounder.is_euclidean() {
-            self.metric.check(q)?;
-            // (squared, distance, id)
-            let best = std::cell::Cell::new((f64::INFINITY, f64::INFINITY, usize::MAX));
-            let evals = self.search_l2(
-                q,
-                &mut |id, s| {
-                    let (bs, bd, bi) = best.get();
-                    if s <= bs {
-                        let d = s.sqrt();
-                        if better(d, id, bd, bi) {
-                            best.set((s, d, id));
-                        }
-                    }
-                },
-                &|| best.get().0,
-            );
-            self.evals.fetch_add(evals, Ordering::Relaxed);
-            let (_, d, id) = best.get();
-            return Ok((id != usize::MAX).then_some(Neighbor { id, distance: d }));
-        }
-        let c = self.query_canon(q)?;
-        let best = std::cell::Cell::new((f64::INFINITY, usize::MAX));
-        let evals = self.search(
-            q,
-            &c,
-            &mut |id, d| {
-                let (bd, bi) = best.get();
-                if better(d, id, bd, bi) {
-                    best.set((d, id));
-                }
-            },
-            &|| best.get().0,
-        );
-        self.evals.fetch_add(evals, Ordering::Relaxed);
-        let (d, id) = best.get();
-        Ok((id != usize::MAX).then_some(Neighbor { id, distance: d }))
+        nearest_by(|c| self.collect(q, c))
     }
 
     fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
-        check_k(k)?;
-        if self.bounder.is_euclidean() {
-            self.metric.check(q)?;
-            let best = std::cell::RefCell::new(KBest::new(k));
-            let evals = self.search_l2(
-                q,
-                &mut |id, s| {
-                    let mut b = best.borrow_mut();
-                    let t = b.threshold();
-                    if s <= slack(t * t) {
-                        let d = s.sqrt();
-                        if d <= t {
-                            b.offer(id, d);
-                        }
-                    }
-                },
-                &|| {
-                    let t = best.borrow().threshold();
-                    t * t
-                },
-            );
-            self.evals.fetch_add(evals, Ordering::Relaxed);
-            return Ok(best.into_inner().into_vec());
-        }
-        let c = self.query_canon(q)?;
-        let best = std::cell::RefCell::new(KBest::new(k));
-        let evals = self.search(
-            q,
-            &c,
-            &mut |id, d| {
-                let mut b = best.borrow_mut();
-                if d <= b.threshold() {
-                    b.offer(id, d);
-                }
-            },
-            &|| best.borrow().threshold(),
-        );
-        self.evals.fetch_add(evals, Ordering::Relaxed);
-        Ok(best.into_inner().into_vec())
+        k_nearest_by(k, |c| self.collect(q, c))
     }
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
-        check_radius(r)?;
-        if self.bounder.is_euclidean() {
-            self.metric.check(q)?;
-            let mut out = vec![];
-            let rs = r * r;
-            let evals = self.search_l2(
-                q,
-                &mut |id, s| {
-                    if s <= slack(rs) {
-                        let d = s.sqrt();
-                        if d <= r {
-                            out.push(Neighbor { id, distance: d });
-                        }
-                    }
-                },
-                &|| rs,
-            );
-            self.evals.fetch_add(evals, Ordering::Relaxed);
-            sort_neighbors(&mut out);
-            return Ok(out);
-        }
-        let c = self.query_canon(q)?;
-        let mut out = vec![];
-        let evals = self.search(
-            q,
-            &c,
-            &mut |id, d| {
-                if d <= r {
-                    out.push(Neighbor { id, distance: d });
-                }
-            },
-            &|| r,
-        );
-        self.evals.fetch_add(evals, Ordering::Relaxed);
-        sort_neighbors(&mut out);
-        Ok(out)
+        within_radius_by(r, |c| self.collect(q, c))
     }
 
     fn len(&self) -> usize {

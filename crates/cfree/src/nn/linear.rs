@@ -3,7 +3,9 @@
 //! the last point into the hole), so a query is one pass over contiguous memory that the
 //! compiler vectorises for the Lp metrics. O(n) per query, O(1) per insert and remove.
 
-use super::{check_batch, check_k, check_radius, sort_neighbors, KBest, NearestNeighbors, Neighbor, Store};
+use super::{
+    check_batch, k_nearest_by, nearest_by, within_radius_by, Collect, NearestNeighbors, Neighbor, Store,
+};
 use crate::space::Metric;
 use crate::Result;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -47,14 +49,16 @@ impl<M: Metric> Linear<M> {
         id
     }
 
-    /// Calls `f(id, distance)` for every live point.
+    /// Checks `q` and offers every live point (the reference: plain distances, no pruning).
     #[inline]
-    fn scan(&self, q: &[f64], mut f: impl FnMut(usize, f64)) {
+    fn collect<C: Collect>(&self, q: &[f64], c: &C) -> Result<()> {
+        self.metric.check(q)?;
         let d = self.store.dim;
         for (p, &id) in self.dense.chunks_exact(d).zip(&self.ids) {
-            f(id, self.metric.distance(q, p));
+            c.offer(id, self.metric.distance(q, p));
         }
         self.evals.fetch_add(self.ids.len() as u64, Ordering::Relaxed);
+        Ok(())
     }
 }
 
@@ -91,39 +95,15 @@ impl<M: Metric> NearestNeighbors for Linear<M> {
     }
 
     fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
-        self.metric.check(q)?;
-        let mut best: Option<Neighbor> = None;
-        self.scan(q, |id, d| {
-            if best.is_none_or(|b| super::better(d, id, b.distance, b.id)) {
-                best = Some(Neighbor { id, distance: d });
-            }
-        });
-        Ok(best)
+        nearest_by(|c| self.collect(q, c))
     }
 
     fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
-        self.metric.check(q)?;
-        check_k(k)?;
-        let mut best = KBest::new(k);
-        self.scan(q, |id, d| {
-            if d <= best.threshold() {
-                best.offer(id, d)
-            }
-        });
-        Ok(best.into_vec())
+        k_nearest_by(k, |c| self.collect(q, c))
     }
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
-        self.metric.check(q)?;
-        check_radius(r)?;
-        let mut out = vec![];
-        self.scan(q, |id, d| {
-            if d <= r {
-                out.push(Neighbor { id, distance: d })
-            }
-        });
-        sort_neighbors(&mut out);
-        Ok(out)
+        within_radius_by(r, |c| self.collect(q, c))
     }
 
     fn len(&self) -> usize {

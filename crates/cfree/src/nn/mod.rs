@@ -243,6 +243,113 @@ pub(crate) fn sort_neighbors(v: &mut [Neighbor]) {
     v.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance).then(a.id.cmp(&b.id)));
 }
 
+/// What a search does with its candidates — keep the nearest, the k nearest, or all within
+/// r — and the radius beyond which it may prune. Interior mutability lets the search read
+/// the threshold while it offers candidates.
+pub(crate) trait Collect {
+    /// Offers the point `id` at distance `d`.
+    fn offer(&self, id: usize, d: f64);
+
+    /// The current pruning radius (∞ until k candidates are known).
+    fn threshold(&self) -> f64;
+
+    /// Offers a candidate by its squared Euclidean distance; the square root is taken only
+    /// when the candidate can matter.
+    #[inline]
+    fn offer_squared(&self, id: usize, s: f64) {
+        let t = self.threshold();
+        if s <= slack(t * t) {
+            self.offer(id, s.sqrt());
+        }
+    }
+}
+
+/// Keeps the nearest candidate, ties by id.
+pub(crate) struct BestOne(std::cell::Cell<(f64, usize)>);
+
+impl Collect for BestOne {
+    #[inline]
+    fn offer(&self, id: usize, d: f64) {
+        let (bd, bi) = self.0.get();
+        if better(d, id, bd, bi) {
+            self.0.set((d, id));
+        }
+    }
+
+    #[inline]
+    fn threshold(&self) -> f64 {
+        self.0.get().0
+    }
+}
+
+/// Keeps the k nearest candidates.
+pub(crate) struct BestK(std::cell::RefCell<KBest>);
+
+impl Collect for BestK {
+    #[inline]
+    fn offer(&self, id: usize, d: f64) {
+        let mut b = self.0.borrow_mut();
+        if d <= b.threshold() {
+            b.offer(id, d);
+        }
+    }
+
+    #[inline]
+    fn threshold(&self) -> f64 {
+        self.0.borrow().threshold()
+    }
+}
+
+/// Keeps every candidate within a radius.
+pub(crate) struct WithinRadius {
+    r: f64,
+    out: std::cell::RefCell<Vec<Neighbor>>,
+}
+
+impl Collect for WithinRadius {
+    #[inline]
+    fn offer(&self, id: usize, d: f64) {
+        if d <= self.r {
+            self.out.borrow_mut().push(Neighbor { id, distance: d });
+        }
+    }
+
+    #[inline]
+    fn threshold(&self) -> f64 {
+        self.r
+    }
+}
+
+/// The three queries of [`NearestNeighbors`] from one `collect(q, collector)` that checks
+/// `q`, runs the structure's search and counts its distance evaluations.
+pub(crate) fn nearest_by(collect: impl FnOnce(&BestOne) -> Result<()>) -> Result<Option<Neighbor>> {
+    let c = BestOne(std::cell::Cell::new((f64::INFINITY, usize::MAX)));
+    collect(&c)?;
+    let (d, id) = c.0.get();
+    Ok((id != usize::MAX).then_some(Neighbor { id, distance: d }))
+}
+
+/// See [`nearest_by`].
+pub(crate) fn k_nearest_by(k: usize, collect: impl FnOnce(&BestK) -> Result<()>) -> Result<Vec<Neighbor>> {
+    check_k(k)?;
+    let c = BestK(std::cell::RefCell::new(KBest::new(k)));
+    collect(&c)?;
+    Ok(c.0.into_inner().into_vec())
+}
+
+/// See [`nearest_by`].
+pub(crate) fn within_radius_by(
+    r: f64,
+    collect: impl FnOnce(&WithinRadius) -> Result<()>,
+) -> Result<Vec<Neighbor>> {
+    check_radius(r)?;
+    let c = WithinRadius { r, out: std::cell::RefCell::new(vec![]) };
+    collect(&c)?;
+    let mut out = c.out.into_inner();
+    sort_neighbors(&mut out);
+    Ok(out)
+}
+
 /// Any of the three structures, chosen by name (one of [`NN_NAMES`]).
 pub enum AnyNearestNeighbors<M: Metric + Clone> {
     /// `linear`
