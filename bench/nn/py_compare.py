@@ -1,6 +1,7 @@
 """scipy cKDTree and pykdtree on the R^n datasets nn-compare dumps: batch build, 10k nearest,
 10k k-nearest(10), and one query per Python call. Prints markdown rows (µs per query).
-Run through bench/nn/run.sh (needs `pip install numpy scipy pykdtree`)."""
+Run through bench/nn/run.sh (needs `pip install numpy scipy pykdtree pynanoflann`, and cfree
+installed in the same interpreter for its rows)."""
 import sys
 import time
 
@@ -50,10 +51,21 @@ def main():
         except ImportError:
             pass
         try:
+            import pynanoflann
+
+            t = pynanoflann.KDTree(n_neighbors=1, metric="L2", leaf_size=20)
+            tb, _ = timed(lambda: t.fit(pts))
+            t1, _ = timed(lambda: t.kneighbors(qs, n_neighbors=1))
+            t10, _ = timed(lambda: t.kneighbors(qs, n_neighbors=10))
+            to, _ = timed(lambda: [t.kneighbors(q[None, :], n_neighbors=1) for q in one])
+            rows.append(("pynanoflann (batch)", tb * 1e3, t1 / nq * 1e6, t10 / nq * 1e6, float("nan"), to / len(one) * 1e6))
+        except ImportError:
+            pass
+        try:
             import cfree
 
-            space = cfree.RealVector([0.0] * pts.shape[1], [1.0] * pts.shape[1])
-            tree = cfree.KDTree(space)
+            rv = cfree.RealVector([0.0] * pts.shape[1], [1.0] * pts.shape[1])
+            tree = cfree.KDTree(rv)
             tb, _ = timed(lambda: tree.add(pts))
             t1, _ = timed(lambda: tree.nearest(qs))
             t10, _ = timed(lambda: tree.knn(qs, 10))

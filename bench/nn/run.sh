@@ -14,7 +14,9 @@ trap 'rm -rf "$DATA"' EXIT
 if ! [ -f /usr/include/ompl-1.5/ompl/datastructures/NearestNeighborsGNAT.h ]; then
   apt-get install -y libompl-dev >/dev/null
 fi
-python3 -c "import scipy, pykdtree" 2>/dev/null || pip install -q numpy scipy pykdtree
+# Python side: the test venv (it has cfree installed) when present, else the system python.
+PYTHON=${PYTHON:-$( [ -x target/py-venv/bin/python ] && echo target/py-venv/bin/python || echo python3 )}
+"$PYTHON" -c "import scipy, pykdtree, pynanoflann" 2>/dev/null || "$PYTHON" -m pip install -q numpy scipy pykdtree pynanoflann
 cargo build --release -q -p cfree-bench-nn
 g++ -O3 -march=native -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 bench/nn/ompl_gnat.cpp -o "$DATA/ompl_gnat" -lompl
 echo "# nearest-neighbour comparison — $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
@@ -26,7 +28,7 @@ for s in ${SPACES//,/ }; do
   for n in ${NS//,/ }; do
     ./target/release/nn-compare --n "$n" --spaces "$s" --rrt-max "$RRT_MAX" --dump "$DATA" | grep -v '^| space\|^|---' >> "$DATA/cfree.md"
     "$DATA/ompl_gnat" "$DATA" "$s-$n" >> "$DATA/ompl.md"
-    python3 bench/nn/py_compare.py "$DATA" "$s-$n" >> "$DATA/py.md"
+    "$PYTHON" bench/nn/py_compare.py "$DATA" "$s-$n" >> "$DATA/py.md"
   done
 done
 echo "| space | N | structure | RRT-like µs/iter | nearest after incremental µs | build ms | nearest µs | knn(10) µs | radius µs |"
