@@ -16,6 +16,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops read best in numeric kernels
 
+pub mod collide;
 pub mod error;
 pub mod nn;
 pub mod sample;

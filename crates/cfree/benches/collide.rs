@@ -1,0 +1,91 @@
+//! Detection and distance throughput, cfree against parry3d (f64) in the same process on the
+//! same 1024 random pose pairs. Run: `cargo bench -p cfree --bench collide`.
+
+use cfree::collide::{distance, intersects, Pose, Shape};
+use cfree::sample::{Engine, Pcg64};
+use cfree::space::{So3, Space};
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use glam::{DQuat, DVec3};
+use parry3d_f64::math::{Pose as PPose, Rotation, Vector};
+use parry3d_f64::shape::{Ball, Capsule, Cuboid, Shape as PShape};
+use rand_core::SeedableRng;
+
+const N: usize = 1024;
+
+fn poses(seed: u64) -> Vec<Pose> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    (0..N)
+        .map(|_| {
+            let mut q = [0.0; 4];
+            So3.map_unit(&[rng.next_unit(), rng.next_unit(), rng.next_unit()], &mut q);
+            let t = DVec3::new(rng.next_unit(), rng.next_unit(), rng.next_unit()) * 2.0 - 1.0;
+            Pose { rotation: DQuat::from_xyzw(q[0], q[1], q[2], q[3]), translation: t }
+        })
+        .collect()
+}
+
+fn parry_pose(p: &Pose) -> PPose {
+    let r = p.rotation;
+    PPose::from_parts(Vector::from_array(p.translation.to_array()), Rotation::from_xyzw(r.x, r.y, r.z, r.w))
+}
+
+fn to_parry(s: &Shape) -> Box<dyn PShape> {
+    match *s {
+        Shape::Sphere { radius } => Box::new(Ball::new(radius)),
+        Shape::Capsule { half_height, radius } => Box::new(Capsule::new_z(half_height, radius)),
+        Shape::Cuboid { half_extents } => Box::new(Cuboid::new(Vector::from_array(half_extents))),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let (pa, pb) = (poses(1), poses(2));
+    let (qa, qb): (Vec<PPose>, Vec<PPose>) =
+        (pa.iter().map(parry_pose).collect(), pb.iter().map(parry_pose).collect());
+    let pairs = [
+        ("sphere-sphere", Shape::sphere(0.4).unwrap(), Shape::sphere(0.3).unwrap()),
+        ("capsule-capsule", Shape::capsule(0.4, 0.2).unwrap(), Shape::capsule(0.3, 0.2).unwrap()),
+        ("sphere-box", Shape::sphere(0.4).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
+        ("capsule-box", Shape::capsule(0.4, 0.2).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
+        ("box-box", Shape::cuboid([0.4, 0.3, 0.2]).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
+    ];
+    let mut g = c.benchmark_group("collide");
+    g.throughput(Throughput::Elements(N as u64));
+    for (name, a, b) in pairs {
+        let (ga, gb) = (to_parry(&a), to_parry(&b));
+        g.bench_function(format!("intersects/{name}/cfree"), |bch| {
+            bch.iter(|| (0..N).filter(|&i| intersects(&a, &pa[i], &b, &pb[i]).unwrap()).count())
+        });
+        g.bench_function(format!("intersects/{name}/parry3d"), |bch| {
+            bch.iter(|| {
+                (0..N)
+                    .filter(|&i| {
+                        parry3d_f64::query::intersection_test(&qa[i], ga.as_ref(), &qb[i], gb.as_ref())
+                            .unwrap()
+                            .intersecting
+                    })
+                    .count()
+            })
+        });
+        if name != "box-box" {
+            g.bench_function(format!("distance/{name}/cfree"), |bch| {
+                bch.iter(|| (0..N).map(|i| distance(&a, &pa[i], &b, &pb[i]).unwrap()).sum::<f64>())
+            });
+            g.bench_function(format!("distance/{name}/parry3d"), |bch| {
+                bch.iter(|| {
+                    (0..N)
+                        .map(|i| {
+                            parry3d_f64::query::distance(&qa[i], ga.as_ref(), &qb[i], gb.as_ref())
+                                .unwrap()
+                                .distance
+                        })
+                        .sum::<f64>()
+                })
+            });
+        }
+        black_box(&a);
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,48 @@
+//! Distance between two placed shapes: the gap when separated, 0 when they touch or
+//! overlap. One file per shape pair, one dispatcher.
+
+mod capsule_capsule;
+mod capsule_cuboid;
+mod sphere_capsule;
+mod sphere_cuboid;
+mod sphere_sphere;
+
+use super::intersect::check_pose;
+use super::{Pose, Shape};
+use crate::{Error, Result};
+
+/// The distance between `a` at `pa` and `b` at `pb` (≥ 0). Box–box distance is not
+/// available yet (it needs GJK): that pair is an error that says so.
+pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
+    check_pose("pose of the first shape", pa)?;
+    check_pose("pose of the second shape", pb)?;
+    use Shape::*;
+    let d = match (*a, *b) {
+        (Sphere { radius: r1 }, Sphere { radius: r2 }) => sphere_sphere::distance(r1, pa, r2, pb),
+        (Sphere { radius }, Capsule { half_height, radius: rc }) => {
+            sphere_capsule::distance(radius, pa, half_height, rc, pb)
+        }
+        (Capsule { half_height, radius: rc }, Sphere { radius }) => {
+            sphere_capsule::distance(radius, pb, half_height, rc, pa)
+        }
+        (Capsule { half_height: h1, radius: r1 }, Capsule { half_height: h2, radius: r2 }) => {
+            capsule_capsule::distance(h1, r1, pa, h2, r2, pb)
+        }
+        (Sphere { radius }, Cuboid { half_extents }) => sphere_cuboid::distance(radius, pa, half_extents, pb),
+        (Cuboid { half_extents }, Sphere { radius }) => sphere_cuboid::distance(radius, pb, half_extents, pa),
+        (Capsule { half_height, radius }, Cuboid { half_extents }) => {
+            capsule_cuboid::distance(half_height, radius, pa, half_extents, pb)
+        }
+        (Cuboid { half_extents }, Capsule { half_height, radius }) => {
+            capsule_cuboid::distance(half_height, radius, pb, half_extents, pa)
+        }
+        (Cuboid { .. }, Cuboid { .. }) => {
+            return Err(Error::invalid(
+                "shape pair",
+                "cuboid–cuboid",
+                "box–box distance needs GJK, which cfree does not have yet (intersects() works)",
+            ))
+        }
+    };
+    Ok(d.max(0.0))
+}

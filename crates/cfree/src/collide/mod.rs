@@ -1,0 +1,38 @@
+//! Collision detection and distance for 3D primitives: the question a planner asks
+//! ("is this configuration free?") and the distance behind it.
+//!
+//! **This is the first part of `cfree::collide`**: spheres, capsules and boxes (cuboids),
+//! placed by rigid poses, with exact intersection tests for every pair and distances for
+//! every pair but box–box. Meshes, convex hulls, GJK/EPA, contacts, bounding volumes, BVHs and
+//! the world/broad phase come next (see the collision issue).
+//!
+//! Conventions (other libraries differ; these follow FCL/coal):
+//! - units are whatever the caller uses, consistently; angles in radians;
+//! - a [`Shape::Capsule`] is the set of points within `radius` of the segment from
+//!   (0, 0, −half_height) to (0, 0, +half_height): its axis is **z** (parry's `Capsule::new_y`
+//!   is along y);
+//! - a [`Shape::Cuboid`] is centred on its frame with `half_extents` along x, y, z;
+//! - shapes are solid: one inside another intersects;
+//! - [`distance`] is ≥ 0: the gap between separated shapes, 0 when they touch or overlap
+//!   (penetration depth is a determination query, not a distance);
+//! - touching counts as intersecting.
+//!
+//! Layout as parry's: one file per shape pair under [`intersect`] / [`distance`], and a
+//! dispatcher that picks the pair. Cost: every pair is O(1) (box–box: the 15 separating axes
+//! of Gottschalk's OBB test; capsule–box: a golden-section search over the segment, 80
+//! point–box distances).
+
+mod geometry;
+mod pose;
+mod shape;
+
+pub mod distance;
+pub mod intersect;
+
+pub use distance::distance;
+pub use intersect::intersects;
+pub use pose::Pose;
+pub use shape::Shape;
+
+#[cfg(test)]
+mod tests;

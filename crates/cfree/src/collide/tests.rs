@@ -1,0 +1,282 @@
+//! Oracle tests against parry3d (f64) on thousands of random poses for every shape pair:
+//! the same yes/no away from touching (a band of 1e-7 around contact, where either answer is
+//! right within rounding), the same distance within 1e-9 (relative, at least absolute) on
+//! separated pairs; plus the conventions, degenerate shapes and bad input.
+
+use super::*;
+use crate::sample::{Engine, Pcg64};
+use glam::{DQuat, DVec3};
+use parry3d_f64::math::{Pose as PPose, Rotation, Vector};
+use parry3d_f64::shape::{Ball, Capsule, Cuboid, Shape as PShape};
+use rand_core::SeedableRng;
+
+/// Width of the band around contact in which the two libraries may disagree.
+const BAND: f64 = 1e-7;
+
+fn random_pose(rng: &mut Pcg64, spread: f64) -> Pose {
+    let mut q = [0.0; 4];
+    crate::space::So3.map_unit(&[rng.next_unit(), rng.next_unit(), rng.next_unit()], &mut q);
+    let t = DVec3::new(rng.next_unit() - 0.5, rng.next_unit() - 0.5, rng.next_unit() - 0.5) * 2.0 * spread;
+    Pose { rotation: DQuat::from_xyzw(q[0], q[1], q[2], q[3]), translation: t }
+}
+
+fn random_shape(rng: &mut Pcg64, kind: usize) -> Shape {
+    let mut u = || 0.05 + rng.next_unit();
+    match kind {
+        0 => Shape::sphere(u() * 0.8).unwrap(),
+        1 => Shape::capsule(if u() < 0.15 { 0.0 } else { u() }, u() * 0.6).unwrap(),
+        _ => Shape::cuboid([u() * 0.8, u() * 0.8, u() * 0.8]).unwrap(),
+    }
+}
+
+fn to_parry(s: &Shape) -> Box<dyn PShape> {
+    match *s {
+        Shape::Sphere { radius } => Box::new(Ball::new(radius)),
+        Shape::Capsule { half_height, radius } => Box::new(Capsule::new_z(half_height, radius)),
+        Shape::Cuboid { half_extents } => Box::new(Cuboid::new(Vector::from_array(half_extents))),
+    }
+}
+
+fn to_parry_pose(p: &Pose) -> PPose {
+    let r = p.rotation;
+    PPose::from_parts(Vector::from_array(p.translation.to_array()), Rotation::from_xyzw(r.x, r.y, r.z, r.w))
+}
+
+use crate::space::Space;
+
+#[test]
+fn every_pair_agrees_with_parry() {
+    let mut rng = Pcg64::seed_from_u64(2026);
+    let mut checked = [[0usize; 3]; 3];
+    let mut separated = [[0usize; 3]; 3];
+    for ka in 0..3 {
+        for kb in 0..3 {
+            for _ in 0..3000 {
+                let (a, b) = (random_shape(&mut rng, ka), random_shape(&mut rng, kb));
+                let (pa, pb) = (random_pose(&mut rng, 1.2), random_pose(&mut rng, 1.2));
+                let (ga, gb) = (to_parry(&a), to_parry(&b));
+                let (qa, qb) = (to_parry_pose(&pa), to_parry_pose(&pb));
+                let c = parry3d_f64::query::contact(&qa, ga.as_ref(), &qb, gb.as_ref(), 1.0).unwrap();
+                let pd = parry3d_f64::query::distance(&qa, ga.as_ref(), &qb, gb.as_ref()).unwrap().distance;
+                // Signed gap: parry's contact distance (negative when penetrating), or its
+                // distance when farther apart than the prediction.
+                let gap = c.map_or(pd, |c| c.dist);
+                let ours = intersects(&a, &pa, &b, &pb).unwrap();
+                if gap.abs() > BAND {
+                    assert_eq!(
+                        ours,
+                        gap < 0.0,
+                        "{} at {pa:?} vs {} at {pb:?}: parry gap {gap}",
+                        a.name(),
+                        b.name()
+                    );
+                    checked[ka][kb] += 1;
+                }
+                if ka == 2 && kb == 2 {
+                    assert!(distance(&a, &pa, &b, &pb).is_err());
+                    continue;
+                }
+                let d = distance(&a, &pa, &b, &pb).unwrap();
+                if pd > BAND {
+                    // Every cfree distance is realised by a pair of points on the two shapes, so
+                    // it bounds the true distance from above: where it is below parry's, parry's
+                    // iterative (GJK) answer is the less accurate one — seen up to ~2e-6 for
+                    // pairs with a capsule, which are therefore also held to independent
+                    // oracles; the exact pairs must agree with parry to 1e-9.
+                    let tol = 1e-9 * pd.max(1.0);
+                    // parry's capsule–capsule distance is iterative (up to ~2e-6 off here), so
+                    // that pair is held to the independent segment oracle instead.
+                    let slack = if ka == 1 && kb == 1 {
+                        let (
+                            Shape::Capsule { half_height: h1, radius: r1 },
+                            Shape::Capsule { half_height: h2, radius: r2 },
+                        ) = (a, b)
+                        else {
+                            unreachable!()
+                        };
+                        let end = |p: &Pose, h: f64, z: f64| p.transform_point(DVec3::new(0.0, 0.0, z * h));
+                        let exact = segment_distance_brute(
+                            end(&pa, h1, -1.0),
+                            end(&pa, h1, 1.0),
+                            end(&pb, h2, -1.0),
+                            end(&pb, h2, 1.0),
+                        ) - r1
+                            - r2;
+                        assert!(
+                            (d - exact).abs() <= 1e-12 * exact.max(1.0),
+                            "capsule pair: {d} vs oracle {exact}"
+                        );
+                        1e-5
+                    } else if (ka, kb) == (1, 2) || (ka, kb) == (2, 1) {
+                        // Capsule–box: dense sampling along the axis bounds the true distance
+                        // within |ab| / 4000 (the distance is |ab|-Lipschitz along the segment).
+                        let (cap, pc, bx, pbx) = if ka == 1 { (a, pa, b, pb) } else { (b, pb, a, pa) };
+                        let (Shape::Capsule { half_height: h, radius: r }, Shape::Cuboid { half_extents }) =
+                            (cap, bx)
+                        else {
+                            unreachable!()
+                        };
+                        let rel = pbx.inv_mul(&pc);
+                        let (p0, p1) = (
+                            rel.transform_point(DVec3::new(0.0, 0.0, -h)),
+                            rel.transform_point(DVec3::new(0.0, 0.0, h)),
+                        );
+                        let e = DVec3::from_array(half_extents);
+                        let dense = (0..=2000)
+                            .map(|i| super::geometry::point_box(p0 + (p1 - p0) * (i as f64 / 2000.0), e))
+                            .fold(f64::INFINITY, f64::min)
+                            - r;
+                        assert!(
+                            d <= dense + 1e-12 && d >= dense - (p1 - p0).length() / 4000.0 - 1e-12,
+                            "capsule–box {d} vs sampled {dense}"
+                        );
+                        1e-5
+                    } else {
+                        1e-9
+                    };
+                    assert!(
+                        (d - pd).abs() <= tol || (d < pd && pd - d <= slack),
+                        "{} vs {}: distance {d} vs parry {pd}",
+                        a.name(),
+                        b.name()
+                    );
+                    separated[ka][kb] += 1;
+                } else {
+                    assert!(d <= BAND, "{} vs {}: {d} but parry says touching", a.name(), b.name());
+                }
+            }
+        }
+    }
+    for ka in 0..3 {
+        for kb in 0..3 {
+            assert!(checked[ka][kb] > 2500, "pair ({ka}, {kb}) had only {} decisive cases", checked[ka][kb]);
+            if !(ka == 2 && kb == 2) {
+                assert!(
+                    separated[ka][kb] > 300,
+                    "pair ({ka}, {kb}) had only {} separated cases",
+                    separated[ka][kb]
+                );
+            }
+        }
+    }
+}
+
+/// min over s, t of |p(s) − q(t)| by nested golden-section search (the distance is jointly
+/// convex in (s, t)): an oracle independent of the closed-form kernel.
+fn segment_distance_brute(p0: DVec3, p1: DVec3, q0: DVec3, q1: DVec3) -> f64 {
+    fn golden(f: impl Fn(f64) -> f64) -> f64 {
+        let g = 0.618_033_988_749_894_9;
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..90 {
+            let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if f(x1) <= f(x2) {
+                hi = x2;
+            } else {
+                lo = x1;
+            }
+        }
+        f(0.0).min(f(1.0)).min(f((lo + hi) / 2.0))
+    }
+    golden(|s| {
+        let p = p0 + (p1 - p0) * s;
+        golden(|t| (p - (q0 + (q1 - q0) * t)).length())
+    })
+}
+
+#[test]
+fn segment_kernel_matches_an_independent_oracle() {
+    let mut rng = Pcg64::seed_from_u64(77);
+    let mut v = || DVec3::new(rng.next_unit() - 0.5, rng.next_unit() - 0.5, rng.next_unit() - 0.5) * 2.0;
+    for i in 0..2000 {
+        let (p0, p1, q0) = (v(), v(), v());
+        // Every fourth pair parallel, every tenth degenerate.
+        let q1 = if i % 4 == 0 {
+            q0 + (p1 - p0) * 0.7
+        } else if i % 10 == 1 {
+            q0
+        } else {
+            v()
+        };
+        let (c1, c2) = super::geometry::segment_segment(p0, p1, q0, q1);
+        let d = (c1 - c2).length();
+        let brute = segment_distance_brute(p0, p1, q0, q1);
+        assert!((d - brute).abs() <= 1e-12, "case {i}: {d} vs {brute}");
+    }
+}
+
+#[test]
+fn box_box_agrees_with_parry_near_contact_and_edge_on() {
+    // Boxes slid to just apart / just overlapping along each face and edge direction.
+    let mut rng = Pcg64::seed_from_u64(5);
+    let a = Shape::cuboid([0.5, 0.3, 0.2]).unwrap();
+    let b = Shape::cuboid([0.4, 0.4, 0.1]).unwrap();
+    let (ga, gb) = (to_parry(&a), to_parry(&b));
+    let mut decided = 0;
+    for _ in 0..5000 {
+        let pa = random_pose(&mut rng, 0.0);
+        let mut pb = random_pose(&mut rng, 0.0);
+        let dir = DVec3::new(rng.next_unit() - 0.5, rng.next_unit() - 0.5, rng.next_unit() - 0.5).normalize();
+        pb.translation = dir * (0.2 + 1.2 * rng.next_unit());
+        let (qa, qb) = (to_parry_pose(&pa), to_parry_pose(&pb));
+        let c = parry3d_f64::query::contact(&qa, ga.as_ref(), &qb, gb.as_ref(), 1.0).unwrap();
+        let pd = parry3d_f64::query::distance(&qa, ga.as_ref(), &qb, gb.as_ref()).unwrap().distance;
+        let gap = c.map_or(pd, |c| c.dist);
+        if gap.abs() > BAND {
+            assert_eq!(intersects(&a, &pa, &b, &pb).unwrap(), gap < 0.0, "gap {gap}");
+            decided += 1;
+        }
+    }
+    assert!(decided > 4900);
+}
+
+#[test]
+fn conventions_and_degenerate_shapes() {
+    let id = Pose::IDENTITY;
+    // The capsule's axis is z.
+    let cap = Shape::capsule(1.0, 0.1).unwrap();
+    let dot = Shape::sphere(0.0).unwrap();
+    assert!(intersects(&cap, &id, &dot, &Pose::from_translation([0.0, 0.0, 1.05])).unwrap());
+    assert!(!intersects(&cap, &id, &dot, &Pose::from_translation([0.0, 1.05, 0.0])).unwrap());
+    assert!(
+        (distance(&cap, &id, &dot, &Pose::from_translation([0.0, 0.0, 1.6])).unwrap() - 0.5).abs() < 1e-15
+    );
+    // Touching counts as intersecting; a shape inside another intersects.
+    let s = Shape::sphere(1.0).unwrap();
+    assert!(intersects(&s, &id, &s, &Pose::from_translation([2.0, 0.0, 0.0])).unwrap());
+    let big = Shape::cuboid([5.0; 3]).unwrap();
+    assert!(intersects(&big, &id, &Shape::sphere(0.1).unwrap(), &id).unwrap());
+    assert_eq!(distance(&big, &id, &Shape::sphere(0.1).unwrap(), &id).unwrap(), 0.0);
+    // A flat box and a zero-length capsule (a sphere) behave.
+    let flat = Shape::cuboid([1.0, 1.0, 0.0]).unwrap();
+    let ball = Shape::capsule(0.0, 0.5).unwrap();
+    assert!(intersects(&flat, &id, &ball, &Pose::from_translation([0.0, 0.0, 0.5])).unwrap());
+    assert!(!intersects(&flat, &id, &ball, &Pose::from_translation([0.0, 0.0, 0.51])).unwrap());
+    // Parallel capsules side by side.
+    let c2 = Pose::from_translation([0.3, 0.0, 0.5]);
+    assert!((distance(&cap, &id, &cap, &c2).unwrap() - 0.1).abs() < 1e-15);
+    // Poses from configurations.
+    let p = Pose::from_se3(&[1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0]).unwrap();
+    assert_eq!(p.translation, DVec3::new(1.0, 2.0, 3.0));
+    let q = Pose::from_se2(&[1.0, 0.0, std::f64::consts::FRAC_PI_2]).unwrap();
+    assert!((q.transform_point(DVec3::X) - DVec3::new(1.0, 1.0, 0.0)).length() < 1e-15);
+}
+
+#[test]
+fn bad_input_is_an_error_not_an_answer() {
+    assert!(Shape::sphere(-1.0).unwrap_err().to_string().contains("sphere radius"));
+    assert!(Shape::capsule(f64::NAN, 1.0).unwrap_err().to_string().contains("half_height"));
+    assert!(Shape::cuboid([1.0, f64::INFINITY, 1.0]).unwrap_err().to_string().contains("half_extents[1]"));
+    let s = Shape::sphere(1.0).unwrap();
+    let nan = Pose { rotation: DQuat::IDENTITY, translation: DVec3::new(f64::NAN, 0.0, 0.0) };
+    let e = intersects(&s, &Pose::IDENTITY, &s, &nan).unwrap_err().to_string();
+    assert!(e.contains("second shape") && e.contains("finite"), "{e}");
+    assert!(distance(&s, &nan, &s, &Pose::IDENTITY).is_err());
+    assert!(Pose::from_se3(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0])
+        .unwrap_err()
+        .to_string()
+        .contains("unit norm"));
+    assert!(Pose::from_se3(&[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0, 1.0]).is_err());
+    assert!(Pose::from_se2(&[0.0, 0.0]).is_err());
+    let b = Shape::cuboid([1.0; 3]).unwrap();
+    assert!(distance(&b, &Pose::IDENTITY, &b, &Pose::IDENTITY).unwrap_err().to_string().contains("GJK"));
+}
