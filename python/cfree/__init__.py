@@ -3,6 +3,8 @@
 Spaces: RealVector, SO2, SO3, SE2, SE3, Compound.
 Sampling: halton, hammersley, sobol, Rng, dispersion, largest_empty_ball, discrepancy.
 Nearest neighbours: Linear, KDTree, GNAT.
+Collision (first part): Sphere, Capsule (axis z), Box; intersects, distance — poses as 4×4
+matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion).
 
 Every configuration argument takes one configuration (shape (dim,)) or the rows of an
 (n, dim) array; bad input raises ValueError/TypeError naming the argument and the value.
@@ -10,6 +12,12 @@ Every configuration argument takes one configuration (shape (dim,)) or the rows 
 
 from ._cfree import (  # noqa: F401
     GNAT,
+    Box,
+    Capsule,
+    Shape,
+    Sphere,
+    distance,
+    intersects,
     SE2,
     SE3,
     SO2,
@@ -47,4 +55,10 @@ __all__ = [
     "Linear",
     "KDTree",
     "GNAT",
+    "Shape",
+    "Sphere",
+    "Capsule",
+    "Box",
+    "intersects",
+    "distance",
 ]

@@ -85,3 +85,20 @@ class KDTree(_NearestNeighbors):
 
 class GNAT(_NearestNeighbors):
     def __init__(self, space: Space | Metric, degree: int = 8, leaf_size: int = 50, dim: int | None = None) -> None: ...
+
+Pose = ArrayLike | tuple[Sequence[float], Sequence[float]]
+
+class Shape:
+    """A solid 3D primitive."""
+
+class Sphere(Shape):
+    def __init__(self, radius: float) -> None: ...
+
+class Capsule(Shape):
+    def __init__(self, half_height: float, radius: float) -> None: ...
+
+class Box(Shape):
+    def __init__(self, half_extents: tuple[float, float, float]) -> None: ...
+
+def intersects(a: Shape, pose_a: Pose, b: Shape, pose_b: Pose) -> bool: ...
+def distance(a: Shape, pose_a: Pose, b: Shape, pose_b: Pose) -> float: ...

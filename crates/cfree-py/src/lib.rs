@@ -860,8 +860,144 @@ nn_class!(
     }
 );
 
+// ───────────────────────────── collision ─────────────────────────────
+
+/// A solid 3D primitive: made by `Sphere`, `Capsule` (axis z) or `Box`.
+#[pyclass(subclass, name = "Shape", module = "cfree")]
+#[derive(Clone)]
+struct PyShape {
+    inner: cfree::collide::Shape,
+}
+
+#[pymethods]
+impl PyShape {
+    fn __repr__(&self) -> String {
+        format!("cfree.{:?}", self.inner)
+    }
+}
+
+/// A ball of the given radius.
+#[pyclass(extends = PyShape, name = "Sphere", module = "cfree")]
+struct PySphere;
+
+#[pymethods]
+impl PySphere {
+    #[new]
+    fn new(radius: f64) -> PyResult<(Self, PyShape)> {
+        Ok((PySphere, PyShape { inner: cfree::collide::Shape::sphere(radius).map_err(value_err)? }))
+    }
+}
+
+/// Points within `radius` of the segment (0, 0, ±half_height): a capsule along z.
+#[pyclass(extends = PyShape, name = "Capsule", module = "cfree")]
+struct PyCapsule;
+
+#[pymethods]
+impl PyCapsule {
+    #[new]
+    fn new(half_height: f64, radius: f64) -> PyResult<(Self, PyShape)> {
+        Ok((
+            PyCapsule,
+            PyShape { inner: cfree::collide::Shape::capsule(half_height, radius).map_err(value_err)? },
+        ))
+    }
+}
+
+/// A box centred on its frame with the given half extents (x, y, z).
+#[pyclass(extends = PyShape, name = "Box", module = "cfree")]
+struct PyBox;
+
+#[pymethods]
+impl PyBox {
+    #[new]
+    fn new(half_extents: (f64, f64, f64)) -> PyResult<(Self, PyShape)> {
+        let e = [half_extents.0, half_extents.1, half_extents.2];
+        Ok((PyBox, PyShape { inner: cfree::collide::Shape::cuboid(e).map_err(value_err)? }))
+    }
+}
+
+/// A pose from a 4×4 homogeneous matrix, a 7-vector [x, y, z, qx, qy, qz, qw], or a
+/// (position, quaternion) pair.
+fn pose_of(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<cfree::collide::Pose> {
+    if let Ok((p, q)) = obj.extract::<(Vec<f64>, Vec<f64>)>() {
+        if p.len() != 3 || q.len() != 4 {
+            return Err(PyValueError::new_err(format!(
+                "{name}: (position, quaternion) needs 3 and 4 numbers, got {} and {}",
+                p.len(),
+                q.len()
+            )));
+        }
+        let v = [p[0], p[1], p[2], q[0], q[1], q[2], q[3]];
+        return cfree::collide::Pose::from_se3(&v).map_err(|e| PyValueError::new_err(format!("{name}: {e}")));
+    }
+    let a = as_array(obj, name)?;
+    let (data, shape) = flat(&a);
+    match *shape {
+        [7] => {
+            cfree::collide::Pose::from_se3(&data).map_err(|e| PyValueError::new_err(format!("{name}: {e}")))
+        }
+        [4, 4] => {
+            if let Some(v) = data.iter().find(|v| !v.is_finite()) {
+                return Err(PyValueError::new_err(format!("{name}: matrix entry {v} is not finite")));
+            }
+            let m = |i: usize, j: usize| data[i * 4 + j];
+            let r = glam::DMat3::from_cols(
+                glam::DVec3::new(m(0, 0), m(1, 0), m(2, 0)),
+                glam::DVec3::new(m(0, 1), m(1, 1), m(2, 1)),
+                glam::DVec3::new(m(0, 2), m(1, 2), m(2, 2)),
+            );
+            let err = (r.transpose() * r - glam::DMat3::IDENTITY)
+                .to_cols_array()
+                .iter()
+                .fold(0.0f64, |a, v| a.max(v.abs()));
+            if err > 1e-6 || r.determinant() < 0.0 {
+                return Err(PyValueError::new_err(format!(
+                    "{name}: the upper-left 3×3 block is not a rotation (orthonormality error {err:.2e})"
+                )));
+            }
+            Ok(cfree::collide::Pose {
+                rotation: glam::DQuat::from_mat3(&r).normalize(),
+                translation: glam::DVec3::new(m(0, 3), m(1, 3), m(2, 3)),
+            })
+        }
+        _ => Err(PyValueError::new_err(format!(
+            "{name}: shape {shape:?} is not a pose (expected (4, 4), (7,) or (position, quaternion))"
+        ))),
+    }
+}
+
+/// Whether shape `a` at `pose_a` and `b` at `pose_b` intersect (touching counts).
+#[pyfunction]
+fn intersects(
+    a: PyRef<'_, PyShape>,
+    pose_a: &Bound<'_, PyAny>,
+    b: PyRef<'_, PyShape>,
+    pose_b: &Bound<'_, PyAny>,
+) -> PyResult<bool> {
+    let (pa, pb) = (pose_of(pose_a, "pose_a")?, pose_of(pose_b, "pose_b")?);
+    cfree::collide::intersects(&a.inner, &pa, &b.inner, &pb).map_err(value_err)
+}
+
+/// The distance between `a` at `pose_a` and `b` at `pose_b` (0 when touching or overlapping).
+#[pyfunction]
+fn distance(
+    a: PyRef<'_, PyShape>,
+    pose_a: &Bound<'_, PyAny>,
+    b: PyRef<'_, PyShape>,
+    pose_b: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
+    let (pa, pb) = (pose_of(pose_a, "pose_a")?, pose_of(pose_b, "pose_b")?);
+    cfree::collide::distance(&a.inner, &pa, &b.inner, &pb).map_err(value_err)
+}
+
 #[pymodule]
 fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyShape>()?;
+    m.add_class::<PySphere>()?;
+    m.add_class::<PyCapsule>()?;
+    m.add_class::<PyBox>()?;
+    m.add_function(wrap_pyfunction!(intersects, m)?)?;
+    m.add_function(wrap_pyfunction!(distance, m)?)?;
     m.add_class::<PySpace>()?;
     m.add_class::<PyRealVector>()?;
     m.add_class::<PySo2>()?;

@@ -1,0 +1,78 @@
+"""Collision primitives from Python: closed forms, pose formats, bad input."""
+
+import numpy as np
+import pytest
+
+import cfree
+
+
+def pose_matrix(q, t):
+    x, y, z, w = q
+    r = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    m = np.eye(4)
+    m[:3, :3], m[:3, 3] = r, t
+    return m
+
+
+def test_sphere_pairs_match_the_closed_form():
+    rng = np.random.default_rng(0)
+    a, b = cfree.Sphere(0.3), cfree.Sphere(0.5)
+    for _ in range(500):
+        ta, tb = rng.uniform(-1, 1, 3), rng.uniform(-1, 1, 3)
+        gap = np.linalg.norm(ta - tb) - 0.8
+        pa, pb = (ta, [0, 0, 0, 1]), (tb, [0, 0, 0, 1])
+        assert cfree.distance(a, pa, b, pb) == pytest.approx(max(gap, 0.0), abs=1e-12)
+        if abs(gap) > 1e-9:
+            assert cfree.intersects(a, pa, b, pb) == (gap < 0)
+
+
+def test_pose_formats_agree():
+    rng = np.random.default_rng(1)
+    box, cap = cfree.Box((0.4, 0.2, 0.3)), cfree.Capsule(0.5, 0.1)
+    ident = (np.zeros(3), [0, 0, 0, 1])
+    hits = 0
+    for _ in range(200):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        t = rng.uniform(-1, 1, 3)
+        poses = (np.concatenate([t, q]), pose_matrix(q, t), (t, q))
+        hit = {cfree.intersects(box, ident, cap, p) for p in poses}
+        dist = [cfree.distance(box, ident, cap, p) for p in poses]
+        assert len(hit) == 1
+        assert max(dist) - min(dist) < 1e-9
+        hits += hit.pop()
+    assert 20 < hits < 180
+
+
+def test_capsule_axis_is_z():
+    cap, dot = cfree.Capsule(1.0, 0.1), cfree.Sphere(0.0)
+    ident = ([0, 0, 0], [0, 0, 0, 1])
+    assert cfree.intersects(cap, ident, dot, ([0, 0, 1.05], [0, 0, 0, 1]))
+    assert not cfree.intersects(cap, ident, dot, ([0, 1.05, 0], [0, 0, 0, 1]))
+
+
+def test_bad_input_names_the_argument():
+    s = cfree.Sphere(1.0)
+    ok = ([0, 0, 0], [0, 0, 0, 1])
+    with pytest.raises(ValueError, match="radius"):
+        cfree.Sphere(-1)
+    with pytest.raises(ValueError, match="half_extents"):
+        cfree.Box((1, float("nan"), 1))
+    with pytest.raises(ValueError, match="pose_b"):
+        cfree.intersects(s, ok, s, np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="unit norm"):
+        cfree.intersects(s, ok, s, ([0, 0, 0], [0, 0, 0, 2]))
+    with pytest.raises(ValueError, match="not a rotation"):
+        cfree.intersects(s, ok, s, np.diag([2.0, 1, 1, 1]))
+    with pytest.raises(ValueError, match="not finite"):
+        m = np.eye(4)
+        m[0, 3] = np.nan
+        cfree.distance(s, m, s, ok)
+    with pytest.raises(ValueError, match="GJK"):
+        cfree.distance(cfree.Box((1, 1, 1)), ok, cfree.Box((1, 1, 1)), ok)
