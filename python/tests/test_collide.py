@@ -74,5 +74,5 @@ def test_bad_input_names_the_argument():
         m = np.eye(4)
         m[0, 3] = np.nan
         cfree.distance(s, m, s, ok)
-    with pytest.raises(ValueError, match="GJK"):
-        cfree.distance(cfree.Box((1, 1, 1)), ok, cfree.Box((1, 1, 1)), ok)
+    b = cfree.Box((1, 1, 1))
+    assert cfree.distance(b, ok, b, ([3.5, 0, 0], [0, 0, 0, 1])) == pytest.approx(1.5, abs=1e-12)

@@ -66,7 +66,7 @@ fn bench(c: &mut Criterion) {
                     .count()
             })
         });
-        if name != "box-box" {
+        {
             g.bench_function(format!("distance/{name}/cfree"), |bch| {
                 bch.iter(|| (0..N).map(|i| distance(&a, &pa[i], &b, &pb[i]).unwrap()).sum::<f64>())
             });

@@ -2,9 +2,9 @@
 //! ("is this configuration free?") and the distance behind it.
 //!
 //! **This is the first part of `cfree::collide`**: spheres, capsules and boxes (cuboids),
-//! placed by rigid poses, with exact intersection tests for every pair and distances for
-//! every pair but box–box. Meshes, convex hulls, GJK/EPA, contacts, bounding volumes, BVHs and
-//! the world/broad phase come next (see the collision issue).
+//! placed by rigid poses, with exact intersection tests and distances for every pair (GJK
+//! on support functions for box–box distance). Meshes, convex hulls, EPA, contacts, bounding
+//! volumes, BVHs and the world/broad phase come next (see the collision issue).
 //!
 //! Conventions (other libraries differ; these follow FCL/coal):
 //! - units are whatever the caller uses, consistently; angles in radians;
@@ -19,10 +19,11 @@
 //!
 //! Layout as parry's: one file per shape pair under [`intersect`] / [`distance`], and a
 //! dispatcher that picks the pair. Cost: every pair is O(1) (box–box: the 15 separating axes
-//! of Gottschalk's OBB test; capsule–box: a golden-section search over the segment, 80
-//! point–box distances).
+//! of Gottschalk's OBB test, and GJK for the distance; capsule–box: a golden-section search
+//! over the segment, 80 point–box distances, after cheap accept/reject tests).
 
 mod geometry;
+mod gjk;
 mod pose;
 mod shape;
 

@@ -72,10 +72,6 @@ fn every_pair_agrees_with_parry() {
                     );
                     checked[ka][kb] += 1;
                 }
-                if ka == 2 && kb == 2 {
-                    assert!(distance(&a, &pa, &b, &pb).is_err());
-                    continue;
-                }
                 let d = distance(&a, &pa, &b, &pb).unwrap();
                 if pd > BAND {
                     // Every cfree distance is realised by a pair of points on the two shapes, so
@@ -251,6 +247,12 @@ fn conventions_and_degenerate_shapes() {
     let ball = Shape::capsule(0.0, 0.5).unwrap();
     assert!(intersects(&flat, &id, &ball, &Pose::from_translation([0.0, 0.0, 0.5])).unwrap());
     assert!(!intersects(&flat, &id, &ball, &Pose::from_translation([0.0, 0.0, 0.51])).unwrap());
+    // Box–box distance by GJK: a unit box turned 45° about z presents its edge (at √2).
+    let unit = Shape::cuboid([1.0; 3]).unwrap();
+    let turned =
+        Pose { rotation: DQuat::from_rotation_z(std::f64::consts::FRAC_PI_4), translation: DVec3::ZERO };
+    let d = distance(&unit, &turned, &unit, &Pose::from_translation([4.0, 0.0, 0.0])).unwrap();
+    assert!((d - (3.0 - 2f64.sqrt())).abs() < 1e-12, "{d}");
     // Parallel capsules side by side.
     let c2 = Pose::from_translation([0.3, 0.0, 0.5]);
     assert!((distance(&cap, &id, &cap, &c2).unwrap() - 0.1).abs() < 1e-15);
@@ -278,5 +280,9 @@ fn bad_input_is_an_error_not_an_answer() {
     assert!(Pose::from_se3(&[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0, 1.0]).is_err());
     assert!(Pose::from_se2(&[0.0, 0.0]).is_err());
     let b = Shape::cuboid([1.0; 3]).unwrap();
-    assert!(distance(&b, &Pose::IDENTITY, &b, &Pose::IDENTITY).unwrap_err().to_string().contains("GJK"));
+    assert_eq!(distance(&b, &Pose::IDENTITY, &b, &Pose::IDENTITY).unwrap(), 0.0);
+    assert!(
+        (distance(&b, &Pose::IDENTITY, &b, &Pose::from_translation([3.5, 0.0, 0.0])).unwrap() - 1.5).abs()
+            < 1e-12
+    );
 }

@@ -3,16 +3,16 @@
 
 mod capsule_capsule;
 mod capsule_cuboid;
+mod cuboid_cuboid;
 mod sphere_capsule;
 mod sphere_cuboid;
 mod sphere_sphere;
 
 use super::intersect::check_pose;
 use super::{Pose, Shape};
-use crate::{Error, Result};
+use crate::Result;
 
-/// The distance between `a` at `pa` and `b` at `pb` (≥ 0). Box–box distance is not
-/// available yet (it needs GJK): that pair is an error that says so.
+/// The distance between `a` at `pa` and `b` at `pb` (≥ 0).
 pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
@@ -36,13 +36,7 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
         (Cuboid { half_extents }, Capsule { half_height, radius }) => {
             capsule_cuboid::distance(half_height, radius, pb, half_extents, pa)
         }
-        (Cuboid { .. }, Cuboid { .. }) => {
-            return Err(Error::invalid(
-                "shape pair",
-                "cuboid–cuboid",
-                "box–box distance needs GJK, which cfree does not have yet (intersects() works)",
-            ))
-        }
+        (Cuboid { half_extents: e1 }, Cuboid { half_extents: e2 }) => cuboid_cuboid::distance(e1, pa, e2, pb),
     };
     Ok(d.max(0.0))
 }
