@@ -4,7 +4,8 @@ Spaces: RealVector, SO2, SO3, SE2, SE3, Compound.
 Sampling: halton, hammersley, sobol, Rng, dispersion, largest_empty_ball, discrepancy.
 Nearest neighbours: Linear, KDTree, GNAT.
 Collision (first part): Sphere, Capsule (axis z), Box; intersects, distance — poses as 4×4
-matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion).
+matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion); World(obstacles)
+with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 
 Every configuration argument takes one configuration (shape (dim,)) or the rows of an
 (n, dim) array; bad input raises ValueError/TypeError naming the argument and the value.
@@ -16,6 +17,7 @@ from ._cfree import (  # noqa: F401
     Capsule,
     Shape,
     Sphere,
+    World,
     distance,
     intersects,
     SE2,
@@ -61,4 +63,5 @@ __all__ = [
     "Box",
     "intersects",
     "distance",
+    "World",
 ]

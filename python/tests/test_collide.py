@@ -76,3 +76,35 @@ def test_bad_input_names_the_argument():
         cfree.distance(s, m, s, ok)
     b = cfree.Box((1, 1, 1))
     assert cfree.distance(b, ok, b, ([3.5, 0, 0], [0, 0, 0, 1])) == pytest.approx(1.5, abs=1e-12)
+
+
+def test_world_is_free_vectorised_matches_pairwise_intersects():
+    rng = np.random.default_rng(3)
+    obstacles = []
+    for i in range(20):
+        shape = [cfree.Sphere(0.3), cfree.Box((0.3, 0.2, 0.4)), cfree.Capsule(0.3, 0.1)][i % 3]
+        q = rng.normal(size=4)
+        obstacles.append((shape, (rng.uniform(-2, 2, 3), q / np.linalg.norm(q))))
+    world = cfree.World(obstacles)
+    assert len(world) == 20
+    robot = [(cfree.Box((0.2, 0.1, 0.1)), ([0, 0, 0], [0, 0, 0, 1])), (cfree.Sphere(0.1), ([0.3, 0, 0], [0, 0, 0, 1]))]
+    qs = rng.normal(size=(300, 4))
+    qs /= np.linalg.norm(qs, axis=1, keepdims=True)
+    poses = np.hstack([rng.uniform(-2, 2, (300, 3)), qs])
+    free = world.is_free(robot, poses)
+    assert free.shape == (300,) and free.dtype == bool
+    for p, f in zip(poses[:60], free[:60]):
+        assert world.is_free(robot, p) == f
+        # The robot's first part sits at the body frame, so it alone collides at least as often.
+        brute = not any(cfree.intersects(robot[0][0], p, s, op) for s, op in obstacles)
+        assert f <= brute
+    planar = world.is_free(robot, np.array([[0.0, 0.0, 0.1], [5.0, 5.0, 0.0]]))
+    assert planar.shape == (2,) and planar[1]
+    aabb_tests, narrow = world.counters
+    assert aabb_tests > narrow > 0
+    with pytest.raises(ValueError, match=r"poses\[0\]"):
+        world.is_free(robot, np.array([[0, 0, 0, 0, 0, 0, 2.0]]))
+    with pytest.raises(ValueError, match="poses"):
+        world.is_free(robot, np.zeros(5))
+    with pytest.raises(TypeError, match="obstacles"):
+        cfree.World([1, 2, 3])

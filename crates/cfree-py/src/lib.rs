@@ -990,8 +990,86 @@ fn distance(
     cfree::collide::distance(&a.inner, &pa, &b.inner, &pb).map_err(value_err)
 }
 
+fn parts_of(
+    parts: &Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<Vec<(cfree::collide::Shape, cfree::collide::Pose)>> {
+    let list: Vec<(PyRef<'_, PyShape>, Bound<'_, PyAny>)> = parts
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("{what}: expected a list of (shape, pose) pairs")))?;
+    list.iter()
+        .enumerate()
+        .map(|(i, (s, p))| Ok((s.inner, pose_of(p, &format!("{what}[{i}] pose"))?)))
+        .collect()
+}
+
+/// Static obstacles, a list of (shape, pose); `is_free(robot, poses)` asks whether a robot (a
+/// list of (shape, pose-in-body-frame) parts) is collision-free at one pose or at each row of
+/// an (n, 7) SE(3) or (n, 3) SE(2) array (returns a bool or a bool array; the GIL is released).
+#[pyclass(name = "World", module = "cfree")]
+struct PyWorld {
+    inner: cfree::collide::World,
+}
+
+#[pymethods]
+impl PyWorld {
+    #[new]
+    fn new(obstacles: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(PyWorld {
+            inner: cfree::collide::World::new(parts_of(obstacles, "obstacles")?).map_err(value_err)?,
+        })
+    }
+
+    fn is_free(
+        &self,
+        py: Python<'_>,
+        robot: &Bound<'_, PyAny>,
+        poses: &Bound<'_, PyAny>,
+    ) -> PyResult<PyObject> {
+        let robot = cfree::collide::Robot { parts: parts_of(robot, "robot")? };
+        let a = as_array(poses, "poses")?;
+        let (data, shape) = flat(&a);
+        let (rows, d, single) = match *shape {
+            [7] => (1, 7, true),
+            [3] => (1, 3, true),
+            [n, 7] => (n, 7, false),
+            [n, 3] => (n, 3, false),
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "poses: shape {shape:?} is not (7,), (3,), (n, 7) or (n, 3)"
+                )))
+            }
+        };
+        let mut ps = Vec::with_capacity(rows);
+        for (i, q) in data.chunks_exact(d).enumerate() {
+            let p =
+                if d == 7 { cfree::collide::Pose::from_se3(q) } else { cfree::collide::Pose::from_se2(q) };
+            ps.push(p.map_err(|e| PyValueError::new_err(format!("poses[{i}]: {e}")))?);
+        }
+        let world = &self.inner;
+        let free: cfree::Result<Vec<bool>> =
+            py.allow_threads(|| ps.iter().map(|p| world.is_free(&robot, p)).collect());
+        let free = free.map_err(value_err)?;
+        if single {
+            return Ok(free[0].into_pyobject(py)?.to_owned().into_any().unbind());
+        }
+        Ok(free.into_pyarray(py).into_any().unbind())
+    }
+
+    /// (AABB tests, narrow-phase tests) made so far.
+    #[getter]
+    fn counters(&self) -> (u64, u64) {
+        self.inner.counters()
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+}
+
 #[pymodule]
 fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyWorld>()?;
     m.add_class::<PyShape>()?;
     m.add_class::<PySphere>()?;
     m.add_class::<PyCapsule>()?;

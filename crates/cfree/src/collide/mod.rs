@@ -26,6 +26,7 @@ mod geometry;
 mod gjk;
 mod pose;
 mod shape;
+mod world;
 
 pub mod distance;
 pub mod intersect;
@@ -34,6 +35,7 @@ pub use distance::distance;
 pub use intersect::intersects;
 pub use pose::Pose;
 pub use shape::Shape;
+pub use world::{aabb, Aabb, Robot, World};
 
 #[cfg(test)]
 mod tests;

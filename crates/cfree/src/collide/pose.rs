@@ -54,6 +54,15 @@ impl Pose {
         self.rotation * p + self.translation
     }
 
+    /// The composition self · other (apply `other`, then `self`).
+    #[inline]
+    pub fn mul(&self, other: &Pose) -> Pose {
+        Pose {
+            rotation: self.rotation * other.rotation,
+            translation: self.rotation * other.translation + self.translation,
+        }
+    }
+
     /// The pose of `other` seen from this one: self⁻¹ · other.
     #[inline]
     pub fn inv_mul(&self, other: &Pose) -> Pose {

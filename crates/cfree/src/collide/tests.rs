@@ -286,3 +286,61 @@ fn bad_input_is_an_error_not_an_answer() {
             < 1e-12
     );
 }
+
+#[test]
+fn aabbs_contain_their_shapes() {
+    // Every support point of a shape lies in its AABB; the box's AABB is tight on its corners.
+    let mut rng = Pcg64::seed_from_u64(9);
+    for k in 0..3 {
+        for _ in 0..500 {
+            let s = random_shape(&mut rng, k);
+            let p = random_pose(&mut rng, 1.0);
+            let bb = aabb(&s, &p);
+            let g = to_parry(&s);
+            let q = to_parry_pose(&p);
+            let pb = g.compute_aabb(&q);
+            for (mine, theirs) in [(bb.lo, pb.mins), (bb.hi, pb.maxs)] {
+                for k in 0..3 {
+                    assert!((mine[k] - theirs[k]).abs() < 1e-9, "{} AABB {mine} vs parry {theirs}", s.name());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn world_is_free_matches_pairwise_tests_and_counts() {
+    let mut rng = Pcg64::seed_from_u64(10);
+    let obstacles: Vec<(Shape, Pose)> =
+        (0..30).map(|i| (random_shape(&mut rng, i % 3), random_pose(&mut rng, 3.0))).collect();
+    let world = World::new(obstacles.clone()).unwrap();
+    let robot = Robot {
+        parts: vec![
+            (Shape::cuboid([0.3, 0.1, 0.1]).unwrap(), Pose::IDENTITY),
+            (Shape::sphere(0.15).unwrap(), Pose::from_translation([0.4, 0.0, 0.0])),
+            (Shape::capsule(0.2, 0.05).unwrap(), Pose::from_translation([0.0, 0.0, 0.3])),
+        ],
+    };
+    let mut free = 0;
+    for _ in 0..2000 {
+        let pose = random_pose(&mut rng, 3.0);
+        let brute = robot.parts.iter().all(|(s, l)| {
+            let p = pose.mul(l);
+            obstacles.iter().all(|(os, op)| !intersects(s, &p, os, op).unwrap())
+        });
+        assert_eq!(world.is_free(&robot, &pose).unwrap(), brute);
+        free += brute as usize;
+    }
+    assert!(free > 200 && free < 1900, "{free} free poses");
+    let (nb, nn) = world.counters();
+    assert!(nb > 0 && nn < nb / 5, "the broad phase spares most narrow tests: {nn} of {nb}");
+    let nan = Pose { rotation: DQuat::IDENTITY, translation: DVec3::splat(f64::NAN) };
+    assert!(world.is_free(&robot, &nan).is_err());
+    assert!(World::new(vec![(Shape::sphere(1.0).unwrap(), nan)])
+        .unwrap_err()
+        .to_string()
+        .contains("obstacle 0"));
+    // SE(2) poses drive a planar robot.
+    let p2 = Pose::from_se2(&[0.0, 0.0, 0.3]).unwrap();
+    assert!(World::new(vec![]).unwrap().is_free(&robot, &p2).unwrap());
+}

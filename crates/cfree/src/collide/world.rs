@@ -1,0 +1,123 @@
+//! A world of static obstacles and a robot made of primitives on its body frame: the one
+//! call planners make, `is_free(pose)`, for rigid bodies in SE(2) and SE(3).
+//!
+//! Broad phase: every part's world-space AABB against every obstacle's (precomputed) AABB;
+//! narrow phase: the exact pair test of [`super::intersects`] for the overlapping pairs only,
+//! stopping at the first collision. Cost O(parts × obstacles) AABB tests per query — a BVH
+//! over the obstacles replaces the linear broad phase in a later step. Counters of AABB and
+//! narrow-phase tests explain a planner's time.
+
+use super::{intersects, Pose, Shape};
+use crate::{Error, Result};
+use glam::DVec3;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// An axis-aligned box `[lo, hi]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aabb {
+    /// Lower corner.
+    pub lo: DVec3,
+    /// Upper corner.
+    pub hi: DVec3,
+}
+
+impl Aabb {
+    /// Whether two boxes overlap (touching counts).
+    #[inline]
+    pub fn overlaps(&self, o: &Aabb) -> bool {
+        self.lo.cmple(o.hi).all() && o.lo.cmple(self.hi).all()
+    }
+}
+
+/// The world-space AABB of a shape at a pose.
+pub fn aabb(shape: &Shape, pose: &Pose) -> Aabb {
+    let c = pose.translation;
+    match *shape {
+        Shape::Sphere { radius } => Aabb { lo: c - radius, hi: c + radius },
+        Shape::Capsule { half_height, radius } => {
+            let a = pose.transform_point(DVec3::new(0.0, 0.0, -half_height));
+            let b = pose.transform_point(DVec3::new(0.0, 0.0, half_height));
+            Aabb { lo: a.min(b) - radius, hi: a.max(b) + radius }
+        }
+        Shape::Cuboid { half_extents } => {
+            let m = glam::DMat3::from_quat(pose.rotation);
+            let e = DVec3::from_array(half_extents);
+            let ext = DVec3::new(m.row(0).abs().dot(e), m.row(1).abs().dot(e), m.row(2).abs().dot(e));
+            Aabb { lo: c - ext, hi: c + ext }
+        }
+    }
+}
+
+/// Static obstacles, each a shape at a pose.
+#[derive(Debug, Default)]
+pub struct World {
+    obstacles: Vec<(Shape, Pose, Aabb)>,
+    aabb_tests: AtomicU64,
+    narrow_tests: AtomicU64,
+}
+
+/// A robot: shapes attached to its body frame.
+#[derive(Debug, Clone, Default)]
+pub struct Robot {
+    /// Each part and its pose in the body frame.
+    pub parts: Vec<(Shape, Pose)>,
+}
+
+impl World {
+    /// A world of `obstacles` (shape, pose); errors on a non-finite pose.
+    pub fn new(obstacles: Vec<(Shape, Pose)>) -> Result<Self> {
+        let mut out = Vec::with_capacity(obstacles.len());
+        for (i, (s, p)) in obstacles.into_iter().enumerate() {
+            if !p.is_finite() {
+                return Err(Error::invalid(
+                    format!("obstacle {i} pose"),
+                    format!("{p:?}"),
+                    "poses must be finite",
+                ));
+            }
+            out.push((s, p, aabb(&s, &p)));
+        }
+        Ok(World { obstacles: out, ..Default::default() })
+    }
+
+    /// Number of obstacles.
+    pub fn len(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// Whether there are no obstacles.
+    pub fn is_empty(&self) -> bool {
+        self.obstacles.is_empty()
+    }
+
+    /// Whether `robot` with its body frame at `pose` touches no obstacle.
+    pub fn is_free(&self, robot: &Robot, pose: &Pose) -> Result<bool> {
+        if !pose.is_finite() {
+            return Err(Error::invalid("robot pose", format!("{pose:?}"), "poses must be finite"));
+        }
+        let (mut nb, mut nn) = (0u64, 0u64);
+        let mut free = true;
+        'parts: for (shape, local) in &robot.parts {
+            let p = pose.mul(local);
+            let bb = aabb(shape, &p);
+            for (os, op, ob) in &self.obstacles {
+                nb += 1;
+                if bb.overlaps(ob) {
+                    nn += 1;
+                    if intersects(shape, &p, os, op)? {
+                        free = false;
+                        break 'parts;
+                    }
+                }
+            }
+        }
+        self.aabb_tests.fetch_add(nb, Ordering::Relaxed);
+        self.narrow_tests.fetch_add(nn, Ordering::Relaxed);
+        Ok(free)
+    }
+
+    /// (AABB tests, narrow-phase tests) made so far.
+    pub fn counters(&self) -> (u64, u64) {
+        (self.aabb_tests.load(Ordering::Relaxed), self.narrow_tests.load(Ordering::Relaxed))
+    }
+}
