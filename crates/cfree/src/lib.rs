@@ -19,6 +19,7 @@
 
 pub mod collide;
 pub mod error;
+pub mod local;
 pub mod nn;
 pub mod sample;
 pub mod space;

@@ -1,0 +1,124 @@
+//! Local planning by straight lines (geodesics of the space) and motion validation.
+//!
+//! - [`steer`]: from `from` towards `towards`, at most `max_step` along the geodesic.
+//! - [`MotionValidator`]: checks the states along a motion a → b at a resolution given as a
+//!   fraction of the space's extent (OMPL's `longest_valid_segment_fraction`, default 1%):
+//!   the endpoint b first, then interior states in bisection order (largest gaps first), and
+//!   stops at the first invalid one; `last_valid` walks from a instead and reports the last
+//!   valid state and its fraction, which RRT-Connect's extend needs. The start `a` is taken as
+//!   valid (it is a tree node). Cost: ⌈ρ(a, b) / resolution⌉ validity checks at most.
+//!
+//! Dubins, Reeds–Shepp and simulated local planners come with the planning issue.
+
+use crate::space::Space;
+use std::cell::Cell;
+
+/// Writes into `out` the state at most `max_step` from `from` along the geodesic to
+/// `towards` (`towards` itself when it is closer).
+pub fn steer<S: Space + ?Sized>(space: &S, from: &[f64], towards: &[f64], max_step: f64, out: &mut [f64]) {
+    let d = space.distance(from, towards);
+    if d <= max_step || d == 0.0 {
+        out.copy_from_slice(towards);
+    } else {
+        space.interpolate(from, towards, max_step / d, out);
+    }
+}
+
+/// Checks motions state by state at a fixed resolution.
+#[derive(Debug)]
+pub struct MotionValidator<S> {
+    space: S,
+    step: f64,
+    checks: Cell<u64>,
+}
+
+impl<S: Space> MotionValidator<S> {
+    /// Validates at `fraction` (> 0) of the space's extent; OMPL's default is 0.01.
+    pub fn new(space: S, fraction: f64) -> crate::Result<Self> {
+        if !(fraction > 0.0 && fraction <= 1.0) {
+            return Err(crate::Error::invalid("resolution", fraction, "must be a fraction in (0, 1]"));
+        }
+        let step = fraction * space.max_extent();
+        Ok(MotionValidator { space, step, checks: Cell::new(0) })
+    }
+
+    /// The space.
+    pub fn space(&self) -> &S {
+        &self.space
+    }
+
+    /// The largest gap between checked states.
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// Validity checks made so far.
+    pub fn checks(&self) -> u64 {
+        self.checks.get()
+    }
+
+    fn segments(&self, a: &[f64], b: &[f64]) -> usize {
+        ((self.space.distance(a, b) / self.step).ceil() as usize).max(1)
+    }
+
+    /// Whether every state along a → b is valid: b first, then bisection order.
+    pub fn check(&self, a: &[f64], b: &[f64], is_valid: &mut impl FnMut(&[f64]) -> bool) -> bool {
+        self.checks.set(self.checks.get() + 1);
+        if !is_valid(b) {
+            return false;
+        }
+        let n = self.segments(a, b);
+        let mut q = vec![0.0; a.len()];
+        // Intervals [lo, hi] of interior indices, widest first (a FIFO of halves).
+        let mut queue = std::collections::VecDeque::new();
+        if n > 1 {
+            queue.push_back((1usize, n - 1));
+        }
+        while let Some((lo, hi)) = queue.pop_front() {
+            let mid = (lo + hi) / 2;
+            self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
+            self.checks.set(self.checks.get() + 1);
+            if !is_valid(&q) {
+                return false;
+            }
+            if lo < mid {
+                queue.push_back((lo, mid - 1));
+            }
+            if mid < hi {
+                queue.push_back((mid + 1, hi));
+            }
+        }
+        true
+    }
+
+    /// Walks from a to b; returns `(true, 1.0)` when the whole motion is valid, else
+    /// `(false, t)` with `last` set to the last valid state, at fraction t (0 = a itself).
+    pub fn last_valid(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        is_valid: &mut impl FnMut(&[f64]) -> bool,
+        last: &mut [f64],
+    ) -> (bool, f64) {
+        let n = self.segments(a, b);
+        let mut q = vec![0.0; a.len()];
+        last.copy_from_slice(a);
+        for i in 1..=n {
+            let t = i as f64 / n as f64;
+            if i == n {
+                q.copy_from_slice(b);
+            } else {
+                self.space.interpolate(a, b, t, &mut q);
+            }
+            self.checks.set(self.checks.get() + 1);
+            if !is_valid(&q) {
+                return (false, (i - 1) as f64 / n as f64);
+            }
+            last.copy_from_slice(&q);
+        }
+        (true, 1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests;

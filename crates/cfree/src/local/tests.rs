@@ -1,0 +1,58 @@
+//! Steering and motion validation: step lengths, endpoints, bisection order, last valid state.
+
+use super::*;
+use crate::space::{Metric, RealVector, Se2, So2};
+
+#[test]
+fn steer_moves_at_most_max_step_along_the_geodesic() {
+    let se2 = Se2::new(&[0.0; 2], &[1.0; 2]).unwrap();
+    let (a, b) = ([0.1, 0.1, 3.0], [0.9, 0.8, -3.0]);
+    let mut out = [0.0; 3];
+    steer(&se2, &a, &b, 0.05, &mut out);
+    assert!((se2.distance(&a, &out) - 0.05).abs() < 1e-12);
+    assert!((se2.distance(&a, &out) + se2.distance(&out, &b) - se2.distance(&a, &b)).abs() < 1e-12);
+    steer(&se2, &a, &b, 10.0, &mut out);
+    assert_eq!(out, b);
+    steer(&So2, &[3.0], &[-3.0], 0.1, &mut out[..1]);
+    assert!(out[0] > 3.0 || out[0] < -3.0, "steers across ±π, got {}", out[0]);
+}
+
+#[test]
+fn check_visits_the_endpoint_first_then_bisection_order() {
+    let r = RealVector::new(&[0.0], &[1.0], 2.0).unwrap();
+    let v = MotionValidator::new(r, 0.125).unwrap();
+    let mut seen = vec![];
+    assert!(v.check(&[0.0], &[1.0], &mut |q: &[f64]| {
+        seen.push(q[0]);
+        true
+    }));
+    assert_eq!(seen, vec![1.0, 0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875]);
+    // Stops at the first invalid state.
+    let mut calls = 0;
+    assert!(!v.check(&[0.0], &[1.0], &mut |q: &[f64]| {
+        calls += 1;
+        q[0] < 0.4
+    }));
+    assert_eq!(calls, 1, "the endpoint 1.0 is invalid and is checked first");
+    let mut calls = 0;
+    assert!(!v.check(&[0.0], &[0.9], &mut |q: &[f64]| {
+        calls += 1;
+        !(0.3..0.35).contains(&q[0])
+    }));
+    assert!(calls <= 8);
+    assert!(v.checks() > 0);
+}
+
+#[test]
+fn last_valid_reports_the_state_before_the_first_collision() {
+    let r = RealVector::new(&[0.0, 0.0], &[1.0, 1.0], 2.0).unwrap();
+    let v = MotionValidator::new(r, 0.01).unwrap();
+    let mut last = [0.0; 2];
+    let (ok, t) = v.last_valid(&[0.0, 0.0], &[1.0, 1.0], &mut |q: &[f64]| q[0] < 0.5, &mut last);
+    assert!(!ok && t > 0.45 && t < 0.5, "t = {t}");
+    assert!(last[0] < 0.5 && last[0] > 0.45);
+    let (ok, t) = v.last_valid(&[0.0, 0.0], &[0.2, 0.0], &mut |_| true, &mut last);
+    assert!(ok && t == 1.0 && last == [0.2, 0.0]);
+    assert!(MotionValidator::new(RealVector::unit_cube(1).unwrap(), 0.0).is_err());
+    assert!(MotionValidator::new(RealVector::unit_cube(1).unwrap(), f64::NAN).is_err());
+}
