@@ -21,6 +21,7 @@ pub mod collide;
 pub mod error;
 pub mod local;
 pub mod nn;
+pub mod plan;
 pub mod sample;
 pub mod space;
 
