@@ -10,7 +10,10 @@
 //!   any space, and quality measures (dispersion, L2-star discrepancy).
 //! - [`nn`]: nearest-neighbour search — linear scan, kd-tree (exact on every space above,
 //!   wrap-around and antipodal quaternions included) and GNAT (any metric).
-//! - [`collide`]: collision detection and distance for 3D primitives (first part).
+//! - [`collide`]: collision detection and distance for 3D primitives, a world of obstacles
+//!   and `is_free` for rigid robots (first part).
+//! - [`local`]: straight-line steering and motion validation.
+//! - [`plan`]: RRT-Connect (first part).
 //!
 //! Configurations are `&[f64]` views; containers store them flat with stride `dim`.
 //! Every random choice flows from a seeded engine: same seed, same answer.
