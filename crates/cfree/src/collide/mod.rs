@@ -13,11 +13,11 @@
 //!   is along y);
 //! - a [`Shape::Cuboid`] is centred on its frame with `half_extents` along x, y, z;
 //! - shapes are solid: one inside another intersects;
-//! - [`distance`] is ≥ 0: the gap between separated shapes, 0 when they touch or overlap
+//! - [`distance()`] is ≥ 0: the gap between separated shapes, 0 when they touch or overlap
 //!   (penetration depth is a determination query, not a distance);
 //! - touching counts as intersecting.
 //!
-//! Layout as parry's: one file per shape pair under [`intersect`] / [`distance`], and a
+//! Layout as parry's: one file per shape pair under [`intersect`](mod@intersect) / [`distance`](mod@distance), and a
 //! dispatcher that picks the pair. Cost: every pair is O(1) (box–box: the 15 separating axes
 //! of Gottschalk's OBB test, and GJK for the distance; capsule–box: a golden-section search
 //! over the segment, 80 point–box distances, after cheap accept/reject tests).

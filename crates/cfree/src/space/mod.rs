@@ -1,7 +1,7 @@
 //! Configuration spaces: topology, metric, geodesic interpolation, uniform sampling, bounds.
 //!
 //! A [`Space`] is what every other layer asks about configurations. Configurations are
-//! `&[f64]` views of length [`Space::dim`]; containers keep them in one flat `Vec<f64>` with
+//! `&[f64]` views of length [`Metric::dim`]; containers keep them in one flat `Vec<f64>` with
 //! stride `dim`.
 //!
 //! | space | coordinates | metric ρ | `max_extent` |
