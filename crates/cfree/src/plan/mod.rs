@@ -4,6 +4,7 @@
 //! scenes and `cfree plan` come with the planning issue.
 
 mod rrt_connect;
+pub mod scenes;
 
 pub use rrt_connect::{rrt_connect, RrtConnectParams, Solution};
 

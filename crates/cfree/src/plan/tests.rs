@@ -1,50 +1,25 @@
 //! RRT-Connect on the lecture's narrow-passage scene and on a trivial free space: solved,
 //! every returned segment valid, start and goal kept, same seed → same path.
 
+use super::scenes::narrow_passage;
 use super::*;
-use crate::collide::{Pose, Robot, Shape, World};
 use crate::local::MotionValidator;
 use crate::sample::{AnyEngine, AnySource, SourceOptions};
 use crate::space::{Metric, RealVector, Se2};
 
-/// Unit square, a 0.1 × 0.1 square robot in SE(2), a wall x ∈ [0.45, 0.55] with a gap of
-/// 0.11 centred at y = 0.8; the robot stays inside the square (walls around it).
-fn narrow_passage() -> (World, Robot) {
-    let bx = |lo: [f64; 2], hi: [f64; 2]| {
-        let c = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, 0.0];
-        (
-            Shape::cuboid([(hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0, 0.5]).unwrap(),
-            Pose::from_translation(c),
-        )
-    };
-    let world = World::new(vec![
-        bx([0.45, 0.0], [0.55, 0.745]),
-        bx([0.45, 0.855], [0.55, 1.0]),
-        bx([-1.0, -1.0], [0.0, 2.0]),
-        bx([1.0, -1.0], [2.0, 2.0]),
-        bx([-1.0, -1.0], [2.0, 0.0]),
-        bx([-1.0, 1.0], [2.0, 2.0]),
-    ])
-    .unwrap();
-    let robot = Robot { parts: vec![(Shape::cuboid([0.05, 0.05, 0.05]).unwrap(), Pose::IDENTITY)] };
-    (world, robot)
-}
-
 fn solve(seed: u64, nn: &str) -> (Option<Solution>, Se2) {
-    let (world, robot) = narrow_passage();
-    let space = Se2::new(&[0.0, 0.0], &[1.0, 1.0]).unwrap();
+    let scene = narrow_passage();
     let source = AnySource::new("random", "pcg64", 3, SourceOptions { seed, ..Default::default() }).unwrap();
     let params = RrtConnectParams { nn: nn.into(), max_iterations: 200_000, ..Default::default() };
-    let is_valid = |q: &[f64]| world.is_free(&robot, &Pose::from_se2(q).unwrap()).unwrap();
-    (
-        rrt_connect(space.clone(), source, &[0.1, 0.5, 0.0], &[0.9, 0.5, 0.0], is_valid, &params).unwrap(),
-        space,
-    )
+    let sol =
+        rrt_connect(scene.space.clone(), source, &scene.start, &scene.goal, |q| scene.is_valid(q), &params)
+            .unwrap();
+    (sol, scene.space)
 }
 
 #[test]
 fn solves_the_narrow_passage_with_a_valid_path() {
-    let (world, robot) = narrow_passage();
+    let scene = narrow_passage();
     for (seed, nn) in [(1, "kdtree"), (2, "gnat"), (3, "linear")] {
         let (sol, space) = solve(seed, nn);
         let sol = sol.unwrap_or_else(|| panic!("seed {seed} ({nn}): not solved"));
@@ -55,7 +30,7 @@ fn solves_the_narrow_passage_with_a_valid_path() {
         // between the checked ones are not covered — discrete validation, as in OMPL; a finer
         // re-check can find a grazing corner.
         let v = MotionValidator::new(space.clone(), 0.01).unwrap();
-        let mut ok = |q: &[f64]| world.is_free(&robot, &Pose::from_se2(q).unwrap()).unwrap();
+        let mut ok = |q: &[f64]| scene.is_valid(q);
         for w in path.windows(2) {
             assert!(v.check(w[0], w[1], &mut ok), "segment {:?} → {:?} collides", w[0], w[1]);
         }
