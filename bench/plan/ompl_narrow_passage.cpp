@@ -1,0 +1,84 @@
+// OMPL 1.5.2 (Debian libompl-dev) RRT-Connect on the lecture's narrow-passage scene, the
+// baseline for cfree's `narrow_passage` example: SE(2) in [0, 1]^2, square robot of side 0.1,
+// wall x in [0.45, 0.55] with a gap of 0.11 centred at y = 0.8, robot kept inside the unit
+// square, validation resolution 1% of the extent, 20 seeds. The validity checker is an exact
+// 2D separating-axis test of the rotated square against the axis-aligned wall boxes, native
+// C++ (the baseline setup). Prints the median time, vertices and checks.
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+struct Box { double x0, y0, x1, y1; };
+static const Box walls[] = {{0.45, 0.0, 0.55, 0.745}, {0.45, 0.855, 0.55, 1.0}};
+
+// Square of half side h at (x, y) rotated by t against an axis-aligned box: SAT on 4 axes.
+static bool square_hits_box(double x, double y, double t, double h, const Box &b) {
+  double c = std::cos(t), s = std::sin(t);
+  double ex = h * (std::fabs(c) + std::fabs(s));  // the square's extent on the world axes
+  double bx = (b.x0 + b.x1) / 2, by = (b.y0 + b.y1) / 2, hx = (b.x1 - b.x0) / 2, hy = (b.y1 - b.y0) / 2;
+  double dx = bx - x, dy = by - y;
+  if (std::fabs(dx) > hx + ex || std::fabs(dy) > hy + ex) return false;
+  // The square's own axes.
+  double ax[2][2] = {{c, s}, {-s, c}};
+  for (auto &a : ax) {
+    double rb = hx * std::fabs(a[0]) + hy * std::fabs(a[1]);
+    if (std::fabs(dx * a[0] + dy * a[1]) > h + rb) return false;
+  }
+  return true;
+}
+
+int main() {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  std::vector<double> ms, verts;
+  int solved = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    ompl::RNG::setSeed(seed);
+    auto space = std::make_shared<ob::SE2StateSpace>();
+    ob::RealVectorBounds bounds(2);
+    bounds.setLow(0.0);
+    bounds.setHigh(1.0);
+    space->setBounds(bounds);
+    og::SimpleSetup ss(space);
+    ss.setStateValidityChecker([](const ob::State *st) {
+      auto *s = st->as<ob::SE2StateSpace::StateType>();
+      double x = s->getX(), y = s->getY(), t = s->getYaw(), h = 0.05;
+      double e = h * (std::fabs(std::cos(t)) + std::fabs(std::sin(t)));
+      if (x - e < 0 || x + e > 1 || y - e < 0 || y + e > 1) return false;  // inside the square
+      for (auto &b : walls)
+        if (square_hits_box(x, y, t, h, b)) return false;
+      return true;
+    });
+    ss.getSpaceInformation()->setStateValidityCheckingResolution(0.01);
+    ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
+    start->setXY(0.1, 0.5);
+    start->setYaw(0.0);
+    goal->setXY(0.9, 0.5);
+    goal->setYaw(0.0);
+    ss.setStartAndGoalStates(start, goal);
+    auto planner = std::make_shared<og::RRTConnect>(ss.getSpaceInformation());
+    ss.setPlanner(planner);
+    ss.setup();
+    auto t0 = std::chrono::steady_clock::now();
+    auto res = ss.solve(10.0);
+    double dt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (res == ob::PlannerStatus::EXACT_SOLUTION) solved++;
+    ob::PlannerData pd(ss.getSpaceInformation());
+    ss.getPlannerData(pd);
+    ms.push_back(dt);
+    verts.push_back(pd.numVertices());
+  }
+  std::sort(ms.begin(), ms.end());
+  std::sort(verts.begin(), verts.end());
+  std::printf("OMPL 1.5.2 RRT-Connect, narrow passage, 20 seeds: median %.2f ms, %.0f vertices (%d/20 solved)\n", ms[10], verts[10], solved);
+  return 0;
+}
