@@ -8,7 +8,17 @@
 //!   valid state and its fraction, which RRT-Connect's extend needs. The start `a` is taken as
 //!   valid (it is a tree node). Cost: ⌈ρ(a, b) / resolution⌉ validity checks at most.
 //!
-//! Dubins, Reeds–Shepp and simulated local planners come with the planning issue.
+//! - [`dubins`] / [`reeds_shepp`]: shortest car paths, and [`DubinsSpace`] /
+//!   [`ReedsSheppSpace`], the spaces whose geodesics they are, so any planner uses them as
+//!   its local planner.
+
+mod car;
+pub mod dubins;
+pub mod reeds_shepp;
+
+pub use car::{DubinsSpace, ReedsSheppSpace};
+pub use dubins::{dubins, DubinsPath, Turn, DUBINS_WORDS};
+pub use reeds_shepp::{reeds_shepp, ReedsSheppPath};
 
 use crate::space::Space;
 use std::cell::Cell;

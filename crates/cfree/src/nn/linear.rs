@@ -55,7 +55,7 @@ impl<M: Metric> Linear<M> {
         self.metric.check(q)?;
         let d = self.store.dim;
         for (p, &id) in self.dense.chunks_exact(d).zip(&self.ids) {
-            c.offer(id, self.metric.distance(q, p));
+            c.offer(id, self.metric.distance(p, q));
         }
         self.evals.fetch_add(self.ids.len() as u64, Ordering::Relaxed);
         Ok(())

@@ -361,8 +361,13 @@ pub enum AnyNearestNeighbors<M: Metric + Clone> {
 }
 
 impl<M: Metric + Clone> AnyNearestNeighbors<M> {
-    /// The structure called `name` over `metric`, with default parameters.
+    /// The structure called `name` over `metric`, with default parameters. For a metric that
+    /// is not symmetric ([`Metric::is_symmetric`], Dubins) the kd-tree and GNAT would not be
+    /// exact, so every name gives the linear scan (see [`AnyNearestNeighbors::name`]).
     pub fn new(name: &str, metric: M) -> Result<Self> {
+        if !metric.is_symmetric() && NN_NAMES.contains(&name) {
+            return Ok(AnyNearestNeighbors::Linear(Linear::new(metric)));
+        }
         Ok(match name {
             "linear" => AnyNearestNeighbors::Linear(Linear::new(metric)),
             "kdtree" => AnyNearestNeighbors::KdTree(KdTree::new(metric)),
@@ -375,6 +380,17 @@ impl<M: Metric + Clone> AnyNearestNeighbors<M> {
                 })
             }
         })
+    }
+}
+
+impl<M: Metric + Clone> AnyNearestNeighbors<M> {
+    /// The name of the structure in use (one of [`NN_NAMES`]).
+    pub fn name(&self) -> &'static str {
+        match self {
+            AnyNearestNeighbors::Linear(_) => "linear",
+            AnyNearestNeighbors::KdTree(_) => "kdtree",
+            AnyNearestNeighbors::Gnat(_) => "gnat",
+        }
     }
 }
 

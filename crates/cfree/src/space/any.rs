@@ -20,6 +20,10 @@ pub enum AnySpace {
     Se3(Se3),
     /// A weighted compound.
     Compound(Compound),
+    /// Dubins car poses.
+    Dubins(crate::local::DubinsSpace),
+    /// Reeds–Shepp car poses.
+    ReedsShepp(crate::local::ReedsSheppSpace),
 }
 
 macro_rules! each {
@@ -31,6 +35,8 @@ macro_rules! each {
             AnySpace::Se2($s) => $e,
             AnySpace::Se3($s) => $e,
             AnySpace::Compound($s) => $e,
+            AnySpace::Dubins($s) => $e,
+            AnySpace::ReedsShepp($s) => $e,
         }
     };
 }
@@ -53,6 +59,9 @@ impl Metric for AnySpace {
     }
     fn topology(&self) -> Topology {
         each!(self, s => s.topology())
+    }
+    fn is_symmetric(&self) -> bool {
+        each!(self, s => s.is_symmetric())
     }
 }
 

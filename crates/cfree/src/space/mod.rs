@@ -33,6 +33,7 @@ mod so3;
 
 pub use any::AnySpace;
 pub use compound::Compound;
+pub(crate) use real::check_box;
 pub use real::{Norm, RealVector};
 pub use se::{Se2, Se3, DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT};
 pub use so2::angle_distance;
@@ -73,6 +74,13 @@ pub trait Metric: Send + Sync {
     /// How the distance is composed from the coordinates.
     fn topology(&self) -> Topology {
         Topology::Opaque { len: self.dim() }
+    }
+
+    /// Whether ρ(a, b) = ρ(b, a) (and the metric axioms hold). `false` for Dubins: then the
+    /// structures that prune by the triangle inequality are not exact, and
+    /// [`crate::nn::AnyNearestNeighbors::new`] gives the linear scan instead.
+    fn is_symmetric(&self) -> bool {
+        true
     }
 }
 
@@ -221,6 +229,10 @@ impl Metric for Box<dyn Space> {
 
     fn topology(&self) -> Topology {
         self.as_ref().topology()
+    }
+
+    fn is_symmetric(&self) -> bool {
+        self.as_ref().is_symmetric()
     }
 }
 
