@@ -1,12 +1,213 @@
-//! Planners. **First part**: RRT-Connect (Kuffner & LaValle 2000) over any space, any
-//! sampler and engine, any nearest-neighbour structure chosen by name, with a validity
-//! callback and the straight-line motion validator. RRT, PRM, EST, RRT*, PRM*, Lazy PRM,
-//! scenes and `cfree plan` come with the planning issue.
+//! Sampling-based planners over any space, sampler, engine and nearest-neighbour structure.
+//!
+//! [`plan`] runs the planner named in [`PlanOptions::planner`] (one of [`PLANNER_NAMES`]) on
+//! a [`Problem`] with a validity callback, then post-processes the path (shortcutting,
+//! optional re-interpolation at the validation resolution), re-checks every segment with the
+//! motion validator (a path the validator rejects is never reported) and returns a
+//! [`PlanResult`] with the statistics and the planner's tree or roadmap ([`PlannerData`]).
+//!
+//! | name | planner | stops at |
+//! |---|---|---|
+//! | `rrt` | RRT (LaValle 1998): range, goal bias, goal tolerance d_goal | first solution |
+//! | `rrtconnect` | RRT-Connect (Kuffner & LaValle 2000), two trees | first solution |
+//! | `est` | EST (Hsu et al. 1997): expand from sparse nodes | first solution |
+//! | `prm` | PRM (Kavraki et al. 1996), k-nearest or radius, roadmap reusable ([`Roadmap`]) | first solution |
+//! | `lazyprm` | Lazy PRM (Bohlin & Kavraki 2000): edges checked only on candidate paths | first solution |
+//! | `rrtstar` | RRT* (Karaman & Frazzoli 2011), k-nearest rewiring | time / iteration limit |
+//! | `prmstar` | PRM*, k = e(1 + 1/d) log n | time / iteration limit |
+//!
+//! Every random choice (samples, goal bias, node selection, shortcuts) flows from engines
+//! seeded by [`PlanOptions::seed`]: the same seed gives the same path bit for bit on the
+//! same build, unless a time limit cuts the run short. Costs are documented per planner.
 
+mod ctx;
+mod est;
+mod graph;
+mod prm;
+mod rrt;
 mod rrt_connect;
+mod rrt_star;
 pub mod scenes;
+mod simplify;
 
-pub use rrt_connect::{rrt_connect, RrtConnectParams, Solution};
+pub use prm::Roadmap;
+pub use simplify::{interpolate_path, path_length};
+
+use crate::space::Space;
+use crate::{Error, Result};
+use ctx::Ctx;
+
+/// The names accepted by [`PlanOptions::planner`].
+pub const PLANNER_NAMES: [&str; 7] = ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar"];
+
+/// A planning query: a space, a start and a goal region (the ball of radius
+/// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state).
+#[derive(Debug, Clone)]
+pub struct Problem<S> {
+    /// The configuration space.
+    pub space: S,
+    /// The start configuration.
+    pub start: Vec<f64>,
+    /// The goal configuration (the centre of the goal region).
+    pub goal: Vec<f64>,
+    /// Radius d_goal of the goal region; 0 asks for the goal state itself.
+    pub goal_tolerance: f64,
+}
+
+impl<S: Space> Problem<S> {
+    /// A query from `start` to exactly `goal`.
+    pub fn new(space: S, start: &[f64], goal: &[f64]) -> Self {
+        Problem { space, start: start.to_vec(), goal: goal.to_vec(), goal_tolerance: 0.0 }
+    }
+
+    /// Whether `q` lies in the goal region.
+    pub fn in_goal(&self, q: &[f64]) -> bool {
+        q == self.goal.as_slice() || self.space.distance(q, &self.goal) <= self.goal_tolerance
+    }
+}
+
+/// How to plan: the planner, its sources of randomness, its structure and limits.
+#[derive(Debug, Clone)]
+pub struct PlanOptions {
+    /// One of [`PLANNER_NAMES`].
+    pub planner: String,
+    /// Sample source: `random`, `halton`, `hammersley` or `sobol`.
+    pub sampler: String,
+    /// Engine (one of `sample::ENGINE_NAMES`) for `random` samples and for every other
+    /// random choice of the planner.
+    pub rng: String,
+    /// Nearest-neighbour structure: `linear`, `kdtree` or `gnat`.
+    pub nn: String,
+    /// Seed of every engine.
+    pub seed: u64,
+    /// Wall-clock limit in seconds (`f64::INFINITY` for none).
+    pub time_limit: f64,
+    /// Iteration limit (samples drawn).
+    pub max_iterations: usize,
+    /// Longest extension step of the tree planners; 0 picks 20% of the space's extent
+    /// (OMPL's default).
+    pub range: f64,
+    /// Probability of steering towards the goal instead of a sample (RRT, EST, RRT*).
+    pub goal_bias: f64,
+    /// Motion validation resolution, a fraction of the space's extent (OMPL: 0.01).
+    pub resolution: f64,
+    /// Roadmap neighbours (PRM, Lazy PRM); 0 = 10, OMPL's default. PRM* and RRT* pick
+    /// k = e(1 + 1/d) log n themselves.
+    pub k: usize,
+    /// Connection radius for PRM and Lazy PRM instead of k nearest (0 = use k).
+    pub radius: f64,
+    /// Shorten the path by shortcutting.
+    pub simplify: bool,
+    /// Re-interpolate the returned path at the validation resolution.
+    pub interpolate: bool,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions {
+            planner: "rrtconnect".into(),
+            sampler: "random".into(),
+            rng: "pcg64".into(),
+            nn: "kdtree".into(),
+            seed: 0,
+            time_limit: f64::INFINITY,
+            max_iterations: 200_000,
+            range: 0.0,
+            goal_bias: 0.05,
+            resolution: 0.01,
+            k: 0,
+            radius: 0.0,
+            simplify: false,
+            interpolate: false,
+        }
+    }
+}
+
+/// The tree or roadmap a planner built, for drawing and analysis.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlannerData {
+    /// Vertices, flat with stride `dim`.
+    pub vertices: Vec<f64>,
+    /// Edges as pairs of vertex indices (parent → child for trees).
+    pub edges: Vec<[usize; 2]>,
+}
+
+/// What a planner reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanResult {
+    /// Whether a path reaching the goal region was found.
+    pub solved: bool,
+    /// The path from start to goal, flat with stride `dim` (empty when not solved).
+    pub path: Vec<f64>,
+    /// State dimension.
+    pub dim: usize,
+    /// Path length after post-processing (as returned).
+    pub length: f64,
+    /// Path length as the planner found it, before simplification.
+    pub raw_length: f64,
+    /// Wall-clock seconds, post-processing included.
+    pub time: f64,
+    /// Iterations run (samples drawn).
+    pub iterations: usize,
+    /// Vertices in the tree(s) or roadmap.
+    pub vertices: usize,
+    /// State validity checks, motion validation included.
+    pub checks: u64,
+    /// Nearest-neighbour queries.
+    pub nn_queries: u64,
+    /// The planner that ran.
+    pub planner: String,
+    /// The nearest-neighbour structure used (differs from the one asked for when the
+    /// metric is not symmetric: the linear scan).
+    pub nn: String,
+    /// The tree or roadmap.
+    pub data: PlannerData,
+}
+
+impl PlanResult {
+    /// The path as a list of states.
+    pub fn states(&self) -> Vec<&[f64]> {
+        self.path.chunks_exact(self.dim.max(1)).collect()
+    }
+}
+
+/// What a planner hands back to [`plan`].
+pub(crate) struct Outcome {
+    pub path: Option<Vec<Vec<f64>>>,
+    pub data: PlannerData,
+    pub nn: &'static str,
+}
+
+/// Plans for `problem`; `is_valid(q)` says whether a state is collision-free.
+///
+/// Errors (named): an unknown planner, sampler, engine or structure; a start or goal of the
+/// wrong length, non-finite or in collision; out-of-range options. Not finding a path within
+/// the limits is not an error: `solved` is false.
+pub fn plan<S, V>(problem: &Problem<S>, is_valid: V, opts: &PlanOptions) -> Result<PlanResult>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    if !PLANNER_NAMES.contains(&opts.planner.as_str()) {
+        return Err(Error::UnknownName {
+            what: "planner".into(),
+            name: opts.planner.clone(),
+            expected: PLANNER_NAMES.join(", "),
+        });
+    }
+    let mut ctx = Ctx::new(problem, is_valid, opts)?;
+    let outcome = match opts.planner.as_str() {
+        "rrt" => rrt::solve(&mut ctx, problem)?,
+        "rrtconnect" => rrt_connect::solve(&mut ctx, problem)?,
+        "est" => est::solve(&mut ctx, problem)?,
+        "prm" => prm::solve(&mut ctx, problem, prm::Flavour::Prm)?,
+        "lazyprm" => prm::solve(&mut ctx, problem, prm::Flavour::Lazy)?,
+        "prmstar" => prm::solve(&mut ctx, problem, prm::Flavour::Star)?,
+        "rrtstar" => rrt_star::solve(&mut ctx, problem)?,
+        _ => unreachable!("checked above"),
+    };
+    ctx.finish(problem, outcome)
+}
 
 #[cfg(test)]
 mod tests;

@@ -1,116 +1,272 @@
-//! RRT-Connect on the lecture's narrow-passage scene and on a trivial free space: solved,
-//! every returned segment valid, start and goal kept, same seed → same path.
+//! Every planner on the lecture's narrow-passage scene and on small R² problems with known
+//! optima: solved, every returned segment valid under an independent re-check, start and
+//! goal kept, same seed → same path, unsolvable problems reported as such, roadmap reuse,
+//! goal regions, Dubins, asymptotic optimality of RRT* / PRM*, and bad input named.
 
 use super::scenes::narrow_passage;
 use super::*;
-use crate::local::MotionValidator;
-use crate::sample::{AnyEngine, AnySource, SourceOptions};
-use crate::space::{Metric, RealVector, Se2};
+use crate::local::{DubinsSpace, MotionValidator, ReedsSheppSpace};
+use crate::space::{Metric, RealVector, Space};
 
-fn solve(seed: u64, nn: &str) -> (Option<Solution>, Se2) {
-    let scene = narrow_passage();
-    let source = AnySource::new("random", "pcg64", 3, SourceOptions { seed, ..Default::default() }).unwrap();
-    let params = RrtConnectParams { nn: nn.into(), max_iterations: 200_000, ..Default::default() };
-    let sol =
-        rrt_connect(scene.space.clone(), source, &scene.start, &scene.goal, |q| scene.is_valid(q), &params)
-            .unwrap();
-    (sol, scene.space)
+fn opts(planner: &str, seed: u64) -> PlanOptions {
+    PlanOptions { planner: planner.into(), seed, ..Default::default() }
+}
+
+/// Independent re-check of a path at the planner's resolution; ends as asked.
+fn assert_valid_path<S: Space + Clone>(
+    space: &S,
+    r: &PlanResult,
+    start: &[f64],
+    goal: &[f64],
+    tol: f64,
+    ok: impl Fn(&[f64]) -> bool,
+) {
+    assert!(r.solved, "{} not solved", r.planner);
+    let path = r.states();
+    assert_eq!(path[0], start);
+    assert!(space.distance(path[path.len() - 1], goal) <= tol, "{}: ends at {:?}", r.planner, path.last());
+    let v = MotionValidator::new(space.clone(), 0.01).unwrap();
+    let mut f = |q: &[f64]| ok(q);
+    for w in path.windows(2) {
+        assert!(v.check(w[0], w[1], &mut f), "{}: segment {:?} → {:?} collides", r.planner, w[0], w[1]);
+    }
+    let len: f64 = path.windows(2).map(|w| space.distance(w[0], w[1])).sum();
+    assert!((len - r.length).abs() <= 1e-9 * (1.0 + len));
+    assert!(r.checks > 0 && r.vertices >= 2);
+}
+
+/// The path crosses x = 0.5 inside the gap (y ∈ [0.745, 0.855]).
+fn crosses_in_gap(r: &PlanResult) -> bool {
+    let path = r.states();
+    let ys: Vec<f64> = path
+        .windows(2)
+        .filter(|w| (w[0][0] - 0.5) * (w[1][0] - 0.5) <= 0.0 && w[0][0] != w[1][0])
+        .map(|w| w[0][1] + (w[1][1] - w[0][1]) * (0.5 - w[0][0]) / (w[1][0] - w[0][0]))
+        .collect();
+    !ys.is_empty() && ys.iter().all(|y| (0.745..=0.855).contains(y))
 }
 
 #[test]
-fn solves_the_narrow_passage_with_a_valid_path() {
+fn every_first_solution_planner_solves_the_narrow_passage() {
     let scene = narrow_passage();
-    for (seed, nn) in [(1, "kdtree"), (2, "gnat"), (3, "linear")] {
-        let (sol, space) = solve(seed, nn);
-        let sol = sol.unwrap_or_else(|| panic!("seed {seed} ({nn}): not solved"));
-        let path: Vec<&[f64]> = sol.path.chunks_exact(3).collect();
-        assert_eq!(path[0], &[0.1, 0.5, 0.0]);
-        assert_eq!(*path.last().unwrap(), &[0.9, 0.5, 0.0]);
-        // An independent re-check at the planner's resolution (1% of the extent). States
-        // between the checked ones are not covered — discrete validation, as in OMPL; a finer
-        // re-check can find a grazing corner.
-        let v = MotionValidator::new(space.clone(), 0.01).unwrap();
-        let mut ok = |q: &[f64]| scene.is_valid(q);
-        for w in path.windows(2) {
-            assert!(v.check(w[0], w[1], &mut ok), "segment {:?} → {:?} collides", w[0], w[1]);
+    let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+    // (EST needs ~10⁵ iterations here, as OMPL's does: it is tested on the R² problems.)
+    for (planner, nn) in [
+        ("rrtconnect", "kdtree"),
+        ("rrt", "gnat"),
+        ("prm", "kdtree"),
+        ("lazyprm", "gnat"),
+        ("rrtconnect", "linear"),
+    ] {
+        for seed in 0..2 {
+            let o = PlanOptions { nn: nn.into(), simplify: seed == 1, ..opts(planner, seed) };
+            let r = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
+            assert_valid_path(&scene.space, &r, &scene.start, &scene.goal, 0.0, |q| scene.is_valid(q));
+            assert!(crosses_in_gap(&r), "{planner} seed {seed}");
+            assert!(r.length <= r.raw_length + 1e-12);
+            assert_eq!(r.nn, nn);
         }
-        // The path crosses the wall's plane x = 0.5 inside the gap (y in [0.745, 0.855]).
-        let crossings: Vec<f64> = path
-            .windows(2)
-            .filter(|w| (w[0][0] - 0.5) * (w[1][0] - 0.5) <= 0.0 && w[0][0] != w[1][0])
-            .map(|w| w[0][1] + (w[1][1] - w[0][1]) * (0.5 - w[0][0]) / (w[1][0] - w[0][0]))
-            .collect();
-        assert!(
-            !crossings.is_empty() && crossings.iter().all(|y| (0.745..=0.855).contains(y)),
-            "{crossings:?}"
-        );
-        let len: f64 = path.windows(2).map(|w| space.distance(w[0], w[1])).sum();
-        assert!((len - sol.length).abs() < 1e-9 && sol.vertices >= 2 && sol.checks > 0 && sol.nn_queries > 0);
     }
 }
 
 #[test]
-fn same_seed_same_path_bit_for_bit() {
-    let (a, _) = solve(7, "kdtree");
-    let (b, _) = solve(7, "kdtree");
-    let (c, _) = solve(7, "gnat");
-    let (a, b, c) = (a.unwrap(), b.unwrap(), c.unwrap());
-    assert_eq!(a, b);
-    // The structure does not change the answer: all are exact.
-    assert_eq!(a.path, c.path);
-    let (d, _) = solve(8, "kdtree");
-    assert_ne!(a.path, d.unwrap().path);
+fn same_seed_same_path_bit_for_bit_for_every_planner() {
+    let scene = narrow_passage();
+    let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+    for planner in PLANNER_NAMES {
+        let mut o = PlanOptions { simplify: true, ..opts(planner, 7) };
+        if planner.ends_with("star") || planner == "est" {
+            o.max_iterations = 3000;
+        }
+        let run = |o: &PlanOptions| {
+            let mut r = plan(&problem, |q| scene.is_valid(q), o).unwrap();
+            r.time = 0.0;
+            r
+        };
+        let a = run(&o);
+        assert_eq!(a, run(&o), "{planner}");
+        // The structure does not change the answer: all three are exact.
+        let b = run(&PlanOptions { nn: "gnat".into(), ..o.clone() });
+        assert_eq!((a.solved, &a.path), (b.solved, &b.path), "{planner} kdtree vs gnat");
+        let c = run(&PlanOptions { seed: 8, ..o.clone() });
+        assert!(!a.solved || a.path != c.path, "{planner}: seed 8 gave seed 7's path");
+    }
+}
+
+fn square_obstacle(q: &[f64]) -> bool {
+    !(0.4..=0.6).contains(&q[0]) || !(0.3..=0.7).contains(&q[1])
 }
 
 #[test]
-fn free_space_connects_directly_and_bad_input_is_named() {
+fn optimal_planners_approach_the_shortest_path() {
+    // Around a square [0.4, 0.6] × [0.3, 0.7] from (0.1, 0.5) to (0.9, 0.5): the optimum goes
+    // over two corners, length 2·√(0.3² + 0.2²) + 0.2.
     let space = RealVector::unit_cube(2).unwrap();
-    let src = AnyEngine::new("lcg", 1).unwrap();
-    let params = RrtConnectParams { range: 10.0, ..Default::default() };
-    let sol = rrt_connect(space.clone(), src.clone(), &[0.1, 0.1], &[0.9, 0.9], |_| true, &params)
-        .unwrap()
-        .unwrap();
-    // One extension towards the first sample, then the goal tree connects in one step.
-    assert_eq!(sol.path.len(), 6);
-    assert_eq!((&sol.path[..2], &sol.path[4..]), (&[0.1, 0.1][..], &[0.9, 0.9][..]));
-    assert!(sol.length >= space.distance(&[0.1, 0.1], &[0.9, 0.9]) - 1e-15);
-    let blocked = |q: &[f64]| q[0] < 0.5;
-    let none = rrt_connect(
-        space.clone(),
-        src.clone(),
-        &[0.1, 0.1],
-        &[0.2, 0.9],
-        blocked,
-        &RrtConnectParams { max_iterations: 50, ..Default::default() },
-    );
-    assert!(none.unwrap().is_some(), "both ends on the free side");
-    let cut = rrt_connect(
-        space.clone(),
-        src.clone(),
-        &[0.1, 0.1],
-        &[0.9, 0.9],
-        |q: &[f64]| (q[0] - 0.5).abs() > 0.01,
-        &RrtConnectParams { max_iterations: 2000, ..Default::default() },
-    );
-    assert!(cut.unwrap().is_none(), "a wall across the square cannot be crossed");
-    let e = rrt_connect(space.clone(), src.clone(), &[0.1, f64::NAN], &[0.9, 0.9], |_| true, &params)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("start") && e.contains("NaN"), "{e}");
-    let e =
-        rrt_connect(space.clone(), src.clone(), &[0.1, 0.1], &[0.9, 0.9], |q: &[f64]| q[0] < 0.5, &params)
-            .unwrap_err()
-            .to_string();
-    assert!(e.contains("goal") && e.contains("collision"), "{e}");
-    let e = rrt_connect(
-        space,
-        src,
-        &[0.1, 0.1],
-        &[0.9, 0.9],
-        |_| true,
-        &RrtConnectParams { nn: "octree".into(), ..Default::default() },
+    let problem = Problem::new(space.clone(), &[0.1, 0.5], &[0.9, 0.5]);
+    let optimum = 2.0 * (0.3f64 * 0.3 + 0.2 * 0.2).sqrt() + 0.2;
+    for planner in ["rrtstar", "prmstar"] {
+        let short = plan(&problem, square_obstacle, &PlanOptions { max_iterations: 200, ..opts(planner, 3) })
+            .unwrap();
+        let long = plan(&problem, square_obstacle, &PlanOptions { max_iterations: 4000, ..opts(planner, 3) })
+            .unwrap();
+        assert_valid_path(&space, &long, &[0.1, 0.5], &[0.9, 0.5], 0.0, square_obstacle);
+        assert!(long.length >= optimum - 0.01, "{planner}: {} below the optimum {optimum}", long.length);
+        assert!(long.length < 1.03 * optimum, "{planner}: {} vs optimum {optimum}", long.length);
+        assert!(
+            !short.solved || long.length <= short.length + 1e-12,
+            "{planner}: more iterations, longer path"
+        );
+    }
+    // RRT's first solution is typically far from optimal; shortcutting brings it close.
+    let rrt = plan(&problem, square_obstacle, &PlanOptions { range: 0.05, ..opts("rrt", 3) }).unwrap();
+    let simp =
+        plan(&problem, square_obstacle, &PlanOptions { range: 0.05, simplify: true, ..opts("rrt", 3) })
+            .unwrap();
+    assert!(rrt.length > 1.1 * optimum && simp.length < 1.1 * optimum, "{} → {}", rrt.length, simp.length);
+    assert_eq!(rrt.raw_length, simp.raw_length);
+}
+
+#[test]
+fn every_sampler_and_engine_drives_every_planner() {
+    let space = RealVector::unit_cube(2).unwrap();
+    let problem = Problem::new(space.clone(), &[0.1, 0.5], &[0.9, 0.5]);
+    for sampler in crate::sample::SAMPLER_NAMES {
+        for rng in crate::sample::ENGINE_NAMES {
+            for planner in PLANNER_NAMES {
+                let o = PlanOptions {
+                    sampler: sampler.into(),
+                    rng: rng.into(),
+                    max_iterations: if planner.ends_with("star") { 1500 } else { 20_000 },
+                    ..opts(planner, 1)
+                };
+                let r = plan(&problem, square_obstacle, &o).unwrap();
+                assert!(r.solved, "{planner} with {sampler}/{rng}");
+                assert_valid_path(&space, &r, &[0.1, 0.5], &[0.9, 0.5], 0.0, square_obstacle);
+            }
+        }
+    }
+}
+
+#[test]
+fn unsolvable_problems_are_not_solved() {
+    let space = RealVector::unit_cube(2).unwrap();
+    let problem = Problem::new(space, &[0.1, 0.5], &[0.9, 0.5]);
+    let wall = |q: &[f64]| (q[0] - 0.5).abs() > 0.02;
+    for planner in PLANNER_NAMES {
+        let r = plan(&problem, wall, &PlanOptions { max_iterations: 1500, ..opts(planner, 2) }).unwrap();
+        assert!(!r.solved && r.path.is_empty() && r.length.is_infinite(), "{planner}");
+        assert!(r.iterations == 1500 && r.vertices > 1, "{planner}: {} iterations", r.iterations);
+    }
+    // A time limit stops a run that would otherwise go on.
+    let t = std::time::Instant::now();
+    let r = plan(
+        &Problem::new(RealVector::unit_cube(2).unwrap(), &[0.1, 0.5], &[0.9, 0.5]),
+        wall,
+        &PlanOptions { time_limit: 0.05, max_iterations: usize::MAX, ..opts("rrt", 2) },
     )
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("octree"), "{e}");
+    .unwrap();
+    assert!(!r.solved && r.iterations < usize::MAX && t.elapsed().as_secs_f64() < 5.0);
+}
+
+#[test]
+fn goal_regions_are_reached() {
+    let space = RealVector::unit_cube(2).unwrap();
+    let mut problem = Problem::new(space.clone(), &[0.1, 0.5], &[0.9, 0.5]);
+    problem.goal_tolerance = 0.05;
+    for planner in ["rrt", "est", "prm", "rrtstar"] {
+        let o = PlanOptions {
+            goal_bias: 0.0,
+            max_iterations: if planner == "rrtstar" { 1000 } else { 50_000 },
+            ..opts(planner, 4)
+        };
+        let r = plan(&problem, square_obstacle, &o).unwrap();
+        assert_valid_path(&space, &r, &[0.1, 0.5], &[0.9, 0.5], 0.05, square_obstacle);
+    }
+}
+
+#[test]
+fn roadmaps_are_reused_across_queries() {
+    let scene = narrow_passage();
+    for planner in ["prm", "lazyprm"] {
+        let o = opts(planner, 5);
+        let mut rm = Roadmap::new(scene.space.clone(), &o).unwrap();
+        let p1 = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+        let r1 = rm.solve(&p1, |q| scene.is_valid(q), &o).unwrap();
+        let after_first = rm.len();
+        let p2 = Problem::new(scene.space.clone(), &[0.2, 0.2, 1.0], &[0.8, 0.9, -2.0]);
+        let r2 = rm.solve(&p2, |q| scene.is_valid(q), &o).unwrap();
+        assert_valid_path(&scene.space, &r1, &scene.start, &scene.goal, 0.0, |q| scene.is_valid(q));
+        assert_valid_path(&scene.space, &r2, &[0.2, 0.2, 1.0], &[0.8, 0.9, -2.0], 0.0, |q| scene.is_valid(q));
+        // The second query across the wall needs far fewer new samples than the first.
+        assert!(r2.iterations * 4 < r1.iterations, "{planner}: {} then {}", r1.iterations, r2.iterations);
+        assert!(rm.len() >= after_first + 2 && rm.data().vertices.len() == 3 * rm.len());
+    }
+}
+
+#[test]
+fn car_spaces_plan_with_their_own_paths() {
+    // A forward-only car around a block, then one that may reverse.
+    let block = |q: &[f64]| !((1.5..=2.5).contains(&q[0]) && (0.0..=2.5).contains(&q[1]));
+    let d = DubinsSpace::new(0.3, &[0.0, 0.0], &[4.0, 4.0]).unwrap();
+    let rs = ReedsSheppSpace::new(0.3, &[0.0, 0.0], &[4.0, 4.0]).unwrap();
+    let (a, b) = ([0.5, 0.5, 0.0], [3.5, 0.5, std::f64::consts::PI]);
+    for planner in ["rrt", "rrtconnect", "prm"] {
+        let o = PlanOptions { nn: "gnat".into(), ..opts(planner, 6) };
+        let r = plan(&Problem::new(d.clone(), &a, &b), block, &o).unwrap();
+        assert_valid_path(&d, &r, &a, &b, 0.0, block);
+        assert_eq!(r.nn, "linear", "Dubins is not symmetric: the scan replaces GNAT");
+        let r = plan(&Problem::new(rs.clone(), &a, &b), block, &o).unwrap();
+        assert_valid_path(&rs, &r, &a, &b, 0.0, block);
+        assert_eq!(r.nn, "gnat");
+    }
+}
+
+#[test]
+fn bad_input_is_named() {
+    let space = RealVector::unit_cube(2).unwrap();
+    let p = Problem::new(space.clone(), &[0.1, 0.1], &[0.9, 0.9]);
+    let err = |p: &Problem<RealVector>, o: PlanOptions| {
+        plan(p, |q: &[f64]| q[0] < 0.95, &o).unwrap_err().to_string()
+    };
+    assert!(err(&p, opts("rrg", 0)).contains("rrg"));
+    assert!(err(&p, PlanOptions { nn: "octree".into(), ..opts("rrt", 0) }).contains("octree"));
+    assert!(err(&p, PlanOptions { sampler: "grid".into(), ..opts("rrt", 0) }).contains("grid"));
+    assert!(err(&p, PlanOptions { rng: "rand48".into(), ..opts("rrt", 0) }).contains("rand48"));
+    assert!(err(&p, PlanOptions { range: f64::NAN, ..opts("rrt", 0) }).contains("range"));
+    assert!(err(&p, PlanOptions { goal_bias: 1.5, ..opts("rrt", 0) }).contains("goal bias"));
+    assert!(err(&p, PlanOptions { time_limit: 0.0, ..opts("rrt", 0) }).contains("time limit"));
+    assert!(err(&p, PlanOptions { resolution: 0.0, ..opts("rrt", 0) }).contains("resolution"));
+    assert!(err(&p, PlanOptions { max_iterations: 0, ..opts("rrt", 0) }).contains("iterations"));
+    let nan = Problem::new(space.clone(), &[0.1, f64::NAN], &[0.9, 0.9]);
+    let e = err(&nan, opts("rrt", 0));
+    assert!(e.contains("start") && e.contains("NaN"), "{e}");
+    let short = Problem::new(space.clone(), &[0.1], &[0.9, 0.9]);
+    assert!(err(&short, opts("rrt", 0)).contains("start"));
+    let blocked_goal = Problem::new(space.clone(), &[0.1, 0.1], &[0.99, 0.9]);
+    let e = err(&blocked_goal, opts("prm", 0));
+    assert!(e.contains("goal") && e.contains("collision"), "{e}");
+    let mut tol = Problem::new(space, &[0.1, 0.1], &[0.9, 0.9]);
+    tol.goal_tolerance = -1.0;
+    assert!(err(&tol, opts("rrt", 0)).contains("goal tolerance"));
+    assert!(Roadmap::new(RealVector::unit_cube(2).unwrap(), &opts("rrt", 0)).is_err());
+}
+
+#[test]
+fn free_space_and_trivial_queries() {
+    let space = RealVector::unit_cube(2).unwrap();
+    let p = Problem::new(space.clone(), &[0.1, 0.1], &[0.9, 0.9]);
+    for planner in PLANNER_NAMES {
+        let o = PlanOptions { simplify: true, max_iterations: 500, ..opts(planner, 9) };
+        let r = plan(&p, |_| true, &o).unwrap();
+        assert!(r.solved, "{planner}");
+        // Simplified in free space: the straight line.
+        assert_eq!(r.states().len(), 2, "{planner}: {:?}", r.states());
+        assert!((r.length - space.distance(&[0.1, 0.1], &[0.9, 0.9])).abs() < 1e-12);
+    }
+    let same = Problem::new(space.clone(), &[0.3, 0.3], &[0.3, 0.3]);
+    for planner in PLANNER_NAMES {
+        let r = plan(&same, |_| true, &PlanOptions { max_iterations: 50, ..opts(planner, 9) }).unwrap();
+        assert!(r.solved && r.length == 0.0, "{planner}");
+    }
+    let _ = Metric::dim(&space);
 }

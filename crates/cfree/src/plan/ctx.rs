@@ -1,0 +1,227 @@
+//! The infrastructure every planner shares: the sampler and the engine for other random
+//! choices, the motion validator, counters, termination, and the post-processing of a
+//! found path (simplification, re-interpolation, the final re-check, statistics).
+
+use super::{simplify, Outcome, PlanOptions, PlanResult, Problem};
+use crate::local::{steer, MotionValidator};
+use crate::nn::AnyNearestNeighbors;
+use crate::sample::{AnyEngine, AnySource, Engine, SourceOptions, SpaceSampler};
+use crate::space::Space;
+use crate::{Error, Result};
+use std::time::Instant;
+
+/// A seed for the planner's own engine, decorrelated from the sampler's.
+const CHOICE_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
+
+pub(crate) struct Ctx<'o, S: Space + Clone, V> {
+    pub space: S,
+    pub opts: &'o PlanOptions,
+    pub sampler: SpaceSampler<S, AnySource>,
+    pub rng: AnyEngine,
+    pub validator: MotionValidator<S>,
+    is_valid: V,
+    pub range: f64,
+    pub nn_queries: u64,
+    pub state_checks: u64,
+    pub iterations: usize,
+    pub drawn: u64,
+    started: Instant,
+    deadline: Option<Instant>,
+}
+
+impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
+    pub fn new(problem: &Problem<S>, is_valid: V, opts: &'o PlanOptions) -> Result<Self> {
+        Self::resume(problem, is_valid, opts, 0, 0)
+    }
+
+    /// A context for the `query`-th query of a reused roadmap whose sequences have already
+    /// given `drawn` samples: engines are re-seeded per query, sequences continue.
+    pub fn resume(
+        problem: &Problem<S>,
+        mut is_valid: V,
+        opts: &'o PlanOptions,
+        query: u64,
+        drawn: u64,
+    ) -> Result<Self> {
+        let space = problem.space.clone();
+        for (what, q) in [("start", &problem.start), ("goal", &problem.goal)] {
+            space.check(q).map_err(|e| Error::invalid(what, format!("{q:?}"), e.to_string()))?;
+        }
+        if !(problem.goal_tolerance >= 0.0 && problem.goal_tolerance.is_finite()) {
+            return Err(Error::invalid("goal tolerance", problem.goal_tolerance, "must be finite and ≥ 0"));
+        }
+        if !(opts.range >= 0.0 && opts.range.is_finite()) {
+            return Err(Error::invalid("range", opts.range, "must be finite and ≥ 0"));
+        }
+        if !(0.0..=1.0).contains(&opts.goal_bias) {
+            return Err(Error::invalid("goal bias", opts.goal_bias, "must be a probability in [0, 1]"));
+        }
+        if opts.time_limit.is_nan() || opts.time_limit <= 0.0 {
+            return Err(Error::invalid("time limit", opts.time_limit, "must be > 0 seconds"));
+        }
+        if !(opts.radius >= 0.0 && opts.radius.is_finite()) {
+            return Err(Error::invalid("radius", opts.radius, "must be finite and ≥ 0"));
+        }
+        if opts.max_iterations == 0 {
+            return Err(Error::invalid("max iterations", 0, "must be ≥ 1"));
+        }
+        // Checks the structure's name now, so a bad name fails before any planning.
+        AnyNearestNeighbors::new(&opts.nn, space.clone())?;
+        let validator = MotionValidator::new(space.clone(), opts.resolution)?;
+        let source = AnySource::new(
+            &opts.sampler,
+            &opts.rng,
+            space.unit_dim(),
+            SourceOptions {
+                seed: opts.seed.wrapping_add(query.wrapping_mul(CHOICE_SEED_MIX)),
+                n: opts.max_iterations as u64,
+                start: drawn,
+                ..Default::default()
+            },
+        )?;
+        let sampler = SpaceSampler::new(space.clone(), source)?;
+        let rng = AnyEngine::new(&opts.rng, (opts.seed ^ CHOICE_SEED_MIX).wrapping_add(query))?;
+        if !is_valid(&problem.start) {
+            return Err(Error::invalid(
+                "start",
+                format!("{:?}", problem.start),
+                "the start state is in collision",
+            ));
+        }
+        if problem.goal_tolerance == 0.0 && !is_valid(&problem.goal) {
+            return Err(Error::invalid(
+                "goal",
+                format!("{:?}", problem.goal),
+                "the goal state is in collision",
+            ));
+        }
+        let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
+        let deadline = if opts.time_limit.is_finite() {
+            Some(Instant::now() + std::time::Duration::from_secs_f64(opts.time_limit.min(1e9)))
+        } else {
+            None
+        };
+        Ok(Ctx {
+            space,
+            opts,
+            sampler,
+            rng,
+            validator,
+            is_valid,
+            range,
+            nn_queries: 0,
+            state_checks: 2,
+            iterations: 0,
+            drawn: 0,
+            started: Instant::now(),
+            deadline,
+        })
+    }
+
+    /// A fresh nearest-neighbour structure of the configured kind.
+    pub fn new_nn(&self) -> AnyNearestNeighbors<S> {
+        AnyNearestNeighbors::new(&self.opts.nn, self.space.clone()).expect("checked in new")
+    }
+
+    /// Counts one iteration; false once the iteration or time limit is reached.
+    pub fn next_iteration(&mut self) -> bool {
+        if self.iterations >= self.opts.max_iterations {
+            return false;
+        }
+        if let Some(d) = self.deadline {
+            // The clock is read every 16 iterations: ~1 ns an iteration.
+            if self.iterations.is_multiple_of(16) && Instant::now() >= d {
+                return false;
+            }
+        }
+        self.iterations += 1;
+        true
+    }
+
+    /// Whether the time limit has passed.
+    pub fn out_of_time(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// One sample of the configured source.
+    pub fn sample(&mut self, out: &mut [f64]) {
+        self.drawn += 1;
+        self.sampler.sample(out);
+    }
+
+    /// A uniform number in [0, 1) from the planner's engine.
+    pub fn unit(&mut self) -> f64 {
+        self.rng.next_unit()
+    }
+
+    /// A uniform index in 0..n (n ≥ 1).
+    pub fn index(&mut self, n: usize) -> usize {
+        ((self.unit() * n as f64) as usize).min(n - 1)
+    }
+
+    /// Whether the state is valid (counted).
+    pub fn valid(&mut self, q: &[f64]) -> bool {
+        self.state_checks += 1;
+        (self.is_valid)(q)
+    }
+
+    /// Whether the motion a → b is valid (b first, then bisection).
+    pub fn motion(&mut self, a: &[f64], b: &[f64]) -> bool {
+        self.validator.check(a, b, &mut self.is_valid)
+    }
+
+    /// The state at most `range` from `from` towards `to`.
+    pub fn steer(&self, from: &[f64], to: &[f64], out: &mut [f64]) {
+        steer(&self.space, from, to, self.range, out);
+    }
+
+    pub fn checks(&self) -> u64 {
+        self.state_checks + self.validator.checks()
+    }
+
+    /// Simplifies, re-interpolates and re-checks the path, and fills in the statistics.
+    pub fn finish(mut self, problem: &Problem<S>, out: Outcome) -> Result<PlanResult> {
+        let d = self.space.dim();
+        let mut result = PlanResult {
+            solved: false,
+            path: vec![],
+            dim: d,
+            length: f64::INFINITY,
+            raw_length: f64::INFINITY,
+            time: 0.0,
+            iterations: self.iterations,
+            vertices: out.data.vertices.len() / d.max(1),
+            checks: 0,
+            nn_queries: self.nn_queries,
+            planner: self.opts.planner.clone(),
+            nn: out.nn.into(),
+            data: out.data,
+        };
+        if let Some(mut path) = out.path {
+            result.raw_length = simplify::path_length(&self.space, &path);
+            if self.opts.simplify && path.len() > 2 {
+                path = simplify::shortcut(&mut self, path);
+            }
+            if self.opts.interpolate {
+                path = simplify::interpolate_path(&self.space, &path, self.validator.step());
+            }
+            let ends_ok = path.first().is_some_and(|s| *s == problem.start)
+                && path.last().is_some_and(|g| problem.in_goal(g));
+            let motions_ok = path.windows(2).all(|w| self.motion(&w[0], &w[1]));
+            if !(ends_ok && motions_ok) {
+                return Err(Error::invalid(
+                    "path",
+                    self.opts.planner.as_str(),
+                    "failed its final validity re-check",
+                ));
+            }
+            result.solved = true;
+            result.length = simplify::path_length(&self.space, &path);
+            result.path = path.concat();
+        }
+        result.checks = self.checks();
+        result.nn_queries = self.nn_queries;
+        result.time = self.started.elapsed().as_secs_f64();
+        Ok(result)
+    }
+}

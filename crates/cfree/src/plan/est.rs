@@ -1,0 +1,188 @@
+//! EST, expansive-space trees (Hsu, Latombe & Motwani 1997), in the form of OMPL's `EST`:
+//! each node is weighted 1 / (1 + its neighbours within `range / 3`), a node is drawn with
+//! probability proportional to its weight (sparse regions grow), a state is drawn near it
+//! (OMPL's `sampleUniformNear`: each coordinate within ±`range`, from the planner's engine;
+//! for spaces with quaternions or opaque metrics a random direction from the sampler and a
+//! random distance up to `range`, uniform in volume) or, with probability `goal_bias`, the goal; the motion is checked and the new node's
+//! neighbours' weights updated. Weighted draws use a Fenwick tree: O(log n) a draw and an
+//! update. Cost per iteration: one sample, one radius query, one motion check.
+
+use super::ctx::Ctx;
+use super::rrt::Tree;
+use super::{Outcome, PlannerData, Problem};
+use crate::nn::NearestNeighbors;
+use crate::space::{Space, Topology};
+use crate::Result;
+
+/// Prefix sums over node weights (Fenwick 1994).
+#[derive(Debug, Default)]
+pub(crate) struct Fenwick {
+    tree: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl Fenwick {
+    pub fn push(&mut self, w: f64) {
+        // Node j covers (j − lowbit(j), j]: its value is w plus the earlier elements there.
+        let j = self.tree.len() + 1;
+        let lo = j - (j & j.wrapping_neg());
+        let v = w + self.prefix(j - 1) - self.prefix(lo);
+        self.tree.push(v);
+        self.w.push(w);
+    }
+
+    /// Sum of the first `i` weights.
+    fn prefix(&self, mut i: usize) -> f64 {
+        let mut s = 0.0;
+        while i > 0 {
+            s += self.tree[i - 1];
+            i -= i & i.wrapping_neg();
+        }
+        s
+    }
+
+    pub fn set(&mut self, i: usize, w: f64) {
+        let delta = w - self.w[i];
+        self.w[i] = w;
+        let mut j = i + 1;
+        while j <= self.tree.len() {
+            self.tree[j - 1] += delta;
+            j += j & j.wrapping_neg();
+        }
+    }
+
+    pub fn total(&self) -> f64 {
+        self.w.iter().sum()
+    }
+
+    /// The first index whose prefix sum exceeds `x` ∈ [0, total).
+    pub fn find(&self, mut x: f64) -> usize {
+        let n = self.tree.len();
+        let mut pos = 0;
+        let mut step = n.next_power_of_two();
+        while step > 0 {
+            let next = pos + step;
+            if next <= n && self.tree[next - 1] <= x {
+                pos = next;
+                x -= self.tree[next - 1];
+            }
+            step >>= 1;
+        }
+        pos.min(n - 1)
+    }
+}
+
+/// OMPL's `sampleUniformNear` where the space is made of R^n blocks and angles: each
+/// coordinate uniform within ±range of the centre (then bounds are enforced). False for
+/// other spaces (quaternions, opaque metrics), which take a random direction instead.
+fn box_near<S, V>(ctx: &mut Ctx<'_, S, V>, topo: &Topology, c: &[f64], out: &mut [f64]) -> bool
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    fn plain(t: &Topology) -> bool {
+        match t {
+            Topology::Real { .. } | Topology::Angle => true,
+            Topology::Product { parts, .. } => parts.iter().all(|(p, _)| plain(p)),
+            _ => false,
+        }
+    }
+    if !plain(topo) {
+        return false;
+    }
+    for (o, x) in out.iter_mut().zip(c) {
+        *o = x + ctx.range * (2.0 * ctx.unit() - 1.0);
+    }
+    true
+}
+
+pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
+    let mut neighbours = vec![0usize];
+    let mut weights = Fenwick::default();
+    weights.push(1.0);
+    let radius = ctx.range / 3.0;
+    let d = ctx.space.dim();
+    let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
+    let dim = d as f64;
+    let mut found = problem.in_goal(&problem.start).then_some(0);
+    let mut total = 1.0;
+    let topo = ctx.space.topology();
+    while found.is_none() && ctx.next_iteration() {
+        let pick = weights.find(ctx.unit() * total);
+        let q_from = tree.point(pick).to_vec();
+        if ctx.unit() < ctx.opts.goal_bias {
+            q_new.copy_from_slice(&problem.goal);
+        } else if box_near(ctx, &topo, &q_from, &mut q_new) {
+            ctx.space.enforce_bounds(&mut q_new);
+        } else {
+            // A direction from the sampler, a distance r·u^(1/d) (uniform in volume).
+            ctx.sample(&mut q_rand);
+            let dist = ctx.space.distance(&q_from, &q_rand);
+            let want = ctx.range * ctx.unit().powf(1.0 / dim);
+            if dist > want && dist > 0.0 {
+                ctx.space.interpolate(&q_from, &q_rand, want / dist, &mut q_new);
+            } else {
+                q_new.copy_from_slice(&q_rand);
+            }
+        }
+        if !ctx.motion(&q_from, &q_new) {
+            continue;
+        }
+        ctx.nn_queries += 1;
+        let near = tree.nn.within_radius(&q_new, radius)?;
+        let id = tree.add(&q_new, pick)?;
+        neighbours.push(near.len());
+        weights.push(1.0 / (1.0 + near.len() as f64));
+        for n in near {
+            neighbours[n.id] += 1;
+            weights.set(n.id, 1.0 / (1.0 + neighbours[n.id] as f64));
+        }
+        // Recomputed exactly now and then, so rounding in the running sum cannot drift.
+        total = if id % 1024 == 0 { weights.total() } else { weights.tree_total() };
+        if problem.in_goal(&q_new) {
+            found = Some(id);
+        }
+    }
+    let mut data = PlannerData::default();
+    tree.append_to(&mut data);
+    Ok(Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
+}
+
+impl Fenwick {
+    /// The total from the tree's prefix sums (O(log n)).
+    pub fn tree_total(&self) -> f64 {
+        self.prefix(self.tree.len())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Fenwick;
+
+    #[test]
+    fn fenwick_draws_by_weight() {
+        let mut f = Fenwick::default();
+        let w = [0.5, 2.0, 0.0, 1.5, 1.0];
+        for x in w {
+            f.push(x);
+        }
+        f.set(0, 1.0); // weights now 1, 2, 0, 1.5, 1 — total 5.5
+        assert!((f.total() - 5.5).abs() < 1e-12 && (f.tree_total() - 5.5).abs() < 1e-12);
+        // Boundaries of the cumulative sums 1, 3, 3, 4.5, 5.5.
+        for (x, want) in [(0.0, 0), (0.99, 0), (1.0, 1), (2.99, 1), (3.0, 3), (4.49, 3), (4.5, 4), (5.49, 4)]
+        {
+            assert_eq!(f.find(x), want, "x = {x}");
+        }
+        // Empirical frequencies follow the weights.
+        let mut counts = [0usize; 5];
+        for i in 0..55_000 {
+            counts[f.find((i as f64 + 0.5) / 10_000.0)] += 1;
+        }
+        assert_eq!(counts, [10_000, 20_000, 0, 15_000, 10_000]);
+    }
+}

@@ -1,0 +1,319 @@
+//! Roadmap planners: PRM, PRM* and Lazy PRM, over one reusable [`Roadmap`].
+//!
+//! - **PRM** (Kavraki, Švestka, Latombe & Overmars 1996): sample valid milestones, connect
+//!   each to its k nearest (default 10, OMPL's) or to those within `radius`, skipping
+//!   neighbours already in its connected component (the classic filter: the roadmap stays a
+//!   forest of shortcuts-to-be, and the cost per milestone stays low); stop as soon as the
+//!   start and the goal share a component, then A* on the roadmap.
+//! - **PRM*** (Karaman & Frazzoli 2011): connect to k = ⌈e (1 + 1/d) ln n⌉ nearest, all
+//!   of them (no component filter), until the time or iteration limit; the shortest path.
+//! - **Lazy PRM** (Bohlin & Kavraki 2000): edges are not checked when added; when start and
+//!   goal share a component, the A* path's edges are validated, the invalid ones removed
+//!   and the search repeated; the verdicts are kept. Milestones *are* checked when sampled
+//!   (one state check each, unlike OMPL's `LazyPRM`): in a narrow passage thousands of
+//!   unchecked milestones inside the wall would otherwise cost one A* search each.
+//!
+//! The roadmap is kept: [`Roadmap::solve`] answers further queries on the same world by
+//! adding their start and goal and growing it only as much as needed.
+//! Cost per milestone: one validity check (not Lazy), one k-nearest query, ≤ k motion checks.
+
+use super::ctx::Ctx;
+use super::graph::{Components, Graph};
+use super::{Outcome, PlanOptions, PlanResult, PlannerData, Problem};
+use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
+use crate::space::Space;
+use crate::{Error, Result};
+use std::collections::HashMap;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Flavour {
+    Prm,
+    Star,
+    Lazy,
+}
+
+impl Flavour {
+    fn of(name: &str) -> Result<Self> {
+        Ok(match name {
+            "prm" => Flavour::Prm,
+            "prmstar" => Flavour::Star,
+            "lazyprm" => Flavour::Lazy,
+            _ => {
+                return Err(Error::UnknownName {
+                    what: "roadmap planner".into(),
+                    name: name.into(),
+                    expected: "prm, prmstar, lazyprm".into(),
+                })
+            }
+        })
+    }
+}
+
+/// Validity of a lazily added vertex or edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Known {
+    Unknown,
+    Valid,
+}
+
+/// A roadmap kept across queries (same space, same obstacles).
+pub struct Roadmap<S: Space + Clone> {
+    space: S,
+    flavour: Flavour,
+    nn: AnyNearestNeighbors<S>,
+    graph: Graph,
+    comps: Components,
+    vertex: Vec<Known>,
+    edge: HashMap<(usize, usize), Known>,
+    queries: u64,
+    drawn: u64,
+}
+
+impl<S: Space + Clone> Roadmap<S> {
+    /// An empty roadmap for the planner `opts.planner` (`prm`, `prmstar` or `lazyprm`).
+    pub fn new(space: S, opts: &PlanOptions) -> Result<Self> {
+        let flavour = Flavour::of(&opts.planner)?;
+        let nn = AnyNearestNeighbors::new(&opts.nn, space.clone())?;
+        Ok(Roadmap {
+            space,
+            flavour,
+            nn,
+            graph: Graph::default(),
+            comps: Components::default(),
+            vertex: vec![],
+            edge: HashMap::new(),
+            queries: 0,
+            drawn: 0,
+        })
+    }
+
+    /// Number of milestones.
+    pub fn len(&self) -> usize {
+        self.vertex.len()
+    }
+
+    /// Whether the roadmap has no milestones.
+    pub fn is_empty(&self) -> bool {
+        self.vertex.is_empty()
+    }
+
+    /// The milestones and edges.
+    pub fn data(&self) -> PlannerData {
+        let mut vertices = vec![];
+        for id in 0..self.vertex.len() {
+            vertices.extend_from_slice(self.nn.point(id).expect("milestones are kept"));
+        }
+        PlannerData { vertices, edges: self.graph.edges() }
+    }
+
+    /// Answers one query, growing the roadmap as needed; statistics count this query only
+    /// (`vertices` is the whole roadmap).
+    pub fn solve<V: FnMut(&[f64]) -> bool>(
+        &mut self,
+        problem: &Problem<S>,
+        is_valid: V,
+        opts: &PlanOptions,
+    ) -> Result<PlanResult> {
+        let mut o = opts.clone();
+        o.planner = match self.flavour {
+            Flavour::Prm => "prm",
+            Flavour::Star => "prmstar",
+            Flavour::Lazy => "lazyprm",
+        }
+        .into();
+        let mut ctx = Ctx::resume(problem, is_valid, &o, self.queries, self.drawn)?;
+        self.queries += 1;
+        let out = self.query(&mut ctx, problem);
+        self.drawn += ctx.drawn;
+        let out = out?;
+        ctx.finish(problem, out)
+    }
+
+    fn k_for(&self, opts: &PlanOptions) -> usize {
+        match self.flavour {
+            Flavour::Star => {
+                let d = self.space.dim() as f64;
+                let n = (self.vertex.len() + 1) as f64;
+                ((std::f64::consts::E * (1.0 + 1.0 / d)) * n.ln()).ceil().max(1.0) as usize
+            }
+            _ if opts.k > 0 => opts.k,
+            _ => 10,
+        }
+    }
+
+    /// Adds a milestone (checked by the caller unless lazy) and connects it.
+    fn add_milestone<V: FnMut(&[f64]) -> bool>(
+        &mut self,
+        ctx: &mut Ctx<'_, S, V>,
+        q: &[f64],
+        known: Known,
+    ) -> Result<usize> {
+        ctx.nn_queries += 1;
+        let nbrs = if ctx.opts.radius > 0.0 && self.flavour != Flavour::Star {
+            self.nn.within_radius(q, ctx.opts.radius)?
+        } else {
+            self.nn.k_nearest(q, self.k_for(ctx.opts))?
+        };
+        let id = self.nn.add(q)?;
+        self.graph.add_vertex();
+        self.comps.push();
+        self.vertex.push(known);
+        for nb in nbrs {
+            if self.flavour == Flavour::Prm && self.comps.same(id, nb.id) {
+                continue;
+            }
+            let w = self.space.distance(self.nn.point(nb.id).expect("kept"), q);
+            let ok = match self.flavour {
+                Flavour::Lazy => {
+                    self.edge.insert(key(id, nb.id), Known::Unknown);
+                    true
+                }
+                _ => {
+                    let p = self.nn.point(nb.id).expect("kept").to_vec();
+                    ctx.motion(&p, q) && (self.space.is_symmetric() || ctx.motion(q, &p))
+                }
+            };
+            if ok {
+                self.graph.add_edge(id, nb.id, w);
+                self.comps.union(id, nb.id);
+            }
+        }
+        Ok(id)
+    }
+
+    fn query<V: FnMut(&[f64]) -> bool>(
+        &mut self,
+        ctx: &mut Ctx<'_, S, V>,
+        problem: &Problem<S>,
+    ) -> Result<Outcome> {
+        let s = self.add_milestone(ctx, &problem.start, Known::Valid)?;
+        let mut goals: Vec<usize> =
+            (0..self.vertex.len()).filter(|&v| problem.in_goal(self.point(v))).collect();
+        if problem.goal_tolerance == 0.0 && !goals.iter().any(|&g| self.point(g) == problem.goal.as_slice()) {
+            goals.push(self.add_milestone(ctx, &problem.goal, Known::Valid)?);
+        }
+        let d = self.space.dim();
+        let mut q = vec![0.0; d];
+        let mut next_lazy_search = 0usize;
+        let mut path = None;
+        loop {
+            let connected = goals.iter().any(|&g| self.comps.same(s, g));
+            match self.flavour {
+                Flavour::Prm if connected => {
+                    path = self.shortest(problem, s, &goals);
+                    break;
+                }
+                Flavour::Lazy if connected && self.vertex.len() >= next_lazy_search => {
+                    path = self.lazy_search(ctx, problem, s, &goals)?;
+                    if path.is_some() {
+                        break;
+                    }
+                    next_lazy_search = self.vertex.len() + self.vertex.len() / 2 + 1;
+                }
+                _ => {}
+            }
+            if !ctx.next_iteration() {
+                break;
+            }
+            ctx.sample(&mut q);
+            if !ctx.valid(&q) {
+                continue;
+            }
+            let id = self.add_milestone(ctx, &q, Known::Valid)?;
+            if problem.in_goal(&q) {
+                goals.push(id);
+            }
+        }
+        if self.flavour == Flavour::Star {
+            path = self.shortest(problem, s, &goals);
+        }
+        Ok(Outcome {
+            path: path.map(|p| p.into_iter().map(|v| self.point(v).to_vec()).collect()),
+            data: self.data(),
+            nn: self.nn.name(),
+        })
+    }
+
+    fn point(&self, v: usize) -> &[f64] {
+        self.nn.point(v).expect("milestones are kept")
+    }
+
+    fn shortest(&self, problem: &Problem<S>, s: usize, goals: &[usize]) -> Option<Vec<usize>> {
+        let h = |v: usize| {
+            if problem.goal_tolerance == 0.0 && self.space.is_symmetric() {
+                self.space.distance(self.point(v), &problem.goal)
+            } else {
+                0.0
+            }
+        };
+        self.graph.astar(s, |v| goals.contains(&v), h)
+    }
+
+    fn lazy_search<V: FnMut(&[f64]) -> bool>(
+        &mut self,
+        ctx: &mut Ctx<'_, S, V>,
+        problem: &Problem<S>,
+        s: usize,
+        goals: &[usize],
+    ) -> Result<Option<Vec<usize>>> {
+        // Each round validates the whole candidate path — all its unknown vertices, then
+        // (if they all pass) all its unknown edges — and drops every invalid one found, so
+        // one A* search removes many obstacles' worth of roadmap at once.
+        while let Some(p) = self.shortest(problem, s, goals) {
+            if ctx.out_of_time() {
+                return Ok(None);
+            }
+            let mut clean = true;
+            for &v in &p {
+                if self.vertex[v] == Known::Unknown {
+                    if ctx.valid(self.point(v)) {
+                        self.vertex[v] = Known::Valid;
+                    } else {
+                        self.graph.isolate(v);
+                        clean = false;
+                    }
+                }
+            }
+            if !clean {
+                continue;
+            }
+            for w in p.windows(2) {
+                let k = key(w[0], w[1]);
+                if self.edge.get(&k) == Some(&Known::Unknown) {
+                    let (a, b) = (self.point(w[0]).to_vec(), self.point(w[1]).to_vec());
+                    if ctx.motion(&a, &b) && (self.space.is_symmetric() || ctx.motion(&b, &a)) {
+                        self.edge.insert(k, Known::Valid);
+                    } else {
+                        self.edge.remove(&k);
+                        self.graph.remove_edge(w[0], w[1]);
+                        clean = false;
+                    }
+                }
+            }
+            if clean {
+                return Ok(Some(p));
+            }
+        }
+        Ok(None)
+    }
+}
+
+fn key(a: usize, b: usize) -> (usize, usize) {
+    (a.min(b), a.max(b))
+}
+
+pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>, flavour: Flavour) -> Result<Outcome>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let mut opts = ctx.opts.clone();
+    opts.planner = match flavour {
+        Flavour::Prm => "prm",
+        Flavour::Star => "prmstar",
+        Flavour::Lazy => "lazyprm",
+    }
+    .into();
+    let mut rm = Roadmap::new(problem.space.clone(), &opts)?;
+    rm.query(ctx, problem)
+}
