@@ -26,6 +26,7 @@ pub mod local;
 pub mod nn;
 pub mod plan;
 pub mod sample;
+pub mod scene;
 pub mod space;
 
 pub use error::{Error, Result};

@@ -80,6 +80,11 @@ impl World {
         Ok(World { obstacles: out, ..Default::default() })
     }
 
+    /// The obstacles (shape, pose).
+    pub fn obstacles(&self) -> impl Iterator<Item = (&Shape, &Pose)> {
+        self.obstacles.iter().map(|(s, p, _)| (s, p))
+    }
+
     /// Number of obstacles.
     pub fn len(&self) -> usize {
         self.obstacles.len()

@@ -1,0 +1,87 @@
+//! Scene files: the shipped narrow passage equals the built-in one, 2D shapes behave as
+//! planar ones, and every malformed input names the file, the field and the problem.
+
+use super::*;
+use crate::sample::{AnyEngine, Engine};
+
+const NARROW: &str = include_str!("../../../../scenes/narrow_passage.toml");
+
+#[test]
+fn shipped_narrow_passage_equals_the_built_in_scene() {
+    let file = Scene::parse(NARROW, "narrow_passage.toml", "x").unwrap();
+    let built = crate::plan::scenes::narrow_passage();
+    assert_eq!((file.start.clone(), file.goal.clone()), (built.start.clone(), built.goal.clone()));
+    assert_eq!(file.name, "narrow_passage");
+    let mut rng = AnyEngine::new("pcg64", 1).unwrap();
+    let mut disagree = 0;
+    let mut free = 0;
+    for _ in 0..20_000 {
+        let q = [rng.next_unit() * 1.2 - 0.1, rng.next_unit() * 1.2 - 0.1, rng.next_unit() * 7.0 - 3.5];
+        let (a, b) = (file.is_valid(&q), built.is_valid(&q));
+        disagree += (a != b) as usize;
+        free += a as usize;
+    }
+    assert_eq!(disagree, 0);
+    assert!(free > 5_000 && free < 19_000, "{free}");
+}
+
+fn err(text: &str) -> String {
+    Scene::parse(text, "bad.toml", "bad").unwrap_err().to_string()
+}
+
+const OK: &str = r#"
+[space]
+type = "rn"
+lower = [0.0, 0.0]
+upper = [1.0, 1.0]
+[[obstacles]]
+shape = "circle"
+radius = 0.1
+position = [0.5, 0.5]
+[query]
+start = [0.1, 0.1]
+goal = [0.9, 0.9]
+"#;
+
+#[test]
+fn a_point_robot_in_the_plane() {
+    let s = Scene::parse(OK, "ok.toml", "ok").unwrap();
+    assert_eq!(s.name, "ok");
+    assert!(s.is_valid(&[0.1, 0.1]) && !s.is_valid(&[0.55, 0.5]) && s.is_valid(&[0.61, 0.5]));
+    assert!(!s.is_valid(&[f64::NAN, 0.5]) && !s.is_valid(&[0.5]));
+    assert_eq!(s.placement, Placement::Point(2));
+    let fp = s.world.footprints();
+    assert_eq!(fp.len(), 1);
+    assert!(fp[0].iter().all(|p| ((p[0] - 0.5).hypot(p[1] - 0.5) - 0.1).abs() < 1e-12));
+}
+
+#[test]
+fn errors_name_the_file_the_field_and_the_problem() {
+    let cases: Vec<(String, &[&str])> = vec![
+        (OK.replace("type = \"rn\"", "type = \"torus\""), &["bad.toml", "space.type", "torus"]),
+        (OK.replace("radius = 0.1", "radius = -0.1"), &["bad.toml", "obstacles[0].radius"]),
+        (OK.replace("radius = 0.1", "radiuss = 0.1"), &["bad.toml", "radiuss"]),
+        (OK.replace("shape = \"circle\"", "shape = \"mesh\""), &["obstacles[0].shape", "mesh"]),
+        (OK.replace("start = [0.1, 0.1]", "start = [0.5, 0.5]"), &["query.start", "collision"]),
+        (OK.replace("goal = [0.9, 0.9]", "goal = [0.9, 1.9]"), &["query.goal", "bounds"]),
+        (OK.replace("goal = [0.9, 0.9]", "goal = [0.9]"), &["query.goal", "length"]),
+        (OK.replace("goal = [0.9, 0.9]", "goal = [0.9, nan]"), &["query.goal", "NaN"]),
+        (OK.replace("upper = [1.0, 1.0]", "upper = [1.0, -1.0]"), &["bad.toml", "space"]),
+        (OK.replace("[query]", "[querry]"), &["bad.toml", "querry"]),
+        (OK.replace("position = [0.5, 0.5]", "position = [0.5, 0.5, 0.1, 0.2]"), &["obstacles[0].position", "3 values"]),
+        (OK.replace("lower = [0.0, 0.0]", "lower = [0.0, 0.0]\nradius = 2.0"), &["space.radius", "car spaces"]),
+        (OK.replace("type = \"rn\"", "type = \"dubins\""), &["space.radius", "turning radius"]),
+        (OK.replace("type = \"rn\"", "type = \"se2\""), &["robot", "at least one"]),
+        (OK.replace("start = [0.1, 0.1]", "start = \"here\""), &["bad.toml", "start"]),
+        (format!("{OK}\n[planner]\nname = 3\n"), &["bad.toml", "name"]),
+        ("not toml at all [".to_string(), &["bad.toml", "TOML"]),
+    ];
+    for (text, needles) in cases {
+        let e = err(&text);
+        for n in needles {
+            assert!(e.contains(n), "'{n}' not in: {e}");
+        }
+    }
+    let e = Scene::load("no/such/scene.toml").unwrap_err().to_string();
+    assert!(e.contains("no/such/scene.toml"), "{e}");
+}
