@@ -1,8 +1,11 @@
-//! `cfree`, the command line: `cfree sample` draws and measures point sets.
+//! `cfree`, the command line: `cfree demo` runs the lecture's narrow-passage experiment,
+//! `cfree plan` solves a scene file, `cfree sample` draws and measures point sets.
 //!
 //! Every error is one line on stderr naming the flag (or file) and the value, with exit
 //! status 2; nothing panics on user input.
 
+mod demo_cmd;
+mod plan_cmd;
 mod render;
 mod sample_cmd;
 
@@ -19,6 +22,11 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// The lecture's experiment: RRT-Connect on the narrow-passage scene with several
+    /// sampler/engine pairs; prints a table and draws a tree and path.
+    Demo(demo_cmd::DemoArgs),
+    /// Solve a scene file: print a summary, write the result as JSON and draw it.
+    Plan(plan_cmd::PlanArgs),
     /// Draw a point set with a random engine or a quasi-random sequence, print its dispersion
     /// and discrepancy, and write it as CSV, SVG or PNG.
     Sample(sample_cmd::SampleArgs),
@@ -60,6 +68,8 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Sample(args) => sample_cmd::run(args),
+        Command::Plan(args) => plan_cmd::run(args),
+        Command::Demo(args) => demo_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

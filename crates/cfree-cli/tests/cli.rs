@@ -88,3 +88,108 @@ fn bad_input_is_one_line_naming_the_flag_with_exit_2() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+fn scene(name: &str) -> String {
+    format!("{}/../../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn plan_prints_a_summary_and_writes_json_svg_png() {
+    let dir = std::env::temp_dir().join(format!("cfree-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (json, svg, png) = (dir.join("r.json"), dir.join("r.svg"), dir.join("r.png"));
+    for planner in ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar"] {
+        let (code, out, err) = cfree(&[
+            "plan",
+            &scene("maze"),
+            "--planner",
+            planner,
+            "--time-limit",
+            "2",
+            "--max-iterations",
+            if planner.ends_with("star") { "3000" } else { "200000" },
+            "--seed",
+            "2",
+            "--json",
+            json.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+            "--png",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{planner}: {err}");
+        assert_eq!(out.lines().count(), 1, "{out}");
+        assert!(out.starts_with("maze: ") && out.contains(planner), "{out}");
+        let text = std::fs::read_to_string(&json).unwrap();
+        for key in [
+            "\"solved\"",
+            "\"time_s\"",
+            "\"iterations\"",
+            "\"vertices\"",
+            "\"checks\"",
+            "\"nn_queries\"",
+            "\"length\"",
+            "\"raw_length\"",
+            "\"path\"",
+            "\"planner_data\"",
+        ] {
+            assert!(text.contains(key), "{planner}: {key} missing");
+        }
+        assert_eq!(text.contains("\"solved\": true"), !out.contains("NOT solved"), "{out}");
+        assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+        assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    }
+    // Same seed, same JSON path.
+    let run = || {
+        cfree(&["plan", &scene("narrow_passage"), "--seed", "4", "--json", json.to_str().unwrap()]);
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        (v["path"].clone(), v["planner_data"].clone())
+    };
+    let (a, b) = (run(), run());
+    assert!(a == b && a.0.as_array().unwrap().len() >= 2, "same seed, different path");
+}
+
+#[test]
+fn every_shipped_scene_plans_from_the_command_line() {
+    for s in ["narrow_passage", "maze", "bug_trap", "rigid_3d", "dubins_parking", "reeds_shepp_parallel"] {
+        let (code, out, err) = cfree(&["plan", &scene(s), "--seed", "1"]);
+        assert_eq!(code, 0, "{s}: {err}");
+        assert!(out.contains("solved in") && !out.contains("NOT"), "{s}: {out}");
+    }
+}
+
+#[test]
+fn plan_and_demo_errors_are_one_line_with_exit_2() {
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["plan".into(), "no/such.toml".into()], "no/such.toml"),
+        (vec!["plan".into(), scene("maze"), "--planner".into(), "rrg".into()], "rrg"),
+        (vec!["plan".into(), scene("maze"), "--nn".into(), "octree".into()], "octree"),
+        (vec!["plan".into(), scene("maze"), "--time-limit".into(), "-1".into()], "time limit"),
+        (vec!["plan".into(), scene("maze"), "--seed".into(), "x".into()], "--seed"),
+        (vec!["plan".into(), scene("maze"), "--resolution".into(), "NaN".into()], "resolution"),
+        (vec!["demo".into(), "--runs".into(), "0".into()], "--runs"),
+    ];
+    for (args, needle) in cases {
+        let a: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        let (code, _, err) = cfree(&a);
+        assert_eq!(code, 2, "{a:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{a:?}: {err}");
+    }
+    let bad = std::env::temp_dir().join(format!("cfree-bad-{}.toml", std::process::id()));
+    std::fs::write(&bad, "[space]\ntype = \"se2\"\nlower = [0, 0]\nupper = [1, 1]\n[query]\nstart = [0.1, 0.1, 0]\ngoal = [0.9, 0.9, 0]\n").unwrap();
+    let (code, _, err) = cfree(&["plan", bad.to_str().unwrap()]);
+    assert!(code == 2 && err.contains(bad.to_str().unwrap()) && err.contains("robot"), "{err}");
+}
+
+#[test]
+fn demo_prints_the_table_and_draws() {
+    let png = std::env::temp_dir().join(format!("cfree-demo-{}.png", std::process::id()));
+    let (code, out, err) = cfree(&["demo", "--runs", "2", "--png", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for row in ["random / lcg", "random / mt19937", "random / pcg64", "halton / pcg64", "sobol / pcg64"] {
+        assert!(out.contains(row), "{out}");
+    }
+    assert!(out.contains("2/2"), "{out}");
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+}

@@ -216,7 +216,12 @@ fn shape(origin: &str, field: &str, s: &FileShape, planar_default: bool) -> Resu
     };
     if let Some(p) = &s.position {
         if s.min.is_some() {
-            return Err(bad(origin, &f("position"), format!("{p:?}"), "a box given by min and max has no position"));
+            return Err(bad(
+                origin,
+                &f("position"),
+                format!("{p:?}"),
+                "a box given by min and max has no position",
+            ));
         }
         match p.len() {
             2 => position[..2].copy_from_slice(&fixed::<2>(origin, &f("position"), p)?),
@@ -224,7 +229,9 @@ fn shape(origin: &str, field: &str, s: &FileShape, planar_default: bool) -> Resu
         }
     }
     let rotation = match (s.angle, &s.quaternion) {
-        (Some(_), Some(_)) => return Err(bad(origin, &f("angle"), "angle and quaternion", "give one rotation")),
+        (Some(_), Some(_)) => {
+            return Err(bad(origin, &f("angle"), "angle and quaternion", "give one rotation"))
+        }
         (Some(a), None) => {
             if !a.is_finite() {
                 return Err(bad(origin, &f("angle"), a, "must be finite"));
@@ -249,7 +256,8 @@ impl Scene {
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
         let path = path.as_ref();
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::invalid("scene file", &origin, e.to_string()))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::invalid("scene file", &origin, e.to_string()))?;
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         Scene::parse(&text, &origin, &stem)
     }
@@ -265,11 +273,15 @@ impl Scene {
         let (space, placement, extent) = match sp.kind.as_str() {
             "rn" => {
                 let n = sp.lower.len();
-                let space = RealVector::new(&sp.lower, &sp.upper, 2.0).map_err(|e| bad(origin, "space", "rn", &e.to_string()))?;
+                let space = RealVector::new(&sp.lower, &sp.upper, 2.0)
+                    .map_err(|e| bad(origin, "space", "rn", &e.to_string()))?;
                 if !(2..=3).contains(&n) && !file.obstacles.is_empty() {
                     return Err(bad(origin, "space.lower", n, "a scene with obstacles needs R^2 or R^3"));
                 }
-                let ext = ([sp.lower[0], sp.lower.get(1).copied().unwrap_or(0.0)], [sp.upper[0], sp.upper.get(1).copied().unwrap_or(1.0)]);
+                let ext = (
+                    [sp.lower[0], sp.lower.get(1).copied().unwrap_or(0.0)],
+                    [sp.upper[0], sp.upper.get(1).copied().unwrap_or(1.0)],
+                );
                 (AnySpace::Real(space), Placement::Point(n), ext)
             }
             "se2" | "dubins" | "reedsshepp" => {
@@ -279,10 +291,15 @@ impl Scene {
                     "se2" => {
                         let w = sp.weights.clone().unwrap_or(vec![1.0, 0.25]);
                         let w = fixed::<2>(origin, "space.weights", &w)?;
-                        AnySpace::Se2(Se2::with_weights(&lo, &hi, w[0], w[1]).map_err(|e| bad(origin, "space", "se2", &e.to_string()))?)
+                        AnySpace::Se2(
+                            Se2::with_weights(&lo, &hi, w[0], w[1])
+                                .map_err(|e| bad(origin, "space", "se2", &e.to_string()))?,
+                        )
                     }
                     kind => {
-                        let r = sp.radius.ok_or_else(|| bad(origin, "space.radius", "nothing", "a car space needs its turning radius"))?;
+                        let r = sp.radius.ok_or_else(|| {
+                            bad(origin, "space.radius", "nothing", "a car space needs its turning radius")
+                        })?;
                         let e = |e: Error| bad(origin, "space.radius", r, &e.to_string());
                         if kind == "dubins" {
                             AnySpace::Dubins(DubinsSpace::new(r, &lo, &hi).map_err(e)?)
@@ -298,13 +315,26 @@ impl Scene {
                 let hi = fixed::<3>(origin, "space.upper", &sp.upper)?;
                 let w = sp.weights.clone().unwrap_or(vec![1.0, 0.25]);
                 let w = fixed::<2>(origin, "space.weights", &w)?;
-                let space = Se3::with_weights(&lo, &hi, w[0], w[1]).map_err(|e| bad(origin, "space", "se3", &e.to_string()))?;
+                let space = Se3::with_weights(&lo, &hi, w[0], w[1])
+                    .map_err(|e| bad(origin, "space", "se3", &e.to_string()))?;
                 (AnySpace::Se3(space), Placement::Spatial, ([lo[0], lo[1]], [hi[0], hi[1]]))
             }
-            other => return Err(bad(origin, "space.type", other, "expected one of: rn, se2, se3, dubins, reedsshepp")),
+            other => {
+                return Err(bad(
+                    origin,
+                    "space.type",
+                    other,
+                    "expected one of: rn, se2, se3, dubins, reedsshepp",
+                ))
+            }
         };
         if sp.radius.is_some() && !matches!(sp.kind.as_str(), "dubins" | "reedsshepp") {
-            return Err(bad(origin, "space.radius", sp.kind.as_str(), "only car spaces (dubins, reedsshepp) have a turning radius"));
+            return Err(bad(
+                origin,
+                "space.radius",
+                sp.kind.as_str(),
+                "only car spaces (dubins, reedsshepp) have a turning radius",
+            ));
         }
         let planar = placement != Placement::Spatial && placement != Placement::Point(3);
         let mut parts = vec![];
@@ -313,7 +343,12 @@ impl Scene {
         }
         if parts.is_empty() {
             if !matches!(placement, Placement::Point(_)) {
-                return Err(bad(origin, "robot", "nothing", "a rigid-body scene needs at least one robot part"));
+                return Err(bad(
+                    origin,
+                    "robot",
+                    "nothing",
+                    "a rigid-body scene needs at least one robot part",
+                ));
             }
             parts.push((Shape::sphere(0.0).expect("valid"), Pose::IDENTITY));
         }
@@ -355,7 +390,8 @@ impl Scene {
             extent,
         };
         for (what, v) in [("query.start", &scene.start), ("query.goal", &scene.goal)] {
-            if !(what == "query.goal" && goal_tolerance > 0.0) && !scene.is_valid(v) {
+            let region = what == "query.goal" && goal_tolerance > 0.0;
+            if !region && !scene.is_valid(v) {
                 return Err(bad(origin, what, format!("{v:?}"), "is in collision"));
             }
         }
@@ -430,11 +466,13 @@ fn hull(mut p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     if p.len() < 3 {
         return p;
     }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    let cross =
+        |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
     let mut h: Vec<[f64; 2]> = vec![];
     for pass in 0..2 {
         let start = h.len();
-        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> =
+            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
         for &q in iter {
             while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
                 h.pop();

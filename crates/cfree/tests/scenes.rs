@@ -18,7 +18,8 @@ fn scenes() -> Vec<std::path::PathBuf> {
 
 #[test]
 fn the_issue_s_scenes_are_shipped() {
-    let names: Vec<String> = scenes().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> =
+        scenes().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
     for want in ["narrow_passage", "maze", "bug_trap", "rigid_3d", "dubins_parking", "reeds_shepp_parallel"] {
         assert!(names.iter().any(|n| n == want), "{want} missing from {names:?}");
     }

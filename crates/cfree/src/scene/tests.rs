@@ -68,8 +68,14 @@ fn errors_name_the_file_the_field_and_the_problem() {
         (OK.replace("goal = [0.9, 0.9]", "goal = [0.9, nan]"), &["query.goal", "NaN"]),
         (OK.replace("upper = [1.0, 1.0]", "upper = [1.0, -1.0]"), &["bad.toml", "space"]),
         (OK.replace("[query]", "[querry]"), &["bad.toml", "querry"]),
-        (OK.replace("position = [0.5, 0.5]", "position = [0.5, 0.5, 0.1, 0.2]"), &["obstacles[0].position", "3 values"]),
-        (OK.replace("lower = [0.0, 0.0]", "lower = [0.0, 0.0]\nradius = 2.0"), &["space.radius", "car spaces"]),
+        (
+            OK.replace("position = [0.5, 0.5]", "position = [0.5, 0.5, 0.1, 0.2]"),
+            &["obstacles[0].position", "3 values"],
+        ),
+        (
+            OK.replace("lower = [0.0, 0.0]", "lower = [0.0, 0.0]\nradius = 2.0"),
+            &["space.radius", "car spaces"],
+        ),
         (OK.replace("type = \"rn\"", "type = \"dubins\""), &["space.radius", "turning radius"]),
         (OK.replace("type = \"rn\"", "type = \"se2\""), &["robot", "at least one"]),
         (OK.replace("start = [0.1, 0.1]", "start = \"here\""), &["bad.toml", "start"]),

@@ -1,0 +1,245 @@
+//! `cfree plan SCENE`: loads a TOML scene, runs a planner, prints a one-line summary and
+//! writes the result as JSON (statistics, path, tree or roadmap) and as a picture (the
+//! scene from above, the tree or roadmap, the path and the robot along it).
+
+use crate::render::{Color, Drawing, Style};
+use crate::CliError;
+use cfree::plan::{interpolate_path, plan, PlanOptions, PlanResult};
+use cfree::scene::{footprint, Placement, Scene};
+use cfree::space::{Metric, Space};
+use clap::Args;
+
+/// Options of `cfree plan` (each overrides the scene file's `[planner]` defaults).
+#[derive(Args, Debug, Clone, Default)]
+pub struct PlanArgs {
+    /// The scene file (TOML; see scenes/README.md).
+    pub scene: String,
+    /// rrt, rrtconnect, est, prm, lazyprm, rrtstar or prmstar.
+    #[arg(long)]
+    pub planner: Option<String>,
+    /// random, halton, hammersley or sobol.
+    #[arg(long)]
+    pub sampler: Option<String>,
+    /// lcg, minstd, mt19937, pcg64 or xoshiro256pp.
+    #[arg(long)]
+    pub rng: Option<String>,
+    /// linear, kdtree or gnat.
+    #[arg(long)]
+    pub nn: Option<String>,
+    /// Seed of every random choice.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Wall-clock limit in seconds (default: the scene's, else 10; RRT* and PRM* use it all).
+    #[arg(long, allow_negative_numbers = true)]
+    pub time_limit: Option<f64>,
+    /// Iteration limit.
+    #[arg(long)]
+    pub max_iterations: Option<usize>,
+    /// Extension step (0: 20% of the space's extent).
+    #[arg(long, allow_negative_numbers = true)]
+    pub range: Option<f64>,
+    /// Probability of steering towards the goal.
+    #[arg(long, allow_negative_numbers = true)]
+    pub goal_bias: Option<f64>,
+    /// Validation resolution, a fraction of the space's extent.
+    #[arg(long, allow_negative_numbers = true)]
+    pub resolution: Option<f64>,
+    /// Keep the path as found (no shortcutting).
+    #[arg(long)]
+    pub no_simplify: bool,
+    /// Re-interpolate the path at the validation resolution.
+    #[arg(long)]
+    pub interpolate: bool,
+    /// Write the result as JSON.
+    #[arg(long)]
+    pub json: Option<String>,
+    /// Draw the scene, tree and path as SVG.
+    #[arg(long)]
+    pub svg: Option<String>,
+    /// Draw the scene, tree and path as PNG.
+    #[arg(long)]
+    pub png: Option<String>,
+}
+
+/// The options after the scene's defaults and the flags.
+pub fn options(scene: &Scene, a: &PlanArgs) -> PlanOptions {
+    let mut o = scene.planner.clone();
+    if !o.time_limit.is_finite() {
+        o.time_limit = 10.0;
+    }
+    macro_rules! set {
+        ($($f:ident),*) => { $( if let Some(v) = a.$f.clone() { o.$f = v; } )* };
+    }
+    set!(planner, sampler, rng, nn, seed, time_limit, max_iterations, range, goal_bias, resolution);
+    o.simplify = !a.no_simplify;
+    o.interpolate = a.interpolate;
+    o
+}
+
+pub fn run(a: PlanArgs) -> Result<(), CliError> {
+    let scene = Scene::load(&a.scene)?;
+    let o = options(&scene, &a);
+    let r = plan(&scene.problem(), |q| scene.is_valid(q), &o)?;
+    println!("{}", summary(&scene, &o, &r));
+    if let Some(path) = &a.json {
+        let text =
+            serde_json::to_string_pretty(&to_json(&scene, &o, &r)).map_err(|e| CliError(e.to_string()))?;
+        std::fs::write(path, text + "\n")
+            .map_err(|e| CliError(format!("--json: cannot write '{path}': {e}")))?;
+    }
+    if a.svg.is_some() || a.png.is_some() {
+        let d = draw(&scene, &r, &format!("{} — {}", scene.name, summary_short(&o, &r)));
+        write_pictures(&d, a.svg.as_deref(), a.png.as_deref())?;
+    }
+    Ok(())
+}
+
+pub fn write_pictures(d: &Drawing, svg: Option<&str>, png: Option<&str>) -> Result<(), CliError> {
+    if let Some(path) = svg {
+        std::fs::write(path, d.to_svg())
+            .map_err(|e| CliError(format!("--svg: cannot write '{path}': {e}")))?;
+    }
+    if let Some(path) = png {
+        let bytes = d.to_png().map_err(|e| CliError(format!("--png: {e}")))?;
+        std::fs::write(path, bytes).map_err(|e| CliError(format!("--png: cannot write '{path}': {e}")))?;
+    }
+    Ok(())
+}
+
+fn summary_short(o: &PlanOptions, r: &PlanResult) -> String {
+    format!("{} ({} / {} / {}), seed {}", o.planner, o.sampler, o.rng, r.nn, o.seed)
+}
+
+pub fn summary(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> String {
+    let head = format!("{}: {}", scene.name, summary_short(o, r));
+    if r.solved {
+        format!(
+            "{head}: solved in {:.2} ms — length {:.4} (raw {:.4}), {} states, {} iterations, {} vertices, {} checks, {} nn queries",
+            r.time * 1e3,
+            r.length,
+            r.raw_length,
+            r.states().len(),
+            r.iterations,
+            r.vertices,
+            r.checks,
+            r.nn_queries
+        )
+    } else {
+        format!(
+            "{head}: NOT solved in {:.2} ms — {} iterations, {} vertices, {} checks, {} nn queries",
+            r.time * 1e3,
+            r.iterations,
+            r.vertices,
+            r.checks,
+            r.nn_queries
+        )
+    }
+}
+
+pub fn to_json(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> serde_json::Value {
+    let d = r.dim.max(1);
+    let verts: Vec<&[f64]> = r.data.vertices.chunks_exact(d).collect();
+    serde_json::json!({
+        "scene": scene.name,
+        "space": scene.space.name(),
+        "planner": o.planner,
+        "sampler": o.sampler,
+        "rng": o.rng,
+        "nn": r.nn,
+        "seed": o.seed,
+        "solved": r.solved,
+        "time_s": r.time,
+        "iterations": r.iterations,
+        "vertices": r.vertices,
+        "edges": r.data.edges.len(),
+        "checks": r.checks,
+        "nn_queries": r.nn_queries,
+        "length": if r.solved { serde_json::json!(r.length) } else { serde_json::Value::Null },
+        "raw_length": if r.solved { serde_json::json!(r.raw_length) } else { serde_json::Value::Null },
+        "path": r.states(),
+        "planner_data": { "vertices": verts, "edges": r.data.edges },
+    })
+}
+
+/// The scene from above with the tree or roadmap, the path and the robot along it.
+pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
+    let (lo, hi) = scene.extent;
+    let pad = 0.02 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let mut d = Drawing::new([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad], 800);
+    d.rect(
+        lo,
+        hi,
+        Style { fill: Some(Color(250, 250, 250, 255)), stroke: Some(Color(120, 120, 120, 255)), width: 1.0 },
+    );
+    for fp in scene.world.footprints() {
+        let fp: Vec<[f64; 2]> = fp
+            .into_iter()
+            .map(|p| [p[0].clamp(lo[0] - pad, hi[0] + pad), p[1].clamp(lo[1] - pad, hi[1] + pad)])
+            .collect();
+        d.polygon(fp, Style::fill(Color(90, 90, 100, 255)));
+    }
+    let dim = r.dim.max(1);
+    let curved =
+        matches!(scene.space, cfree::space::AnySpace::Dubins(_) | cfree::space::AnySpace::ReedsShepp(_));
+    let xy = |q: &[f64]| [q[0], q[1]];
+    let tree = Style::stroke(Color(120, 160, 220, 160), 0.7);
+    let verts: Vec<&[f64]> = r.data.vertices.chunks_exact(dim).collect();
+    let max_edges = 60_000;
+    for e in r.data.edges.iter().take(max_edges) {
+        let (a, b) = (verts[e[0]], verts[e[1]]);
+        if curved {
+            let pts =
+                interpolate_path(&scene.space, &[a.to_vec(), b.to_vec()], 0.05 * scene.space.max_extent());
+            for w in pts.windows(2) {
+                d.line(xy(&w[0]), xy(&w[1]), tree);
+            }
+        } else {
+            d.line(xy(a), xy(b), tree);
+        }
+    }
+    if r.solved {
+        let states: Vec<Vec<f64>> = r.states().iter().map(|s| s.to_vec()).collect();
+        let step = 0.004 * scene.space.max_extent();
+        let dense = interpolate_path(&scene.space, &states, step);
+        // The robot's outline every so often along the path.
+        let every = (dense.len() / 24).max(1);
+        for (i, q) in dense.iter().enumerate() {
+            if i % every == 0 {
+                robot(&mut d, scene, q, Style::stroke(Color(230, 140, 40, 200), 1.0));
+            }
+        }
+        for w in dense.windows(2) {
+            d.line(xy(&w[0]), xy(&w[1]), Style::stroke(Color::RED, 2.5));
+        }
+    }
+    robot(
+        &mut d,
+        scene,
+        &scene.start,
+        Style { fill: Some(Color(40, 170, 80, 200)), stroke: Some(Color::BLACK), width: 1.0 },
+    );
+    robot(
+        &mut d,
+        scene,
+        &scene.goal,
+        Style { fill: Some(Color(200, 40, 40, 120)), stroke: Some(Color::BLACK), width: 1.0 },
+    );
+    d.text([lo[0], hi[1]], caption);
+    let _ = scene.space.dim();
+    d
+}
+
+fn robot(d: &mut Drawing, scene: &Scene, q: &[f64], style: Style) {
+    let Ok(pose) = scene.pose(q) else { return };
+    if let Placement::Point(_) = scene.placement {
+        if scene.robot.parts.len() == 1
+            && matches!(scene.robot.parts[0].0, cfree::collide::Shape::Sphere { radius } if radius == 0.0)
+        {
+            d.dot([q[0], q[1]], 4.0, style);
+            return;
+        }
+    }
+    for (shape, local) in &scene.robot.parts {
+        d.polygon(footprint(shape, &pose.mul(local)), style);
+    }
+}
