@@ -6,12 +6,23 @@ Nearest neighbours: Linear, KDTree, GNAT.
 Collision (first part): Sphere, Capsule (axis z), Box; intersects, distance — poses as 4×4
 matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion); World(obstacles)
 with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
+Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
+Planning: Scene.load(path); plan(scene, planner=..., ...) or plan(space=..., start=...,
+goal=..., is_valid=callable) → PlanResult..
 
 Every configuration argument takes one configuration (shape (dim,)) or the rows of an
 (n, dim) array; bad input raises ValueError/TypeError naming the argument and the value.
 """
 
 from ._cfree import (  # noqa: F401
+    CarPath,
+    Dubins,
+    PlanResult,
+    ReedsShepp,
+    Scene,
+    dubins,
+    plan,
+    reeds_shepp,
     GNAT,
     Box,
     Capsule,
@@ -64,4 +75,12 @@ __all__ = [
     "intersects",
     "distance",
     "World",
+    "Dubins",
+    "ReedsShepp",
+    "CarPath",
+    "dubins",
+    "reeds_shepp",
+    "Scene",
+    "plan",
+    "PlanResult",
 ]

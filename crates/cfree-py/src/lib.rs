@@ -19,6 +19,8 @@ use rand_core::RngCore;
 use std::borrow::Cow;
 use std::sync::{Arc, Mutex};
 
+mod planning;
+
 fn value_err(e: cfree::Error) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -86,7 +88,7 @@ fn array2<T: numpy::Element>(
 /// `(n, dim)` array.
 #[pyclass(subclass, name = "Space", module = "cfree")]
 #[derive(Clone)]
-struct PySpace {
+pub(crate) struct PySpace {
     inner: AnySpace,
 }
 
@@ -1093,6 +1095,14 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dispersion, m)?)?;
     m.add_function(wrap_pyfunction!(largest_empty_ball, m)?)?;
     m.add_function(wrap_pyfunction!(discrepancy, m)?)?;
+    m.add_class::<planning::PyDubins>()?;
+    m.add_class::<planning::PyReedsShepp>()?;
+    m.add_class::<planning::PyCarPath>()?;
+    m.add_class::<planning::PyScene>()?;
+    m.add_class::<planning::PyPlanResult>()?;
+    m.add_function(wrap_pyfunction!(planning::dubins, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::reeds_shepp, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,0 +1,480 @@
+//! Python bindings of car paths (Dubins, Reeds–Shepp), scenes and planners.
+//!
+//! `plan(scene)` runs with the GIL released (the scene's checker is Rust); with a Python
+//! `is_valid` callable the GIL is held and the callable is called once per state, its
+//! exceptions re-raised after the planner stops.
+
+use super::{array2, as_array, points, space_of, value_err, PySpace};
+use cfree::local::{dubins as dubins_path, reeds_shepp as rs_path, DubinsSpace, ReedsSheppSpace};
+use cfree::plan::{plan as run_plan, PlanOptions, PlanResult, Problem};
+use cfree::scene::Scene;
+use cfree::space::{AnySpace, Metric, Space};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Poses [x, y, θ] of a forward-only car with turning radius `radius`; distance = Dubins
+/// path length (not symmetric), interpolation along the path.
+#[pyclass(extends = PySpace, name = "Dubins", module = "cfree")]
+pub(crate) struct PyDubins;
+
+#[pymethods]
+impl PyDubins {
+    #[new]
+    fn new(radius: f64, lower: Vec<f64>, upper: Vec<f64>) -> PyResult<(Self, PySpace)> {
+        let s = DubinsSpace::new(radius, &lower, &upper).map_err(value_err)?;
+        Ok((PyDubins, space_of(AnySpace::Dubins(s))))
+    }
+}
+
+/// Poses [x, y, θ] of a car that may reverse, turning radius `radius`; distance =
+/// Reeds–Shepp path length (a metric).
+#[pyclass(extends = PySpace, name = "ReedsShepp", module = "cfree")]
+pub(crate) struct PyReedsShepp;
+
+#[pymethods]
+impl PyReedsShepp {
+    #[new]
+    fn new(radius: f64, lower: Vec<f64>, upper: Vec<f64>) -> PyResult<(Self, PySpace)> {
+        let s = ReedsSheppSpace::new(radius, &lower, &upper).map_err(value_err)?;
+        Ok((PyReedsShepp, space_of(AnySpace::ReedsShepp(s))))
+    }
+}
+
+enum Car {
+    D(cfree::local::DubinsPath),
+    R(cfree::local::ReedsSheppPath),
+}
+
+/// A shortest car path: `length`, `word` (e.g. "LSL" or "L+R-L+"), `segments` (signed
+/// lengths; negative = reversing), `cusps`, `sample(step)` → (n, 3) poses at most `step` apart.
+#[pyclass(name = "CarPath", module = "cfree")]
+pub struct PyCarPath {
+    path: Car,
+    start: [f64; 3],
+}
+
+#[pymethods]
+impl PyCarPath {
+    #[getter]
+    fn length(&self) -> f64 {
+        match &self.path {
+            Car::D(p) => p.length(),
+            Car::R(p) => p.length(),
+        }
+    }
+
+    #[getter]
+    fn word(&self) -> String {
+        match &self.path {
+            Car::D(p) => p.word_str(),
+            Car::R(p) => p.word_str(),
+        }
+    }
+
+    #[getter]
+    fn segments(&self) -> Vec<f64> {
+        match &self.path {
+            Car::D(p) => p.segment_lengths().to_vec(),
+            Car::R(p) => p.segment_lengths(),
+        }
+    }
+
+    #[getter]
+    fn cusps(&self) -> usize {
+        match &self.path {
+            Car::D(_) => 0,
+            Car::R(p) => p.cusps(),
+        }
+    }
+
+    fn sample<'py>(&self, py: Python<'py>, step: f64) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(PyValueError::new_err(format!("step: must be finite and > 0 (got {step})")));
+        }
+        if self.length() / step > 1e7 {
+            return Err(PyValueError::new_err(format!("step: {step} gives more than 10^7 states")));
+        }
+        let pts = match &self.path {
+            Car::D(p) => p.sample(&self.start, step),
+            Car::R(p) => p.sample(&self.start, step),
+        };
+        let n = pts.len();
+        array2(py, pts.concat(), n, 3)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("cfree.CarPath({}, length={})", self.word(), self.length())
+    }
+}
+
+fn pose3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 3]> {
+    let a = as_array(obj, name)?;
+    let p = points(&a, 3, name)?;
+    if !p.single {
+        return Err(PyValueError::new_err(format!("{name}: one pose [x, y, θ] expected")));
+    }
+    let q: [f64; 3] = p.data[..3].try_into().expect("3 values");
+    if let Some(v) = q.iter().find(|v| !v.is_finite()) {
+        return Err(PyValueError::new_err(format!("{name}: coordinates must be finite (got {v})")));
+    }
+    Ok(q)
+}
+
+fn radius_ok(radius: f64) -> PyResult<()> {
+    if radius.is_finite() && radius > 0.0 {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!("radius: must be finite and > 0 (got {radius})")))
+    }
+}
+
+/// The shortest Dubins path from pose `a` to pose `b` ([x, y, θ]) with turning `radius`.
+#[pyfunction]
+pub fn dubins(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResult<PyCarPath> {
+    radius_ok(radius)?;
+    let (a, b) = (pose3(a, "a")?, pose3(b, "b")?);
+    Ok(PyCarPath { path: Car::D(dubins_path(&a, &b, radius)), start: a })
+}
+
+/// The shortest Reeds–Shepp path from pose `a` to pose `b` with turning `radius`.
+#[pyfunction]
+pub fn reeds_shepp(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResult<PyCarPath> {
+    radius_ok(radius)?;
+    let (a, b) = (pose3(a, "a")?, pose3(b, "b")?);
+    Ok(PyCarPath { path: Car::R(rs_path(&a, &b, radius)), start: a })
+}
+
+/// A planning scene loaded from a TOML file (see scenes/README.md): `name`, `space`,
+/// `start`, `goal`, `goal_tolerance`, `planner` (the file's defaults as a dict),
+/// `is_valid(q)` for one configuration or an (n, d) array, `footprints()` for drawing.
+#[pyclass(name = "Scene", module = "cfree")]
+pub struct PyScene {
+    pub inner: Scene,
+}
+
+#[pymethods]
+impl PyScene {
+    #[staticmethod]
+    fn load(path: std::path::PathBuf) -> PyResult<Self> {
+        Ok(PyScene { inner: Scene::load(path).map_err(value_err)? })
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name.clone()
+    }
+
+    #[getter]
+    fn description(&self) -> String {
+        self.inner.description.clone()
+    }
+
+    #[getter]
+    fn space(&self) -> PySpace {
+        space_of(self.inner.space.clone())
+    }
+
+    #[getter]
+    fn start(&self) -> Vec<f64> {
+        self.inner.start.clone()
+    }
+
+    #[getter]
+    fn goal(&self) -> Vec<f64> {
+        self.inner.goal.clone()
+    }
+
+    #[getter]
+    fn goal_tolerance(&self) -> f64 {
+        self.inner.goal_tolerance
+    }
+
+    /// The workspace's xy bounds ((xmin, ymin), (xmax, ymax)).
+    #[getter]
+    fn extent(&self) -> ([f64; 2], [f64; 2]) {
+        self.inner.extent
+    }
+
+    #[getter]
+    fn planner<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        options_dict(py, &self.inner.planner)
+    }
+
+    /// Whether one configuration (→ bool) or each row of an (n, d) array (→ bool array) is
+    /// collision-free. The GIL is released.
+    fn is_valid(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<PyObject> {
+        use numpy::IntoPyArray;
+        let d = self.inner.space.dim();
+        let a = as_array(q, "q")?;
+        let p = points(&a, d, "q")?;
+        let scene = &self.inner;
+        let data = &p.data;
+        let v: Vec<bool> = py.allow_threads(|| data.chunks_exact(d).map(|c| scene.is_valid(c)).collect());
+        if p.single {
+            return Ok(v[0].into_pyobject(py)?.to_owned().into_any().unbind());
+        }
+        Ok(v.into_pyarray(py).into_any().unbind())
+    }
+
+    /// Obstacle outlines seen from above: a list of (k, 2) arrays.
+    fn footprints<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, numpy::PyArrayDyn<f64>>>> {
+        self.inner
+            .world
+            .footprints()
+            .into_iter()
+            .map(|f| {
+                let n = f.len();
+                array2(py, f.concat(), n, 2)
+            })
+            .collect()
+    }
+
+    /// The robot's outline from above at configuration `q`: a list of (k, 2) arrays.
+    fn robot_footprints<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+    ) -> PyResult<Vec<Bound<'py, numpy::PyArrayDyn<f64>>>> {
+        let pose = self.inner.pose(&q).map_err(value_err)?;
+        self.inner
+            .robot
+            .parts
+            .iter()
+            .map(|(s, local)| {
+                let f = cfree::scene::footprint(s, &pose.mul(local));
+                let n = f.len();
+                array2(py, f.concat(), n, 2)
+            })
+            .collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "cfree.Scene({}, {}, {} obstacles)",
+            self.inner.name,
+            self.inner.space.name(),
+            self.inner.world.len()
+        )
+    }
+}
+
+fn options_dict<'py>(py: Python<'py>, o: &PlanOptions) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("planner", &o.planner)?;
+    d.set_item("sampler", &o.sampler)?;
+    d.set_item("rng", &o.rng)?;
+    d.set_item("nn", &o.nn)?;
+    d.set_item("seed", o.seed)?;
+    d.set_item("time_limit", o.time_limit)?;
+    d.set_item("max_iterations", o.max_iterations)?;
+    d.set_item("range", o.range)?;
+    d.set_item("goal_bias", o.goal_bias)?;
+    d.set_item("resolution", o.resolution)?;
+    d.set_item("simplify", o.simplify)?;
+    Ok(d)
+}
+
+/// What `cfree.plan` returns: `solved`, `path` ((n, d) array), `length`, `raw_length`
+/// (before simplification), `time`, `stats` (dict of counters), `planner_data`
+/// (dict with `vertices` (m, d) and `edges` (k, 2) arrays).
+#[pyclass(name = "PlanResult", module = "cfree")]
+pub struct PyPlanResult {
+    r: PlanResult,
+}
+
+#[pymethods]
+impl PyPlanResult {
+    #[getter]
+    fn solved(&self) -> bool {
+        self.r.solved
+    }
+
+    #[getter]
+    fn path<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
+        let d = self.r.dim;
+        array2(py, self.r.path.clone(), self.r.path.len() / d.max(1), d)
+    }
+
+    #[getter]
+    fn length(&self) -> f64 {
+        self.r.length
+    }
+
+    #[getter]
+    fn raw_length(&self) -> f64 {
+        self.r.raw_length
+    }
+
+    #[getter]
+    fn time(&self) -> f64 {
+        self.r.time
+    }
+
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("solved", self.r.solved)?;
+        d.set_item("time", self.r.time)?;
+        d.set_item("iterations", self.r.iterations)?;
+        d.set_item("vertices", self.r.vertices)?;
+        d.set_item("edges", self.r.data.edges.len())?;
+        d.set_item("checks", self.r.checks)?;
+        d.set_item("nn_queries", self.r.nn_queries)?;
+        d.set_item("length", self.r.length)?;
+        d.set_item("raw_length", self.r.raw_length)?;
+        d.set_item("planner", &self.r.planner)?;
+        d.set_item("nn", &self.r.nn)?;
+        Ok(d)
+    }
+
+    #[getter]
+    fn planner_data<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let dim = self.r.dim.max(1);
+        let v = &self.r.data.vertices;
+        d.set_item("vertices", array2(py, v.clone(), v.len() / dim, dim)?)?;
+        let e: Vec<u64> = self.r.data.edges.iter().flat_map(|e| [e[0] as u64, e[1] as u64]).collect();
+        let n = e.len() / 2;
+        d.set_item("edges", array2(py, e, n, 2)?)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "cfree.PlanResult(solved={}, length={:.6}, time={:.6}, vertices={})",
+            self.r.solved, self.r.length, self.r.time, self.r.vertices
+        )
+    }
+}
+
+/// Plans on a `Scene`, or on a problem defined in Python (`space`, `start`, `goal`,
+/// `is_valid` — a callable taking one configuration as a 1-D float64 array and returning a
+/// bool; it is called once per state checked). Options left as None take the scene's
+/// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path.
+#[pyfunction]
+#[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
+    time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
+    goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
+    k = None, radius = None, interpolate = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan(
+    py: Python<'_>,
+    scene: Option<PyRef<'_, PyScene>>,
+    planner: Option<String>,
+    sampler: Option<String>,
+    rng: Option<String>,
+    nn: Option<String>,
+    seed: Option<u64>,
+    time_limit: Option<f64>,
+    simplify: Option<bool>,
+    space: Option<PyRef<'_, PySpace>>,
+    start: Option<Vec<f64>>,
+    goal: Option<Vec<f64>>,
+    is_valid: Option<PyObject>,
+    goal_tolerance: Option<f64>,
+    max_iterations: Option<usize>,
+    range: Option<f64>,
+    goal_bias: Option<f64>,
+    resolution: Option<f64>,
+    k: Option<usize>,
+    radius: Option<f64>,
+    interpolate: bool,
+) -> PyResult<PyPlanResult> {
+    let mut o = match &scene {
+        Some(s) => s.inner.planner.clone(),
+        None => PlanOptions::default(),
+    };
+    if !o.time_limit.is_finite() {
+        o.time_limit = 10.0;
+    }
+    o.simplify = true;
+    macro_rules! set {
+        ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v; } )* };
+    }
+    set!(
+        planner,
+        sampler,
+        rng,
+        nn,
+        seed,
+        time_limit,
+        simplify,
+        max_iterations,
+        range,
+        goal_bias,
+        resolution,
+        k,
+        radius
+    );
+    o.interpolate = interpolate;
+    let r = match (&scene, space) {
+        (Some(s), None) => {
+            let mut problem = s.inner.problem();
+            if let Some(v) = start {
+                problem.start = v;
+            }
+            if let Some(v) = goal {
+                problem.goal = v;
+            }
+            if let Some(t) = goal_tolerance {
+                problem.goal_tolerance = t;
+            }
+            match is_valid {
+                None => {
+                    let sc = &s.inner;
+                    py.allow_threads(|| run_plan(&problem, |q| sc.is_valid(q), &o)).map_err(value_err)?
+                }
+                Some(f) => with_callable(py, &problem, f, &o)?,
+            }
+        }
+        (None, Some(space)) => {
+            let start = start.ok_or_else(|| PyValueError::new_err("start: required with space="))?;
+            let goal = goal.ok_or_else(|| PyValueError::new_err("goal: required with space="))?;
+            let f = is_valid.ok_or_else(|| PyValueError::new_err("is_valid: required with space="))?;
+            let problem = Problem {
+                space: space.inner.clone(),
+                start,
+                goal,
+                goal_tolerance: goal_tolerance.unwrap_or(0.0),
+            };
+            with_callable(py, &problem, f, &o)?
+        }
+        (Some(_), Some(_)) => return Err(PyValueError::new_err("space: give a scene or a space, not both")),
+        (None, None) => {
+            return Err(PyTypeError::new_err("plan: needs a Scene, or space=, start=, goal=, is_valid="))
+        }
+    };
+    Ok(PyPlanResult { r })
+}
+
+fn with_callable(
+    py: Python<'_>,
+    problem: &Problem<AnySpace>,
+    f: PyObject,
+    o: &PlanOptions,
+) -> PyResult<PlanResult> {
+    let f = f.bind(py);
+    if !f.is_callable() {
+        return Err(PyTypeError::new_err("is_valid: must be callable (q: numpy array) -> bool"));
+    }
+    let mut error: Option<PyErr> = None;
+    let check = |q: &[f64]| -> bool {
+        if error.is_some() {
+            return false;
+        }
+        let arr = numpy::PyArray1::from_slice(py, q);
+        match f.call1((arr,)).and_then(|v| v.is_truthy()) {
+            Ok(b) => b,
+            Err(e) => {
+                error = Some(e);
+                false
+            }
+        }
+    };
+    let r = run_plan(problem, check, o);
+    if let Some(e) = error {
+        return Err(e);
+    }
+    r.map_err(value_err)
+}
