@@ -1,18 +1,28 @@
-// OMPL 1.5.2 (Debian libompl-dev) RRT-Connect on the lecture's narrow-passage scene, the
-// baseline for cfree's `narrow_passage` example: SE(2) in [0, 1]^2, square robot of side 0.1,
+// OMPL 1.5.2 (Debian libompl-dev) planners on the lecture's narrow-passage scene, the
+// baseline for cfree's `narrow_passage` example (argv[1]: rrtconnect, rrt, est, prm,
+// lazyprm, rrtstar, prmstar; argv[2]: time limit in seconds, default 10 — the optimal
+// planners use all of it): SE(2) in [0, 1]^2, square robot of side 0.1,
 // wall x in [0.45, 0.55] with a gap of 0.11 centred at y = 0.8, robot kept inside the unit
 // square, validation resolution 1% of the extent, 20 seeds. The validity checker is an exact
 // 2D separating-axis test of the rotated square against the axis-aligned wall boxes, native
 // C++ (the baseline setup). Prints the median time, vertices and checks.
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <string>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 namespace ob = ompl::base;
@@ -37,9 +47,21 @@ static bool square_hits_box(double x, double y, double t, double h, const Box &b
   return true;
 }
 
-int main() {
+static ob::PlannerPtr make(const std::string &name, const ob::SpaceInformationPtr &si) {
+  if (name == "rrt") return std::make_shared<og::RRT>(si);
+  if (name == "est") return std::make_shared<og::EST>(si);
+  if (name == "prm") return std::make_shared<og::PRM>(si);
+  if (name == "lazyprm") return std::make_shared<og::LazyPRM>(si);
+  if (name == "rrtstar") return std::make_shared<og::RRTstar>(si);
+  if (name == "prmstar") return std::make_shared<og::PRMstar>(si);
+  return std::make_shared<og::RRTConnect>(si);
+}
+
+int main(int argc, char **argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  std::vector<double> ms, verts;
+  std::string name = argc > 1 ? argv[1] : "rrtconnect";
+  double limit = argc > 2 ? std::atof(argv[2]) : 10.0;
+  std::vector<double> ms, verts, lens;
   int solved = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
     ompl::RNG::setSeed(seed);
@@ -65,13 +87,15 @@ int main() {
     goal->setXY(0.9, 0.5);
     goal->setYaw(0.0);
     ss.setStartAndGoalStates(start, goal);
-    auto planner = std::make_shared<og::RRTConnect>(ss.getSpaceInformation());
-    ss.setPlanner(planner);
+    ss.setPlanner(make(name, ss.getSpaceInformation()));
     ss.setup();
     auto t0 = std::chrono::steady_clock::now();
-    auto res = ss.solve(10.0);
+    auto res = ss.solve(limit);
     double dt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (res == ob::PlannerStatus::EXACT_SOLUTION) solved++;
+    if (res == ob::PlannerStatus::EXACT_SOLUTION) {
+      solved++;
+      lens.push_back(ss.getSolutionPath().length());
+    }
     ob::PlannerData pd(ss.getSpaceInformation());
     ss.getPlannerData(pd);
     ms.push_back(dt);
@@ -79,6 +103,8 @@ int main() {
   }
   std::sort(ms.begin(), ms.end());
   std::sort(verts.begin(), verts.end());
-  std::printf("OMPL 1.5.2 RRT-Connect, narrow passage, 20 seeds: median %.2f ms, %.0f vertices (%d/20 solved)\n", ms[10], verts[10], solved);
+  std::sort(lens.begin(), lens.end());
+  std::printf("OMPL 1.5.2 %s, narrow passage, 20 seeds: median %.2f ms, %.0f vertices, length %.3f (%d/20 solved)\n",
+              name.c_str(), ms[10], verts[10], lens.empty() ? 0.0 : lens[lens.size() / 2], solved);
   return 0;
 }

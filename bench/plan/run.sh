@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# RRT-Connect on the lecture's narrow-passage scene: cfree and OMPL 1.5.2 (Debian
-# libompl-dev, native C++ checker), 20 seeds each, back to back, with the ratio.
-# Usage: bench/plan/run.sh
+# Every planner on the lecture's narrow-passage scene: cfree and OMPL 1.5.2 (Debian
+# libompl-dev, native C++ checker), 20 seeds each, back to back per planner, with the ratio
+# of median times (first-solution planners) or the path lengths after the same time
+# (RRT*, PRM*).
+# Usage: bench/plan/run.sh [PLANNER ...]   (default: all seven; OPT_TIME=1 for the optimal ones)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 [ -f /usr/include/ompl-1.5/ompl/geometric/planners/rrt/RRTConnect.h ] || apt-get install -y libompl-dev >/dev/null
@@ -10,13 +12,23 @@ trap 'rm -rf "$TMP"' EXIT
 g++ -O3 -march=native -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 bench/plan/ompl_narrow_passage.cpp -o "$TMP/ompl_np" -lompl
 cargo build --release -q -p cfree --example narrow_passage
 echo "# narrow passage — $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-C=$(./target/release/examples/narrow_passage)
-O=$("$TMP/ompl_np")
-echo "$C"
-echo "$O"
-python3 - "$C" "$O" <<'PY'
+PLANNERS=${*:-rrtconnect rrt est prm lazyprm rrtstar prmstar}
+for p in $PLANNERS; do
+  limit=10
+  case $p in *star) limit=${OPT_TIME:-1} ;; esac
+  C=$(./target/release/examples/narrow_passage "$p" "$limit")
+  O=$("$TMP/ompl_np" "$p" "$limit")
+  echo "$C"
+  echo "$O"
+  python3 - "$C" "$O" "$p" <<'PY'
 import re, sys
-c = float(re.search(r"median ([0-9.]+) ms", sys.argv[1]).group(1))
-o = float(re.search(r"median ([0-9.]+) ms", sys.argv[2]).group(1))
-print(f"ratio OMPL / cfree (median time): {o / c:.2f}x")
+c, o, p = sys.argv[1], sys.argv[2], sys.argv[3]
+num = lambda key, s: float(re.search(key + r" ([0-9.]+)", s).group(1))
+vert = lambda s: int(re.search(r"([0-9]+) vertices", s).group(1))
+if p.endswith("star"):
+    print(f"  {p}: same time limit; path length cfree {num('length', c):.3f} vs OMPL {num('length', o):.3f}, "
+          f"vertices {vert(c)} vs {vert(o)}")
+else:
+    print(f"  {p}: ratio OMPL / cfree (median time): {num('median', o) / num('median', c):.2f}x")
 PY
+done

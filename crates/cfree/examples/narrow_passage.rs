@@ -1,23 +1,44 @@
-//! A planner (default RRT-Connect) on the lecture's narrow-passage scene, 20 seeds: prints the
-//! median time, vertices and checks. `cargo run --release -p cfree --example narrow_passage [PLANNER]`
+//! A planner on the lecture's narrow-passage scene, 20 seeds: prints the median time,
+//! vertices, checks and path length, and how many runs solved it.
+//! `cargo run --release -p cfree --example narrow_passage [PLANNER] [TIME_LIMIT_S]`
+//! (RRT* and PRM* run for the whole time limit, as OMPL's do.)
 use cfree::plan::scenes::narrow_passage;
 use cfree::plan::{plan, PlanOptions, Problem};
 
 fn main() {
     let scene = narrow_passage();
-    let mut runs = vec![];
     let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
     let planner = std::env::args().nth(1).unwrap_or_else(|| "rrtconnect".into());
+    let limit: f64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(10.0);
+    let (mut ms, mut verts, mut checks, mut lens) = (vec![], vec![], vec![], vec![]);
+    let mut solved = 0;
     for seed in 0..20 {
         let t = std::time::Instant::now();
-        let opts = PlanOptions { planner: planner.clone(), seed, ..Default::default() };
+        let opts = PlanOptions {
+            planner: planner.clone(),
+            seed,
+            time_limit: limit,
+            max_iterations: usize::MAX,
+            ..Default::default()
+        };
         let sol = plan(&problem, |q| scene.is_valid(q), &opts).unwrap();
-        assert!(sol.solved);
-        runs.push((t.elapsed().as_secs_f64() * 1e3, sol.vertices, sol.checks));
+        ms.push(t.elapsed().as_secs_f64() * 1e3);
+        verts.push(sol.vertices as f64);
+        checks.push(sol.checks as f64);
+        if sol.solved {
+            solved += 1;
+            lens.push(sol.length);
+        }
     }
-    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (ms, v, c) = runs[10];
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+    };
     println!(
-        "{planner}, narrow passage, 20 seeds: median {ms:.2} ms, {v} vertices, {c} checks (20/20 solved)"
+        "cfree {planner}, narrow passage, 20 seeds: median {:.2} ms, {:.0} vertices, {:.0} checks, length {:.3} ({solved}/20 solved)",
+        med(&mut ms),
+        med(&mut verts),
+        med(&mut checks),
+        med(&mut lens)
     );
 }

@@ -33,6 +33,36 @@ pub(crate) struct Bounder {
     pub scale: Vec<f64>,
     angles: Vec<usize>,
     quats: Vec<usize>,
+    /// For weighted-L2 products of R^n (L2) and angle blocks (SE(2), R^n × SO(2)^k, …): the
+    /// bound squared is Σ w_i g_i² over coordinates, computed in one flat loop.
+    flat: Option<Vec<(usize, bool, f64)>>,
+}
+
+/// Flattens a product of L2 blocks and angles under p = 2 into (coordinate, is_angle, w).
+fn flatten(b: &Block, w: f64, out: &mut Vec<(usize, bool, f64)>) -> bool {
+    match b {
+        Block::Real { off, len, norm: Norm::L2 } => {
+            out.extend((*off..off + len).map(|i| (i, false, w)));
+            true
+        }
+        Block::Angle { off } => {
+            out.push((*off, true, w));
+            true
+        }
+        Block::Product { parts, p } if *p == 2.0 => parts.iter().all(|(b, pw)| flatten(b, w * pw, out)),
+        _ => false,
+    }
+}
+
+/// The circular distance of canonical angles (both in [−π, π)): no remainder needed.
+#[inline(always)]
+fn canonical_angle_distance(a: f64, b: f64) -> f64 {
+    let d = (a - b).abs();
+    if d > std::f64::consts::PI {
+        std::f64::consts::TAU - d
+    } else {
+        d
+    }
 }
 
 fn compile(
@@ -78,7 +108,11 @@ impl Bounder {
         let n = t.len();
         let (mut scale, mut angles, mut quats) = (vec![1.0; n], vec![], vec![]);
         let root = (!t.has_opaque()).then(|| compile(t, 0, 1.0, &mut scale, &mut angles, &mut quats));
-        Bounder { root, scale, angles, quats }
+        let flat = root.as_ref().and_then(|b| {
+            let mut f = vec![];
+            (matches!(b, Block::Product { .. }) && flatten(b, 1.0, &mut f)).then_some(f)
+        });
+        Bounder { root, scale, angles, quats, flat }
     }
 
     /// Whether the metric is the plain Euclidean norm on every coordinate.
@@ -110,6 +144,22 @@ impl Bounder {
     /// A lower bound on the distance from canonical `q` to any point of the box `[lo, hi]`.
     #[inline]
     pub fn lower_bound(&self, q: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+        if let Some(flat) = &self.flat {
+            let mut s = 0.0;
+            for &(i, angle, w) in flat {
+                let (x, l, h) = (q[i], lo[i], hi[i]);
+                let g = if !angle {
+                    gap(x, l, h)
+                } else if x >= l && x <= h {
+                    0.0
+                } else {
+                    canonical_angle_distance(x, l).min(canonical_angle_distance(x, h))
+                };
+                s += w * g * g;
+            }
+            // Rounding: the bound must never exceed a true distance computed differently.
+            return s.sqrt() * (1.0 - 1e-12);
+        }
         match &self.root {
             Some(b) => block_bound(b, q, lo, hi),
             None => 0.0,

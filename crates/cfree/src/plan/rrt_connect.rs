@@ -2,8 +2,9 @@
 //! turns — one extends one step (at most `range`) towards a sample, the other then greedily
 //! connects towards the new state until it reaches it or is trapped. Motions of the goal
 //! tree are validated in the direction the path will travel them (child → parent), which
-//! matters for asymmetric spaces (Dubins). Cost per iteration: one sample, then one nearest
-//! query and one motion check per extension step.
+//! matters for asymmetric spaces (Dubins). Cost per iteration: one sample, two nearest
+//! queries (the connect phase reuses the node it just added, which is provably the nearest)
+//! and one motion check per extension step.
 
 use super::ctx::Ctx;
 use super::rrt::Tree;
@@ -17,19 +18,29 @@ enum Step {
     Reached(usize),
 }
 
+/// One step of at most `range` from the tree node nearest `target`. `known_nearest` skips the
+/// query when the caller knows the answer: while connecting, the node just added is
+/// strictly the nearest to the target (it lies `range` closer along the geodesic from the
+/// previous nearest), so the query would return it anyway.
 fn extend<S, V>(
     ctx: &mut Ctx<'_, S, V>,
     tree: &mut Tree<S>,
     reversed: bool,
     target: &[f64],
     buf: &mut [f64],
+    known_nearest: Option<usize>,
 ) -> Result<Step>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    ctx.nn_queries += 1;
-    let near = tree.nearest(target)?;
+    let near = match known_nearest {
+        Some(id) => id,
+        None => {
+            ctx.nn_queries += 1;
+            tree.nearest(target)?
+        }
+    };
     let from = tree.point(near).to_vec();
     ctx.steer(&from, target, buf);
     let ok = if reversed { ctx.motion(buf, &from) } else { ctx.motion(&from, buf) };
@@ -71,15 +82,16 @@ where
             let (x, y) = trees.split_at_mut(1);
             (&mut y[0], &mut x[0])
         };
-        let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf)? {
+        let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, None)? {
             Step::Trapped => continue,
             Step::Advanced(id) | Step::Reached(id) => id,
         };
         let q_new = ta.point(new_id).to_vec();
+        let mut last = None;
         loop {
-            match extend(ctx, tb, b == 1, &q_new, &mut buf)? {
+            match extend(ctx, tb, b == 1, &q_new, &mut buf, last)? {
                 Step::Trapped => break,
-                Step::Advanced(_) => continue,
+                Step::Advanced(id) => last = Some(id),
                 Step::Reached(id_b) => {
                     // root_a … q_new, then q_new's twin's ancestors … root_b.
                     let mut pa = ta.path_from_root(new_id);

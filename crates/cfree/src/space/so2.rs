@@ -29,7 +29,9 @@ pub fn angle_diff(a: f64, b: f64) -> f64 {
 /// Distance between two angles on the circle.
 #[inline]
 pub fn angle_distance(a: f64, b: f64) -> f64 {
-    let d = (a - b).abs().rem_euclid(TAU);
+    let d = (a - b).abs();
+    // The remainder only for differences beyond a full turn (same values as always taking it).
+    let d = if d < TAU { d } else { d.rem_euclid(TAU) };
     d.min(TAU - d)
 }
 

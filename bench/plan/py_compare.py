@@ -1,0 +1,117 @@
+"""cfree.plan vs OMPL 2.0.1's Python bindings on the narrow-passage scene, the same Python
+validity callable on both sides (an exact 2D SAT of the rotated square against the walls),
+RRT-Connect, 20 seeds, medians. Also cfree.plan on the Scene (Rust checker) vs the command
+line's figure.
+
+    pip install ompl==2.0.1 && python bench/plan/py_compare.py
+"""
+import math
+import pathlib
+import statistics
+import subprocess
+import sys
+import time
+
+import cfree
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+WALLS = [(0.45, 0.0, 0.55, 0.745), (0.45, 0.855, 0.55, 1.0)]
+H = 0.05
+
+
+def hits(x, y, t, b):
+    c, s = math.cos(t), math.sin(t)
+    ex = H * (abs(c) + abs(s))
+    bx, by, hx, hy = (b[0] + b[2]) / 2, (b[1] + b[3]) / 2, (b[2] - b[0]) / 2, (b[3] - b[1]) / 2
+    dx, dy = bx - x, by - y
+    if abs(dx) > hx + ex or abs(dy) > hy + ex:
+        return False
+    for ax, ay in ((c, s), (-s, c)):
+        if abs(dx * ax + dy * ay) > H + hx * abs(ax) + hy * abs(ay):
+            return False
+    return True
+
+
+def valid_xyt(x, y, t):
+    e = H * (abs(math.cos(t)) + abs(math.sin(t)))
+    if x - e < 0 or x + e > 1 or y - e < 0 or y + e > 1:
+        return False
+    return not any(hits(x, y, t, b) for b in WALLS)
+
+
+def cfree_side(seeds):
+    space = cfree.SE2([0, 0], [1, 1])
+    times = []
+    for seed in seeds:
+        t0 = time.perf_counter()
+        r = cfree.plan(space=space, start=[0.1, 0.5, 0.0], goal=[0.9, 0.5, 0.0],
+                       is_valid=lambda q: valid_xyt(q[0], q[1], q[2]), planner="rrtconnect",
+                       seed=seed, simplify=False, time_limit=30.0)
+        times.append(time.perf_counter() - t0)
+        assert r.solved
+    return statistics.median(times)
+
+
+def ompl_side(seeds):
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LOG_NONE)
+    times = []
+    for seed in seeds:
+        ou.RNG.setSeed(seed + 1)
+        space = ob.SE2StateSpace()
+        b = ob.RealVectorBounds(2)
+        b.setLow(0.0)
+        b.setHigh(1.0)
+        space.setBounds(b)
+        ss = og.SimpleSetup(space)
+        ss.setStateValidityChecker(lambda s: valid_xyt(s.getX(), s.getY(), s.getYaw()))
+        ss.getSpaceInformation().setStateValidityCheckingResolution(0.01)
+        start, goal = space.allocState(), space.allocState()
+        start.setX(0.1); start.setY(0.5); start.setYaw(0.0)  # noqa: E702
+        goal.setX(0.9); goal.setY(0.5); goal.setYaw(0.0)  # noqa: E702
+        ss.setStartAndGoalStates(start, goal)
+        ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
+        t0 = time.perf_counter()
+        res = ss.solve(30.0)
+        times.append(time.perf_counter() - t0)
+        assert res
+    return statistics.median(times)
+
+
+def main():
+    seeds = range(20)
+    print(f"# cfree.plan vs OMPL Python bindings — {time.strftime('%Y-%m-%d')}, narrow passage, RRT-Connect, 20 seeds")
+    c = cfree_side(seeds)
+    print(f"cfree.plan, Python is_valid: median {c * 1e3:.1f} ms")
+    try:
+        o = ompl_side(seeds)
+        print(f"OMPL 2.0.1 Python bindings, same is_valid: median {o * 1e3:.1f} ms")
+        print(f"ratio OMPL / cfree: {o / c:.2f}x")
+    except Exception as e:  # noqa: BLE001
+        print(f"OMPL bindings not usable here: {e}")
+    scene = cfree.Scene.load(ROOT / "scenes" / "narrow_passage.toml")
+    ts = []
+    for seed in seeds:
+        r = cfree.plan(scene, seed=seed, simplify=False)
+        ts.append(r.time)
+    py = statistics.median(ts)
+    cli = []
+    exe = ROOT / "target" / "release" / "cfree"
+    if exe.exists():
+        import json, tempfile
+        for seed in seeds:
+            with tempfile.NamedTemporaryFile(suffix=".json") as f:
+                subprocess.run([str(exe), "plan", str(ROOT / "scenes/narrow_passage.toml"), "--seed", str(seed),
+                                "--no-simplify", "--json", f.name], check=True, capture_output=True)
+                cli.append(json.load(open(f.name))["time_s"])
+        print(f"cfree.plan(Scene): median {py * 1e3:.2f} ms; cfree plan (CLI): median {statistics.median(cli) * 1e3:.2f} ms; "
+              f"ratio {py / statistics.median(cli):.2f}")
+    else:
+        print(f"cfree.plan(Scene): median {py * 1e3:.2f} ms (build the CLI for its figure)")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
