@@ -3,7 +3,7 @@
 Spaces: RealVector, SO2, SO3, SE2, SE3, Compound.
 Sampling: halton, hammersley, sobol, Rng, dispersion, largest_empty_ball, discrepancy.
 Nearest neighbours: Linear, KDTree, GNAT.
-Collision (first part): Sphere, Capsule (axis z), Box; intersects, distance — poses as 4×4
+Collision (first part): Sphere, Capsule (axis z), Cylinder (axis z), Box; intersects, distance — poses as 4×4
 matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion); World(obstacles)
 with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
@@ -26,6 +26,7 @@ from ._cfree import (  # noqa: F401
     GNAT,
     Box,
     Capsule,
+    Cylinder,
     Shape,
     Sphere,
     World,
@@ -72,6 +73,7 @@ __all__ = [
     "Sphere",
     "Capsule",
     "Box",
+    "Cylinder",
     "intersects",
     "distance",
     "World",

@@ -98,6 +98,9 @@ class Sphere(Shape):
 class Capsule(Shape):
     def __init__(self, half_height: float, radius: float) -> None: ...
 
+class Cylinder(Shape):
+    def __init__(self, half_height: float, radius: float) -> None: ...
+
 class Box(Shape):
     def __init__(self, half_extents: tuple[float, float, float]) -> None: ...
 

@@ -1,5 +1,7 @@
 """Collision primitives from Python: closed forms, pose formats, bad input."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -108,3 +110,21 @@ def test_world_is_free_vectorised_matches_pairwise_intersects():
         world.is_free(robot, np.zeros(5))
     with pytest.raises(TypeError, match="obstacles"):
         cfree.World([1, 2, 3])
+
+
+def test_cylinder_axis_is_z_and_matches_its_closed_form():
+    cyl = cfree.Cylinder(0.5, 0.2)
+    eye = np.eye(4)
+    dot = cfree.Sphere(0.0)
+    at = lambda x, y, z: ([x, y, z], [0, 0, 0, 1])  # noqa: E731
+    assert cfree.intersects(cyl, eye, dot, at(0.0, 0.19, 0.49))
+    assert not cfree.intersects(cyl, eye, dot, at(0.0, 0.0, 0.51))
+    assert not cfree.intersects(cyl, eye, dot, at(0.21, 0.0, 0.0))
+    # Distance from a point beside the rim, above the top disc: a closed form.
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        x, z = rng.uniform(0.25, 2.0), rng.uniform(0.55, 2.0)
+        want = math.hypot(x - 0.2, z - 0.5)
+        assert cfree.distance(cyl, eye, dot, at(x, 0.0, z)) == pytest.approx(want, rel=1e-9, abs=1e-12)
+    with pytest.raises(ValueError, match="cylinder"):
+        cfree.Cylinder(-1.0, 0.2)

@@ -864,7 +864,7 @@ nn_class!(
 
 // ───────────────────────────── collision ─────────────────────────────
 
-/// A solid 3D primitive: made by `Sphere`, `Capsule` (axis z) or `Box`.
+/// A solid 3D primitive: made by `Sphere`, `Capsule` (axis z), `Cylinder` (axis z) or `Box`.
 #[pyclass(subclass, name = "Shape", module = "cfree")]
 #[derive(Clone)]
 struct PyShape {
@@ -901,6 +901,21 @@ impl PyCapsule {
         Ok((
             PyCapsule,
             PyShape { inner: cfree::collide::Shape::capsule(half_height, radius).map_err(value_err)? },
+        ))
+    }
+}
+
+/// A solid cylinder of `radius` about the z axis, z ∈ [−half_height, half_height].
+#[pyclass(extends = PyShape, name = "Cylinder", module = "cfree")]
+struct PyCylinder;
+
+#[pymethods]
+impl PyCylinder {
+    #[new]
+    fn new(half_height: f64, radius: f64) -> PyResult<(Self, PyShape)> {
+        Ok((
+            PyCylinder,
+            PyShape { inner: cfree::collide::Shape::cylinder(half_height, radius).map_err(value_err)? },
         ))
     }
 }
@@ -1076,6 +1091,7 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySphere>()?;
     m.add_class::<PyCapsule>()?;
     m.add_class::<PyBox>()?;
+    m.add_class::<PyCylinder>()?;
     m.add_function(wrap_pyfunction!(intersects, m)?)?;
     m.add_function(wrap_pyfunction!(distance, m)?)?;
     m.add_class::<PySpace>()?;

@@ -34,24 +34,43 @@ fn to_parry(s: &Shape) -> Box<dyn PShape> {
         Shape::Sphere { radius } => Box::new(Ball::new(radius)),
         Shape::Capsule { half_height, radius } => Box::new(Capsule::new_z(half_height, radius)),
         Shape::Cuboid { half_extents } => Box::new(Cuboid::new(Vector::from_array(half_extents))),
+        Shape::Cylinder { half_height, radius } => {
+            Box::new(parry3d_f64::shape::Cylinder::new(half_height, radius))
+        }
+    }
+}
+
+/// parry's cylinder is along y, cfree's along z: turn the pose by R_x(90°) for parry.
+fn parry_pose_for(s: &Shape, p: &Pose) -> PPose {
+    match s {
+        Shape::Cylinder { .. } => {
+            let turn = Pose {
+                rotation: glam::DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2),
+                translation: glam::DVec3::ZERO,
+            };
+            parry_pose(&p.mul(&turn))
+        }
+        _ => parry_pose(p),
     }
 }
 
 fn bench(c: &mut Criterion) {
     let (pa, pb) = (poses(1), poses(2));
-    let (qa, qb): (Vec<PPose>, Vec<PPose>) =
-        (pa.iter().map(parry_pose).collect(), pb.iter().map(parry_pose).collect());
     let pairs = [
         ("sphere-sphere", Shape::sphere(0.4).unwrap(), Shape::sphere(0.3).unwrap()),
         ("capsule-capsule", Shape::capsule(0.4, 0.2).unwrap(), Shape::capsule(0.3, 0.2).unwrap()),
         ("sphere-box", Shape::sphere(0.4).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
         ("capsule-box", Shape::capsule(0.4, 0.2).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
         ("box-box", Shape::cuboid([0.4, 0.3, 0.2]).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
+        ("cylinder-cylinder", Shape::cylinder(0.4, 0.2).unwrap(), Shape::cylinder(0.3, 0.2).unwrap()),
+        ("cylinder-box", Shape::cylinder(0.4, 0.2).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
     ];
     let mut g = c.benchmark_group("collide");
     g.throughput(Throughput::Elements(N as u64));
     for (name, a, b) in pairs {
         let (ga, gb) = (to_parry(&a), to_parry(&b));
+        let qa: Vec<PPose> = pa.iter().map(|p| parry_pose_for(&a, p)).collect();
+        let qb: Vec<PPose> = pb.iter().map(|p| parry_pose_for(&b, p)).collect();
         g.bench_function(format!("intersects/{name}/cfree"), |bch| {
             bch.iter(|| (0..N).filter(|&i| intersects(&a, &pa[i], &b, &pb[i]).unwrap()).count())
         });

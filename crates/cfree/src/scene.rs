@@ -18,7 +18,7 @@
 //! half_extents = [0.05, 0.05, 0.05]
 //!
 //! [[obstacles]]
-//! shape = "box"                # box | sphere | circle | capsule
+//! shape = "box"                # box | sphere | circle | capsule | cylinder
 //! min = [0.45, 0.0]            # a box by corners (2 values: z from -0.5 to 0.5) …
 //! max = [0.55, 0.745]
 //! # … or half_extents = [hx, hy, hz] with position = [x, y(, z)], angle = θ (about z)
@@ -205,12 +205,13 @@ fn shape(origin: &str, field: &str, s: &FileShape, planar_default: bool) -> Resu
         },
         "sphere" | "circle" => Shape::sphere(num("radius", s.radius)?).map_err(named)?,
         "capsule" => Shape::capsule(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?,
+        "cylinder" => Shape::cylinder(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?,
         other => {
             return Err(bad(
                 origin,
                 &f("shape"),
                 other,
-                "expected one of: box, rectangle, sphere, circle, capsule (polygons and meshes come with the collision issue)",
+                "expected one of: box, rectangle, sphere, circle, capsule, cylinder (polygons and meshes come with the collision issue)",
             ))
         }
     };
@@ -439,7 +440,9 @@ pub fn footprint(shape: &Shape, pose: &Pose) -> Vec<[f64; 2]> {
     };
     match *shape {
         Shape::Sphere { radius } => circle(pose.translation, radius, &mut pts),
-        Shape::Capsule { half_height, radius } => {
+        Shape::Capsule { half_height, radius } | Shape::Cylinder { half_height, radius } => {
+            // (A tilted cylinder's end discs project to ellipses; their hull is drawn as
+            // circles', which covers them.)
             for z in [-half_height, half_height] {
                 circle(pose.transform_point(glam::DVec3::new(0.0, 0.0, z)), radius, &mut pts);
             }

@@ -1,9 +1,10 @@
 //! Collision detection and distance for 3D primitives: the question a planner asks
 //! ("is this configuration free?") and the distance behind it.
 //!
-//! **This is the first part of `cfree::collide`**: spheres, capsules and boxes (cuboids),
-//! placed by rigid poses, with exact intersection tests and distances for every pair (GJK
-//! on support functions for box–box distance). Meshes, convex hulls, EPA, contacts, bounding
+//! **This is the first part of `cfree::collide`**: spheres, capsules, cylinders and boxes
+//! (cuboids), placed by rigid poses, with exact intersection tests and distances for every
+//! pair of spheres, capsules and boxes (GJK on support functions for box–box distance), and
+//! GJK for every pair with a cylinder (`convex.rs`). Meshes, convex hulls, EPA, contacts, bounding
 //! volumes, BVHs and the world/broad phase come next (see the collision issue).
 //!
 //! Conventions (other libraries differ; these follow FCL/coal):
@@ -11,6 +12,8 @@
 //! - a [`Shape::Capsule`] is the set of points within `radius` of the segment from
 //!   (0, 0, −half_height) to (0, 0, +half_height): its axis is **z** (parry's `Capsule::new_y`
 //!   is along y);
+//! - a [`Shape::Cylinder`] is the disc of `radius` about the **z** axis swept over
+//!   z ∈ [−half_height, half_height] (parry's `Cylinder` is along y);
 //! - a [`Shape::Cuboid`] is centred on its frame with `half_extents` along x, y, z;
 //! - shapes are solid: one inside another intersects;
 //! - [`distance()`] is ≥ 0: the gap between separated shapes, 0 when they touch or overlap
@@ -28,6 +31,7 @@ mod pose;
 mod shape;
 mod world;
 
+mod convex;
 pub mod distance;
 pub mod intersect;
 

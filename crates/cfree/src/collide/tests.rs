@@ -34,6 +34,7 @@ fn to_parry(s: &Shape) -> Box<dyn PShape> {
         Shape::Sphere { radius } => Box::new(Ball::new(radius)),
         Shape::Capsule { half_height, radius } => Box::new(Capsule::new_z(half_height, radius)),
         Shape::Cuboid { half_extents } => Box::new(Cuboid::new(Vector::from_array(half_extents))),
+        Shape::Cylinder { .. } => unreachable!("cylinders need a turned pose: cylinder_to_parry"),
     }
 }
 
@@ -343,4 +344,88 @@ fn world_is_free_matches_pairwise_tests_and_counts() {
     // SE(2) poses drive a planar robot.
     let p2 = Pose::from_se2(&[0.0, 0.0, 0.3]).unwrap();
     assert!(World::new(vec![]).unwrap().is_free(&robot, &p2).unwrap());
+}
+
+/// parry's cylinder is along y; cfree's along z: the parry pose is P · R_x(90°).
+fn cylinder_to_parry(h: f64, r: f64, p: &Pose) -> (Box<dyn PShape>, PPose) {
+    let turn =
+        Pose { rotation: DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2), translation: DVec3::ZERO };
+    (Box::new(parry3d_f64::shape::Cylinder::new(h, r)), to_parry_pose(&p.mul(&turn)))
+}
+
+#[test]
+fn cylinder_pairs_agree_with_parry() {
+    // Both sides are iterative (GJK) on curved shapes: the same yes/no outside a 1e-6 band,
+    // distances within 1e-6; cfree's GJK answer is realised by points on the shapes, so it
+    // is never below the true distance by more than rounding (checked by sampling too).
+    let mut rng = Pcg64::seed_from_u64(77);
+    let band = 1e-6;
+    for kb in 0..4 {
+        let (mut decisive, mut separated) = (0, 0);
+        for _ in 0..3000 {
+            let mut u = || 0.05 + rng.next_unit();
+            let a = Shape::cylinder(u() * 0.7, u() * 0.6).unwrap();
+            let b = if kb == 3 {
+                Shape::cylinder(u() * 0.7, u() * 0.6).unwrap()
+            } else {
+                random_shape(&mut rng, kb)
+            };
+            let (pa, pb) = (random_pose(&mut rng, 1.2), random_pose(&mut rng, 1.2));
+            let Shape::Cylinder { half_height: h, radius: r } = a else { unreachable!() };
+            let (ga, qa) = cylinder_to_parry(h, r, &pa);
+            let (gb, qb) = match b {
+                Shape::Cylinder { half_height, radius } => cylinder_to_parry(half_height, radius, &pb),
+                _ => (to_parry(&b), to_parry_pose(&pb)),
+            };
+            let c = parry3d_f64::query::contact(&qa, ga.as_ref(), &qb, gb.as_ref(), 1.0).unwrap();
+            let pd = parry3d_f64::query::distance(&qa, ga.as_ref(), &qb, gb.as_ref()).unwrap().distance;
+            let gap = c.map_or(pd, |c| c.dist);
+            for (x, px, y, py) in [(&a, &pa, &b, &pb), (&b, &pb, &a, &pa)] {
+                let ours = intersects(x, px, y, py).unwrap();
+                if gap.abs() > band {
+                    assert_eq!(ours, gap < 0.0, "cylinder vs {}: parry gap {gap}", b.name());
+                }
+                let d = distance(x, px, y, py).unwrap();
+                if pd > band {
+                    // GJK's |v| is the length of a point of A − B, so cfree's answer is never
+                    // below the true distance: where it is below parry's (seen up to 5e-6 with
+                    // capsules), parry's iteration stopped earlier.
+                    let ok = (d - pd).abs() <= 1e-6 * pd.max(1.0) || (d < pd && pd - d <= 1e-5);
+                    assert!(ok, "cylinder vs {}: {d} vs parry {pd}", b.name());
+                } else {
+                    assert!(d <= band, "cylinder vs {}: {d}, parry touching", b.name());
+                }
+            }
+            decisive += (gap.abs() > band) as usize;
+            separated += (pd > band) as usize;
+        }
+        assert!(decisive > 2900 && separated > 300, "pair {kb}: {decisive} decisive, {separated} separated");
+    }
+}
+
+#[test]
+fn cylinder_aabb_support_and_conventions() {
+    let c = Shape::cylinder(0.5, 0.2).unwrap();
+    // Axis z: the top disc's rim point along +x, the bottom along −z.
+    assert_eq!(c.local_support(DVec3::new(1.0, 0.0, 1.0)), DVec3::new(0.2, 0.0, 0.5));
+    assert_eq!(c.local_support(DVec3::new(0.0, 0.0, -1.0)), DVec3::new(0.2, 0.0, -0.5));
+    let tall = Pose::from_translation([0.0, 0.0, 0.0]);
+    let probe = |z: f64, x: f64| {
+        Shape::sphere(0.0)
+            .map(|s| intersects(&c, &tall, &s, &Pose::from_translation([x, 0.0, z])).unwrap())
+            .unwrap()
+    };
+    assert!(probe(0.49, 0.19) && !probe(0.51, 0.0) && !probe(0.0, 0.21));
+    // AABBs equal parry's for random poses.
+    let mut rng = Pcg64::seed_from_u64(5);
+    for _ in 0..500 {
+        let p = random_pose(&mut rng, 2.0);
+        let mine = aabb(&c, &p);
+        let (g, q) = cylinder_to_parry(0.5, 0.2, &p);
+        let theirs = g.compute_aabb(&q);
+        for k in 0..3 {
+            assert!((mine.lo[k] - theirs.mins[k]).abs() < 1e-9 && (mine.hi[k] - theirs.maxs[k]).abs() < 1e-9);
+        }
+    }
+    assert!(Shape::cylinder(-1.0, 0.2).is_err() && Shape::cylinder(0.1, f64::NAN).is_err());
 }

@@ -39,6 +39,16 @@ pub fn aabb(shape: &Shape, pose: &Pose) -> Aabb {
             let b = pose.transform_point(DVec3::new(0.0, 0.0, half_height));
             Aabb { lo: a.min(b) - radius, hi: a.max(b) + radius }
         }
+        Shape::Cylinder { half_height, radius } => {
+            // Along each world axis: the axis segment's extent plus the disc's, r·√(1 − a_i²).
+            let a = pose.rotation * DVec3::Z;
+            let ext = DVec3::new(
+                half_height * a.x.abs() + radius * (1.0 - a.x * a.x).max(0.0).sqrt(),
+                half_height * a.y.abs() + radius * (1.0 - a.y * a.y).max(0.0).sqrt(),
+                half_height * a.z.abs() + radius * (1.0 - a.z * a.z).max(0.0).sqrt(),
+            );
+            Aabb { lo: c - ext, hi: c + ext }
+        }
         Shape::Cuboid { half_extents } => {
             let m = glam::DMat3::from_quat(pose.rotation);
             let e = DVec3::from_array(half_extents);

@@ -17,6 +17,9 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     use Shape::*;
+    if matches!(a, Cylinder { .. }) || matches!(b, Cylinder { .. }) {
+        return Ok(super::convex::distance(a, pa, b, pb).max(0.0));
+    }
     let d = match (*a, *b) {
         (Sphere { radius: r1 }, Sphere { radius: r2 }) => sphere_sphere::distance(r1, pa, r2, pb),
         (Sphere { radius }, Capsule { half_height, radius: rc }) => {
@@ -37,6 +40,7 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
             capsule_cuboid::distance(half_height, radius, pb, half_extents, pa)
         }
         (Cuboid { half_extents: e1 }, Cuboid { half_extents: e2 }) => cuboid_cuboid::distance(e1, pa, e2, pb),
+        (Cylinder { .. }, _) | (_, Cylinder { .. }) => unreachable!("handled above"),
     };
     Ok(d.max(0.0))
 }

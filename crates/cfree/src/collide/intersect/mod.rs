@@ -26,6 +26,9 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     use Shape::*;
+    if matches!(a, Cylinder { .. }) || matches!(b, Cylinder { .. }) {
+        return Ok(super::convex::intersects(a, pa, b, pb));
+    }
     Ok(match (*a, *b) {
         (Sphere { radius: r1 }, Sphere { radius: r2 }) => sphere_sphere::test(r1, pa, r2, pb),
         (Sphere { radius }, Capsule { half_height, radius: rc }) => {
@@ -46,5 +49,6 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
             capsule_cuboid::test(half_height, radius, pb, half_extents, pa)
         }
         (Cuboid { half_extents: e1 }, Cuboid { half_extents: e2 }) => cuboid_cuboid(e1, pa, e2, pb),
+        (Cylinder { .. }, _) | (_, Cylinder { .. }) => unreachable!("handled above"),
     })
 }
