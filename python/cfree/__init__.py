@@ -8,7 +8,7 @@ matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion); World(o
 with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
 Planning: Scene.load(path); plan(scene, planner=..., ...) or plan(space=..., start=...,
-goal=..., is_valid=callable) → PlanResult.
+goal=..., is_valid=callable) → PlanResult. Drawing: cfree.plot (needs matplotlib).
 
 Every configuration argument takes one configuration (shape (dim,)) or the rows of an
 (n, dim) array; bad input raises ValueError/TypeError naming the argument and the value.

@@ -148,3 +148,24 @@ def test_car_scenes_from_python():
         r = cfree.plan(scene, seed=2)
         assert r.solved, name
         assert len(scene.footprints()) >= 3 and len(scene.robot_footprints(scene.start)) == 1
+
+
+def test_plotting_draws_scene_tree_and_path(tmp_path):
+    mpl = pytest.importorskip("matplotlib")
+    mpl.use("Agg")
+    import cfree.plot
+
+    scene = cfree.Scene.load(SCENES / "reeds_shepp_parallel.toml")
+    r = cfree.plan(scene, seed=1)
+    ax = cfree.plot.result(scene, r)
+    # Obstacles + robots at start, goal and along the path are patches; the tree is a
+    # line collection; the path a line that follows the car's curves (more points than
+    # waypoints).
+    assert len(ax.patches) >= len(scene.footprints()) + 2
+    assert len(ax.collections) == 1 and len(ax.lines) == 1
+    assert len(ax.lines[0].get_xdata()) > len(r.path)
+    out = tmp_path / "p.png"
+    ax.figure.savefig(out)
+    assert out.read_bytes()[1:4] == b"PNG"
+    ax2 = cfree.plot.points(cfree.halton(100, 2))
+    assert len(ax2.collections) == 1

@@ -38,7 +38,7 @@ pub struct PlanArgs {
     /// Extension step (0: 20% of the space's extent).
     #[arg(long, allow_negative_numbers = true)]
     pub range: Option<f64>,
-    /// Probability of steering towards the goal.
+    /// Probability of steering towards the goal (default: the planner's, 0.05; EST 0.5).
     #[arg(long, allow_negative_numbers = true)]
     pub goal_bias: Option<f64>,
     /// Validation resolution, a fraction of the space's extent.
@@ -70,7 +70,10 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> PlanOptions {
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = a.$f.clone() { o.$f = v; } )* };
     }
-    set!(planner, sampler, rng, nn, seed, time_limit, max_iterations, range, goal_bias, resolution);
+    set!(planner, sampler, rng, nn, seed, time_limit, max_iterations, range, resolution);
+    if a.goal_bias.is_some() {
+        o.goal_bias = a.goal_bias;
+    }
     o.simplify = !a.no_simplify;
     o.interpolate = a.interpolate;
     o

@@ -392,21 +392,10 @@ pub fn plan(
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v; } )* };
     }
-    set!(
-        planner,
-        sampler,
-        rng,
-        nn,
-        seed,
-        time_limit,
-        simplify,
-        max_iterations,
-        range,
-        goal_bias,
-        resolution,
-        k,
-        radius
-    );
+    set!(planner, sampler, rng, nn, seed, time_limit, simplify, max_iterations, range, resolution, k, radius);
+    if goal_bias.is_some() {
+        o.goal_bias = goal_bias;
+    }
     o.interpolate = interpolate;
     let r = match (&scene, space) {
         (Some(s), None) => {

@@ -375,8 +375,11 @@ impl Scene {
             ($($f:ident => $g:ident),*) => { $( if let Some(v) = fp.$f { planner.$g = v.into(); } )* };
         }
         take!(name => planner, sampler => sampler, rng => rng, nn => nn, seed => seed, time_limit => time_limit,
-              max_iterations => max_iterations, range => range, goal_bias => goal_bias, resolution => resolution,
+              max_iterations => max_iterations, range => range, resolution => resolution,
               k => k, radius => radius, simplify => simplify);
+        if fp.goal_bias.is_some() {
+            planner.goal_bias = fp.goal_bias;
+        }
         let scene = Scene {
             name: file.name.unwrap_or_else(|| default_name.to_string()),
             description: file.description.unwrap_or_default(),

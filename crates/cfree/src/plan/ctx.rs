@@ -21,6 +21,7 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub validator: MotionValidator<S>,
     is_valid: V,
     pub range: f64,
+    pub goal_bias: f64,
     pub nn_queries: u64,
     pub state_checks: u64,
     pub iterations: usize,
@@ -53,8 +54,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         if !(opts.range >= 0.0 && opts.range.is_finite()) {
             return Err(Error::invalid("range", opts.range, "must be finite and ≥ 0"));
         }
-        if !(0.0..=1.0).contains(&opts.goal_bias) {
-            return Err(Error::invalid("goal bias", opts.goal_bias, "must be a probability in [0, 1]"));
+        let goal_bias = opts.goal_bias.unwrap_or(if opts.planner == "est" { 0.5 } else { 0.05 });
+        if !(0.0..=1.0).contains(&goal_bias) {
+            return Err(Error::invalid("goal bias", goal_bias, "must be a probability in [0, 1]"));
         }
         if opts.time_limit.is_nan() || opts.time_limit <= 0.0 {
             return Err(Error::invalid("time limit", opts.time_limit, "must be > 0 seconds"));
@@ -109,6 +111,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             validator,
             is_valid,
             range,
+            goal_bias,
             nn_queries: 0,
             state_checks: 2,
             iterations: 0,

@@ -115,7 +115,7 @@ where
     while found.is_none() && ctx.next_iteration() {
         let pick = weights.find(ctx.unit() * total);
         let q_from = tree.point(pick).to_vec();
-        if ctx.unit() < ctx.opts.goal_bias {
+        if ctx.unit() < ctx.goal_bias {
             q_new.copy_from_slice(&problem.goal);
         } else if box_near(ctx, &topo, &q_from, &mut q_new) {
             ctx.space.enforce_bounds(&mut q_new);

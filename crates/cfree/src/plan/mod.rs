@@ -87,8 +87,9 @@ pub struct PlanOptions {
     /// Longest extension step of the tree planners; 0 picks 20% of the space's extent
     /// (OMPL's default).
     pub range: f64,
-    /// Probability of steering towards the goal instead of a sample (RRT, EST, RRT*).
-    pub goal_bias: f64,
+    /// Probability of steering towards the goal instead of a sample (RRT, EST, RRT*);
+    /// `None` takes the planner's default, OMPL's: 0.05 for RRT and RRT*, 0.5 for EST.
+    pub goal_bias: Option<f64>,
     /// Motion validation resolution, a fraction of the space's extent (OMPL: 0.01).
     pub resolution: f64,
     /// Roadmap neighbours (PRM, Lazy PRM); 0 = 10, OMPL's default. PRM* and RRT* pick
@@ -113,7 +114,7 @@ impl Default for PlanOptions {
             time_limit: f64::INFINITY,
             max_iterations: 200_000,
             range: 0.0,
-            goal_bias: 0.05,
+            goal_bias: None,
             resolution: 0.01,
             k: 0,
             radius: 0.0,

@@ -81,7 +81,7 @@ where
         found = Some(0);
     }
     while found.is_none() && ctx.next_iteration() {
-        if ctx.unit() < ctx.opts.goal_bias {
+        if ctx.unit() < ctx.goal_bias {
             q_rand.copy_from_slice(&problem.goal);
         } else {
             ctx.sample(&mut q_rand);

@@ -29,7 +29,7 @@ where
     let k_rrt = 1.1 * std::f64::consts::E * (1.0 + 1.0 / d as f64);
     let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
     while ctx.next_iteration() {
-        if ctx.unit() < ctx.opts.goal_bias {
+        if ctx.unit() < ctx.goal_bias {
             q_rand.copy_from_slice(&problem.goal);
         } else {
             ctx.sample(&mut q_rand);

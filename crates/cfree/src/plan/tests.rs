@@ -175,7 +175,7 @@ fn goal_regions_are_reached() {
     problem.goal_tolerance = 0.05;
     for planner in ["rrt", "est", "prm", "rrtstar"] {
         let o = PlanOptions {
-            goal_bias: 0.0,
+            goal_bias: Some(0.0),
             max_iterations: if planner == "rrtstar" { 1000 } else { 50_000 },
             ..opts(planner, 4)
         };
@@ -233,7 +233,7 @@ fn bad_input_is_named() {
     assert!(err(&p, PlanOptions { sampler: "grid".into(), ..opts("rrt", 0) }).contains("grid"));
     assert!(err(&p, PlanOptions { rng: "rand48".into(), ..opts("rrt", 0) }).contains("rand48"));
     assert!(err(&p, PlanOptions { range: f64::NAN, ..opts("rrt", 0) }).contains("range"));
-    assert!(err(&p, PlanOptions { goal_bias: 1.5, ..opts("rrt", 0) }).contains("goal bias"));
+    assert!(err(&p, PlanOptions { goal_bias: Some(1.5), ..opts("rrt", 0) }).contains("goal bias"));
     assert!(err(&p, PlanOptions { time_limit: 0.0, ..opts("rrt", 0) }).contains("time limit"));
     assert!(err(&p, PlanOptions { resolution: 0.0, ..opts("rrt", 0) }).contains("resolution"));
     assert!(err(&p, PlanOptions { max_iterations: 0, ..opts("rrt", 0) }).contains("iterations"));

@@ -1,0 +1,108 @@
+"""Drawing scenes, trees, roadmaps and paths with matplotlib (optional: ``pip install matplotlib``).
+
+    import cfree, cfree.plot
+    scene = cfree.Scene.load("scenes/maze.toml")
+    r = cfree.plan(scene, planner="prm", seed=1)
+    ax = cfree.plot.result(scene, r)          # obstacles, roadmap, path, robot along it
+    ax.figure.savefig("maze.png")
+
+Scenes are drawn from above (3D scenes projected on the xy plane), as ``cfree plan --png``
+draws them. Every function takes an optional ``ax`` and returns the axes it drew on.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def _axes(ax: Any) -> Any:
+    if ax is not None:
+        return ax
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("cfree.plot needs matplotlib: pip install matplotlib") from e
+    _, ax = plt.subplots(figsize=(6, 6))
+    return ax
+
+
+def _polygon(ax: Any, pts: np.ndarray, **kw: Any) -> None:
+    from matplotlib.patches import Polygon
+
+    ax.add_patch(Polygon(np.asarray(pts)[:, :2], closed=True, **kw))
+
+
+def scene(sc: Any, ax: Any = None) -> Any:
+    """Obstacles (grey), the robot at the start (green) and at the goal (red)."""
+    ax = _axes(ax)
+    (x0, y0), (x1, y1) = sc.extent
+    for fp in sc.footprints():
+        _polygon(ax, fp, facecolor="0.35", edgecolor="none")
+    for q, color in ((sc.start, "tab:green"), (sc.goal, "tab:red")):
+        for fp in sc.robot_footprints(q):
+            _polygon(ax, fp, facecolor=color, alpha=0.6, edgecolor="black")
+    pad = 0.02 * max(x1 - x0, y1 - y0)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    ax.set_aspect("equal")
+    ax.set_title(sc.name)
+    return ax
+
+
+def tree(result: Any, ax: Any = None, **kw: Any) -> Any:
+    """The planner's tree or roadmap: its edges as thin lines (straight, in x and y)."""
+    from matplotlib.collections import LineCollection
+
+    ax = _axes(ax)
+    pd = result.planner_data
+    v, e = pd["vertices"], pd["edges"]
+    if len(e):
+        segs = np.stack([v[e[:, 0], :2], v[e[:, 1], :2]], axis=1)
+        ax.add_collection(LineCollection(segs, colors=kw.pop("color", "tab:blue"), linewidths=kw.pop("lw", 0.4),
+                                         alpha=kw.pop("alpha", 0.5), **kw))
+    return ax
+
+
+def path(result: Any, ax: Any = None, space: Any = None, step: float | None = None, **kw: Any) -> Any:
+    """The path; with ``space`` it follows the space's geodesics (curves for cars)."""
+    ax = _axes(ax)
+    p = result.path
+    if len(p) == 0:
+        return ax
+    if space is not None:
+        step = step or 0.004 * space.max_extent
+        dense = [p[0]]
+        for a, b in zip(p[:-1], p[1:]):
+            n = max(1, int(np.ceil(space.distance(a, b) / step)))
+            dense += [space.interpolate(a, b, i / n) for i in range(1, n + 1)]
+        p = np.asarray(dense)
+    ax.plot(p[:, 0], p[:, 1], color=kw.pop("color", "tab:red"), lw=kw.pop("lw", 2.0), **kw)
+    return ax
+
+
+def result(sc: Any, res: Any, ax: Any = None, show_tree: bool = True, robots: int = 12) -> Any:
+    """The scene, the tree or roadmap, the path, and the robot's outline ``robots`` times
+    along it."""
+    ax = scene(sc, ax)
+    if show_tree:
+        tree(res, ax)
+    if res.solved:
+        path(res, ax, space=sc.space)
+        p = res.path
+        for q in p[np.linspace(0, len(p) - 1, min(robots, len(p))).astype(int)]:
+            for fp in sc.robot_footprints(list(q)):
+                _polygon(ax, fp, facecolor="none", edgecolor="tab:orange", lw=0.8)
+    ax.set_title(f"{sc.name}: {res.stats['planner']} — {'solved' if res.solved else 'not solved'}"
+                 f", {res.stats['vertices']} vertices, length {res.length:.3f}")
+    return ax
+
+
+def points(pts: Any, ax: Any = None, **kw: Any) -> Any:
+    """A 2D point set (e.g. ``cfree.halton(500, 2)``) as dots."""
+    ax = _axes(ax)
+    p = np.asarray(pts, dtype=float)
+    ax.scatter(p[:, 0], p[:, 1], s=kw.pop("s", 4), **kw)
+    ax.set_aspect("equal")
+    return ax
