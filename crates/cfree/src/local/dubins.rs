@@ -182,25 +182,46 @@ impl DubinsPath {
     /// The pose a fraction `t` ∈ [0, 1] of the way along the path that starts at `from`;
     /// θ is wrapped to [−π, π).
     pub fn state_at(&self, from: &[f64], t: f64, out: &mut [f64]) {
-        let mut seg = t.clamp(0.0, 1.0) * (self.segments[0] + self.segments[1] + self.segments[2]);
-        let mut q = [0.0, 0.0, from[2]];
-        for (turn, len) in self.word.iter().zip(self.segments) {
-            if seg <= 0.0 {
-                break;
-            }
-            let v = seg.min(len);
-            seg -= v;
-            advance(&mut q, *turn, v);
-        }
-        out[0] = q[0] * self.radius + from[0];
-        out[1] = q[1] * self.radius + from[1];
-        out[2] = crate::space::wrap_angle(q[2]);
+        walk(from, self.radius, self.word.iter().copied().zip(self.segments), t, out);
     }
 
     /// Poses along the path from `from`, at most `step` apart (both ends included).
     pub fn sample(&self, from: &[f64], step: f64) -> Vec<[f64; 3]> {
         sample_path(self.length(), step, |t, out| self.state_at(from, t, out))
     }
+}
+
+/// The pose a fraction `t` (by length) along segments of signed lengths (units of the
+/// radius; negative = backwards) from `from`, θ wrapped to [−π, π). Shared by Dubins and
+/// Reeds–Shepp paths.
+pub(crate) fn walk(
+    from: &[f64],
+    radius: f64,
+    segments: impl Iterator<Item = (Turn, f64)> + Clone,
+    t: f64,
+    out: &mut [f64],
+) {
+    let total: f64 = segments.clone().map(|(_, l)| l.abs()).sum();
+    let mut seg = t.clamp(0.0, 1.0) * total;
+    let mut q = [0.0, 0.0, from[2]];
+    for (turn, len) in segments {
+        if seg <= 0.0 {
+            break;
+        }
+        let v = if len < 0.0 {
+            let v = (-seg).max(len);
+            seg += v;
+            v
+        } else {
+            let v = seg.min(len);
+            seg -= v;
+            v
+        };
+        advance(&mut q, turn, v);
+    }
+    out[0] = q[0] * radius + from[0];
+    out[1] = q[1] * radius + from[1];
+    out[2] = crate::space::wrap_angle(q[2]);
 }
 
 /// Evenly spaced states along a path of length `len`, at most `step` apart, ends included.

@@ -11,7 +11,7 @@
 //! A segment length is signed: negative means driving backwards. Reeds–Shepp distance is a
 //! metric (symmetric, triangle inequality), unlike Dubins.
 
-use super::dubins::{advance, sample_path, Turn};
+use super::dubins::{sample_path, walk, Turn};
 use std::f64::consts::PI;
 
 const TWO_PI: f64 = 2.0 * PI;
@@ -330,28 +330,8 @@ impl ReedsSheppPath {
     /// The pose a fraction `t` ∈ [0, 1] of the way (by length) along the path from `from`;
     /// θ is wrapped to [−π, π).
     pub fn state_at(&self, from: &[f64], t: f64, out: &mut [f64]) {
-        let total: f64 = self.segments.iter().map(|s| s.abs()).sum();
-        let mut seg = t.clamp(0.0, 1.0) * total;
-        let mut q = [0.0, 0.0, from[2]];
-        for (turn, len) in self.word.iter().zip(self.segments) {
-            let Some(turn) = turn else { break };
-            if seg <= 0.0 {
-                break;
-            }
-            let v = if len < 0.0 {
-                let v = (-seg).max(len);
-                seg += v;
-                v
-            } else {
-                let v = seg.min(len);
-                seg -= v;
-                v
-            };
-            advance(&mut q, *turn, v);
-        }
-        out[0] = q[0] * self.radius + from[0];
-        out[1] = q[1] * self.radius + from[1];
-        out[2] = crate::space::wrap_angle(q[2]);
+        let segs = self.word.iter().zip(self.segments).map_while(|(t, l)| t.map(|t| (t, l)));
+        walk(from, self.radius, segs, t, out);
     }
 
     /// Poses along the path from `from`, at most `step` apart (both ends included).

@@ -68,6 +68,32 @@ impl<S: Space + Clone> Tree<S> {
     }
 }
 
+/// One RRT step: the goal (with probability `goal_bias`) or a sample into `q_rand`, the
+/// nearest node, a step of at most `range` towards it into `q_new`; the nearest node's id
+/// when the motion is valid. Shared by RRT and RRT*.
+pub(crate) fn grow_step<S, V>(
+    ctx: &mut Ctx<'_, S, V>,
+    tree: &Tree<S>,
+    problem: &Problem<S>,
+    q_rand: &mut [f64],
+    q_new: &mut [f64],
+) -> Result<Option<usize>>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    if ctx.unit() < ctx.goal_bias {
+        q_rand.copy_from_slice(&problem.goal);
+    } else {
+        ctx.sample(q_rand);
+    }
+    ctx.nn_queries += 1;
+    let near = tree.nearest(q_rand)?;
+    let q_near = tree.point(near).to_vec();
+    ctx.steer(&q_near, q_rand, q_new);
+    Ok(ctx.motion(&q_near, q_new).then_some(near))
+}
+
 pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
 where
     S: Space + Clone,
@@ -81,18 +107,7 @@ where
         found = Some(0);
     }
     while found.is_none() && ctx.next_iteration() {
-        if ctx.unit() < ctx.goal_bias {
-            q_rand.copy_from_slice(&problem.goal);
-        } else {
-            ctx.sample(&mut q_rand);
-        }
-        ctx.nn_queries += 1;
-        let near = tree.nearest(&q_rand)?;
-        let q_near = tree.point(near).to_vec();
-        ctx.steer(&q_near, &q_rand, &mut q_new);
-        if !ctx.motion(&q_near, &q_new) {
-            continue;
-        }
+        let Some(near) = grow_step(ctx, &tree, problem, &mut q_rand, &mut q_new)? else { continue };
         let id = tree.add(&q_new, near)?;
         if problem.in_goal(&q_new) {
             found = Some(id);

@@ -7,7 +7,7 @@
 //! k-nearest query, up to 2k motion checks (most rejected by cost first).
 
 use super::ctx::Ctx;
-use super::rrt::Tree;
+use super::rrt::{grow_step, Tree};
 use super::{Outcome, PlannerData, Problem};
 use crate::nn::NearestNeighbors;
 use crate::space::Space;
@@ -29,18 +29,9 @@ where
     let k_rrt = 1.1 * std::f64::consts::E * (1.0 + 1.0 / d as f64);
     let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
     while ctx.next_iteration() {
-        if ctx.unit() < ctx.goal_bias {
-            q_rand.copy_from_slice(&problem.goal);
-        } else {
-            ctx.sample(&mut q_rand);
-        }
-        ctx.nn_queries += 2;
-        let near = tree.nearest(&q_rand)?;
+        let Some(near) = grow_step(ctx, &tree, problem, &mut q_rand, &mut q_new)? else { continue };
         let q_near = tree.point(near).to_vec();
-        ctx.steer(&q_near, &q_rand, &mut q_new);
-        if !ctx.motion(&q_near, &q_new) {
-            continue;
-        }
+        ctx.nn_queries += 1; // the k-nearest query below
         let n = tree.parent.len() as f64;
         let k = (k_rrt * (n + 1.0).ln()).ceil() as usize;
         let nbh = tree.nn.k_nearest(&q_new, k.max(1))?;
