@@ -10,10 +10,13 @@
 //!   any space, and quality measures (dispersion, L2-star discrepancy).
 //! - [`nn`]: nearest-neighbour search — linear scan, kd-tree (exact on every space above,
 //!   wrap-around and antipodal quaternions included) and GNAT (any metric).
-//! - [`collide`]: collision detection and distance for 3D primitives, a world of obstacles
-//!   and `is_free` for rigid robots (first part).
-//! - [`local`]: straight-line steering and motion validation.
-//! - [`plan`]: RRT-Connect (first part).
+//! - [`collide`]: collision detection and distance for 3D primitives (spheres, capsules,
+//!   cylinders, boxes), a world of obstacles and `is_free` for rigid robots (first part).
+//! - [`local`]: straight-line steering, motion validation, Dubins and Reeds–Shepp paths and
+//!   their spaces.
+//! - [`plan`]: RRT, RRT-Connect, EST, PRM, Lazy PRM, RRT*, PRM* behind one `plan()`, path
+//!   shortcutting, reusable roadmaps.
+//! - [`scene`]: planning scenes from TOML files.
 //!
 //! Configurations are `&[f64]` views; containers store them flat with stride `dim`.
 //! Every random choice flows from a seeded engine: same seed, same answer.
