@@ -3,7 +3,8 @@
 Spaces: RealVector, SO2, SO3, SE2, SE3, Compound.
 Sampling: halton, hammersley, sobol, Rng, dispersion, largest_empty_ball, discrepancy.
 Nearest neighbours: Linear, KDTree, GNAT.
-Collision (first part): Sphere, Capsule (axis z), Cylinder (axis z), Box; intersects, distance — poses as 4×4
+Collision (first part): Sphere, Capsule (axis z), Cylinder (axis z), Box, ConvexHull,
+Polygon (a prism); intersects, distance — poses as 4×4
 matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion); World(obstacles)
 with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
@@ -27,6 +28,8 @@ from ._cfree import (  # noqa: F401
     Box,
     Capsule,
     Cylinder,
+    ConvexHull,
+    Polygon,
     Shape,
     Sphere,
     World,
@@ -74,6 +77,8 @@ __all__ = [
     "Capsule",
     "Box",
     "Cylinder",
+    "ConvexHull",
+    "Polygon",
     "intersects",
     "distance",
     "World",

@@ -128,3 +128,25 @@ def test_cylinder_axis_is_z_and_matches_its_closed_form():
         assert cfree.distance(cyl, eye, dot, at(x, 0.0, z)) == pytest.approx(want, rel=1e-9, abs=1e-12)
     with pytest.raises(ValueError, match="cylinder"):
         cfree.Cylinder(-1.0, 0.2)
+
+
+def test_convex_hulls_and_polygons():
+    # The hull of a cube's corners (plus an interior point) is the box.
+    corners = np.array([[x, y, z] for x in (-0.2, 0.2) for y in (-0.1, 0.1) for z in (-0.3, 0.3)] + [[0, 0, 0]])
+    hull, box = cfree.ConvexHull(corners), cfree.Box((0.2, 0.1, 0.3))
+    sq = cfree.Polygon([[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]], half_height=0.3)
+    rng = np.random.default_rng(2)
+    ball = cfree.Sphere(0.1)
+    for _ in range(300):
+        pose = [*rng.uniform(-0.6, 0.6, 3), 0, 0, 0, 1]
+        want = cfree.distance(box, np.eye(4), ball, pose)
+        # GJK against a curved shape: within 1e-10 of the closed form.
+        assert cfree.distance(hull, np.eye(4), ball, pose) == pytest.approx(want, abs=1e-10)
+        assert cfree.distance(sq, np.eye(4), ball, pose) == pytest.approx(want, abs=1e-10)
+        assert cfree.intersects(hull, np.eye(4), ball, pose) == cfree.intersects(box, np.eye(4), ball, pose)
+    for bad, msg in [(lambda: cfree.ConvexHull(np.zeros((0, 3))), "at least one"),
+                     (lambda: cfree.ConvexHull([[0, 0]]), "points"),
+                     (lambda: cfree.ConvexHull([[0, 0, np.nan]]), "finite"),
+                     (lambda: cfree.Polygon([[0, 0], [1, 0]]), "at least 3")]:
+        with pytest.raises(ValueError, match=msg):
+            bad()

@@ -864,7 +864,8 @@ nn_class!(
 
 // ───────────────────────────── collision ─────────────────────────────
 
-/// A solid 3D primitive: made by `Sphere`, `Capsule` (axis z), `Cylinder` (axis z) or `Box`.
+/// A solid 3D primitive: made by `Sphere`, `Capsule` (axis z), `Cylinder` (axis z), `Box`,
+/// `ConvexHull` or `Polygon` (a prism).
 #[pyclass(subclass, name = "Shape", module = "cfree")]
 #[derive(Clone)]
 struct PyShape {
@@ -917,6 +918,50 @@ impl PyCylinder {
             PyCylinder,
             PyShape { inner: cfree::collide::Shape::cylinder(half_height, radius).map_err(value_err)? },
         ))
+    }
+}
+
+/// The convex hull of an (n, 3) array of points (a convex polyhedron).
+#[pyclass(extends = PyShape, name = "ConvexHull", module = "cfree")]
+struct PyConvexHull;
+
+#[pymethods]
+impl PyConvexHull {
+    #[new]
+    fn new(points: &Bound<'_, PyAny>) -> PyResult<(Self, PyShape)> {
+        let a = as_array(points, "points")?;
+        let p = points_n(&a, 3, "points")?;
+        let pts: Vec<[f64; 3]> = p.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        Ok((PyConvexHull, PyShape { inner: cfree::collide::Shape::convex_hull(&pts).map_err(value_err)? }))
+    }
+}
+
+/// A planar polygon — an (n, 2) array of vertices, taken as their convex hull — extruded
+/// over z ∈ [−half_height, half_height] (default 0.5, as planar scenes use).
+#[pyclass(extends = PyShape, name = "Polygon", module = "cfree")]
+struct PyPolygon;
+
+#[pymethods]
+impl PyPolygon {
+    #[new]
+    #[pyo3(signature = (vertices, half_height = 0.5))]
+    fn new(vertices: &Bound<'_, PyAny>, half_height: f64) -> PyResult<(Self, PyShape)> {
+        let a = as_array(vertices, "vertices")?;
+        let p = points_n(&a, 2, "vertices")?;
+        let pts: Vec<[f64; 2]> = p.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+        Ok((
+            PyPolygon,
+            PyShape { inner: cfree::collide::Shape::prism(&pts, half_height).map_err(value_err)? },
+        ))
+    }
+}
+
+/// The values of an (n, d) array, row-major.
+fn points_n(a: &PyReadonlyArrayDyn<'_, f64>, d: usize, name: &str) -> PyResult<Vec<f64>> {
+    let (data, shape) = flat(a);
+    match *shape {
+        [_, k] if k == d => Ok(data.into_owned()),
+        _ => Err(PyValueError::new_err(format!("{name}: shape {shape:?} is not (n, {d})"))),
     }
 }
 
@@ -1016,7 +1061,7 @@ fn parts_of(
         .map_err(|_| PyTypeError::new_err(format!("{what}: expected a list of (shape, pose) pairs")))?;
     list.iter()
         .enumerate()
-        .map(|(i, (s, p))| Ok((s.inner, pose_of(p, &format!("{what}[{i}] pose"))?)))
+        .map(|(i, (s, p))| Ok((s.inner.clone(), pose_of(p, &format!("{what}[{i}] pose"))?)))
         .collect()
 }
 
@@ -1092,6 +1137,8 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCapsule>()?;
     m.add_class::<PyBox>()?;
     m.add_class::<PyCylinder>()?;
+    m.add_class::<PyConvexHull>()?;
+    m.add_class::<PyPolygon>()?;
     m.add_function(wrap_pyfunction!(intersects, m)?)?;
     m.add_function(wrap_pyfunction!(distance, m)?)?;
     m.add_class::<PySpace>()?;

@@ -37,6 +37,10 @@ fn to_parry(s: &Shape) -> Box<dyn PShape> {
         Shape::Cylinder { half_height, radius } => {
             Box::new(parry3d_f64::shape::Cylinder::new(half_height, radius))
         }
+        Shape::ConvexHull(ref h) => {
+            let pts: Vec<Vector> = h.points().iter().map(|p| Vector::from_array(p.to_array())).collect();
+            Box::new(parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(&pts).expect("a 3D hull"))
+        }
     }
 }
 
@@ -54,6 +58,20 @@ fn parry_pose_for(s: &Shape, p: &Pose) -> PPose {
     }
 }
 
+/// A convex hull of `n` points on a sphere of radius `r` (all of them hull vertices).
+fn hull(n: usize, r: f64) -> Shape {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let pts: Vec<[f64; 3]> = (0..n)
+        .map(|i| {
+            let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+            let rho = (1.0 - z * z).sqrt();
+            let a = golden * i as f64;
+            [r * rho * a.cos(), r * rho * a.sin(), r * z]
+        })
+        .collect();
+    Shape::convex_hull(&pts).unwrap()
+}
+
 fn bench(c: &mut Criterion) {
     let (pa, pb) = (poses(1), poses(2));
     let pairs = [
@@ -64,6 +82,8 @@ fn bench(c: &mut Criterion) {
         ("box-box", Shape::cuboid([0.4, 0.3, 0.2]).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
         ("cylinder-cylinder", Shape::cylinder(0.4, 0.2).unwrap(), Shape::cylinder(0.3, 0.2).unwrap()),
         ("cylinder-box", Shape::cylinder(0.4, 0.2).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
+        ("hull20-box", hull(20, 0.4), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
+        ("hull20-hull20", hull(20, 0.4), hull(20, 0.3)),
     ];
     let mut g = c.benchmark_group("collide");
     g.throughput(Throughput::Elements(N as u64));

@@ -18,7 +18,7 @@
 //! half_extents = [0.05, 0.05, 0.05]
 //!
 //! [[obstacles]]
-//! shape = "box"                # box | sphere | circle | capsule | cylinder
+//! shape = "box"                # box | sphere | circle | capsule | cylinder | polygon | convex_hull
 //! min = [0.45, 0.0]            # a box by corners (2 values: z from -0.5 to 0.5) …
 //! max = [0.55, 0.745]
 //! # … or half_extents = [hx, hy, hz] with position = [x, y(, z)], angle = θ (about z)
@@ -82,6 +82,7 @@ struct FileShape {
     max: Option<Vec<f64>>,
     radius: Option<f64>,
     half_height: Option<f64>,
+    vertices: Option<Vec<Vec<f64>>>,
     position: Option<Vec<f64>>,
     angle: Option<f64>,
     quaternion: Option<Vec<f64>>,
@@ -206,12 +207,29 @@ fn shape(origin: &str, field: &str, s: &FileShape, planar_default: bool) -> Resu
         "sphere" | "circle" => Shape::sphere(num("radius", s.radius)?).map_err(named)?,
         "capsule" => Shape::capsule(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?,
         "cylinder" => Shape::cylinder(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?,
+        "polygon" | "convex_hull" => {
+            let vs = s.vertices.as_ref().ok_or_else(|| bad(origin, &f("vertices"), "nothing", &format!("a {} needs vertices", s.shape)))?;
+            let want = if s.shape == "polygon" { 2 } else { 3 };
+            for (i, v) in vs.iter().enumerate() {
+                if v.len() != want || v.iter().any(|x| !x.is_finite()) {
+                    return Err(bad(origin, &format!("{field}.vertices[{i}]"), format!("{v:?}"), &format!("need {want} finite values")));
+                }
+            }
+            if s.shape == "polygon" {
+                let h = s.half_height.unwrap_or(0.5);
+                let pts: Vec<[f64; 2]> = vs.iter().map(|v| [v[0], v[1]]).collect();
+                Shape::prism(&pts, h).map_err(|e| bad(origin, &f("vertices"), vs.len(), &e.to_string()))?
+            } else {
+                let pts: Vec<[f64; 3]> = vs.iter().map(|v| [v[0], v[1], v[2]]).collect();
+                Shape::convex_hull(&pts).map_err(|e| bad(origin, &f("vertices"), vs.len(), &e.to_string()))?
+            }
+        }
         other => {
             return Err(bad(
                 origin,
                 &f("shape"),
                 other,
-                "expected one of: box, rectangle, sphere, circle, capsule, cylinder (polygons and meshes come with the collision issue)",
+                "expected one of: box, rectangle, sphere, circle, capsule, cylinder, polygon, convex_hull (meshes come with the collision issue)",
             ))
         }
     };
@@ -448,6 +466,12 @@ pub fn footprint(shape: &Shape, pose: &Pose) -> Vec<[f64; 2]> {
             // circles', which covers them.)
             for z in [-half_height, half_height] {
                 circle(pose.transform_point(glam::DVec3::new(0.0, 0.0, z)), radius, &mut pts);
+            }
+        }
+        Shape::ConvexHull(ref hull) => {
+            for &p in hull.points() {
+                let w = pose.transform_point(p);
+                pts.push([w.x, w.y]);
             }
         }
         Shape::Cuboid { half_extents: h } => {

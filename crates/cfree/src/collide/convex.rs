@@ -1,9 +1,11 @@
-//! Any pair with a cylinder (or any other pair without a closed form): GJK on the two shapes'
-//! support functions ([`Shape::local_support`] mapped through the poses). Detection is GJK
-//! as a boolean test (a separating plane ends it early) with a touching tolerance of
-//! 1e-12 · size; the distance is GJK run to convergence, which stops on the duality gap |v|² − v·w ≤ 1e-14 |v|², so a
-//! reported distance is within ~1e-14 relative of the true one above it (curved shapes
-//! converge in tens of iterations). Cost ≈ 0.2–0.5 µs a pair.
+//! Any pair with a cylinder or a convex hull (or any other pair without a closed form):
+//! GJK on the two shapes' support functions ([`Shape::local_support`] mapped through the
+//! poses). Detection is GJK as a boolean test (a separating plane ends it early) with a
+//! touching tolerance of 1e-12 · size. The distance is GJK run to convergence: it stops on
+//! the duality gap |v|² − v·w ≤ 1e-14 |v|² (or after 64 steps, or when rounding stops
+//! progress); the reported distance is the length of a point of A − B, so never below the
+//! true one, and within ~1e-10 of it in the tests (curved shapes converge in tens of
+//! iterations). Cost ≈ 0.2–0.5 µs a pair; a hull's support scans its points.
 
 use super::gjk::{gjk_distance, gjk_intersects};
 use super::{Pose, Shape};
@@ -20,6 +22,7 @@ fn size(s: &Shape) -> f64 {
             half_height + radius
         }
         Shape::Cuboid { half_extents: e } => e[0].max(e[1]).max(e[2]),
+        Shape::ConvexHull(ref h) => h.points().iter().map(|p| p.length()).fold(0.0, f64::max),
     }
 }
 

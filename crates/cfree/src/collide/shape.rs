@@ -1,9 +1,40 @@
 //! The primitive shapes, each in its own frame (see the module conventions).
 
 use crate::{Error, Result};
+use glam::DVec3;
+use std::sync::Arc;
+
+/// The points of a convex polyhedron (the solid is their convex hull), shared by every copy
+/// of the shape. The support function scans them: O(n) per GJK step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hull {
+    points: Vec<DVec3>,
+}
+
+impl Hull {
+    /// The points (duplicates removed).
+    pub fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+
+    /// The point farthest along `d`.
+    #[inline]
+    pub fn support(&self, d: DVec3) -> DVec3 {
+        let mut best = self.points[0];
+        let mut bd = best.dot(d);
+        for &p in &self.points[1..] {
+            let v = p.dot(d);
+            if v > bd {
+                bd = v;
+                best = p;
+            }
+        }
+        best
+    }
+}
 
 /// A solid 3D primitive.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// A ball of the given radius, centred on the origin.
     Sphere {
@@ -25,6 +56,9 @@ pub enum Shape {
         /// Radius ≥ 0.
         radius: f64,
     },
+    /// The convex hull of a set of points in the shape's frame (a convex polyhedron; a
+    /// planar polygon extruded by [`Shape::prism`]).
+    ConvexHull(Arc<Hull>),
     /// An axis-aligned box centred on the origin.
     Cuboid {
         /// Half the side lengths along x, y, z, each ≥ 0.
@@ -54,6 +88,40 @@ impl Shape {
         })
     }
 
+    /// The convex hull of `points` (at least one, all finite; duplicates are dropped).
+    /// Points inside the hull are kept: they cost support time, never change an answer.
+    pub fn convex_hull(points: &[[f64; 3]]) -> Result<Self> {
+        if points.is_empty() {
+            return Err(Error::invalid("convex hull points", "[]", "need at least one point"));
+        }
+        let mut pts: Vec<DVec3> = Vec::with_capacity(points.len());
+        for (i, p) in points.iter().enumerate() {
+            if let Some(v) = p.iter().find(|v| !v.is_finite()) {
+                return Err(Error::invalid(
+                    format!("convex hull point {i}"),
+                    v,
+                    "coordinates must be finite",
+                ));
+            }
+            let q = DVec3::from_array(*p);
+            if !pts.contains(&q) {
+                pts.push(q);
+            }
+        }
+        Ok(Shape::ConvexHull(Arc::new(Hull { points: pts })))
+    }
+
+    /// A prism: the convex hull of the planar polygon `vertices` (x, y; a non-convex
+    /// polygon gives its hull) extruded over z ∈ [−half_height, half_height].
+    pub fn prism(vertices: &[[f64; 2]], half_height: f64) -> Result<Self> {
+        let h = dimension("prism half_height", half_height)?;
+        if vertices.len() < 3 {
+            return Err(Error::invalid("polygon vertices", vertices.len(), "need at least 3"));
+        }
+        let pts: Vec<[f64; 3]> = vertices.iter().flat_map(|v| [[v[0], v[1], -h], [v[0], v[1], h]]).collect();
+        Self::convex_hull(&pts)
+    }
+
     /// A cylinder along z.
     pub fn cylinder(half_height: f64, radius: f64) -> Result<Self> {
         Ok(Shape::Cylinder {
@@ -64,8 +132,7 @@ impl Shape {
 
     /// The point of the shape (in its own frame) farthest along `d` (any non-zero vector):
     /// the support function that GJK needs.
-    pub fn local_support(&self, d: glam::DVec3) -> glam::DVec3 {
-        use glam::DVec3;
+    pub fn local_support(&self, d: DVec3) -> DVec3 {
         let unit = |v: DVec3| {
             let l = v.length();
             if l > 0.0 {
@@ -87,6 +154,7 @@ impl Shape {
             Shape::Cuboid { half_extents: e } => {
                 DVec3::new(e[0].copysign(d.x), e[1].copysign(d.y), e[2].copysign(d.z))
             }
+            Shape::ConvexHull(ref h) => h.support(d),
         }
     }
 
@@ -104,6 +172,7 @@ impl Shape {
             Shape::Sphere { .. } => "sphere",
             Shape::Capsule { .. } => "capsule",
             Shape::Cylinder { .. } => "cylinder",
+            Shape::ConvexHull(_) => "convex hull",
             Shape::Cuboid { .. } => "cuboid",
         }
     }

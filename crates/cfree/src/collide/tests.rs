@@ -35,6 +35,10 @@ fn to_parry(s: &Shape) -> Box<dyn PShape> {
         Shape::Capsule { half_height, radius } => Box::new(Capsule::new_z(half_height, radius)),
         Shape::Cuboid { half_extents } => Box::new(Cuboid::new(Vector::from_array(half_extents))),
         Shape::Cylinder { .. } => unreachable!("cylinders need a turned pose: cylinder_to_parry"),
+        Shape::ConvexHull(ref h) => {
+            let pts: Vec<Vector> = h.points().iter().map(|p| Vector::from_array(p.to_array())).collect();
+            Box::new(parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(&pts).expect("a 3D hull"))
+        }
     }
 }
 
@@ -87,7 +91,7 @@ fn every_pair_agrees_with_parry() {
                         let (
                             Shape::Capsule { half_height: h1, radius: r1 },
                             Shape::Capsule { half_height: h2, radius: r2 },
-                        ) = (a, b)
+                        ) = (a.clone(), b.clone())
                         else {
                             unreachable!()
                         };
@@ -107,7 +111,11 @@ fn every_pair_agrees_with_parry() {
                     } else if (ka, kb) == (1, 2) || (ka, kb) == (2, 1) {
                         // Capsule–box: dense sampling along the axis bounds the true distance
                         // within |ab| / 4000 (the distance is |ab|-Lipschitz along the segment).
-                        let (cap, pc, bx, pbx) = if ka == 1 { (a, pa, b, pb) } else { (b, pb, a, pa) };
+                        let (cap, pc, bx, pbx) = if ka == 1 {
+                            (a.clone(), pa, b.clone(), pb)
+                        } else {
+                            (b.clone(), pb, a.clone(), pa)
+                        };
                         let (Shape::Capsule { half_height: h, radius: r }, Shape::Cuboid { half_extents }) =
                             (cap, bx)
                         else {
@@ -428,4 +436,95 @@ fn cylinder_aabb_support_and_conventions() {
         }
     }
     assert!(Shape::cylinder(-1.0, 0.2).is_err() && Shape::cylinder(0.1, f64::NAN).is_err());
+}
+
+fn random_hull(rng: &mut Pcg64) -> Shape {
+    let n = 4 + (rng.next_unit() * 27.0) as usize;
+    let s = 0.1 + rng.next_unit() * 0.6;
+    let pts: Vec<[f64; 3]> = (0..n)
+        .map(|_| {
+            [
+                (rng.next_unit() - 0.5) * 2.0 * s,
+                (rng.next_unit() - 0.5) * 2.0 * s,
+                (rng.next_unit() - 0.5) * 2.0 * s,
+            ]
+        })
+        .collect();
+    Shape::convex_hull(&pts).unwrap()
+}
+
+#[test]
+fn convex_hull_pairs_agree_with_parry() {
+    // Hulls of 4–30 random points against spheres, capsules, boxes and hulls, 2,000 random
+    // pose pairs each: the same yes/no outside a 1e-7 band, distances within 1e-7 (parry's
+    // GJK on curved partners is iterative: below parry's by ≤ 5e-5 is accepted there, as
+    // cfree's answer is the length of a point of A − B and so never below the truth).
+    let mut rng = Pcg64::seed_from_u64(99);
+    for kb in 0..4 {
+        let (mut decisive, mut separated) = (0, 0);
+        for _ in 0..2000 {
+            let a = random_hull(&mut rng);
+            let b = if kb == 3 { random_hull(&mut rng) } else { random_shape(&mut rng, kb) };
+            let (pa, pb) = (random_pose(&mut rng, 1.0), random_pose(&mut rng, 1.0));
+            let (ga, gb) = (to_parry(&a), to_parry(&b));
+            let (qa, qb) = (to_parry_pose(&pa), to_parry_pose(&pb));
+            let c = parry3d_f64::query::contact(&qa, ga.as_ref(), &qb, gb.as_ref(), 1.0).unwrap();
+            let pd = parry3d_f64::query::distance(&qa, ga.as_ref(), &qb, gb.as_ref()).unwrap().distance;
+            let gap = c.map_or(pd, |c| c.dist);
+            for (x, px, y, py) in [(&a, &pa, &b, &pb), (&b, &pb, &a, &pa)] {
+                if gap.abs() > BAND {
+                    assert_eq!(
+                        intersects(x, px, y, py).unwrap(),
+                        gap < 0.0,
+                        "hull vs {}: parry gap {gap}",
+                        b.name()
+                    );
+                }
+                let d = distance(x, px, y, py).unwrap();
+                if pd > BAND {
+                    // Polytope pairs (box, hull) to 1e-7; against curved partners parry's
+                    // iteration stops early (seen 1.1e-5 above cfree's point-realised value).
+                    let below = if kb == 0 || kb == 1 { 5e-5 } else { 1e-7 };
+                    let ok = (d - pd).abs() <= 1e-7 * pd.max(1.0) || (d < pd && pd - d <= below);
+                    assert!(ok, "hull vs {}: {d} vs parry {pd}", b.name());
+                } else {
+                    assert!(d <= BAND, "hull vs {}: {d}, parry touching", b.name());
+                }
+            }
+            decisive += (gap.abs() > BAND) as usize;
+            separated += (pd > BAND) as usize;
+        }
+        assert!(decisive > 1900 && separated > 200, "pair {kb}: {decisive} decisive, {separated} separated");
+    }
+}
+
+#[test]
+fn prisms_equal_boxes_and_hulls_reject_bad_points() {
+    // A square prism is the box of the same size: identical answers against random spheres
+    // and boxes.
+    let prism = Shape::prism(&[[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]], 0.3).unwrap();
+    let cube = Shape::cuboid([0.2, 0.1, 0.3]).unwrap();
+    let mut rng = Pcg64::seed_from_u64(4);
+    for _ in 0..2000 {
+        let (pa, pb) = (random_pose(&mut rng, 0.8), random_pose(&mut rng, 0.8));
+        let kind = if rng.next_unit() < 0.5 { 0 } else { 2 };
+        let other = random_shape(&mut rng, kind);
+        let (d1, d2) =
+            (distance(&prism, &pa, &other, &pb).unwrap(), distance(&cube, &pa, &other, &pb).unwrap());
+        assert!((d1 - d2).abs() <= 1e-9 * d2.max(1.0), "{d1} vs {d2}");
+        if d2 > BAND {
+            assert!(!intersects(&prism, &pa, &other, &pb).unwrap());
+        }
+        let (a1, a2) = (aabb(&prism, &pa), aabb(&cube, &pa));
+        assert!((a1.lo - a2.lo).abs().max_element() < 1e-12 && (a1.hi - a2.hi).abs().max_element() < 1e-12);
+    }
+    assert!(Shape::convex_hull(&[]).is_err());
+    let e = Shape::convex_hull(&[[0.0, 0.0, 0.0], [1.0, f64::NAN, 0.0]]).unwrap_err().to_string();
+    assert!(e.contains("point 1") && e.contains("NaN"), "{e}");
+    assert!(Shape::prism(&[[0.0, 0.0], [1.0, 0.0]], 0.5).is_err());
+    // Duplicates are dropped; a single point is a valid (degenerate) hull.
+    let Shape::ConvexHull(h) = Shape::convex_hull(&[[1.0, 2.0, 3.0], [1.0, 2.0, 3.0]]).unwrap() else {
+        unreachable!()
+    };
+    assert_eq!(h.points().len(), 1);
 }

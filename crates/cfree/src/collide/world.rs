@@ -49,6 +49,15 @@ pub fn aabb(shape: &Shape, pose: &Pose) -> Aabb {
             );
             Aabb { lo: c - ext, hi: c + ext }
         }
+        Shape::ConvexHull(ref h) => {
+            let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+            for &p in h.points() {
+                let w = pose.transform_point(p);
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+            Aabb { lo, hi }
+        }
         Shape::Cuboid { half_extents } => {
             let m = glam::DMat3::from_quat(pose.rotation);
             let e = DVec3::from_array(half_extents);
@@ -85,7 +94,8 @@ impl World {
                     "poses must be finite",
                 ));
             }
-            out.push((s, p, aabb(&s, &p)));
+            let bb = aabb(&s, &p);
+            out.push((s, p, bb));
         }
         Ok(World { obstacles: out, ..Default::default() })
     }

@@ -56,6 +56,18 @@ fn a_point_robot_in_the_plane() {
 }
 
 #[test]
+fn polygons_are_prisms_in_the_plane() {
+    let text = OK.replace(
+        "shape = \"circle\"\nradius = 0.1\nposition = [0.5, 0.5]",
+        "shape = \"polygon\"\nvertices = [[0.4, 0.4], [0.6, 0.4], [0.5, 0.6]]",
+    );
+    let s = Scene::parse(&text, "tri.toml", "tri").unwrap();
+    // Inside the triangle (centroid), outside beside its slanted edge, and just below its base.
+    assert!(!s.is_valid(&[0.5, 0.466]) && s.is_valid(&[0.43, 0.55]) && s.is_valid(&[0.5, 0.39]));
+    assert_eq!(s.world.footprints()[0].len(), 3);
+}
+
+#[test]
 fn errors_name_the_file_the_field_and_the_problem() {
     let cases: Vec<(String, &[&str])> = vec![
         (OK.replace("type = \"rn\"", "type = \"torus\""), &["bad.toml", "space.type", "torus"]),
@@ -81,6 +93,24 @@ fn errors_name_the_file_the_field_and_the_problem() {
         (OK.replace("start = [0.1, 0.1]", "start = \"here\""), &["bad.toml", "start"]),
         (format!("{OK}\n[planner]\nname = 3\n"), &["bad.toml", "name"]),
         ("not toml at all [".to_string(), &["bad.toml", "TOML"]),
+        (
+            OK.replace("shape = \"circle\"\nradius = 0.1", "shape = \"polygon\""),
+            &["obstacles[0].vertices", "needs vertices"],
+        ),
+        (
+            OK.replace(
+                "shape = \"circle\"\nradius = 0.1",
+                "shape = \"polygon\"\nvertices = [[0.4, 0.4], [0.6]]",
+            ),
+            &["obstacles[0].vertices[1]", "2 finite"],
+        ),
+        (
+            OK.replace(
+                "shape = \"circle\"\nradius = 0.1",
+                "shape = \"polygon\"\nvertices = [[0.4, 0.4], [0.6, 0.4]]",
+            ),
+            &["obstacles[0].vertices", "at least 3"],
+        ),
     ];
     for (text, needles) in cases {
         let e = err(&text);

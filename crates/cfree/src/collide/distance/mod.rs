@@ -17,10 +17,10 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     use Shape::*;
-    if matches!(a, Cylinder { .. }) || matches!(b, Cylinder { .. }) {
+    if matches!(a, Cylinder { .. } | ConvexHull(_)) || matches!(b, Cylinder { .. } | ConvexHull(_)) {
         return Ok(super::convex::distance(a, pa, b, pb).max(0.0));
     }
-    let d = match (*a, *b) {
+    let d = match (a.clone(), b.clone()) {
         (Sphere { radius: r1 }, Sphere { radius: r2 }) => sphere_sphere::distance(r1, pa, r2, pb),
         (Sphere { radius }, Capsule { half_height, radius: rc }) => {
             sphere_capsule::distance(radius, pa, half_height, rc, pb)
@@ -40,7 +40,9 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
             capsule_cuboid::distance(half_height, radius, pb, half_extents, pa)
         }
         (Cuboid { half_extents: e1 }, Cuboid { half_extents: e2 }) => cuboid_cuboid::distance(e1, pa, e2, pb),
-        (Cylinder { .. }, _) | (_, Cylinder { .. }) => unreachable!("handled above"),
+        (Cylinder { .. } | ConvexHull(_), _) | (_, Cylinder { .. } | ConvexHull(_)) => {
+            unreachable!("handled above")
+        }
     };
     Ok(d.max(0.0))
 }

@@ -26,10 +26,11 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     use Shape::*;
-    if matches!(a, Cylinder { .. }) || matches!(b, Cylinder { .. }) {
+    if matches!(a, Cylinder { .. } | ConvexHull(_)) || matches!(b, Cylinder { .. } | ConvexHull(_)) {
         return Ok(super::convex::intersects(a, pa, b, pb));
     }
-    Ok(match (*a, *b) {
+    // Primitives only from here: cloning them is a copy.
+    Ok(match (a.clone(), b.clone()) {
         (Sphere { radius: r1 }, Sphere { radius: r2 }) => sphere_sphere::test(r1, pa, r2, pb),
         (Sphere { radius }, Capsule { half_height, radius: rc }) => {
             sphere_capsule::test(radius, pa, half_height, rc, pb)
@@ -49,6 +50,8 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
             capsule_cuboid::test(half_height, radius, pb, half_extents, pa)
         }
         (Cuboid { half_extents: e1 }, Cuboid { half_extents: e2 }) => cuboid_cuboid(e1, pa, e2, pb),
-        (Cylinder { .. }, _) | (_, Cylinder { .. }) => unreachable!("handled above"),
+        (Cylinder { .. } | ConvexHull(_), _) | (_, Cylinder { .. } | ConvexHull(_)) => {
+            unreachable!("handled above")
+        }
     })
 }
