@@ -528,3 +528,40 @@ fn prisms_equal_boxes_and_hulls_reject_bad_points() {
     };
     assert_eq!(h.points().len(), 1);
 }
+
+#[test]
+fn the_obstacle_tree_answers_as_the_linear_scan_with_fewer_tests() {
+    // 400 obstacles of every kind: the tree's answers equal pairwise brute force, and it
+    // makes far fewer AABB tests than parts × obstacles.
+    let mut rng = Pcg64::seed_from_u64(12);
+    let obstacles: Vec<(Shape, Pose)> = (0..400)
+        .map(|i| {
+            let s =
+                if i % 5 == 4 { Shape::cylinder(0.1, 0.05).unwrap() } else { random_shape(&mut rng, i % 3) };
+            let s = match s {
+                Shape::Sphere { radius } => Shape::sphere(radius * 0.2).unwrap(),
+                Shape::Capsule { half_height, radius } => {
+                    Shape::capsule(half_height * 0.2, radius * 0.2).unwrap()
+                }
+                Shape::Cuboid { half_extents: e } => {
+                    Shape::cuboid([e[0] * 0.2, e[1] * 0.2, e[2] * 0.2]).unwrap()
+                }
+                other => other,
+            };
+            (s, random_pose(&mut rng, 2.0))
+        })
+        .collect();
+    let world = World::new(obstacles.clone()).unwrap();
+    let robot = Robot { parts: vec![(Shape::cuboid([0.2, 0.1, 0.1]).unwrap(), Pose::IDENTITY)] };
+    let (mut free, n) = (0, 3000);
+    for _ in 0..n {
+        let pose = random_pose(&mut rng, 2.0);
+        let p = pose.mul(&robot.parts[0].1);
+        let brute = obstacles.iter().all(|(os, op)| !intersects(&robot.parts[0].0, &p, os, op).unwrap());
+        assert_eq!(world.is_free(&robot, &pose).unwrap(), brute);
+        free += brute as usize;
+    }
+    assert!(free > 300 && free < n - 300, "{free} free");
+    let (nb, _) = world.counters();
+    assert!((nb as f64) < 0.25 * (n * 400) as f64, "{nb} AABB tests for {n} queries over 400 obstacles");
+}

@@ -1,11 +1,12 @@
 //! A world of static obstacles and a robot made of primitives on its body frame: the one
 //! call planners make, `is_free(pose)`, for rigid bodies in SE(2) and SE(3).
 //!
-//! Broad phase: every part's world-space AABB against every obstacle's (precomputed) AABB;
-//! narrow phase: the exact pair test of [`super::intersects`] for the overlapping pairs only,
-//! stopping at the first collision. Cost O(parts × obstacles) AABB tests per query — a BVH
-//! over the obstacles replaces the linear broad phase in a later step. Counters of AABB and
-//! narrow-phase tests explain a planner's time.
+//! Broad phase: each part's world-space AABB against the obstacles' precomputed AABBs — a
+//! linear scan up to [`BVH_MIN_OBSTACLES`] obstacles, above that a static AABB tree built
+//! once (top-down, median split on the widest axis of the centroids, leaves of up to 4),
+//! O(log n + hits) per part. Narrow phase: the exact pair test of [`super::intersects`] for
+//! the overlapping pairs only, stopping at the first collision. Counters of AABB tests
+//! (tree nodes included) and narrow-phase tests explain a planner's time.
 
 use super::{intersects, Pose, Shape};
 use crate::{Error, Result};
@@ -67,10 +68,62 @@ pub fn aabb(shape: &Shape, pose: &Pose) -> Aabb {
     }
 }
 
+/// Worlds with more obstacles than this get an AABB tree.
+pub const BVH_MIN_OBSTACLES: usize = 12;
+
+/// A node of the static obstacle tree: its box, and either children or a range of
+/// `order` (the obstacles it holds).
+#[derive(Debug, Clone)]
+struct BvhNode {
+    bb: Aabb,
+    /// Leaf: (start, len) into `order`; inner: (left, right) node ids, len = 0 marks inner.
+    a: u32,
+    b: u32,
+    leaf: bool,
+}
+
+fn union(a: &Aabb, b: &Aabb) -> Aabb {
+    Aabb { lo: a.lo.min(b.lo), hi: a.hi.max(b.hi) }
+}
+
+fn build(nodes: &mut Vec<BvhNode>, order: &mut [u32], base: u32, boxes: &[Aabb]) -> u32 {
+    let bb = order.iter().map(|&i| boxes[i as usize]).reduce(|a, b| union(&a, &b)).expect("non-empty");
+    let id = nodes.len() as u32;
+    if order.len() <= 4 {
+        nodes.push(BvhNode { bb, a: base, b: order.len() as u32, leaf: true });
+        return id;
+    }
+    let c = |i: u32| (boxes[i as usize].lo + boxes[i as usize].hi) * 0.5;
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for &i in order.iter() {
+        lo = lo.min(c(i));
+        hi = hi.max(c(i));
+    }
+    let ext = hi - lo;
+    let axis = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    };
+    let mid = order.len() / 2;
+    order.select_nth_unstable_by(mid, |&x, &y| c(x)[axis].total_cmp(&c(y)[axis]).then(x.cmp(&y)));
+    nodes.push(BvhNode { bb, a: 0, b: 0, leaf: false });
+    let (l, r) = order.split_at_mut(mid);
+    let left = build(nodes, l, base, boxes);
+    let right = build(nodes, r, base + mid as u32, boxes);
+    nodes[id as usize].a = left;
+    nodes[id as usize].b = right;
+    id
+}
+
 /// Static obstacles, each a shape at a pose.
 #[derive(Debug, Default)]
 pub struct World {
     obstacles: Vec<(Shape, Pose, Aabb)>,
+    bvh: Vec<BvhNode>,
+    order: Vec<u32>,
     aabb_tests: AtomicU64,
     narrow_tests: AtomicU64,
 }
@@ -97,7 +150,16 @@ impl World {
             let bb = aabb(&s, &p);
             out.push((s, p, bb));
         }
-        Ok(World { obstacles: out, ..Default::default() })
+        let mut w = World { obstacles: out, ..Default::default() };
+        if w.obstacles.len() > BVH_MIN_OBSTACLES {
+            let boxes: Vec<Aabb> = w.obstacles.iter().map(|o| o.2).collect();
+            let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
+            let mut nodes = vec![];
+            build(&mut nodes, &mut order, 0, &boxes);
+            w.bvh = nodes;
+            w.order = order;
+        }
+        Ok(w)
     }
 
     /// The obstacles (shape, pose).
@@ -125,14 +187,45 @@ impl World {
         'parts: for (shape, local) in &robot.parts {
             let p = pose.mul(local);
             let bb = aabb(shape, &p);
-            for (os, op, ob) in &self.obstacles {
-                nb += 1;
-                if bb.overlaps(ob) {
-                    nn += 1;
-                    if intersects(shape, &p, os, op)? {
-                        free = false;
-                        break 'parts;
+            if self.bvh.is_empty() {
+                for (os, op, ob) in &self.obstacles {
+                    nb += 1;
+                    if bb.overlaps(ob) {
+                        nn += 1;
+                        if intersects(shape, &p, os, op)? {
+                            free = false;
+                            break 'parts;
+                        }
                     }
+                }
+                continue;
+            }
+            let mut stack = [0u32; 64];
+            let mut top = 1usize;
+            while top > 0 {
+                top -= 1;
+                let node = &self.bvh[stack[top] as usize];
+                nb += 1;
+                if !bb.overlaps(&node.bb) {
+                    continue;
+                }
+                if node.leaf {
+                    for &i in &self.order[node.a as usize..(node.a + node.b) as usize] {
+                        let (os, op, ob) = &self.obstacles[i as usize];
+                        nb += 1;
+                        if bb.overlaps(ob) {
+                            nn += 1;
+                            if intersects(shape, &p, os, op)? {
+                                free = false;
+                                break 'parts;
+                            }
+                        }
+                    }
+                } else {
+                    // Depth ≤ log2(n / 4) + 1 < 64 for any n that fits in memory.
+                    stack[top] = node.a;
+                    stack[top + 1] = node.b;
+                    top += 2;
                 }
             }
         }
