@@ -187,15 +187,21 @@ impl World {
         'parts: for (shape, local) in &robot.parts {
             let p = pose.mul(local);
             let bb = aabb(shape, &p);
+            // One obstacle: its AABB, then the exact test; true on a collision.
+            let mut hits = |i: usize, nb: &mut u64| -> Result<bool> {
+                let (os, op, ob) = &self.obstacles[i];
+                *nb += 1;
+                if !bb.overlaps(ob) {
+                    return Ok(false);
+                }
+                nn += 1;
+                intersects(shape, &p, os, op)
+            };
             if self.bvh.is_empty() {
-                for (os, op, ob) in &self.obstacles {
-                    nb += 1;
-                    if bb.overlaps(ob) {
-                        nn += 1;
-                        if intersects(shape, &p, os, op)? {
-                            free = false;
-                            break 'parts;
-                        }
+                for i in 0..self.obstacles.len() {
+                    if hits(i, &mut nb)? {
+                        free = false;
+                        break 'parts;
                     }
                 }
                 continue;
@@ -211,14 +217,9 @@ impl World {
                 }
                 if node.leaf {
                     for &i in &self.order[node.a as usize..(node.a + node.b) as usize] {
-                        let (os, op, ob) = &self.obstacles[i as usize];
-                        nb += 1;
-                        if bb.overlaps(ob) {
-                            nn += 1;
-                            if intersects(shape, &p, os, op)? {
-                                free = false;
-                                break 'parts;
-                            }
+                        if hits(i as usize, &mut nb)? {
+                            free = false;
+                            break 'parts;
                         }
                     }
                 } else {
