@@ -6,7 +6,7 @@ use crate::render::{Color, Drawing, Style};
 use crate::CliError;
 use cfree::plan::{interpolate_path, plan, PlanOptions, PlanResult};
 use cfree::scene::{footprint, Placement, Scene};
-use cfree::space::{Metric, Space};
+use cfree::space::Space;
 use clap::Args;
 
 /// Options of `cfree plan` (each overrides the scene file's `[planner]` defaults).
@@ -228,7 +228,6 @@ pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
         Style { fill: Some(Color(200, 40, 40, 120)), stroke: Some(Color::BLACK), width: 1.0 },
     );
     d.text([lo[0], hi[1]], caption);
-    let _ = scene.space.dim();
     d
 }
 

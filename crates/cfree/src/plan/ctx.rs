@@ -223,7 +223,6 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             result.path = path.concat();
         }
         result.checks = self.checks();
-        result.nn_queries = self.nn_queries;
         result.time = self.started.elapsed().as_secs_f64();
         Ok(result)
     }

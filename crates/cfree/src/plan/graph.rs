@@ -84,13 +84,6 @@ impl Graph {
         self.adj[b].retain(|e| e.0 != a);
     }
 
-    /// Isolates a vertex (Lazy PRM drops invalid vertices this way; ids stay stable).
-    pub fn isolate(&mut self, v: usize) {
-        for (u, _) in std::mem::take(&mut self.adj[v]) {
-            self.adj[u].retain(|e| e.0 != v);
-        }
-    }
-
     pub fn edges(&self) -> Vec<[usize; 2]> {
         let mut out = vec![];
         for (a, list) in self.adj.iter().enumerate() {

@@ -23,7 +23,7 @@ use super::{Outcome, PlanOptions, PlanResult, PlannerData, Problem};
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
 use crate::space::Space;
 use crate::{Error, Result};
-use std::collections::HashMap;
+use std::collections::HashSet;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Flavour {
@@ -47,13 +47,14 @@ impl Flavour {
             }
         })
     }
-}
 
-/// Validity of a lazily added vertex or edge.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Known {
-    Unknown,
-    Valid,
+    fn name(self) -> &'static str {
+        match self {
+            Flavour::Prm => "prm",
+            Flavour::Star => "prmstar",
+            Flavour::Lazy => "lazyprm",
+        }
+    }
 }
 
 /// A roadmap kept across queries (same space, same obstacles).
@@ -63,8 +64,8 @@ pub struct Roadmap<S: Space + Clone> {
     nn: AnyNearestNeighbors<S>,
     graph: Graph,
     comps: Components,
-    vertex: Vec<Known>,
-    edge: HashMap<(usize, usize), Known>,
+    /// Lazy PRM's edges not yet validated (key: the smaller id first).
+    unchecked: HashSet<(usize, usize)>,
     queries: u64,
     drawn: u64,
 }
@@ -72,16 +73,18 @@ pub struct Roadmap<S: Space + Clone> {
 impl<S: Space + Clone> Roadmap<S> {
     /// An empty roadmap for the planner `opts.planner` (`prm`, `prmstar` or `lazyprm`).
     pub fn new(space: S, opts: &PlanOptions) -> Result<Self> {
-        let flavour = Flavour::of(&opts.planner)?;
-        let nn = AnyNearestNeighbors::new(&opts.nn, space.clone())?;
+        Self::with_flavour(space, Flavour::of(&opts.planner)?, &opts.nn)
+    }
+
+    fn with_flavour(space: S, flavour: Flavour, nn: &str) -> Result<Self> {
+        let nn = AnyNearestNeighbors::new(nn, space.clone())?;
         Ok(Roadmap {
             space,
             flavour,
             nn,
             graph: Graph::default(),
             comps: Components::default(),
-            vertex: vec![],
-            edge: HashMap::new(),
+            unchecked: HashSet::new(),
             queries: 0,
             drawn: 0,
         })
@@ -89,18 +92,18 @@ impl<S: Space + Clone> Roadmap<S> {
 
     /// Number of milestones.
     pub fn len(&self) -> usize {
-        self.vertex.len()
+        self.nn.len()
     }
 
     /// Whether the roadmap has no milestones.
     pub fn is_empty(&self) -> bool {
-        self.vertex.is_empty()
+        self.nn.is_empty()
     }
 
     /// The milestones and edges.
     pub fn data(&self) -> PlannerData {
         let mut vertices = vec![];
-        for id in 0..self.vertex.len() {
+        for id in 0..self.len() {
             vertices.extend_from_slice(self.nn.point(id).expect("milestones are kept"));
         }
         PlannerData { vertices, edges: self.graph.edges() }
@@ -115,12 +118,7 @@ impl<S: Space + Clone> Roadmap<S> {
         opts: &PlanOptions,
     ) -> Result<PlanResult> {
         let mut o = opts.clone();
-        o.planner = match self.flavour {
-            Flavour::Prm => "prm",
-            Flavour::Star => "prmstar",
-            Flavour::Lazy => "lazyprm",
-        }
-        .into();
+        o.planner = self.flavour.name().into();
         let mut ctx = Ctx::resume(problem, is_valid, &o, self.queries, self.drawn)?;
         self.queries += 1;
         let out = self.query(&mut ctx, problem);
@@ -133,7 +131,7 @@ impl<S: Space + Clone> Roadmap<S> {
         match self.flavour {
             Flavour::Star => {
                 let d = self.space.dim() as f64;
-                let n = (self.vertex.len() + 1) as f64;
+                let n = (self.len() + 1) as f64;
                 ((std::f64::consts::E * (1.0 + 1.0 / d)) * n.ln()).ceil().max(1.0) as usize
             }
             _ if opts.k > 0 => opts.k,
@@ -141,12 +139,17 @@ impl<S: Space + Clone> Roadmap<S> {
         }
     }
 
-    /// Adds a milestone (checked by the caller unless lazy) and connects it.
+    /// Whether the edge a – b is valid in both directions it may be travelled (one check
+    /// for symmetric spaces).
+    fn edge_valid<V: FnMut(&[f64]) -> bool>(&self, ctx: &mut Ctx<'_, S, V>, a: &[f64], b: &[f64]) -> bool {
+        ctx.motion(a, b) && (self.space.is_symmetric() || ctx.motion(b, a))
+    }
+
+    /// Adds a milestone (checked by the caller) and connects it.
     fn add_milestone<V: FnMut(&[f64]) -> bool>(
         &mut self,
         ctx: &mut Ctx<'_, S, V>,
         q: &[f64],
-        known: Known,
     ) -> Result<usize> {
         ctx.nn_queries += 1;
         let nbrs = if ctx.opts.radius > 0.0 && self.flavour != Flavour::Star {
@@ -157,7 +160,6 @@ impl<S: Space + Clone> Roadmap<S> {
         let id = self.nn.add(q)?;
         self.graph.add_vertex();
         self.comps.push();
-        self.vertex.push(known);
         for nb in nbrs {
             if self.flavour == Flavour::Prm && self.comps.same(id, nb.id) {
                 continue;
@@ -165,12 +167,12 @@ impl<S: Space + Clone> Roadmap<S> {
             let w = self.space.distance(self.nn.point(nb.id).expect("kept"), q);
             let ok = match self.flavour {
                 Flavour::Lazy => {
-                    self.edge.insert(key(id, nb.id), Known::Unknown);
+                    self.unchecked.insert(key(id, nb.id));
                     true
                 }
                 _ => {
                     let p = self.nn.point(nb.id).expect("kept").to_vec();
-                    ctx.motion(&p, q) && (self.space.is_symmetric() || ctx.motion(q, &p))
+                    self.edge_valid(ctx, &p, q)
                 }
             };
             if ok {
@@ -186,11 +188,10 @@ impl<S: Space + Clone> Roadmap<S> {
         ctx: &mut Ctx<'_, S, V>,
         problem: &Problem<S>,
     ) -> Result<Outcome> {
-        let s = self.add_milestone(ctx, &problem.start, Known::Valid)?;
-        let mut goals: Vec<usize> =
-            (0..self.vertex.len()).filter(|&v| problem.in_goal(self.point(v))).collect();
+        let s = self.add_milestone(ctx, &problem.start)?;
+        let mut goals: Vec<usize> = (0..self.len()).filter(|&v| problem.in_goal(self.point(v))).collect();
         if problem.goal_tolerance == 0.0 && !goals.iter().any(|&g| self.point(g) == problem.goal.as_slice()) {
-            goals.push(self.add_milestone(ctx, &problem.goal, Known::Valid)?);
+            goals.push(self.add_milestone(ctx, &problem.goal)?);
         }
         let d = self.space.dim();
         let mut q = vec![0.0; d];
@@ -203,12 +204,12 @@ impl<S: Space + Clone> Roadmap<S> {
                     path = self.shortest(problem, s, &goals);
                     break;
                 }
-                Flavour::Lazy if connected && self.vertex.len() >= next_lazy_search => {
+                Flavour::Lazy if connected && self.len() >= next_lazy_search => {
                     path = self.lazy_search(ctx, problem, s, &goals)?;
                     if path.is_some() {
                         break;
                     }
-                    next_lazy_search = self.vertex.len() + self.vertex.len() / 2 + 1;
+                    next_lazy_search = self.len() + self.len() / 2 + 1;
                 }
                 _ => {}
             }
@@ -219,7 +220,7 @@ impl<S: Space + Clone> Roadmap<S> {
             if !ctx.valid(&q) {
                 continue;
             }
-            let id = self.add_milestone(ctx, &q, Known::Valid)?;
+            let id = self.add_milestone(ctx, &q)?;
             if problem.in_goal(&q) {
                 goals.push(id);
             }
@@ -256,35 +257,18 @@ impl<S: Space + Clone> Roadmap<S> {
         s: usize,
         goals: &[usize],
     ) -> Result<Option<Vec<usize>>> {
-        // Each round validates the whole candidate path — all its unknown vertices, then
-        // (if they all pass) all its unknown edges — and drops every invalid one found, so
-        // one A* search removes many obstacles' worth of roadmap at once.
+        // Each round validates all the candidate path's unchecked edges and drops every
+        // invalid one found, so one A* search removes many obstacles' worth of roadmap at
+        // once (milestones are checked when sampled).
         while let Some(p) = self.shortest(problem, s, goals) {
             if ctx.out_of_time() {
                 return Ok(None);
             }
             let mut clean = true;
-            for &v in &p {
-                if self.vertex[v] == Known::Unknown {
-                    if ctx.valid(self.point(v)) {
-                        self.vertex[v] = Known::Valid;
-                    } else {
-                        self.graph.isolate(v);
-                        clean = false;
-                    }
-                }
-            }
-            if !clean {
-                continue;
-            }
             for w in p.windows(2) {
-                let k = key(w[0], w[1]);
-                if self.edge.get(&k) == Some(&Known::Unknown) {
+                if self.unchecked.remove(&key(w[0], w[1])) {
                     let (a, b) = (self.point(w[0]).to_vec(), self.point(w[1]).to_vec());
-                    if ctx.motion(&a, &b) && (self.space.is_symmetric() || ctx.motion(&b, &a)) {
-                        self.edge.insert(k, Known::Valid);
-                    } else {
-                        self.edge.remove(&k);
+                    if !self.edge_valid(ctx, &a, &b) {
                         self.graph.remove_edge(w[0], w[1]);
                         clean = false;
                     }
@@ -307,13 +291,6 @@ where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    let mut opts = ctx.opts.clone();
-    opts.planner = match flavour {
-        Flavour::Prm => "prm",
-        Flavour::Star => "prmstar",
-        Flavour::Lazy => "lazyprm",
-    }
-    .into();
-    let mut rm = Roadmap::new(problem.space.clone(), &opts)?;
+    let mut rm = Roadmap::with_flavour(problem.space.clone(), flavour, &ctx.opts.nn)?;
     rm.query(ctx, problem)
 }

@@ -75,13 +75,8 @@ where
         let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
         it += 1;
         ctx.sample(&mut q_rand);
-        let (ta, tb) = if a == 0 {
-            let (x, y) = trees.split_at_mut(1);
-            (&mut x[0], &mut y[0])
-        } else {
-            let (x, y) = trees.split_at_mut(1);
-            (&mut y[0], &mut x[0])
-        };
+        let (x, y) = trees.split_at_mut(1);
+        let (ta, tb) = if a == 0 { (&mut x[0], &mut y[0]) } else { (&mut y[0], &mut x[0]) };
         let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, None)? {
             Step::Trapped => continue,
             Step::Advanced(id) | Step::Reached(id) => id,

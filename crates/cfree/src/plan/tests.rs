@@ -268,5 +268,4 @@ fn free_space_and_trivial_queries() {
         let r = plan(&same, |_| true, &PlanOptions { max_iterations: 50, ..opts(planner, 9) }).unwrap();
         assert!(r.solved && r.length == 0.0, "{planner}");
     }
-    let _ = Metric::dim(&space);
 }
