@@ -25,6 +25,7 @@
 
 pub mod collide;
 pub mod error;
+pub mod kino;
 pub mod local;
 pub mod nn;
 pub mod plan;

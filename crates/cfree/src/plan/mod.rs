@@ -21,7 +21,7 @@
 //! same build, unless a time limit cuts the run short. Costs are documented per planner.
 
 mod ctx;
-mod est;
+pub(crate) mod est;
 mod graph;
 mod prm;
 mod rrt;

@@ -1,0 +1,35 @@
+//! Kinodynamic planning: robots that cannot follow straight lines, whose local planner is a
+//! simulation — start from a tree node's saved state, hold a control for Δt, read where the
+//! robot ends up.
+//!
+//! - [`ControlSpace`]: bounded controls, sampled by any engine or sequence.
+//! - [`System`]: ẋ = f(x, u), with the shipped [`Unicycle`], [`KinematicCar`],
+//!   [`SecondOrderCar`], [`DoubleIntegrator`] (2D / 3D) and [`Pendulum`].
+//! - [`Integrator`]: explicit Euler, midpoint, Runge–Kutta 4 at a fixed step.
+//! - [`Simulator`]: save, restore, apply, step, read — [`OdeSimulator`] for systems, and a
+//!   physics engine (Rapier) or a Python class behind the same interface.
+//! - [`propagate`]: hold a control while every step is valid; optionally locate the first
+//!   contact t_c by bisection to a tolerance ε.
+//! - [`plan`]: control-based RRT and EST; [`replay`] reproduces a solution from its edges.
+//!
+//! Conventions: states are flat `f64` vectors laid out as the system's state space; a
+//! control is held constant over an edge; times are seconds. A state that is not finite, is
+//! outside the state space's bounds or is rejected by the validity callback ends an edge —
+//! a NaN state never enters a tree.
+
+mod control;
+mod integrate;
+mod planner;
+mod propagate;
+mod simulator;
+mod system;
+
+pub use control::ControlSpace;
+pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};
+pub use planner::{plan, replay, KinoOptions, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES};
+pub use propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
+pub use simulator::{OdeSimulator, Simulator};
+pub use system::{DoubleIntegrator, KinematicCar, Pendulum, SecondOrderCar, System, Unicycle};
+
+#[cfg(test)]
+mod tests;

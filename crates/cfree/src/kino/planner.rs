@@ -1,0 +1,440 @@
+//! Kinodynamic planners over a [`Simulator`]: control-based RRT and EST.
+//!
+//! **RRT** (LaValle & Kuffner 2001): sample a state (the goal with probability goal bias),
+//! find the nearest node, restore its saved simulator state, try `controls` random controls
+//! each for a random whole number of steps in [min_steps, max_steps], and keep the
+//! propagation whose end is nearest the sample. **EST** (Hsu et al. 2002): pick a node with
+//! probability ∝ 1 / (1 + its neighbours within `range`), aim for a state drawn near it (or
+//! the goal), and propagate towards it the same way. Both stop when a node lies within the
+//! goal tolerance; otherwise they report the node nearest the goal (`approximate`).
+//!
+//! The solution is the sequence of edges (control, steps, tail) and the states they reach;
+//! [`replay`] runs it again from the start and reproduces the states bit for bit when the
+//! planner restored each node's saved state (`restore = true`, the default). Cost per
+//! iteration: one nearest-neighbour query and `controls` propagations (each up to
+//! max_steps simulator steps and validity checks).
+
+use super::propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
+use super::Simulator;
+use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
+use crate::plan::est::Fenwick;
+use crate::sample::{AnyEngine, AnySource, Engine, PointSource, SourceOptions, SpaceSampler};
+use crate::space::Space;
+use crate::{Error, Result};
+use std::time::Instant;
+
+/// The names accepted by [`KinoOptions::planner`].
+pub const KINO_PLANNER_NAMES: [&str; 2] = ["rrt", "est"];
+
+const CONTROL_SEED_MIX: u64 = 0xD1B5_4A32_D192_ED03;
+const CHOICE_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// A kinodynamic query: the state space (distance, sampling, bounds), the start and the goal
+/// region (states within `goal_tolerance` of `goal`).
+#[derive(Debug, Clone)]
+pub struct KinoProblem<S> {
+    /// The state space.
+    pub space: S,
+    /// The start state (the simulator must be in it, or restorable to it, when planning).
+    pub start: Vec<f64>,
+    /// Centre of the goal region.
+    pub goal: Vec<f64>,
+    /// Radius of the goal region in the space's metric (> 0).
+    pub goal_tolerance: f64,
+}
+
+/// Options of [`plan`].
+#[derive(Debug, Clone)]
+pub struct KinoOptions {
+    /// `rrt` or `est`.
+    pub planner: String,
+    /// State sampler (`random`, `halton`, `sobol`, …).
+    pub sampler: String,
+    /// Engine of the random sampler and of every other random choice.
+    pub rng: String,
+    /// Sampler of controls (`random` or a sequence over the control box).
+    pub control_sampler: String,
+    /// Nearest-neighbour structure.
+    pub nn: String,
+    /// Seed of every engine.
+    pub seed: u64,
+    /// Wall-clock limit in seconds.
+    pub time_limit: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+    /// Probability of aiming at the goal; default 0.05 (RRT), 0.5 (EST), as OMPL.
+    pub goal_bias: Option<f64>,
+    /// Controls tried per expansion (the lecture: "usually several control inputs are tested").
+    pub controls: usize,
+    /// Δt of one step.
+    pub step: f64,
+    /// Fewest whole steps an edge may have.
+    pub min_steps: usize,
+    /// Most steps a control is held.
+    pub max_steps: usize,
+    /// Locate contacts to this tolerance by bisection and keep the valid part of the
+    /// failing step; `None` keeps whole steps only (OMPL's behaviour).
+    pub contact_tolerance: Option<f64>,
+    /// Restore the nearest node's saved state before propagating (the lecture's restarts).
+    /// `false` propagates from wherever the simulator was left: edges then do not replay.
+    pub restore: bool,
+    /// Keep every step's state of each edge (for drawing; costs memory).
+    pub record: bool,
+    /// EST's neighbourhood radius and near-sampling range; 0 = 0.1 × the space's extent.
+    pub range: f64,
+}
+
+impl Default for KinoOptions {
+    fn default() -> Self {
+        KinoOptions {
+            planner: "rrt".into(),
+            sampler: "random".into(),
+            rng: "pcg64".into(),
+            control_sampler: "random".into(),
+            nn: "kdtree".into(),
+            seed: 1,
+            time_limit: 10.0,
+            max_iterations: 100_000,
+            goal_bias: None,
+            controls: 4,
+            step: 0.1,
+            min_steps: 1,
+            max_steps: 10,
+            contact_tolerance: None,
+            restore: true,
+            record: true,
+            range: 0.0,
+        }
+    }
+}
+
+/// What [`plan`] reports.
+#[derive(Debug, Clone)]
+pub struct KinoResult<T> {
+    /// Whether a node reached the goal region.
+    pub solved: bool,
+    /// Distance from the path's last state to the goal.
+    pub goal_distance: f64,
+    /// States along the solution: the start, then each edge's end (`edges.len() + 1`).
+    pub states: Vec<Vec<f64>>,
+    /// The solution's edges, start first.
+    pub edges: Vec<Edge>,
+    /// Saved simulator state at the start (replay from it with [`replay`]).
+    pub start_saved: T,
+    /// Every step's state along the solution, start first (with `record`).
+    pub trajectory: Vec<Vec<f64>>,
+    /// Total duration of the solution in seconds.
+    pub duration: f64,
+    /// Seconds spent.
+    pub time: f64,
+    /// Iterations run.
+    pub iterations: usize,
+    /// Nodes in the tree.
+    pub vertices: usize,
+    /// Propagations tried.
+    pub propagations: u64,
+    /// Simulator steps taken.
+    pub sim_steps: u64,
+    /// State validity checks.
+    pub checks: u64,
+    /// The tree: node states, parents (`usize::MAX` for the root), edges and recorded steps.
+    pub tree: KinoTree,
+    /// The planner's name.
+    pub planner: &'static str,
+    /// The nearest-neighbour structure used.
+    pub nn: &'static str,
+}
+
+/// A kinodynamic tree.
+#[derive(Debug, Clone, Default)]
+pub struct KinoTree {
+    /// Node states, flat with stride `dim`.
+    pub states: Vec<f64>,
+    /// Each node's parent (`usize::MAX` at the root).
+    pub parents: Vec<usize>,
+    /// The edge into each node (`None` at the root).
+    pub edges: Vec<Option<Edge>>,
+    /// Each node's recorded step states (empty at the root or without `record`).
+    pub trajectories: Vec<Vec<f64>>,
+    /// State dimension.
+    pub dim: usize,
+}
+
+impl KinoTree {
+    /// The state of node `i`.
+    pub fn state(&self, i: usize) -> &[f64] {
+        &self.states[i * self.dim..(i + 1) * self.dim]
+    }
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.parents.len()
+    }
+    /// Whether the tree is empty.
+    pub fn is_empty(&self) -> bool {
+        self.parents.is_empty()
+    }
+}
+
+/// Replays `edges` from `start` with step `dt`; returns the state after each edge.
+pub fn replay<Sim: Simulator + ?Sized>(
+    sim: &mut Sim,
+    start: &Sim::Saved,
+    edges: &[Edge],
+    dt: f64,
+) -> Result<Vec<Vec<f64>>> {
+    sim.restore(start)?;
+    let mut out = Vec::with_capacity(edges.len());
+    for e in edges {
+        advance(sim, e, dt)?;
+        let mut x = vec![0.0; sim.state_dim()];
+        sim.read_state(&mut x);
+        out.push(x);
+    }
+    Ok(out)
+}
+
+fn check_options(opts: &KinoOptions) -> Result<()> {
+    if !KINO_PLANNER_NAMES.contains(&opts.planner.as_str()) {
+        return Err(Error::UnknownName {
+            what: "kinodynamic planner".into(),
+            name: opts.planner.clone(),
+            expected: KINO_PLANNER_NAMES.join(", "),
+        });
+    }
+    if !(opts.step > 0.0 && opts.step.is_finite()) {
+        return Err(Error::invalid("step", opts.step, "must be finite and > 0"));
+    }
+    if opts.min_steps == 0 || opts.max_steps < opts.min_steps {
+        return Err(Error::invalid(
+            "steps",
+            format!("[{}, {}]", opts.min_steps, opts.max_steps),
+            "need 1 ≤ min_steps ≤ max_steps",
+        ));
+    }
+    if opts.controls == 0 {
+        return Err(Error::invalid("controls", 0, "must be ≥ 1"));
+    }
+    if opts.max_iterations == 0 {
+        return Err(Error::invalid("max iterations", 0, "must be ≥ 1"));
+    }
+    if opts.time_limit.is_nan() || opts.time_limit <= 0.0 {
+        return Err(Error::invalid("time limit", opts.time_limit, "must be > 0 seconds"));
+    }
+    if !(opts.range >= 0.0 && opts.range.is_finite()) {
+        return Err(Error::invalid("range", opts.range, "must be finite and ≥ 0"));
+    }
+    if let Some(g) = opts.goal_bias {
+        if !(0.0..=1.0).contains(&g) {
+            return Err(Error::invalid("goal bias", g, "must be a probability in [0, 1]"));
+        }
+    }
+    Ok(())
+}
+
+struct Node<T> {
+    saved: T,
+    parent: usize,
+    edge: Option<Edge>,
+    trajectory: Vec<f64>,
+}
+
+/// Plans from `problem.start` to the goal region with simulator `sim`, which must be in (or
+/// restore to) the start state; `is_valid` judges each stepped state (the space's bounds are
+/// checked too).
+pub fn plan<S, Sim, V>(
+    problem: &KinoProblem<S>,
+    sim: &mut Sim,
+    mut is_valid: V,
+    opts: &KinoOptions,
+) -> Result<KinoResult<Sim::Saved>>
+where
+    S: Space + Clone,
+    Sim: Simulator + ?Sized,
+    V: FnMut(&[f64]) -> bool,
+{
+    check_options(opts)?;
+    let space = problem.space.clone();
+    let dim = space.dim();
+    if sim.state_dim() != dim {
+        return Err(Error::invalid(
+            "simulator state",
+            sim.state_dim(),
+            format!("the state space {} has {dim} coordinates", space.name()),
+        ));
+    }
+    for (what, q) in [("start", &problem.start), ("goal", &problem.goal)] {
+        space.check(q).map_err(|e| Error::invalid(what, format!("{q:?}"), e.to_string()))?;
+    }
+    if !(problem.goal_tolerance > 0.0 && problem.goal_tolerance.is_finite()) {
+        return Err(Error::invalid("goal tolerance", problem.goal_tolerance, "must be finite and > 0"));
+    }
+    let started = Instant::now();
+    let deadline = started + std::time::Duration::from_secs_f64(opts.time_limit.min(1e9));
+    let mut checks = 0u64;
+    let mut valid = |x: &[f64]| {
+        checks += 1;
+        space.satisfies_bounds(x) && is_valid(x)
+    };
+    let mut here = vec![0.0; dim];
+    sim.read_state(&mut here);
+    if here.iter().zip(&problem.start).any(|(a, b)| (a - b).abs() > 1e-9 * (1.0 + b.abs())) {
+        return Err(Error::invalid(
+            "simulator state",
+            format!("{here:?}"),
+            format!("must be the start state {:?}", problem.start),
+        ));
+    }
+    if !valid(&problem.start) {
+        return Err(Error::invalid("start", format!("{:?}", problem.start), "is not a valid state"));
+    }
+    let source_opts = |mix: u64| SourceOptions {
+        seed: opts.seed ^ mix,
+        n: opts.max_iterations as u64,
+        start: 0,
+        scramble: false,
+    };
+    let mut sampler = SpaceSampler::new(
+        space.clone(),
+        AnySource::new(&opts.sampler, &opts.rng, space.unit_dim(), source_opts(0))?,
+    )?;
+    let m = sim.control_space().dim();
+    let controls = sim.control_space().clone();
+    let mut control_source =
+        AnySource::new(&opts.control_sampler, &opts.rng, m, source_opts(CONTROL_SEED_MIX))?;
+    if let Some(d) = control_source.dim() {
+        if d != m {
+            return Err(Error::invalid("control sampler dimension", d, format!("the controls have {m}")));
+        }
+    }
+    let mut rng = AnyEngine::new(&opts.rng, opts.seed ^ CHOICE_SEED_MIX)?;
+    let mut nn = AnyNearestNeighbors::new(&opts.nn, space.clone())?;
+    let est = opts.planner == "est";
+    let goal_bias = opts.goal_bias.unwrap_or(if est { 0.5 } else { 0.05 });
+    let range = if opts.range > 0.0 { opts.range } else { 0.1 * space.max_extent() };
+    let popts =
+        PropagateOptions { dt: opts.step, contact_tolerance: opts.contact_tolerance, record: opts.record };
+
+    let start_saved = sim.save();
+    let mut nodes =
+        vec![Node { saved: start_saved.clone(), parent: usize::MAX, edge: None, trajectory: vec![] }];
+    let mut states = problem.start.clone();
+    nn.add(&problem.start)?;
+    let mut weights = Fenwick::default();
+    let mut neighbours = vec![0u32];
+    weights.push(1.0);
+
+    let mut best = (space.distance(&problem.start, &problem.goal), 0usize);
+    let (mut propagations, mut sim_steps, mut iterations) = (0u64, 0u64, 0usize);
+    let mut target = vec![0.0; dim];
+    let mut u = vec![0.0; m];
+    while best.0 > problem.goal_tolerance && iterations < opts.max_iterations {
+        if iterations % 16 == 0 && Instant::now() >= deadline {
+            break;
+        }
+        iterations += 1;
+        // The node to expand and the state to aim for.
+        let near = if est {
+            let i = weights.find(rng.next_unit() * weights.tree_total());
+            if rng.next_unit() < goal_bias {
+                target.copy_from_slice(&problem.goal);
+            } else {
+                sampler.sample(&mut target);
+                let from = &states[i * dim..(i + 1) * dim];
+                let d = space.distance(from, &target);
+                if d > range {
+                    let mut t = vec![0.0; dim];
+                    space.interpolate(from, &target, range / d, &mut t);
+                    target.copy_from_slice(&t);
+                }
+            }
+            i
+        } else {
+            if rng.next_unit() < goal_bias {
+                target.copy_from_slice(&problem.goal);
+            } else {
+                sampler.sample(&mut target);
+            }
+            nn.nearest(&target)?.map(|n| n.id).unwrap_or(0)
+        };
+        let mut chosen: Option<(f64, Propagated<Sim::Saved>)> = None;
+        for _ in 0..opts.controls {
+            controls.sample(&mut control_source, &mut u);
+            let span = opts.max_steps - opts.min_steps + 1;
+            let steps = opts.min_steps + ((rng.next_unit() * span as f64) as usize).min(span - 1);
+            let from = opts.restore.then_some(&nodes[near].saved);
+            propagations += 1;
+            let p = match propagate(sim, from, &u, steps, &popts, &mut valid) {
+                Ok(p) => p,
+                Err(_) => continue, // a simulator that fails to restore or step: edge rejected
+            };
+            sim_steps += p.sim_steps;
+            if p.edge.steps < opts.min_steps && p.edge.tail == 0.0 {
+                continue;
+            }
+            let d = space.distance(&p.end, &target);
+            if chosen.as_ref().is_none_or(|(bd, _)| d < *bd) {
+                chosen = Some((d, p));
+            }
+        }
+        let Some((_, p)) = chosen else { continue };
+        let id = nodes.len();
+        nn.add(&p.end)?;
+        states.extend_from_slice(&p.end);
+        let dg = space.distance(&p.end, &problem.goal);
+        if dg < best.0 {
+            best = (dg, id);
+        }
+        if est {
+            let close = nn.within_radius(&p.end, range)?;
+            let mut count = 0u32;
+            for c in close.iter().filter(|c| c.id != id) {
+                count += 1;
+                neighbours[c.id] += 1;
+                weights.set(c.id, 1.0 / (1.0 + neighbours[c.id] as f64));
+            }
+            neighbours.push(count);
+            weights.push(1.0 / (1.0 + count as f64));
+        }
+        nodes.push(Node { saved: p.saved, parent: near, edge: Some(p.edge), trajectory: p.trajectory });
+    }
+
+    // The path to the best node.
+    let mut chain = vec![best.1];
+    while nodes[*chain.last().unwrap()].parent != usize::MAX {
+        chain.push(nodes[*chain.last().unwrap()].parent);
+    }
+    chain.reverse();
+    let state = |i: usize| states[i * dim..(i + 1) * dim].to_vec();
+    let path_states: Vec<Vec<f64>> = chain.iter().map(|&i| state(i)).collect();
+    let edges: Vec<Edge> = chain.iter().skip(1).map(|&i| nodes[i].edge.clone().unwrap()).collect();
+    let mut trajectory = vec![problem.start.clone()];
+    for &i in chain.iter().skip(1) {
+        trajectory.extend(nodes[i].trajectory.chunks(dim).map(|c| c.to_vec()));
+    }
+    let duration = edges.iter().map(|e| e.duration(opts.step)).sum();
+    let tree = KinoTree {
+        parents: nodes.iter().map(|n| n.parent).collect(),
+        edges: nodes.iter().map(|n| n.edge.clone()).collect(),
+        trajectories: nodes.iter_mut().map(|n| std::mem::take(&mut n.trajectory)).collect(),
+        states,
+        dim,
+    };
+    Ok(KinoResult {
+        solved: best.0 <= problem.goal_tolerance,
+        goal_distance: best.0,
+        states: path_states,
+        edges,
+        start_saved,
+        trajectory,
+        duration,
+        time: started.elapsed().as_secs_f64(),
+        iterations,
+        vertices: nodes.len(),
+        propagations,
+        sim_steps,
+        checks,
+        tree,
+        planner: if est { "est" } else { "rrt" },
+        nn: nn.name(),
+    })
+}
