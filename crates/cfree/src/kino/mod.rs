@@ -21,6 +21,7 @@ mod control;
 mod integrate;
 mod planner;
 mod propagate;
+mod rapier;
 mod simulator;
 mod system;
 
@@ -28,6 +29,7 @@ pub use control::ControlSpace;
 pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};
 pub use planner::{plan, replay, KinoOptions, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES};
 pub use propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
+pub use rapier::{Actuation, Contact, ContactKind, RapierSaved, RapierSim};
 pub use simulator::{OdeSimulator, Simulator};
 pub use system::{DoubleIntegrator, KinematicCar, Pendulum, SecondOrderCar, System, Unicycle};
 

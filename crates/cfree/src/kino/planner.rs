@@ -30,7 +30,9 @@ const CONTROL_SEED_MIX: u64 = 0xD1B5_4A32_D192_ED03;
 const CHOICE_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
 
 /// A kinodynamic query: the state space (distance, sampling, bounds), the start and the goal
-/// region (states within `goal_tolerance` of `goal`).
+/// region: states within `goal_tolerance` of `goal` in the space's metric, or, when
+/// `goal_coords` is not empty, in the Euclidean distance over those coordinates only (e.g.
+/// the pushed box's position, whatever the robot's).
 #[derive(Debug, Clone)]
 pub struct KinoProblem<S> {
     /// The state space.
@@ -39,8 +41,38 @@ pub struct KinoProblem<S> {
     pub start: Vec<f64>,
     /// Centre of the goal region.
     pub goal: Vec<f64>,
-    /// Radius of the goal region in the space's metric (> 0).
+    /// Radius of the goal region (> 0).
     pub goal_tolerance: f64,
+    /// The coordinates the goal region constrains; empty = the whole state.
+    pub goal_coords: Vec<usize>,
+}
+
+impl<S: Space> KinoProblem<S> {
+    /// A query whose goal region is the ball of radius `tolerance` about `goal`.
+    pub fn new(space: S, start: &[f64], goal: &[f64], tolerance: f64) -> Self {
+        KinoProblem {
+            space,
+            start: start.to_vec(),
+            goal: goal.to_vec(),
+            goal_tolerance: tolerance,
+            goal_coords: vec![],
+        }
+    }
+
+    /// The same query with the goal region over `coords` only.
+    pub fn with_goal_coords(mut self, coords: &[usize]) -> Self {
+        self.goal_coords = coords.to_vec();
+        self
+    }
+
+    /// Distance from `x` to the goal's centre as the goal region measures it.
+    pub fn goal_distance(&self, x: &[f64]) -> f64 {
+        if self.goal_coords.is_empty() {
+            self.space.distance(x, &self.goal)
+        } else {
+            self.goal_coords.iter().map(|&i| (x[i] - self.goal[i]).powi(2)).sum::<f64>().sqrt()
+        }
+    }
 }
 
 /// Options of [`plan`].
@@ -265,6 +297,9 @@ where
     for (what, q) in [("start", &problem.start), ("goal", &problem.goal)] {
         space.check(q).map_err(|e| Error::invalid(what, format!("{q:?}"), e.to_string()))?;
     }
+    if let Some(&i) = problem.goal_coords.iter().find(|&&i| i >= dim) {
+        return Err(Error::invalid("goal coords", i, format!("the state has {dim} coordinates")));
+    }
     if !(problem.goal_tolerance > 0.0 && problem.goal_tolerance.is_finite()) {
         return Err(Error::invalid("goal tolerance", problem.goal_tolerance, "must be finite and > 0"));
     }
@@ -323,7 +358,18 @@ where
     let mut neighbours = vec![0u32];
     weights.push(1.0);
 
-    let mut best = (space.distance(&problem.start, &problem.goal), 0usize);
+    let mut best = (problem.goal_distance(&problem.start), 0usize);
+    // A goal-biased target: the goal, or with goal coordinates a sample with them set.
+    let aim_at_goal = |sampler: &mut SpaceSampler<S, AnySource>, target: &mut [f64]| {
+        if problem.goal_coords.is_empty() {
+            target.copy_from_slice(&problem.goal);
+        } else {
+            sampler.sample(target);
+            for &i in &problem.goal_coords {
+                target[i] = problem.goal[i];
+            }
+        }
+    };
     let (mut propagations, mut sim_steps, mut iterations) = (0u64, 0u64, 0usize);
     let mut target = vec![0.0; dim];
     let mut u = vec![0.0; m];
@@ -336,7 +382,7 @@ where
         let near = if est {
             let i = weights.find(rng.next_unit() * weights.tree_total());
             if rng.next_unit() < goal_bias {
-                target.copy_from_slice(&problem.goal);
+                aim_at_goal(&mut sampler, &mut target);
             } else {
                 sampler.sample(&mut target);
                 let from = &states[i * dim..(i + 1) * dim];
@@ -350,7 +396,7 @@ where
             i
         } else {
             if rng.next_unit() < goal_bias {
-                target.copy_from_slice(&problem.goal);
+                aim_at_goal(&mut sampler, &mut target);
             } else {
                 sampler.sample(&mut target);
             }
@@ -380,7 +426,7 @@ where
         let id = nodes.len();
         nn.add(&p.end)?;
         states.extend_from_slice(&p.end);
-        let dg = space.distance(&p.end, &problem.goal);
+        let dg = problem.goal_distance(&p.end);
         if dg < best.0 {
             best = (dg, id);
         }
