@@ -21,6 +21,9 @@ pub enum Integrator {
     Rk4,
 }
 
+/// States up to this size integrate in stack buffers.
+const SMALL: usize = 8;
+
 /// Buffers reused between steps (four derivative evaluations and one stage state).
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
@@ -72,31 +75,59 @@ impl Integrator {
         }
     }
 
-    /// One step of length `h` from `x` under control `u`, in place; the state is then
-    /// normalised by the system (angles wrapped).
+    /// One step of length `h` from `x` under control `u` (as [`System::prepare_control`]
+    /// wrote it), in place; the state is then normalised by the system (angles wrapped).
     pub fn step<S: System + ?Sized>(self, sys: &S, x: &mut [f64], u: &[f64], h: f64, scratch: &mut Scratch) {
         let n = x.len();
+        if n <= SMALL {
+            // Stack buffers for small states: no heap indirection in the hot loop.
+            let mut k = [[0.0; SMALL]; 4];
+            let mut stage = [0.0; SMALL];
+            self.kernel(sys, x, u, h, &mut k, &mut stage, n);
+            sys.normalize(x);
+            return;
+        }
         scratch.fit(n);
         let Scratch { k, stage } = scratch;
+        self.kernel(sys, x, u, h, k, stage, n);
+        sys.normalize(x);
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn kernel<S: System + ?Sized, K: AsMut<[f64]>>(
+        self,
+        sys: &S,
+        x: &mut [f64],
+        u: &[f64],
+        h: f64,
+        k: &mut [K; 4],
+        stage: &mut [f64],
+        n: usize,
+    ) {
+        let [k1, k2, k3, k4] = k;
+        let (k1, k2, k3, k4) =
+            (&mut k1.as_mut()[..n], &mut k2.as_mut()[..n], &mut k3.as_mut()[..n], &mut k4.as_mut()[..n]);
+        let stage = &mut stage[..n];
+        let x = &mut x[..n];
         match self {
             Integrator::Euler => {
-                sys.derivative(x, u, &mut k[0]);
+                sys.derivative(x, u, k1);
                 for i in 0..n {
-                    x[i] += h * k[0][i];
+                    x[i] += h * k1[i];
                 }
             }
             Integrator::Midpoint => {
-                sys.derivative(x, u, &mut k[0]);
+                sys.derivative(x, u, k1);
                 for i in 0..n {
-                    stage[i] = x[i] + 0.5 * h * k[0][i];
+                    stage[i] = x[i] + 0.5 * h * k1[i];
                 }
-                sys.derivative(stage, u, &mut k[1]);
+                sys.derivative(stage, u, k2);
                 for i in 0..n {
-                    x[i] += h * k[1][i];
+                    x[i] += h * k2[i];
                 }
             }
             Integrator::Rk4 => {
-                let [k1, k2, k3, k4] = k;
                 sys.derivative(x, u, k1);
                 for i in 0..n {
                     stage[i] = x[i] + 0.5 * h * k1[i];
@@ -116,6 +147,5 @@ impl Integrator {
                 }
             }
         }
-        sys.normalize(x);
     }
 }

@@ -18,6 +18,7 @@
 //! a NaN state never enters a tree.
 
 mod control;
+mod fastmath;
 mod integrate;
 mod planner;
 mod propagate;

@@ -19,8 +19,9 @@ use super::Simulator;
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
 use crate::plan::est::Fenwick;
 use crate::sample::{AnyEngine, AnySource, Engine, PointSource, SourceOptions, SpaceSampler};
-use crate::space::Space;
+use crate::space::{Space, Topology};
 use crate::{Error, Result};
+use std::collections::HashMap;
 use std::time::Instant;
 
 /// The names accepted by [`KinoOptions::planner`].
@@ -94,7 +95,7 @@ pub struct KinoOptions {
     pub time_limit: f64,
     /// Iteration limit.
     pub max_iterations: usize,
-    /// Probability of aiming at the goal; default 0.05 (RRT), 0.5 (EST), as OMPL.
+    /// Probability of aiming at the goal; default 0.05, as OMPL's control planners.
     pub goal_bias: Option<f64>,
     /// Controls tried per expansion (the lecture: "usually several control inputs are tested").
     pub controls: usize,
@@ -112,8 +113,12 @@ pub struct KinoOptions {
     pub restore: bool,
     /// Keep every step's state of each edge (for drawing; costs memory).
     pub record: bool,
-    /// EST's neighbourhood radius and near-sampling range; 0 = 0.1 × the space's extent.
+    /// EST's near-sampling range; 0 = 0.2 × the space's extent (OMPL's default).
     pub range: f64,
+    /// EST's projection: the state coordinates its density grid bins; empty = the first two.
+    pub projection: Vec<usize>,
+    /// EST's grid cell size along each projected coordinate; 0 = 1/30 of the space's extent.
+    pub cell: f64,
 }
 
 impl Default for KinoOptions {
@@ -136,6 +141,8 @@ impl Default for KinoOptions {
             restore: true,
             record: true,
             range: 0.0,
+            projection: vec![],
+            cell: 0.0,
         }
     }
 }
@@ -252,6 +259,9 @@ fn check_options(opts: &KinoOptions) -> Result<()> {
     if opts.time_limit.is_nan() || opts.time_limit <= 0.0 {
         return Err(Error::invalid("time limit", opts.time_limit, "must be > 0 seconds"));
     }
+    if !(opts.cell >= 0.0 && opts.cell.is_finite()) {
+        return Err(Error::invalid("cell", opts.cell, "must be finite and ≥ 0"));
+    }
     if !(opts.range >= 0.0 && opts.range.is_finite()) {
         return Err(Error::invalid("range", opts.range, "must be finite and ≥ 0"));
     }
@@ -261,6 +271,59 @@ fn check_options(opts: &KinoOptions) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Whether a space is made of R^n blocks and angles only (a box near a state is sampleable
+/// coordinate-wise).
+fn plain(t: &Topology) -> bool {
+    match t {
+        Topology::Real { .. } | Topology::Angle => true,
+        Topology::Product { parts, .. } => parts.iter().all(|(p, _)| plain(p)),
+        _ => false,
+    }
+}
+
+/// EST's density grid: cells over projected coordinates, each weighted 1 / its node count.
+struct Grid {
+    coords: Vec<usize>,
+    cell: f64,
+    index: HashMap<Vec<i64>, usize>,
+    members: Vec<Vec<usize>>,
+    weights: Fenwick,
+}
+
+impl Grid {
+    fn new<S: Space>(projection: &[usize], cell: f64, space: &S) -> Result<Self> {
+        let dim = space.dim();
+        let coords: Vec<usize> =
+            if projection.is_empty() { (0..dim.min(2)).collect() } else { projection.to_vec() };
+        if let Some(&i) = coords.iter().find(|&&i| i >= dim) {
+            return Err(Error::invalid("projection", i, format!("the state has {dim} coordinates")));
+        }
+        let cell = if cell > 0.0 { cell } else { space.max_extent() / 30.0 };
+        Ok(Grid { coords, cell, index: HashMap::new(), members: vec![], weights: Fenwick::default() })
+    }
+
+    fn add(&mut self, x: &[f64], id: usize) {
+        let key: Vec<i64> = self.coords.iter().map(|&i| (x[i] / self.cell).floor() as i64).collect();
+        match self.index.get(&key) {
+            Some(&c) => {
+                self.members[c].push(id);
+                self.weights.set(c, 1.0 / self.members[c].len() as f64);
+            }
+            None => {
+                self.index.insert(key, self.members.len());
+                self.members.push(vec![id]);
+                self.weights.push(1.0);
+            }
+        }
+    }
+
+    fn pick(&self, rng: &mut AnyEngine) -> usize {
+        let c = self.weights.find(rng.next_unit() * self.weights.tree_total());
+        let m = &self.members[c];
+        m[((rng.next_unit() * m.len() as f64) as usize).min(m.len() - 1)]
+    }
 }
 
 struct Node<T> {
@@ -344,8 +407,10 @@ where
     let mut rng = AnyEngine::new(&opts.rng, opts.seed ^ CHOICE_SEED_MIX)?;
     let mut nn = AnyNearestNeighbors::new(&opts.nn, space.clone())?;
     let est = opts.planner == "est";
-    let goal_bias = opts.goal_bias.unwrap_or(if est { 0.5 } else { 0.05 });
-    let range = if opts.range > 0.0 { opts.range } else { 0.1 * space.max_extent() };
+    let goal_bias = opts.goal_bias.unwrap_or(0.05);
+    let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
+    let mut grid = est.then(|| Grid::new(&opts.projection, opts.cell, &space)).transpose()?;
+    let plain_box = plain(&space.topology());
     let popts =
         PropagateOptions { dt: opts.step, contact_tolerance: opts.contact_tolerance, record: opts.record };
 
@@ -353,10 +418,10 @@ where
     let mut nodes =
         vec![Node { saved: start_saved.clone(), parent: usize::MAX, edge: None, trajectory: vec![] }];
     let mut states = problem.start.clone();
-    nn.add(&problem.start)?;
-    let mut weights = Fenwick::default();
-    let mut neighbours = vec![0u32];
-    weights.push(1.0);
+    nn.add(&problem.start)?; // RRT's; EST picks nodes from its grid
+    if let Some(g) = grid.as_mut() {
+        g.add(&problem.start, 0);
+    }
 
     let mut best = (problem.goal_distance(&problem.start), 0usize);
     // A goal-biased target: the goal, or with goal coordinates a sample with them set.
@@ -379,18 +444,26 @@ where
         }
         iterations += 1;
         // The node to expand and the state to aim for.
-        let near = if est {
-            let i = weights.find(rng.next_unit() * weights.tree_total());
+        let near = if let Some(g) = grid.as_ref() {
+            let i = g.pick(&mut rng);
             if rng.next_unit() < goal_bias {
                 aim_at_goal(&mut sampler, &mut target);
             } else {
-                sampler.sample(&mut target);
                 let from = &states[i * dim..(i + 1) * dim];
-                let d = space.distance(from, &target);
-                if d > range {
-                    let mut t = vec![0.0; dim];
-                    space.interpolate(from, &target, range / d, &mut t);
-                    target.copy_from_slice(&t);
+                if plain_box {
+                    // OMPL's sampleUniformNear: each coordinate within ±range.
+                    for (t, x) in target.iter_mut().zip(from) {
+                        *t = x + range * (2.0 * rng.next_unit() - 1.0);
+                    }
+                    space.enforce_bounds(&mut target);
+                } else {
+                    sampler.sample(&mut target);
+                    let d = space.distance(from, &target);
+                    if d > range {
+                        let mut t = vec![0.0; dim];
+                        space.interpolate(from, &target, range / d, &mut t);
+                        target.copy_from_slice(&t);
+                    }
                 }
             }
             i
@@ -424,22 +497,16 @@ where
         }
         let Some((_, p)) = chosen else { continue };
         let id = nodes.len();
-        nn.add(&p.end)?;
+        if !est {
+            nn.add(&p.end)?;
+        }
         states.extend_from_slice(&p.end);
         let dg = problem.goal_distance(&p.end);
         if dg < best.0 {
             best = (dg, id);
         }
-        if est {
-            let close = nn.within_radius(&p.end, range)?;
-            let mut count = 0u32;
-            for c in close.iter().filter(|c| c.id != id) {
-                count += 1;
-                neighbours[c.id] += 1;
-                weights.set(c.id, 1.0 / (1.0 + neighbours[c.id] as f64));
-            }
-            neighbours.push(count);
-            weights.push(1.0 / (1.0 + count as f64));
+        if let Some(g) = grid.as_mut() {
+            g.add(&p.end, id);
         }
         nodes.push(Node { saved: p.saved, parent: near, edge: Some(p.edge), trajectory: p.trajectory });
     }

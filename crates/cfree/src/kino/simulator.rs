@@ -44,6 +44,7 @@ pub struct OdeSimulator<S> {
     h: f64,
     x: Vec<f64>,
     u: Vec<f64>,
+    prepared: Vec<f64>,
     scratch: Scratch,
 }
 
@@ -57,10 +58,18 @@ impl<S: System> OdeSimulator<S> {
             .state_space()
             .check(start)
             .map_err(|e| Error::invalid("start", format!("{start:?}"), e.to_string()))?;
-        let m = system.control_space().dim();
         let u = system.control_space().lower().to_vec();
-        debug_assert_eq!(u.len(), m);
-        Ok(OdeSimulator { system, integrator, h, x: start.to_vec(), u, scratch: Scratch::default() })
+        let mut prepared = vec![];
+        system.prepare_control(&u, &mut prepared);
+        Ok(OdeSimulator {
+            system,
+            integrator,
+            h,
+            x: start.to_vec(),
+            u,
+            prepared,
+            scratch: Scratch::default(),
+        })
     }
 
     /// The system.
@@ -110,6 +119,7 @@ impl<S: System> Simulator for OdeSimulator<S> {
     fn apply(&mut self, u: &[f64]) -> Result<()> {
         self.system.control_space().check(u)?;
         self.u.copy_from_slice(u);
+        self.system.prepare_control(u, &mut self.prepared);
         Ok(())
     }
 
@@ -127,7 +137,7 @@ impl<S: System> Simulator for OdeSimulator<S> {
         }
         let sub = dt / n;
         for _ in 0..n as u64 {
-            self.integrator.step(&self.system, &mut self.x, &self.u, sub, &mut self.scratch);
+            self.integrator.step(&self.system, &mut self.x, &self.prepared, sub, &mut self.scratch);
         }
         if self.x.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid("state", format!("{:?}", self.x), "the integration diverged"));

@@ -3,6 +3,7 @@
 //! (sampling, distance and bounds for the planner) and its control box. Cost: a few flops
 //! per derivative.
 
+use super::fastmath::sin_cos;
 use super::ControlSpace;
 use crate::space::{AnySpace, Compound, RealVector, Se2, So2, Space};
 use crate::{Error, Result};
@@ -20,8 +21,15 @@ pub trait System: std::fmt::Debug + Send + Sync {
     /// The control box.
     fn control_space(&self) -> &ControlSpace;
 
-    /// Writes f(x, u) into `dx`.
+    /// Writes f(x, u) into `dx`; `u` is the control as [`System::prepare_control`] wrote it.
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]);
+
+    /// Work done once per control instead of once per derivative (a car's v tan φ / L):
+    /// writes the values [`System::derivative`] receives as `u`. Default: the control itself.
+    fn prepare_control(&self, u: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend_from_slice(u);
+    }
 
     /// Brings a state back to its canonical form after a step (angles wrapped to (−π, π]).
     fn normalize(&self, _x: &mut [f64]) {}
@@ -79,7 +87,7 @@ impl System for Unicycle {
     }
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let (s, c) = x[2].sin_cos();
+        let (s, c) = sin_cos(x[2]);
         dx[0] = u[0] * c;
         dx[1] = u[0] * s;
         dx[2] = u[1];
@@ -135,10 +143,15 @@ impl System for KinematicCar {
     }
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let (s, c) = x[2].sin_cos();
+        let (s, c) = sin_cos(x[2]);
         dx[0] = u[0] * c;
         dx[1] = u[0] * s;
-        dx[2] = u[0] * u[1].tan() / self.wheelbase;
+        dx[2] = u[1];
+    }
+    /// (v, v tan φ / L): the turn rate is constant along an edge.
+    fn prepare_control(&self, u: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend_from_slice(&[u[0], u[0] * u[1].tan() / self.wheelbase]);
     }
     fn normalize(&self, x: &mut [f64]) {
         x[2] = wrap(x[2]);
@@ -199,7 +212,7 @@ impl System for SecondOrderCar {
     }
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let (s, c) = x[2].sin_cos();
+        let (s, c) = sin_cos(x[2]);
         dx[0] = x[3] * c;
         dx[1] = x[3] * s;
         dx[2] = x[3] * x[4].tan() / self.wheelbase;
@@ -329,7 +342,7 @@ impl System for Pendulum {
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         dx[0] = x[1];
-        dx[1] = -self.g_over_l * x[0].sin() - self.damping * x[1] + u[0] / self.inertia;
+        dx[1] = -self.g_over_l * sin_cos(x[0]).0 - self.damping * x[1] + u[0] / self.inertia;
     }
     fn normalize(&self, x: &mut [f64]) {
         x[0] = wrap(x[0]);

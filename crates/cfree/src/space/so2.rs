@@ -11,6 +11,9 @@ use std::f64::consts::{PI, TAU};
 /// Wraps an angle into [−π, π).
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
+    if (-PI..PI).contains(&a) {
+        return a; // already canonical (and exactly itself, which the remainder may not give)
+    }
     let w = (a + PI).rem_euclid(TAU) - PI;
     // rem_euclid can return TAU itself for tiny negative inputs after rounding.
     if w >= PI {
