@@ -4,6 +4,8 @@
 //! values (tested against `f64::sin_cos`); |x| > 1e5 and non-finite x go to libm. Cost: one
 //! rounding and two degree-13 polynomials, no branches on the data but the quadrant.
 
+#![allow(clippy::excessive_precision)] // fdlibm's constants, as published
+
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // first 33 bits of π/2
 const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11; // next 33 bits
 const PIO2_3: f64 = 2.022_266_248_711_166_455_8e-21; // the rest
