@@ -46,7 +46,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() <= std::f64::consts::FRAC_PI_4 {
         return (kernel_sin(x), kernel_cos(x));
     }
-    if !(x.abs() <= 1e5) {
+    if x.abs() > 1e5 || x.is_nan() {
         return x.sin_cos();
     }
     // Round to nearest by truncation towards zero of x·2/π ± ½ (one cvttsd2si, no libm call).
