@@ -5,6 +5,7 @@
 //! status 2; nothing panics on user input.
 
 mod demo_cmd;
+mod kino_cmd;
 mod plan_cmd;
 mod render;
 mod sample_cmd;

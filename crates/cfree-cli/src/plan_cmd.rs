@@ -81,6 +81,9 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> PlanOptions {
 
 pub fn run(a: PlanArgs) -> Result<(), CliError> {
     let scene = Scene::load(&a.scene)?;
+    if scene.kino.is_some() {
+        return crate::kino_cmd::run(&scene, &a);
+    }
     let o = options(&scene, &a);
     let r = plan(&scene.problem(), |q| scene.is_valid(q), &o)?;
     println!("{}", summary(&scene, &o, &r));
@@ -164,9 +167,8 @@ pub fn to_json(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> serde_json::Va
     })
 }
 
-/// The scene from above with the tree or roadmap, the path and the robot along it.
-pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
-    let (lo, hi) = scene.extent;
+/// The canvas over [lo, hi] with the workspace box and the obstacles from above.
+pub fn scene_background(scene: &Scene, lo: [f64; 2], hi: [f64; 2]) -> Drawing {
     let pad = 0.02 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
     let mut d = Drawing::new([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad], 800);
     d.rect(
@@ -181,6 +183,13 @@ pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
             .collect();
         d.polygon(fp, Style::fill(Color(90, 90, 100, 255)));
     }
+    d
+}
+
+/// The scene from above with the tree or roadmap, the path and the robot along it.
+pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
+    let (lo, hi) = scene.extent;
+    let mut d = scene_background(scene, lo, hi);
     let dim = r.dim.max(1);
     let curved =
         matches!(scene.space, cfree::space::AnySpace::Dubins(_) | cfree::space::AnySpace::ReedsShepp(_));
@@ -208,20 +217,20 @@ pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
         let every = (dense.len() / 24).max(1);
         for (i, q) in dense.iter().enumerate() {
             if i % every == 0 {
-                robot(&mut d, scene, q, Style::stroke(Color(230, 140, 40, 200), 1.0));
+                robot_outline(&mut d, scene, q, Style::stroke(Color(230, 140, 40, 200), 1.0));
             }
         }
         for w in dense.windows(2) {
             d.line(xy(&w[0]), xy(&w[1]), Style::stroke(Color::RED, 2.5));
         }
     }
-    robot(
+    robot_outline(
         &mut d,
         scene,
         &scene.start,
         Style { fill: Some(Color(40, 170, 80, 200)), stroke: Some(Color::BLACK), width: 1.0 },
     );
-    robot(
+    robot_outline(
         &mut d,
         scene,
         &scene.goal,
@@ -231,7 +240,8 @@ pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
     d
 }
 
-fn robot(d: &mut Drawing, scene: &Scene, q: &[f64], style: Style) {
+/// The robot's outline from above at configuration `q`.
+pub fn robot_outline(d: &mut Drawing, scene: &Scene, q: &[f64], style: Style) {
     let Ok(pose) = scene.pose(q) else { return };
     if let Placement::Point(_) = scene.placement {
         if scene.robot.parts.len() == 1

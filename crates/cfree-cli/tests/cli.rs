@@ -151,11 +151,62 @@ fn plan_prints_a_summary_and_writes_json_svg_png() {
 
 #[test]
 fn every_shipped_scene_plans_from_the_command_line() {
-    for s in ["narrow_passage", "maze", "bug_trap", "rigid_3d", "dubins_parking", "reeds_shepp_parallel"] {
+    for s in [
+        "narrow_passage",
+        "maze",
+        "bug_trap",
+        "rigid_3d",
+        "dubins_parking",
+        "reeds_shepp_parallel",
+        "car_slalom",
+    ] {
         let (code, out, err) = cfree(&["plan", &scene(s), "--seed", "1"]);
         assert_eq!(code, 0, "{s}: {err}");
         assert!(out.contains("solved in") && !out.contains("NOT"), "{s}: {out}");
     }
+}
+
+#[test]
+fn kinodynamic_scenes_plan_write_json_and_draw_trajectories() {
+    let dir = std::env::temp_dir().join(format!("cfree-kino-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (s, planner) in [("car_slalom", "rrt"), ("car_slalom", "est"), ("push_box", "rrt")] {
+        let json = dir.join(format!("{s}-{planner}.json"));
+        let svg = dir.join(format!("{s}-{planner}.svg"));
+        let (code, out, err) = cfree(&[
+            "plan",
+            &scene(s),
+            "--planner",
+            planner,
+            "--json",
+            json.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{s}: {err}");
+        assert!(
+            out.contains(&format!("control {planner}")) && out.contains("solved in") && !out.contains("NOT"),
+            "{out}"
+        );
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let states = v["states"].as_array().unwrap();
+        let controls = v["controls"].as_array().unwrap();
+        assert_eq!(states.len(), controls.len() + 1);
+        assert_eq!(v["durations_s"].as_array().unwrap().len(), controls.len());
+        assert!(v["trajectory"].as_array().unwrap().len() > states.len());
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.matches("<line").count() > 100, "{s}: the tree's trajectories are drawn");
+    }
+    // Same seed, same plan.
+    let a = cfree(&["plan", &scene("car_slalom"), "--seed", "5"]).1;
+    let b = cfree(&["plan", &scene("car_slalom"), "--seed", "5"]).1;
+    let strip = |s: &str| s.split(" in ").next().unwrap().to_string() + s.split('—').nth(1).unwrap_or("");
+    assert_eq!(strip(&a), strip(&b));
+    // Geometric-only flags are refused with one line.
+    let (code, _, err) = cfree(&["plan", &scene("car_slalom"), "--resolution", "0.01"]);
+    assert!(code == 2 && err.contains("--resolution"), "{err}");
+    let (code, _, err) = cfree(&["plan", &scene("car_slalom"), "--planner", "prm"]);
+    assert!(code == 2 && err.contains("prm"), "{err}");
 }
 
 #[test]

@@ -41,6 +41,10 @@
 //! Cost of a validity check: one pose, then the world's broad and narrow phase.
 
 use crate::collide::{Pose, Robot, Shape, World};
+use crate::kino::{
+    AnySystem, DoubleIntegrator, Integrator, KinematicCar, KinoOptions, KinoProblem, RapierSim,
+    SecondOrderCar, Simulator, System, Unicycle,
+};
 use crate::local::{DubinsSpace, ReedsSheppSpace};
 use crate::plan::{PlanOptions, Problem};
 use crate::space::{AnySpace, Metric, RealVector, Se2, Se3, Space};
@@ -60,6 +64,28 @@ struct FileScene {
     obstacles: Vec<FileShape>,
     query: FileQuery,
     planner: Option<FilePlanner>,
+    system: Option<FileSystem>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+struct FileSystem {
+    #[serde(rename = "type")]
+    kind: String,
+    speed: Option<Vec<f64>>,
+    turn_rate: Option<f64>,
+    max_steer: Option<f64>,
+    wheelbase: Option<f64>,
+    max_speed: Option<f64>,
+    max_accel: Option<f64>,
+    max_steer_rate: Option<f64>,
+    integrator: Option<String>,
+    h: Option<f64>,
+    step: Option<f64>,
+    min_steps: Option<usize>,
+    max_steps: Option<usize>,
+    controls: Option<usize>,
+    contact_tolerance: Option<f64>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -94,6 +120,7 @@ struct FileQuery {
     start: Vec<f64>,
     goal: Vec<f64>,
     goal_tolerance: Option<f64>,
+    goal_coords: Option<Vec<usize>>,
 }
 
 #[derive(Deserialize, Debug, Default)]
@@ -150,6 +177,41 @@ pub struct Scene {
     pub planner: PlanOptions,
     /// The workspace's xy bounds, for drawing.
     pub extent: ([f64; 2], [f64; 2]),
+    /// A kinodynamic scene's system, simulator and planner defaults (`[system]`).
+    pub kino: Option<KinoSetup>,
+}
+
+/// The names accepted by a scene's `system.type`.
+pub const SYSTEM_NAMES: [&str; 6] =
+    ["unicycle", "car", "car2", "double_integrator", "rapier_push_box", "rapier_hill"];
+
+/// What propagates a kinodynamic scene's states.
+#[derive(Debug, Clone)]
+pub enum KinoModel {
+    /// A shipped system integrated at a fixed step.
+    Ode {
+        /// The system.
+        system: AnySystem,
+        /// The integrator.
+        integrator: Integrator,
+        /// The integration step.
+        h: f64,
+    },
+    /// [`crate::kino::RapierSim::push_box`]; the start state places the robot and the box.
+    RapierPushBox,
+    /// [`crate::kino::RapierSim::hill`]; the start state's x places the wheel.
+    RapierHill,
+}
+
+/// A kinodynamic scene: the model, the planner defaults and the goal region's coordinates.
+#[derive(Debug, Clone)]
+pub struct KinoSetup {
+    /// What propagates states.
+    pub model: KinoModel,
+    /// Planner defaults (`[planner]` and `[system]`).
+    pub options: KinoOptions,
+    /// Coordinates the goal region constrains (empty: the whole state).
+    pub goal_coords: Vec<usize>,
 }
 
 fn bad(origin: &str, field: &str, value: impl std::fmt::Display, why: &str) -> Error {
@@ -355,13 +417,44 @@ impl Scene {
                 "only car spaces (dubins, reedsshepp) have a turning radius",
             ));
         }
+        let (space, kino) = match &file.system {
+            None => (space, None),
+            Some(fs) => {
+                if file.planner.as_ref().and_then(|p| p.resolution.or(p.radius).map(|_| ())).is_some() {
+                    return Err(bad(
+                        origin,
+                        "planner",
+                        "resolution/radius",
+                        "kinodynamic planners validate every step",
+                    ));
+                }
+                let (model, space) = kino_model(origin, fs, &sp.kind, &sp.lower, &sp.upper)?;
+                if !matches!(model, KinoModel::Ode { .. }) && !file.obstacles.is_empty() {
+                    return Err(bad(
+                        origin,
+                        "obstacles",
+                        file.obstacles.len(),
+                        "a Rapier scene builds its own world",
+                    ));
+                }
+                let mut options = KinoOptions::default();
+                macro_rules! take {
+                    ($($f:ident),*) => { $( if let Some(v) = fs.$f { options.$f = v; } )* };
+                }
+                take!(step, min_steps, max_steps, controls);
+                options.contact_tolerance = fs.contact_tolerance;
+                (space, Some(KinoSetup { model, options, goal_coords: vec![] }))
+            }
+        };
         let planar = placement != Placement::Spatial && placement != Placement::Point(3);
         let mut parts = vec![];
         for (i, s) in file.robot.iter().enumerate() {
             parts.push(shape(origin, &format!("robot[{i}]"), s, planar)?);
         }
         if parts.is_empty() {
-            if !matches!(placement, Placement::Point(_)) {
+            if !matches!(placement, Placement::Point(_))
+                && !kino.as_ref().is_some_and(|k| !matches!(k.model, KinoModel::Ode { .. }))
+            {
                 return Err(bad(
                     origin,
                     "robot",
@@ -377,7 +470,30 @@ impl Scene {
         }
         let world = World::new(obstacles).map_err(|e| bad(origin, "obstacles", "pose", &e.to_string()))?;
         let q = &file.query;
-        for (what, v) in [("query.start", &q.start), ("query.goal", &q.goal)] {
+        // A Rapier scene's start gives placements; the state is what the simulator then reads.
+        let start = match kino.as_ref().map(|k| &k.model) {
+            Some(KinoModel::RapierPushBox | KinoModel::RapierHill) => {
+                let push = matches!(kino.as_ref().map(|k| &k.model), Some(KinoModel::RapierPushBox));
+                let (n, what) = if push { (4, "[robot x, robot y, box x, box y]") } else { (1, "[wheel x]") };
+                if q.start.len() != n || q.start.iter().any(|v| !v.is_finite()) {
+                    return Err(bad(
+                        origin,
+                        "query.start",
+                        format!("{:?}", q.start),
+                        &format!("a Rapier scene's start is {what}"),
+                    ));
+                }
+                let s = &q.start;
+                let sim = if push {
+                    RapierSim::push_box([s[0], s[1]], [s[2], s[3]])
+                } else {
+                    RapierSim::hill(s[0])
+                };
+                rapier_start(&sim.map_err(|e| bad(origin, "query.start", format!("{s:?}"), &e.to_string()))?)
+            }
+            _ => q.start.clone(),
+        };
+        for (what, v) in [("query.start", &start), ("query.goal", &q.goal)] {
             space.check(v).map_err(|e| bad(origin, what, format!("{v:?}"), &e.to_string()))?;
             if !space.satisfies_bounds(v) {
                 return Err(bad(origin, what, format!("{v:?}"), "lies outside the space's bounds"));
@@ -386,6 +502,49 @@ impl Scene {
         let goal_tolerance = q.goal_tolerance.unwrap_or(0.0);
         if !(goal_tolerance.is_finite() && goal_tolerance >= 0.0) {
             return Err(bad(origin, "query.goal_tolerance", goal_tolerance, "must be finite and ≥ 0"));
+        }
+        let mut kino = kino;
+        if let Some(k) = kino.as_mut() {
+            let dim = space.dim();
+            if let Some(c) = &q.goal_coords {
+                if let Some(&i) = c.iter().find(|&&i| i >= dim) {
+                    return Err(bad(
+                        origin,
+                        "query.goal_coords",
+                        i,
+                        &format!("the state has {dim} coordinates"),
+                    ));
+                }
+                k.goal_coords = c.clone();
+            }
+            if goal_tolerance <= 0.0 {
+                return Err(bad(
+                    origin,
+                    "query.goal_tolerance",
+                    goal_tolerance,
+                    "a kinodynamic goal needs a region (> 0)",
+                ));
+            }
+            let fp = file.planner.as_ref();
+            let o = &mut k.options;
+            if let Some(fp) = fp {
+                macro_rules! take {
+                    ($($f:ident => $g:ident),*) => { $( if let Some(v) = fp.$f.clone() { o.$g = v; } )* };
+                }
+                take!(name => planner, sampler => sampler, rng => rng, nn => nn, seed => seed,
+                      time_limit => time_limit, max_iterations => max_iterations, range => range);
+                o.goal_bias = fp.goal_bias;
+            }
+            if !crate::kino::KINO_PLANNER_NAMES.contains(&o.planner.as_str()) {
+                return Err(bad(origin, "planner.name", &o.planner, "a kinodynamic scene takes rrt or est"));
+            }
+        } else if q.goal_coords.is_some() {
+            return Err(bad(
+                origin,
+                "query.goal_coords",
+                "given",
+                "only kinodynamic scenes take goal coordinates",
+            ));
         }
         let mut planner = PlanOptions::default();
         let fp = file.planner.unwrap_or_default();
@@ -405,11 +564,12 @@ impl Scene {
             placement,
             world,
             robot: Robot { parts },
-            start: q.start.clone(),
+            start,
             goal: q.goal.clone(),
             goal_tolerance,
             planner,
             extent,
+            kino,
         };
         for (what, v) in [("query.start", &scene.start), ("query.goal", &scene.goal)] {
             let region = what == "query.goal" && goal_tolerance > 0.0;
@@ -422,6 +582,13 @@ impl Scene {
 
     /// The robot's pose for configuration `q`.
     pub fn pose(&self, q: &[f64]) -> Result<Pose> {
+        if let Some(KinoSetup { model: KinoModel::Ode { system, .. }, .. }) = &self.kino {
+            self.space.check(q)?;
+            let p = system
+                .planar_pose(q)
+                .ok_or_else(|| Error::invalid("system", system.name(), "has no planar pose"))?;
+            return Pose::from_se2(&p);
+        }
         match self.placement {
             Placement::Point(n) => {
                 crate::space::check_finite(n, q)?;
@@ -432,8 +599,12 @@ impl Scene {
         }
     }
 
-    /// Whether configuration `q` is collision-free (false for malformed `q`).
+    /// Whether configuration `q` is collision-free (false for malformed `q`; true for any
+    /// well-formed state of a Rapier scene, whose physics keeps bodies apart).
     pub fn is_valid(&self, q: &[f64]) -> bool {
+        if self.kino.as_ref().is_some_and(|k| !matches!(k.model, KinoModel::Ode { .. })) {
+            return self.space.check(q).is_ok();
+        }
         self.pose(q).and_then(|p| self.world.is_free(&self.robot, &p)).unwrap_or(false)
     }
 
@@ -446,6 +617,147 @@ impl Scene {
             goal_tolerance: self.goal_tolerance,
         }
     }
+}
+
+impl Scene {
+    /// A kinodynamic scene's query (`None` for a geometric scene).
+    pub fn kino_problem(&self) -> Option<KinoProblem<AnySpace>> {
+        let k = self.kino.as_ref()?;
+        Some(
+            KinoProblem::new(self.space.clone(), &self.start, &self.goal, self.goal_tolerance)
+                .with_goal_coords(&k.goal_coords),
+        )
+    }
+
+    /// A Rapier scene's simulator, set to the start state (`None` for other scenes).
+    pub fn rapier(&self) -> Option<Result<RapierSim>> {
+        let s = &self.start;
+        match self.kino.as_ref()?.model {
+            KinoModel::RapierPushBox => Some(RapierSim::push_box([s[0], s[1]], [s[3], s[4]])),
+            KinoModel::RapierHill => Some(RapierSim::hill(s[0])), // the wheel rests at its x
+            KinoModel::Ode { .. } => None,
+        }
+    }
+}
+
+fn num(origin: &str, field: &str, v: Option<f64>) -> Result<f64> {
+    v.ok_or_else(|| bad(origin, &format!("system.{field}"), "nothing", "this system needs it"))
+}
+
+/// The model and state space of a `[system]` table over the `[space]` table's bounds.
+fn kino_model(
+    origin: &str,
+    fs: &FileSystem,
+    space_kind: &str,
+    lo: &[f64],
+    hi: &[f64],
+) -> Result<(KinoModel, AnySpace)> {
+    let sys_err = |e: Error| bad(origin, "system", &fs.kind, &e.to_string());
+    let planar = || -> Result<([f64; 2], [f64; 2])> {
+        if space_kind != "se2" {
+            return Err(bad(origin, "space.type", space_kind, &format!("a {} moves in se2", fs.kind)));
+        }
+        Ok((fixed::<2>(origin, "space.lower", lo)?, fixed::<2>(origin, "space.upper", hi)?))
+    };
+    let speed = || -> Result<[f64; 2]> {
+        fixed::<2>(
+            origin,
+            "system.speed",
+            fs.speed
+                .as_deref()
+                .ok_or_else(|| bad(origin, "system.speed", "nothing", "this system needs [min, max]"))?,
+        )
+    };
+    let system = match fs.kind.as_str() {
+        "unicycle" => {
+            let (l, u) = planar()?;
+            AnySystem::Unicycle(
+                Unicycle::new(l, u, speed()?, num(origin, "turn_rate", fs.turn_rate)?).map_err(sys_err)?,
+            )
+        }
+        "car" => {
+            let (l, u) = planar()?;
+            let (st, wb) = (num(origin, "max_steer", fs.max_steer)?, num(origin, "wheelbase", fs.wheelbase)?);
+            AnySystem::Car(KinematicCar::new(l, u, speed()?, st, wb).map_err(sys_err)?)
+        }
+        "car2" => {
+            let (l, u) = planar()?;
+            AnySystem::Car2(
+                SecondOrderCar::new(
+                    l,
+                    u,
+                    speed()?,
+                    num(origin, "max_steer", fs.max_steer)?,
+                    num(origin, "wheelbase", fs.wheelbase)?,
+                    num(origin, "max_accel", fs.max_accel)?,
+                    num(origin, "max_steer_rate", fs.max_steer_rate)?,
+                )
+                .map_err(sys_err)?,
+            )
+        }
+        "double_integrator" => {
+            if space_kind != "rn" || lo.len() != 2 {
+                return Err(bad(
+                    origin,
+                    "space",
+                    space_kind,
+                    "a double integrator in a scene moves in rn with 2 bounds",
+                ));
+            }
+            AnySystem::DoubleIntegrator(
+                DoubleIntegrator::new(
+                    lo,
+                    hi,
+                    num(origin, "max_speed", fs.max_speed)?,
+                    num(origin, "max_accel", fs.max_accel)?,
+                )
+                .map_err(sys_err)?,
+            )
+        }
+        "rapier_push_box" | "rapier_hill" => {
+            let sim = if fs.kind == "rapier_push_box" {
+                RapierSim::push_box([1.0, 1.0], [5.0, 5.0])
+            } else {
+                RapierSim::hill(5.0)
+            };
+            let space = sim.map_err(sys_err)?.space().clone();
+            let model =
+                if fs.kind == "rapier_push_box" { KinoModel::RapierPushBox } else { KinoModel::RapierHill };
+            if fs.integrator.is_some() || fs.h.is_some() {
+                return Err(bad(
+                    origin,
+                    "system.integrator",
+                    &fs.kind,
+                    "a Rapier scene steps its own physics",
+                ));
+            }
+            return Ok((model, space));
+        }
+        other => {
+            return Err(bad(
+                origin,
+                "system.type",
+                other,
+                &format!("expected one of: {}", SYSTEM_NAMES.join(", ")),
+            ))
+        }
+    };
+    let integrator = Integrator::from_name(fs.integrator.as_deref().unwrap_or("rk4")).map_err(|e| {
+        bad(origin, "system.integrator", fs.integrator.as_deref().unwrap_or(""), &e.to_string())
+    })?;
+    let h = fs.h.unwrap_or(0.02);
+    if !(h > 0.0 && h.is_finite()) {
+        return Err(bad(origin, "system.h", h, "must be finite and > 0"));
+    }
+    let space = system.state_space().clone();
+    Ok((KinoModel::Ode { system, integrator, h }, space))
+}
+
+/// The state a Rapier simulator is in.
+fn rapier_start(sim: &RapierSim) -> Vec<f64> {
+    let mut x = vec![0.0; sim.state_dim()];
+    sim.read_state(&mut x);
+    x
 }
 
 /// The outline of a shape seen from above (+z), as a convex polygon in the xy plane:

@@ -1,6 +1,7 @@
 //! Every scene shipped in `scenes/` loads, has a valid start and goal, and is solved by its
 //! default planner with a path that passes an independent re-check.
 
+use cfree::kino::{self, KinoOptions, OdeSimulator};
 use cfree::local::MotionValidator;
 use cfree::plan::{plan, PlanOptions};
 use cfree::scene::Scene;
@@ -20,7 +21,17 @@ fn scenes() -> Vec<std::path::PathBuf> {
 fn the_issue_s_scenes_are_shipped() {
     let names: Vec<String> =
         scenes().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
-    for want in ["narrow_passage", "maze", "bug_trap", "rigid_3d", "dubins_parking", "reeds_shepp_parallel"] {
+    for want in [
+        "narrow_passage",
+        "maze",
+        "bug_trap",
+        "rigid_3d",
+        "dubins_parking",
+        "reeds_shepp_parallel",
+        "car_slalom",
+        "push_box",
+        "hill",
+    ] {
         assert!(names.iter().any(|n| n == want), "{want} missing from {names:?}");
     }
 }
@@ -29,6 +40,10 @@ fn the_issue_s_scenes_are_shipped() {
 fn every_scene_is_solved_by_its_default_planner() {
     for path in scenes() {
         let scene = Scene::load(&path).unwrap();
+        if scene.kino.is_some() {
+            solve_kinodynamic(&scene);
+            continue;
+        }
         let opts = PlanOptions { seed: 1, time_limit: 20.0, simplify: true, ..scene.planner.clone() };
         let r = plan(&scene.problem(), |q| scene.is_valid(q), &opts).unwrap();
         assert!(r.solved, "{}: not solved by {}", scene.name, opts.planner);
@@ -38,6 +53,34 @@ fn every_scene_is_solved_by_its_default_planner() {
         assert_eq!(states[0], scene.start.as_slice());
         for w in states.windows(2) {
             assert!(v.check(w[0], w[1], &mut ok), "{}: segment collides", scene.name);
+        }
+    }
+}
+
+/// A kinodynamic scene: solved, every recorded state valid, the solution replays exactly.
+fn solve_kinodynamic(scene: &Scene) {
+    let k = scene.kino.as_ref().unwrap();
+    let problem = scene.kino_problem().unwrap();
+    let opts = KinoOptions { time_limit: 60.0, ..k.options.clone() };
+    let check = |states: &[Vec<f64>], trajectory: &[Vec<f64>]| {
+        assert_eq!(states[0], scene.start, "{}", scene.name);
+        assert!(trajectory.iter().all(|x| scene.is_valid(x)), "{}: a state collides", scene.name);
+        assert!(problem.goal_distance(states.last().unwrap()) <= scene.goal_tolerance, "{}", scene.name);
+    };
+    match &k.model {
+        cfree::scene::KinoModel::Ode { system, integrator, h } => {
+            let mut sim = OdeSimulator::new(system.clone(), *integrator, *h, &scene.start).unwrap();
+            let r = kino::plan(&problem, &mut sim, |x| scene.is_valid(x), &opts).unwrap();
+            assert!(r.solved, "{}: not solved", scene.name);
+            check(&r.states, &r.trajectory);
+            assert_eq!(kino::replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap(), r.states[1..]);
+        }
+        _ => {
+            let mut sim = scene.rapier().unwrap().unwrap();
+            let r = kino::plan(&problem, &mut sim, |x| scene.is_valid(x), &opts).unwrap();
+            assert!(r.solved, "{}: not solved", scene.name);
+            check(&r.states, &r.trajectory);
+            assert_eq!(kino::replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap(), r.states[1..]);
         }
     }
 }

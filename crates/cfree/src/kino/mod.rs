@@ -32,7 +32,7 @@ pub use planner::{plan, replay, KinoOptions, KinoProblem, KinoResult, KinoTree, 
 pub use propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
 pub use rapier::{Actuation, Contact, ContactKind, RapierSaved, RapierSim};
 pub use simulator::{OdeSimulator, Simulator};
-pub use system::{DoubleIntegrator, KinematicCar, Pendulum, SecondOrderCar, System, Unicycle};
+pub use system::{AnySystem, DoubleIntegrator, KinematicCar, Pendulum, SecondOrderCar, System, Unicycle};
 
 #[cfg(test)]
 mod tests;

@@ -348,3 +348,55 @@ impl System for Pendulum {
         x[0] = wrap(x[0]);
     }
 }
+
+/// Any shipped system, for systems chosen at run time (scene files, Python).
+#[derive(Debug, Clone)]
+pub enum AnySystem {
+    /// [`Unicycle`]
+    Unicycle(Unicycle),
+    /// [`KinematicCar`]
+    Car(KinematicCar),
+    /// [`SecondOrderCar`]
+    Car2(SecondOrderCar),
+    /// [`DoubleIntegrator`]
+    DoubleIntegrator(DoubleIntegrator),
+    /// [`Pendulum`]
+    Pendulum(Pendulum),
+}
+
+macro_rules! each_system {
+    ($self:ident, $s:ident => $e:expr) => {
+        match $self {
+            AnySystem::Unicycle($s) => $e,
+            AnySystem::Car($s) => $e,
+            AnySystem::Car2($s) => $e,
+            AnySystem::DoubleIntegrator($s) => $e,
+            AnySystem::Pendulum($s) => $e,
+        }
+    };
+}
+
+impl System for AnySystem {
+    fn name(&self) -> &'static str {
+        each_system!(self, s => s.name())
+    }
+    fn state_space(&self) -> &AnySpace {
+        each_system!(self, s => s.state_space())
+    }
+    fn control_space(&self) -> &ControlSpace {
+        each_system!(self, s => s.control_space())
+    }
+    #[inline]
+    fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        each_system!(self, s => s.derivative(x, u, dx))
+    }
+    fn prepare_control(&self, u: &[f64], out: &mut Vec<f64>) {
+        each_system!(self, s => s.prepare_control(u, out))
+    }
+    fn normalize(&self, x: &mut [f64]) {
+        each_system!(self, s => s.normalize(x))
+    }
+    fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
+        each_system!(self, s => s.planar_pose(x))
+    }
+}

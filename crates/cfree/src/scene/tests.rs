@@ -121,3 +121,52 @@ fn errors_name_the_file_the_field_and_the_problem() {
     let e = Scene::load("no/such/scene.toml").unwrap_err().to_string();
     assert!(e.contains("no/such/scene.toml"), "{e}");
 }
+
+const CAR: &str = include_str!("../../../../scenes/car_slalom.toml");
+const PUSH: &str = include_str!("../../../../scenes/push_box.toml");
+
+#[test]
+fn kinodynamic_scenes_load_with_their_system_and_goal_region() {
+    let s = Scene::parse(CAR, "car_slalom.toml", "x").unwrap();
+    let k = s.kino.as_ref().unwrap();
+    assert!(
+        matches!(&k.model, KinoModel::Ode { system: AnySystem::Car(_), integrator: Integrator::Rk4, h } if *h == 0.02)
+    );
+    assert_eq!((k.options.controls, k.options.max_steps, k.goal_coords.clone()), (4, 10, vec![0, 1]));
+    // The car's footprint collides with the walls, not only its centre.
+    assert!(s.is_valid(&[2.7, 2.0, 0.0]) && !s.is_valid(&[2.8, 2.0, 0.0]));
+    let p = s.kino_problem().unwrap();
+    assert!((p.goal_distance(&[9.0, 9.3, 2.0]) - 0.3).abs() < 1e-12);
+    let s = Scene::parse(PUSH, "push_box.toml", "x").unwrap();
+    assert_eq!(s.start, vec![2.0, 5.0, 0.0, 4.0, 5.0, 0.0], "the Rapier world's state at the placements");
+    assert!(s.rapier().unwrap().is_ok());
+}
+
+#[test]
+fn kinodynamic_scene_errors_name_the_field() {
+    let cases: [(&str, &str, &str); 10] = [
+        ("type = \"car\"", "type = \"boat\"", "system.type"),
+        ("speed = [0.0, 1.0]\n", "", "system.speed"),
+        ("max_steer = 0.6", "max_steer = 2.0", "max steer"),
+        ("integrator = \"rk4\"", "integrator = \"leapfrog\"", "system.integrator"),
+        ("h = 0.02", "h = -0.02", "system.h"),
+        ("goal_coords = [0, 1]", "goal_coords = [0, 7]", "query.goal_coords"),
+        ("goal_tolerance = 0.5", "goal_tolerance = 0.0", "query.goal_tolerance"),
+        ("name = \"rrt\"", "name = \"prm\"", "planner.name"),
+        ("type = \"se2\"", "type = \"se3\"", "space"),
+        ("start = [1.0, 1.0, 0.0]", "start = [3.2, 1.0, 0.0]", "collision"),
+    ];
+    for (from, to, needle) in cases {
+        assert!(CAR.contains(from), "{from}");
+        let e = err(&CAR.replacen(from, to, 1));
+        assert!(e.contains("bad.toml") && e.contains(needle), "{from} → {to}: {e}");
+    }
+    let e = err(&PUSH.replace("start = [2.0, 5.0, 4.0, 5.0]", "start = [2.0, 5.0, 0.0]"));
+    assert!(e.contains("query.start") && e.contains("robot x"), "{e}");
+    let e = err(&format!("{PUSH}\n[[obstacles]]\nshape = \"circle\"\nradius = 0.1\nposition = [1.0, 1.0]\n"));
+    assert!(e.contains("obstacles") && e.contains("own world"), "{e}");
+    let e = err(
+        &PUSH.replace("type = \"rapier_push_box\"", "type = \"rapier_push_box\"\nintegrator = \"euler\"")
+    );
+    assert!(e.contains("system.integrator"), "{e}");
+}

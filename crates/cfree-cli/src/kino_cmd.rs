@@ -1,0 +1,191 @@
+//! `cfree plan` on a kinodynamic scene (one with a `[system]` table): control-based RRT or
+//! EST through the scene's integrator or Rapier world, a one-line summary, the result as
+//! JSON (statistics, states, controls and durations, the dense trajectory) and a picture
+//! with the tree's trajectories (not straight edges) and the solution.
+
+use crate::plan_cmd::{robot_outline, scene_background, write_pictures, PlanArgs};
+use crate::render::{Color, Drawing, Style};
+use crate::CliError;
+use cfree::kino::{plan, KinoOptions, KinoResult, OdeSimulator, System};
+use cfree::scene::{KinoModel, Scene};
+
+/// The kinodynamic options after the scene's defaults and the flags.
+fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
+    let k = scene.kino.as_ref().expect("a kinodynamic scene");
+    let mut o = k.options.clone();
+    macro_rules! set {
+        ($($f:ident),*) => { $( if let Some(v) = a.$f.clone() { o.$f = v; } )* };
+    }
+    set!(planner, sampler, rng, nn, seed, time_limit, max_iterations, range);
+    if a.goal_bias.is_some() {
+        o.goal_bias = a.goal_bias;
+    }
+    if a.resolution.is_some() || a.no_simplify || a.interpolate {
+        return Err(CliError(
+            "--resolution, --no-simplify and --interpolate apply to geometric scenes; a kinodynamic plan is validated at every step and kept as simulated".into(),
+        ));
+    }
+    o.record = a.svg.is_some() || a.png.is_some() || a.json.is_some();
+    Ok(o)
+}
+
+pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
+    let o = options(scene, a)?;
+    let problem = scene.kino_problem().expect("a kinodynamic scene");
+    let k = scene.kino.as_ref().expect("a kinodynamic scene");
+    match &k.model {
+        KinoModel::Ode { system, integrator, h } => {
+            let mut sim = OdeSimulator::new(system.clone(), *integrator, *h, &scene.start)?;
+            let r = plan(&problem, &mut sim, |x| scene.is_valid(x), &o)?;
+            let label = format!("{} / {} h={}", system.name(), integrator.name(), h);
+            report(scene, &o, &r, &label, a)
+        }
+        _ => {
+            let mut sim = scene.rapier().expect("a Rapier scene")?;
+            let r = plan(&problem, &mut sim, |x| scene.is_valid(x), &o)?;
+            report(scene, &o, &r, "rapier2d", a)
+        }
+    }
+}
+
+fn summary<T>(scene: &Scene, o: &KinoOptions, r: &KinoResult<T>, label: &str) -> String {
+    let head = format!("{}: control {} ({label}, k={}), seed {}", scene.name, r.planner, o.controls, o.seed);
+    let stats = format!(
+        "{} iterations, {} vertices, {} propagations, {} steps",
+        r.iterations, r.vertices, r.propagations, r.sim_steps
+    );
+    if r.solved {
+        format!(
+            "{head}: solved in {:.2} ms — {} edges, duration {:.2} s, {stats}",
+            r.time * 1e3,
+            r.edges.len(),
+            r.duration
+        )
+    } else {
+        format!(
+            "{head}: NOT solved in {:.2} ms — closest {:.4} from the goal, {stats}",
+            r.time * 1e3,
+            r.goal_distance
+        )
+    }
+}
+
+fn report<T>(
+    scene: &Scene,
+    o: &KinoOptions,
+    r: &KinoResult<T>,
+    label: &str,
+    a: &PlanArgs,
+) -> Result<(), CliError> {
+    let line = summary(scene, o, r, label);
+    println!("{line}");
+    if let Some(path) = &a.json {
+        let json = serde_json::json!({
+            "scene": scene.name,
+            "system": label,
+            "planner": r.planner,
+            "controls_per_expansion": o.controls,
+            "seed": o.seed,
+            "solved": r.solved,
+            "goal_distance": r.goal_distance,
+            "time_s": r.time,
+            "iterations": r.iterations,
+            "vertices": r.vertices,
+            "propagations": r.propagations,
+            "steps": r.sim_steps,
+            "checks": r.checks,
+            "step_s": o.step,
+            "duration_s": r.duration,
+            "states": r.states,
+            "controls": r.edges.iter().map(|e| e.control.clone()).collect::<Vec<_>>(),
+            "durations_s": r.edges.iter().map(|e| e.duration(o.step)).collect::<Vec<_>>(),
+            "trajectory": r.trajectory,
+        });
+        let text = serde_json::to_string_pretty(&json).map_err(|e| CliError(e.to_string()))?;
+        std::fs::write(path, text + "\n")
+            .map_err(|e| CliError(format!("--json: cannot write '{path}': {e}")))?;
+    }
+    if a.svg.is_some() || a.png.is_some() {
+        let caption = line.split(':').take(2).collect::<Vec<_>>().join(":");
+        let d = draw(scene, r, &caption);
+        write_pictures(&d, a.svg.as_deref(), a.png.as_deref())?;
+    }
+    Ok(())
+}
+
+/// The scene, every tree edge as the trajectory it simulated, the solution and the robot.
+fn draw<T>(scene: &Scene, r: &KinoResult<T>, caption: &str) -> Drawing {
+    let model = &scene.kino.as_ref().expect("a kinodynamic scene").model;
+    let (lo, hi) = match model {
+        KinoModel::RapierHill => ([0.0, -0.5], [10.0, 4.0]),
+        _ => scene.extent,
+    };
+    let mut d = scene_background(scene, lo, hi);
+    if let KinoModel::RapierHill = model {
+        let ground: Vec<[f64; 2]> = (0..=100)
+            .map(|i| {
+                let x = i as f64 * 0.1;
+                [x, 1.0 + (x * std::f64::consts::PI / 5.0).cos()]
+            })
+            .collect();
+        for w in ground.windows(2) {
+            d.line(w[0], w[1], Style::stroke(Color(90, 90, 100, 255), 2.0));
+        }
+    }
+    let t = &r.tree;
+    let tree = Style::stroke(Color(120, 160, 220, 150), 0.7);
+    // xy of the robot, and of the pushed box in the push-box scene.
+    let bodies: &[usize] = if matches!(model, KinoModel::RapierPushBox) { &[0, 3] } else { &[0] };
+    let mut drawn = 0;
+    for i in 1..t.len() {
+        if drawn > 60_000 {
+            break;
+        }
+        let mut pts = vec![t.state(t.parents[i])];
+        pts.extend(t.trajectories[i].chunks(t.dim));
+        for &c in bodies.iter().take(1) {
+            for w in pts.windows(2) {
+                d.line([w[0][c], w[0][c + 1]], [w[1][c], w[1][c + 1]], tree);
+                drawn += 1;
+            }
+        }
+    }
+    if r.solved {
+        let every = (r.trajectory.len() / 24).max(1);
+        if matches!(model, KinoModel::Ode { .. }) {
+            for (i, q) in r.trajectory.iter().enumerate() {
+                if i % every == 0 {
+                    robot_outline(&mut d, scene, q, Style::stroke(Color(230, 140, 40, 200), 1.0));
+                }
+            }
+        }
+        for (j, &c) in bodies.iter().enumerate() {
+            let color = if j == 0 { Color::RED } else { Color(150, 60, 200, 255) };
+            for w in r.trajectory.windows(2) {
+                d.line([w[0][c], w[0][c + 1]], [w[1][c], w[1][c + 1]], Style::stroke(color, 2.5));
+            }
+        }
+    }
+    let start = Style { fill: Some(Color(40, 170, 80, 200)), stroke: Some(Color::BLACK), width: 1.0 };
+    let goal = Style { fill: Some(Color(200, 40, 40, 120)), stroke: Some(Color::BLACK), width: 1.0 };
+    match model {
+        KinoModel::Ode { .. } => {
+            robot_outline(&mut d, scene, &scene.start, start);
+            let c = [scene.goal[0], scene.goal[1]];
+            d.circle(c, scene.goal_tolerance, goal);
+        }
+        KinoModel::RapierPushBox => {
+            let s = &scene.start;
+            d.circle([s[0], s[1]], 0.3, start);
+            d.rect([s[3] - 0.4, s[4] - 0.4], [s[3] + 0.4, s[4] + 0.4], start);
+            d.circle([scene.goal[3], scene.goal[4]], scene.goal_tolerance, goal);
+        }
+        KinoModel::RapierHill => {
+            d.circle([scene.start[0], scene.start[1]], 0.3, start);
+            let x = scene.goal[0];
+            d.rect([x - scene.goal_tolerance, -0.5], [x + scene.goal_tolerance, 4.0], goal);
+        }
+    }
+    d.text([lo[0], hi[1]], caption);
+    d
+}
