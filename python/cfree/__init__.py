@@ -10,6 +10,8 @@ with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
 Planning: Scene.load(path); plan(scene, planner=..., ...) or plan(space=..., start=...,
 goal=..., is_valid=callable) → PlanResult. Drawing: cfree.plot (needs matplotlib).
+Kinodynamics: cfree.kino (systems, integrators, OdeSimulator, RapierSim, the simulator
+protocol, control-based RRT / EST, replay); cfree.mujoco.MujocoSimulator (needs mujoco).
 
 Every configuration argument takes one configuration (shape (dim,)) or the rows of an
 (n, dim) array; bad input raises ValueError/TypeError naming the argument and the value.
@@ -91,3 +93,5 @@ __all__ = [
     "plan",
     "PlanResult",
 ]
+
+from . import kino  # noqa: E402,F401

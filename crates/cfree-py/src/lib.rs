@@ -19,6 +19,7 @@ use rand_core::RngCore;
 use std::borrow::Cow;
 use std::sync::{Arc, Mutex};
 
+mod kino;
 mod planning;
 
 fn value_err(e: cfree::Error) -> PyErr {
@@ -1166,6 +1167,18 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(planning::dubins, m)?)?;
     m.add_function(wrap_pyfunction!(planning::reeds_shepp, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
+    m.add_class::<kino::PySystem>()?;
+    m.add_class::<kino::PyOdeSim>()?;
+    m.add_class::<kino::PyRapier>()?;
+    m.add_class::<kino::PyRapierState>()?;
+    m.add_class::<kino::PyKinoResult>()?;
+    m.add_function(wrap_pyfunction!(kino::unicycle, m)?)?;
+    m.add_function(wrap_pyfunction!(kino::car, m)?)?;
+    m.add_function(wrap_pyfunction!(kino::second_order_car, m)?)?;
+    m.add_function(wrap_pyfunction!(kino::double_integrator, m)?)?;
+    m.add_function(wrap_pyfunction!(kino::pendulum, m)?)?;
+    m.add_function(wrap_pyfunction!(kino::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(kino::replay, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,0 +1,190 @@
+"""cfree.kino from Python: systems and integrators, simulators with save/restore, control-based
+RRT / EST, replay, Rapier contacts, the simulator protocol (a Python class and MuJoCo)."""
+
+import numpy as np
+import pytest
+
+import cfree
+import cfree.kino as kino
+
+
+def car():
+    return kino.Car([0.0, 0.0], [10.0, 10.0], speed=(0.0, 1.0), max_steer=0.6, wheelbase=0.5)
+
+
+def free(x):
+    return not ((3.0 < x[0] < 3.5 and x[1] < 6.0) or (6.5 < x[0] < 7.0 and x[1] > 4.0))
+
+
+def test_integrators_converge_at_their_order():
+    # Unicycle on a circle, v = ω = 1: after π s at (0, 2); Euler is first order, RK4 fourth.
+    u = kino.Unicycle([-5.0, -5.0], [5.0, 5.0], speed=(-1.0, 1.0), turn_rate=1.0)
+    for method, order in [("euler", 1), ("midpoint", 2), ("rk4", 4)]:
+        errs = []
+        for h in [0.02, 0.01]:
+            x = u.integrate([0.0, 0.0, 0.0], [1.0, 1.0], np.pi, h=h, integrator=method)[-1]
+            errs.append(np.hypot(x[0], x[1] - 2.0))
+        assert abs(np.log2(errs[0] / errs[1]) - order) < 0.2, (method, errs)
+
+
+def test_systems_have_spaces_controls_and_derivatives():
+    c = car()
+    assert c.name == "car" and c.state_space.dim == 3
+    assert c.control_lower == [0.0, -0.6] and c.control_upper == [1.0, 0.6]
+    dx = c.derivative([1.0, 1.0, 0.0], [1.0, 0.3])
+    assert np.allclose(dx, [1.0, 0.0, np.tan(0.3) / 0.5])
+    assert kino.SecondOrderCar([0, 0], [10, 10]).state_space.dim == 5
+    assert kino.DoubleIntegrator([0, 0, 0], [1, 1, 1]).state_space.dim == 6
+    assert kino.Pendulum().state_space.dim == 2
+    with pytest.raises(ValueError, match="control"):
+        c.derivative([1.0, 1.0, 0.0], [2.0, 0.0])
+    with pytest.raises(ValueError, match="max steer"):
+        kino.Car([0, 0], [1, 1], max_steer=3.0)
+    with pytest.raises(ValueError, match="integrator"):
+        c.integrate([1.0, 1.0, 0.0], [1.0, 0.0], 1.0, integrator="leapfrog")
+
+
+def test_ode_simulator_restores_bit_for_bit_and_rejects_bad_input():
+    sim = kino.OdeSimulator(car(), [1.0, 1.0, 0.0], integrator="rk4", h=0.02)
+    s = sim.save()
+    sim.apply([1.0, 0.2])
+    sim.step(1.0)
+    a = sim.state()
+    sim.restore(s)
+    sim.apply([1.0, 0.2])
+    sim.step(1.0)
+    assert sim.state() == a
+    with pytest.raises(ValueError, match="control"):
+        sim.apply([1.0, 1.0])
+    with pytest.raises(ValueError, match="time step"):
+        sim.step(-0.1)
+    with pytest.raises(ValueError):
+        sim.restore([np.nan, 0.0, 0.0])
+
+
+@pytest.mark.parametrize("planner", ["rrt", "est"])
+def test_control_planners_solve_the_car_and_replay(planner):
+    sim = kino.OdeSimulator(car(), [1.0, 1.0, 0.0])
+    r = kino.plan(sim, [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.5, goal_coords=[0, 1], is_valid=free,
+                  planner=planner, seed=3)
+    assert r.solved and r.planner == planner
+    assert np.hypot(*(r.states[-1][:2] - [9.0, 9.0])) <= 0.5
+    assert all(free(x) for x in r.trajectory)
+    assert r.controls.shape == (len(r.durations), 2) and r.states.shape == (len(r.durations) + 1, 3)
+    assert np.array_equal(kino.replay(sim, r), r.states[1:])
+    again = kino.plan(kino.OdeSimulator(car(), [1.0, 1.0, 0.0]), [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.5,
+                      goal_coords=[0, 1], is_valid=free, planner=planner, seed=3)
+    assert np.array_equal(again.states, r.states), "same seed, same plan"
+    assert r.tree["states"].shape[0] == r.stats["vertices"] and r.tree["parents"][0] == -1
+
+
+def test_planner_errors_are_clear():
+    sim = kino.OdeSimulator(car(), [1.0, 1.0, 0.0])
+    with pytest.raises(ValueError, match="kinodynamic planner"):
+        kino.plan(sim, [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.5, planner="kpiece")
+    with pytest.raises(ValueError, match="goal tolerance"):
+        kino.plan(sim, [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.0)
+    with pytest.raises(ValueError, match="simulator state"):
+        kino.plan(sim, [2.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.5)
+    with pytest.raises(TypeError, match="callable"):
+        kino.plan(sim, [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.5, is_valid=3)
+
+    def boom(x):
+        raise RuntimeError("checker broke")
+
+    with pytest.raises(RuntimeError, match="checker broke"):
+        kino.plan(sim, [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.5, is_valid=boom)
+
+
+def test_rapier_push_box_plans_replays_and_reports_contacts():
+    sim = kino.RapierSim.push_box([2.0, 5.0], [4.0, 5.0])
+    start = sim.state()
+    goal = list(start)
+    goal[3:5] = [7.0, 7.0]
+    r = kino.plan(sim, start, goal, 0.5, goal_coords=[3, 4], step=0.25, max_steps=4, goal_bias=0.2, seed=2,
+                  max_iterations=3000)
+    assert r.solved
+    assert np.array_equal(kino.replay(sim, r), r.states[1:])
+    sim = kino.RapierSim.push_box([2.0, 5.0], [4.0, 5.0])
+    sim.apply([1.5, 0.0])
+    sim.step(1.0)  # pushing the box
+    kinds = {c["kind"] for c in sim.contacts(0.01)}
+    assert kinds and kinds <= {"separating", "resting", "colliding"}
+    with pytest.raises(ValueError, match="control"):
+        sim.apply([5.0, 0.0])
+
+
+class PointMass:
+    """A 1-D point mass in pure Python, x'' = u, Euler at 0.01 s: the simulator protocol."""
+
+    def __init__(self):
+        self.x = np.zeros(2)
+        self.u = 0.0
+        self.calls = 0
+
+    def save(self):
+        return self.x.copy()
+
+    def restore(self, s):
+        self.x = np.array(s)
+
+    def apply(self, u):
+        self.u = float(u[0])
+
+    def step(self, dt):
+        self.calls += 1
+        for _ in range(int(round(dt / 0.01))):
+            self.x = self.x + 0.01 * np.array([self.x[1], self.u])
+
+    def state(self):
+        return self.x
+
+
+def test_a_python_class_is_a_simulator():
+    sim = PointMass()
+    space = cfree.RealVector([-5.0, -3.0], [5.0, 3.0])
+    r = kino.plan(sim, [0.0, 0.0], [3.0, 0.0], 0.2, space=space, control_bounds=([-1.0], [1.0]), seed=1)
+    assert r.solved and sim.calls > 0
+    assert np.allclose(kino.replay(sim, r), r.states[1:], atol=0, rtol=0)
+    with pytest.raises(ValueError, match="space"):
+        kino.plan(sim, [0.0, 0.0], [3.0, 0.0], 0.2, control_bounds=([-1.0], [1.0]))
+    with pytest.raises(TypeError, match="save"):
+        kino.plan(object(), [0.0, 0.0], [3.0, 0.0], 0.2, space=space, control_bounds=([-1.0], [1.0]))
+
+    class Broken(PointMass):
+        def step(self, dt):
+            raise RuntimeError("physics exploded")
+
+    with pytest.raises(RuntimeError, match="physics exploded"):
+        kino.plan(Broken(), [0.0, 0.0], [3.0, 0.0], 0.2, space=space, control_bounds=([-1.0], [1.0]))
+
+
+def test_mujoco_adapter_plans_a_swing_up_that_replays():
+    mujoco = pytest.importorskip("mujoco")
+    from cfree.mujoco import MujocoSimulator
+
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).parents[1] / "examples" / "mujoco_pendulum.py"
+    spec = importlib.util.spec_from_file_location("mujoco_pendulum", path)
+    ex = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ex)
+    model = mujoco.MjModel.from_xml_string(ex.XML)
+    sim = MujocoSimulator(model, observe=lambda m, d: [ex.wrap(d.qpos[0]), d.qvel[0]])
+    saved = sim.save()
+    sim.apply([1.0])
+    sim.step(0.5)
+    a = sim.state()
+    sim.restore(saved)
+    sim.apply([1.0])
+    sim.step(0.5)
+    assert np.array_equal(sim.state(), a), "mj_setState restores bit for bit"
+    sim.restore(saved)
+    space = cfree.Compound([(cfree.SO2(), 1.0), (cfree.RealVector([-10.0], [10.0]), 0.3)])
+    r = kino.plan(sim, sim.state(), [np.pi, 0.0], 0.3, space=space, control_bounds=([-1.5], [1.5]),
+                  step=0.1, max_steps=5, controls=2, seed=1)
+    assert r.solved
+    assert np.array_equal(kino.replay(sim, r), r.states[1:])
+    with pytest.raises(ValueError, match="controls"):
+        sim.apply([1.0, 2.0])
