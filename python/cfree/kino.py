@@ -5,7 +5,8 @@ Systems: Unicycle, Car, SecondOrderCar, DoubleIntegrator, Pendulum (each → Sys
 ``state_space``, ``control_lower``/``control_upper``, ``derivative(x, u)`` and
 ``integrate(x, u, duration, h, integrator)``; integrators "euler", "midpoint", "rk4").
 Simulators: OdeSimulator(system, start, integrator, h); RapierSim.push_box(robot, box) and
-RapierSim.hill(x) (Rapier 2D, with ``contacts(tol)``); or any object of yours with the
+RapierSim.hill(x) (Rapier 2D, with ``contacts(tol)``); RapierSim3D.push_box(robot, box)
+(Rapier 3D); or any object of yours with the
 simulator protocol below, e.g. ``cfree.mujoco.MujocoSimulator``.
 
 The simulator protocol (what ``plan`` calls, exactly the lecture's loop: restore x_near,
@@ -26,7 +27,9 @@ from ._cfree import (  # noqa: F401
     KinoResult,
     OdeSimulator,
     RapierSim,
+    RapierSim3D,
     RapierState,
+    RapierState3D,
     System,
 )
 from ._cfree import car as Car  # noqa: F401
@@ -49,7 +52,9 @@ __all__ = [
     "PLANNERS",
     "Pendulum",
     "RapierSim",
+    "RapierSim3D",
     "RapierState",
+    "RapierState3D",
     "SecondOrderCar",
     "System",
     "Unicycle",

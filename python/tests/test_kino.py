@@ -114,6 +114,17 @@ def test_rapier_push_box_plans_replays_and_reports_contacts():
         sim.apply([5.0, 0.0])
 
 
+def test_rapier_3d_push_box_plans_and_replays():
+    sim = kino.RapierSim3D.push_box([2.0, 5.0], [4.0, 5.0])
+    start = sim.state()
+    goal = list(start)
+    goal[3:5] = [5.5, 6.0]
+    r = kino.plan(sim, start, goal, 0.5, goal_coords=[3, 4], step=0.25, max_steps=4, goal_bias=0.2, seed=2)
+    assert r.solved
+    assert np.array_equal(kino.replay(sim, r), r.states[1:])
+    assert abs(r.states[-1][5] - 0.4) < 0.05, "the box stays on the floor"
+
+
 class PointMass:
     """A 1-D point mass in pure Python, x'' = u, Euler at 0.01 s: the simulator protocol."""
 

@@ -40,6 +40,11 @@ pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
             let label = format!("{} / {} h={}", system.name(), integrator.name(), h);
             report(scene, &o, &r, &label, a)
         }
+        KinoModel::Rapier3PushBox => {
+            let mut sim = scene.rapier3d().expect("a Rapier 3D scene")?;
+            let r = plan(&problem, &mut sim, |x| scene.is_valid(x), &o)?;
+            report(scene, &o, &r, "rapier3d", a)
+        }
         _ => {
             let mut sim = scene.rapier().expect("a Rapier scene")?;
             let r = plan(&problem, &mut sim, |x| scene.is_valid(x), &o)?;
@@ -135,7 +140,8 @@ fn draw<T>(scene: &Scene, r: &KinoResult<T>, caption: &str) -> Drawing {
     let t = &r.tree;
     let tree = Style::stroke(Color(120, 160, 220, 150), 0.7);
     // xy of the robot, and of the pushed box in the push-box scene.
-    let bodies: &[usize] = if matches!(model, KinoModel::RapierPushBox) { &[0, 3] } else { &[0] };
+    let bodies: &[usize] =
+        if matches!(model, KinoModel::RapierPushBox | KinoModel::Rapier3PushBox) { &[0, 3] } else { &[0] };
     let mut drawn = 0;
     for i in 1..t.len() {
         if drawn > 60_000 {
@@ -174,7 +180,7 @@ fn draw<T>(scene: &Scene, r: &KinoResult<T>, caption: &str) -> Drawing {
             let c = [scene.goal[0], scene.goal[1]];
             d.circle(c, scene.goal_tolerance, goal);
         }
-        KinoModel::RapierPushBox => {
+        KinoModel::RapierPushBox | KinoModel::Rapier3PushBox => {
             let s = &scene.start;
             d.circle([s[0], s[1]], 0.3, start);
             d.rect([s[3] - 0.4, s[4] - 0.4], [s[3] + 0.4, s[4] + 0.4], start);

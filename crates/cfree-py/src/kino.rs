@@ -7,8 +7,8 @@
 use super::{array2, value_err, PySpace};
 use cfree::kino::{
     self, AnySystem, ControlSpace, DoubleIntegrator, Edge, Integrator, KinematicCar, KinoOptions,
-    KinoProblem, KinoResult, OdeSimulator, Pendulum, RapierSaved, RapierSim, SecondOrderCar, Simulator,
-    System, Unicycle,
+    KinoProblem, KinoResult, OdeSimulator, Pendulum, Rapier3Saved, Rapier3Sim, RapierSaved, RapierSim,
+    SecondOrderCar, Simulator, System, Unicycle,
 };
 use cfree::space::{AnySpace, Metric};
 use cfree::Error;
@@ -279,6 +279,48 @@ impl PyRapier {
     }
 }
 
+/// Rapier 3D behind the simulator protocol: `RapierSim3D.push_box(robot, box)` (a ball robot
+/// pushing a cube over a floor under gravity; state: robot (x, y, z), box (x, y, z)).
+#[pyclass(name = "RapierSim3D", module = "cfree.kino", unsendable)]
+pub(crate) struct PyRapier3 {
+    inner: Rapier3Sim,
+}
+
+/// A saved Rapier 3D world.
+#[pyclass(name = "RapierState3D", module = "cfree.kino", unsendable)]
+pub(crate) struct PyRapier3State {
+    inner: Rapier3Saved,
+}
+
+#[pymethods]
+impl PyRapier3 {
+    #[staticmethod]
+    fn push_box(robot: [f64; 2], r#box: [f64; 2]) -> PyResult<Self> {
+        Ok(PyRapier3 { inner: Rapier3Sim::push_box(robot, r#box).map_err(value_err)? })
+    }
+    #[getter]
+    fn space(&self) -> PySpace {
+        PySpace { inner: self.inner.space().clone() }
+    }
+    fn save(&self) -> PyRapier3State {
+        PyRapier3State { inner: self.inner.save() }
+    }
+    fn restore(&mut self, saved: &PyRapier3State) -> PyResult<()> {
+        self.inner.restore(&saved.inner).map_err(value_err)
+    }
+    fn apply(&mut self, u: Vec<f64>) -> PyResult<()> {
+        self.inner.apply(&u).map_err(value_err)
+    }
+    fn step(&mut self, dt: f64) -> PyResult<()> {
+        self.inner.step(dt).map_err(value_err)
+    }
+    fn state(&self) -> Vec<f64> {
+        let mut x = vec![0.0; self.inner.state_dim()];
+        self.inner.read_state(&mut x);
+        x
+    }
+}
+
 /// A Python object implementing the simulator protocol.
 struct PySim<'py> {
     obj: Bound<'py, PyAny>,
@@ -359,6 +401,7 @@ impl Simulator for PySim<'_> {
 enum Start {
     Vec(Vec<f64>),
     Rapier(Box<RapierSaved>),
+    Rapier3(Box<Rapier3Saved>),
     Py(Arc<PyObject>),
 }
 
@@ -571,6 +614,10 @@ pub(crate) fn plan(
         let space = space.map(|s| s.inner.clone()).unwrap_or_else(|| s.inner.space().clone());
         let r = kino::plan(&problem_in(space), &mut s.inner, &mut check, &o).map_err(value_err);
         r.map(|r| convert(r, step, |s| Start::Rapier(Box::new(s))))
+    } else if let Ok(mut s) = simulator.downcast::<PyRapier3>().map(|s| s.borrow_mut()) {
+        let space = space.map(|s| s.inner.clone()).unwrap_or_else(|| s.inner.space().clone());
+        let r = kino::plan(&problem_in(space), &mut s.inner, &mut check, &o).map_err(value_err);
+        r.map(|r| convert(r, step, |s| Start::Rapier3(Box::new(s))))
     } else {
         let space = space.ok_or_else(|| PyValueError::new_err("space: required for a Python simulator"))?;
         let (lo, hi) = control_bounds
@@ -618,6 +665,13 @@ pub(crate) fn replay<'py>(
             let mut sim = simulator
                 .downcast::<PyRapier>()
                 .map_err(|_| PyTypeError::new_err("simulator: the result came from a RapierSim"))?
+                .borrow_mut();
+            kino::replay(&mut sim.inner, s, &result.edges, result.step).map_err(value_err)?
+        }
+        Start::Rapier3(s) => {
+            let mut sim = simulator
+                .downcast::<PyRapier3>()
+                .map_err(|_| PyTypeError::new_err("simulator: the result came from a RapierSim3D"))?
                 .borrow_mut();
             kino::replay(&mut sim.inner, s, &result.edges, result.step).map_err(value_err)?
         }

@@ -1171,6 +1171,8 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<kino::PyOdeSim>()?;
     m.add_class::<kino::PyRapier>()?;
     m.add_class::<kino::PyRapierState>()?;
+    m.add_class::<kino::PyRapier3>()?;
+    m.add_class::<kino::PyRapier3State>()?;
     m.add_class::<kino::PyKinoResult>()?;
     m.add_function(wrap_pyfunction!(kino::unicycle, m)?)?;
     m.add_function(wrap_pyfunction!(kino::car, m)?)?;

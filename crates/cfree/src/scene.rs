@@ -42,7 +42,7 @@
 
 use crate::collide::{Pose, Robot, Shape, World};
 use crate::kino::{
-    AnySystem, DoubleIntegrator, Integrator, KinematicCar, KinoOptions, KinoProblem, RapierSim,
+    AnySystem, DoubleIntegrator, Integrator, KinematicCar, KinoOptions, KinoProblem, Rapier3Sim, RapierSim,
     SecondOrderCar, Simulator, System, Unicycle,
 };
 use crate::local::{DubinsSpace, ReedsSheppSpace};
@@ -182,8 +182,8 @@ pub struct Scene {
 }
 
 /// The names accepted by a scene's `system.type`.
-pub const SYSTEM_NAMES: [&str; 6] =
-    ["unicycle", "car", "car2", "double_integrator", "rapier_push_box", "rapier_hill"];
+pub const SYSTEM_NAMES: [&str; 7] =
+    ["unicycle", "car", "car2", "double_integrator", "rapier_push_box", "rapier_hill", "rapier3d_push_box"];
 
 /// What propagates a kinodynamic scene's states.
 #[derive(Debug, Clone)]
@@ -201,6 +201,8 @@ pub enum KinoModel {
     RapierPushBox,
     /// [`crate::kino::RapierSim::hill`]; the start state's x places the wheel.
     RapierHill,
+    /// [`crate::kino::Rapier3Sim::push_box`]; the start state places the robot and the box.
+    Rapier3PushBox,
 }
 
 /// A kinodynamic scene: the model, the planner defaults and the goal region's coordinates.
@@ -472,6 +474,18 @@ impl Scene {
         let q = &file.query;
         // A Rapier scene's start gives placements; the state is what the simulator then reads.
         let start = match kino.as_ref().map(|k| &k.model) {
+            Some(KinoModel::Rapier3PushBox) => {
+                let s = &q.start;
+                if s.len() != 4 || s.iter().any(|v| !v.is_finite()) {
+                    let why = "a Rapier scene's start is [robot x, robot y, box x, box y]";
+                    return Err(bad(origin, "query.start", format!("{s:?}"), why));
+                }
+                let sim = Rapier3Sim::push_box([s[0], s[1]], [s[2], s[3]])
+                    .map_err(|e| bad(origin, "query.start", format!("{s:?}"), &e.to_string()))?;
+                let mut x = vec![0.0; sim.state_dim()];
+                sim.read_state(&mut x);
+                x
+            }
             Some(KinoModel::RapierPushBox | KinoModel::RapierHill) => {
                 let push = matches!(kino.as_ref().map(|k| &k.model), Some(KinoModel::RapierPushBox));
                 let (n, what) = if push { (4, "[robot x, robot y, box x, box y]") } else { (1, "[wheel x]") };
@@ -635,7 +649,16 @@ impl Scene {
         match self.kino.as_ref()?.model {
             KinoModel::RapierPushBox => Some(RapierSim::push_box([s[0], s[1]], [s[3], s[4]])),
             KinoModel::RapierHill => Some(RapierSim::hill(s[0])), // the wheel rests at its x
-            KinoModel::Ode { .. } => None,
+            _ => None,
+        }
+    }
+
+    /// A Rapier 3D scene's simulator, set to the start state (`None` for other scenes).
+    pub fn rapier3d(&self) -> Option<Result<Rapier3Sim>> {
+        let s = &self.start;
+        match self.kino.as_ref()?.model {
+            KinoModel::Rapier3PushBox => Some(Rapier3Sim::push_box([s[0], s[1]], [s[3], s[4]])),
+            _ => None,
         }
     }
 }
@@ -714,15 +737,20 @@ fn kino_model(
                 .map_err(sys_err)?,
             )
         }
-        "rapier_push_box" | "rapier_hill" => {
-            let sim = if fs.kind == "rapier_push_box" {
-                RapierSim::push_box([1.0, 1.0], [5.0, 5.0])
-            } else {
-                RapierSim::hill(5.0)
+        "rapier_push_box" | "rapier_hill" | "rapier3d_push_box" => {
+            let (model, space) = match fs.kind.as_str() {
+                "rapier_push_box" => {
+                    let sim = RapierSim::push_box([1.0, 1.0], [5.0, 5.0]).map_err(sys_err)?;
+                    (KinoModel::RapierPushBox, sim.space().clone())
+                }
+                "rapier_hill" => {
+                    (KinoModel::RapierHill, RapierSim::hill(5.0).map_err(sys_err)?.space().clone())
+                }
+                _ => {
+                    let sim = Rapier3Sim::push_box([1.0, 1.0], [5.0, 5.0]).map_err(sys_err)?;
+                    (KinoModel::Rapier3PushBox, sim.space().clone())
+                }
             };
-            let space = sim.map_err(sys_err)?.space().clone();
-            let model =
-                if fs.kind == "rapier_push_box" { KinoModel::RapierPushBox } else { KinoModel::RapierHill };
             if fs.integrator.is_some() || fs.h.is_some() {
                 return Err(bad(
                     origin,

@@ -31,6 +31,7 @@ fn the_issue_s_scenes_are_shipped() {
         "car_slalom",
         "push_box",
         "hill",
+        "push_box_3d",
     ] {
         assert!(names.iter().any(|n| n == want), "{want} missing from {names:?}");
     }
@@ -70,6 +71,13 @@ fn solve_kinodynamic(scene: &Scene) {
     match &k.model {
         cfree::scene::KinoModel::Ode { system, integrator, h } => {
             let mut sim = OdeSimulator::new(system.clone(), *integrator, *h, &scene.start).unwrap();
+            let r = kino::plan(&problem, &mut sim, |x| scene.is_valid(x), &opts).unwrap();
+            assert!(r.solved, "{}: not solved", scene.name);
+            check(&r.states, &r.trajectory);
+            assert_eq!(kino::replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap(), r.states[1..]);
+        }
+        cfree::scene::KinoModel::Rapier3PushBox => {
+            let mut sim = scene.rapier3d().unwrap().unwrap();
             let r = kino::plan(&problem, &mut sim, |x| scene.is_valid(x), &opts).unwrap();
             assert!(r.solved, "{}: not solved", scene.name);
             check(&r.states, &r.trajectory);

@@ -41,6 +41,30 @@ pub trait System: std::fmt::Debug + Send + Sync {
     }
 }
 
+/// The state and control space accessors every shipped system has.
+macro_rules! accessors {
+    () => {
+        fn state_space(&self) -> &AnySpace {
+            &self.space
+        }
+        fn control_space(&self) -> &ControlSpace {
+            &self.controls
+        }
+    };
+}
+
+/// Wrapping of θ = x[2] and the planar pose (x, y, θ) of the car-like systems.
+macro_rules! planar {
+    () => {
+        fn normalize(&self, x: &mut [f64]) {
+            x[2] = wrap(x[2]);
+        }
+        fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
+            Some([x[0], x[1], x[2]])
+        }
+    };
+}
+
 fn wrap(a: f64) -> f64 {
     crate::space::wrap_angle(a)
 }
@@ -79,12 +103,7 @@ impl System for Unicycle {
     fn name(&self) -> &'static str {
         "unicycle"
     }
-    fn state_space(&self) -> &AnySpace {
-        &self.space
-    }
-    fn control_space(&self) -> &ControlSpace {
-        &self.controls
-    }
+    accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let (s, c) = sin_cos(x[2]);
@@ -92,12 +111,7 @@ impl System for Unicycle {
         dx[1] = u[0] * s;
         dx[2] = u[1];
     }
-    fn normalize(&self, x: &mut [f64]) {
-        x[2] = wrap(x[2]);
-    }
-    fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
-        Some([x[0], x[1], x[2]])
-    }
+    planar!();
 }
 
 /// Kinematic car (bicycle model, Dubins-like when the speed is fixed): state (x, y, θ),
@@ -135,12 +149,7 @@ impl System for KinematicCar {
     fn name(&self) -> &'static str {
         "car"
     }
-    fn state_space(&self) -> &AnySpace {
-        &self.space
-    }
-    fn control_space(&self) -> &ControlSpace {
-        &self.controls
-    }
+    accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let (s, c) = sin_cos(x[2]);
@@ -153,12 +162,7 @@ impl System for KinematicCar {
         out.clear();
         out.extend_from_slice(&[u[0], u[0] * u[1].tan() / self.wheelbase]);
     }
-    fn normalize(&self, x: &mut [f64]) {
-        x[2] = wrap(x[2]);
-    }
-    fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
-        Some([x[0], x[1], x[2]])
-    }
+    planar!();
 }
 
 /// Second-order car: state (x, y, θ, v, φ), controls (a, ψ) = (acceleration, steering rate):
@@ -204,12 +208,7 @@ impl System for SecondOrderCar {
     fn name(&self) -> &'static str {
         "car2"
     }
-    fn state_space(&self) -> &AnySpace {
-        &self.space
-    }
-    fn control_space(&self) -> &ControlSpace {
-        &self.controls
-    }
+    accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let (s, c) = sin_cos(x[2]);
@@ -219,12 +218,7 @@ impl System for SecondOrderCar {
         dx[3] = u[0];
         dx[4] = u[1];
     }
-    fn normalize(&self, x: &mut [f64]) {
-        x[2] = wrap(x[2]);
-    }
-    fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
-        Some([x[0], x[1], x[2]])
-    }
+    planar!();
 }
 
 /// Double-integrator point mass in 2D or 3D: state (p, v) ∈ R^{2d}, control a ∈ R^d:
@@ -277,12 +271,7 @@ impl System for DoubleIntegrator {
             "double_integrator_3d"
         }
     }
-    fn state_space(&self) -> &AnySpace {
-        &self.space
-    }
-    fn control_space(&self) -> &ControlSpace {
-        &self.controls
-    }
+    accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let d = self.d;
@@ -333,12 +322,7 @@ impl System for Pendulum {
     fn name(&self) -> &'static str {
         "pendulum"
     }
-    fn state_space(&self) -> &AnySpace {
-        &self.space
-    }
-    fn control_space(&self) -> &ControlSpace {
-        &self.controls
-    }
+    accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         dx[0] = x[1];

@@ -612,3 +612,44 @@ fn rapier_hill_needs_a_swing_and_rrt_finds_it() {
     let replayed = replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap();
     assert_eq!(replayed, r.states[1..]);
 }
+
+#[test]
+fn rapier_3d_restores_bit_for_bit_and_rrt_pushes_the_box() {
+    let mut sim = Rapier3Sim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
+    let mut start = vec![0.0; 6];
+    sim.read_state(&mut start);
+    let saved = sim.save();
+    let step = |sim: &mut Rapier3Sim, u: &[f64], n: usize| -> Vec<Vec<f64>> {
+        sim.apply(u).unwrap();
+        (0..n)
+            .map(|_| {
+                sim.step(1.0 / 60.0).unwrap();
+                let mut x = vec![0.0; 6];
+                sim.read_state(&mut x);
+                x
+            })
+            .collect()
+    };
+    let a = step(&mut sim, &[1.5, 0.0], 120);
+    assert!(a.last().unwrap()[3] > 4.3, "the box moved: {:?}", a.last());
+    assert!((a.last().unwrap()[5] - 0.4).abs() < 0.05, "the box stays on the floor");
+    sim.restore(&saved).unwrap();
+    assert_eq!(step(&mut sim, &[1.5, 0.0], 120), a);
+    sim.restore(&saved).unwrap();
+    let mut goal = start.clone();
+    goal[3] = 5.5;
+    goal[4] = 6.0;
+    let problem = KinoProblem::new(sim.space().clone(), &start, &goal, 0.5).with_goal_coords(&[3, 4]);
+    let opts = KinoOptions {
+        seed: 2,
+        step: 0.25,
+        max_steps: 4,
+        goal_bias: Some(0.2),
+        max_iterations: 3000,
+        time_limit: 60.0,
+        ..Default::default()
+    };
+    let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
+    assert!(r.solved, "box ends {:?} after {} iterations", r.states.last(), r.iterations);
+    assert_eq!(replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap(), r.states[1..]);
+}
