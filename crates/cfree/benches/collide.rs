@@ -41,6 +41,10 @@ fn to_parry(s: &Shape) -> Box<dyn PShape> {
             let pts: Vec<Vector> = h.points().iter().map(|p| Vector::from_array(p.to_array())).collect();
             Box::new(parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(&pts).expect("a 3D hull"))
         }
+        Shape::Mesh(ref m) => {
+            let v: Vec<Vector> = m.vertices().iter().map(|p| Vector::from_array(p.to_array())).collect();
+            Box::new(parry3d_f64::shape::TriMesh::new(v, m.triangles().to_vec()).expect("a mesh"))
+        }
     }
 }
 
@@ -126,5 +130,57 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The mesh figures: a bumpy torus of ~1k triangles against one of ~10k at random
+/// poses (cfree and parry3d on the same poses), and building the hierarchy of ~11k triangles.
+fn meshes(c: &mut Criterion) {
+    let small = cfree::collide::torus(0.5, 0.15, 25, 20, 0.3).unwrap(); // 1000 triangles
+    let big = cfree::collide::torus(0.8, 0.25, 100, 50, 0.3).unwrap(); // 10000 triangles
+    let (a, b) = (Shape::mesh(small.clone()), Shape::mesh(big.clone()));
+    let (ga, gb) = (to_parry(&a), to_parry(&b));
+    let (pa, pb) = (poses(3), poses(4));
+    let (qa, qb): (Vec<PPose>, Vec<PPose>) =
+        (pa.iter().map(parry_pose).collect(), pb.iter().map(parry_pose).collect());
+    let mut g = c.benchmark_group("mesh");
+    g.throughput(Throughput::Elements(N as u64));
+    g.bench_function("intersects/torus1k-torus10k/cfree", |bch| {
+        bch.iter(|| (0..N).filter(|&i| intersects(&a, &pa[i], &b, &pb[i]).unwrap()).count())
+    });
+    g.bench_function("intersects/torus1k-torus10k/parry3d", |bch| {
+        bch.iter(|| {
+            (0..N)
+                .filter(|&i| {
+                    parry3d_f64::query::intersection_test(&qa[i], ga.as_ref(), &qb[i], gb.as_ref())
+                        .unwrap()
+                        .intersecting
+                })
+                .count()
+        })
+    });
+    g.throughput(Throughput::Elements(1));
+    let ico = cfree::collide::icosphere(1.0, 4).unwrap(); // 5120 triangles
+    let v: Vec<[f64; 3]> = big.vertices().iter().chain(ico.vertices()).map(|p| p.to_array()).collect();
+    let off = big.vertices().len() as u32;
+    let t: Vec<[u32; 3]> = big
+        .triangles()
+        .iter()
+        .copied()
+        .chain(ico.triangles().iter().map(|t| t.map(|k| k + off)))
+        .take(11_000)
+        .collect();
+    g.bench_function("build/11k/cfree_sah", |bch| {
+        bch.iter(|| cfree::collide::TriMesh::new(v.clone(), t.clone()).unwrap())
+    });
+    g.bench_function("build/11k/cfree_median", |bch| {
+        bch.iter(|| {
+            cfree::collide::TriMesh::with_split(v.clone(), t.clone(), cfree::collide::Split::Median).unwrap()
+        })
+    });
+    let pv: Vec<Vector> = v.iter().map(|p| Vector::from_array(*p)).collect();
+    g.bench_function("build/11k/parry3d", |bch| {
+        bch.iter(|| parry3d_f64::shape::TriMesh::new(pv.clone(), t.clone()).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, meshes);
 criterion_main!(benches);

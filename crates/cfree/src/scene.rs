@@ -808,6 +808,12 @@ pub fn footprint(shape: &Shape, pose: &Pose) -> Vec<[f64; 2]> {
                 circle(pose.transform_point(glam::DVec3::new(0.0, 0.0, z)), radius, &mut pts);
             }
         }
+        Shape::Mesh(ref m) => {
+            for &p in m.vertices() {
+                let w = pose.transform_point(p);
+                pts.push([w.x, w.y]);
+            }
+        }
         Shape::ConvexHull(ref hull) => {
             for &p in hull.points() {
                 let w = pose.transform_point(p);

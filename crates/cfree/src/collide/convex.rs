@@ -23,6 +23,7 @@ fn size(s: &Shape) -> f64 {
         }
         Shape::Cuboid { half_extents: e } => e[0].max(e[1]).max(e[2]),
         Shape::ConvexHull(ref h) => h.points().iter().map(|p| p.length()).fold(0.0, f64::max),
+        Shape::Mesh(ref m) => m.vertices().iter().map(|p| p.length()).fold(0.0, f64::max),
     }
 }
 

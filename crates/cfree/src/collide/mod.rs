@@ -27,6 +27,7 @@
 
 mod geometry;
 mod gjk;
+pub mod mesh;
 mod pose;
 mod shape;
 mod world;
@@ -37,9 +38,14 @@ pub mod intersect;
 
 pub use distance::distance;
 pub use intersect::intersects;
+pub use mesh::{icosphere, load_mesh, parse_obj, parse_stl, torus, Split, TriMesh};
 pub use pose::Pose;
 pub use shape::Shape;
 pub use world::{aabb, Aabb, Robot, World};
 
 #[cfg(test)]
+mod mesh_tests;
+#[cfg(test)]
 mod tests;
+#[cfg(test)]
+use tests as tests_support;

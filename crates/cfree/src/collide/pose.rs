@@ -63,6 +63,12 @@ impl Pose {
         }
     }
 
+    /// A world point in this pose's frame: R⁻¹ (p − t).
+    #[inline]
+    pub fn inv_mul_point(&self, p: DVec3) -> DVec3 {
+        self.rotation.conjugate() * (p - self.translation)
+    }
+
     /// The pose of `other` seen from this one: self⁻¹ · other.
     #[inline]
     pub fn inv_mul(&self, other: &Pose) -> Pose {

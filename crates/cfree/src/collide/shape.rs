@@ -59,6 +59,8 @@ pub enum Shape {
     /// The convex hull of a set of points in the shape's frame (a convex polyhedron; a
     /// planar polygon extruded by [`Shape::prism`]).
     ConvexHull(Arc<Hull>),
+    /// A triangle mesh (a surface; solid when declared so, see [`super::TriMesh::solid`]).
+    Mesh(Arc<super::TriMesh>),
     /// An axis-aligned box centred on the origin.
     Cuboid {
         /// Half the side lengths along x, y, z, each ≥ 0.
@@ -155,7 +157,28 @@ impl Shape {
                 DVec3::new(e[0].copysign(d.x), e[1].copysign(d.y), e[2].copysign(d.z))
             }
             Shape::ConvexHull(ref h) => h.support(d),
+            // The support of the mesh's vertices: its convex hull's (a mesh is not convex;
+            // the narrow phase never runs GJK on a whole mesh).
+            Shape::Mesh(ref m) => {
+                m.vertices()
+                    .iter()
+                    .copied()
+                    .fold((f64::NEG_INFINITY, DVec3::ZERO), |b, p| {
+                        let v = p.dot(d);
+                        if v > b.0 {
+                            (v, p)
+                        } else {
+                            b
+                        }
+                    })
+                    .1
+            }
         }
+    }
+
+    /// A triangle mesh shape.
+    pub fn mesh(mesh: super::TriMesh) -> Self {
+        Shape::Mesh(Arc::new(mesh))
     }
 
     /// A box.
@@ -173,6 +196,7 @@ impl Shape {
             Shape::Capsule { .. } => "capsule",
             Shape::Cylinder { .. } => "cylinder",
             Shape::ConvexHull(_) => "convex hull",
+            Shape::Mesh(_) => "mesh",
             Shape::Cuboid { .. } => "cuboid",
         }
     }

@@ -11,16 +11,16 @@ use parry3d_f64::shape::{Ball, Capsule, Cuboid, Shape as PShape};
 use rand_core::SeedableRng;
 
 /// Width of the band around contact in which the two libraries may disagree.
-const BAND: f64 = 1e-7;
+pub(crate) const BAND: f64 = 1e-7;
 
-fn random_pose(rng: &mut Pcg64, spread: f64) -> Pose {
+pub(crate) fn random_pose(rng: &mut Pcg64, spread: f64) -> Pose {
     let mut q = [0.0; 4];
     crate::space::So3.map_unit(&[rng.next_unit(), rng.next_unit(), rng.next_unit()], &mut q);
     let t = DVec3::new(rng.next_unit() - 0.5, rng.next_unit() - 0.5, rng.next_unit() - 0.5) * 2.0 * spread;
     Pose { rotation: DQuat::from_xyzw(q[0], q[1], q[2], q[3]), translation: t }
 }
 
-fn random_shape(rng: &mut Pcg64, kind: usize) -> Shape {
+pub(crate) fn random_shape(rng: &mut Pcg64, kind: usize) -> Shape {
     let mut u = || 0.05 + rng.next_unit();
     match kind {
         0 => Shape::sphere(u() * 0.8).unwrap(),
@@ -29,7 +29,7 @@ fn random_shape(rng: &mut Pcg64, kind: usize) -> Shape {
     }
 }
 
-fn to_parry(s: &Shape) -> Box<dyn PShape> {
+pub(crate) fn to_parry(s: &Shape) -> Box<dyn PShape> {
     match *s {
         Shape::Sphere { radius } => Box::new(Ball::new(radius)),
         Shape::Capsule { half_height, radius } => Box::new(Capsule::new_z(half_height, radius)),
@@ -39,10 +39,14 @@ fn to_parry(s: &Shape) -> Box<dyn PShape> {
             let pts: Vec<Vector> = h.points().iter().map(|p| Vector::from_array(p.to_array())).collect();
             Box::new(parry3d_f64::shape::ConvexPolyhedron::from_convex_hull(&pts).expect("a 3D hull"))
         }
+        Shape::Mesh(ref m) => {
+            let v: Vec<Vector> = m.vertices().iter().map(|p| Vector::from_array(p.to_array())).collect();
+            Box::new(parry3d_f64::shape::TriMesh::new(v, m.triangles().to_vec()).expect("a mesh"))
+        }
     }
 }
 
-fn to_parry_pose(p: &Pose) -> PPose {
+pub(crate) fn to_parry_pose(p: &Pose) -> PPose {
     let r = p.rotation;
     PPose::from_parts(Vector::from_array(p.translation.to_array()), Rotation::from_xyzw(r.x, r.y, r.z, r.w))
 }

@@ -17,6 +17,12 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     use Shape::*;
+    match (a, b) {
+        (Mesh(m), Mesh(n)) => return Ok(super::mesh::mesh_mesh_distance(m, pa, n, pb)),
+        (Mesh(m), s) => return Ok(super::mesh::mesh_convex_distance(m, pa, s, pb)),
+        (s, Mesh(m)) => return Ok(super::mesh::mesh_convex_distance(m, pb, s, pa)),
+        _ => {}
+    }
     if matches!(a, Cylinder { .. } | ConvexHull(_)) || matches!(b, Cylinder { .. } | ConvexHull(_)) {
         return Ok(super::convex::distance(a, pa, b, pb).max(0.0));
     }
@@ -40,7 +46,7 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
             capsule_cuboid::distance(half_height, radius, pb, half_extents, pa)
         }
         (Cuboid { half_extents: e1 }, Cuboid { half_extents: e2 }) => cuboid_cuboid::distance(e1, pa, e2, pb),
-        (Cylinder { .. } | ConvexHull(_), _) | (_, Cylinder { .. } | ConvexHull(_)) => {
+        (Cylinder { .. } | ConvexHull(_) | Mesh(_), _) | (_, Cylinder { .. } | ConvexHull(_) | Mesh(_)) => {
             unreachable!("handled above")
         }
     };

@@ -26,6 +26,12 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     use Shape::*;
+    match (a, b) {
+        (Mesh(m), Mesh(n)) => return Ok(super::mesh::mesh_mesh(m, pa, n, pb)),
+        (Mesh(m), s) => return Ok(super::mesh::mesh_convex(m, pa, s, pb)),
+        (s, Mesh(m)) => return Ok(super::mesh::mesh_convex(m, pb, s, pa)),
+        _ => {}
+    }
     if matches!(a, Cylinder { .. } | ConvexHull(_)) || matches!(b, Cylinder { .. } | ConvexHull(_)) {
         return Ok(super::convex::intersects(a, pa, b, pb));
     }
@@ -50,7 +56,7 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
             capsule_cuboid::test(half_height, radius, pb, half_extents, pa)
         }
         (Cuboid { half_extents: e1 }, Cuboid { half_extents: e2 }) => cuboid_cuboid(e1, pa, e2, pb),
-        (Cylinder { .. } | ConvexHull(_), _) | (_, Cylinder { .. } | ConvexHull(_)) => {
+        (Cylinder { .. } | ConvexHull(_) | Mesh(_), _) | (_, Cylinder { .. } | ConvexHull(_) | Mesh(_)) => {
             unreachable!("handled above")
         }
     })

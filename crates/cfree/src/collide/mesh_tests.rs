@@ -1,0 +1,266 @@
+//! Meshes against parry3d's TriMesh on random poses (detection away from contact, distances
+//! to 1e-9 relative), solid containment, the hierarchy, loading and bad input.
+
+use super::tests_support::*;
+use super::*;
+use crate::sample::Pcg64;
+use glam::DVec3;
+use rand_core::SeedableRng;
+
+fn parry_mesh(m: &TriMesh) -> parry3d_f64::shape::TriMesh {
+    let v: Vec<_> =
+        m.vertices().iter().map(|p| parry3d_f64::math::Vector::from_array(p.to_array())).collect();
+    parry3d_f64::shape::TriMesh::new(v, m.triangles().to_vec()).unwrap()
+}
+
+#[test]
+fn mesh_against_primitives_agrees_with_parry() {
+    let mut rng = Pcg64::seed_from_u64(11);
+    let meshes = [icosphere(0.6, 2).unwrap(), torus(0.6, 0.2, 24, 12, 0.2).unwrap()];
+    let (mut hits, mut checked) = (0, 0);
+    for (mi, m) in meshes.iter().enumerate() {
+        let ms = Shape::mesh(m.clone());
+        let pm_mesh = parry_mesh(m);
+        for kind in 0..3 {
+            for _ in 0..1500 {
+                let s = random_shape(&mut rng, kind);
+                let (pa, pb) = (random_pose(&mut rng, 1.0), random_pose(&mut rng, 1.0));
+                let ours = intersects(&ms, &pa, &s, &pb).unwrap();
+                let d_parry = parry3d_f64::query::distance(
+                    &to_parry_pose(&pa),
+                    &pm_mesh,
+                    &to_parry_pose(&pb),
+                    to_parry(&s).as_ref(),
+                )
+                .unwrap()
+                .distance;
+                let theirs = parry3d_f64::query::intersection_test(
+                    &to_parry_pose(&pa),
+                    &pm_mesh,
+                    &to_parry_pose(&pb),
+                    to_parry(&s).as_ref(),
+                )
+                .unwrap()
+                .intersecting;
+                if d_parry > BAND || (theirs && d_parry == 0.0) {
+                    assert_eq!(ours, theirs, "mesh {mi} vs {s:?}: parry distance {d_parry}");
+                    checked += 1;
+                }
+                hits += ours as usize;
+                let d = distance(&ms, &pa, &s, &pb).unwrap();
+                if d_parry > BAND {
+                    // Round shapes: an exact oracle (segment–triangle distances), since parry's
+                    // GJK stops ~1e-7 early on curved supports; boxes: parry.
+                    let want = match s {
+                        Shape::Sphere { radius } => exact_round(m, &pa, 0.0, radius, &pb),
+                        Shape::Capsule { half_height, radius } => {
+                            exact_round(m, &pa, half_height, radius, &pb)
+                        }
+                        _ => d_parry,
+                    };
+                    assert!(
+                        (d - want).abs() <= 1e-9 * (1.0 + want),
+                        "mesh {mi} vs {s:?}: {d} vs {want} (parry {d_parry})"
+                    );
+                } else {
+                    assert!(d < 1e-6, "{d} vs {d_parry}");
+                }
+                // Symmetric dispatch.
+                assert_eq!(intersects(&s, &pb, &ms, &pa).unwrap(), ours);
+            }
+        }
+    }
+    assert!(checked > 6000 && hits > 1000 && hits < checked, "{checked} checked, {hits} hits");
+}
+
+/// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
+fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    a + ab * (vb * denom) + ac * (vc * denom)
+}
+
+/// Exact distance from a capsule (segment ± half_height along its z, radius r) to a mesh,
+/// for separated pairs: the least segment–triangle distance, minus r.
+fn exact_round(m: &TriMesh, pm: &Pose, half_height: f64, r: f64, ps: &Pose) -> f64 {
+    let rel = pm.inv_mul(ps);
+    let (p0, p1) = (
+        rel.transform_point(DVec3::new(0.0, 0.0, -half_height)),
+        rel.transform_point(DVec3::new(0.0, 0.0, half_height)),
+    );
+    let mut best = f64::INFINITY;
+    for i in 0..m.len() {
+        let [a, b, c] = m.triangle(i);
+        for p in [p0, p1] {
+            best = best.min((closest_on_triangle(p, a, b, c) - p).length());
+        }
+        for (e0, e1) in [(a, b), (b, c), (c, a)] {
+            let (x, y) = super::geometry::segment_segment(p0, p1, e0, e1);
+            best = best.min((x - y).length());
+        }
+        // (A segment crossing the triangle would be an intersection; separated pairs only.)
+    }
+    best - r
+}
+
+#[test]
+fn mesh_against_mesh_agrees_with_parry() {
+    let mut rng = Pcg64::seed_from_u64(12);
+    let a = torus(0.6, 0.15, 32, 12, 0.3).unwrap();
+    let b = icosphere(0.4, 2).unwrap();
+    let (sa, sb) = (Shape::mesh(a.clone()), Shape::mesh(b.clone()));
+    let (qa, qb) = (parry_mesh(&a), parry_mesh(&b));
+    let mut hits = 0;
+    for _ in 0..1500 {
+        let (pa, pb) = (random_pose(&mut rng, 0.8), random_pose(&mut rng, 0.8));
+        let ours = intersects(&sa, &pa, &sb, &pb).unwrap();
+        let d = parry3d_f64::query::distance(&to_parry_pose(&pa), &qa, &to_parry_pose(&pb), &qb)
+            .unwrap()
+            .distance;
+        let ours_d = distance(&sa, &pa, &sb, &pb).unwrap();
+        if d > BAND {
+            assert!(!ours, "parry distance {d}");
+            assert!((ours_d - d).abs() <= 1e-9 * (1.0 + d), "{ours_d} vs {d}");
+        } else if ours_d < 1e-12 {
+            hits += 1;
+        }
+    }
+    assert!(hits > 100, "{hits}");
+}
+
+#[test]
+fn solid_meshes_contain_shapes_hollow_ones_do_not() {
+    let ball = icosphere(1.0, 3).unwrap();
+    let hollow = Shape::mesh(ball.clone());
+    let solid = Shape::mesh(ball.clone().solid());
+    let small = Shape::sphere(0.1).unwrap();
+    let at = |x: f64| Pose::from_translation([x, 0.0, 0.0]);
+    assert!(!intersects(&hollow, &Pose::IDENTITY, &small, &at(0.2)).unwrap());
+    assert!(intersects(&solid, &Pose::IDENTITY, &small, &at(0.2)).unwrap());
+    assert!(!intersects(&solid, &Pose::IDENTITY, &small, &at(1.5)).unwrap());
+    assert_eq!(distance(&solid, &Pose::IDENTITY, &small, &at(0.2)).unwrap(), 0.0);
+    let inner = Shape::mesh(icosphere(0.2, 1).unwrap());
+    assert!(!intersects(&hollow, &Pose::IDENTITY, &inner, &at(0.1)).unwrap());
+    assert!(intersects(&solid, &Pose::IDENTITY, &inner, &at(0.1)).unwrap());
+    // Containment by parity on random points against the analytic sphere (icosphere
+    // inscribed: points well inside the inscribed radius or well outside the unit one).
+    let mut rng = Pcg64::seed_from_u64(3);
+    for _ in 0..2000 {
+        let p = random_pose(&mut rng, 1.3).translation;
+        let r = p.length();
+        if !(0.95..=1.0).contains(&r) {
+            assert_eq!(ball.contains_point(p), r < 0.95, "{p:?}");
+        }
+    }
+}
+
+#[test]
+fn hierarchies_are_balanced_and_both_splits_answer_alike() {
+    let t = torus(1.0, 0.3, 100, 50, 0.2).unwrap();
+    assert_eq!(t.len(), 10_000);
+    assert!(t.depth() <= 2 * (t.len() as f64).log2() as usize, "depth {}", t.depth());
+    let v: Vec<[f64; 3]> = t.vertices().iter().map(|p| p.to_array()).collect();
+    let median = TriMesh::with_split(v, t.triangles().to_vec(), Split::Median).unwrap();
+    let (a, b) = (Shape::mesh(t), Shape::mesh(median));
+    let mut rng = Pcg64::seed_from_u64(4);
+    for _ in 0..500 {
+        let s = random_shape(&mut rng, 2);
+        let (pa, pb) = (random_pose(&mut rng, 1.0), random_pose(&mut rng, 1.5));
+        assert_eq!(intersects(&a, &pa, &s, &pb).unwrap(), intersects(&b, &pa, &s, &pb).unwrap());
+    }
+}
+
+#[test]
+fn stl_and_obj_load_and_bad_files_name_the_line() {
+    let m = icosphere(1.0, 1).unwrap();
+    // Binary STL.
+    let mut bin = vec![0u8; 80];
+    bin.extend((m.len() as u32).to_le_bytes());
+    let mut ascii = String::from("solid x\n");
+    let mut obj = String::new();
+    for p in m.vertices() {
+        obj += &format!("v {} {} {}\n", p.x, p.y, p.z);
+    }
+    for (i, t) in m.triangles().iter().enumerate() {
+        bin.extend([0u8; 12]);
+        ascii += "facet normal 0 0 0\nouter loop\n";
+        for k in t {
+            let p = m.vertices()[*k as usize];
+            for c in [p.x, p.y, p.z] {
+                bin.extend((c as f32).to_le_bytes());
+            }
+            ascii += &format!("vertex {} {} {}\n", p.x, p.y, p.z);
+        }
+        bin.extend([0u8; 2]);
+        ascii += "endloop\nendfacet\n";
+        obj += &format!(
+            "f {}/1 {} {}//3\n",
+            t[0] + 1,
+            t[1] + 1,
+            if i % 2 == 0 { t[2] as i64 + 1 } else { t[2] as i64 - m.vertices().len() as i64 }
+        );
+    }
+    ascii += "endsolid x\n";
+    let from_bin = parse_stl(&bin, "a.stl").unwrap();
+    let from_ascii = parse_stl(ascii.as_bytes(), "b.stl").unwrap();
+    let from_obj = parse_obj(&obj, "c.obj").unwrap();
+    assert_eq!((from_bin.len(), from_ascii.len(), from_obj.len()), (m.len(), m.len(), m.len()));
+    assert_eq!(from_obj.triangles(), m.triangles());
+    assert!((from_bin.vertices()[0] - m.vertices()[m.triangles()[0][0] as usize]).length() < 1e-6);
+    let e = parse_obj("v 0 0 0\nv 1 0 0\nf 1 2 7\n", "bad.obj").unwrap_err().to_string();
+    assert!(e.contains("bad.obj") && e.contains("line 3") && e.contains("7"), "{e}");
+    let e = parse_obj("v 0 0 x\n", "bad.obj").unwrap_err().to_string();
+    assert!(e.contains("line 1") && e.contains("vertex"), "{e}");
+    let e = parse_obj("v 0 0 0\n", "empty.obj").unwrap_err().to_string();
+    assert!(e.contains("empty.obj") && e.contains("triangle"), "{e}");
+    let e = parse_stl(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 nan\n", "bad.stl")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bad.stl") && e.contains("line 5"), "{e}");
+    let e = parse_stl(&bin[..100], "short.stl").unwrap_err().to_string();
+    assert!(e.contains("short.stl") && e.contains("bytes"), "{e}");
+    let e = load_mesh("no/such.stl").unwrap_err().to_string();
+    assert!(e.contains("no/such.stl"), "{e}");
+    // Degenerate input: zero-area triangles and repeated vertices are harmless.
+    let d =
+        TriMesh::new(vec![[0.0; 3], [0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], vec![[0, 1, 2], [0, 2, 3]])
+            .unwrap();
+    let s = Shape::mesh(d);
+    assert!(intersects(
+        &s,
+        &Pose::IDENTITY,
+        &Shape::sphere(0.1).unwrap(),
+        &Pose::from_translation([0.2, 0.2, 0.05])
+    )
+    .unwrap());
+    assert!(TriMesh::new(vec![[f64::NAN, 0.0, 0.0]; 3], vec![[0, 1, 2]]).is_err());
+    assert!(TriMesh::new(vec![[0.0; 3]; 3], vec![[0, 1, 3]]).is_err());
+    let bad = Pose { translation: DVec3::new(f64::NAN, 0.0, 0.0), ..Pose::IDENTITY };
+    assert!(intersects(&s, &bad, &Shape::sphere(0.1).unwrap(), &Pose::IDENTITY).is_err());
+}
