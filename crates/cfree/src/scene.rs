@@ -112,6 +112,9 @@ struct FileShape {
     position: Option<Vec<f64>>,
     angle: Option<f64>,
     quaternion: Option<Vec<f64>>,
+    file: Option<String>,
+    scale: Option<f64>,
+    solid: Option<bool>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -242,12 +245,22 @@ fn shape(origin: &str, field: &str, s: &FileShape, planar_default: bool) -> Resu
         "box" | "rectangle" => match (&s.min, &s.max, &s.half_extents) {
             (Some(lo), Some(hi), None) => {
                 if lo.len() != hi.len() || !(2..=3).contains(&lo.len()) {
-                    return Err(bad(origin, &f("min"), format!("{lo:?} / {hi:?}"), "min and max need 2 or 3 values each"));
+                    return Err(bad(
+                        origin,
+                        &f("min"),
+                        format!("{lo:?} / {hi:?}"),
+                        "min and max need 2 or 3 values each",
+                    ));
                 }
                 let mut h = [0.5; 3];
                 for i in 0..lo.len() {
                     if !(lo[i].is_finite() && hi[i].is_finite() && lo[i] <= hi[i]) {
-                        return Err(bad(origin, &f("max"), format!("{lo:?} / {hi:?}"), "need finite min ≤ max"));
+                        return Err(bad(
+                            origin,
+                            &f("max"),
+                            format!("{lo:?} / {hi:?}"),
+                            "need finite min ≤ max",
+                        ));
                     }
                     position[i] = 0.5 * (lo[i] + hi[i]);
                     h[i] = 0.5 * (hi[i] - lo[i]);
@@ -269,14 +282,49 @@ fn shape(origin: &str, field: &str, s: &FileShape, planar_default: bool) -> Resu
             }
         },
         "sphere" | "circle" => Shape::sphere(num("radius", s.radius)?).map_err(named)?,
-        "capsule" => Shape::capsule(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?,
-        "cylinder" => Shape::cylinder(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?,
+        "capsule" => {
+            Shape::capsule(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?
+        }
+        "cylinder" => {
+            Shape::cylinder(num("half_height", s.half_height)?, num("radius", s.radius)?).map_err(named)?
+        }
+        "mesh" => {
+            let file = s
+                .file
+                .as_ref()
+                .ok_or_else(|| bad(origin, &f("file"), "nothing", "a mesh needs a file (.stl or .obj)"))?;
+            // Relative to the scene file's folder.
+            let path = match Path::new(origin).parent() {
+                Some(dir) if Path::new(file).is_relative() => dir.join(file),
+                _ => Path::new(file).to_path_buf(),
+            };
+            let mut mesh = crate::collide::load_mesh(&path)
+                .map_err(|e| bad(origin, &f("file"), file, &e.to_string()))?;
+            if let Some(k) = s.scale {
+                if !(k > 0.0 && k.is_finite()) {
+                    return Err(bad(origin, &f("scale"), k, "must be finite and > 0"));
+                }
+                let v: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| (*p * k).to_array()).collect();
+                mesh = crate::collide::TriMesh::new(v, mesh.triangles().to_vec()).map_err(named)?;
+            }
+            if s.solid.unwrap_or(false) {
+                mesh = mesh.solid();
+            }
+            Shape::mesh(mesh)
+        }
         "polygon" | "convex_hull" => {
-            let vs = s.vertices.as_ref().ok_or_else(|| bad(origin, &f("vertices"), "nothing", &format!("a {} needs vertices", s.shape)))?;
+            let vs = s.vertices.as_ref().ok_or_else(|| {
+                bad(origin, &f("vertices"), "nothing", &format!("a {} needs vertices", s.shape))
+            })?;
             let want = if s.shape == "polygon" { 2 } else { 3 };
             for (i, v) in vs.iter().enumerate() {
                 if v.len() != want || v.iter().any(|x| !x.is_finite()) {
-                    return Err(bad(origin, &format!("{field}.vertices[{i}]"), format!("{v:?}"), &format!("need {want} finite values")));
+                    return Err(bad(
+                        origin,
+                        &format!("{field}.vertices[{i}]"),
+                        format!("{v:?}"),
+                        &format!("need {want} finite values"),
+                    ));
                 }
             }
             if s.shape == "polygon" {
@@ -288,14 +336,12 @@ fn shape(origin: &str, field: &str, s: &FileShape, planar_default: bool) -> Resu
                 Shape::convex_hull(&pts).map_err(|e| bad(origin, &f("vertices"), vs.len(), &e.to_string()))?
             }
         }
-        other => {
-            return Err(bad(
-                origin,
-                &f("shape"),
-                other,
-                "expected one of: box, rectangle, sphere, circle, capsule, cylinder, polygon, convex_hull (meshes come with the collision issue)",
-            ))
-        }
+        other => return Err(bad(
+            origin,
+            &f("shape"),
+            other,
+            "expected one of: box, rectangle, sphere, circle, capsule, cylinder, polygon, convex_hull, mesh",
+        )),
     };
     if let Some(p) = &s.position {
         if s.min.is_some() {

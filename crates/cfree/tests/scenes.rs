@@ -32,6 +32,7 @@ fn the_issue_s_scenes_are_shipped() {
         "push_box",
         "hill",
         "push_box_3d",
+        "mesh_ring",
     ] {
         assert!(names.iter().any(|n| n == want), "{want} missing from {names:?}");
     }

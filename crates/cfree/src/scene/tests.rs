@@ -73,7 +73,8 @@ fn errors_name_the_file_the_field_and_the_problem() {
         (OK.replace("type = \"rn\"", "type = \"torus\""), &["bad.toml", "space.type", "torus"]),
         (OK.replace("radius = 0.1", "radius = -0.1"), &["bad.toml", "obstacles[0].radius"]),
         (OK.replace("radius = 0.1", "radiuss = 0.1"), &["bad.toml", "radiuss"]),
-        (OK.replace("shape = \"circle\"", "shape = \"mesh\""), &["obstacles[0].shape", "mesh"]),
+        (OK.replace("shape = \"circle\"", "shape = \"torus\""), &["obstacles[0].shape", "torus"]),
+        (OK.replace("shape = \"circle\"", "shape = \"mesh\""), &["obstacles[0].file", "a mesh needs a file"]),
         (OK.replace("start = [0.1, 0.1]", "start = [0.5, 0.5]"), &["query.start", "collision"]),
         (OK.replace("goal = [0.9, 0.9]", "goal = [0.9, 1.9]"), &["query.goal", "bounds"]),
         (OK.replace("goal = [0.9, 0.9]", "goal = [0.9]"), &["query.goal", "length"]),
@@ -169,4 +170,26 @@ fn kinodynamic_scene_errors_name_the_field() {
         &PUSH.replace("type = \"rapier_push_box\"", "type = \"rapier_push_box\"\nintegrator = \"euler\"")
     );
     assert!(e.contains("system.integrator"), "{e}");
+}
+
+#[test]
+fn mesh_shapes_load_from_files_relative_to_the_scene() {
+    let s = Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/mesh_ring.toml")).unwrap();
+    assert!(
+        matches!(&s.world.obstacles().next().unwrap().0, Shape::Mesh(m) if m.len() == 1536 && m.is_solid())
+    );
+    assert!(matches!(&s.robot.parts[0].0, Shape::Mesh(m) if m.len() == 20));
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    // Through the hole lying along x (a quarter turn about y): free; upright: too long.
+    assert!(s.is_valid(&[0.0, 0.0, 0.0, 0.0, h, 0.0, h]));
+    assert!(!s.is_valid(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]));
+    // Inside the ring's solid tube, clear of its surface: a collision only because it is solid.
+    assert!(!s.is_valid(&[0.0, 0.0, 0.5, 0.0, h, 0.0, h]));
+    let text = include_str!("../../../../scenes/mesh_ring.toml");
+    let origin = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/mesh_ring.toml");
+    let err_at = |t: String| Scene::parse(&t, origin, "x").unwrap_err().to_string();
+    let e = err_at(text.replace("meshes/ring.obj", "meshes/none.obj"));
+    assert!(e.contains("mesh_ring.toml") && e.contains("obstacles[0].file") && e.contains("none.obj"), "{e}");
+    let e = err_at(text.replace("scale = 0.15", "scale = -1.0"));
+    assert!(e.contains("robot[0].scale"), "{e}");
 }
