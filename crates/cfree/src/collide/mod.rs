@@ -1,11 +1,13 @@
 //! Collision detection and distance for 3D primitives: the question a planner asks
 //! ("is this configuration free?") and the distance behind it.
 //!
-//! **This is the first part of `cfree::collide`**: spheres, capsules, cylinders and boxes
-//! (cuboids), placed by rigid poses, with exact intersection tests and distances for every
-//! pair of spheres, capsules and boxes (GJK on support functions for box–box distance), and
-//! GJK for every pair with a cylinder (`convex.rs`). Meshes, convex hulls, EPA, contacts, bounding
-//! volumes, BVHs and the world/broad phase come next (see the collision issue).
+//! Shapes: spheres, capsules, cylinders, boxes (cuboids), convex hulls and triangle meshes
+//! ([`TriMesh`], loaded from STL / OBJ), placed by rigid poses, with exact intersection
+//! tests and distances for every pair of spheres, capsules and boxes (GJK on support
+//! functions for box–box distance), GJK for every pair with a cylinder or hull
+//! (`convex.rs`), and mesh queries over an AABB tree with GJK per triangle (`mesh.rs`); a
+//! [`World`] with a static AABB tree as broad phase. EPA, contacts, OBB / k-DOP volumes and
+//! sweep-and-prune come next (see the collision issue).
 //!
 //! Conventions (other libraries differ; these follow FCL/coal):
 //! - units are whatever the caller uses, consistently; angles in radians;
