@@ -69,18 +69,93 @@ impl ContactKind {
     }
 }
 
-/// A saved Rapier world.
-#[derive(Clone)]
-pub struct RapierSaved {
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    u: Vec<f64>,
+/// The saved-world type and the save / restore / apply / step half of [`Simulator`] shared by
+/// the 2D and 3D Rapier simulators; types resolve at the call site (`rapier2d_f64` or
+/// `rapier3d_f64`'s prelude). The simulator needs fields `world`, `robot`, `u`, `h`,
+/// `controls` and a method `actuate`.
+macro_rules! rapier_world {
+    ($Saved:ident, $Sim:ident, $doc:literal) => {
+        #[doc = $doc]
+        #[derive(Clone)]
+        pub struct $Saved {
+            islands: IslandManager,
+            broad_phase: BroadPhaseBvh,
+            narrow_phase: NarrowPhase,
+            bodies: RigidBodySet,
+            colliders: ColliderSet,
+            impulse_joints: ImpulseJointSet,
+            multibody_joints: MultibodyJointSet,
+            u: Vec<f64>,
+        }
+
+        impl $Sim {
+            fn save_world(&self) -> $Saved {
+                let w = &self.world;
+                $Saved {
+                    islands: w.islands.clone(),
+                    broad_phase: w.broad_phase.clone(),
+                    narrow_phase: w.narrow_phase.clone(),
+                    bodies: w.bodies.clone(),
+                    colliders: w.colliders.clone(),
+                    impulse_joints: w.impulse_joints.clone(),
+                    multibody_joints: w.multibody_joints.clone(),
+                    u: self.u.clone(),
+                }
+            }
+
+            fn restore_world(&mut self, s: &$Saved) -> Result<()> {
+                if s.bodies.get(self.robot).is_none() || s.u.len() != self.u.len() {
+                    return Err(Error::invalid(
+                        "saved state",
+                        "a Rapier world",
+                        "was not saved from this simulator",
+                    ));
+                }
+                let w = &mut self.world;
+                w.islands.clone_from(&s.islands);
+                w.broad_phase.clone_from(&s.broad_phase);
+                w.narrow_phase.clone_from(&s.narrow_phase);
+                w.bodies.clone_from(&s.bodies);
+                w.colliders.clone_from(&s.colliders);
+                w.impulse_joints.clone_from(&s.impulse_joints);
+                w.multibody_joints.clone_from(&s.multibody_joints);
+                self.u.clone_from(&s.u);
+                Ok(())
+            }
+
+            fn apply_control(&mut self, u: &[f64]) -> Result<()> {
+                self.controls.check(u)?;
+                self.u.copy_from_slice(u);
+                Ok(())
+            }
+
+            /// ⌈dt / h⌉ equal physics steps, the control applied before each.
+            fn step_world(&mut self, dt: f64) -> Result<()> {
+                if !(dt > 0.0 && dt.is_finite()) {
+                    return Err(Error::invalid("time step", dt, "must be finite and > 0"));
+                }
+                let n = (dt / self.h - 1e-9).ceil().max(1.0);
+                if n > 1e7 {
+                    return Err(Error::invalid("time step", dt, "needs more than 1e7 physics steps"));
+                }
+                self.world.integration_parameters.dt = dt / n;
+                for _ in 0..n as u64 {
+                    self.actuate();
+                    self.world.step();
+                }
+                let rb = &self.world.bodies[self.robot];
+                let (t, v) = (rb.translation(), rb.linvel());
+                if !(t.is_finite() && v.is_finite()) {
+                    return Err(Error::invalid("state", "non-finite robot pose", "the simulation diverged"));
+                }
+                Ok(())
+            }
+        }
+    };
 }
+pub(crate) use rapier_world;
+
+rapier_world!(RapierSaved, RapierSim, "A saved Rapier 2D world.");
 
 /// A Rapier 2D world with one actuated robot body.
 pub struct RapierSim {
@@ -329,59 +404,19 @@ impl Simulator for RapierSim {
     }
 
     fn save(&self) -> RapierSaved {
-        let w = &self.world;
-        RapierSaved {
-            islands: w.islands.clone(),
-            broad_phase: w.broad_phase.clone(),
-            narrow_phase: w.narrow_phase.clone(),
-            bodies: w.bodies.clone(),
-            colliders: w.colliders.clone(),
-            impulse_joints: w.impulse_joints.clone(),
-            multibody_joints: w.multibody_joints.clone(),
-            u: self.u.clone(),
-        }
+        self.save_world()
     }
 
     fn restore(&mut self, s: &RapierSaved) -> Result<()> {
-        if s.bodies.get(self.robot).is_none() || s.u.len() != self.u.len() {
-            return Err(Error::invalid("saved state", "a Rapier world", "was not saved from this simulator"));
-        }
-        let w = &mut self.world;
-        w.islands.clone_from(&s.islands);
-        w.broad_phase.clone_from(&s.broad_phase);
-        w.narrow_phase.clone_from(&s.narrow_phase);
-        w.bodies.clone_from(&s.bodies);
-        w.colliders.clone_from(&s.colliders);
-        w.impulse_joints.clone_from(&s.impulse_joints);
-        w.multibody_joints.clone_from(&s.multibody_joints);
-        self.u.clone_from(&s.u);
-        Ok(())
+        self.restore_world(s)
     }
 
     fn apply(&mut self, u: &[f64]) -> Result<()> {
-        self.controls.check(u)?;
-        self.u.copy_from_slice(u);
-        Ok(())
+        self.apply_control(u)
     }
 
     fn step(&mut self, dt: f64) -> Result<()> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(Error::invalid("time step", dt, "must be finite and > 0"));
-        }
-        let n = (dt / self.h - 1e-9).ceil().max(1.0);
-        if n > 1e7 {
-            return Err(Error::invalid("time step", dt, "needs more than 1e7 physics steps"));
-        }
-        self.world.integration_parameters.dt = dt / n;
-        for _ in 0..n as u64 {
-            self.actuate();
-            self.world.step();
-        }
-        let rb = &self.world.bodies[self.robot];
-        if !(rb.translation().x.is_finite() && rb.translation().y.is_finite() && rb.linvel().x.is_finite()) {
-            return Err(Error::invalid("state", "non-finite robot pose", "the simulation diverged"));
-        }
-        Ok(())
+        self.step_world(dt)
     }
 
     fn read_state(&self, out: &mut [f64]) {

@@ -12,18 +12,7 @@ use crate::space::{AnySpace, Metric, RealVector, Space};
 use crate::{Error, Result};
 use rapier3d_f64::prelude::*;
 
-/// A saved Rapier 3D world.
-#[derive(Clone)]
-pub struct Rapier3Saved {
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    u: Vec<f64>,
-}
+super::rapier::rapier_world!(Rapier3Saved, Rapier3Sim, "A saved Rapier 3D world.");
 
 /// A Rapier 3D world with one actuated robot body.
 pub struct Rapier3Sim {
@@ -171,59 +160,19 @@ impl Simulator for Rapier3Sim {
     }
 
     fn save(&self) -> Rapier3Saved {
-        let w = &self.world;
-        Rapier3Saved {
-            islands: w.islands.clone(),
-            broad_phase: w.broad_phase.clone(),
-            narrow_phase: w.narrow_phase.clone(),
-            bodies: w.bodies.clone(),
-            colliders: w.colliders.clone(),
-            impulse_joints: w.impulse_joints.clone(),
-            multibody_joints: w.multibody_joints.clone(),
-            u: self.u.clone(),
-        }
+        self.save_world()
     }
 
     fn restore(&mut self, s: &Rapier3Saved) -> Result<()> {
-        if s.bodies.get(self.robot).is_none() || s.u.len() != self.u.len() {
-            return Err(Error::invalid("saved state", "a Rapier world", "was not saved from this simulator"));
-        }
-        let w = &mut self.world;
-        w.islands.clone_from(&s.islands);
-        w.broad_phase.clone_from(&s.broad_phase);
-        w.narrow_phase.clone_from(&s.narrow_phase);
-        w.bodies.clone_from(&s.bodies);
-        w.colliders.clone_from(&s.colliders);
-        w.impulse_joints.clone_from(&s.impulse_joints);
-        w.multibody_joints.clone_from(&s.multibody_joints);
-        self.u.clone_from(&s.u);
-        Ok(())
+        self.restore_world(s)
     }
 
     fn apply(&mut self, u: &[f64]) -> Result<()> {
-        self.controls.check(u)?;
-        self.u.copy_from_slice(u);
-        Ok(())
+        self.apply_control(u)
     }
 
     fn step(&mut self, dt: f64) -> Result<()> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(Error::invalid("time step", dt, "must be finite and > 0"));
-        }
-        let n = (dt / self.h - 1e-9).ceil().max(1.0);
-        if n > 1e7 {
-            return Err(Error::invalid("time step", dt, "needs more than 1e7 physics steps"));
-        }
-        self.world.integration_parameters.dt = dt / n;
-        for _ in 0..n as u64 {
-            self.actuate();
-            self.world.step();
-        }
-        let t = self.world.bodies[self.robot].translation();
-        if !(t.x.is_finite() && t.y.is_finite() && t.z.is_finite()) {
-            return Err(Error::invalid("state", "non-finite robot pose", "the simulation diverged"));
-        }
-        Ok(())
+        self.step_world(dt)
     }
 
     fn read_state(&self, out: &mut [f64]) {
