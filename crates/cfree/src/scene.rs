@@ -528,9 +528,7 @@ impl Scene {
                 }
                 let sim = Rapier3Sim::push_box([s[0], s[1]], [s[2], s[3]])
                     .map_err(|e| bad(origin, "query.start", format!("{s:?}"), &e.to_string()))?;
-                let mut x = vec![0.0; sim.state_dim()];
-                sim.read_state(&mut x);
-                x
+                sim_state(&sim)
             }
             Some(KinoModel::RapierPushBox | KinoModel::RapierHill) => {
                 let push = matches!(kino.as_ref().map(|k| &k.model), Some(KinoModel::RapierPushBox));
@@ -549,7 +547,7 @@ impl Scene {
                 } else {
                     RapierSim::hill(s[0])
                 };
-                rapier_start(&sim.map_err(|e| bad(origin, "query.start", format!("{s:?}"), &e.to_string()))?)
+                sim_state(&sim.map_err(|e| bad(origin, "query.start", format!("{s:?}"), &e.to_string()))?)
             }
             _ => q.start.clone(),
         };
@@ -827,8 +825,8 @@ fn kino_model(
     Ok((KinoModel::Ode { system, integrator, h }, space))
 }
 
-/// The state a Rapier simulator is in.
-fn rapier_start(sim: &RapierSim) -> Vec<f64> {
+/// The state a simulator is in.
+fn sim_state<S: Simulator>(sim: &S) -> Vec<f64> {
     let mut x = vec![0.0; sim.state_dim()];
     sim.read_state(&mut x);
     x

@@ -354,18 +354,22 @@ pub(crate) fn mesh_convex(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose) -> bool 
     hit || (m.solid && m.contains_point(rel.translation))
 }
 
+/// The box [lo, hi] of one frame moved by `pose` (whose rotation matrix is `r`), boxed
+/// again: centre moved, half extents through |R|.
+pub(crate) fn moved_box(pose: &Pose, r: &glam::DMat3, lo: DVec3, hi: DVec3) -> (DVec3, DVec3) {
+    let c = pose.transform_point((lo + hi) * 0.5);
+    let e = (hi - lo) * 0.5;
+    let ext = DVec3::new(r.row(0).abs().dot(e), r.row(1).abs().dot(e), r.row(2).abs().dot(e));
+    (c - ext, c + ext)
+}
+
 /// Two meshes.
 pub(crate) fn mesh_mesh(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose) -> bool {
     let rel = pa.inv_mul(pb); // b's frame in a's
     let eps = 1e-12 * (1.0 + (a.nodes[0].hi - a.nodes[0].lo).max_element());
-    let boxed = |n: &Node| -> (DVec3, DVec3) {
-        // b's node box in a's frame: centre moved, half extents through |R|.
-        let c = rel.transform_point((n.lo + n.hi) * 0.5);
-        let e = (n.hi - n.lo) * 0.5;
-        let m = glam::DMat3::from_quat(rel.rotation);
-        let ext = DVec3::new(m.row(0).abs().dot(e), m.row(1).abs().dot(e), m.row(2).abs().dot(e));
-        (c - ext, c + ext)
-    };
+    let r = glam::DMat3::from_quat(rel.rotation);
+    // b's node boxes in a's frame.
+    let boxed = |n: &Node| moved_box(&rel, &r, n.lo, n.hi);
     let mut stack = vec![(0usize, 0usize)];
     while let Some((i, j)) = stack.pop() {
         let (na, nb) = (a.nodes[i], b.nodes[j]);
@@ -466,12 +470,7 @@ pub(crate) fn mesh_mesh_distance(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose)
     }
     let rel = pa.inv_mul(pb);
     let r = glam::DMat3::from_quat(rel.rotation);
-    let boxed = |n: &Node| -> (DVec3, DVec3) {
-        let c = rel.transform_point((n.lo + n.hi) * 0.5);
-        let e = (n.hi - n.lo) * 0.5;
-        let ext = DVec3::new(r.row(0).abs().dot(e), r.row(1).abs().dot(e), r.row(2).abs().dot(e));
-        (c - ext, c + ext)
-    };
+    let boxed = |n: &Node| moved_box(&rel, &r, n.lo, n.hi);
     let mut best = f64::INFINITY;
     let mut stack = vec![(0usize, 0usize)];
     while let Some((i, j)) = stack.pop() {

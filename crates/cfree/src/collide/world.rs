@@ -52,11 +52,8 @@ pub fn aabb(shape: &Shape, pose: &Pose) -> Aabb {
         }
         Shape::Mesh(ref m) => {
             let (lo, hi) = m.bounds();
-            let c = pose.transform_point((lo + hi) * 0.5);
-            let e = (hi - lo) * 0.5;
-            let r = glam::DMat3::from_quat(pose.rotation);
-            let ext = DVec3::new(r.row(0).abs().dot(e), r.row(1).abs().dot(e), r.row(2).abs().dot(e));
-            Aabb { lo: c - ext, hi: c + ext }
+            let (lo, hi) = super::mesh::moved_box(pose, &glam::DMat3::from_quat(pose.rotation), lo, hi);
+            Aabb { lo, hi }
         }
         Shape::ConvexHull(ref h) => {
             let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
