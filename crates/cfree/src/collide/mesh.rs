@@ -3,12 +3,13 @@
 //! naming the file and line, generated icospheres and tori, and the detection queries that
 //! [`super::intersects`] dispatches to: mesh–convex (the convex shape's box in the mesh's
 //! frame walks the tree; GJK on each candidate triangle; first hit ends it) and mesh–mesh
-//! (simultaneous descent of both trees, a node of one boxed in the other's frame; GJK on
-//! triangle pairs). A mesh declared solid (closed, consistently oriented) also counts a shape
+//! (simultaneous descent of both trees, a node of one boxed in the other's frame;
+//! separating axes on triangle pairs, and on triangle–box pairs for a box). A mesh declared solid (closed, consistently oriented) also counts a shape
 //! fully inside it as colliding, by ray parity. Cost: build O(n log n); a query O(log n + k)
 //! for k candidate triangles.
 
 use super::gjk::{gjk_distance, gjk_intersects};
+use super::triangle::{tri_box as triangle_box, tri_support, tri_tri};
 use super::{Pose, Shape};
 use crate::{Error, Result};
 use glam::DVec3;
@@ -37,6 +38,8 @@ pub struct TriMesh {
     vertices: Vec<DVec3>,
     triangles: Vec<[u32; 3]>,
     order: Vec<u32>,
+    /// The triangles' corners in `order` (leaf order), so a leaf reads them contiguously.
+    corners: Vec<[DVec3; 3]>,
     nodes: Vec<Node>,
     solid: bool,
 }
@@ -87,8 +90,10 @@ impl TriMesh {
             }
         }
         let vertices: Vec<DVec3> = vertices.into_iter().map(DVec3::from_array).collect();
-        let mut m = TriMesh { vertices, triangles, order: vec![], nodes: vec![], solid: false };
+        let mut m =
+            TriMesh { vertices, triangles, order: vec![], corners: vec![], nodes: vec![], solid: false };
         m.build(split);
+        m.corners = m.order.iter().map(|&t| m.triangle(t as usize)).collect();
         Ok(m)
     }
 
@@ -242,7 +247,7 @@ impl TriMesh {
     }
 
     /// Visits the triangles whose boxes overlap [lo, hi] (mesh frame) until `f` returns true.
-    fn any_in_box(&self, lo: DVec3, hi: DVec3, mut f: impl FnMut(usize) -> bool) -> bool {
+    fn any_in_box(&self, lo: DVec3, hi: DVec3, mut f: impl FnMut(&[DVec3; 3]) -> bool) -> bool {
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let n = self.nodes[i];
@@ -250,8 +255,8 @@ impl TriMesh {
                 continue;
             }
             if n.count > 0 {
-                for &t in &self.order[n.start as usize..(n.start + n.count) as usize] {
-                    if f(t as usize) {
+                for t in &self.corners[n.start as usize..(n.start + n.count) as usize] {
+                    if f(t) {
                         return true;
                     }
                 }
@@ -323,17 +328,6 @@ fn ray_triangle(o: DVec3, d: DVec3, v: &[DVec3; 3]) -> bool {
     e2.dot(q) * inv > 0.0
 }
 
-fn tri_support(v: &[DVec3; 3], d: DVec3) -> DVec3 {
-    let (a, b, c) = (v[0].dot(d), v[1].dot(d), v[2].dot(d));
-    if a >= b && a >= c {
-        v[0]
-    } else if b >= c {
-        v[1]
-    } else {
-        v[2]
-    }
-}
-
 /// The box of `shape` at `pose` expressed in a frame `frame` (both world poses).
 fn box_in(frame: &Pose, shape: &Shape, pose: &Pose) -> (DVec3, DVec3) {
     let b = super::aabb(shape, &frame.inv_mul(pose));
@@ -347,20 +341,53 @@ pub(crate) fn mesh_convex(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose) -> bool 
     let size = (hi - lo).max_element();
     let eps = 1e-12 * (1.0 + size);
     let support_s = |d: DVec3| rel.transform_point(s.local_support(rel.rotation.conjugate() * d));
-    let hit = m.any_in_box(lo, hi, |t| {
-        let v = m.triangle(t);
-        gjk_intersects(|d| tri_support(&v, d), support_s, v[0] - rel.translation, eps)
-    });
+    let hit = if let Shape::Cuboid { half_extents } = *s {
+        // Separating axes in the box's frame.
+        let e = DVec3::from_array(half_extents);
+        let inv = rel.rotation.conjugate();
+        m.any_in_box(lo, hi, |t| {
+            let v = t.map(|p| inv * (p - rel.translation));
+            triangle_box(&v, e, eps)
+        })
+    } else {
+        m.any_in_box(lo, hi, |v| {
+            gjk_intersects(|d| tri_support(v, d), support_s, v[0] - rel.translation, eps)
+        })
+    };
     hit || (m.solid && m.contains_point(rel.translation))
 }
 
 /// The box [lo, hi] of one frame moved by `pose` (whose rotation matrix is `r`), boxed
 /// again: centre moved, half extents through |R|.
 pub(crate) fn moved_box(pose: &Pose, r: &glam::DMat3, lo: DVec3, hi: DVec3) -> (DVec3, DVec3) {
-    let c = pose.transform_point((lo + hi) * 0.5);
-    let e = (hi - lo) * 0.5;
-    let ext = DVec3::new(r.row(0).abs().dot(e), r.row(1).abs().dot(e), r.row(2).abs().dot(e));
-    (c - ext, c + ext)
+    Mover::new(pose, r).boxed(lo, hi)
+}
+
+/// A rigid motion as matrix rows and their absolute values, for boxing many boxes.
+struct Mover {
+    rows: [DVec3; 3],
+    abs: [DVec3; 3],
+    t: DVec3,
+}
+
+impl Mover {
+    fn new(pose: &Pose, r: &glam::DMat3) -> Self {
+        let rows = [r.row(0), r.row(1), r.row(2)];
+        Mover { rows, abs: rows.map(|v| v.abs()), t: pose.translation }
+    }
+
+    #[inline]
+    fn boxed(&self, lo: DVec3, hi: DVec3) -> (DVec3, DVec3) {
+        let (c, e) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+        let c = DVec3::new(self.rows[0].dot(c), self.rows[1].dot(c), self.rows[2].dot(c)) + self.t;
+        let ext = DVec3::new(self.abs[0].dot(e), self.abs[1].dot(e), self.abs[2].dot(e));
+        (c - ext, c + ext)
+    }
+
+    #[inline]
+    fn point(&self, p: DVec3) -> DVec3 {
+        DVec3::new(self.rows[0].dot(p), self.rows[1].dot(p), self.rows[2].dot(p)) + self.t
+    }
 }
 
 /// Two meshes.
@@ -368,29 +395,28 @@ pub(crate) fn mesh_mesh(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose) -> bool 
     let rel = pa.inv_mul(pb); // b's frame in a's
     let eps = 1e-12 * (1.0 + (a.nodes[0].hi - a.nodes[0].lo).max_element());
     let r = glam::DMat3::from_quat(rel.rotation);
-    // b's node boxes in a's frame.
-    let boxed = |n: &Node| moved_box(&rel, &r, n.lo, n.hi);
+    let (to_a, to_b) = (Mover::new(&rel, &r), Mover::new(&pb.inv_mul(pa), &r.transpose()));
     let mut stack = vec![(0usize, 0usize)];
     while let Some((i, j)) = stack.pop() {
         let (na, nb) = (a.nodes[i], b.nodes[j]);
-        let (lo, hi) = boxed(&nb);
+        // b's box in a's frame against a's, then a's in b's against b's: the six face axes
+        // of the two boxes' separating-axis test.
+        let (lo, hi) = to_a.boxed(nb.lo, nb.hi);
         if na.lo.cmpgt(hi).any() || na.hi.cmplt(lo).any() {
+            continue;
+        }
+        let (lo, hi) = to_b.boxed(na.lo, na.hi);
+        if nb.lo.cmpgt(hi).any() || nb.hi.cmplt(lo).any() {
             continue;
         }
         match (na.count > 0, nb.count > 0) {
             (true, true) => {
-                for &ta in &a.order[na.start as usize..(na.start + na.count) as usize] {
-                    let va = a.triangle(ta as usize);
-                    for &tb in &b.order[nb.start as usize..(nb.start + nb.count) as usize] {
-                        let vb = b.triangle(tb as usize).map(|p| rel.transform_point(p));
-                        if gjk_intersects(
-                            |d| tri_support(&va, d),
-                            |d| tri_support(&vb, d),
-                            va[0] - vb[0],
-                            eps,
-                        ) {
-                            return true;
-                        }
+                // Each of b's triangles moved once into a's frame.
+                let ta = &a.corners[na.start as usize..(na.start + na.count) as usize];
+                for tb in &b.corners[nb.start as usize..(nb.start + nb.count) as usize] {
+                    let vb = tb.map(|p| to_a.point(p));
+                    if ta.iter().any(|va| tri_tri(va, &vb, eps)) {
+                        return true;
                     }
                 }
             }
@@ -441,9 +467,8 @@ pub(crate) fn mesh_convex_distance(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose)
             continue;
         }
         if n.count > 0 {
-            for &t in &m.order[n.start as usize..(n.start + n.count) as usize] {
-                let v = m.triangle(t as usize);
-                let d = gjk_distance(|d| tri_support(&v, d), support_s, v[0] - rel.translation);
+            for v in &m.corners[n.start as usize..(n.start + n.count) as usize] {
+                let d = gjk_distance(|d| tri_support(v, d), support_s, v[0] - rel.translation);
                 best = best.min(d);
             }
         } else {
@@ -469,24 +494,23 @@ pub(crate) fn mesh_mesh_distance(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose)
         return 0.0;
     }
     let rel = pa.inv_mul(pb);
-    let r = glam::DMat3::from_quat(rel.rotation);
-    let boxed = |n: &Node| moved_box(&rel, &r, n.lo, n.hi);
+    let to_a = Mover::new(&rel, &glam::DMat3::from_quat(rel.rotation));
     let mut best = f64::INFINITY;
     let mut stack = vec![(0usize, 0usize)];
     while let Some((i, j)) = stack.pop() {
         let (na, nb) = (a.nodes[i], b.nodes[j]);
-        let (lo, hi) = boxed(&nb);
+        let (lo, hi) = to_a.boxed(nb.lo, nb.hi);
         if box_gap(na.lo, na.hi, lo, hi) >= best {
             continue;
         }
         match (na.count > 0, nb.count > 0) {
             (true, true) => {
-                for &ta in &a.order[na.start as usize..(na.start + na.count) as usize] {
-                    let va = a.triangle(ta as usize);
-                    for &tb in &b.order[nb.start as usize..(nb.start + nb.count) as usize] {
-                        let vb = b.triangle(tb as usize).map(|p| rel.transform_point(p));
+                let ta = &a.corners[na.start as usize..(na.start + na.count) as usize];
+                for tb in &b.corners[nb.start as usize..(nb.start + nb.count) as usize] {
+                    let vb = tb.map(|p| to_a.point(p));
+                    for va in ta {
                         best = best.min(gjk_distance(
-                            |d| tri_support(&va, d),
+                            |d| tri_support(va, d),
                             |d| tri_support(&vb, d),
                             va[0] - vb[0],
                         ));

@@ -32,6 +32,7 @@ mod gjk;
 pub mod mesh;
 mod pose;
 mod shape;
+mod triangle;
 mod world;
 
 mod convex;
