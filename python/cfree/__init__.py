@@ -3,8 +3,10 @@
 Spaces: RealVector, SO2, SO3, SE2, SE3, Compound.
 Sampling: halton, hammersley, sobol, Rng, dispersion, largest_empty_ball, discrepancy.
 Nearest neighbours: Linear, KDTree, GNAT.
-Collision (first part): Sphere, Capsule (axis z), Cylinder (axis z), Box, ConvexHull,
-Polygon (a prism); intersects, distance — poses as 4×4
+Collision: Sphere, Capsule (axis z), Cylinder (axis z), Box, ConvexHull, Polygon (a
+prism), Triangle, Mesh (arrays or Mesh.load(path) for STL/OBJ, solid=True for closed
+meshes); intersects, distance, contact / contacts (→ Contact: points, normal from A to B,
+depth, features = triangle ids), closest_points (→ ClosestPoints) — poses as 4×4
 matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion); World(obstacles)
 with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
@@ -31,7 +33,14 @@ from ._cfree import (  # noqa: F401
     Capsule,
     Cylinder,
     ConvexHull,
+    ClosestPoints,
+    Contact,
+    Mesh,
     Polygon,
+    Triangle,
+    closest_points,
+    contact,
+    contacts,
     Shape,
     Sphere,
     World,
@@ -81,8 +90,15 @@ __all__ = [
     "Cylinder",
     "ConvexHull",
     "Polygon",
+    "Triangle",
+    "Mesh",
     "intersects",
     "distance",
+    "contact",
+    "contacts",
+    "closest_points",
+    "Contact",
+    "ClosestPoints",
     "World",
     "Dubins",
     "ReedsShepp",

@@ -150,3 +150,4 @@ def test_convex_hulls_and_polygons():
                      (lambda: cfree.Polygon([[0, 0], [1, 0]]), "at least 3")]:
         with pytest.raises(ValueError, match=msg):
             bad()
+

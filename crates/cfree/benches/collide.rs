@@ -156,6 +156,20 @@ fn meshes(c: &mut Criterion) {
                 .count()
         })
     });
+    const ND: usize = 256;
+    g.throughput(Throughput::Elements(ND as u64));
+    g.bench_function("distance/torus1k-torus10k/cfree", |bch| {
+        bch.iter(|| (0..ND).map(|i| distance(&a, &pa[i], &b, &pb[i]).unwrap()).sum::<f64>())
+    });
+    g.bench_function("distance/torus1k-torus10k/parry3d", |bch| {
+        bch.iter(|| {
+            (0..ND)
+                .map(|i| {
+                    parry3d_f64::query::distance(&qa[i], ga.as_ref(), &qb[i], gb.as_ref()).unwrap().distance
+                })
+                .sum::<f64>()
+        })
+    });
     g.throughput(Throughput::Elements(1));
     let ico = cfree::collide::icosphere(1.0, 4).unwrap(); // 5120 triangles
     let v: Vec<[f64; 3]> = big.vertices().iter().chain(ico.vertices()).map(|p| p.to_array()).collect();

@@ -15,7 +15,7 @@ fn support(s: &Shape, p: &Pose, d: DVec3) -> DVec3 {
     p.transform_point(s.local_support(p.rotation.conjugate() * d))
 }
 
-fn size(s: &Shape) -> f64 {
+pub(crate) fn size(s: &Shape) -> f64 {
     match *s {
         Shape::Sphere { radius } => radius,
         Shape::Capsule { half_height, radius } | Shape::Cylinder { half_height, radius } => {

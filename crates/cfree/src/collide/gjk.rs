@@ -84,42 +84,11 @@ fn closest_on_simplex(s: &mut [DVec3; 4], n: &mut usize) -> Option<DVec3> {
     }
 }
 
-/// Closest point to the origin of triangle abc and which vertices support it.
+/// Closest point to the origin of triangle abc and which vertices support it (the Voronoi
+/// region's vertices, shared with the witness-keeping GJK).
 fn closest_on_triangle(a: DVec3, b: DVec3, c: DVec3) -> (DVec3, [bool; 3]) {
-    let p = DVec3::ZERO;
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return (a, [true, false, false]);
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return (b, [false, true, false]);
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
-        return (a + ab * v, [true, true, false]);
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return (c, [false, false, true]);
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
-        return (a + ac * w, [true, false, true]);
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (b + (c - b) * w, [false, true, true]);
-    }
-    let denom = 1.0 / (va + vb + vc);
-    let (v, w) = (vb * denom, vc * denom);
-    (a + ab * v + ac * w, [true, true, true])
+    let (w, keep) = super::closest::triangle_region(a, b, c);
+    (a * w[0] + b * w[1] + c * w[2], keep)
 }
 
 /// The distance between convex sets A and B given their support functions

@@ -9,7 +9,7 @@
 //! for k candidate triangles.
 
 use super::gjk::{gjk_distance, gjk_intersects};
-use super::triangle::{tri_box as triangle_box, tri_support, tri_tri};
+use super::triangle::{tri_box as triangle_box, tri_support, tri_tri, tri_tri_distance_sq};
 use super::{Pose, Shape};
 use crate::{Error, Result};
 use glam::DVec3;
@@ -40,11 +40,13 @@ pub struct TriMesh {
     order: Vec<u32>,
     /// The triangles' corners in `order` (leaf order), so a leaf reads them contiguously.
     corners: Vec<[DVec3; 3]>,
+    /// Each leaf triangle's bounding ball (centroid, radius): a cheap distance bound.
+    balls: Vec<(DVec3, f64)>,
     nodes: Vec<Node>,
     solid: bool,
 }
 
-const LEAF: usize = 4;
+const LEAF: usize = 1;
 
 impl PartialEq for TriMesh {
     fn eq(&self, o: &Self) -> bool {
@@ -90,10 +92,25 @@ impl TriMesh {
             }
         }
         let vertices: Vec<DVec3> = vertices.into_iter().map(DVec3::from_array).collect();
-        let mut m =
-            TriMesh { vertices, triangles, order: vec![], corners: vec![], nodes: vec![], solid: false };
+        let mut m = TriMesh {
+            vertices,
+            triangles,
+            order: vec![],
+            corners: vec![],
+            balls: vec![],
+            nodes: vec![],
+            solid: false,
+        };
         m.build(split);
         m.corners = m.order.iter().map(|&t| m.triangle(t as usize)).collect();
+        m.balls = m
+            .corners
+            .iter()
+            .map(|t| {
+                let c = (t[0] + t[1] + t[2]) / 3.0;
+                (c, t.iter().map(|p| (*p - c).length()).fold(0.0, f64::max))
+            })
+            .collect();
         Ok(m)
     }
 
@@ -102,6 +119,39 @@ impl TriMesh {
     pub fn solid(mut self) -> Self {
         self.solid = true;
         self
+    }
+
+    /// The index (into [`TriMesh::triangles`]) of the triangle at leaf position `k`.
+    pub(crate) fn leaf_triangle(&self, k: usize) -> u32 {
+        self.order[k]
+    }
+
+    /// The corners of the triangle at leaf position `k`.
+    pub(crate) fn leaf_corners(&self, k: usize) -> &[DVec3; 3] {
+        &self.corners[k]
+    }
+
+    /// +1 when the triangles wind counter-clockwise seen from outside (positive signed
+    /// volume), −1 when they face inwards: the sign that makes (b − a) × (c − a) outward.
+    pub(crate) fn outward_sign(&self) -> f64 {
+        let vol: f64 = self.corners.iter().map(|t| t[0].dot(t[1].cross(t[2]))).sum();
+        if vol < 0.0 {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+
+    /// The vertex farthest along `d` (the support of the mesh's convex hull). O(n).
+    pub fn support(&self, d: DVec3) -> DVec3 {
+        let mut best = (f64::NEG_INFINITY, self.vertices[0]);
+        for &p in &self.vertices {
+            let v = p.dot(d);
+            if v > best.0 {
+                best = (v, p);
+            }
+        }
+        best.1
     }
 
     /// Whether the mesh is declared solid.
@@ -248,6 +298,16 @@ impl TriMesh {
 
     /// Visits the triangles whose boxes overlap [lo, hi] (mesh frame) until `f` returns true.
     fn any_in_box(&self, lo: DVec3, hi: DVec3, mut f: impl FnMut(&[DVec3; 3]) -> bool) -> bool {
+        self.leaves_in_box(lo, hi, |_, t| f(t))
+    }
+
+    /// As `any_in_box`, with each triangle's leaf position (see [`TriMesh::leaf_triangle`]).
+    pub(crate) fn leaves_in_box(
+        &self,
+        lo: DVec3,
+        hi: DVec3,
+        mut f: impl FnMut(usize, &[DVec3; 3]) -> bool,
+    ) -> bool {
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let n = self.nodes[i];
@@ -255,8 +315,9 @@ impl TriMesh {
                 continue;
             }
             if n.count > 0 {
-                for t in &self.corners[n.start as usize..(n.start + n.count) as usize] {
-                    if f(t) {
+                let s = n.start as usize;
+                for (k, t) in self.corners[s..s + n.count as usize].iter().enumerate() {
+                    if f(s + k, t) {
                         return true;
                     }
                 }
@@ -390,17 +451,22 @@ impl Mover {
     }
 }
 
-/// Two meshes.
-pub(crate) fn mesh_mesh(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose) -> bool {
-    let rel = pa.inv_mul(pb); // b's frame in a's
-    let eps = 1e-12 * (1.0 + (a.nodes[0].hi - a.nodes[0].lo).max_element());
+/// Visits the pairs of leaf triangles of `a` and `b` whose boxes overlap (b at `rel` in a's
+/// frame): `f(ka, tri_a, kb, tri_b)` with leaf positions and corners in a's frame, until it
+/// returns true. Simultaneous descent; a pair of nodes is kept when each box overlaps the
+/// other boxed in its frame (the six face axes of the boxes' separating-axis test).
+pub(crate) fn leaf_pairs(
+    a: &TriMesh,
+    b: &TriMesh,
+    rel: &Pose,
+    mut f: impl FnMut(usize, &[DVec3; 3], usize, &[DVec3; 3]) -> bool,
+) -> bool {
     let r = glam::DMat3::from_quat(rel.rotation);
-    let (to_a, to_b) = (Mover::new(&rel, &r), Mover::new(&pb.inv_mul(pa), &r.transpose()));
+    let back = rel.inv_mul(&Pose::IDENTITY);
+    let (to_a, to_b) = (Mover::new(rel, &r), Mover::new(&back, &r.transpose()));
     let mut stack = vec![(0usize, 0usize)];
     while let Some((i, j)) = stack.pop() {
         let (na, nb) = (a.nodes[i], b.nodes[j]);
-        // b's box in a's frame against a's, then a's in b's against b's: the six face axes
-        // of the two boxes' separating-axis test.
         let (lo, hi) = to_a.boxed(nb.lo, nb.hi);
         if na.lo.cmpgt(hi).any() || na.hi.cmplt(lo).any() {
             continue;
@@ -412,33 +478,38 @@ pub(crate) fn mesh_mesh(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose) -> bool 
         match (na.count > 0, nb.count > 0) {
             (true, true) => {
                 // Each of b's triangles moved once into a's frame.
-                let ta = &a.corners[na.start as usize..(na.start + na.count) as usize];
-                for tb in &b.corners[nb.start as usize..(nb.start + nb.count) as usize] {
+                let (sa, sb) = (na.start as usize, nb.start as usize);
+                let ta = &a.corners[sa..sa + na.count as usize];
+                for (jb, tb) in b.corners[sb..sb + nb.count as usize].iter().enumerate() {
                     let vb = tb.map(|p| to_a.point(p));
-                    if ta.iter().any(|va| tri_tri(va, &vb, eps)) {
-                        return true;
+                    for (ia, va) in ta.iter().enumerate() {
+                        if f(sa + ia, va, sb + jb, &vb) {
+                            return true;
+                        }
                     }
                 }
             }
             // Descend the larger node (or the inner one).
-            (false, true) => {
-                stack.push((na.start as usize, j));
-                stack.push((na.start as usize + 1, j));
-            }
-            (true, false) => {
-                stack.push((i, nb.start as usize));
-                stack.push((i, nb.start as usize + 1));
-            }
+            (false, true) => stack.extend([(na.start as usize, j), (na.start as usize + 1, j)]),
+            (true, false) => stack.extend([(i, nb.start as usize), (i, nb.start as usize + 1)]),
             (false, false) => {
                 if area(na.lo, na.hi) >= area(nb.lo, nb.hi) {
-                    stack.push((na.start as usize, j));
-                    stack.push((na.start as usize + 1, j));
+                    stack.extend([(na.start as usize, j), (na.start as usize + 1, j)]);
                 } else {
-                    stack.push((i, nb.start as usize));
-                    stack.push((i, nb.start as usize + 1));
+                    stack.extend([(i, nb.start as usize), (i, nb.start as usize + 1)]);
                 }
             }
         }
+    }
+    false
+}
+
+/// Two meshes.
+pub(crate) fn mesh_mesh(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose) -> bool {
+    let rel = pa.inv_mul(pb); // b's frame in a's
+    let eps = 1e-12 * (1.0 + (a.nodes[0].hi - a.nodes[0].lo).max_element());
+    if leaf_pairs(a, b, &rel, |_, va, _, vb| tri_tri(va, vb, eps)) {
+        return true;
     }
     // No surfaces cross: one may still lie inside the other.
     (a.solid && a.contains_point(rel.transform_point(b.vertices[b.triangles[0][0] as usize])))
@@ -456,10 +527,16 @@ pub(crate) fn mesh_convex_distance(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose)
     if mesh_convex(m, pm, s, ps) {
         return 0.0;
     }
+    nearest_to_convex(m, pm, s, ps).0
+}
+
+/// The least triangle–shape distance and the leaf position of that triangle (no solid
+/// containment, no early exit on contact).
+pub(crate) fn nearest_to_convex(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose) -> (f64, usize) {
     let rel = pm.inv_mul(ps);
     let (lo, hi) = box_in(pm, s, ps);
     let support_s = |d: DVec3| rel.transform_point(s.local_support(rel.rotation.conjugate() * d));
-    let mut best = f64::INFINITY;
+    let (mut best, mut arg) = (f64::INFINITY, 0);
     let mut stack = vec![0usize];
     while let Some(i) = stack.pop() {
         let n = m.nodes[i];
@@ -467,9 +544,12 @@ pub(crate) fn mesh_convex_distance(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose)
             continue;
         }
         if n.count > 0 {
-            for v in &m.corners[n.start as usize..(n.start + n.count) as usize] {
+            let st = n.start as usize;
+            for (k, v) in m.corners[st..st + n.count as usize].iter().enumerate() {
                 let d = gjk_distance(|d| tri_support(v, d), support_s, v[0] - rel.translation);
-                best = best.min(d);
+                if d < best {
+                    (best, arg) = (d, st + k);
+                }
             }
         } else {
             let (l, r) = (m.nodes[n.start as usize], m.nodes[n.start as usize + 1]);
@@ -484,7 +564,7 @@ pub(crate) fn mesh_convex_distance(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose)
             }
         }
     }
-    best
+    (best, arg)
 }
 
 /// Mesh–mesh distance: both trees descended, pairs pruned by their boxes' gap (b's boxes in
@@ -493,42 +573,69 @@ pub(crate) fn mesh_mesh_distance(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose)
     if mesh_mesh(a, pa, b, pb) {
         return 0.0;
     }
-    let rel = pa.inv_mul(pb);
-    let to_a = Mover::new(&rel, &glam::DMat3::from_quat(rel.rotation));
-    let mut best = f64::INFINITY;
-    let mut stack = vec![(0usize, 0usize)];
-    while let Some((i, j)) = stack.pop() {
-        let (na, nb) = (a.nodes[i], b.nodes[j]);
+    nearest_pair(a, b, &pa.inv_mul(pb)).0
+}
+
+/// The least triangle–triangle distance between `a` and `b` (at `rel` in a's frame) and the
+/// leaf positions of that pair.
+pub(crate) fn nearest_pair(a: &TriMesh, b: &TriMesh, rel: &Pose) -> (f64, usize, usize) {
+    let r = glam::DMat3::from_quat(rel.rotation);
+    let (to_a, to_b) = (Mover::new(rel, &r), Mover::new(&rel.inv_mul(&Pose::IDENTITY), &r.transpose()));
+    // Each box re-boxed in the other's frame: both gaps are lower bounds; keep the larger.
+    let gap = |i: usize, j: usize| {
+        let (na, nb) = (&a.nodes[i], &b.nodes[j]);
         let (lo, hi) = to_a.boxed(nb.lo, nb.hi);
-        if box_gap(na.lo, na.hi, lo, hi) >= best {
+        let (lo2, hi2) = to_b.boxed(na.lo, na.hi);
+        box_gap(na.lo, na.hi, lo, hi).max(box_gap(nb.lo, nb.hi, lo2, hi2))
+    };
+    let (mut best, mut arg) = (f64::INFINITY, (0, 0));
+    // Depth first, the nearer child pair popped first, so a good bound comes early.
+    let mut stack = vec![(0usize, 0usize, 0.0f64)];
+    while let Some((i, j, g)) = stack.pop() {
+        if g >= best {
             continue;
         }
+        let (na, nb) = (a.nodes[i], b.nodes[j]);
         match (na.count > 0, nb.count > 0) {
             (true, true) => {
-                let ta = &a.corners[na.start as usize..(na.start + na.count) as usize];
-                for tb in &b.corners[nb.start as usize..(nb.start + nb.count) as usize] {
+                let (sa, sb) = (na.start as usize, nb.start as usize);
+                let ta = &a.corners[sa..sa + na.count as usize];
+                for (jb, tb) in b.corners[sb..sb + nb.count as usize].iter().enumerate() {
                     let vb = tb.map(|p| to_a.point(p));
-                    for va in ta {
-                        best = best.min(gjk_distance(
-                            |d| tri_support(va, d),
-                            |d| tri_support(&vb, d),
-                            va[0] - vb[0],
-                        ));
+                    let (cb, rb) = b.balls[sb + jb];
+                    let cb = to_a.point(cb);
+                    for (ia, va) in ta.iter().enumerate() {
+                        let (ca, ra) = a.balls[sa + ia];
+                        if (ca - cb).length() - ra - rb >= best {
+                            continue;
+                        }
+                        if let Some(d2) = tri_tri_distance_sq(va, &vb, best) {
+                            (best, arg) = (d2.sqrt(), (sa + ia, sb + jb));
+                        }
                     }
                 }
             }
-            (false, true) => stack.extend([(na.start as usize, j), (na.start as usize + 1, j)]),
-            (true, false) => stack.extend([(i, nb.start as usize), (i, nb.start as usize + 1)]),
-            (false, false) => {
-                if area(na.lo, na.hi) >= area(nb.lo, nb.hi) {
-                    stack.extend([(na.start as usize, j), (na.start as usize + 1, j)]);
+            _ => {
+                let split_a = nb.count > 0 || (na.count == 0 && area(na.lo, na.hi) >= area(nb.lo, nb.hi));
+                let (c1, c2) = if split_a {
+                    let c = na.start as usize;
+                    ((c, j), (c + 1, j))
                 } else {
-                    stack.extend([(i, nb.start as usize), (i, nb.start as usize + 1)]);
+                    let c = nb.start as usize;
+                    ((i, c), (i, c + 1))
+                };
+                let (g1, g2) = (gap(c1.0, c1.1), gap(c2.0, c2.1));
+                let (near, far) = if g1 <= g2 { ((c1, g1), (c2, g2)) } else { ((c2, g2), (c1, g1)) };
+                if far.1 < best {
+                    stack.push((far.0 .0, far.0 .1, far.1));
+                }
+                if near.1 < best {
+                    stack.push((near.0 .0, near.0 .1, near.1));
                 }
             }
         }
     }
-    best
+    (best, arg.0, arg.1)
 }
 
 // ───────────────────────────── generated meshes ─────────────────────────────

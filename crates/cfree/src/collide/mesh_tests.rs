@@ -3,7 +3,7 @@
 
 use super::tests_support::*;
 use super::*;
-use crate::sample::Pcg64;
+use crate::sample::{Engine, Pcg64};
 use glam::DVec3;
 use rand_core::SeedableRng;
 
@@ -144,11 +144,18 @@ fn mesh_against_mesh_agrees_with_parry() {
             .unwrap()
             .distance;
         let ours_d = distance(&sa, &pa, &sb, &pb).unwrap();
+        let theirs =
+            parry3d_f64::query::intersection_test(&to_parry_pose(&pa), &qa, &to_parry_pose(&pb), &qb)
+                .unwrap()
+                .intersecting;
         if d > BAND {
-            assert!(!ours, "parry distance {d}");
+            assert!(!ours && !theirs, "parry distance {d}");
             assert!((ours_d - d).abs() <= 1e-9 * (1.0 + d), "{ours_d} vs {d}");
         } else if ours_d < 1e-12 {
             hits += 1;
+        }
+        if d == 0.0 {
+            assert!(ours && theirs, "parry: intersecting {theirs}; ours {ours}");
         }
     }
     assert!(hits > 100, "{hits}");
@@ -263,4 +270,146 @@ fn stl_and_obj_load_and_bad_files_name_the_line() {
     assert!(TriMesh::new(vec![[0.0; 3]; 3], vec![[0, 1, 3]]).is_err());
     let bad = Pose { translation: DVec3::new(f64::NAN, 0.0, 0.0), ..Pose::IDENTITY };
     assert!(intersects(&s, &bad, &Shape::sphere(0.1).unwrap(), &Pose::IDENTITY).is_err());
+}
+
+#[test]
+fn mesh_contacts_are_the_touching_triangles() {
+    // Mesh–sphere: the contacts are exactly the triangles within r of the centre (brute
+    // force, exact closest points), each with depth r − distance and the normal from the
+    // triangle to the centre; mesh–mesh: exactly the intersecting triangle pairs.
+    let mut rng = Pcg64::seed_from_u64(31);
+    let m = torus(0.6, 0.2, 24, 12, 0.2).unwrap();
+    let ms = Shape::mesh(m.clone());
+    let mut seen = 0;
+    for _ in 0..300 {
+        let r = 0.05 + rng.next_unit() * 0.3;
+        let (pm, ps) = (random_pose(&mut rng, 0.3), random_pose(&mut rng, 0.8));
+        let s = Shape::sphere(r).unwrap();
+        let cs = contacts(&ms, &pm, &s, &ps, 0).unwrap();
+        let c = pm.inv_mul_point(ps.translation);
+        let mut want = Vec::new();
+        for i in 0..m.len() {
+            let [a, b, cc] = m.triangle(i);
+            let d = (closest_on_triangle(c, a, b, cc) - c).length();
+            if (d - r).abs() > 1e-9 && d < r {
+                want.push((i as u32, d));
+            }
+        }
+        for &(i, d) in &want {
+            let k = cs.iter().find(|k| k.feature_a == i).unwrap_or_else(|| panic!("triangle {i} missing"));
+            assert!((k.depth - (r - d)).abs() < 1e-9, "{k:?} vs {}", r - d);
+            assert_eq!(k.feature_b, 0);
+            let p = pm.inv_mul_point(k.point_a);
+            let [a, b, cc] = m.triangle(i as usize);
+            if d > 1e-6 {
+                let n = (c - closest_on_triangle(c, a, b, cc)) / d;
+                assert!((pm.rotation.conjugate() * k.normal - n).length() < 1e-7, "{k:?}");
+                assert!((p - closest_on_triangle(c, a, b, cc)).length() < 1e-7);
+            }
+        }
+        for k in &cs {
+            let [a, b, cc] = m.triangle(k.feature_a as usize);
+            assert!((closest_on_triangle(c, a, b, cc) - c).length() <= r + 1e-9);
+        }
+        seen += want.len();
+        // The deepest is contact(); the sphere on the other side flips it.
+        if let Some(deepest) = contact(&ms, &pm, &s, &ps).unwrap() {
+            assert!(cs.iter().all(|k| k.depth <= deepest.depth));
+            let f = contact(&s, &ps, &ms, &pm).unwrap().unwrap();
+            assert!((f.normal + deepest.normal).length() < 1e-12 && f.feature_b == deepest.feature_a);
+        }
+        if !cs.is_empty() {
+            assert_eq!(contacts(&ms, &pm, &s, &ps, 1).unwrap().len(), 1);
+        }
+    }
+    assert!(seen > 300, "{seen}");
+    let (a, b) = (icosphere(0.5, 1).unwrap(), torus(0.5, 0.15, 12, 8, 0.2).unwrap());
+    let (sa, sb) = (Shape::mesh(a.clone()), Shape::mesh(b.clone()));
+    let mut pairs = 0;
+    for _ in 0..100 {
+        let (pa, pb) = (random_pose(&mut rng, 0.4), random_pose(&mut rng, 0.4));
+        let rel = pa.inv_mul(&pb);
+        let mut want = std::collections::BTreeSet::new();
+        for i in 0..a.len() {
+            for j in 0..b.len() {
+                let tb = b.triangle(j).map(|p| rel.transform_point(p));
+                if super::triangle::tri_tri(&a.triangle(i), &tb, 1e-12) {
+                    want.insert((i as u32, j as u32));
+                }
+            }
+        }
+        let cs = contacts(&sa, &pa, &sb, &pb, 0).unwrap();
+        let got: std::collections::BTreeSet<_> = cs.iter().map(|c| (c.feature_a, c.feature_b)).collect();
+        assert_eq!(got, want, "intersects {}", intersects(&sa, &pa, &sb, &pb).unwrap());
+        assert_eq!(cs.len(), got.len());
+        for c in &cs {
+            assert!(c.depth >= 0.0 && (c.normal.length() - 1.0).abs() < 1e-12);
+        }
+        assert_eq!(!cs.is_empty(), intersects(&sa, &pa, &sb, &pb).unwrap());
+        pairs += want.len();
+    }
+    assert!(pairs > 200, "{pairs}");
+}
+
+#[test]
+fn shapes_inside_solid_meshes_get_one_contact_through_the_nearest_face() {
+    let ball = Shape::mesh(icosphere(1.0, 3).unwrap().solid());
+    let small = Shape::sphere(0.1).unwrap();
+    let at = |x: f64| Pose::from_translation([x, 0.0, 0.0]);
+    let cs = contacts(&ball, &Pose::IDENTITY, &small, &at(0.5), 0).unwrap();
+    assert_eq!(cs.len(), 1);
+    let c = cs[0];
+    // Out through the face nearest +x: depth ≈ 1 − 0.5 + 0.1 (the icosphere is inscribed).
+    assert!(c.normal.x > 0.99 && c.depth > 0.55 && c.depth <= 0.6 + 1e-12, "{c:?}");
+    assert!((c.point_b - DVec3::new(0.4, 0.0, 0.0)).length() < 0.02, "{c:?}");
+    // Moving the sphere by depth along the normal puts it on the face's plane, touching.
+    let moved = Pose { translation: at(0.5).translation + c.normal * (c.depth + 1e-9), ..Pose::IDENTITY };
+    let d = distance(&Shape::mesh(icosphere(1.0, 3).unwrap()), &Pose::IDENTITY, &small, &moved).unwrap();
+    assert!(d < 1e-6, "{d}");
+    // A mesh inside a solid mesh; hollow meshes see nothing.
+    let inner = Shape::mesh(icosphere(0.2, 1).unwrap());
+    let cs = contacts(&ball, &Pose::IDENTITY, &inner, &at(-0.3), 0).unwrap();
+    assert!(cs.len() == 1 && cs[0].normal.x < -0.9, "{cs:?}");
+    let f = contacts(&inner, &at(-0.3), &ball, &Pose::IDENTITY, 0).unwrap();
+    assert!(f.len() == 1 && f[0].normal.x > 0.9, "{f:?}");
+    let hollow = Shape::mesh(icosphere(1.0, 3).unwrap());
+    assert!(contacts(&hollow, &Pose::IDENTITY, &small, &at(0.5), 0).unwrap().is_empty());
+}
+
+#[test]
+fn mesh_closest_points_lie_on_the_nearest_triangles() {
+    let mut rng = Pcg64::seed_from_u64(32);
+    let a = torus(0.6, 0.15, 32, 12, 0.3).unwrap();
+    let b = icosphere(0.4, 2).unwrap();
+    let (sa, sb) = (Shape::mesh(a.clone()), Shape::mesh(b.clone()));
+    let cap = Shape::capsule(0.3, 0.1).unwrap();
+    let dot = Shape::sphere(0.0).unwrap();
+    let at = |p: DVec3| Pose { translation: p, ..Pose::IDENTITY };
+    let mut n = 0;
+    for _ in 0..300 {
+        let (pa, pb) = (random_pose(&mut rng, 0.8), random_pose(&mut rng, 0.8));
+        for (x, y) in [(&sa, &sb), (&sa, &cap), (&cap, &sa)] {
+            let c = closest_points(x, &pa, y, &pb).unwrap();
+            let d = distance(x, &pa, y, &pb).unwrap();
+            assert!((c.distance - d).abs() < 1e-9 * (1.0 + d), "{c:?} vs {d}");
+            if d > 1e-9 {
+                assert!(((c.point_a - c.point_b).length() - d).abs() < 1e-9);
+                assert!(distance(x, &pa, &dot, &at(c.point_a)).unwrap() < 1e-9, "{c:?}");
+                assert!(distance(y, &pb, &dot, &at(c.point_b)).unwrap() < 1e-9, "{c:?}");
+                if let Shape::Mesh(m) = x {
+                    let t = m.triangle(c.feature_a as usize).map(|p| pa.transform_point(p));
+                    let q = closest_on_triangle(c.point_a, t[0], t[1], t[2]);
+                    assert!(
+                        (q - c.point_a).length() < 1e-9,
+                        "feature {} does not hold the point",
+                        c.feature_a
+                    );
+                }
+                n += 1;
+            } else {
+                assert_eq!(c.point_a, c.point_b);
+            }
+        }
+    }
+    assert!(n > 300, "{n}");
 }

@@ -27,6 +27,9 @@
 //! of Gottschalk's OBB test, and GJK for the distance; capsule–box: a golden-section search
 //! over the segment, 80 point–box distances, after cheap accept/reject tests).
 
+mod closest;
+mod contact;
+mod epa;
 mod geometry;
 mod gjk;
 pub mod mesh;
@@ -39,6 +42,7 @@ mod convex;
 pub mod distance;
 pub mod intersect;
 
+pub use contact::{closest_points, contact, contacts, ClosestPoints, Contact};
 pub use distance::distance;
 pub use intersect::intersects;
 pub use mesh::{icosphere, load_mesh, parse_obj, parse_stl, torus, Split, TriMesh};
@@ -46,6 +50,8 @@ pub use pose::Pose;
 pub use shape::Shape;
 pub use world::{aabb, Aabb, Robot, World};
 
+#[cfg(test)]
+mod contact_tests;
 #[cfg(test)]
 mod mesh_tests;
 #[cfg(test)]

@@ -159,20 +159,7 @@ impl Shape {
             Shape::ConvexHull(ref h) => h.support(d),
             // The support of the mesh's vertices: its convex hull's (a mesh is not convex;
             // the narrow phase never runs GJK on a whole mesh).
-            Shape::Mesh(ref m) => {
-                m.vertices()
-                    .iter()
-                    .copied()
-                    .fold((f64::NEG_INFINITY, DVec3::ZERO), |b, p| {
-                        let v = p.dot(d);
-                        if v > b.0 {
-                            (v, p)
-                        } else {
-                            b
-                        }
-                    })
-                    .1
-            }
+            Shape::Mesh(ref m) => m.support(d),
         }
     }
 

@@ -359,7 +359,7 @@ fn world_is_free_matches_pairwise_tests_and_counts() {
 }
 
 /// parry's cylinder is along y; cfree's along z: the parry pose is P · R_x(90°).
-fn cylinder_to_parry(h: f64, r: f64, p: &Pose) -> (Box<dyn PShape>, PPose) {
+pub(crate) fn cylinder_to_parry(h: f64, r: f64, p: &Pose) -> (Box<dyn PShape>, PPose) {
     let turn =
         Pose { rotation: DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2), translation: DVec3::ZERO };
     (Box::new(parry3d_f64::shape::Cylinder::new(h, r)), to_parry_pose(&p.mul(&turn)))
@@ -442,7 +442,7 @@ fn cylinder_aabb_support_and_conventions() {
     assert!(Shape::cylinder(-1.0, 0.2).is_err() && Shape::cylinder(0.1, f64::NAN).is_err());
 }
 
-fn random_hull(rng: &mut Pcg64) -> Shape {
+pub(crate) fn random_hull(rng: &mut Pcg64) -> Shape {
     let n = 4 + (rng.next_unit() * 27.0) as usize;
     let s = 0.1 + rng.next_unit() * 0.6;
     let pts: Vec<[f64; 3]> = (0..n)

@@ -130,6 +130,46 @@ pub(crate) fn tri_tri(a: &[DVec3; 3], b: &[DVec3; 3], eps: f64) -> bool {
     true
 }
 
+/// The squared distance between two disjoint triangles (Ericson §5.1.9 applied to every
+/// feature pair: the nine edge–edge and six vertex–triangle closest points), or None when
+/// it cannot be below `bound²`: each triangle's plane first gives a lower bound (the other's
+/// vertices all beyond it). Intersecting triangles are the caller's to rule out.
+pub(crate) fn tri_tri_distance_sq(a: &[DVec3; 3], b: &[DVec3; 3], bound: f64) -> Option<f64> {
+    let b2 = bound * bound;
+    for (s, t) in [(a, b), (b, a)] {
+        let n = (s[1] - s[0]).cross(s[2] - s[0]);
+        let l2 = n.length_squared();
+        if l2 > 0.0 {
+            let d = [n.dot(t[0] - s[0]), n.dot(t[1] - s[0]), n.dot(t[2] - s[0])];
+            let lo = if d.iter().all(|&x| x > 0.0) {
+                d[0].min(d[1]).min(d[2])
+            } else if d.iter().all(|&x| x < 0.0) {
+                -d[0].max(d[1]).max(d[2])
+            } else {
+                0.0
+            };
+            if lo * lo >= b2 * l2 {
+                return None;
+            }
+        }
+    }
+    let mut best = f64::INFINITY;
+    for i in 0..3 {
+        let (p1, q1) = (a[i], a[(i + 1) % 3]);
+        for j in 0..3 {
+            let (x, y) = super::geometry::segment_segment(p1, q1, b[j], b[(j + 1) % 3]);
+            best = best.min((x - y).length_squared());
+        }
+    }
+    for (s, t) in [(a, b), (b, a)] {
+        for &p in s.iter() {
+            let q = super::closest::closest_on_triangle(p, t);
+            best = best.min((q - p).length_squared());
+        }
+    }
+    (best < b2).then_some(best)
+}
+
 /// Whether triangle `v` (in the box's frame) touches or overlaps the box of half extents `e`
 /// centred on the origin, within `eps`.
 pub(crate) fn tri_box(v: &[DVec3; 3], e: DVec3, eps: f64) -> bool {
@@ -274,6 +314,29 @@ mod tests {
         // A vertical triangle beside the box's vertical edge (its normal separates).
         assert!(!tri_box(&t([[1.05, 0.0, -3.0], [0.0, 1.05, -3.0], [0.5, 0.55, 3.0]]), e, 1e-12));
         assert!(tri_box(&t([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [3.0, 0.0, 0.0]]), e, 1e-12));
+    }
+
+    #[test]
+    fn triangle_distances_agree_with_gjk() {
+        let mut rng = Pcg64::seed_from_u64(23);
+        let mut n = 0;
+        for _ in 0..20_000 {
+            let a = tri(&mut rng, DVec3::ZERO, 1.0);
+            let c = DVec3::new(unit(&mut rng), unit(&mut rng), unit(&mut rng)) * 2.0;
+            let b = tri(&mut rng, c, 1.0);
+            if tri_tri(&a, &b, 1e-12) {
+                continue;
+            }
+            let g =
+                super::super::gjk::gjk_distance(|d| tri_support(&a, d), |d| tri_support(&b, d), a[0] - b[0]);
+            let d = tri_tri_distance_sq(&a, &b, f64::INFINITY).unwrap().sqrt();
+            assert!((d - g).abs() <= 1e-9 * (1.0 + g), "{d} vs gjk {g}");
+            // The bound prunes only pairs at least that far apart.
+            assert!(tri_tri_distance_sq(&a, &b, g * 0.999).is_none());
+            assert!(tri_tri_distance_sq(&a, &b, g * 1.001).is_some());
+            n += 1;
+        }
+        assert!(n > 15_000, "{n}");
     }
 
     #[test]
