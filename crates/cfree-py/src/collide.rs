@@ -399,8 +399,7 @@ struct PyTriangle;
 impl PyTriangle {
     #[new]
     fn new(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> PyResult<(Self, PyShape)> {
-        let m = TriMesh::new(vec![a, b, c], vec![[0, 1, 2]]).map_err(value_err)?;
-        Ok((PyTriangle, mesh_shape(m, false)))
+        Ok((PyTriangle, PyShape { inner: Shape::triangle(a, b, c).map_err(value_err)? }))
     }
 }
 

@@ -161,9 +161,11 @@ fn meshes(c: &mut Criterion) {
     g.bench_function("distance/torus1k-torus10k/cfree", |bch| {
         bch.iter(|| (0..ND).map(|i| distance(&a, &pa[i], &b, &pb[i]).unwrap()).sum::<f64>())
     });
+    // parry's mesh–mesh distance is ~30× slower: a sixteenth of the poses keeps the run short.
+    g.throughput(Throughput::Elements(ND as u64 / 16));
     g.bench_function("distance/torus1k-torus10k/parry3d", |bch| {
         bch.iter(|| {
-            (0..ND)
+            (0..ND / 16)
                 .map(|i| {
                     parry3d_f64::query::distance(&qa[i], ga.as_ref(), &qb[i], gb.as_ref()).unwrap().distance
                 })

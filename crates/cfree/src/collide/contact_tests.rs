@@ -173,6 +173,11 @@ fn contacts_in_closed_form_and_bad_poses() {
         Pose { rotation: glam::DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2), ..Pose::IDENTITY };
     let c = contact(&cap, &Pose::IDENTITY, &cap, &turned).unwrap().unwrap();
     assert!((c.depth - 0.2).abs() < 1e-6, "{c:?}");
+    // A triangle (a one-face mesh) under a sphere: depth along its normal, feature 0.
+    let tri = Shape::triangle([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]).unwrap();
+    let c = contact(&tri, &Pose::IDENTITY, &s, &Pose::from_translation([0.2, 0.2, 0.4])).unwrap().unwrap();
+    assert!((c.depth - 0.1).abs() < 1e-12 && (c.normal - DVec3::Z).length() < 1e-12, "{c:?}");
+    assert!(Shape::triangle([0.0; 3], [f64::NAN, 0.0, 0.0], [0.0; 3]).is_err());
     let bad = Pose { translation: DVec3::new(f64::NAN, 0.0, 0.0), ..Pose::IDENTITY };
     assert!(contact(&s, &bad, &s, &Pose::IDENTITY).is_err());
     assert!(closest_points(&s, &Pose::IDENTITY, &s, &bad).unwrap_err().to_string().contains("second shape"));

@@ -1,12 +1,15 @@
 //! Triangle meshes: a [`TriMesh`] with its bounding-volume hierarchy (AABBs, built top-down
-//! by binned SAH or median split), loading from STL (binary and ASCII) and OBJ with errors
-//! naming the file and line, generated icospheres and tori, and the detection queries that
-//! [`super::intersects`] dispatches to: mesh–convex (the convex shape's box in the mesh's
-//! frame walks the tree; GJK on each candidate triangle; first hit ends it) and mesh–mesh
-//! (simultaneous descent of both trees, a node of one boxed in the other's frame;
-//! separating axes on triangle pairs, and on triangle–box pairs for a box). A mesh declared solid (closed, consistently oriented) also counts a shape
-//! fully inside it as colliding, by ray parity. Cost: build O(n log n); a query O(log n + k)
-//! for k candidate triangles.
+//! by binned SAH or median split; oriented boxes fitted lazily for distance queries),
+//! loading from STL (binary and ASCII) and OBJ with errors naming the file and line,
+//! generated icospheres and tori, and the queries that [`super::intersects`] and
+//! [`super::distance`] dispatch to: mesh–convex (the convex shape's box in the mesh's frame
+//! walks the tree; triangle–box separating axes for a box, GJK per candidate triangle
+//! otherwise; first hit ends it), mesh–mesh (simultaneous descent of both trees, a pair of
+//! nodes kept when each box overlaps the other re-boxed in its frame; Möller's
+//! triangle–triangle test on leaf pairs) and their distances (nearest-first branch and
+//! bound; exact triangle–triangle distance). A mesh declared solid (closed, consistently
+//! oriented) also counts a shape fully inside it as colliding, by ray parity. Cost: build
+//! O(n log n); a detection query O(log n + k) for k candidate triangles.
 
 use super::gjk::{gjk_distance, gjk_intersects};
 use super::triangle::{tri_box as triangle_box, tri_support, tri_tri, tri_tri_distance_sq};
@@ -43,10 +46,13 @@ pub struct TriMesh {
     /// Each leaf triangle's bounding ball (centroid, radius): a cheap distance bound.
     balls: Vec<(DVec3, f64)>,
     nodes: Vec<Node>,
+    /// Each node's oriented box, fitted on the first distance query (detection never needs
+    /// them, so building the tree does not pay for them).
+    obbs: std::sync::OnceLock<Vec<super::obb::Obb>>,
     solid: bool,
 }
 
-const LEAF: usize = 1;
+const LEAF: usize = 4;
 
 impl PartialEq for TriMesh {
     fn eq(&self, o: &Self) -> bool {
@@ -99,6 +105,7 @@ impl TriMesh {
             corners: vec![],
             balls: vec![],
             nodes: vec![],
+            obbs: std::sync::OnceLock::new(),
             solid: false,
         };
         m.build(split);
@@ -152,6 +159,30 @@ impl TriMesh {
             }
         }
         best.1
+    }
+
+    /// The nodes' oriented boxes (fitted once, on first use): O(n log n).
+    fn obbs(&self) -> &[super::obb::Obb] {
+        self.obbs.get_or_init(|| {
+            let mut out = vec![
+                super::obb::Obb { c: DVec3::ZERO, axes: glam::DMat3::IDENTITY, e: DVec3::ZERO };
+                self.nodes.len()
+            ];
+            // A node's triangles are a contiguous range of `order`: that of its leaves.
+            fn range(m: &TriMesh, i: usize) -> (usize, usize) {
+                let n = m.nodes[i];
+                if n.count > 0 {
+                    (n.start as usize, (n.start + n.count) as usize)
+                } else {
+                    (range(m, n.start as usize).0, range(m, n.start as usize + 1).1)
+                }
+            }
+            for (i, o) in out.iter_mut().enumerate() {
+                let (s, e) = range(self, i);
+                *o = super::obb::Obb::fit(self.corners[s..e].iter().flat_map(|t| t.iter().copied()));
+            }
+            out
+        })
     }
 
     /// Whether the mesh is declared solid.
@@ -581,12 +612,16 @@ pub(crate) fn mesh_mesh_distance(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose)
 pub(crate) fn nearest_pair(a: &TriMesh, b: &TriMesh, rel: &Pose) -> (f64, usize, usize) {
     let r = glam::DMat3::from_quat(rel.rotation);
     let (to_a, to_b) = (Mover::new(rel, &r), Mover::new(&rel.inv_mul(&Pose::IDENTITY), &r.transpose()));
-    // Each box re-boxed in the other's frame: both gaps are lower bounds; keep the larger.
+    let (oa, ob) = (a.obbs(), b.obbs());
+    // Lower bounds: each AABB re-boxed in the other's frame, and the oriented boxes'
+    // separating-axis gap (b's box moved into a's frame); the largest is kept.
     let gap = |i: usize, j: usize| {
         let (na, nb) = (&a.nodes[i], &b.nodes[j]);
         let (lo, hi) = to_a.boxed(nb.lo, nb.hi);
         let (lo2, hi2) = to_b.boxed(na.lo, na.hi);
-        box_gap(na.lo, na.hi, lo, hi).max(box_gap(nb.lo, nb.hi, lo2, hi2))
+        let g = box_gap(na.lo, na.hi, lo, hi).max(box_gap(nb.lo, nb.hi, lo2, hi2));
+        let (x, y) = (&oa[i], &ob[j]);
+        g.max(x.gap(to_a.point(y.c), &(r * y.axes), y.e))
     };
     let (mut best, mut arg) = (f64::INFINITY, (0, 0));
     // Depth first, the nearer child pair popped first, so a good bound comes early.

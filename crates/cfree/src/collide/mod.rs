@@ -1,13 +1,18 @@
 //! Collision detection and distance for 3D primitives: the question a planner asks
 //! ("is this configuration free?") and the distance behind it.
 //!
-//! Shapes: spheres, capsules, cylinders, boxes (cuboids), convex hulls and triangle meshes
-//! ([`TriMesh`], loaded from STL / OBJ), placed by rigid poses, with exact intersection
-//! tests and distances for every pair of spheres, capsules and boxes (GJK on support
-//! functions for box–box distance), GJK for every pair with a cylinder or hull
-//! (`convex.rs`), and mesh queries over an AABB tree with GJK per triangle (`mesh.rs`); a
-//! [`World`] with a static AABB tree as broad phase. EPA, contacts, OBB / k-DOP volumes and
-//! sweep-and-prune come next (see the collision issue).
+//! Shapes: spheres, capsules, cylinders, boxes (cuboids), convex hulls, triangles and
+//! triangle meshes ([`TriMesh`], loaded from STL / OBJ), placed by rigid poses.
+//! Detection ([`intersects`]): exact tests for every pair of spheres, capsules and boxes,
+//! GJK for every pair with a cylinder or hull (`convex.rs`), and mesh queries over an AABB
+//! tree with triangle–triangle / triangle–box separating axes or GJK per triangle
+//! (`mesh.rs`, `triangle.rs`). Distance ([`distance()`]): closed forms, GJK, and a
+//! nearest-first branch and bound for meshes (AABB and oriented-box bounds, `obb.rs`).
+//! Determination ([`contact`], [`contacts`], [`closest_points`]): GJK with witnesses
+//! (`closest.rs`) and EPA (`epa.rs`), one contact per touching triangle for meshes
+//! (`contact.rs`). A [`World`] with a static AABB tree as broad phase. Still to come (see the
+//! collision issue): OBB / k-DOP / sphere trees as a choice per mesh, sweep-and-prune, 2D
+//! shapes.
 //!
 //! Conventions (other libraries differ; these follow FCL/coal):
 //! - units are whatever the caller uses, consistently; angles in radians;
@@ -20,6 +25,9 @@
 //! - shapes are solid: one inside another intersects;
 //! - [`distance()`] is ≥ 0: the gap between separated shapes, 0 when they touch or overlap
 //!   (penetration depth is a determination query, not a distance);
+//! - a [`Contact`]'s normal is a unit vector from A towards B, and moving B by
+//!   `depth · normal` separates the pair (for a mesh, from that triangle); features are
+//!   triangle indices for meshes, 0 for primitives;
 //! - touching counts as intersecting.
 //!
 //! Layout as parry's: one file per shape pair under [`intersect`](mod@intersect) / [`distance`](mod@distance), and a
@@ -33,6 +41,7 @@ mod epa;
 mod geometry;
 mod gjk;
 pub mod mesh;
+mod obb;
 mod pose;
 mod shape;
 mod triangle;

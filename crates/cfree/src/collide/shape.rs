@@ -168,6 +168,12 @@ impl Shape {
         Shape::Mesh(Arc::new(mesh))
     }
 
+    /// One triangle with corners a, b, c: a mesh of one face, so it takes the mesh kernels
+    /// (triangle–triangle and triangle–box separating axes, GJK against round shapes).
+    pub fn triangle(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Result<Self> {
+        Ok(Self::mesh(super::TriMesh::new(vec![a, b, c], vec![[0, 1, 2]])?))
+    }
+
     /// A box.
     pub fn cuboid(half_extents: [f64; 3]) -> Result<Self> {
         for (k, v) in half_extents.iter().enumerate() {
