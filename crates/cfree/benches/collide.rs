@@ -198,5 +198,45 @@ fn meshes(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, meshes);
+/// Broad phase: 2,000 boxes in a 10³ cube, a tenth moved a little each step, then every
+/// overlapping pair: sweep and prune against the all-pairs scan.
+fn broad_phase(c: &mut Criterion) {
+    use cfree::collide::{Aabb, SweepAndPrune};
+    let mut rng = Pcg64::seed_from_u64(5);
+    let mut boxes: Vec<Aabb> = (0..2000)
+        .map(|_| {
+            let c = DVec3::new(rng.next_unit(), rng.next_unit(), rng.next_unit()) * 10.0;
+            Aabb { lo: c - 0.3, hi: c + 0.3 }
+        })
+        .collect();
+    let mut sap = SweepAndPrune::new(boxes.clone()).unwrap();
+    let mut g = c.benchmark_group("broadphase");
+    let mut step = 0usize;
+    g.bench_function("pairs/2000/sap", |bch| {
+        bch.iter(|| {
+            for k in 0..200 {
+                let i = (k * 10 + step) % boxes.len();
+                let d = DVec3::splat(if step % 2 == 0 { 0.01 } else { -0.01 });
+                boxes[i] = Aabb { lo: boxes[i].lo + d, hi: boxes[i].hi + d };
+                sap.set(i, boxes[i]).unwrap();
+            }
+            step += 1;
+            sap.pairs().len()
+        })
+    });
+    g.bench_function("pairs/2000/all_pairs", |bch| {
+        bch.iter(|| {
+            let mut n = 0;
+            for i in 0..boxes.len() {
+                for j in i + 1..boxes.len() {
+                    n += boxes[i].overlaps(&boxes[j]) as usize;
+                }
+            }
+            black_box(n)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, meshes, broad_phase);
 criterion_main!(benches);

@@ -10,9 +10,9 @@
 //! nearest-first branch and bound for meshes (AABB and oriented-box bounds, `obb.rs`).
 //! Determination ([`contact`], [`contacts`], [`closest_points`]): GJK with witnesses
 //! (`closest.rs`) and EPA (`epa.rs`), one contact per touching triangle for meshes
-//! (`contact.rs`). A [`World`] with a static AABB tree as broad phase. Still to come (see the
-//! collision issue): OBB / k-DOP / sphere trees as a choice per mesh, sweep-and-prune, 2D
-//! shapes.
+//! (`contact.rs`). A [`World`] with a static AABB tree as broad phase, and [`SweepAndPrune`] for
+//! many moving objects. Still to come (see the collision issue): OBB / k-DOP / sphere trees
+//! as a choice per mesh, 2D shapes.
 //!
 //! Conventions (other libraries differ; these follow FCL/coal):
 //! - units are whatever the caller uses, consistently; angles in radians;
@@ -43,6 +43,7 @@ mod gjk;
 pub mod mesh;
 mod obb;
 mod pose;
+mod sap;
 mod shape;
 mod triangle;
 mod world;
@@ -56,6 +57,7 @@ pub use distance::distance;
 pub use intersect::intersects;
 pub use mesh::{icosphere, load_mesh, parse_obj, parse_stl, torus, Split, TriMesh};
 pub use pose::Pose;
+pub use sap::SweepAndPrune;
 pub use shape::Shape;
 pub use world::{aabb, Aabb, Robot, World};
 
