@@ -216,7 +216,7 @@ fn broad_phase(c: &mut Criterion) {
         bch.iter(|| {
             for k in 0..200 {
                 let i = (k * 10 + step) % boxes.len();
-                let d = DVec3::splat(if step % 2 == 0 { 0.01 } else { -0.01 });
+                let d = DVec3::splat(if step.is_multiple_of(2) { 0.01 } else { -0.01 });
                 boxes[i] = Aabb { lo: boxes[i].lo + d, hi: boxes[i].hi + d };
                 sap.set(i, boxes[i]).unwrap();
             }
