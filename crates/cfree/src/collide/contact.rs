@@ -51,6 +51,10 @@ impl Contact {
         (self.point_a + self.point_b) * 0.5
     }
 
+    fn of(p: super::epa::Penetration) -> Contact {
+        Contact { point_a: p.pa, point_b: p.pb, normal: p.normal, depth: p.depth, feature_a: 0, feature_b: 0 }
+    }
+
     fn flipped(self) -> Contact {
         Contact {
             point_a: self.point_b,
@@ -88,6 +92,19 @@ pub struct ClosestPoints {
 }
 
 impl ClosestPoints {
+    /// Overlapping shapes: distance 0, both points at the contact's midpoint (or at
+    /// `fallback` when there is none), the contact's features.
+    fn touching(c: Option<Contact>, fallback: DVec3) -> ClosestPoints {
+        let p = c.map_or(fallback, |c| c.point());
+        ClosestPoints {
+            distance: 0.0,
+            point_a: p,
+            point_b: p,
+            feature_a: c.map_or(0, |c| c.feature_a),
+            feature_b: c.map_or(0, |c| c.feature_b),
+        }
+    }
+
     fn flipped(self) -> ClosestPoints {
         ClosestPoints {
             point_a: self.point_b,
@@ -173,8 +190,7 @@ fn deep(a: &Core<'_>, ra: f64, b: &Core<'_>, rb: f64, scale: f64) -> Contact {
     let fa = |d: DVec3| a.support(d) + unit(d) * ra;
     let fb = |d: DVec3| b.support(d) + unit(d) * rb;
     let g = gjk_closest(fa, fb, a.centre() - b.centre(), 1e-12 * scale);
-    let p = epa(fa, fb, &g.simplex[..g.n], scale);
-    Contact { point_a: p.pa, point_b: p.pb, normal: p.normal, depth: p.depth, feature_a: 0, feature_b: 0 }
+    Contact::of(epa(fa, fb, &g.simplex[..g.n], scale))
 }
 
 /// The contact of two convex sets, None when they are apart by more than the tolerance.
@@ -196,15 +212,7 @@ fn pair_contact(a: &Core<'_>, ra: f64, b: &Core<'_>, rb: f64, scale: f64) -> Opt
         });
     }
     if ra == 0.0 && rb == 0.0 {
-        let p = epa(|d| a.support(d), |d| b.support(d), &g.simplex[..g.n], scale);
-        return Some(Contact {
-            point_a: p.pa,
-            point_b: p.pb,
-            normal: p.normal,
-            depth: p.depth,
-            feature_a: 0,
-            feature_b: 0,
-        });
+        return Some(Contact::of(epa(|d| a.support(d), |d| b.support(d), &g.simplex[..g.n], scale)));
     }
     Some(deep(a, ra, b, rb, scale))
 }
@@ -224,7 +232,7 @@ fn pair_closest(a: &Core<'_>, ra: f64, b: &Core<'_>, rb: f64, scale: f64) -> Clo
         };
     }
     let c = pair_contact(a, ra, b, rb, scale).unwrap_or_else(|| deep(a, ra, b, rb, scale));
-    ClosestPoints { distance: 0.0, point_a: c.point(), point_b: c.point(), feature_a: 0, feature_b: 0 }
+    ClosestPoints::touching(Some(c), c.point())
 }
 
 fn scale_of(a: &Shape, b: &Shape) -> f64 {
@@ -269,19 +277,10 @@ pub fn closest_points(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<Clos
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     let scale = scale_of(a, b);
-    let touching = |c: Option<Contact>| {
-        let p = c.map(|c| c.point()).unwrap_or(pa.translation);
-        ClosestPoints { distance: 0.0, point_a: p, point_b: p, feature_a: 0, feature_b: 0 }
-    };
     Ok(match (a, b) {
         (Shape::Mesh(m), Shape::Mesh(n)) => {
             if super::intersects(a, pa, b, pb)? {
-                let c = contact(a, pa, b, pb)?;
-                ClosestPoints {
-                    feature_a: c.map_or(0, |c| c.feature_a),
-                    feature_b: c.map_or(0, |c| c.feature_b),
-                    ..touching(c)
-                }
+                ClosestPoints::touching(contact(a, pa, b, pb)?, pa.translation)
             } else {
                 let rel = pa.inv_mul(pb);
                 let (_, ka, kb) = nearest_pair(m, n, &rel);
@@ -310,15 +309,7 @@ fn mesh_convex_closest(
     scale: f64,
 ) -> Result<ClosestPoints> {
     if super::intersects(ms, pm, s, ps)? {
-        let c = contact(ms, pm, s, ps)?;
-        let p = c.map(|c| c.point()).unwrap_or(ps.translation);
-        return Ok(ClosestPoints {
-            distance: 0.0,
-            point_a: p,
-            point_b: p,
-            feature_a: c.map_or(0, |c| c.feature_a),
-            feature_b: 0,
-        });
+        return Ok(ClosestPoints::touching(contact(ms, pm, s, ps)?, ps.translation));
     }
     let (_, k) = nearest_to_convex(m, pm, s, ps);
     let rel = pm.inv_mul(ps);
