@@ -42,6 +42,7 @@ mod geometry;
 mod gjk;
 pub mod mesh;
 mod obb;
+pub mod planar;
 mod pose;
 mod sap;
 mod shape;

@@ -1,0 +1,310 @@
+//! The pair queries: detection, distance, closest points and contacts, dispatched on the
+//! shapes. Circles and rectangles have closed forms (the calls planners make most); every
+//! other convex pair runs on cores (`core.rs`); a simple polygon runs the pair query on each
+//! of its triangles whose box overlaps the other shape's box.
+
+use super::core::{cores_nearest, cores_overlap, cores_penetration, incident_point, Core};
+use super::{Aabb, Pose, Shape};
+use crate::Result;
+use glam::DVec2;
+
+/// One contact between two planar shapes (conventions as in 3D, see [`super`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// The point of A deepest inside B (world frame).
+    pub point_a: DVec2,
+    /// The point of B deepest inside A (world frame).
+    pub point_b: DVec2,
+    /// Unit normal from A towards B: moving B by `depth · normal` separates the pair.
+    pub normal: DVec2,
+    /// Penetration depth, ≥ 0 (0 when touching).
+    pub depth: f64,
+    /// The triangle of A (a simple polygon) that touches, or 0.
+    pub feature_a: u32,
+    /// The triangle of B (a simple polygon) that touches, or 0.
+    pub feature_b: u32,
+}
+
+impl Contact {
+    /// The midpoint of the two deepest points.
+    pub fn point(&self) -> DVec2 {
+        (self.point_a + self.point_b) * 0.5
+    }
+}
+
+/// The nearest points of two planar shapes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosestPoints {
+    /// Their distance, ≥ 0 (0 when they touch or overlap).
+    pub distance: f64,
+    /// The point of A nearest B; on overlap, the contact point.
+    pub point_a: DVec2,
+    /// The point of B nearest A; on overlap, equal to `point_a`.
+    pub point_b: DVec2,
+    /// The triangle of A (a simple polygon) that holds `point_a`, or 0.
+    pub feature_a: u32,
+    /// The triangle of B (a simple polygon) that holds `point_b`, or 0.
+    pub feature_b: u32,
+}
+
+/// Calls `f(feature, core)` for each convex piece of `s` at `p` whose box overlaps `bound`
+/// (every piece when there is none), until `f` returns false; false if it did.
+fn pieces(s: &Shape, p: &Pose, bound: Option<&Aabb>, f: &mut dyn FnMut(u32, &Core) -> bool) -> bool {
+    match s {
+        Shape::Polygon(poly) => {
+            for i in 0..poly.triangles().len() {
+                let t = poly.triangle(i).map(|v| p.transform_point(v));
+                if let Some(b) = bound {
+                    if !Aabb::of(t.into_iter()).overlaps(b) {
+                        continue;
+                    }
+                }
+                if !f(i as u32, &Core::new(t.into_iter(), 0.0, false)) {
+                    return false;
+                }
+            }
+            true
+        }
+        _ => f(0, &s.core(p).expect("a convex shape")),
+    }
+}
+
+/// Calls `f(fa, ca, fb, cb)` on each pair of pieces with overlapping boxes (or every pair
+/// when `all`), until it returns false.
+fn piece_pairs(
+    a: &Shape,
+    pa: &Pose,
+    b: &Shape,
+    pb: &Pose,
+    all: bool,
+    f: &mut dyn FnMut(u32, &Core, u32, &Core) -> bool,
+) {
+    let fa = (!all).then(|| b.aabb(pb));
+    pieces(a, pa, fa.as_ref(), &mut |ia, ca| {
+        let bound = (!all).then(|| {
+            let x = Aabb::of(ca.pts().iter().copied());
+            Aabb { lo: x.lo - DVec2::splat(ca.r), hi: x.hi + DVec2::splat(ca.r) }
+        });
+        pieces(b, pb, bound.as_ref(), &mut |ib, cb| f(ia, ca, ib, cb))
+    });
+}
+
+fn check(pa: &Pose, pb: &Pose) -> Result<()> {
+    pa.check("pose of the first shape")?;
+    pb.check("pose of the second shape")
+}
+
+/// Whether two cores with margins intersect (touching counts).
+fn core_intersects(a: &Core, b: &Core) -> bool {
+    let r = a.r + b.r;
+    cores_overlap(a, b) || (r > 0.0 && cores_nearest(a, b).0 <= r)
+}
+
+/// Two oriented rectangles: the four separating axes.
+fn rect_rect(ea: [f64; 2], pa: &Pose, eb: [f64; 2], pb: &Pose) -> bool {
+    let rel = pa.inv_mul(pb);
+    let (c, s) = (rel.rotation.x, rel.rotation.y);
+    let (ac, as_) = (c.abs(), s.abs());
+    let t = rel.translation;
+    // A's axes (x, y) in A's frame; B's axes are (c, s) and (−s, c).
+    if t.x.abs() > ea[0] + ac * eb[0] + as_ * eb[1] || t.y.abs() > ea[1] + as_ * eb[0] + ac * eb[1] {
+        return false;
+    }
+    let tb = DVec2::new(c * t.x + s * t.y, -s * t.x + c * t.y);
+    !(tb.x.abs() > eb[0] + ac * ea[0] + as_ * ea[1] || tb.y.abs() > eb[1] + as_ * ea[0] + ac * ea[1])
+}
+
+/// A circle against an oriented rectangle.
+fn circle_rect(r: f64, pc: &Pose, e: [f64; 2], pr: &Pose) -> bool {
+    let q = pr.inv_mul_point(pc.translation);
+    let d = (q.abs() - DVec2::from_array(e)).max(DVec2::ZERO);
+    d.length_squared() <= r * r
+}
+
+/// Whether `a` at `pa` and `b` at `pb` intersect (touching counts). Errors on a non-finite
+/// pose.
+pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
+    check(pa, pb)?;
+    use Shape::*;
+    Ok(match (a, b) {
+        (Circle { radius: r1 }, Circle { radius: r2 }) => {
+            pa.translation.distance_squared(pb.translation) <= (r1 + r2) * (r1 + r2)
+        }
+        (Rectangle { half_extents: e1 }, Rectangle { half_extents: e2 }) => rect_rect(*e1, pa, *e2, pb),
+        (Circle { radius }, Rectangle { half_extents }) => circle_rect(*radius, pa, *half_extents, pb),
+        (Rectangle { half_extents }, Circle { radius }) => circle_rect(*radius, pb, *half_extents, pa),
+        (Polygon(_), _) | (_, Polygon(_)) => {
+            if !a.aabb(pa).overlaps(&b.aabb(pb)) {
+                return Ok(false);
+            }
+            let mut hit = false;
+            piece_pairs(a, pa, b, pb, false, &mut |_, ca, _, cb| {
+                hit = core_intersects(ca, cb);
+                !hit
+            });
+            hit
+        }
+        _ => core_intersects(&a.core(pa).expect("convex"), &b.core(pb).expect("convex")),
+    })
+}
+
+/// The nearest points of two cores with margins; distance 0 (and both points at the
+/// contact point) when they intersect.
+fn core_closest(a: &Core, b: &Core, scale: f64) -> ClosestPoints {
+    let touching = |c: Contact| ClosestPoints {
+        distance: 0.0,
+        point_a: c.point(),
+        point_b: c.point(),
+        feature_a: 0,
+        feature_b: 0,
+    };
+    if cores_overlap(a, b) {
+        return touching(core_contact(a, b, scale).expect("overlapping cores"));
+    }
+    let (d, qa, qb) = cores_nearest(a, b);
+    let r = a.r + b.r;
+    if d <= r {
+        return touching(core_contact(a, b, scale).expect("within the margins"));
+    }
+    let n = (qb - qa) / d;
+    ClosestPoints {
+        distance: d - r,
+        point_a: qa + n * a.r,
+        point_b: qb - n * b.r,
+        feature_a: 0,
+        feature_b: 0,
+    }
+}
+
+/// The contact of two cores with margins, or None when they are apart.
+fn core_contact(a: &Core, b: &Core, scale: f64) -> Option<Contact> {
+    let tol = 1e-9 * scale;
+    let r = a.r + b.r;
+    let c = |point_a: DVec2, point_b: DVec2, normal: DVec2, depth: f64| Contact {
+        point_a,
+        point_b,
+        normal,
+        depth,
+        feature_a: 0,
+        feature_b: 0,
+    };
+    if cores_overlap(a, b) {
+        let pen = cores_penetration(a, b);
+        let (n, depth) = (pen.normal, pen.depth + r);
+        return Some(if pen.reference_b {
+            let pa = incident_point(a, b, n, tol) + n * a.r;
+            c(pa, pa - n * depth, n, depth)
+        } else {
+            let pb = incident_point(b, a, -n, tol) - n * b.r;
+            c(pb + n * depth, pb, n, depth)
+        });
+    }
+    let (d, qa, qb) = cores_nearest(a, b);
+    if d > r {
+        return None;
+    }
+    let n = if d > 0.0 { (qb - qa) / d } else { DVec2::X };
+    Some(c(qa + n * a.r, qb - n * b.r, n, r - d))
+}
+
+fn scale_of(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> f64 {
+    let (x, y) = (a.aabb(pa), b.aabb(pb));
+    (x.hi - x.lo).max(y.hi - y.lo).max_element().max(1e-300)
+}
+
+/// The distance between two shapes (0 when they touch or overlap). Errors on a non-finite
+/// pose.
+pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
+    check(pa, pb)?;
+    use Shape::*;
+    Ok(match (a, b) {
+        (Circle { radius: r1 }, Circle { radius: r2 }) => {
+            (pa.translation.distance(pb.translation) - r1 - r2).max(0.0)
+        }
+        (Circle { radius }, Rectangle { half_extents: e })
+        | (Rectangle { half_extents: e }, Circle { radius }) => {
+            let (pc, pr) = if matches!(a, Circle { .. }) { (pa, pb) } else { (pb, pa) };
+            let q = pr.inv_mul_point(pc.translation);
+            ((q.abs() - DVec2::from_array(*e)).max(DVec2::ZERO).length() - radius).max(0.0)
+        }
+        (Rectangle { half_extents: e1 }, Rectangle { half_extents: e2 }) => {
+            if rect_rect(*e1, pa, *e2, pb) {
+                0.0
+            } else {
+                // Disjoint convex polygons: one of the nearest points is a vertex.
+                let corner_gap = |e: [f64; 2], p: &Pose, f: [f64; 2], q: &Pose| {
+                    let rel = p.inv_mul(q);
+                    let e = DVec2::from_array(e);
+                    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                        .map(|(x, y)| {
+                            let c = rel.transform_point(DVec2::new(x * f[0], y * f[1]));
+                            (c.abs() - e).max(DVec2::ZERO).length_squared()
+                        })
+                        .into_iter()
+                        .fold(f64::INFINITY, f64::min)
+                };
+                corner_gap(*e1, pa, *e2, pb).min(corner_gap(*e2, pb, *e1, pa)).sqrt()
+            }
+        }
+        (Polygon(_), _) | (_, Polygon(_)) => closest_points(a, pa, b, pb)?.distance,
+        _ => {
+            let (ca, cb) = (a.core(pa).expect("convex"), b.core(pb).expect("convex"));
+            if cores_overlap(&ca, &cb) {
+                0.0
+            } else {
+                (cores_nearest(&ca, &cb).0 - ca.r - cb.r).max(0.0)
+            }
+        }
+    })
+}
+
+/// The nearest points of two shapes and their distance. Errors on a non-finite pose.
+pub fn closest_points(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<ClosestPoints> {
+    check(pa, pb)?;
+    let scale = scale_of(a, pa, b, pb);
+    if !matches!(a, Shape::Polygon(_)) && !matches!(b, Shape::Polygon(_)) {
+        return Ok(core_closest(&a.core(pa).expect("convex"), &b.core(pb).expect("convex"), scale));
+    }
+    let mut best: Option<ClosestPoints> = None;
+    piece_pairs(a, pa, b, pb, true, &mut |fa, ca, fb, cb| {
+        let c = ClosestPoints { feature_a: fa, feature_b: fb, ..core_closest(ca, cb, scale) };
+        if best.is_none_or(|x| c.distance < x.distance) {
+            best = Some(c);
+        }
+        c.distance > 0.0
+    });
+    Ok(best.expect("every shape has a piece"))
+}
+
+/// Every contact of two shapes: one for a convex pair, one per touching pair of triangles
+/// when a simple polygon is involved (at most `max` when `max > 0`). Errors on a non-finite
+/// pose.
+pub fn contacts(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose, max: usize) -> Result<Vec<Contact>> {
+    check(pa, pb)?;
+    let scale = scale_of(a, pa, b, pb);
+    if !matches!(a, Shape::Polygon(_)) && !matches!(b, Shape::Polygon(_)) {
+        return Ok(core_contact(&a.core(pa).expect("convex"), &b.core(pb).expect("convex"), scale)
+            .into_iter()
+            .collect());
+    }
+    let mut out = Vec::new();
+    piece_pairs(a, pa, b, pb, false, &mut |fa, ca, fb, cb| {
+        if let Some(c) = core_contact(ca, cb, scale) {
+            out.push(Contact { feature_a: fa, feature_b: fb, ..c });
+        }
+        max == 0 || out.len() < max
+    });
+    Ok(out)
+}
+
+/// The deepest contact of two shapes, or None when they are apart. For a simple polygon
+/// it is the deepest over its triangles, whose normal may cross an inner diagonal (as for
+/// parry's compound shapes). Errors on a non-finite pose.
+pub fn contact(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<Option<Contact>> {
+    if !matches!(a, Shape::Polygon(_)) && !matches!(b, Shape::Polygon(_)) {
+        check(pa, pb)?;
+        let scale = scale_of(a, pa, b, pb);
+        return Ok(core_contact(&a.core(pa).expect("convex"), &b.core(pb).expect("convex"), scale));
+    }
+    Ok(contacts(a, pa, b, pb, 0)?.into_iter().max_by(|x, y| x.depth.total_cmp(&y.depth)))
+}
