@@ -40,7 +40,7 @@
 //! exactly the planar question. Units are the scene's own; angles are radians.
 //! Cost of a validity check: one pose, then the world's broad and narrow phase.
 
-use crate::collide::{Pose, Robot, Shape, World};
+use crate::collide::{planar, Pose, Robot, Shape, World};
 use crate::kino::{
     AnySystem, DoubleIntegrator, Integrator, KinematicCar, KinoOptions, KinoProblem, Rapier3Sim, RapierSim,
     SecondOrderCar, Simulator, System, Unicycle,
@@ -182,6 +182,10 @@ pub struct Scene {
     pub extent: ([f64; 2], [f64; 2]),
     /// A kinodynamic scene's system, simulator and planner defaults (`[system]`).
     pub kino: Option<KinoSetup>,
+    /// The same world and robot as planar shapes, when the robot moves in the plane and
+    /// every shape is symmetric about z = 0 ([`planar::section`]): validity checks then run
+    /// on the planar kernels, with the same answers.
+    pub planar: Option<(planar::World, planar::Robot)>,
 }
 
 /// The names accepted by a scene's `system.type`.
@@ -615,19 +619,24 @@ impl Scene {
         if fp.goal_bias.is_some() {
             planner.goal_bias = fp.goal_bias;
         }
+        let robot = Robot { parts };
+        let moves_in_plane = matches!(placement, Placement::Planar | Placement::Point(2))
+            && kino.as_ref().is_none_or(|k| matches!(k.model, KinoModel::Ode { .. }));
+        let planar = if moves_in_plane { Scene::planar_world(&world, &robot) } else { None };
         let scene = Scene {
             name: file.name.unwrap_or_else(|| default_name.to_string()),
             description: file.description.unwrap_or_default(),
             space,
             placement,
             world,
-            robot: Robot { parts },
+            robot,
             start,
             goal: q.goal.clone(),
             goal_tolerance,
             planner,
             extent,
             kino,
+            planar,
         };
         for (what, v) in [("query.start", &scene.start), ("query.goal", &scene.goal)] {
             let region = what == "query.goal" && goal_tolerance > 0.0;
@@ -657,11 +666,41 @@ impl Scene {
         }
     }
 
+    /// The robot's planar pose for configuration `q` (for a scene that moves in the plane).
+    pub fn planar_pose(&self, q: &[f64]) -> Result<planar::Pose> {
+        if let Some(KinoSetup { model: KinoModel::Ode { system, .. }, .. }) = &self.kino {
+            self.space.check(q)?;
+            let p = system
+                .planar_pose(q)
+                .ok_or_else(|| Error::invalid("system", system.name(), "has no planar pose"))?;
+            return planar::Pose::from_se2(&p);
+        }
+        match self.placement {
+            Placement::Point(2) => {
+                crate::space::check_finite(2, q)?;
+                Ok(planar::Pose::new(q[0], q[1], 0.0))
+            }
+            Placement::Planar => planar::Pose::from_se2(q),
+            _ => Err(Error::invalid("scene placement", format!("{:?}", self.placement), "is not planar")),
+        }
+    }
+
+    /// The planar world and robot, when every shape is a symmetric section (see
+    /// [`Scene::planar`]).
+    fn planar_world(world: &World, robot: &Robot) -> Option<(planar::World, planar::Robot)> {
+        let obstacles = world.obstacles().map(|(s, p)| planar::section(s, p)).collect::<Option<Vec<_>>>()?;
+        let parts = robot.parts.iter().map(|(s, p)| planar::section(s, p)).collect::<Option<Vec<_>>>()?;
+        Some((planar::World::new(obstacles).ok()?, planar::Robot { parts }))
+    }
+
     /// Whether configuration `q` is collision-free (false for malformed `q`; true for any
     /// well-formed state of a Rapier scene, whose physics keeps bodies apart).
     pub fn is_valid(&self, q: &[f64]) -> bool {
         if self.kino.as_ref().is_some_and(|k| !matches!(k.model, KinoModel::Ode { .. })) {
             return self.space.check(q).is_ok();
+        }
+        if let Some((w, r)) = &self.planar {
+            return self.planar_pose(q).and_then(|p| w.is_free(r, &p)).unwrap_or(false);
         }
         self.pose(q).and_then(|p| self.world.is_free(&self.robot, &p)).unwrap_or(false)
     }

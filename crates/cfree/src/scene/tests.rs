@@ -193,3 +193,46 @@ fn mesh_shapes_load_from_files_relative_to_the_scene() {
     let e = err_at(text.replace("scale = 0.15", "scale = -1.0"));
     assert!(e.contains("robot[0].scale"), "{e}");
 }
+
+#[test]
+fn planar_sections_answer_as_the_3d_shapes_do() {
+    // Every shipped scene that moves in the plane with symmetric shapes gets the planar
+    // kernels; on random configurations they agree with the 3D world exactly.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes");
+    let mut planar_scenes = vec![];
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let s = Scene::load(path.to_str().unwrap()).unwrap();
+        let Some((w, r)) = &s.planar else { continue };
+        planar_scenes.push(s.name.clone());
+        let mut rng = AnyEngine::new("pcg64", 3).unwrap();
+        let (lo, hi) = s.extent;
+        let (mut free, mut n) = (0, 0);
+        for _ in 0..20_000 {
+            let mut q = vec![0.0; s.space.dim()];
+            crate::space::sample_uniform(&s.space, &mut rng, &mut q);
+            // Also outside the bounds a little, where the walls are.
+            q[0] = lo[0] + (hi[0] - lo[0]) * (rng.next_unit() * 1.2 - 0.1);
+            q[1] = lo[1] + (hi[1] - lo[1]) * (rng.next_unit() * 1.2 - 0.1);
+            let three = s.pose(&q).and_then(|p| s.world.is_free(&s.robot, &p)).unwrap();
+            let two = w.is_free(r, &s.planar_pose(&q).unwrap()).unwrap();
+            assert_eq!(two, three, "{}: {q:?}", s.name);
+            free += usize::from(two);
+            n += 1;
+        }
+        assert!(free > n / 20 && free < n, "{}: {free} of {n} free", s.name);
+    }
+    planar_scenes.sort();
+    for name in ["bug_trap", "maze", "narrow_passage"] {
+        assert!(planar_scenes.iter().any(|s| s == name), "{name} is not planar: {planar_scenes:?}");
+    }
+    let built = crate::plan::scenes::narrow_passage();
+    let mut rng = AnyEngine::new("pcg64", 4).unwrap();
+    for _ in 0..20_000 {
+        let q = [rng.next_unit() * 1.2 - 0.1, rng.next_unit() * 1.2 - 0.1, rng.next_unit() * 7.0 - 3.5];
+        assert_eq!(built.is_valid(&q), built.is_valid_3d(&q), "{q:?}");
+    }
+}

@@ -22,6 +22,9 @@
 //!   separates the pair; `point_a − point_b = depth · normal`; features are triangle
 //!   indices of a simple polygon, 0 for convex shapes.
 //!
+//! Planar scenes written with 3D prisms and balls centred on z = 0 are converted to these
+//! shapes by [`section`] (exact for shapes symmetric about that plane).
+//!
 //! Cost: tens of nanoseconds for a pair of primitives (rectangle–rectangle: 4 axes);
 //! O(n m) in the vertex counts for convex polygons; a simple polygon visits its triangles
 //! whose boxes overlap the other shape's box.
@@ -30,12 +33,14 @@ mod core;
 mod polygon;
 mod pose;
 mod query;
+mod section;
 mod shape;
 mod world;
 
 pub use polygon::Polygon;
 pub use pose::Pose;
 pub use query::{closest_points, contact, contacts, distance, intersects, ClosestPoints, Contact};
+pub use section::{planar_pose, section};
 pub use shape::{Aabb, Shape};
 pub use world::{Robot, World};
 

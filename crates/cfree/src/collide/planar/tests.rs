@@ -437,3 +437,43 @@ fn poses_compose_and_invert() {
         assert!((a.inv_mul_point(a.transform_point(p)) - p).length() < 1e-12);
     }
 }
+
+#[test]
+fn sections_of_symmetric_bodies_intersect_as_the_bodies_do() {
+    use crate::collide::{intersects as intersects3, Pose as Pose3, Shape as Shape3};
+    let mut rng = Pcg64::seed_from_u64(21);
+    let random3 = |rng: &mut Pcg64| -> Shape3 {
+        let s = 0.1 + u(rng) * 0.6;
+        match (u(rng) * 5.0) as usize {
+            0 => Shape3::sphere(s).unwrap(),
+            1 => Shape3::capsule(u(rng), s).unwrap(),
+            2 => Shape3::cylinder(u(rng) + 0.01, s).unwrap(),
+            3 => Shape3::cuboid([s, 0.1 + u(rng) * 0.5, u(rng) + 0.01]).unwrap(),
+            _ => {
+                let pts: Vec<[f64; 2]> = (0..6).map(|_| [u(rng) - 0.5, u(rng) - 0.5]).collect();
+                Shape3::prism(&pts, u(rng) + 0.01).unwrap_or_else(|_| Shape3::sphere(s).unwrap())
+            }
+        }
+    };
+    let (mut hits, mut checked) = (0, 0);
+    for _ in 0..20_000 {
+        let (a, b) = (random3(&mut rng), random3(&mut rng));
+        let pa = Pose3::from_se2(&[u(&mut rng) - 0.5, u(&mut rng) - 0.5, u(&mut rng) * 7.0]).unwrap();
+        let pb = Pose3::from_se2(&[u(&mut rng) - 0.5, u(&mut rng) - 0.5, u(&mut rng) * 7.0]).unwrap();
+        let ((sa, qa), (sb, qb)) = (section(&a, &pa).unwrap(), section(&b, &pb).unwrap());
+        let gap = distance(&sa, &qa, &sb, &qb).unwrap();
+        let d3 = crate::collide::distance(&a, &pa, &b, &pb).unwrap();
+        assert!((gap - d3).abs() <= 1e-7 * d3.max(1.0), "{} {}: {gap} vs {d3}", a.name(), b.name());
+        if gap > BAND || gap == 0.0 && contact(&sa, &qa, &sb, &qb).unwrap().is_some_and(|c| c.depth > BAND) {
+            let two = intersects(&sa, &qa, &sb, &qb).unwrap();
+            assert_eq!(two, intersects3(&a, &pa, &b, &pb).unwrap(), "{} vs {}", a.name(), b.name());
+            hits += usize::from(two);
+            checked += 1;
+        }
+    }
+    assert!(hits > 2000 && checked - hits > 2000, "{hits} of {checked}");
+    // Off the plane or tilted: no section.
+    let tilted = Pose3 { rotation: glam::DQuat::from_rotation_x(0.1), ..Pose3::IDENTITY };
+    assert!(section(&Shape3::sphere(1.0).unwrap(), &tilted).is_none());
+    assert!(section(&Shape3::sphere(1.0).unwrap(), &Pose3::from_translation([0.0, 0.0, 0.1])).is_none());
+}

@@ -159,8 +159,10 @@ impl World {
                 }
             }
         }
-        self.box_tests.fetch_add(nb, Ordering::Relaxed);
-        self.narrow_tests.fetch_add(nn, Ordering::Relaxed);
+        // A load and a store, not a locked add: the counters are exact from one thread and
+        // may miss counts under concurrent checks (a locked add cost a quarter of a check).
+        self.box_tests.store(self.box_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);
+        self.narrow_tests.store(self.narrow_tests.load(Ordering::Relaxed) + nn, Ordering::Relaxed);
         Ok(free)
     }
 
