@@ -3,12 +3,15 @@
 Spaces: RealVector, SO2, SO3, SE2, SE3, Compound.
 Sampling: halton, hammersley, sobol, Rng, dispersion, largest_empty_ball, discrepancy.
 Nearest neighbours: Linear, KDTree, GNAT.
-Collision: Sphere, Capsule (axis z), Cylinder (axis z), Box, ConvexHull, Polygon (a
-prism), Triangle, Mesh (arrays or Mesh.load(path) for STL/OBJ, solid=True for closed
-meshes); intersects, distance, contact / contacts (→ Contact: points, normal from A to B,
-depth, features = triangle ids), closest_points (→ ClosestPoints) — poses as 4×4
-matrices, 7-vectors [x, y, z, qx, qy, qz, qw] or (position, quaternion); World(obstacles)
-with is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
+Collision (3D): Sphere, Capsule (axis z), Cylinder (axis z), Box, ConvexHull, Prism (a
+polygon extruded along z), Triangle, Mesh (arrays or Mesh.load(path) for STL/OBJ,
+solid=True for closed meshes) — poses as 4×4 matrices, 7-vectors [x, y, z, qx, qy, qz, qw]
+or (position, quaternion).
+Collision (2D): Circle, Rectangle, Polygon (simple, convex or not), Capsule2D (axis x),
+Segment2D — poses as (x, y, θ) or 3×3 matrices.
+Both: intersects, distance, contact / contacts (→ Contact: points, normal from A to B,
+depth, features = triangle ids), closest_points (→ ClosestPoints); World(obstacles) with
+is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
 Planning: Scene.load(path); plan(scene, planner=..., ...) or plan(space=..., start=...,
 goal=..., is_valid=callable) → PlanResult. Drawing: cfree.plot (needs matplotlib).
@@ -37,7 +40,13 @@ from ._cfree import (  # noqa: F401
     Contact,
     Mesh,
     Polygon,
+    Prism,
     Triangle,
+    Shape2D,
+    Circle,
+    Rectangle,
+    Capsule2D,
+    Segment2D,
     closest_points,
     contact,
     contacts,
@@ -89,8 +98,14 @@ __all__ = [
     "Box",
     "Cylinder",
     "ConvexHull",
-    "Polygon",
+    "Prism",
     "Triangle",
+    "Shape2D",
+    "Circle",
+    "Rectangle",
+    "Polygon",
+    "Capsule2D",
+    "Segment2D",
     "Mesh",
     "intersects",
     "distance",

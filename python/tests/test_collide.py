@@ -134,7 +134,7 @@ def test_convex_hulls_and_polygons():
     # The hull of a cube's corners (plus an interior point) is the box.
     corners = np.array([[x, y, z] for x in (-0.2, 0.2) for y in (-0.1, 0.1) for z in (-0.3, 0.3)] + [[0, 0, 0]])
     hull, box = cfree.ConvexHull(corners), cfree.Box((0.2, 0.1, 0.3))
-    sq = cfree.Polygon([[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]], half_height=0.3)
+    sq = cfree.Prism([[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]], half_height=0.3)
     rng = np.random.default_rng(2)
     ball = cfree.Sphere(0.1)
     for _ in range(300):
@@ -147,7 +147,7 @@ def test_convex_hulls_and_polygons():
     for bad, msg in [(lambda: cfree.ConvexHull(np.zeros((0, 3))), "at least one"),
                      (lambda: cfree.ConvexHull([[0, 0]]), "points"),
                      (lambda: cfree.ConvexHull([[0, 0, np.nan]]), "finite"),
-                     (lambda: cfree.Polygon([[0, 0], [1, 0]]), "at least 3")]:
+                     (lambda: cfree.Prism([[0, 0], [1, 0]]), "at least 3")]:
         with pytest.raises(ValueError, match=msg):
             bad()
 

@@ -2,7 +2,9 @@
 //! (4×4 matrices, 7-vectors or (position, quaternion)), detection, distance, contacts and
 //! closest points, and the vectorised `World.is_free`.
 
+use super::planar::{pose2_of, PyShape2D};
 use super::{as_array, flat, value_err};
+use cfree::collide::planar;
 use cfree::collide::{Shape, TriMesh};
 use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -80,23 +82,20 @@ impl PyConvexHull {
     }
 }
 
-/// A planar polygon — an (n, 2) array of vertices, taken as their convex hull — extruded
-/// over z ∈ [−half_height, half_height] (default 0.5, as planar scenes use).
-#[pyclass(extends = PyShape, name = "Polygon", module = "cfree")]
-struct PyPolygon;
+/// A prism: a planar polygon — an (n, 2) array of vertices, taken as their convex hull —
+/// extruded over z ∈ [−half_height, half_height] (default 0.5, as planar scenes use).
+#[pyclass(extends = PyShape, name = "Prism", module = "cfree")]
+struct PyPrism;
 
 #[pymethods]
-impl PyPolygon {
+impl PyPrism {
     #[new]
     #[pyo3(signature = (vertices, half_height = 0.5))]
     fn new(vertices: &Bound<'_, PyAny>, half_height: f64) -> PyResult<(Self, PyShape)> {
         let a = as_array(vertices, "vertices")?;
         let p = points_n(&a, 2, "vertices")?;
         let pts: Vec<[f64; 2]> = p.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
-        Ok((
-            PyPolygon,
-            PyShape { inner: cfree::collide::Shape::prism(&pts, half_height).map_err(value_err)? },
-        ))
+        Ok((PyPrism, PyShape { inner: cfree::collide::Shape::prism(&pts, half_height).map_err(value_err)? }))
     }
 }
 
@@ -173,27 +172,76 @@ fn pose_of(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<cfree::collide::Pose>
 }
 
 /// Whether shape `a` at `pose_a` and `b` at `pose_b` intersect (touching counts).
-#[pyfunction]
-fn intersects(
-    a: PyRef<'_, PyShape>,
-    pose_a: &Bound<'_, PyAny>,
-    b: PyRef<'_, PyShape>,
-    pose_b: &Bound<'_, PyAny>,
-) -> PyResult<bool> {
-    let (pa, pb) = (pose_of(pose_a, "pose_a")?, pose_of(pose_b, "pose_b")?);
-    cfree::collide::intersects(&a.inner, &pa, &b.inner, &pb).map_err(value_err)
+/// Two placed shapes, both 3D or both planar.
+enum Pair {
+    Three(Shape, cfree::collide::Pose, Shape, cfree::collide::Pose),
+    Two(planar::Shape, planar::Pose, planar::Shape, planar::Pose),
 }
 
-/// The distance between `a` at `pose_a` and `b` at `pose_b` (0 when touching or overlapping).
+fn kind(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<u8> {
+    if obj.downcast::<PyShape>().is_ok() {
+        Ok(3)
+    } else if obj.downcast::<PyShape2D>().is_ok() {
+        Ok(2)
+    } else {
+        let t = obj.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+        Err(PyTypeError::new_err(format!("{name}: expected a cfree shape (3D or 2D), got {t}")))
+    }
+}
+
+fn pair(
+    a: &Bound<'_, PyAny>,
+    pose_a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+    pose_b: &Bound<'_, PyAny>,
+) -> PyResult<Pair> {
+    match (kind(a, "a")?, kind(b, "b")?) {
+        (3, 3) => Ok(Pair::Three(
+            a.downcast::<PyShape>()?.borrow().inner.clone(),
+            pose_of(pose_a, "pose_a")?,
+            b.downcast::<PyShape>()?.borrow().inner.clone(),
+            pose_of(pose_b, "pose_b")?,
+        )),
+        (2, 2) => Ok(Pair::Two(
+            a.downcast::<PyShape2D>()?.borrow().inner.clone(),
+            pose2_of(pose_a, "pose_a")?,
+            b.downcast::<PyShape2D>()?.borrow().inner.clone(),
+            pose2_of(pose_b, "pose_b")?,
+        )),
+        (x, y) => Err(PyTypeError::new_err(format!(
+            "a is a {x}D shape and b a {y}D shape: both must be 3D or both 2D"
+        ))),
+    }
+}
+
+/// Whether `a` at `pose_a` and `b` at `pose_b` intersect (touching counts).
+#[pyfunction]
+fn intersects(
+    a: &Bound<'_, PyAny>,
+    pose_a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+    pose_b: &Bound<'_, PyAny>,
+) -> PyResult<bool> {
+    match pair(a, pose_a, b, pose_b)? {
+        Pair::Three(a, pa, b, pb) => cfree::collide::intersects(&a, &pa, &b, &pb),
+        Pair::Two(a, pa, b, pb) => planar::intersects(&a, &pa, &b, &pb),
+    }
+    .map_err(value_err)
+}
+
+/// The distance between `a` at `pose_a` and `b` at `pose_b` (0 when they touch or overlap).
 #[pyfunction]
 fn distance(
-    a: PyRef<'_, PyShape>,
+    a: &Bound<'_, PyAny>,
     pose_a: &Bound<'_, PyAny>,
-    b: PyRef<'_, PyShape>,
+    b: &Bound<'_, PyAny>,
     pose_b: &Bound<'_, PyAny>,
 ) -> PyResult<f64> {
-    let (pa, pb) = (pose_of(pose_a, "pose_a")?, pose_of(pose_b, "pose_b")?);
-    cfree::collide::distance(&a.inner, &pa, &b.inner, &pb).map_err(value_err)
+    match pair(a, pose_a, b, pose_b)? {
+        Pair::Three(a, pa, b, pb) => cfree::collide::distance(&a, &pa, &b, &pb),
+        Pair::Two(a, pa, b, pb) => planar::distance(&a, &pa, &b, &pb),
+    }
+    .map_err(value_err)
 }
 
 fn parts_of(
@@ -202,28 +250,64 @@ fn parts_of(
 ) -> PyResult<Vec<(cfree::collide::Shape, cfree::collide::Pose)>> {
     let list: Vec<(PyRef<'_, PyShape>, Bound<'_, PyAny>)> = parts
         .extract()
-        .map_err(|_| PyTypeError::new_err(format!("{what}: expected a list of (shape, pose) pairs")))?;
+        .map_err(|_| PyTypeError::new_err(format!("{what}: expected a list of (3D shape, pose) pairs")))?;
     list.iter()
         .enumerate()
         .map(|(i, (s, p))| Ok((s.inner.clone(), pose_of(p, &format!("{what}[{i}] pose"))?)))
         .collect()
 }
 
-/// Static obstacles, a list of (shape, pose); `is_free(robot, poses)` asks whether a robot (a
-/// list of (shape, pose-in-body-frame) parts) is collision-free at one pose or at each row of
-/// an (n, 7) SE(3) or (n, 3) SE(2) array (returns a bool or a bool array; the GIL is released).
+fn parts2_of(parts: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<(planar::Shape, planar::Pose)>> {
+    let list: Vec<(PyRef<'_, PyShape2D>, Bound<'_, PyAny>)> = parts
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("{what}: expected a list of (2D shape, pose) pairs")))?;
+    list.iter()
+        .enumerate()
+        .map(|(i, (s, p))| Ok((s.inner.clone(), pose2_of(p, &format!("{what}[{i}] pose"))?)))
+        .collect()
+}
+
+enum AnyWorld {
+    Three(cfree::collide::World),
+    Two(planar::World),
+}
+
+/// Static obstacles — a list of (shape, pose), all 3D or all 2D — with a broad phase;
+/// `is_free(robot, poses)` checks a robot (a list of (shape, body pose)) at one pose or at
+/// each row of an array of poses: (n, 7) / (n, 3) SE(3) / SE(2) rows for a 3D world,
+/// (n, 3) = (x, y, θ) rows for a 2D one.
 #[pyclass(name = "World", module = "cfree")]
 struct PyWorld {
-    inner: cfree::collide::World,
+    inner: AnyWorld,
+}
+
+/// Whether the first element of a list of (shape, pose) pairs is a 2D shape.
+fn first_is_2d(parts: &Bound<'_, PyAny>) -> bool {
+    parts
+        .try_iter()
+        .ok()
+        .and_then(|mut it| it.next())
+        .and_then(|x| x.ok())
+        .and_then(|pair| pair.get_item(0).ok())
+        .is_some_and(|s| s.downcast::<PyShape2D>().is_ok())
 }
 
 #[pymethods]
 impl PyWorld {
     #[new]
     fn new(obstacles: &Bound<'_, PyAny>) -> PyResult<Self> {
-        Ok(PyWorld {
-            inner: cfree::collide::World::new(parts_of(obstacles, "obstacles")?).map_err(value_err)?,
-        })
+        let inner = if first_is_2d(obstacles) {
+            AnyWorld::Two(planar::World::new(parts2_of(obstacles, "obstacles")?).map_err(value_err)?)
+        } else {
+            AnyWorld::Three(cfree::collide::World::new(parts_of(obstacles, "obstacles")?).map_err(value_err)?)
+        };
+        Ok(PyWorld { inner })
+    }
+
+    /// Whether the world is planar (built from 2D shapes).
+    #[getter]
+    fn planar(&self) -> bool {
+        matches!(self.inner, AnyWorld::Two(_))
     }
 
     fn is_free(
@@ -232,29 +316,46 @@ impl PyWorld {
         robot: &Bound<'_, PyAny>,
         poses: &Bound<'_, PyAny>,
     ) -> PyResult<PyObject> {
-        let robot = cfree::collide::Robot { parts: parts_of(robot, "robot")? };
         let a = as_array(poses, "poses")?;
         let (data, shape) = flat(&a);
+        let two = matches!(self.inner, AnyWorld::Two(_));
         let (rows, d, single) = match *shape {
-            [7] => (1, 7, true),
+            [7] if !two => (1, 7, true),
             [3] => (1, 3, true),
-            [n, 7] => (n, 7, false),
+            [n, 7] if !two => (n, 7, false),
             [n, 3] => (n, 3, false),
             _ => {
-                return Err(PyValueError::new_err(format!(
-                    "poses: shape {shape:?} is not (7,), (3,), (n, 7) or (n, 3)"
-                )))
+                let want =
+                    if two { "(3,) or (n, 3) rows of (x, y, θ)" } else { "(7,), (3,), (n, 7) or (n, 3)" };
+                return Err(PyValueError::new_err(format!("poses: shape {shape:?} is not {want}")));
             }
         };
-        let mut ps = Vec::with_capacity(rows);
-        for (i, q) in data.chunks_exact(d).enumerate() {
-            let p =
-                if d == 7 { cfree::collide::Pose::from_se3(q) } else { cfree::collide::Pose::from_se2(q) };
-            ps.push(p.map_err(|e| PyValueError::new_err(format!("poses[{i}]: {e}")))?);
-        }
-        let world = &self.inner;
-        let free: cfree::Result<Vec<bool>> =
-            py.allow_threads(|| ps.iter().map(|p| world.is_free(&robot, p)).collect());
+        let free: cfree::Result<Vec<bool>> = match &self.inner {
+            AnyWorld::Three(world) => {
+                let robot = cfree::collide::Robot { parts: parts_of(robot, "robot")? };
+                let mut ps = Vec::with_capacity(rows);
+                for (i, q) in data.chunks_exact(d).enumerate() {
+                    let p = if d == 7 {
+                        cfree::collide::Pose::from_se3(q)
+                    } else {
+                        cfree::collide::Pose::from_se2(q)
+                    };
+                    ps.push(p.map_err(|e| PyValueError::new_err(format!("poses[{i}]: {e}")))?);
+                }
+                py.allow_threads(|| ps.iter().map(|p| world.is_free(&robot, p)).collect())
+            }
+            AnyWorld::Two(world) => {
+                let robot = planar::Robot { parts: parts2_of(robot, "robot")? };
+                let mut ps = Vec::with_capacity(rows);
+                for (i, q) in data.chunks_exact(3).enumerate() {
+                    ps.push(
+                        planar::Pose::from_se2(q)
+                            .map_err(|e| PyValueError::new_err(format!("poses[{i}]: {e}")))?,
+                    );
+                }
+                py.allow_threads(|| ps.iter().map(|p| world.is_free(&robot, p)).collect())
+            }
+        };
         let free = free.map_err(value_err)?;
         if single {
             return Ok(free[0].into_pyobject(py)?.to_owned().into_any().unbind());
@@ -262,14 +363,19 @@ impl PyWorld {
         Ok(free.into_pyarray(py).into_any().unbind())
     }
 
-    /// (AABB tests, narrow-phase tests) made so far.
     #[getter]
     fn counters(&self) -> (u64, u64) {
-        self.inner.counters()
+        match &self.inner {
+            AnyWorld::Three(w) => w.counters(),
+            AnyWorld::Two(w) => w.counters(),
+        }
     }
 
     fn __len__(&self) -> usize {
-        self.inner.len()
+        match &self.inner {
+            AnyWorld::Three(w) => w.len(),
+            AnyWorld::Two(w) => w.len(),
+        }
     }
 }
 
@@ -403,62 +509,97 @@ impl PyTriangle {
     }
 }
 
-fn vec3(py: Python<'_>, v: glam::DVec3) -> PyObject {
-    v.to_array().to_vec().into_pyarray(py).into_any().unbind()
+fn vector(py: Python<'_>, v: Vec<f64>) -> PyObject {
+    v.into_pyarray(py).into_any().unbind()
 }
 
-/// How two shapes touch: `point_a` (of A, deepest in B), `point_b`, `point` (their midpoint),
-/// `normal` (unit, from A towards B: moving B by depth · normal separates them), `depth`
-/// (≥ 0), and `features` (the triangle indices of meshes, 0 for primitives).
+/// A 3D or a planar contact.
+#[derive(Clone, Copy)]
+enum AnyContact {
+    Three(cfree::collide::Contact),
+    Two(planar::Contact),
+}
+
+/// (point_a, point_b, normal, depth, features), vectors of 3 or 2 numbers.
+type ContactParts = (Vec<f64>, Vec<f64>, Vec<f64>, f64, (u32, u32));
+
+impl AnyContact {
+    fn parts(&self) -> ContactParts {
+        match self {
+            AnyContact::Three(c) => (
+                c.point_a.to_array().to_vec(),
+                c.point_b.to_array().to_vec(),
+                c.normal.to_array().to_vec(),
+                c.depth,
+                (c.feature_a, c.feature_b),
+            ),
+            AnyContact::Two(c) => (
+                c.point_a.to_array().to_vec(),
+                c.point_b.to_array().to_vec(),
+                c.normal.to_array().to_vec(),
+                c.depth,
+                (c.feature_a, c.feature_b),
+            ),
+        }
+    }
+}
+
+/// How two shapes collide: `point_a` (the point of A deepest inside B), `point_b`, their
+/// midpoint `point`, the unit `normal` from A towards B (moving B by depth · normal
+/// separates them), `depth` ≥ 0 and `features` (triangle ids of meshes or non-convex
+/// polygons, else 0). Vectors have 3 numbers for 3D shapes and 2 for planar ones.
 #[pyclass(name = "Contact", module = "cfree", frozen)]
 struct PyContact {
-    inner: cfree::collide::Contact,
+    inner: AnyContact,
 }
 
 #[pymethods]
 impl PyContact {
     #[getter]
     fn point(&self, py: Python<'_>) -> PyObject {
-        vec3(py, self.inner.point())
+        let (a, b, ..) = self.inner.parts();
+        vector(py, a.iter().zip(&b).map(|(x, y)| 0.5 * (x + y)).collect())
     }
     #[getter]
     fn point_a(&self, py: Python<'_>) -> PyObject {
-        vec3(py, self.inner.point_a)
+        vector(py, self.inner.parts().0)
     }
     #[getter]
     fn point_b(&self, py: Python<'_>) -> PyObject {
-        vec3(py, self.inner.point_b)
+        vector(py, self.inner.parts().1)
     }
     #[getter]
     fn normal(&self, py: Python<'_>) -> PyObject {
-        vec3(py, self.inner.normal)
+        vector(py, self.inner.parts().2)
     }
     #[getter]
     fn depth(&self) -> f64 {
-        self.inner.depth
+        self.inner.parts().3
     }
     #[getter]
     fn features(&self) -> (u32, u32) {
-        (self.inner.feature_a, self.inner.feature_b)
+        self.inner.parts().4
     }
     fn __repr__(&self) -> String {
-        let c = &self.inner;
-        format!(
-            "cfree.Contact(depth={:.6}, normal={:?}, point={:?}, features=({}, {}))",
-            c.depth,
-            c.normal.to_array(),
-            c.point().to_array(),
-            c.feature_a,
-            c.feature_b
-        )
+        let (a, b, n, d, f) = self.inner.parts();
+        let p: Vec<f64> = a.iter().zip(&b).map(|(x, y)| 0.5 * (x + y)).collect();
+        format!("cfree.Contact(depth={d:.6}, normal={n:?}, point={p:?}, features=({}, {}))", f.0, f.1)
     }
 }
 
-/// The nearest points of two shapes: `distance` (0 when they touch or overlap), `point_a`,
-/// `point_b`, `features`.
+/// Closest points of a 3D or planar pair.
+struct Closest {
+    distance: f64,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    features: (u32, u32),
+}
+
+/// The nearest points of two shapes: `distance` (0 when they touch or overlap), `point_a`
+/// on A, `point_b` on B (both the contact point on overlap) and `features`.
 #[pyclass(name = "ClosestPoints", module = "cfree", frozen)]
 struct PyClosestPoints {
-    inner: cfree::collide::ClosestPoints,
+    inner: Closest,
 }
 
 #[pymethods]
@@ -469,68 +610,99 @@ impl PyClosestPoints {
     }
     #[getter]
     fn point_a(&self, py: Python<'_>) -> PyObject {
-        vec3(py, self.inner.point_a)
+        vector(py, self.inner.a.clone())
     }
     #[getter]
     fn point_b(&self, py: Python<'_>) -> PyObject {
-        vec3(py, self.inner.point_b)
+        vector(py, self.inner.b.clone())
     }
     #[getter]
     fn features(&self) -> (u32, u32) {
-        (self.inner.feature_a, self.inner.feature_b)
+        self.inner.features
     }
     fn __repr__(&self) -> String {
         let c = &self.inner;
         format!(
-            "cfree.ClosestPoints(distance={:.6}, point_a={:?}, point_b={:?})",
-            c.distance,
-            c.point_a.to_array(),
-            c.point_b.to_array()
+            "cfree.ClosestPoints(distance={:.6}, point_a={:?}, point_b={:?}, features=({}, {}))",
+            c.distance, c.a, c.b, c.features.0, c.features.1
         )
     }
 }
 
-/// The deepest contact of `a` at `pose_a` and `b` at `pose_b`, or None when they are apart.
+/// The deepest contact of `a` and `b`, or None when they are apart.
 #[pyfunction]
 fn contact(
-    a: PyRef<'_, PyShape>,
+    a: &Bound<'_, PyAny>,
     pose_a: &Bound<'_, PyAny>,
-    b: PyRef<'_, PyShape>,
+    b: &Bound<'_, PyAny>,
     pose_b: &Bound<'_, PyAny>,
 ) -> PyResult<Option<PyContact>> {
-    let (pa, pb) = (pose_of(pose_a, "pose_a")?, pose_of(pose_b, "pose_b")?);
-    let c = cfree::collide::contact(&a.inner, &pa, &b.inner, &pb).map_err(value_err)?;
-    Ok(c.map(|inner| PyContact { inner }))
+    Ok(match pair(a, pose_a, b, pose_b)? {
+        Pair::Three(a, pa, b, pb) => {
+            cfree::collide::contact(&a, &pa, &b, &pb).map_err(value_err)?.map(AnyContact::Three)
+        }
+        Pair::Two(a, pa, b, pb) => planar::contact(&a, &pa, &b, &pb).map_err(value_err)?.map(AnyContact::Two),
+    }
+    .map(|inner| PyContact { inner }))
 }
 
 /// Every contact of `a` and `b`: one for convex shapes, one per touching triangle (pair) for
-/// meshes; at most `max` (0: all).
+/// meshes and non-convex polygons; at most `max` (0: all).
 #[pyfunction]
 #[pyo3(signature = (a, pose_a, b, pose_b, max = 0))]
 fn contacts(
     py: Python<'_>,
-    a: PyRef<'_, PyShape>,
+    a: &Bound<'_, PyAny>,
     pose_a: &Bound<'_, PyAny>,
-    b: PyRef<'_, PyShape>,
+    b: &Bound<'_, PyAny>,
     pose_b: &Bound<'_, PyAny>,
     max: usize,
 ) -> PyResult<Vec<PyContact>> {
-    let (pa, pb) = (pose_of(pose_a, "pose_a")?, pose_of(pose_b, "pose_b")?);
-    let (sa, sb) = (a.inner.clone(), b.inner.clone());
-    let cs = py.allow_threads(|| cfree::collide::contacts(&sa, &pa, &sb, &pb, max)).map_err(value_err)?;
+    let cs: Vec<AnyContact> = match pair(a, pose_a, b, pose_b)? {
+        Pair::Three(a, pa, b, pb) => py
+            .allow_threads(|| cfree::collide::contacts(&a, &pa, &b, &pb, max))
+            .map_err(value_err)?
+            .into_iter()
+            .map(AnyContact::Three)
+            .collect(),
+        Pair::Two(a, pa, b, pb) => py
+            .allow_threads(|| planar::contacts(&a, &pa, &b, &pb, max))
+            .map_err(value_err)?
+            .into_iter()
+            .map(AnyContact::Two)
+            .collect(),
+    };
     Ok(cs.into_iter().map(|inner| PyContact { inner }).collect())
 }
 
 /// The closest points of `a` at `pose_a` and `b` at `pose_b`.
 #[pyfunction]
 fn closest_points(
-    a: PyRef<'_, PyShape>,
+    a: &Bound<'_, PyAny>,
     pose_a: &Bound<'_, PyAny>,
-    b: PyRef<'_, PyShape>,
+    b: &Bound<'_, PyAny>,
     pose_b: &Bound<'_, PyAny>,
 ) -> PyResult<PyClosestPoints> {
-    let (pa, pb) = (pose_of(pose_a, "pose_a")?, pose_of(pose_b, "pose_b")?);
-    let c = cfree::collide::closest_points(&a.inner, &pa, &b.inner, &pb).map_err(value_err)?;
+    let c = match pair(a, pose_a, b, pose_b)? {
+        Pair::Three(a, pa, b, pb) => {
+            let c = cfree::collide::closest_points(&a, &pa, &b, &pb).map_err(value_err)?;
+            Closest {
+                distance: c.distance,
+                a: c.point_a.to_array().to_vec(),
+                b: c.point_b.to_array().to_vec(),
+                features: (c.feature_a, c.feature_b),
+            }
+        }
+        Pair::Two(a, pa, b, pb) => {
+            let c = planar::closest_points(&a, &pa, &b, &pb).map_err(value_err)?;
+            Closest {
+                distance: c.distance,
+                a: c.point_a.to_array().to_vec(),
+                b: c.point_b.to_array().to_vec(),
+                features: (c.feature_a, c.feature_b),
+            }
+        }
+    };
     Ok(PyClosestPoints { inner: c })
 }
 
@@ -542,7 +714,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyBox>()?;
     m.add_class::<PyCylinder>()?;
     m.add_class::<PyConvexHull>()?;
-    m.add_class::<PyPolygon>()?;
+    m.add_class::<PyPrism>()?;
     m.add_function(wrap_pyfunction!(intersects, m)?)?;
     m.add_function(wrap_pyfunction!(distance, m)?)?;
     m.add_class::<PyMesh>()?;

@@ -21,6 +21,7 @@ use std::sync::{Arc, Mutex};
 
 mod collide;
 mod kino;
+mod planar;
 mod planning;
 
 fn value_err(e: cfree::Error) -> PyErr {
@@ -867,6 +868,7 @@ nn_class!(
 #[pymodule]
 fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     collide::register(m)?;
+    planar::register(m)?;
     m.add_class::<PySpace>()?;
     m.add_class::<PyRealVector>()?;
     m.add_class::<PySo2>()?;
