@@ -49,6 +49,7 @@ pub(crate) fn point_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
 
 impl Core {
     /// A core from its vertices (convex, counter-clockwise when ≥ 3) and margin.
+    #[inline(always)]
     pub(crate) fn new(pts: impl ExactSizeIterator<Item = DVec2>, r: f64, symmetric: bool) -> Core {
         let n = pts.len();
         let mut c = Core { buf: [DVec2::ZERO; INLINE], n, heap: Vec::new(), r, symmetric };
@@ -105,21 +106,26 @@ impl Core {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn project(&self, u: DVec2) -> (f64, f64) {
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for p in self.pts() {
-            let d = p.dot(u);
-            lo = lo.min(d);
-            hi = hi.max(d);
+        let p = self.pts();
+        let mut lo = p[0].dot(u);
+        let mut hi = lo;
+        for q in &p[1..] {
+            let d = q.dot(u);
+            if d < lo {
+                lo = d;
+            }
+            if d > hi {
+                hi = d;
+            }
         }
         (lo, hi)
     }
 }
 
 /// Calls `f` on each candidate axis of `c` until it returns false; false if one did.
-#[inline]
+#[inline(always)]
 fn all_axes(c: &Core, mut f: impl FnMut(DVec2) -> bool) -> bool {
     let p = c.pts();
     match p.len() {
@@ -133,6 +139,7 @@ fn all_axes(c: &Core, mut f: impl FnMut(DVec2) -> bool) -> bool {
 }
 
 /// Whether the cores themselves (margins ignored) overlap; touching counts.
+#[inline]
 pub(crate) fn cores_overlap(a: &Core, b: &Core) -> bool {
     if a.n == 1 && b.n == 1 {
         return a.pts()[0] == b.pts()[0];

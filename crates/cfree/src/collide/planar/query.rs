@@ -137,6 +137,9 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
             if !a.aabb(pa).overlaps(&b.aabb(pb)) {
                 return Ok(false);
             }
+            if let Some(hit) = polygon_pieces_sat(a, pa, b, pb) {
+                return Ok(hit);
+            }
             let mut hit = false;
             piece_pairs(a, pa, b, pb, false, &mut |_, ca, _, cb| {
                 hit = core_intersects(ca, cb);
@@ -144,8 +147,104 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
             });
             hit
         }
-        _ => core_intersects(&a.core(pa).expect("convex"), &b.core(pb).expect("convex")),
+        _ => match polygon_sat(a, pa, b, pb) {
+            Some(hit) => hit,
+            None => core_intersects(&a.core(pa).expect("convex"), &b.core(pb).expect("convex")),
+        },
     })
+}
+
+/// A simple polygon against a polygon without margin, in the simple polygon's frame: the
+/// other's vertices are moved there once and tested against each triangle whose box
+/// overlaps theirs. None for other pairs.
+fn polygon_pieces_sat(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Option<bool> {
+    let (poly, pp, other, po) = match (a, b) {
+        (Shape::Polygon(p), o) if !matches!(o, Shape::Polygon(_)) => (p, pa, o, pb),
+        (o, Shape::Polygon(p)) if !matches!(o, Shape::Polygon(_)) => (p, pb, o, pa),
+        _ => return None,
+    };
+    let mut buf = [DVec2::ZERO; 4];
+    let (vo_local, so) = local_polygon(other, &mut buf)?;
+    if vo_local.len() > 16 {
+        return None;
+    }
+    let rel = pp.inv_mul(po);
+    let mut store = [DVec2::ZERO; 16];
+    for (slot, p) in store.iter_mut().zip(vo_local) {
+        *slot = rel.transform_point(*p);
+    }
+    let vo = &store[..vo_local.len()];
+    let bound = Aabb::of(vo.iter().copied());
+    Some((0..poly.triangles().len()).any(|i| {
+        let t = poly.triangle(i);
+        Aabb::of(t.into_iter()).overlaps(&bound) && sat(&t, false, vo, so)
+    }))
+}
+
+/// Whether two polygons (vertices in one frame) overlap: no edge normal separates them.
+#[inline]
+fn sat(va: &[DVec2], sa: bool, vb: &[DVec2], sb: bool) -> bool {
+    let separates = |u: DVec2| {
+        let (a0, a1) = interval(va, u);
+        let (b0, b1) = interval(vb, u);
+        a1 < b0 || b1 < a0
+    };
+    let edges = |v: &[DVec2], sym: bool| {
+        let n = v.len();
+        let m = if sym { n / 2 } else { n };
+        (0..m).any(|i| separates(super::core::perp(v[(i + 1) % n] - v[i])))
+    };
+    !(edges(va, sa) || edges(vb, sb))
+}
+
+/// The vertices of a polygonal shape without margin (rectangle, triangle, convex polygon)
+/// in its own frame, and whether opposite edges pair up (half the axes suffice).
+#[inline]
+fn local_polygon<'a>(s: &'a Shape, buf: &'a mut [DVec2; 4]) -> Option<(&'a [DVec2], bool)> {
+    match s {
+        Shape::Rectangle { half_extents: [x, y] } if *x > 0.0 && *y > 0.0 => {
+            *buf = [DVec2::new(-x, -y), DVec2::new(*x, -y), DVec2::new(*x, *y), DVec2::new(-x, *y)];
+            Some((&buf[..], true))
+        }
+        Shape::Triangle(t) => Some((&t[..], false)),
+        Shape::ConvexPolygon(v) => Some((&v[..], false)),
+        _ => None,
+    }
+}
+
+#[inline(always)]
+fn interval(v: &[DVec2], u: DVec2) -> (f64, f64) {
+    let mut lo = v[0].dot(u);
+    let mut hi = lo;
+    for q in &v[1..] {
+        let d = q.dot(u);
+        if d < lo {
+            lo = d;
+        }
+        if d > hi {
+            hi = d;
+        }
+    }
+    (lo, hi)
+}
+
+/// Separating axes for two polygons without margins, in A's frame: B's vertices are moved
+/// there once (on the stack, up to 16), A's are used as stored. None when a shape is not
+/// such a polygon or B has more than 16 vertices.
+#[inline]
+fn polygon_sat(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Option<bool> {
+    let (mut ba, mut bb) = ([DVec2::ZERO; 4], [DVec2::ZERO; 4]);
+    let (va, sa) = local_polygon(a, &mut ba)?;
+    let (vb_local, sb) = local_polygon(b, &mut bb)?;
+    if vb_local.len() > 16 {
+        return None;
+    }
+    let rel = pa.inv_mul(pb);
+    let mut store = [DVec2::ZERO; 16];
+    for (slot, p) in store.iter_mut().zip(vb_local) {
+        *slot = rel.transform_point(*p);
+    }
+    Some(sat(va, sa, &store[..vb_local.len()], sb))
 }
 
 /// The nearest points of two cores with margins; distance 0 (and both points at the

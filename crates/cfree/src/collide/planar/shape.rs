@@ -179,6 +179,7 @@ impl Shape {
     }
 
     /// The convex core placed at `pose` (None for a simple polygon, which has pieces).
+    #[inline(always)]
     pub(crate) fn core(&self, pose: &Pose) -> Option<Core> {
         let t = |p: DVec2| pose.transform_point(p);
         Some(match self {
