@@ -366,6 +366,14 @@ pub fn closest_points(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<Clos
     }
     let mut best: Option<ClosestPoints> = None;
     piece_pairs(a, pa, b, pb, true, &mut |fa, ca, fb, cb| {
+        // Branch and bound: skip a pair whose boxes are already farther apart than the best.
+        if let Some(x) = best {
+            let (ba, bb) = (Aabb::of(ca.pts().iter().copied()), Aabb::of(cb.pts().iter().copied()));
+            let gap = (ba.lo - bb.hi).max(bb.lo - ba.hi).max(DVec2::ZERO).length() - ca.r - cb.r;
+            if gap >= x.distance {
+                return true;
+            }
+        }
         let c = ClosestPoints { feature_a: fa, feature_b: fb, ..core_closest(ca, cb, scale) };
         if best.is_none_or(|x| c.distance < x.distance) {
             best = Some(c);
@@ -400,6 +408,25 @@ pub fn contacts(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose, max: usize) -> Resul
 /// it is the deepest over its triangles, whose normal may cross an inner diagonal (as for
 /// parry's compound shapes). Errors on a non-finite pose.
 pub fn contact(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<Option<Contact>> {
+    if let (Shape::Circle { radius: r1 }, Shape::Circle { radius: r2 }) = (a, b) {
+        check(pa, pb)?;
+        let d = pb.translation - pa.translation;
+        let l = d.length();
+        let depth = r1 + r2 - l;
+        if depth < 0.0 {
+            return Ok(None);
+        }
+        let normal = if l > 0.0 { d / l } else { DVec2::X };
+        let point_a = pa.translation + normal * *r1;
+        return Ok(Some(Contact {
+            point_a,
+            point_b: point_a - normal * depth,
+            normal,
+            depth,
+            feature_a: 0,
+            feature_b: 0,
+        }));
+    }
     if !matches!(a, Shape::Polygon(_)) && !matches!(b, Shape::Polygon(_)) {
         check(pa, pb)?;
         let scale = scale_of(a, pa, b, pb);
