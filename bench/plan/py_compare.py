@@ -39,6 +39,36 @@ def valid_xyt(x, y, t):
     return not any(hits(x, y, t, b) for b in WALLS)
 
 
+def valid_rows(q):
+    """valid_xyt on the rows of an (n, 3) array, with numpy (for cfree's batch=True)."""
+    import numpy as np
+
+    x, y, t = q[:, 0], q[:, 1], q[:, 2]
+    c, s = np.cos(t), np.sin(t)
+    e = H * (np.abs(c) + np.abs(s))
+    ok = (x - e >= 0) & (x + e <= 1) & (y - e >= 0) & (y + e <= 1)
+    for b in WALLS:
+        bx, by, hx, hy = (b[0] + b[2]) / 2, (b[1] + b[3]) / 2, (b[2] - b[0]) / 2, (b[3] - b[1]) / 2
+        dx, dy = bx - x, by - y
+        hit = (np.abs(dx) <= hx + e) & (np.abs(dy) <= hy + e)
+        for ax, ay in ((c, s), (-s, c)):
+            hit &= np.abs(dx * ax + dy * ay) <= H + hx * np.abs(ax) + hy * np.abs(ay)
+        ok &= ~hit
+    return ok
+
+
+def cfree_batch_side(seeds):
+    space = cfree.SE2([0, 0], [1, 1])
+    times = []
+    for seed in seeds:
+        t0 = time.perf_counter()
+        r = cfree.plan(space=space, start=[0.1, 0.5, 0.0], goal=[0.9, 0.5, 0.0], is_valid=valid_rows,
+                       batch=True, planner="rrtconnect", seed=seed, simplify=False, time_limit=30.0)
+        times.append(time.perf_counter() - t0)
+        assert r.solved
+    return statistics.median(times)
+
+
 def cfree_side(seeds):
     space = cfree.SE2([0, 0], [1, 1])
     times = []
@@ -86,10 +116,12 @@ def main():
     print(f"# cfree.plan vs OMPL Python bindings — {time.strftime('%Y-%m-%d')}, narrow passage, RRT-Connect, 20 seeds")
     c = cfree_side(seeds)
     print(f"cfree.plan, Python is_valid: median {c * 1e3:.1f} ms")
+    cb = cfree_batch_side(seeds)
+    print(f"cfree.plan, the same checker on (n, 3) rows with numpy, batch=True: median {cb * 1e3:.1f} ms")
     try:
         o = ompl_side(seeds)
         print(f"OMPL 2.0.1 Python bindings, same is_valid: median {o * 1e3:.1f} ms")
-        print(f"ratio OMPL / cfree: {o / c:.2f}x")
+        print(f"ratio OMPL / cfree: {o / c:.2f}x (one state per call), {o / cb:.2f}x (cfree batch=True)")
     except Exception as e:  # noqa: BLE001
         print(f"OMPL bindings not usable here: {e}")
     scene = cfree.Scene.load(ROOT / "scenes" / "narrow_passage.toml")

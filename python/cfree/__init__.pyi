@@ -296,7 +296,7 @@ def plan(
     space: Space | None = None,
     start: Sequence[float] | None = None,
     goal: Sequence[float] | None = None,
-    is_valid: Callable[[FloatArray], bool] | None = None,
+    is_valid: Callable[[FloatArray], bool] | Callable[[FloatArray], npt.ArrayLike] | None = None,
     goal_tolerance: float | None = None,
     max_iterations: int | None = None,
     range: float | None = None,
@@ -305,4 +305,5 @@ def plan(
     k: int | None = None,
     radius: float | None = None,
     interpolate: bool = False,
+    batch: bool | None = None,
 ) -> PlanResult: ...

@@ -169,3 +169,39 @@ def test_plotting_draws_scene_tree_and_path(tmp_path):
     assert out.read_bytes()[1:4] == b"PNG"
     ax2 = cfree.plot.points(cfree.halton(100, 2))
     assert len(ax2.collections) == 1
+
+
+def test_a_batch_callable_gives_the_same_path_in_fewer_calls():
+    space = cfree.RealVector([0, 0], [1, 1])
+    singles, batches = [], []
+
+    def free(q):
+        singles.append(1)
+        return not (0.4 <= q[0] <= 0.6 and 0.3 <= q[1] <= 0.7)
+
+    def free_rows(qs):
+        batches.append(len(qs))
+        assert qs.ndim == 2 and qs.shape[1] == 2
+        return ~((0.4 <= qs[:, 0]) & (qs[:, 0] <= 0.6) & (0.3 <= qs[:, 1]) & (qs[:, 1] <= 0.7))
+
+    for planner in ["rrtconnect", "rrt", "prm"]:
+        singles.clear(), batches.clear()
+        one = cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=free, planner=planner, seed=2)
+        many = cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=free_rows, planner=planner,
+                          seed=2, batch=True)
+        assert one.solved and np.array_equal(one.path, many.path), planner
+        assert len(batches) < len(singles) and sum(batches) >= len(singles), planner
+    # The attribute form declares it too.
+    free_rows.batch = True
+    again = cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=free_rows, seed=2)
+    assert np.array_equal(again.path, cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5],
+                                                 is_valid=free, seed=2).path)
+    with pytest.raises(ValueError, match="one per row"):
+        cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=lambda qs: [True, True, True],
+                   batch=True)
+
+    def boom(qs):
+        raise RuntimeError("batch failed")
+
+    with pytest.raises(RuntimeError, match="batch failed"):
+        cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=boom, batch=True)

@@ -6,9 +6,10 @@
 
 use super::{array2, as_array, points, space_of, value_err, PySpace};
 use cfree::local::{dubins as dubins_path, reeds_shepp as rs_path, DubinsSpace, ReedsSheppSpace};
-use cfree::plan::{plan as run_plan, PlanOptions, PlanResult, Problem};
+use cfree::plan::{plan as run_plan, plan_batched, PlanOptions, PlanResult, Problem};
 use cfree::scene::Scene;
 use cfree::space::{AnySpace, Metric, Space};
+use numpy::PyArrayMethods;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -350,13 +351,15 @@ impl PyPlanResult {
 
 /// Plans on a `Scene`, or on a problem defined in Python (`space`, `start`, `goal`,
 /// `is_valid` — a callable taking one configuration as a 1-D float64 array and returning a
-/// bool; it is called once per state checked). Options left as None take the scene's
+/// bool, called once per state checked; or, with `batch=True` (or a callable whose `batch`
+/// attribute is true), taking an (n, d) array and returning n bools, called once per
+/// motion — the same path, far fewer Python calls). Options left as None take the scene's
 /// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path.
 #[pyfunction]
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
     goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
-    k = None, radius = None, interpolate = false))]
+    k = None, radius = None, interpolate = false, batch = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -380,6 +383,7 @@ pub fn plan(
     k: Option<usize>,
     radius: Option<f64>,
     interpolate: bool,
+    batch: Option<bool>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
         Some(s) => s.inner.planner.clone(),
@@ -414,7 +418,7 @@ pub fn plan(
                     let sc = &s.inner;
                     py.allow_threads(|| run_plan(&problem, |q| sc.is_valid(q), &o)).map_err(value_err)?
                 }
-                Some(f) => with_callable(py, &problem, f, &o)?,
+                Some(f) => with_callable(py, &problem, f, &o, batch)?,
             }
         }
         (None, Some(space)) => {
@@ -427,7 +431,7 @@ pub fn plan(
                 goal,
                 goal_tolerance: goal_tolerance.unwrap_or(0.0),
             };
-            with_callable(py, &problem, f, &o)?
+            with_callable(py, &problem, f, &o, batch)?
         }
         (Some(_), Some(_)) => return Err(PyValueError::new_err("space: give a scene or a space, not both")),
         (None, None) => {
@@ -442,27 +446,74 @@ fn with_callable(
     problem: &Problem<AnySpace>,
     f: PyObject,
     o: &PlanOptions,
+    batch: Option<bool>,
 ) -> PyResult<PlanResult> {
     let f = f.bind(py);
     if !f.is_callable() {
         return Err(PyTypeError::new_err("is_valid: must be callable (q: numpy array) -> bool"));
     }
-    let mut error: Option<PyErr> = None;
-    let check = |q: &[f64]| -> bool {
-        if error.is_some() {
-            return false;
+    // A callable declares batches with `batch=True` here or a true `batch` attribute.
+    let batch = match batch {
+        Some(b) => b,
+        None => f.getattr("batch").ok().and_then(|v| v.is_truthy().ok()).unwrap_or(false),
+    };
+    let error: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
+    let fail = |e: PyErr| {
+        error.borrow_mut().get_or_insert(e);
+    };
+    let d = problem.start.len();
+    // Calls f on an (n, d) array and writes its n answers into `out`.
+    let call_rows = |states: &[f64], out: &mut [bool]| {
+        if error.borrow().is_some() {
+            out.fill(false);
+            return;
         }
-        let arr = numpy::PyArray1::from_slice(py, q);
-        match f.call1((arr,)).and_then(|v| v.is_truthy()) {
-            Ok(b) => b,
+        let n = out.len();
+        let result = numpy::PyArray1::from_slice(py, states)
+            .reshape([n, d])
+            .and_then(|arr| f.call1((arr,)))
+            .and_then(|v| py.import("numpy")?.call_method1("asarray", (v, "bool")))
+            .and_then(|v| v.call_method0("ravel"))
+            .and_then(|v| v.extract::<Vec<bool>>());
+        match result {
+            Ok(v) if v.len() == n => out.copy_from_slice(&v),
+            Ok(v) => {
+                out.fill(false);
+                fail(PyValueError::new_err(format!(
+                    "is_valid: a batch of {n} states gave {} answers (expected one per row)",
+                    v.len()
+                )));
+            }
             Err(e) => {
-                error = Some(e);
-                false
+                out.fill(false);
+                fail(e);
             }
         }
     };
-    let r = run_plan(problem, check, o);
-    if let Some(e) = error {
+    let r = if batch {
+        let single = |q: &[f64]| {
+            let mut out = [false];
+            call_rows(q, &mut out);
+            out[0]
+        };
+        plan_batched(problem, single, call_rows, o)
+    } else {
+        let check = |q: &[f64]| -> bool {
+            if error.borrow().is_some() {
+                return false;
+            }
+            let arr = numpy::PyArray1::from_slice(py, q);
+            match f.call1((arr,)).and_then(|v| v.is_truthy()) {
+                Ok(b) => b,
+                Err(e) => {
+                    fail(e);
+                    false
+                }
+            }
+        };
+        run_plan(problem, check, o)
+    };
+    if let Some(e) = error.into_inner() {
         return Err(e);
     }
     r.map_err(value_err)

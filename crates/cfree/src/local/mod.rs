@@ -101,6 +101,51 @@ impl<S: Space> MotionValidator<S> {
         true
     }
 
+    /// The same answer as [`MotionValidator::check`] from a few calls of a batch checker:
+    /// the states (b, then the interior in bisection order) go in chunks of 1, 1, 2, 4, 8, …
+    /// rows, written row after row into a flat buffer; `batch(states, out)` fills one bool
+    /// per row, and the walk stops after the first chunk with an invalid state. A motion of
+    /// n states costs at most ⌈log2 n⌉ + 1 calls (one or two when it fails early, as most
+    /// do); the states of a failing chunk after the invalid one count as checked too.
+    pub fn check_batch(&self, a: &[f64], b: &[f64], batch: &mut dyn FnMut(&[f64], &mut [bool])) -> bool {
+        let n = self.segments(a, b);
+        let d = a.len();
+        let mut states = Vec::with_capacity(n * d);
+        states.extend_from_slice(b);
+        let mut q = vec![0.0; d];
+        let mut queue = std::collections::VecDeque::new();
+        if n > 1 {
+            queue.push_back((1usize, n - 1));
+        }
+        while let Some((lo, hi)) = queue.pop_front() {
+            let mid = (lo + hi) / 2;
+            self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
+            states.extend_from_slice(&q);
+            if lo < mid {
+                queue.push_back((lo, mid - 1));
+            }
+            if mid < hi {
+                queue.push_back((mid + 1, hi));
+            }
+        }
+        let total = states.len() / d;
+        let mut out = vec![false; total];
+        let (mut start, mut size) = (0usize, 1usize);
+        while start < total {
+            let end = (start + size).min(total);
+            self.checks.set(self.checks.get() + (end - start) as u64);
+            batch(&states[start * d..end * d], &mut out[start..end]);
+            if !out[start..end].iter().all(|&v| v) {
+                return false;
+            }
+            if start > 0 {
+                size *= 2;
+            }
+            start = end;
+        }
+        true
+    }
+
     /// Walks from a to b; returns `(true, 1.0)` when the whole motion is valid, else
     /// `(false, t)` with `last` set to the last valid state, at fraction t (0 = a itself).
     pub fn last_valid(

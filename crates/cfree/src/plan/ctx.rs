@@ -20,6 +20,8 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub rng: AnyEngine,
     pub validator: MotionValidator<S>,
     is_valid: V,
+    /// A batch checker for whole motions (see [`super::plan_batched`]).
+    pub batch: Option<Box<dyn FnMut(&[f64], &mut [bool]) + 'o>>,
     pub range: f64,
     pub goal_bias: f64,
     pub nn_queries: u64,
@@ -110,6 +112,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             rng,
             validator,
             is_valid,
+            batch: None,
             range,
             goal_bias,
             nn_queries: 0,
@@ -170,7 +173,10 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
 
     /// Whether the motion a → b is valid (b first, then bisection).
     pub fn motion(&mut self, a: &[f64], b: &[f64]) -> bool {
-        self.validator.check(a, b, &mut self.is_valid)
+        match &mut self.batch {
+            Some(batch) => self.validator.check_batch(a, b, batch.as_mut()),
+            None => self.validator.check(a, b, &mut self.is_valid),
+        }
     }
 
     /// The state at most `range` from `from` towards `to`.

@@ -196,7 +196,43 @@ where
             expected: PLANNER_NAMES.join(", "),
         });
     }
+    run(Ctx::new(problem, is_valid, opts)?, problem)
+}
+
+/// [`plan`] with a batch checker for motions: `batch(states, out)` gets the states of one
+/// motion row after row (`states.len() / dim` of them) and writes one validity per row into
+/// `out`. `is_valid` still checks single states (samples, start, goal). The planner takes
+/// the same decisions — hence the same path — as [`plan`] with the same checker; only the
+/// count of checks differs (a batch checks a whole motion, without early exit).
+pub fn plan_batched<'o, S, V, B>(
+    problem: &Problem<S>,
+    is_valid: V,
+    batch: B,
+    opts: &'o PlanOptions,
+) -> Result<PlanResult>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+    B: FnMut(&[f64], &mut [bool]) + 'o,
+{
+    if !PLANNER_NAMES.contains(&opts.planner.as_str()) {
+        return Err(Error::UnknownName {
+            what: "planner".into(),
+            name: opts.planner.clone(),
+            expected: PLANNER_NAMES.join(", "),
+        });
+    }
     let mut ctx = Ctx::new(problem, is_valid, opts)?;
+    ctx.batch = Some(Box::new(batch));
+    run(ctx, problem)
+}
+
+fn run<S, V>(mut ctx: Ctx<'_, S, V>, problem: &Problem<S>) -> Result<PlanResult>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let opts = ctx.opts;
     let outcome = match opts.planner.as_str() {
         "rrt" => rrt::solve(&mut ctx, problem)?,
         "rrtconnect" => rrt_connect::solve(&mut ctx, problem)?,

@@ -269,3 +269,33 @@ fn free_space_and_trivial_queries() {
         assert!(r.solved && r.length == 0.0, "{planner}");
     }
 }
+
+#[test]
+fn a_batch_checker_takes_the_same_decisions() {
+    // Same validity answers per motion, so the same path bit for bit; a batch counts every
+    // state of a motion (no early exit), and is called once per motion.
+    let scene = narrow_passage();
+    let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+    for planner in ["rrtconnect", "rrt", "prm", "lazyprm", "rrtstar"] {
+        let o = PlanOptions { simplify: true, max_iterations: 4000, ..opts(planner, 3) };
+        let one = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
+        let mut calls = 0u64;
+        let batched = plan_batched(
+            &problem,
+            |q| scene.is_valid(q),
+            |states: &[f64], out: &mut [bool]| {
+                calls += 1;
+                assert_eq!(states.len(), out.len() * 3);
+                for (v, q) in out.iter_mut().zip(states.chunks_exact(3)) {
+                    *v = scene.is_valid(q);
+                }
+            },
+            &o,
+        )
+        .unwrap();
+        assert_eq!(one.path, batched.path, "{planner}");
+        assert_eq!((one.solved, one.vertices), (batched.solved, batched.vertices), "{planner}");
+        assert!(batched.checks >= one.checks, "{planner}");
+        assert!(calls > 0, "{planner}");
+    }
+}
