@@ -675,6 +675,19 @@ macro_rules! nn_class {
             /// (distances, ids) for the rows of an (m, dim) array. Raises on an empty structure.
             fn nearest(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<PyObject> {
                 let d = self.inner.dim();
+                // Fast path for the one-query call: a contiguous float64 vector is read in
+                // place, without rust-numpy's borrow tracking (a third of the call's cost).
+                if let Ok(arr) = q.downcast::<numpy::PyArray1<f64>>() {
+                    if arr.len() == d && arr.is_contiguous() && !self.inner.is_empty() {
+                        // SAFETY: the GIL is held for the whole call and cfree never holds a
+                        // mutable view of a Python array, so nothing can write to it meanwhile.
+                        let v = unsafe { arr.as_slice() }.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+                        let n = self.inner.nearest(v).map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+                        self.raise_metric_error()?;
+                        let n = n.ok_or_else(no_nearest)?;
+                        return Ok((n.distance, n.id as i64).into_pyobject(py)?.into_any().unbind());
+                    }
+                }
                 let a = as_array(q, "q")?;
                 let p = points_of(&a, d)?;
                 if self.inner.is_empty() {
