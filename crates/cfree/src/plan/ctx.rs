@@ -13,6 +13,9 @@ use std::time::Instant;
 /// A seed for the planner's own engine, decorrelated from the sampler's.
 const CHOICE_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
 
+/// A batch checker for the states of a motion, row after row: one bool per row.
+pub(crate) type BatchCheck<'o> = Box<dyn FnMut(&[f64], &mut [bool]) + 'o>;
+
 pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub space: S,
     pub opts: &'o PlanOptions,
@@ -21,7 +24,7 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub validator: MotionValidator<S>,
     is_valid: V,
     /// A batch checker for whole motions (see [`super::plan_batched`]).
-    pub batch: Option<Box<dyn FnMut(&[f64], &mut [bool]) + 'o>>,
+    pub batch: Option<BatchCheck<'o>>,
     pub range: f64,
     pub goal_bias: f64,
     pub nn_queries: u64,
