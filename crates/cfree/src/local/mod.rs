@@ -34,6 +34,38 @@ pub fn steer<S: Space + ?Sized>(space: &S, from: &[f64], towards: &[f64], max_st
     }
 }
 
+/// The interior indices 1..n of a motion cut into n segments, in bisection order: the
+/// middle first, then the middles of the halves, widest intervals first (a FIFO of halves).
+struct BisectionOrder {
+    queue: std::collections::VecDeque<(usize, usize)>,
+}
+
+impl BisectionOrder {
+    fn new(n: usize) -> Self {
+        let mut queue = std::collections::VecDeque::new();
+        if n > 1 {
+            queue.push_back((1usize, n - 1));
+        }
+        BisectionOrder { queue }
+    }
+}
+
+impl Iterator for BisectionOrder {
+    type Item = usize;
+
+    fn next(&mut self) -> Option<usize> {
+        let (lo, hi) = self.queue.pop_front()?;
+        let mid = (lo + hi) / 2;
+        if lo < mid {
+            self.queue.push_back((lo, mid - 1));
+        }
+        if mid < hi {
+            self.queue.push_back((mid + 1, hi));
+        }
+        Some(mid)
+    }
+}
+
 /// Checks motions state by state at a fixed resolution.
 #[derive(Debug)]
 pub struct MotionValidator<S> {
@@ -79,23 +111,11 @@ impl<S: Space> MotionValidator<S> {
         }
         let n = self.segments(a, b);
         let mut q = vec![0.0; a.len()];
-        // Intervals [lo, hi] of interior indices, widest first (a FIFO of halves).
-        let mut queue = std::collections::VecDeque::new();
-        if n > 1 {
-            queue.push_back((1usize, n - 1));
-        }
-        while let Some((lo, hi)) = queue.pop_front() {
-            let mid = (lo + hi) / 2;
+        for mid in BisectionOrder::new(n) {
             self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
             self.checks.set(self.checks.get() + 1);
             if !is_valid(&q) {
                 return false;
-            }
-            if lo < mid {
-                queue.push_back((lo, mid - 1));
-            }
-            if mid < hi {
-                queue.push_back((mid + 1, hi));
             }
         }
         true
@@ -113,20 +133,9 @@ impl<S: Space> MotionValidator<S> {
         let mut states = Vec::with_capacity(n * d);
         states.extend_from_slice(b);
         let mut q = vec![0.0; d];
-        let mut queue = std::collections::VecDeque::new();
-        if n > 1 {
-            queue.push_back((1usize, n - 1));
-        }
-        while let Some((lo, hi)) = queue.pop_front() {
-            let mid = (lo + hi) / 2;
+        for mid in BisectionOrder::new(n) {
             self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
             states.extend_from_slice(&q);
-            if lo < mid {
-                queue.push_back((lo, mid - 1));
-            }
-            if mid < hi {
-                queue.push_back((mid + 1, hi));
-            }
         }
         let total = states.len() / d;
         let mut out = vec![false; total];

@@ -108,20 +108,25 @@ impl Core {
 
     #[inline(always)]
     fn project(&self, u: DVec2) -> (f64, f64) {
-        let p = self.pts();
-        let mut lo = p[0].dot(u);
-        let mut hi = lo;
-        for q in &p[1..] {
-            let d = q.dot(u);
-            if d < lo {
-                lo = d;
-            }
-            if d > hi {
-                hi = d;
-            }
-        }
-        (lo, hi)
+        interval(self.pts(), u)
     }
+}
+
+/// The interval [min, max] of the points' projections on `u` (at least one point).
+#[inline(always)]
+pub(crate) fn interval(v: &[DVec2], u: DVec2) -> (f64, f64) {
+    let mut lo = v[0].dot(u);
+    let mut hi = lo;
+    for q in &v[1..] {
+        let d = q.dot(u);
+        if d < lo {
+            lo = d;
+        }
+        if d > hi {
+            hi = d;
+        }
+    }
+    (lo, hi)
 }
 
 /// Calls `f` on each candidate axis of `c` until it returns false; false if one did.

@@ -3,7 +3,7 @@
 //! other convex pair runs on cores (`core.rs`); a simple polygon runs the pair query on each
 //! of its triangles whose box overlaps the other shape's box.
 
-use super::core::{cores_nearest, cores_overlap, cores_penetration, incident_point, Core};
+use super::core::{cores_nearest, cores_overlap, cores_penetration, incident_point, interval, Core};
 use super::{Aabb, Pose, Shape};
 use crate::Result;
 use glam::DVec2;
@@ -210,22 +210,6 @@ fn local_polygon<'a>(s: &'a Shape, buf: &'a mut [DVec2; 4]) -> Option<(&'a [DVec
         Shape::ConvexPolygon(v) => Some((&v[..], false)),
         _ => None,
     }
-}
-
-#[inline(always)]
-fn interval(v: &[DVec2], u: DVec2) -> (f64, f64) {
-    let mut lo = v[0].dot(u);
-    let mut hi = lo;
-    for q in &v[1..] {
-        let d = q.dot(u);
-        if d < lo {
-            lo = d;
-        }
-        if d > hi {
-            hi = d;
-        }
-    }
-    (lo, hi)
 }
 
 /// Separating axes for two polygons without margins, in A's frame: B's vertices are moved
