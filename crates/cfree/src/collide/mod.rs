@@ -46,6 +46,7 @@ pub mod planar;
 mod pose;
 mod sap;
 mod shape;
+mod tree;
 mod triangle;
 mod world;
 

@@ -76,59 +76,24 @@ pub fn aabb(shape: &Shape, pose: &Pose) -> Aabb {
 /// Worlds with more obstacles than this get an AABB tree.
 pub const BVH_MIN_OBSTACLES: usize = 12;
 
-/// A node of the static obstacle tree: its box, and either children or a range of
-/// `order` (the obstacles it holds).
-#[derive(Debug, Clone)]
-struct BvhNode {
-    bb: Aabb,
-    /// Leaf: (start, len) into `order`; inner: (left, right) node ids, len = 0 marks inner.
-    a: u32,
-    b: u32,
-    leaf: bool,
-}
-
-fn union(a: &Aabb, b: &Aabb) -> Aabb {
-    Aabb { lo: a.lo.min(b.lo), hi: a.hi.max(b.hi) }
-}
-
-fn build(nodes: &mut Vec<BvhNode>, order: &mut [u32], base: u32, boxes: &[Aabb]) -> u32 {
-    let bb = order.iter().map(|&i| boxes[i as usize]).reduce(|a, b| union(&a, &b)).expect("non-empty");
-    let id = nodes.len() as u32;
-    if order.len() <= 4 {
-        nodes.push(BvhNode { bb, a: base, b: order.len() as u32, leaf: true });
-        return id;
+impl super::tree::TreeBox for Aabb {
+    const AXES: usize = 3;
+    fn union(&self, o: &Self) -> Self {
+        Aabb { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
     }
-    let c = |i: u32| (boxes[i as usize].lo + boxes[i as usize].hi) * 0.5;
-    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for &i in order.iter() {
-        lo = lo.min(c(i));
-        hi = hi.max(c(i));
+    fn overlaps(&self, o: &Self) -> bool {
+        Aabb::overlaps(self, o)
     }
-    let ext = hi - lo;
-    let axis = if ext.x >= ext.y && ext.x >= ext.z {
-        0
-    } else if ext.y >= ext.z {
-        1
-    } else {
-        2
-    };
-    let mid = order.len() / 2;
-    order.select_nth_unstable_by(mid, |&x, &y| c(x)[axis].total_cmp(&c(y)[axis]).then(x.cmp(&y)));
-    nodes.push(BvhNode { bb, a: 0, b: 0, leaf: false });
-    let (l, r) = order.split_at_mut(mid);
-    let left = build(nodes, l, base, boxes);
-    let right = build(nodes, r, base + mid as u32, boxes);
-    nodes[id as usize].a = left;
-    nodes[id as usize].b = right;
-    id
+    fn centre(&self, axis: usize) -> f64 {
+        0.5 * (self.lo[axis] + self.hi[axis])
+    }
 }
 
 /// Static obstacles, each a shape at a pose.
 #[derive(Debug, Default)]
 pub struct World {
     obstacles: Vec<(Shape, Pose, Aabb)>,
-    bvh: Vec<BvhNode>,
-    order: Vec<u32>,
+    bvh: super::tree::StaticTree<Aabb>,
     aabb_tests: AtomicU64,
     narrow_tests: AtomicU64,
 }
@@ -158,11 +123,7 @@ impl World {
         let mut w = World { obstacles: out, ..Default::default() };
         if w.obstacles.len() > BVH_MIN_OBSTACLES {
             let boxes: Vec<Aabb> = w.obstacles.iter().map(|o| o.2).collect();
-            let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-            let mut nodes = vec![];
-            build(&mut nodes, &mut order, 0, &boxes);
-            w.bvh = nodes;
-            w.order = order;
+            w.bvh = super::tree::StaticTree::new(&boxes);
         }
         Ok(w)
     }
@@ -211,32 +172,14 @@ impl World {
                 }
                 continue;
             }
-            let mut stack = [0u32; 64];
-            let mut top = 1usize;
-            while top > 0 {
-                top -= 1;
-                let node = &self.bvh[stack[top] as usize];
-                nb += 1;
-                if !bb.overlaps(&node.bb) {
-                    continue;
-                }
-                if node.leaf {
-                    for &i in &self.order[node.a as usize..(node.a + node.b) as usize] {
-                        if hits(i as usize, &mut nb)? {
-                            free = false;
-                            break 'parts;
-                        }
-                    }
-                } else {
-                    // Depth ≤ log2(n / 4) + 1 < 64 for any n that fits in memory.
-                    stack[top] = node.a;
-                    stack[top + 1] = node.b;
-                    top += 2;
-                }
+            let (mut visits, mut leaf_tests) = (0, 0);
+            let hit = self.bvh.any(&bb, &mut visits, |i| hits(i, &mut leaf_tests));
+            nb += visits + leaf_tests;
+            if hit? {
+                free = false;
+                break 'parts;
             }
         }
-        // A load and a store, not a locked add: the counters are exact from one thread and
-        // may miss counts under concurrent checks (a locked add cost a quarter of a check).
         self.aabb_tests.store(self.aabb_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);
         self.narrow_tests.store(self.narrow_tests.load(Ordering::Relaxed) + nn, Ordering::Relaxed);
         Ok(free)

@@ -9,57 +9,29 @@
 
 use super::{intersects, Aabb, Pose, Shape};
 use crate::{Error, Result};
-use glam::DVec2;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Worlds with more obstacles than this get a box tree.
 pub const BVH_MIN_OBSTACLES: usize = 12;
 
-#[derive(Debug, Clone)]
-struct Node {
-    bb: Aabb,
-    /// Leaf: (start, len) into `order`; inner: (left, right) node ids.
-    a: u32,
-    b: u32,
-    leaf: bool,
-}
-
-fn union(a: &Aabb, b: &Aabb) -> Aabb {
-    Aabb { lo: a.lo.min(b.lo), hi: a.hi.max(b.hi) }
-}
-
-fn build(nodes: &mut Vec<Node>, order: &mut [u32], base: u32, boxes: &[Aabb]) -> u32 {
-    let bb = order.iter().map(|&i| boxes[i as usize]).reduce(|a, b| union(&a, &b)).expect("non-empty");
-    let id = nodes.len() as u32;
-    if order.len() <= 4 {
-        nodes.push(Node { bb, a: base, b: order.len() as u32, leaf: true });
-        return id;
+impl crate::collide::tree::TreeBox for Aabb {
+    const AXES: usize = 2;
+    fn union(&self, o: &Self) -> Self {
+        Aabb { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
     }
-    let c = |i: u32| (boxes[i as usize].lo + boxes[i as usize].hi) * 0.5;
-    let (mut lo, mut hi) = (DVec2::INFINITY, DVec2::NEG_INFINITY);
-    for &i in order.iter() {
-        lo = lo.min(c(i));
-        hi = hi.max(c(i));
+    fn overlaps(&self, o: &Self) -> bool {
+        Aabb::overlaps(self, o)
     }
-    let ext = hi - lo;
-    let axis = usize::from(ext.y > ext.x);
-    let mid = order.len() / 2;
-    order.select_nth_unstable_by(mid, |&x, &y| c(x)[axis].total_cmp(&c(y)[axis]).then(x.cmp(&y)));
-    nodes.push(Node { bb, a: 0, b: 0, leaf: false });
-    let (l, r) = order.split_at_mut(mid);
-    let left = build(nodes, l, base, boxes);
-    let right = build(nodes, r, base + mid as u32, boxes);
-    nodes[id as usize].a = left;
-    nodes[id as usize].b = right;
-    id
+    fn centre(&self, axis: usize) -> f64 {
+        0.5 * (self.lo[axis] + self.hi[axis])
+    }
 }
 
 /// Static planar obstacles, each a shape at a pose.
 #[derive(Debug, Default)]
 pub struct World {
     obstacles: Vec<(Shape, Pose, Aabb)>,
-    tree: Vec<Node>,
-    order: Vec<u32>,
+    tree: crate::collide::tree::StaticTree<Aabb>,
     box_tests: AtomicU64,
     narrow_tests: AtomicU64,
 }
@@ -83,11 +55,7 @@ impl World {
         let mut w = World { obstacles: out, ..Default::default() };
         if w.obstacles.len() > BVH_MIN_OBSTACLES {
             let boxes: Vec<Aabb> = w.obstacles.iter().map(|o| o.2).collect();
-            let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-            let mut nodes = vec![];
-            build(&mut nodes, &mut order, 0, &boxes);
-            w.tree = nodes;
-            w.order = order;
+            w.tree = crate::collide::tree::StaticTree::new(&boxes);
         }
         Ok(w)
     }
@@ -136,31 +104,14 @@ impl World {
                 }
                 continue;
             }
-            let mut stack = [0u32; 64];
-            let mut top = 1usize;
-            while top > 0 {
-                top -= 1;
-                let node = &self.tree[stack[top] as usize];
-                nb += 1;
-                if !bb.overlaps(&node.bb) {
-                    continue;
-                }
-                if node.leaf {
-                    for &i in &self.order[node.a as usize..(node.a + node.b) as usize] {
-                        if hits(i as usize, &mut nb)? {
-                            free = false;
-                            break 'parts;
-                        }
-                    }
-                } else {
-                    stack[top] = node.a;
-                    stack[top + 1] = node.b;
-                    top += 2;
-                }
+            let (mut visits, mut leaf_tests) = (0, 0);
+            let hit = self.tree.any(&bb, &mut visits, |i| hits(i, &mut leaf_tests));
+            nb += visits + leaf_tests;
+            if hit? {
+                free = false;
+                break 'parts;
             }
         }
-        // A load and a store, not a locked add: the counters are exact from one thread and
-        // may miss counts under concurrent checks (a locked add cost a quarter of a check).
         self.box_tests.store(self.box_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);
         self.narrow_tests.store(self.narrow_tests.load(Ordering::Relaxed) + nn, Ordering::Relaxed);
         Ok(free)
