@@ -11,8 +11,9 @@
 //! Determination ([`contact`], [`contacts`], [`closest_points`]): GJK with witnesses
 //! (`closest.rs`) and EPA (`epa.rs`), one contact per touching triangle for meshes
 //! (`contact.rs`). A [`World`] with a static AABB tree as broad phase, and [`SweepAndPrune`] for
-//! many moving objects. Still to come (see the collision issue): OBB / k-DOP / sphere trees
-//! as a choice per mesh, 2D shapes.
+//! many moving objects. Bounding volumes: AABBs, oriented boxes (`obb.rs`), k-DOPs
+//! ([`kdop`]: 8 in 2D; 6, 14, 18, 26 in 3D). 2D shapes and queries: [`planar`]. Still to
+//! come (see the collision issue): OBB / k-DOP / sphere trees as a choice per mesh.
 //!
 //! Conventions (other libraries differ; these follow FCL/coal):
 //! - units are whatever the caller uses, consistently; angles in radians;
@@ -40,6 +41,7 @@ mod contact;
 mod epa;
 mod geometry;
 mod gjk;
+pub mod kdop;
 pub mod mesh;
 mod obb;
 pub mod planar;
