@@ -1,6 +1,7 @@
-//! A static tree over axis-aligned boxes in 2D or 3D, the broad phase of both worlds: built
-//! once top-down (median split on the widest axis of the box centres, leaves of up to 4),
-//! queried with a box for every stored box it overlaps, O(log n + hits).
+//! The broad phase of both worlds: static axis-aligned boxes in 2D or 3D, scanned linearly
+//! when there are few, else held in a tree built once top-down (median split on the widest
+//! axis of the box centres, leaves of up to 4); a query visits every stored box that
+//! overlaps the query box, O(n) or O(log n + hits).
 
 use crate::Result;
 
@@ -25,34 +26,32 @@ struct Node<B> {
     leaf: bool,
 }
 
-/// The tree: nodes and the stored boxes' ids in leaf order.
+/// The stored boxes, and the tree's nodes and box ids in leaf order (no nodes: a linear
+/// scan).
 #[derive(Debug, Clone)]
 pub(crate) struct StaticTree<B> {
+    boxes: Vec<B>,
     nodes: Vec<Node<B>>,
     order: Vec<u32>,
 }
 
 impl<B> Default for StaticTree<B> {
     fn default() -> Self {
-        StaticTree { nodes: vec![], order: vec![] }
+        StaticTree { boxes: vec![], nodes: vec![], order: vec![] }
     }
 }
 
 impl<B: TreeBox> StaticTree<B> {
-    /// A tree over `boxes` (empty when there are none).
-    pub(crate) fn new(boxes: &[B]) -> Self {
-        let mut t = StaticTree { nodes: vec![], order: (0..boxes.len() as u32).collect() };
-        if !boxes.is_empty() {
-            let mut order = std::mem::take(&mut t.order);
-            t.build(&mut order, 0, boxes);
+    /// The broad phase over `boxes`: a linear scan up to `linear_up_to` of them, a tree above.
+    pub(crate) fn new(boxes: Vec<B>, linear_up_to: usize) -> Self {
+        let mut t = StaticTree { boxes: vec![], nodes: vec![], order: vec![] };
+        if boxes.len() > linear_up_to {
+            let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
+            t.build(&mut order, 0, &boxes);
             t.order = order;
         }
+        t.boxes = boxes;
         t
-    }
-
-    /// Whether the tree holds nothing.
-    pub(crate) fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
     }
 
     fn build(&mut self, order: &mut [u32], base: u32, boxes: &[B]) -> u32 {
@@ -81,15 +80,24 @@ impl<B: TreeBox> StaticTree<B> {
         id
     }
 
-    /// Calls `hit(i)` for each stored box `i` in a leaf whose box overlaps `bb` until it
-    /// returns true; Ok(true) if one did. `visits` counts the nodes tested.
+    /// Calls `hit(i)` for each stored box `i` that overlaps `bb` until it returns true;
+    /// Ok(true) if one did. `box_tests` counts the boxes and tree nodes tested.
     pub(crate) fn any(
         &self,
         bb: &B,
-        visits: &mut u64,
+        box_tests: &mut u64,
         mut hit: impl FnMut(usize) -> Result<bool>,
     ) -> Result<bool> {
+        let mut leaf = |i: usize, box_tests: &mut u64| -> Result<bool> {
+            *box_tests += 1;
+            Ok(bb.overlaps(&self.boxes[i]) && hit(i)?)
+        };
         if self.nodes.is_empty() {
+            for i in 0..self.boxes.len() {
+                if leaf(i, box_tests)? {
+                    return Ok(true);
+                }
+            }
             return Ok(false);
         }
         // Depth ≤ log2(n / 4) + 1 < 64 for any n that fits in memory.
@@ -98,13 +106,13 @@ impl<B: TreeBox> StaticTree<B> {
         while top > 0 {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
-            *visits += 1;
+            *box_tests += 1;
             if !bb.overlaps(&node.bb) {
                 continue;
             }
             if node.leaf {
                 for &i in &self.order[node.a as usize..(node.a + node.b) as usize] {
-                    if hit(i as usize)? {
+                    if leaf(i as usize, box_tests)? {
                         return Ok(true);
                     }
                 }

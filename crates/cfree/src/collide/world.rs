@@ -92,7 +92,7 @@ impl super::tree::TreeBox for Aabb {
 /// Static obstacles, each a shape at a pose.
 #[derive(Debug, Default)]
 pub struct World {
-    obstacles: Vec<(Shape, Pose, Aabb)>,
+    obstacles: Vec<(Shape, Pose)>,
     bvh: super::tree::StaticTree<Aabb>,
     aabb_tests: AtomicU64,
     narrow_tests: AtomicU64,
@@ -108,8 +108,7 @@ pub struct Robot {
 impl World {
     /// A world of `obstacles` (shape, pose); errors on a non-finite pose.
     pub fn new(obstacles: Vec<(Shape, Pose)>) -> Result<Self> {
-        let mut out = Vec::with_capacity(obstacles.len());
-        for (i, (s, p)) in obstacles.into_iter().enumerate() {
+        for (i, (_, p)) in obstacles.iter().enumerate() {
             if !p.is_finite() {
                 return Err(Error::invalid(
                     format!("obstacle {i} pose"),
@@ -117,20 +116,19 @@ impl World {
                     "poses must be finite",
                 ));
             }
-            let bb = aabb(&s, &p);
-            out.push((s, p, bb));
         }
-        let mut w = World { obstacles: out, ..Default::default() };
-        if w.obstacles.len() > BVH_MIN_OBSTACLES {
-            let boxes: Vec<Aabb> = w.obstacles.iter().map(|o| o.2).collect();
-            w.bvh = super::tree::StaticTree::new(&boxes);
-        }
+        let boxes: Vec<Aabb> = obstacles.iter().map(|(s, p)| aabb(s, p)).collect();
+        let w = World {
+            bvh: super::tree::StaticTree::new(boxes, BVH_MIN_OBSTACLES),
+            obstacles,
+            ..Default::default()
+        };
         Ok(w)
     }
 
     /// The obstacles (shape, pose).
     pub fn obstacles(&self) -> impl Iterator<Item = (&Shape, &Pose)> {
-        self.obstacles.iter().map(|(s, p, _)| (s, p))
+        self.obstacles.iter().map(|(s, p)| (s, p))
     }
 
     /// Number of obstacles.
@@ -150,34 +148,18 @@ impl World {
         }
         let (mut nb, mut nn) = (0u64, 0u64);
         let mut free = true;
-        'parts: for (shape, local) in &robot.parts {
+        for (shape, local) in &robot.parts {
             let p = pose.mul(local);
             let bb = aabb(shape, &p);
-            // One obstacle: its AABB, then the exact test; true on a collision.
-            let mut hits = |i: usize, nb: &mut u64| -> Result<bool> {
-                let (os, op, ob) = &self.obstacles[i];
-                *nb += 1;
-                if !bb.overlaps(ob) {
-                    return Ok(false);
-                }
+            // The broad phase's overlapping obstacles, then the exact test; true on a collision.
+            let hit = self.bvh.any(&bb, &mut nb, |i| {
                 nn += 1;
+                let (os, op) = &self.obstacles[i];
                 intersects(shape, &p, os, op)
-            };
-            if self.bvh.is_empty() {
-                for i in 0..self.obstacles.len() {
-                    if hits(i, &mut nb)? {
-                        free = false;
-                        break 'parts;
-                    }
-                }
-                continue;
-            }
-            let (mut visits, mut leaf_tests) = (0, 0);
-            let hit = self.bvh.any(&bb, &mut visits, |i| hits(i, &mut leaf_tests));
-            nb += visits + leaf_tests;
-            if hit? {
+            })?;
+            if hit {
                 free = false;
-                break 'parts;
+                break;
             }
         }
         self.aabb_tests.store(self.aabb_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);

@@ -87,25 +87,6 @@ impl Core {
         (0..count).map(move |i| (p[i], p[(i + 1) % n]))
     }
 
-    /// Candidate separating axes (not normalised): outward edge normals, and for a segment
-    /// its normal and direction.
-    fn axes(&self, out: &mut Vec<DVec2>) {
-        let p = self.pts();
-        match p.len() {
-            1 => {}
-            2 => {
-                out.push(perp(p[1] - p[0]));
-                out.push(p[1] - p[0]);
-            }
-            n => {
-                let m = if self.symmetric { n / 2 } else { n };
-                for i in 0..m {
-                    out.push(perp(p[(i + 1) % n] - p[i]));
-                }
-            }
-        }
-    }
-
     #[inline(always)]
     fn project(&self, u: DVec2) -> (f64, f64) {
         interval(self.pts(), u)
@@ -192,28 +173,27 @@ pub(crate) struct Penetration {
 
 /// The least-overlap axis of two overlapping cores (margins ignored).
 pub(crate) fn cores_penetration(a: &Core, b: &Core) -> Penetration {
-    let mut axes = Vec::with_capacity(a.n + b.n + 2);
-    a.axes(&mut axes);
-    let from_a = axes.len();
-    b.axes(&mut axes);
-    if axes.is_empty() {
-        axes.push(DVec2::X);
-        axes.push(DVec2::Y);
-    }
     let mut best = Penetration { depth: f64::INFINITY, normal: DVec2::X, reference_b: false };
-    for (i, u) in axes.into_iter().enumerate() {
+    let mut try_axis = |u: DVec2, reference_b: bool| {
         let l = u.length();
-        if l <= 0.0 {
-            continue;
+        if l > 0.0 {
+            let u = u / l;
+            let (a0, a1) = a.project(u);
+            let (b0, b1) = b.project(u);
+            let (plus, minus) = (a1 - b0, b1 - a0);
+            let (d, n) = if plus <= minus { (plus, u) } else { (minus, -u) };
+            if d < best.depth {
+                best = Penetration { depth: d.max(0.0), normal: n, reference_b };
+            }
         }
-        let u = u / l;
-        let (a0, a1) = a.project(u);
-        let (b0, b1) = b.project(u);
-        let (plus, minus) = (a1 - b0, b1 - a0);
-        let (d, n) = if plus <= minus { (plus, u) } else { (minus, -u) };
-        if d < best.depth {
-            best = Penetration { depth: d.max(0.0), normal: n, reference_b: i >= from_a };
-        }
+        true
+    };
+    all_axes(a, |u| try_axis(u, false));
+    all_axes(b, |u| try_axis(u, true));
+    if a.n == 1 && b.n == 1 {
+        // Two points: neither has an axis.
+        try_axis(DVec2::X, false);
+        try_axis(DVec2::Y, false);
     }
     if !best.depth.is_finite() {
         best.depth = 0.0;

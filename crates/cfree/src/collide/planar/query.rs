@@ -165,15 +165,8 @@ fn polygon_pieces_sat(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Option<bool
     };
     let mut buf = [DVec2::ZERO; 4];
     let (vo_local, so) = local_polygon(other, &mut buf)?;
-    if vo_local.len() > 16 {
-        return None;
-    }
-    let rel = pp.inv_mul(po);
-    let mut store = [DVec2::ZERO; 16];
-    for (slot, p) in store.iter_mut().zip(vo_local) {
-        *slot = rel.transform_point(*p);
-    }
-    let vo = &store[..vo_local.len()];
+    let (store, n) = moved(vo_local, &pp.inv_mul(po))?;
+    let vo = &store[..n];
     let bound = Aabb::of(vo.iter().copied());
     Some((0..poly.triangles().len()).any(|i| {
         let t = poly.triangle(i);
@@ -220,15 +213,21 @@ fn polygon_sat(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Option<bool> {
     let (mut ba, mut bb) = ([DVec2::ZERO; 4], [DVec2::ZERO; 4]);
     let (va, sa) = local_polygon(a, &mut ba)?;
     let (vb_local, sb) = local_polygon(b, &mut bb)?;
-    if vb_local.len() > 16 {
+    let (store, n) = moved(vb_local, &pa.inv_mul(pb))?;
+    Some(sat(va, sa, &store[..n], sb))
+}
+
+/// Up to 16 vertices moved by `rel`, on the stack (None for more).
+#[inline]
+fn moved(v: &[DVec2], rel: &Pose) -> Option<([DVec2; 16], usize)> {
+    if v.len() > 16 {
         return None;
     }
-    let rel = pa.inv_mul(pb);
     let mut store = [DVec2::ZERO; 16];
-    for (slot, p) in store.iter_mut().zip(vb_local) {
+    for (slot, p) in store.iter_mut().zip(v) {
         *slot = rel.transform_point(*p);
     }
-    Some(sat(va, sa, &store[..vb_local.len()], sb))
+    Some((store, v.len()))
 }
 
 /// The nearest points of two cores with margins; distance 0 (and both points at the

@@ -30,7 +30,7 @@ impl crate::collide::tree::TreeBox for Aabb {
 /// Static planar obstacles, each a shape at a pose.
 #[derive(Debug, Default)]
 pub struct World {
-    obstacles: Vec<(Shape, Pose, Aabb)>,
+    obstacles: Vec<(Shape, Pose)>,
     tree: crate::collide::tree::StaticTree<Aabb>,
     box_tests: AtomicU64,
     narrow_tests: AtomicU64,
@@ -46,23 +46,21 @@ pub struct Robot {
 impl World {
     /// A world of `obstacles` (shape, pose); errors on a non-finite pose, naming the obstacle.
     pub fn new(obstacles: Vec<(Shape, Pose)>) -> Result<Self> {
-        let mut out = Vec::with_capacity(obstacles.len());
-        for (i, (s, p)) in obstacles.into_iter().enumerate() {
+        for (i, (_, p)) in obstacles.iter().enumerate() {
             p.check(&format!("obstacle {i} pose"))?;
-            let bb = s.aabb(&p);
-            out.push((s, p, bb));
         }
-        let mut w = World { obstacles: out, ..Default::default() };
-        if w.obstacles.len() > BVH_MIN_OBSTACLES {
-            let boxes: Vec<Aabb> = w.obstacles.iter().map(|o| o.2).collect();
-            w.tree = crate::collide::tree::StaticTree::new(&boxes);
-        }
+        let boxes: Vec<Aabb> = obstacles.iter().map(|(s, p)| s.aabb(p)).collect();
+        let w = World {
+            tree: crate::collide::tree::StaticTree::new(boxes, BVH_MIN_OBSTACLES),
+            obstacles,
+            ..Default::default()
+        };
         Ok(w)
     }
 
     /// The obstacles (shape, pose).
     pub fn obstacles(&self) -> impl Iterator<Item = (&Shape, &Pose)> {
-        self.obstacles.iter().map(|(s, p, _)| (s, p))
+        self.obstacles.iter().map(|(s, p)| (s, p))
     }
 
     /// Number of obstacles.
@@ -83,33 +81,18 @@ impl World {
         }
         let (mut nb, mut nn) = (0u64, 0u64);
         let mut free = true;
-        'parts: for (shape, local) in &robot.parts {
+        for (shape, local) in &robot.parts {
             let p = pose.mul(local);
             let bb = shape.aabb(&p);
-            let mut hits = |i: usize, nb: &mut u64| -> Result<bool> {
-                let (os, op, ob) = &self.obstacles[i];
-                *nb += 1;
-                if !bb.overlaps(ob) {
-                    return Ok(false);
-                }
+            // The broad phase's overlapping obstacles, then the exact test; true on a collision.
+            let hit = self.tree.any(&bb, &mut nb, |i| {
                 nn += 1;
+                let (os, op) = &self.obstacles[i];
                 intersects(shape, &p, os, op)
-            };
-            if self.tree.is_empty() {
-                for i in 0..self.obstacles.len() {
-                    if hits(i, &mut nb)? {
-                        free = false;
-                        break 'parts;
-                    }
-                }
-                continue;
-            }
-            let (mut visits, mut leaf_tests) = (0, 0);
-            let hit = self.tree.any(&bb, &mut visits, |i| hits(i, &mut leaf_tests));
-            nb += visits + leaf_tests;
-            if hit? {
+            })?;
+            if hit {
                 free = false;
-                break 'parts;
+                break;
             }
         }
         self.box_tests.store(self.box_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);
