@@ -11,6 +11,7 @@ fn main() {
     let planner = std::env::args().nth(1).unwrap_or_else(|| "rrtconnect".into());
     let limit: f64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(10.0);
     let (mut ms, mut verts, mut checks, mut lens) = (vec![], vec![], vec![], vec![]);
+    let (mut iters, mut queries) = (vec![], vec![]);
     let mut solved = 0;
     for seed in 0..20 {
         let t = std::time::Instant::now();
@@ -25,6 +26,8 @@ fn main() {
         ms.push(t.elapsed().as_secs_f64() * 1e3);
         verts.push(sol.vertices as f64);
         checks.push(sol.checks as f64);
+        iters.push(sol.iterations as f64);
+        queries.push(sol.nn_queries as f64);
         if sol.solved {
             solved += 1;
             lens.push(sol.length);
@@ -35,10 +38,12 @@ fn main() {
         v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
     };
     println!(
-        "cfree {planner}, narrow passage, 20 seeds: median {:.2} ms, {:.0} vertices, {:.0} checks, length {:.3} ({solved}/20 solved)",
+        "cfree {planner}, narrow passage, 20 seeds: median {:.2} ms, {:.0} vertices, {:.0} checks, {:.0} iterations, {:.0} nearest queries, length {:.3} ({solved}/20 solved)",
         med(&mut ms),
         med(&mut verts),
         med(&mut checks),
+        med(&mut iters),
+        med(&mut queries),
         med(&mut lens)
     );
 }

@@ -56,7 +56,7 @@ fn flatten(b: &Block, w: f64, out: &mut Vec<(usize, bool, f64)>) -> bool {
 
 /// The circular distance of canonical angles (both in [−π, π)): no remainder needed.
 #[inline(always)]
-fn canonical_angle_distance(a: f64, b: f64) -> f64 {
+pub(crate) fn canonical_angle_distance(a: f64, b: f64) -> f64 {
     let d = (a - b).abs();
     if d > std::f64::consts::PI {
         std::f64::consts::TAU - d
@@ -113,6 +113,19 @@ impl Bounder {
             (matches!(b, Block::Product { .. }) && flatten(b, 1.0, &mut f)).then_some(f)
         });
         Bounder { root, scale, angles, quats, flat }
+    }
+
+    /// For a weighted-L2 product of L2 reals and angles: per coordinate, its weight and
+    /// whether it is an angle (ρ² = Σ w_k g_k², g_k the coordinate's gap or circular gap).
+    pub fn flat_weights(&self) -> Option<(Vec<f64>, Vec<bool>)> {
+        let flat = self.flat.as_ref()?;
+        let n = self.scale.len();
+        let (mut w, mut a) = (vec![0.0; n], vec![false; n]);
+        for &(i, angle, wi) in flat {
+            w[i] = wi;
+            a[i] = angle;
+        }
+        Some((w, a))
     }
 
     /// Whether the metric is the plain Euclidean norm on every coordinate.

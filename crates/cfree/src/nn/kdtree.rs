@@ -24,7 +24,7 @@
 //! most leaves), and clustered data widens boxes less than it would a cell-based tree but
 //! still costs more than uniform data.
 
-use super::bound::Bounder;
+use super::bound::{canonical_angle_distance, Bounder};
 use super::{
     check_batch, k_nearest_by, nearest_by, slack, within_radius_by, Collect, NearestNeighbors, Neighbor,
     Store,
@@ -44,10 +44,90 @@ enum Node {
     Leaf { ids: Vec<u32>, pts: Vec<f64>, no_split_below: usize },
 }
 
+/// A weighted-L2 product of L2 reals and angles (SE(2), R^n × SO(2)^k, …): the squared
+/// distance is Σ w_k g_k² over coordinates, so bounds and leaf filters need no square root
+/// and no remainder (leaves of such a tree hold canonical coordinates).
+#[derive(Debug, Clone)]
+struct Flat {
+    w: Vec<f64>,
+    angle: Vec<bool>,
+}
+
+impl Flat {
+    /// A lower bound on ρ² from canonical `c` to the box `[lo, hi]`, rounded down. `D` is
+    /// the dimension when known at compile time (0: `c.len()`).
+    #[inline(always)]
+    fn bound_sq<const D: usize>(&self, c: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+        let n = if D == 0 { c.len() } else { D };
+        let (c, lo, hi, w, angle) = (&c[..n], &lo[..n], &hi[..n], &self.w[..n], &self.angle[..n]);
+        let mut s = 0.0;
+        for k in 0..n {
+            let (x, l, h) = (c[k], lo[k], hi[k]);
+            let g = if !angle[k] {
+                (l - x).max(x - h).max(0.0)
+            } else if x >= l && x <= h {
+                0.0
+            } else {
+                canonical_angle_distance(x, l).min(canonical_angle_distance(x, h))
+            };
+            s += w[k] * g * g;
+        }
+        s * (1.0 - 1e-12)
+    }
+
+    /// ρ² between canonical points, rounded down (a filter: the metric decides).
+    #[inline(always)]
+    fn dist_sq<const D: usize>(&self, c: &[f64], p: &[f64]) -> f64 {
+        let n = if D == 0 { c.len() } else { D };
+        let (c, p, w, angle) = (&c[..n], &p[..n], &self.w[..n], &self.angle[..n]);
+        let mut s = 0.0;
+        for k in 0..n {
+            let g = if angle[k] { canonical_angle_distance(c[k], p[k]) } else { c[k] - p[k] };
+            s += w[k] * g * g;
+        }
+        s * (1.0 - 1e-12)
+    }
+}
+
+/// A LIFO stack of search entries on the machine stack, spilling to the heap past 64.
+struct Stack<T: Copy> {
+    arr: [T; 64],
+    len: usize,
+    spill: Vec<T>,
+}
+
+impl<T: Copy> Stack<T> {
+    fn new(fill: T) -> Self {
+        Stack { arr: [fill; 64], len: 0, spill: Vec::new() }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, x: T) {
+        if self.len < 64 {
+            self.arr[self.len] = x;
+            self.len += 1;
+        } else {
+            self.spill.push(x);
+        }
+    }
+
+    #[inline(always)]
+    fn pop(&mut self) -> Option<T> {
+        if let Some(x) = self.spill.pop() {
+            return Some(x);
+        }
+        (self.len > 0).then(|| {
+            self.len -= 1;
+            self.arr[self.len]
+        })
+    }
+}
+
 /// A dynamic kd-tree over a metric with a known [`Topology`].
 pub struct KdTree<M> {
     metric: M,
     bounder: Bounder,
+    flat: Option<Box<Flat>>,
     store: Store,
     /// Canonical coordinates by id.
     canon: Vec<f64>,
@@ -75,9 +155,11 @@ impl<M: Metric> KdTree<M> {
         let bounder =
             if topo.len() == d { Bounder::new(&topo) } else { Bounder::new(&Topology::Opaque { len: d }) };
         let leaf_size = if bounder.prunes() { leaf_size.max(1) } else { usize::MAX };
+        let flat = bounder.flat_weights().map(|(w, angle)| Box::new(Flat { w, angle }));
         KdTree {
             metric,
             bounder,
+            flat,
             store: Store::new(d),
             canon: vec![],
             nodes: vec![],
@@ -115,10 +197,14 @@ impl<M: Metric> KdTree<M> {
         self.store.dim
     }
 
-    fn canonical_of(&self, q: &[f64]) -> Vec<f64> {
-        let mut c = vec![0.0; q.len()];
-        self.bounder.canonical(q, &mut c);
-        c
+    /// The coordinates a leaf keeps for point `id`: canonical for a flat metric, else as given.
+    fn leaf_coords(&self, id: usize) -> &[f64] {
+        if self.flat.is_some() {
+            let d = self.dim();
+            &self.canon[id * d..(id + 1) * d]
+        } else {
+            self.store.get(id)
+        }
     }
 
     fn new_node(&mut self, node: Node, lo: &[f64], hi: &[f64]) -> u32 {
@@ -170,7 +256,7 @@ impl<M: Metric> KdTree<M> {
         let Some(axis) = axis else {
             let mut pts = Vec::with_capacity(ids.len() * d);
             for &i in ids.iter() {
-                pts.extend_from_slice(self.store.get(i as usize));
+                pts.extend_from_slice(self.leaf_coords(i as usize));
             }
             let n =
                 self.new_node(Node::Leaf { ids: ids.to_vec(), pts, no_split_below: 2 * ids.len() }, &lo, &hi);
@@ -235,24 +321,26 @@ impl<M: Metric> KdTree<M> {
     /// Inserts stored point `id` into the tree.
     fn insert(&mut self, id: usize) {
         let d = self.dim();
-        let q = self.store.get(id).to_vec();
-        let c = self.canon[id * d..(id + 1) * d].to_vec();
+        let c = std::mem::take(&mut self.canon);
+        let ci = &c[id * d..(id + 1) * d];
         if self.root == NONE {
-            self.root = self.new_node(Node::Leaf { ids: vec![], pts: vec![], no_split_below: 0 }, &c, &c);
+            self.root = self.new_node(Node::Leaf { ids: vec![], pts: vec![], no_split_below: 0 }, ci, ci);
         }
         let mut n = self.root;
         loop {
-            self.widen(n, &c);
+            self.widen(n, ci);
             match &self.nodes[n as usize] {
                 Node::Inner { axis, split, left, right } => {
-                    n = if c[*axis as usize] < *split { *left } else { *right };
+                    n = if ci[*axis as usize] < *split { *left } else { *right };
                 }
                 Node::Leaf { .. } => break,
             }
         }
+        let coords = if self.flat.is_some() { ci } else { self.store.get(id) };
         let Node::Leaf { ids, pts, no_split_below } = &mut self.nodes[n as usize] else { unreachable!() };
         ids.push(id as u32);
-        pts.extend_from_slice(&q);
+        pts.extend_from_slice(coords);
+        self.canon = c;
         self.leaf_of[id] = n;
         if ids.len() > self.leaf_size && ids.len() >= *no_split_below {
             self.split_leaf(n);
@@ -333,6 +421,51 @@ impl<M: Metric> KdTree<M> {
         evals
     }
 
+    /// The flat weighted-L2 path: the same best-first walk as [`Self::search`] on squared
+    /// bounds, leaves filtered on canonical coordinates, the metric's own distance (on the
+    /// points as given) only for candidates that pass, so answers equal the linear scan's.
+    fn search_flat<C: Collect, const D: usize>(&self, f: &Flat, q: &[f64], c: &[f64], col: &C) -> u64 {
+        if self.root == NONE {
+            return 0;
+        }
+        let d = self.dim();
+        let mut evals = 0u64;
+        let bound = |n: u32| {
+            let (lo, hi) = self.node_box(n);
+            f.bound_sq::<D>(c, lo, hi)
+        };
+        let mut stack = Stack::new((NONE, 0.0, false));
+        stack.push((self.root, bound(self.root), true));
+        while let Some((n, lb, own)) = stack.pop() {
+            let t = slack(col.threshold());
+            let t2 = t * t;
+            if lb > t2 || (!own && t.is_finite() && bound(n) > t2) {
+                continue;
+            }
+            match &self.nodes[n as usize] {
+                Node::Leaf { ids, pts, .. } => {
+                    for (p, &id) in pts.chunks_exact(d).zip(ids) {
+                        let t = slack(col.threshold());
+                        if f.dist_sq::<D>(c, p) <= t * t {
+                            if let Some(dist) = self.metric.distance_within(q, self.store.get(id as usize), t)
+                            {
+                                col.offer(id as usize, dist);
+                            }
+                        }
+                    }
+                    evals += ids.len() as u64;
+                }
+                Node::Inner { axis, split, left, right } => {
+                    let (near, far) =
+                        if c[*axis as usize] < *split { (*left, *right) } else { (*right, *left) };
+                    stack.push((far, bound(far), true));
+                    stack.push((near, lb, false));
+                }
+            }
+        }
+        evals
+    }
+
     /// Euclidean fast path (Arya & Mount's incremental distance): squared distances, and the
     /// bound of a far child updated in O(1) from its parent's along the split coordinate.
     /// `visit(id, squared distance)`; `threshold()` is in squared units too. The squared sum
@@ -394,8 +527,21 @@ impl<M: Metric> KdTree<M> {
         let evals = if self.bounder.is_euclidean() {
             self.search_l2(q, col)
         } else {
-            let c = self.canonical_of(q);
-            self.search(q, &c, col)
+            let d = q.len();
+            let mut buf = [0.0f64; 16];
+            let mut heap;
+            let c: &mut [f64] = if d <= 16 {
+                &mut buf[..d]
+            } else {
+                heap = vec![0.0; d];
+                &mut heap
+            };
+            self.bounder.canonical(q, c);
+            match &self.flat {
+                Some(f) if d == 3 => self.search_flat::<C, 3>(f, q, c, col),
+                Some(f) => self.search_flat::<C, 0>(f, q, c, col),
+                None => self.search(q, c, col),
+            }
         };
         self.evals.fetch_add(evals, Ordering::Relaxed);
         Ok(())
