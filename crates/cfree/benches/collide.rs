@@ -156,6 +156,19 @@ fn meshes(c: &mut Criterion) {
                 .count()
         })
     });
+    // Each bounding volume on the same pair and poses (the same answers; the default is the
+    // fastest).
+    for bv in [
+        cfree::collide::Bv::Aabb,
+        cfree::collide::Bv::Obb,
+        cfree::collide::Bv::Sphere,
+        cfree::collide::Bv::Kdop18,
+    ] {
+        let (a, b) = (Shape::mesh(small.clone().with_bv(bv)), Shape::mesh(big.clone().with_bv(bv)));
+        g.bench_function(format!("bv/intersects/torus1k-torus10k/{bv:?}"), |bch| {
+            bch.iter(|| (0..N).filter(|&i| intersects(&a, &pa[i], &b, &pb[i]).unwrap()).count())
+        });
+    }
     const ND: usize = 256;
     g.throughput(Throughput::Elements(ND as u64));
     g.bench_function("distance/torus1k-torus10k/cfree", |bch| {
@@ -185,6 +198,13 @@ fn meshes(c: &mut Criterion) {
         .collect();
     g.bench_function("build/11k/cfree_sah", |bch| {
         bch.iter(|| cfree::collide::TriMesh::new(v.clone(), t.clone()).unwrap())
+    });
+    // With the oriented boxes the default detection tests fitted too (they are fitted on the
+    // first mesh–mesh query otherwise).
+    g.bench_function("build/11k/cfree_sah_with_obbs", |bch| {
+        bch.iter(|| {
+            cfree::collide::TriMesh::new(v.clone(), t.clone()).unwrap().with_bv(cfree::collide::Bv::Obb)
+        })
     });
     g.bench_function("build/11k/cfree_median", |bch| {
         bch.iter(|| {

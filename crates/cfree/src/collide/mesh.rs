@@ -5,8 +5,8 @@
 //! [`super::distance`] dispatch to: mesh–convex (the convex shape's box in the mesh's frame
 //! walks the tree; triangle–box separating axes for a box, GJK per candidate triangle
 //! otherwise; first hit ends it), mesh–mesh (simultaneous descent of both trees, a pair of
-//! nodes kept when each box overlaps the other re-boxed in its frame; Möller's
-//! triangle–triangle test on leaf pairs) and their distances (nearest-first branch and
+//! nodes kept when their bounding volumes overlap — oriented boxes by default, or boxes,
+//! balls or 18-DOPs, see [`Bv`]; Möller's triangle–triangle test on leaf pairs) and their distances (nearest-first branch and
 //! bound; exact triangle–triangle distance). A mesh declared solid (closed, consistently
 //! oriented) also counts a shape fully inside it as colliding, by ray parity. Cost: build
 //! O(n log n); a detection query O(log n + k) for k candidate triangles.
@@ -24,6 +24,37 @@ pub enum Split {
     Sah,
     /// The median of the centroids along the widest axis.
     Median,
+}
+
+/// The bounding volume that mesh–mesh detection tests at each pair of tree nodes. Every
+/// kind shares one hierarchy (split on the triangles' boxes); only the per-node volume and
+/// its overlap test differ, and the answer does not (leaf triangles decide). Measured on the
+/// issue's torus pair (1k against 10k triangles, 1,024 random poses; `cargo bench -p cfree
+/// --bench collide -- mesh/bv`, `bench/results/mesh-bv-2026-12-14.md`): OBB 131k tests/s,
+/// AABB 98k, 18-DOP 76k, sphere 58k. OBBs reject the most node pairs per flop (a curved
+/// surface patch is thin along its normal, which a box in the mesh's axes is not), so they
+/// are the default; they are fitted on the first mesh–mesh query, not at build time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Bv {
+    /// Axis-aligned boxes in the mesh's frame: a node pair is kept when each box overlaps
+    /// the other re-boxed in its frame (the six face axes). ≈ 60 flops a pair.
+    Aabb,
+    /// Oriented boxes on the principal axes of each node's vertices, with the 15-axis
+    /// separating-axis test. ≈ 200 flops a pair.
+    #[default]
+    Obb,
+    /// Bounding balls (the box centre, radius to the farthest vertex). ≈ 15 flops a pair.
+    Sphere,
+    /// 18-DOPs (axes and face diagonals) in the mesh's frame, each tested against the other
+    /// node's box moved into its frame, both ways. ≈ 150 flops a pair.
+    Kdop18,
+}
+
+/// Per-node volumes beyond the box, fitted when a kind is chosen.
+#[derive(Debug, Clone, Default)]
+struct NodeVolumes {
+    spheres: Vec<(DVec3, f64)>,
+    kdops: Vec<[f64; 18]>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -49,6 +80,8 @@ pub struct TriMesh {
     /// Each node's oriented box, fitted on the first distance query (detection never needs
     /// them, so building the tree does not pay for them).
     obbs: std::sync::OnceLock<Vec<super::obb::Obb>>,
+    bv: Bv,
+    volumes: NodeVolumes,
     solid: bool,
 }
 
@@ -106,6 +139,8 @@ impl TriMesh {
             balls: vec![],
             nodes: vec![],
             obbs: std::sync::OnceLock::new(),
+            bv: Bv::default(),
+            volumes: NodeVolumes::default(),
             solid: false,
         };
         m.build(split);
@@ -126,6 +161,68 @@ impl TriMesh {
     pub fn solid(mut self) -> Self {
         self.solid = true;
         self
+    }
+
+    /// Chooses the bounding volume that mesh–mesh detection tests (see [`Bv`]), fitting it
+    /// to every node now: O(n log n).
+    pub fn with_bv(mut self, bv: Bv) -> Self {
+        self.bv = bv;
+        self.volumes = NodeVolumes::default();
+        match bv {
+            Bv::Aabb => {}
+            Bv::Obb => {
+                self.obbs();
+            }
+            Bv::Sphere => {
+                self.volumes.spheres = (0..self.nodes.len())
+                    .map(|i| {
+                        let n = self.nodes[i];
+                        let c = (n.lo + n.hi) * 0.5;
+                        let (s, e) = self.node_range(i);
+                        let r = self.corners[s..e]
+                            .iter()
+                            .flatten()
+                            .map(|p| (*p - c).length())
+                            .fold(0.0, f64::max);
+                        (c, r)
+                    })
+                    .collect()
+            }
+            Bv::Kdop18 => {
+                let dirs = super::kdop::directions_3d(18).expect("k = 18");
+                self.volumes.kdops = (0..self.nodes.len())
+                    .map(|i| {
+                        let (s, e) = self.node_range(i);
+                        let mut k = [0.0; 18];
+                        for (d, dir) in dirs.iter().enumerate() {
+                            let (lo, hi) = self.corners[s..e]
+                                .iter()
+                                .flatten()
+                                .map(|p| dir.dot(*p))
+                                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
+                            (k[d], k[9 + d]) = (lo, hi);
+                        }
+                        k
+                    })
+                    .collect()
+            }
+        }
+        self
+    }
+
+    /// The bounding volume mesh–mesh detection tests.
+    pub fn bv(&self) -> Bv {
+        self.bv
+    }
+
+    /// A node's triangles: a contiguous range of leaf positions.
+    fn node_range(&self, i: usize) -> (usize, usize) {
+        let n = self.nodes[i];
+        if n.count > 0 {
+            (n.start as usize, (n.start + n.count) as usize)
+        } else {
+            (self.node_range(n.start as usize).0, self.node_range(n.start as usize + 1).1)
+        }
     }
 
     /// The index (into [`TriMesh::triangles`]) of the triangle at leaf position `k`.
@@ -168,17 +265,8 @@ impl TriMesh {
                 super::obb::Obb { c: DVec3::ZERO, axes: glam::DMat3::IDENTITY, e: DVec3::ZERO };
                 self.nodes.len()
             ];
-            // A node's triangles are a contiguous range of `order`: that of its leaves.
-            fn range(m: &TriMesh, i: usize) -> (usize, usize) {
-                let n = m.nodes[i];
-                if n.count > 0 {
-                    (n.start as usize, (n.start + n.count) as usize)
-                } else {
-                    (range(m, n.start as usize).0, range(m, n.start as usize + 1).1)
-                }
-            }
             for (i, o) in out.iter_mut().enumerate() {
-                let (s, e) = range(self, i);
+                let (s, e) = self.node_range(i);
                 *o = super::obb::Obb::fit(self.corners[s..e].iter().flat_map(|t| t.iter().copied()));
             }
             out
@@ -486,24 +574,90 @@ impl Mover {
 /// frame): `f(ka, tri_a, kb, tri_b)` with leaf positions and corners in a's frame, until it
 /// returns true. Simultaneous descent; a pair of nodes is kept when each box overlaps the
 /// other boxed in its frame (the six face axes of the boxes' separating-axis test).
+/// Both meshes test with the same kind of volume when they agree on it, else boxes.
 pub(crate) fn leaf_pairs(
     a: &TriMesh,
     b: &TriMesh,
     rel: &Pose,
-    mut f: impl FnMut(usize, &[DVec3; 3], usize, &[DVec3; 3]) -> bool,
+    f: impl FnMut(usize, &[DVec3; 3], usize, &[DVec3; 3]) -> bool,
 ) -> bool {
     let r = glam::DMat3::from_quat(rel.rotation);
     let back = rel.inv_mul(&Pose::IDENTITY);
     let (to_a, to_b) = (Mover::new(rel, &r), Mover::new(&back, &r.transpose()));
+    let boxes = |i: usize, j: usize| {
+        let (na, nb) = (&a.nodes[i], &b.nodes[j]);
+        let (lo, hi) = to_a.boxed(nb.lo, nb.hi);
+        if na.lo.cmpgt(hi).any() || na.hi.cmplt(lo).any() {
+            return false;
+        }
+        let (lo, hi) = to_b.boxed(na.lo, na.hi);
+        !(nb.lo.cmpgt(hi).any() || nb.hi.cmplt(lo).any())
+    };
+    match (a.bv, b.bv) {
+        (Bv::Obb, Bv::Obb) => {
+            let (oa, ob) = (a.obbs(), b.obbs());
+            descend(a, b, &to_a, |i, j| oa[i].overlaps(to_a.point(ob[j].c), &(r * ob[j].axes), ob[j].e), f)
+        }
+        (Bv::Sphere, Bv::Sphere) => {
+            let (sa, sb) = (&a.volumes.spheres, &b.volumes.spheres);
+            descend(
+                a,
+                b,
+                &to_a,
+                |i, j| (sa[i].0 - to_a.point(sb[j].0)).length_squared() <= (sa[i].1 + sb[j].1).powi(2),
+                f,
+            )
+        }
+        (Bv::Kdop18, Bv::Kdop18) => {
+            // Each side's slab directions seen from the other's frame, with |·| for box radii.
+            let dirs = super::kdop::directions_3d(18).expect("k = 18");
+            let rt = r.transpose();
+            let in_b: Vec<(DVec3, DVec3)> = dirs.iter().map(|d| (rt * *d, (rt * *d).abs())).collect();
+            let in_a: Vec<(DVec3, DVec3)> = dirs.iter().map(|d| (r * *d, (r * *d).abs())).collect();
+            let (ka, kb) = (&a.volumes.kdops, &b.volumes.kdops);
+            // The k-DOP `k` (own frame) against the box [lo, hi] of the other node, whose
+            // frame maps to this one by `shift` and directions `dv` (direction in the box's
+            // frame, its absolute value).
+            let slabs = |k: &[f64; 18], lo: DVec3, hi: DVec3, dv: &[(DVec3, DVec3)], shift: Slabs9| {
+                let (c, e) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+                (0..9).all(|d| {
+                    let (m, rad) = (dv[d].0.dot(c) + shift[d], dv[d].1.dot(e));
+                    m - rad <= k[9 + d] && m + rad >= k[d]
+                })
+            };
+            let (ta, tb) = (rel.translation, back.translation);
+            let sa: Slabs9 = std::array::from_fn(|d| dirs[d].dot(ta));
+            let sb: Slabs9 = std::array::from_fn(|d| dirs[d].dot(tb));
+            descend(
+                a,
+                b,
+                &to_a,
+                |i, j| {
+                    let (na, nb) = (&a.nodes[i], &b.nodes[j]);
+                    slabs(&ka[i], nb.lo, nb.hi, &in_b, sa) && slabs(&kb[j], na.lo, na.hi, &in_a, sb)
+                },
+                f,
+            )
+        }
+        _ => descend(a, b, &to_a, boxes, f),
+    }
+}
+
+type Slabs9 = [f64; 9];
+
+/// The simultaneous descent of [`leaf_pairs`], keeping node pairs that `keep(i, j)` passes.
+#[inline(always)]
+fn descend(
+    a: &TriMesh,
+    b: &TriMesh,
+    to_a: &Mover,
+    keep: impl Fn(usize, usize) -> bool,
+    mut f: impl FnMut(usize, &[DVec3; 3], usize, &[DVec3; 3]) -> bool,
+) -> bool {
     let mut stack = vec![(0usize, 0usize)];
     while let Some((i, j)) = stack.pop() {
         let (na, nb) = (a.nodes[i], b.nodes[j]);
-        let (lo, hi) = to_a.boxed(nb.lo, nb.hi);
-        if na.lo.cmpgt(hi).any() || na.hi.cmplt(lo).any() {
-            continue;
-        }
-        let (lo, hi) = to_b.boxed(na.lo, na.hi);
-        if nb.lo.cmpgt(hi).any() || nb.hi.cmplt(lo).any() {
+        if !keep(i, j) {
             continue;
         }
         match (na.count > 0, nb.count > 0) {

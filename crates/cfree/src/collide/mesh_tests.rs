@@ -413,3 +413,35 @@ fn mesh_closest_points_lie_on_the_nearest_triangles() {
     }
     assert!(n > 300, "{n}");
 }
+
+#[test]
+fn every_bounding_volume_gives_the_brute_force_answer() {
+    let mut rng = Pcg64::seed_from_u64(21);
+    let a = torus(0.6, 0.15, 24, 10, 0.3).unwrap();
+    let b = icosphere(0.35, 1).unwrap();
+    let kinds = [Bv::Aabb, Bv::Obb, Bv::Sphere, Bv::Kdop18];
+    let shapes: Vec<(Shape, Shape)> = kinds
+        .iter()
+        .map(|&k| (Shape::mesh(a.clone().with_bv(k)), Shape::mesh(b.clone().with_bv(k))))
+        .collect();
+    let eps = 1e-12 * (1.0 + 2.0);
+    let mut hits = 0;
+    for _ in 0..400 {
+        let (pa, pb) = (random_pose(&mut rng, 0.8), random_pose(&mut rng, 0.8));
+        // Brute force: every triangle pair in world coordinates.
+        let ta: Vec<[DVec3; 3]> =
+            (0..a.len()).map(|i| a.triangle(i).map(|p| pa.transform_point(p))).collect();
+        let tb: Vec<[DVec3; 3]> =
+            (0..b.len()).map(|i| b.triangle(i).map(|p| pb.transform_point(p))).collect();
+        let brute = ta.iter().any(|x| tb.iter().any(|y| super::triangle::tri_tri(x, y, eps)));
+        hits += brute as usize;
+        for (k, (sa, sb)) in kinds.iter().zip(&shapes) {
+            assert_eq!(intersects(sa, &pa, sb, &pb).unwrap(), brute, "{k:?}");
+        }
+        // Mixed kinds fall back to boxes, with the same answer.
+        assert_eq!(intersects(&shapes[1].0, &pa, &shapes[2].1, &pb).unwrap(), brute);
+    }
+    assert!(hits > 40 && hits < 360, "{hits} of 400 poses collide");
+    assert_eq!(a.clone().with_bv(Bv::Kdop18).bv(), Bv::Kdop18);
+    assert_eq!(a.bv(), Bv::Obb, "the default");
+}

@@ -59,7 +59,7 @@ pub mod intersect;
 pub use contact::{closest_points, contact, contacts, ClosestPoints, Contact};
 pub use distance::distance;
 pub use intersect::intersects;
-pub use mesh::{icosphere, load_mesh, parse_obj, parse_stl, torus, Split, TriMesh};
+pub use mesh::{icosphere, load_mesh, parse_obj, parse_stl, torus, Bv, Split, TriMesh};
 pub use pose::Pose;
 pub use sap::SweepAndPrune;
 pub use shape::Shape;

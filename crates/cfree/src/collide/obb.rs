@@ -107,6 +107,46 @@ impl Obb {
     }
 }
 
+impl Obb {
+    /// Whether this box and `b` (centre and axes in this box's frame) overlap: the 15-axis
+    /// separating-axis test (Gottschalk et al.'s OBB-tree test): both boxes' face normals and
+    /// the nine edge–edge cross products. Touching counts as overlapping; a small relative
+    /// term absorbs the rounding of near-parallel cross axes. ≈ 200 flops.
+    pub(crate) fn overlaps(&self, bc: DVec3, bax: &DMat3, be: DVec3) -> bool {
+        let at = self.axes.transpose();
+        let c = at * *bax; // column j: B_j in A's frame, so r[i][j] = A_i · B_j
+        let r = [c.x_axis.to_array(), c.y_axis.to_array(), c.z_axis.to_array()];
+        let rr = |i: usize, j: usize| r[j][i];
+        let eps = 1e-12;
+        let ar = |i: usize, j: usize| rr(i, j).abs() + eps;
+        let t = (at * (bc - self.c)).to_array();
+        let (a, b) = (self.e.to_array(), be.to_array());
+        for i in 0..3 {
+            if t[i].abs() > a[i] + b[0] * ar(i, 0) + b[1] * ar(i, 1) + b[2] * ar(i, 2) {
+                return false;
+            }
+        }
+        for j in 0..3 {
+            let tj = t[0] * rr(0, j) + t[1] * rr(1, j) + t[2] * rr(2, j);
+            if tj.abs() > b[j] + a[0] * ar(0, j) + a[1] * ar(1, j) + a[2] * ar(2, j) {
+                return false;
+            }
+        }
+        for i in 0..3 {
+            let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+            for j in 0..3 {
+                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+                let ra = a[i1] * ar(i2, j) + a[i2] * ar(i1, j);
+                let rb = b[j1] * ar(i, j2) + b[j2] * ar(i, j1);
+                if (t[i2] * rr(i1, j) - t[i1] * rr(i2, j)).abs() > ra + rb {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -140,6 +180,37 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert!(g <= least + 1e-12, "{g} > {least}");
         }
+        // The 15-axis test: never "apart" for boxes sharing a point, and "apart" whenever
+        // the face-axis gap is positive.
+        let mut edge_only = 0;
+        for _ in 0..3000 {
+            let rot = |u: &mut dyn FnMut() -> f64| {
+                DMat3::from_quat(glam::DQuat::from_euler(
+                    glam::EulerRot::XYZ,
+                    u() * 6.0,
+                    u() * 6.0,
+                    u() * 6.0,
+                ))
+            };
+            let (ra, rb) = (rot(&mut u), rot(&mut u));
+            let a = Obb { c: DVec3::ZERO, axes: ra, e: DVec3::new(u() + 0.6, u() + 0.6, u() + 0.6) };
+            let (bc, be) = (DVec3::new(u(), u(), u()) * 5.0, DVec3::new(u() + 0.6, u() + 0.6, u() + 0.6));
+            let apart = !a.overlaps(bc, &rb, be);
+            if a.gap(bc, &rb, be) > 0.0 {
+                assert!(apart);
+            } else if apart {
+                edge_only += 1;
+            }
+            // A point of both (sampled in b) proves overlap.
+            for _ in 0..20 {
+                let p = bc + rb * (DVec3::new(u(), u(), u()) * 2.0 * be);
+                let q = ra.transpose() * (p - a.c);
+                if q.abs().cmple(a.e).all() {
+                    assert!(!apart, "a point of both, yet apart");
+                }
+            }
+        }
+        assert!(edge_only > 0, "no pair separated by an edge-edge axis alone");
         // Identical boxes overlap: no gap; boxes apart along x: the exact gap.
         let one = Obb { c: DVec3::ZERO, axes: DMat3::IDENTITY, e: DVec3::ONE };
         assert_eq!(one.gap(DVec3::ZERO, &DMat3::IDENTITY, DVec3::ONE), 0.0);
