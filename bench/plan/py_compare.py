@@ -3,7 +3,7 @@ validity callable on both sides (an exact 2D SAT of the rotated square against t
 RRT-Connect, 20 seeds, medians. Also cfree.plan on the Scene (Rust checker) vs the command
 line's figure.
 
-    pip install ompl==2.0.1 && python bench/plan/py_compare.py
+    pip install ompl==2.0.1 && python bench/plan/py_compare.py [--batch]
 """
 import math
 import pathlib
@@ -69,35 +69,47 @@ def cfree_batch_side(seeds):
     return statistics.median(times)
 
 
-def cfree_side(seeds):
+def cfree_run(seed, adaptor):
+    """One cfree.plan run: (seconds, checker calls). `adaptor` reads the state: `q.tolist()`
+    (three Python floats in one call, as OMPL's side reads s.getX() etc.) or indexing the
+    array (numpy scalars: slower arithmetic)."""
     space = cfree.SE2([0, 0], [1, 1])
-    times = []
-    for seed in seeds:
-        t0 = time.perf_counter()
-        r = cfree.plan(space=space, start=[0.1, 0.5, 0.0], goal=[0.9, 0.5, 0.0],
-                       is_valid=lambda q: valid_xyt(q[0], q[1], q[2]), planner="rrtconnect",
-                       seed=seed, simplify=False, time_limit=30.0)
-        times.append(time.perf_counter() - t0)
-        assert r.solved
-    return statistics.median(times)
+    n = [0]
+
+    def is_valid(q):
+        n[0] += 1
+        return valid_xyt(*adaptor(q))
+
+    t0 = time.perf_counter()
+    r = cfree.plan(space=space, start=[0.1, 0.5, 0.0], goal=[0.9, 0.5, 0.0], is_valid=is_valid,
+                   planner="rrtconnect", seed=seed, simplify=False, time_limit=30.0)
+    t = time.perf_counter() - t0
+    assert r.solved
+    return t, n[0]
 
 
-def ompl_side(seeds):
+def ompl_run(seed):
+    """One OMPL run through its Python bindings, the same checker: (seconds, calls)."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_NONE)
-    times = []
-    for seed in seeds:
+    if True:
         ou.RNG.setSeed(seed + 1)
+        n = [0]
+
+        def is_valid(s):
+            n[0] += 1
+            return valid_xyt(s.getX(), s.getY(), s.getYaw())
+
         space = ob.SE2StateSpace()
         b = ob.RealVectorBounds(2)
         b.setLow(0.0)
         b.setHigh(1.0)
         space.setBounds(b)
         ss = og.SimpleSetup(space)
-        ss.setStateValidityChecker(lambda s: valid_xyt(s.getX(), s.getY(), s.getYaw()))
+        ss.setStateValidityChecker(is_valid)
         ss.getSpaceInformation().setStateValidityCheckingResolution(0.01)
         start, goal = space.allocState(), space.allocState()
         start.setX(0.1); start.setY(0.5); start.setYaw(0.0)  # noqa: E702
@@ -106,24 +118,40 @@ def ompl_side(seeds):
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
         t0 = time.perf_counter()
         res = ss.solve(30.0)
-        times.append(time.perf_counter() - t0)
+        t = time.perf_counter() - t0
         assert res
-    return statistics.median(times)
+    return t, n[0]
 
 
 def main():
     seeds = range(20)
     print(f"# cfree.plan vs OMPL Python bindings — {time.strftime('%Y-%m-%d')}, narrow passage, RRT-Connect, 20 seeds")
-    c = cfree_side(seeds)
-    print(f"cfree.plan, Python is_valid: median {c * 1e3:.1f} ms")
-    cb = cfree_batch_side(seeds)
-    print(f"cfree.plan, the same checker on (n, 3) rows with numpy, batch=True: median {cb * 1e3:.1f} ms")
+    # The sides alternate seed by seed, so a slow spell of this shared machine hits both.
+    rows = {"tolist": [], "index": [], "ompl": []}
     try:
-        o = ompl_side(seeds)
-        print(f"OMPL 2.0.1 Python bindings, same is_valid: median {o * 1e3:.1f} ms")
-        print(f"ratio OMPL / cfree: {o / c:.2f}x (one state per call), {o / cb:.2f}x (cfree batch=True)")
+        ompl_run(0)
     except Exception as e:  # noqa: BLE001
         print(f"OMPL bindings not usable here: {e}")
+        rows.pop("ompl")
+    for seed in seeds:
+        rows["tolist"].append(cfree_run(seed, lambda q: q.tolist()))
+        rows["index"].append(cfree_run(seed, lambda q: (q[0], q[1], q[2])))
+        if "ompl" in rows:
+            rows["ompl"].append(ompl_run(seed))
+    med = {k: (statistics.median(t for t, _ in v), statistics.median(n for _, n in v)) for k, v in rows.items()}
+    c, cc = med["tolist"]
+    print(f"cfree.plan, Python is_valid(q) reading q.tolist(): median {c * 1e3:.1f} ms, {cc:.0f} calls")
+    ci = med["index"][0]
+    print(f"cfree.plan, the same reading q[0], q[1], q[2] (numpy scalars): median {ci * 1e3:.1f} ms")
+    if "ompl" in med:
+        o, oc = med["ompl"]
+        print(f"OMPL 2.0.1 Python bindings, same is_valid reading s.getX(), s.getY(), s.getYaw(): "
+              f"median {o * 1e3:.1f} ms, {oc:.0f} calls")
+        print(f"ratio OMPL / cfree: {o / c:.2f}x (q.tolist()), {o / ci:.2f}x (indexing); "
+              f"per call OMPL {o / oc * 1e6:.2f} us, cfree {c / cc * 1e6:.2f} us")
+    if "--batch" in sys.argv:
+        cb = cfree_batch_side(seeds)
+        print(f"cfree.plan, the same checker on (n, 3) rows with numpy, batch=True: median {cb * 1e3:.1f} ms")
     scene = cfree.Scene.load(ROOT / "scenes" / "narrow_passage.toml")
     ts = []
     for seed in seeds:

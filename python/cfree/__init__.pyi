@@ -163,6 +163,8 @@ Pose2D = Sequence[float] | npt.NDArray[np.float64]
 class Shape2D:
     """A solid planar shape."""
     def aabb(self, pose: Pose2D) -> tuple[tuple[float, float], tuple[float, float]]: ...
+    def outline(self, pose: Pose2D | None = None, segments: int = 48) -> FloatArray:
+        """The boundary at ``pose`` as an (n, 2) array (counter-clockwise, not closed)."""
 
 class Circle(Shape2D):
     def __init__(self, radius: float) -> None: ...

@@ -99,6 +99,71 @@ def result(sc: Any, res: Any, ax: Any = None, show_tree: bool = True, robots: in
     return ax
 
 
+def _se2(pose: Any) -> tuple[float, float, float]:
+    p = np.asarray(pose, dtype=float)
+    if p.shape == (3,):
+        return float(p[0]), float(p[1]), float(p[2])
+    if p.shape == (3, 3):
+        return float(p[0, 2]), float(p[1, 2]), float(np.arctan2(p[1, 0], p[0, 0]))
+    raise ValueError(f"pose: shape {p.shape} is not (3,) = (x, y, theta) or a 3x3 matrix")
+
+
+def shapes(parts: Any, ax: Any = None, pose: Any = None, segments: int = 48, **kw: Any) -> Any:
+    """2D shapes (``cfree.Circle``, ``Rectangle``, ``Polygon``, ``Capsule2D``, ``Segment2D``)
+    from a list of (shape, pose) pairs — the obstacles given to ``cfree.World``, or a robot's
+    parts, then placed at the body pose ``pose`` = (x, y, θ). Solid shapes are patches
+    (``facecolor`` grey by default), segments and points are lines and dots."""
+    ax = _axes(ax)
+    bx, by, bt = _se2(pose) if pose is not None else (0.0, 0.0, 0.0)
+    c, s = np.cos(bt), np.sin(bt)
+    rot = np.array([[c, -s], [s, c]])
+    face = kw.pop("facecolor", "0.35")
+    edge = kw.pop("edgecolor", "none")
+    for i, part in enumerate(parts):
+        try:
+            shape, part_pose = part
+        except (TypeError, ValueError) as e:
+            raise TypeError(f"parts[{i}]: expected a (shape, pose) pair, got {part!r}") from e
+        if not hasattr(shape, "outline"):
+            raise TypeError(f"parts[{i}]: {shape!r} is not a 2D shape (cfree.Shape2D)")
+        pts = shape.outline(part_pose, segments) @ rot.T + (bx, by)
+        if len(pts) == 1:
+            ax.plot(pts[:, 0], pts[:, 1], "o", color=edge if edge != "none" else face, ms=3)
+        elif len(pts) == 2:
+            ax.plot(pts[:, 0], pts[:, 1], color=edge if edge != "none" else face, lw=kw.get("lw", 1.5))
+        else:
+            _polygon(ax, pts, facecolor=face, edgecolor=edge, **kw)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    return ax
+
+
+def samples(pts: Any, dispersion: bool = True, ax: Any = None, lower: Any = None, upper: Any = None,
+            **kw: Any) -> Any:
+    """The lecture's sampling picture: a 2D point set in its box (default the unit square)
+    and, with ``dispersion``, its largest empty ball (the dispersion's witness) as a circle,
+    with the dispersion in the title."""
+    from cfree import largest_empty_ball
+    from matplotlib.patches import Circle, Rectangle
+
+    p = np.asarray(pts, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ValueError(f"pts: shape {p.shape} is not (n, 2)")
+    lo = np.zeros(2) if lower is None else np.asarray(lower, dtype=float)
+    hi = np.ones(2) if upper is None else np.asarray(upper, dtype=float)
+    ax = points(p, ax, **kw)
+    ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, edgecolor="0.5", lw=0.8))
+    if dispersion:
+        center, r, exact = largest_empty_ball(p, list(lo), list(hi))
+        ax.add_patch(Circle(center, r, fill=False, edgecolor="tab:red", lw=1.2))
+        ax.plot([center[0]], [center[1]], "+", color="tab:red")
+        ax.set_title(f"{len(p)} samples, dispersion {r:.4f}{'' if exact else ' (lower bound)'}")
+    pad = 0.02 * float(max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    return ax
+
+
 def points(pts: Any, ax: Any = None, **kw: Any) -> Any:
     """A 2D point set (e.g. ``cfree.halton(500, 2)``) as dots."""
     ax = _axes(ax)

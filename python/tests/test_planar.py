@@ -1,6 +1,8 @@
 """Planar (2D) shapes from Python: python-fcl (prisms one unit tall) and an exact
 point-in-polygon / edge-distance oracle (matplotlib's Path) check the answers."""
 
+import math
+
 import fcl
 import numpy as np
 import pytest
@@ -153,3 +155,47 @@ def test_bad_planar_input_names_the_problem():
         cfree.intersects(cfree.Circle(1.0), 2 * np.eye(3), cfree.Circle(1.0), (0, 0, 0))
     with pytest.raises(TypeError, match="2D shape, pose"):
         cfree.World([(cfree.Circle(1.0), (0, 0, 0)), (cfree.Sphere(1.0), np.eye(4))])
+
+
+def test_outlines_and_plots_of_2d_shapes(tmp_path):
+    mpl = pytest.importorskip("matplotlib")
+    mpl.use("Agg")
+    import cfree.plot
+
+    sq = cfree.Rectangle((0.5, 0.25))
+    out = sq.outline((1.0, 2.0, math.pi / 2))
+    # The corners, turned a quarter: x extent 0.25, y extent 0.5 about (1, 2).
+    assert out.shape == (4, 2)
+    assert np.allclose(np.sort(out[:, 0]), [0.75, 0.75, 1.25, 1.25])
+    assert np.allclose(np.sort(out[:, 1]), [1.5, 1.5, 2.5, 2.5])
+    circle = cfree.Circle(0.3).outline(segments=16)
+    assert circle.shape == (16, 2) and np.allclose(np.hypot(circle[:, 0], circle[:, 1]), 0.3)
+    cap = cfree.Capsule2D(0.5, 0.1).outline()
+    d_axis = np.maximum(np.abs(cap[:, 0]) - 0.5, 0.0)
+    assert np.allclose(np.hypot(d_axis, cap[:, 1]), 0.1)
+    star = [(0, 0), (2, 0), (2, 2), (1, 0.5), (0, 2)]
+    assert np.allclose(cfree.Polygon(star).outline(), star)
+    with pytest.raises(ValueError, match="pose"):
+        sq.outline((0.0, float("nan"), 0.0))
+
+    obstacles = [(sq, (1.0, 2.0, 0.3)), (cfree.Polygon(star), (3.0, 0.0, 0.0)),
+                 (cfree.Circle(0.2), (0.0, 0.0, 0.0)), (cfree.Segment2D((0, 0), (1, 1)), (0, 3, 0))]
+    ax = cfree.plot.shapes(obstacles)
+    assert len(ax.patches) == 3 and len(ax.lines) == 1
+    robot = [(cfree.Rectangle((0.1, 0.05)), (0.0, 0.0, 0.0))]
+    cfree.plot.shapes(robot, ax, pose=(2.0, 2.0, 1.0), facecolor="tab:green")
+    placed = ax.patches[-1].get_xy()[:-1]
+    expect = cfree.Rectangle((0.1, 0.05)).outline((2.0, 2.0, 1.0))
+    assert np.allclose(placed, expect)
+    with pytest.raises(TypeError, match="parts\\[0\\]"):
+        cfree.plot.shapes([(cfree.Sphere(1.0), np.eye(4))])
+    ax.figure.savefig(tmp_path / "shapes.png")
+
+    pts = cfree.halton(64, 2)
+    ax2 = cfree.plot.samples(pts)
+    center, r, exact = cfree.largest_empty_ball(pts)
+    circles = [p for p in ax2.patches if isinstance(p, mpl.patches.Circle)]
+    assert len(circles) == 1 and circles[0].get_radius() == pytest.approx(r)
+    assert f"{r:.4f}" in ax2.get_title()
+    with pytest.raises(ValueError, match="pts"):
+        cfree.plot.samples(np.zeros((4, 3)))

@@ -69,8 +69,12 @@ fn points<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, dim: usize, name: &str) -> PyR
 }
 
 fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArrayDyn<f64>> {
-    let n = v.len();
-    v.into_pyarray(py).reshape(vec![n]).expect("1-D reshape").to_dyn().clone()
+    v.into_pyarray(py).to_dyn().clone()
+}
+
+/// A 1-D array that takes over `v` (no copy, one Python object).
+fn vector<T: numpy::Element>(py: Python<'_>, v: Vec<T>) -> Bound<'_, PyArrayDyn<T>> {
+    v.into_pyarray(py).to_dyn().clone()
 }
 
 fn array2<T: numpy::Element>(
@@ -659,8 +663,7 @@ macro_rules! nn_class {
                     return Err(e);
                 }
                 let ids: Vec<i64> = ids.into_iter().map(|i| i as i64).collect();
-                let n = ids.len();
-                Ok(array2(py, ids, n, 1)?.reshape(vec![n])?.into_any().unbind())
+                Ok(vector(py, ids).into_any().unbind())
             }
 
             /// Removes the point(s) with the given id(s).
@@ -708,7 +711,7 @@ macro_rules! nn_class {
                 let res: Vec<Neighbor> = res.into_iter().map(|n| n.ok_or_else(no_nearest)).collect::<PyResult<_>>()?;
                 let dists: Vec<f64> = res.iter().map(|n| n.distance).collect();
                 let ids: Vec<i64> = res.iter().map(|n| n.id as i64).collect();
-                Ok((array1(py, dists), array2(py, ids, p.rows, 1)?.reshape(vec![p.rows])?).into_pyobject(py)?.into_any().unbind())
+                Ok((array1(py, dists), vector(py, ids)).into_pyobject(py)?.into_any().unbind())
             }
 
             /// The k nearest points: (distances, ids) arrays of length ≤ k for one
@@ -728,8 +731,7 @@ macro_rules! nn_class {
                     let r = &res[0];
                     let dists: Vec<f64> = r.iter().map(|n| n.distance).collect();
                     let ids: Vec<i64> = r.iter().map(|n| n.id as i64).collect();
-                    let len = ids.len();
-                    return Ok((array1(py, dists), array2(py, ids, len, 1)?.reshape(vec![len])?).into_pyobject(py)?.into_any().unbind());
+                    return Ok((array1(py, dists), vector(py, ids)).into_pyobject(py)?.into_any().unbind());
                 }
                 let mut dists = vec![f64::INFINITY; p.rows * k];
                 let mut ids = vec![-1i64; p.rows * k];
@@ -758,9 +760,7 @@ macro_rules! nn_class {
                 let mut is = vec![];
                 for r in &res {
                     ds.push(array1(py, r.iter().map(|n| n.distance).collect()));
-                    let ids: Vec<i64> = r.iter().map(|n| n.id as i64).collect();
-                    let len = ids.len();
-                    is.push(array2(py, ids, len, 1)?.reshape(vec![len])?);
+                    is.push(vector(py, r.iter().map(|n| n.id as i64).collect()));
                 }
                 if p.single {
                     return Ok((ds.pop().expect("one row"), is.pop().expect("one row")).into_pyobject(py)?.into_any().unbind());

@@ -26,6 +26,27 @@ impl PyShape2D {
         let b = self.inner.aabb(&pose2_of(pose, "pose")?);
         Ok((b.lo.to_array(), b.hi.to_array()))
     }
+
+    /// The boundary at `pose` (default: the identity) as an (n, 2) array, counter-clockwise
+    /// and not closed: polygon corners exactly, circles and capsule ends as `segments`-gons
+    /// (≥ 3); a segment gives its two ends, a point itself. For drawing (`cfree.plot.shapes`).
+    #[pyo3(signature = (pose = None, segments = 48))]
+    fn outline<'py>(
+        &self,
+        py: Python<'py>,
+        pose: Option<&Bound<'_, PyAny>>,
+        segments: usize,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        use numpy::{IntoPyArray, PyArrayMethods};
+        let pose = match pose {
+            Some(p) => pose2_of(p, "pose")?,
+            None => Pose::new(0.0, 0.0, 0.0),
+        };
+        let pts = self.inner.outline(&pose, segments);
+        let n = pts.len();
+        let flat: Vec<f64> = pts.iter().flat_map(|p| [p.x, p.y]).collect();
+        flat.into_pyarray(py).reshape([n, 2])
+    }
 }
 
 /// A disc of the given radius about the origin.

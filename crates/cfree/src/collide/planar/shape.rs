@@ -226,6 +226,42 @@ impl Shape {
             }
         }
     }
+
+    /// The boundary at `pose` as a closed polyline (counter-clockwise, last point not
+    /// repeated), for drawing: corners of polygonal shapes exactly; a circle as a regular
+    /// `segments`-gon (≥ 3) and each end of a capsule as half of one; a segment as its two
+    /// ends, a point as itself. Cost O(vertices + segments).
+    pub fn outline(&self, pose: &Pose, segments: usize) -> Vec<DVec2> {
+        let n = segments.max(3);
+        let arc = |c: DVec2, r: f64, from: f64, span: f64, k: usize, out: &mut Vec<DVec2>| {
+            for i in 0..=k {
+                let (s, co) = (from + span * i as f64 / k as f64).sin_cos();
+                out.push(c + DVec2::new(co, s) * r);
+            }
+        };
+        let mut local = Vec::new();
+        match self {
+            Shape::Point => local.push(DVec2::ZERO),
+            Shape::Segment { a, b } => local.extend([*a, *b]),
+            Shape::Circle { radius } => {
+                arc(DVec2::ZERO, *radius, 0.0, std::f64::consts::TAU, n, &mut local);
+                local.pop();
+            }
+            Shape::Capsule { half_length, radius } => {
+                let half = n.div_ceil(2);
+                let pi = std::f64::consts::PI;
+                arc(DVec2::new(*half_length, 0.0), *radius, -pi / 2.0, pi, half, &mut local);
+                arc(DVec2::new(-half_length, 0.0), *radius, pi / 2.0, pi, half, &mut local);
+            }
+            Shape::Rectangle { half_extents: [x, y] } => {
+                local.extend([DVec2::new(-x, -y), DVec2::new(*x, -y), DVec2::new(*x, *y), DVec2::new(-x, *y)])
+            }
+            Shape::Triangle(t) => local.extend(t),
+            Shape::ConvexPolygon(v) => local.extend(v.iter()),
+            Shape::Polygon(p) => local.extend(p.vertices()),
+        }
+        local.into_iter().map(|v| pose.transform_point(v)).collect()
+    }
 }
 
 /// An axis-aligned box `[lo, hi]` of the plane.

@@ -477,3 +477,47 @@ fn sections_of_symmetric_bodies_intersect_as_the_bodies_do() {
     assert!(section(&Shape3::sphere(1.0).unwrap(), &tilted).is_none());
     assert!(section(&Shape3::sphere(1.0).unwrap(), &Pose3::from_translation([0.0, 0.0, 0.1])).is_none());
 }
+
+#[test]
+fn outlines_lie_on_the_boundary() {
+    let mut rng = Pcg64::seed_from_u64(41);
+    for kind in 0..KINDS {
+        for _ in 0..50 {
+            let s = random_shape(&mut rng, kind);
+            let p = random_pose(&mut rng, 2.0);
+            let out = s.outline(&p, 24);
+            assert!(!out.is_empty(), "{s:?}");
+            let c = out.iter().copied().sum::<DVec2>() / out.len() as f64;
+            for q in &out {
+                let at = Pose::from_translation(q.to_array());
+                // On the shape, and a step outward (away from the outline's centre) leaves it.
+                let d = distance(&Shape::point(), &at, &s, &p).unwrap();
+                assert!(d <= 1e-9, "{s:?}: outline point {q} at distance {d}");
+                if kind >= 2 && (*q - c).length() > 1e-6 {
+                    let away = *q + (*q - c).normalize() * 1e-6;
+                    let convex = !matches!(s, Shape::Polygon(_));
+                    let out_d =
+                        distance(&Shape::point(), &Pose::from_translation(away.to_array()), &s, &p).unwrap();
+                    assert!(!convex || out_d > 0.0, "{s:?}: {away} just outside {q} is inside");
+                }
+            }
+            // Polygonal outlines enclose exactly the shape's area (counter-clockwise).
+            let area =
+                |v: &[DVec2]| (0..v.len()).map(|i| v[i].perp_dot(v[(i + 1) % v.len()])).sum::<f64>() / 2.0;
+            match &s {
+                Shape::Rectangle { half_extents: [x, y] } => {
+                    assert!((area(&out) - 4.0 * x * y).abs() < 1e-9 * (1.0 + x * y))
+                }
+                Shape::Polygon(poly) => {
+                    assert!((area(&out) - poly.area()).abs() < 1e-9 * (1.0 + poly.area()))
+                }
+                Shape::Circle { radius } => {
+                    let r2 = radius * radius;
+                    let regular = 0.5 * 24.0 * r2 * (std::f64::consts::TAU / 24.0).sin();
+                    assert!((area(&out) - regular).abs() < 1e-9 * (1.0 + r2));
+                }
+                _ => {}
+            }
+        }
+    }
+}
