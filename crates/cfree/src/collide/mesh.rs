@@ -795,7 +795,16 @@ pub(crate) fn nearest_pair(a: &TriMesh, b: &TriMesh, rel: &Pose) -> (f64, usize,
                     let cb = to_a.point(cb);
                     for (ia, va) in ta.iter().enumerate() {
                         let (ca, ra) = a.balls[sa + ia];
-                        if (ca - cb).length() - ra - rb >= best {
+                        let u = cb - ca;
+                        let len = u.length();
+                        if len - ra - rb >= best {
+                            continue;
+                        }
+                        // The gap of the two triangles' shadows on the line of their centres
+                        // is a lower bound too, and tighter than the balls' for flat pairs.
+                        let hi_a = va[0].dot(u).max(va[1].dot(u)).max(va[2].dot(u));
+                        let lo_b = vb[0].dot(u).min(vb[1].dot(u)).min(vb[2].dot(u));
+                        if lo_b - hi_a > best * len {
                             continue;
                         }
                         if let Some(d2) = tri_tri_distance_sq(va, &vb, best) {

@@ -425,7 +425,7 @@ fn every_bounding_volume_gives_the_brute_force_answer() {
         .map(|&k| (Shape::mesh(a.clone().with_bv(k)), Shape::mesh(b.clone().with_bv(k))))
         .collect();
     let eps = 1e-12 * (1.0 + 2.0);
-    let mut hits = 0;
+    let (mut hits, mut checked_d) = (0, 0);
     for _ in 0..400 {
         let (pa, pb) = (random_pose(&mut rng, 0.8), random_pose(&mut rng, 0.8));
         // Brute force: every triangle pair in world coordinates.
@@ -440,7 +440,21 @@ fn every_bounding_volume_gives_the_brute_force_answer() {
         }
         // Mixed kinds fall back to boxes, with the same answer.
         assert_eq!(intersects(&shapes[1].0, &pa, &shapes[2].1, &pb).unwrap(), brute);
+        // Distance: the pruned branch and bound equals the least distance over all pairs.
+        if !brute && checked_d < 120 {
+            checked_d += 1;
+            let least = ta
+                .iter()
+                .flat_map(|x| {
+                    tb.iter().map(move |y| super::triangle::tri_tri_distance_sq(x, y, f64::INFINITY))
+                })
+                .map(|d2| d2.expect("finite bound").sqrt())
+                .fold(f64::INFINITY, f64::min);
+            let d = distance(&shapes[0].0, &pa, &shapes[0].1, &pb).unwrap();
+            assert!((d - least).abs() <= 1e-12 * (1.0 + least), "{d} vs brute force {least}");
+        }
     }
+    assert!(checked_d >= 100, "{checked_d}");
     assert!(hits > 40 && hits < 360, "{hits} of 400 poses collide");
     assert_eq!(a.clone().with_bv(Bv::Kdop18).bv(), Bv::Kdop18);
     assert_eq!(a.bv(), Bv::Obb, "the default");
