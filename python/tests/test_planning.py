@@ -205,3 +205,28 @@ def test_a_batch_callable_gives_the_same_path_in_fewer_calls():
 
     with pytest.raises(RuntimeError, match="batch failed"):
         cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=boom, batch=True)
+
+
+def test_states_the_checker_keeps_are_never_overwritten():
+    # cfree reuses one array between calls only while the checker holds no reference to it.
+    space = cfree.RealVector([0, 0], [1, 1])
+    kept, copies = [], []
+
+    def free(q):
+        if len(kept) < 300:
+            kept.append(q)  # the array itself
+            copies.append(q.copy())
+        elif len(kept) < 600:
+            kept.append(q[1:])  # a view keeps it too
+            copies.append(q[1:].copy())
+        return not (0.4 <= q[0] <= 0.6 and 0.3 <= q[1] <= 0.7)
+
+    def free_plain(q):
+        return not (0.4 <= q[0] <= 0.6 and 0.3 <= q[1] <= 0.7)
+
+    kw = dict(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], seed=4, planner="rrt")
+    r = cfree.plan(is_valid=free, **kw)
+    assert r.solved and len(kept) == 600
+    assert all(np.array_equal(a, b) for a, b in zip(kept, copies))
+    assert len({id(a) for a in kept[:300]}) == 300
+    assert np.array_equal(r.path, cfree.plan(is_valid=free_plain, **kw).path)

@@ -88,6 +88,8 @@ fn bench(c: &mut Criterion) {
         ("cylinder-box", Shape::cylinder(0.4, 0.2).unwrap(), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
         ("hull20-box", hull(20, 0.4), Shape::cuboid([0.3, 0.2, 0.4]).unwrap()),
         ("hull20-hull20", hull(20, 0.4), hull(20, 0.3)),
+        // Past HULL_CLIMB_MIN corners the support function climbs the hull's neighbours.
+        ("hull500-hull500", hull(500, 0.4), hull(500, 0.3)),
     ];
     let mut g = c.benchmark_group("collide");
     g.throughput(Throughput::Elements(N as u64));

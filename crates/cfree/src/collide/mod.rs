@@ -41,6 +41,7 @@ mod contact;
 mod epa;
 mod geometry;
 mod gjk;
+pub mod hull;
 pub mod kdop;
 pub mod mesh;
 mod obb;
@@ -62,7 +63,7 @@ pub use intersect::intersects;
 pub use mesh::{icosphere, load_mesh, parse_obj, parse_stl, torus, Bv, Split, TriMesh};
 pub use pose::Pose;
 pub use sap::SweepAndPrune;
-pub use shape::Shape;
+pub use shape::{Hull, Shape, HULL_CLIMB_MIN};
 pub use world::{aabb, Aabb, Robot, World};
 
 #[cfg(test)]

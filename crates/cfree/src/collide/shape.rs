@@ -4,22 +4,59 @@ use crate::{Error, Result};
 use glam::DVec3;
 use std::sync::Arc;
 
-/// The points of a convex polyhedron (the solid is their convex hull), shared by every copy
-/// of the shape. The support function scans them: O(n) per GJK step.
+/// A convex polyhedron computed from points ([`super::hull`]): its corners and faces, shared
+/// by every copy of the shape. The support function scans the corners (O(n)) up to
+/// [`HULL_CLIMB_MIN`] of them, and climbs from corner to neighbour above (O(√n) steps on
+/// round hulls).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hull {
     points: Vec<DVec3>,
+    poly: super::hull::Polytope,
 }
 
+/// Corners from which the support function climbs instead of scanning.
+pub const HULL_CLIMB_MIN: usize = 48;
+
 impl Hull {
-    /// The points (duplicates removed).
+    /// The corners (the extreme input points, in input order); for a set without volume
+    /// (coplanar, collinear, < 4 points) its distinct points.
     pub fn points(&self) -> &[DVec3] {
         &self.points
+    }
+
+    /// The faces, normals, edges and neighbours (empty for a set without volume).
+    pub fn polytope(&self) -> &super::hull::Polytope {
+        &self.poly
+    }
+
+    /// Whether this hull at `pose` and `other` at `other_pose` overlap, by the separating-axis
+    /// test over face normals and edge pairs (exact for convex polyhedra; O(f·v + e²·v), for
+    /// small hulls and as GJK's cross-check). Errors when either has no faces.
+    pub fn sat_overlaps(&self, pose: &super::Pose, other: &Hull, other_pose: &super::Pose) -> Result<bool> {
+        if self.poly.faces.is_empty() || other.poly.faces.is_empty() {
+            return Err(Error::invalid(
+                "hull",
+                self.points.len(),
+                "the separating-axis test needs hulls with volume",
+            ));
+        }
+        let rel = pose.inv_mul(other_pose);
+        Ok(super::hull::polytopes_overlap(
+            &self.points,
+            &self.poly,
+            &other.points,
+            &other.poly,
+            glam::DMat3::from_quat(rel.rotation),
+            rel.translation,
+        ))
     }
 
     /// The point farthest along `d`.
     #[inline]
     pub fn support(&self, d: DVec3) -> DVec3 {
+        if self.points.len() >= HULL_CLIMB_MIN && !self.poly.faces.is_empty() {
+            return self.points[super::hull::support_climb(&self.points, &self.poly, d, 0)];
+        }
         let mut best = self.points[0];
         let mut bd = best.dot(d);
         for &p in &self.points[1..] {
@@ -90,8 +127,8 @@ impl Shape {
         })
     }
 
-    /// The convex hull of `points` (at least one, all finite; duplicates are dropped).
-    /// Points inside the hull are kept: they cost support time, never change an answer.
+    /// The convex hull of `points` (at least one, all finite): computed once, keeping its
+    /// corners, faces and neighbours; interior and duplicate points are dropped.
     pub fn convex_hull(points: &[[f64; 3]]) -> Result<Self> {
         if points.is_empty() {
             return Err(Error::invalid("convex hull points", "[]", "need at least one point"));
@@ -110,7 +147,8 @@ impl Shape {
                 pts.push(q);
             }
         }
-        Ok(Shape::ConvexHull(Arc::new(Hull { points: pts })))
+        let (points, poly) = super::hull::hull(&pts);
+        Ok(Shape::ConvexHull(Arc::new(Hull { points, poly })))
     }
 
     /// A prism: the convex hull of the planar polygon `vertices` (x, y; a non-convex

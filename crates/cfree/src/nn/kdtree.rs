@@ -15,6 +15,9 @@
 //! tree follows the order an RRT inserts in (each point near an older one) without
 //! degenerating; as a safeguard the whole tree is rebuilt each time it doubles in size
 //! (amortised O(log n) per insert), which also re-chooses the split coordinates.
+//! Leaves keep their points in one arena (ids and coordinates by slot, canonical coordinates
+//! for flat weighted-L2 metrics), laid out depth-first by each rebuild, so a query reads a
+//! leaf without chasing a pointer and nodes stay 24 bytes.
 //! **Removal** takes the point out of its leaf in O(leaf size); boxes stay valid (they only
 //! become looser) and the tree is rebuilt once half of it has been removed.
 //!
@@ -40,8 +43,21 @@ const NONE: u32 = u32::MAX;
 
 #[derive(Debug, Clone)]
 enum Node {
-    Inner { axis: u32, split: f64, left: u32, right: u32 },
-    Leaf { ids: Vec<u32>, pts: Vec<f64>, no_split_below: usize },
+    Inner {
+        axis: u32,
+        split: f64,
+        left: u32,
+        right: u32,
+    },
+    /// Points in arena slots `start .. start + len` (room for `cap`) of `leaf_ids` and
+    /// `leaf_pts`, so a leaf is read without a pointer chase and neighbouring leaves of a
+    /// (re)built tree lie next to each other.
+    Leaf {
+        start: u32,
+        len: u32,
+        cap: u32,
+        no_split_below: u32,
+    },
 }
 
 /// A weighted-L2 product of L2 reals and angles (SE(2), R^n × SO(2)^k, …): the squared
@@ -134,6 +150,11 @@ pub struct KdTree<M> {
     nodes: Vec<Node>,
     /// Per node: `dim` lower then `dim` upper canonical coordinates.
     boxes: Vec<f64>,
+    /// The leaves' arena: ids and coordinates by slot (`dim` per slot). Slots of leaves that
+    /// split or moved stay unused until the next rebuild, which lays leaves out afresh in
+    /// depth-first order (the tree rebuilds as it doubles, so the arena stays O(n)).
+    leaf_ids: Vec<u32>,
+    leaf_pts: Vec<f64>,
     leaf_of: Vec<u32>,
     root: u32,
     leaf_size: usize,
@@ -164,6 +185,8 @@ impl<M: Metric> KdTree<M> {
             canon: vec![],
             nodes: vec![],
             boxes: vec![],
+            leaf_ids: vec![],
+            leaf_pts: vec![],
             leaf_of: vec![],
             root: NONE,
             leaf_size,
@@ -197,16 +220,6 @@ impl<M: Metric> KdTree<M> {
         self.store.dim
     }
 
-    /// The coordinates a leaf keeps for point `id`: canonical for a flat metric, else as given.
-    fn leaf_coords(&self, id: usize) -> &[f64] {
-        if self.flat.is_some() {
-            let d = self.dim();
-            &self.canon[id * d..(id + 1) * d]
-        } else {
-            self.store.get(id)
-        }
-    }
-
     fn new_node(&mut self, node: Node, lo: &[f64], hi: &[f64]) -> u32 {
         self.nodes.push(node);
         self.boxes.extend_from_slice(lo);
@@ -218,6 +231,32 @@ impl<M: Metric> KdTree<M> {
         let d = self.dim();
         let b = &self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
         b.split_at(d)
+    }
+
+    /// Room for a leaf of `len` points (and a little growth) at the end of the arena.
+    fn alloc(&mut self, len: usize) -> (u32, u32) {
+        let base = if self.leaf_size == usize::MAX { 16 } else { self.leaf_size + 1 };
+        let cap = base.max(len);
+        let start = self.leaf_ids.len();
+        self.leaf_ids.resize(start + cap, NONE);
+        self.leaf_pts.resize((start + cap) * self.dim(), 0.0);
+        (start as u32, cap as u32)
+    }
+
+    /// A leaf's ids and coordinates.
+    #[inline(always)]
+    fn leaf(&self, start: u32, len: u32) -> (&[u32], &[f64]) {
+        let (s, l, d) = (start as usize, len as usize, self.dim());
+        (&self.leaf_ids[s..s + l], &self.leaf_pts[s * d..(s + l) * d])
+    }
+
+    /// Writes point `id` into arena slot `slot`: canonical coordinates for a flat metric,
+    /// else as given.
+    fn put(&mut self, slot: usize, id: u32) {
+        let (d, i) = (self.dim(), id as usize);
+        self.leaf_ids[slot] = id;
+        let src = if self.flat.is_some() { &self.canon[i * d..(i + 1) * d] } else { self.store.get(i) };
+        self.leaf_pts[slot * d..(slot + 1) * d].copy_from_slice(src);
     }
 
     /// Tight box of the canonical points with the given ids.
@@ -250,16 +289,15 @@ impl<M: Metric> KdTree<M> {
 
     /// Builds a subtree over `ids`.
     fn build(&mut self, ids: &mut [u32]) -> u32 {
-        let d = self.dim();
         let (lo, hi) = self.bbox(ids);
         let axis = if ids.len() > self.leaf_size { self.split_axis(&lo, &hi) } else { None };
         let Some(axis) = axis else {
-            let mut pts = Vec::with_capacity(ids.len() * d);
-            for &i in ids.iter() {
-                pts.extend_from_slice(self.leaf_coords(i as usize));
+            let (start, cap) = self.alloc(ids.len());
+            for (k, &i) in ids.iter().enumerate() {
+                self.put(start as usize + k, i);
             }
-            let n =
-                self.new_node(Node::Leaf { ids: ids.to_vec(), pts, no_split_below: 2 * ids.len() }, &lo, &hi);
+            let leaf = Node::Leaf { start, len: ids.len() as u32, cap, no_split_below: 2 * ids.len() as u32 };
+            let n = self.new_node(leaf, &lo, &hi);
             for &i in ids.iter() {
                 self.leaf_of[i as usize] = n;
             }
@@ -292,6 +330,8 @@ impl<M: Metric> KdTree<M> {
             (0..self.store.alive.len() as u32).filter(|&i| self.store.alive[i as usize]).collect();
         self.nodes.clear();
         self.boxes.clear();
+        self.leaf_ids.clear();
+        self.leaf_pts.clear();
         self.leaf_of.resize(self.store.alive.len(), NONE);
         self.root = if ids.is_empty() { NONE } else { self.build(&mut ids) };
         self.built = ids.len();
@@ -324,7 +364,8 @@ impl<M: Metric> KdTree<M> {
         let c = std::mem::take(&mut self.canon);
         let ci = &c[id * d..(id + 1) * d];
         if self.root == NONE {
-            self.root = self.new_node(Node::Leaf { ids: vec![], pts: vec![], no_split_below: 0 }, ci, ci);
+            let (start, cap) = self.alloc(0);
+            self.root = self.new_node(Node::Leaf { start, len: 0, cap, no_split_below: 0 }, ci, ci);
         }
         let mut n = self.root;
         loop {
@@ -336,25 +377,34 @@ impl<M: Metric> KdTree<M> {
                 Node::Leaf { .. } => break,
             }
         }
-        let coords = if self.flat.is_some() { ci } else { self.store.get(id) };
-        let Node::Leaf { ids, pts, no_split_below } = &mut self.nodes[n as usize] else { unreachable!() };
-        ids.push(id as u32);
-        pts.extend_from_slice(coords);
         self.canon = c;
+        let Node::Leaf { start, len, cap, no_split_below } = self.nodes[n as usize] else { unreachable!() };
+        let (start, cap) = if len < cap {
+            (start, cap)
+        } else {
+            // Full (a leaf that cannot split yet): move it to twice the room.
+            let (s2, c2) = self.alloc(2 * cap as usize);
+            let (s, l) = (start as usize, len as usize);
+            self.leaf_ids.copy_within(s..s + l, s2 as usize);
+            self.leaf_pts.copy_within(s * d..(s + l) * d, s2 as usize * d);
+            (s2, c2)
+        };
+        self.put((start + len) as usize, id as u32);
+        self.nodes[n as usize] = Node::Leaf { start, len: len + 1, cap, no_split_below };
         self.leaf_of[id] = n;
-        if ids.len() > self.leaf_size && ids.len() >= *no_split_below {
+        if len as usize + 1 > self.leaf_size && len + 1 >= no_split_below {
             self.split_leaf(n);
         }
     }
 
     /// Splits an overflowing leaf at the median of its widest coordinate.
     fn split_leaf(&mut self, n: u32) {
-        let Node::Leaf { ids, .. } = &self.nodes[n as usize] else { return };
-        let mut ids = ids.clone();
+        let Node::Leaf { start, len, .. } = self.nodes[n as usize] else { return };
+        let mut ids = self.leaf(start, len).0.to_vec();
         let (lo, hi) = self.bbox(&ids);
         let Some(axis) = self.split_axis(&lo, &hi) else {
-            if let Node::Leaf { no_split_below, ids, .. } = &mut self.nodes[n as usize] {
-                *no_split_below = 2 * ids.len();
+            if let Node::Leaf { no_split_below, len, .. } = &mut self.nodes[n as usize] {
+                *no_split_below = 2 * *len;
             }
             return;
         };
@@ -398,7 +448,8 @@ impl<M: Metric> KdTree<M> {
                 }
             }
             match &self.nodes[n as usize] {
-                Node::Leaf { ids, pts, .. } => {
+                Node::Leaf { start, len, .. } => {
+                    let (ids, pts) = self.leaf(*start, *len);
                     for (p, &id) in pts.chunks_exact(d).zip(ids) {
                         if let Some(dist) = self.metric.distance_within(q, p, slack(col.threshold())) {
                             col.offer(id as usize, dist);
@@ -443,7 +494,8 @@ impl<M: Metric> KdTree<M> {
                 continue;
             }
             match &self.nodes[n as usize] {
-                Node::Leaf { ids, pts, .. } => {
+                Node::Leaf { start, len, .. } => {
+                    let (ids, pts) = self.leaf(*start, *len);
                     for (p, &id) in pts.chunks_exact(d).zip(ids) {
                         let t = slack(col.threshold());
                         if f.dist_sq::<D>(c, p) <= t * t {
@@ -490,7 +542,8 @@ impl<M: Metric> KdTree<M> {
 
     fn rec_l2<C: Collect>(&self, n: u32, rd: f64, off: &mut [f64], q: &[f64], col: &C, evals: &mut u64) {
         match &self.nodes[n as usize] {
-            Node::Leaf { ids, pts, .. } => {
+            Node::Leaf { start, len, .. } => {
+                let (ids, pts) = self.leaf(*start, *len);
                 let d = q.len();
                 for (p, &id) in pts.chunks_exact(d).zip(ids) {
                     let mut s = 0.0;
@@ -579,14 +632,18 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
         self.store.kill(id)?;
         let d = self.store.dim;
         let n = self.leaf_of[id];
-        if let Node::Leaf { ids, pts, .. } = &mut self.nodes[n as usize] {
-            let pos = ids.iter().position(|&i| i as usize == id).expect("leaf_of is kept in sync");
-            let last = ids.len() - 1;
-            ids.swap_remove(pos);
+        if let Node::Leaf { start, len, .. } = &mut self.nodes[n as usize] {
+            let (s, l) = (*start as usize, *len as usize);
+            let pos = self.leaf_ids[s..s + l]
+                .iter()
+                .position(|&i| i as usize == id)
+                .expect("leaf_of is kept in sync");
+            let last = l - 1;
             if pos != last {
-                pts.copy_within(last * d..(last + 1) * d, pos * d);
+                self.leaf_ids[s + pos] = self.leaf_ids[s + last];
+                self.leaf_pts.copy_within((s + last) * d..(s + last + 1) * d, (s + pos) * d);
             }
-            pts.truncate(last * d);
+            *len -= 1;
         }
         self.leaf_of[id] = NONE;
         self.removed_since_build += 1;
@@ -615,6 +672,8 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
         self.canon.clear();
         self.nodes.clear();
         self.boxes.clear();
+        self.leaf_ids.clear();
+        self.leaf_pts.clear();
         self.leaf_of.clear();
         self.root = NONE;
         self.built = 0;

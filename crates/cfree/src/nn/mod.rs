@@ -351,6 +351,9 @@ pub(crate) fn within_radius_by(
 }
 
 /// Any of the three structures, chosen by name (one of [`NN_NAMES`]).
+// One value per planner tree or roadmap: its size does not matter, an indirection on every
+// query (boxing the kd-tree) would.
+#[allow(clippy::large_enum_variant)]
 pub enum AnyNearestNeighbors<M: Metric + Clone> {
     /// `linear`
     Linear(Linear<M>),

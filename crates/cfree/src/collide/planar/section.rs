@@ -11,7 +11,7 @@
 
 use super::{Pose, Shape};
 use crate::collide::{Pose as Pose3, Shape as Shape3};
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 
 /// The planar pose of a 3D pose that turns about z only and lies in z = 0.
 pub fn planar_pose(p: &Pose3) -> Option<Pose> {
@@ -36,7 +36,21 @@ pub fn section(shape: &Shape3, pose: &Pose3) -> Option<(Shape, Pose)> {
         }
         Shape3::ConvexHull(h) => {
             let pts = h.points();
-            let mirrored = pts.iter().all(|q| pts.iter().any(|m| m.x == q.x && m.y == q.y && m.z == -q.z));
+            // Symmetric about z = 0: every corner's mirror image lies in the hull (a hull with
+            // faces may keep points inside a face as corners; a flat one is its points).
+            let poly = h.polytope();
+            let scale = pts.iter().map(|p| p.abs().max_element()).fold(1.0, f64::max);
+            let inside = |p: DVec3| {
+                poly.faces
+                    .iter()
+                    .zip(&poly.normals)
+                    .all(|(f, n)| n.dot(p - pts[f[0] as usize]) <= 1e-9 * scale)
+            };
+            let mirrored = if poly.faces.is_empty() {
+                pts.iter().all(|q| pts.iter().any(|m| m.x == q.x && m.y == q.y && m.z == -q.z))
+            } else {
+                pts.iter().all(|q| inside(DVec3::new(q.x, q.y, -q.z)))
+            };
             if !mirrored {
                 return None;
             }
