@@ -212,6 +212,16 @@ impl Shape {
         Ok(Self::mesh(super::TriMesh::new(vec![a, b, c], vec![[0, 1, 2]])?))
     }
 
+    /// The origin of its frame, as a shape (a hull of one point: GJK's support is the point).
+    pub fn point() -> Self {
+        Shape::ConvexHull(Arc::new(Hull { points: vec![DVec3::ZERO], poly: Default::default() }))
+    }
+
+    /// The segment from `a` to `b` (finite; a hull of two points, or one if they coincide).
+    pub fn segment(a: [f64; 3], b: [f64; 3]) -> Result<Self> {
+        Self::convex_hull(&[a, b])
+    }
+
     /// A box.
     pub fn cuboid(half_extents: [f64; 3]) -> Result<Self> {
         for (k, v) in half_extents.iter().enumerate() {

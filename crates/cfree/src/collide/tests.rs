@@ -569,3 +569,100 @@ fn the_obstacle_tree_answers_as_the_linear_scan_with_fewer_tests() {
     let (nb, _) = world.counters();
     assert!((nb as f64) < 0.25 * (n * 400) as f64, "{nb} AABB tests for {n} queries over 400 obstacles");
 }
+
+#[test]
+fn points_and_segments_agree_with_parry() {
+    let mut rng = Pcg64::seed_from_u64(77);
+    let mut u = |s: f64| (rng.next_unit() - 0.5) * s;
+    let (mut hits, mut checked) = (0, 0);
+    for i in 0..3000 {
+        let (a, b) = ([u(1.6), u(1.6), u(1.6)], [u(1.6), u(1.6), u(1.6)]);
+        let (ours, theirs): (Shape, Box<dyn PShape>) = if i % 3 == 0 {
+            (Shape::point(), Box::new(Ball::new(0.0)))
+        } else {
+            let seg = parry3d_f64::shape::Segment::new(Vector::from_array(a), Vector::from_array(b));
+            (Shape::segment(a, b).unwrap(), Box::new(seg))
+        };
+        let other = [
+            Shape::sphere(0.3).unwrap(),
+            Shape::capsule(0.3, 0.2).unwrap(),
+            Shape::cuboid([0.3, 0.2, 0.4]).unwrap(),
+        ][i % 3]
+            .clone();
+        let mut pose = || Pose {
+            rotation: glam::DQuat::from_euler(glam::EulerRot::XYZ, u(6.0), u(6.0), u(6.0)),
+            translation: glam::DVec3::new(u(0.6), u(0.6), u(0.6)),
+        };
+        let (pa, pb) = (pose(), pose());
+        let d = distance(&ours, &pa, &other, &pb).unwrap();
+        let want = parry3d_f64::query::distance(
+            &to_parry_pose(&pa),
+            theirs.as_ref(),
+            &to_parry_pose(&pb),
+            to_parry(&other).as_ref(),
+        )
+        .unwrap()
+        .distance;
+        if want > 1e-7 {
+            // Round shapes: the exact segment–segment distance less the radius (parry's GJK
+            // stops up to ~2e-6 above it on curved supports); boxes: parry.
+            let (p0, p1) = match &ours {
+                Shape::ConvexHull(h) if h.points().len() == 2 => (h.points()[0], h.points()[1]),
+                _ => (glam::DVec3::ZERO, glam::DVec3::ZERO),
+            };
+            let (p0, p1) = (pa.transform_point(p0), pa.transform_point(p1));
+            let exact = match other {
+                Shape::Sphere { radius } => {
+                    Some(segment_segment(p0, p1, pb.translation, pb.translation) - radius)
+                }
+                Shape::Capsule { half_height, radius } => {
+                    let z = pb.rotation * glam::DVec3::Z * half_height;
+                    Some(segment_segment(p0, p1, pb.translation - z, pb.translation + z) - radius)
+                }
+                _ => None,
+            };
+            let (want, tol) = match exact {
+                Some(e) => (e, 1e-9),
+                None => (want, 1e-9),
+            };
+            assert!((d - want).abs() <= tol * (1.0 + want), "{}: {d} vs {want}", other.name());
+            assert!(!intersects(&ours, &pa, &other, &pb).unwrap());
+            checked += 1;
+        } else if want == 0.0 && d == 0.0 {
+            hits += usize::from(intersects(&ours, &pa, &other, &pb).unwrap());
+        }
+    }
+    assert!(checked > 1500 && hits > 100, "{checked} separated, {hits} touching");
+    assert!(Shape::segment([0.0, f64::NAN, 0.0], [1.0, 0.0, 0.0]).is_err());
+}
+
+/// The least distance between segments [p0, p1] and [q0, q1] (Ericson, Real-Time Collision
+/// Detection 5.1.9), for oracles.
+fn segment_segment(p0: glam::DVec3, p1: glam::DVec3, q0: glam::DVec3, q1: glam::DVec3) -> f64 {
+    let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
+    let (a, e, f) = (d1.dot(d1), d2.dot(d2), d2.dot(r));
+    let (s, t) = if a <= 1e-300 && e <= 1e-300 {
+        (0.0, 0.0)
+    } else if a <= 1e-300 {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(r);
+        if e <= 1e-300 {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(d2);
+            let den = a * e - b * b;
+            let mut s = if den > 0.0 { ((b * f - c * e) / den).clamp(0.0, 1.0) } else { 0.0 };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    ((p0 + d1 * s) - (q0 + d2 * t)).length()
+}
