@@ -69,12 +69,17 @@ fn points<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, dim: usize, name: &str) -> PyR
 }
 
 fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArrayDyn<f64>> {
-    v.into_pyarray(py).to_dyn().clone()
+    vector(py, v)
 }
 
-/// A 1-D array that takes over `v` (no copy, one Python object).
+/// A 1-D array of `v`: copied into numpy's own memory when short (one Python object),
+/// else taken over without a copy (the array then also holds a small owner object).
 fn vector<T: numpy::Element>(py: Python<'_>, v: Vec<T>) -> Bound<'_, PyArrayDyn<T>> {
-    v.into_pyarray(py).to_dyn().clone()
+    if v.len() <= 4096 {
+        numpy::PyArray1::from_slice(py, &v).to_dyn().clone()
+    } else {
+        v.into_pyarray(py).to_dyn().clone()
+    }
 }
 
 fn array2<T: numpy::Element>(
