@@ -1,0 +1,35 @@
+"""Batch radius and knn(10) queries from Python on 100k uniform points of the unit cube
+(R^3), 10k queries, r chosen for ~10 neighbours; best and median of 9 rounds (µs a query).
+Compare with the Rust rows of `nn-compare --n 100000 --spaces r3` run just before or after.
+
+    target/py-venv/bin/python bench/nn/py_radius.py
+"""
+import statistics
+import time
+
+import numpy as np
+
+import cfree
+
+
+def main():
+    rng = np.random.default_rng(1)
+    pts, qs = rng.random((100_000, 3)), rng.random((10_000, 3))
+    tree = cfree.KDTree(cfree.RealVector([0, 0, 0], [1, 1, 1]))
+    tree.add(pts)
+    r = 0.0297
+    ts, tk = [], []
+    for _ in range(9):
+        t0 = time.perf_counter()
+        _, ids = tree.radius(qs, r)
+        ts.append((time.perf_counter() - t0) / len(qs) * 1e6)
+        t0 = time.perf_counter()
+        tree.knn(qs, 10)
+        tk.append((time.perf_counter() - t0) / len(qs) * 1e6)
+    print(f"radius batch: best {min(ts):.2f} us, median {statistics.median(ts):.2f} us a query "
+          f"({np.mean([len(x) for x in ids]):.1f} neighbours); knn(10) batch: best {min(tk):.2f} us, "
+          f"median {statistics.median(tk):.2f} us")
+
+
+if __name__ == "__main__":
+    main()
