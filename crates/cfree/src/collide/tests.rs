@@ -636,33 +636,9 @@ fn points_and_segments_agree_with_parry() {
     assert!(Shape::segment([0.0, f64::NAN, 0.0], [1.0, 0.0, 0.0]).is_err());
 }
 
-/// The least distance between segments [p0, p1] and [q0, q1] (Ericson, Real-Time Collision
-/// Detection 5.1.9), for oracles.
+/// The least distance between segments [p0, p1] and [q0, q1]: the closed form of
+/// `geometry` (the code under test here is GJK on a two-point hull, not this).
 fn segment_segment(p0: glam::DVec3, p1: glam::DVec3, q0: glam::DVec3, q1: glam::DVec3) -> f64 {
-    let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
-    let (a, e, f) = (d1.dot(d1), d2.dot(d2), d2.dot(r));
-    let (s, t) = if a <= 1e-300 && e <= 1e-300 {
-        (0.0, 0.0)
-    } else if a <= 1e-300 {
-        (0.0, (f / e).clamp(0.0, 1.0))
-    } else {
-        let c = d1.dot(r);
-        if e <= 1e-300 {
-            ((-c / a).clamp(0.0, 1.0), 0.0)
-        } else {
-            let b = d1.dot(d2);
-            let den = a * e - b * b;
-            let mut s = if den > 0.0 { ((b * f - c * e) / den).clamp(0.0, 1.0) } else { 0.0 };
-            let mut t = (b * s + f) / e;
-            if t < 0.0 {
-                t = 0.0;
-                s = (-c / a).clamp(0.0, 1.0);
-            } else if t > 1.0 {
-                t = 1.0;
-                s = ((b - c) / a).clamp(0.0, 1.0);
-            }
-            (s, t)
-        }
-    };
-    ((p0 + d1 * s) - (q0 + d2 * t)).length()
+    let (a, b) = super::geometry::segment_segment(p0, p1, q0, q1);
+    (a - b).length()
 }
