@@ -61,9 +61,12 @@ int main(int argc, char **argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   std::string name = argc > 1 ? argv[1] : "rrtconnect";
   double limit = argc > 2 ? std::atof(argv[2]) : 10.0;
+  int reps = argc > 3 ? std::max(1, std::atoi(argv[3])) : 1;  // each seed's fastest of `reps` runs
   std::vector<double> ms, verts, lens;
   int solved = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
+   double best = 1e300;
+   for (int rep = 0; rep < reps; ++rep) {
     ompl::RNG::setSeed(seed);
     auto space = std::make_shared<ob::SE2StateSpace>();
     ob::RealVectorBounds bounds(2);
@@ -96,10 +99,19 @@ int main(int argc, char **argv) {
       solved++;
       lens.push_back(ss.getSolutionPath().length());
     }
+    best = std::min(best, dt);
+    if (rep + 1 < reps) {
+      if (res == ob::PlannerStatus::EXACT_SOLUTION) {
+        solved--;
+        lens.pop_back();
+      }
+      continue;
+    }
     ob::PlannerData pd(ss.getSpaceInformation());
     ss.getPlannerData(pd);
-    ms.push_back(dt);
+    ms.push_back(best);
     verts.push_back(pd.numVertices());
+   }
   }
   std::sort(ms.begin(), ms.end());
   std::sort(verts.begin(), verts.end());

@@ -3,7 +3,8 @@
 # libompl-dev, native C++ checker), 20 seeds each, back to back per planner, with the ratio
 # of median times (first-solution planners) or the path lengths after the same time
 # (RRT*, PRM*).
-# Usage: bench/plan/run.sh [PLANNER ...]   (default: all seven; OPT_TIME=1 for the optimal ones)
+# Usage: bench/plan/run.sh [PLANNER ...]   (default: all seven; OPT_TIME=1 for the optimal ones;
+# REPS=3: each seed's fastest of 3 runs on both sides, against this shared machine's CPU steal)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 [ -f /usr/include/ompl-1.5/ompl/geometric/planners/rrt/RRTConnect.h ] || apt-get install -y libompl-dev >/dev/null
@@ -11,13 +12,15 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 g++ -O3 -march=native -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 bench/plan/ompl_narrow_passage.cpp -o "$TMP/ompl_np" -lompl
 cargo build --release -q -p cfree --example narrow_passage
-echo "# narrow passage — $(date -u +%Y-%m-%d), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+echo "# narrow passage — $(date -u +%Y-%m-%d), ${REPS:-3} reps per seed (fastest kept), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 PLANNERS=${*:-rrtconnect rrt est prm lazyprm rrtstar prmstar}
 for p in $PLANNERS; do
   limit=10
   case $p in *star) limit=${OPT_TIME:-1} ;; esac
-  C=$(./target/release/examples/narrow_passage "$p" "$limit")
-  O=$("$TMP/ompl_np" "$p" "$limit")
+  reps=${REPS:-3}
+  case $p in *star) reps=1 ;; esac
+  C=$(./target/release/examples/narrow_passage "$p" "$limit" "$reps")
+  O=$("$TMP/ompl_np" "$p" "$limit" "$reps")
   echo "$C"
   echo "$O"
   python3 - "$C" "$O" "$p" <<'PY'

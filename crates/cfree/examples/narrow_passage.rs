@@ -1,6 +1,7 @@
 //! A planner on the lecture's narrow-passage scene, 20 seeds: prints the median time,
 //! vertices, checks and path length, and how many runs solved it.
-//! `cargo run --release -p cfree --example narrow_passage [PLANNER] [TIME_LIMIT_S]`
+//! `cargo run --release -p cfree --example narrow_passage [PLANNER] [TIME_LIMIT_S] [REPS]`
+//! (REPS > 1 runs each seed that many times and keeps its fastest, for A/B timing on a noisy machine.)
 //! (RRT* and PRM* run for the whole time limit, as OMPL's do.)
 use cfree::plan::scenes::narrow_passage;
 use cfree::plan::{plan, PlanOptions, Problem};
@@ -12,9 +13,9 @@ fn main() {
     let limit: f64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(10.0);
     let (mut ms, mut verts, mut checks, mut lens) = (vec![], vec![], vec![], vec![]);
     let (mut iters, mut queries) = (vec![], vec![]);
+    let reps: usize = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(1).max(1);
     let mut solved = 0;
     for seed in 0..20 {
-        let t = std::time::Instant::now();
         let opts = PlanOptions {
             planner: planner.clone(),
             seed,
@@ -22,8 +23,15 @@ fn main() {
             max_iterations: usize::MAX,
             ..Default::default()
         };
-        let sol = plan(&problem, |q| scene.is_valid(q), &opts).unwrap();
-        ms.push(t.elapsed().as_secs_f64() * 1e3);
+        let mut best = f64::INFINITY;
+        let mut sol = None;
+        for _ in 0..reps {
+            let t = std::time::Instant::now();
+            sol = Some(plan(&problem, |q| scene.is_valid(q), &opts).unwrap());
+            best = best.min(t.elapsed().as_secs_f64() * 1e3);
+        }
+        let sol = sol.unwrap();
+        ms.push(best);
         verts.push(sol.vertices as f64);
         checks.push(sol.checks as f64);
         iters.push(sol.iterations as f64);

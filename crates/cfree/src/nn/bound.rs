@@ -57,12 +57,10 @@ fn flatten(b: &Block, w: f64, out: &mut Vec<(usize, bool, f64)>) -> bool {
 /// The circular distance of canonical angles (both in [−π, π)): no remainder needed.
 #[inline(always)]
 pub(crate) fn canonical_angle_distance(a: f64, b: f64) -> f64 {
+    // Branch-free (a minimum, not a jump: the comparison is a coin toss for random pairs);
+    // the same value as choosing by d > π, since d ≤ π ⇒ d ≤ τ − d.
     let d = (a - b).abs();
-    if d > std::f64::consts::PI {
-        std::f64::consts::TAU - d
-    } else {
-        d
-    }
+    d.min(std::f64::consts::TAU - d)
 }
 
 fn compile(

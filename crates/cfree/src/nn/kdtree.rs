@@ -15,9 +15,12 @@
 //! tree follows the order an RRT inserts in (each point near an older one) without
 //! degenerating; as a safeguard the whole tree is rebuilt each time it doubles in size
 //! (amortised O(log n) per insert), which also re-chooses the split coordinates.
-//! Leaves keep their points in one arena (ids and coordinates by slot, canonical coordinates
-//! for flat weighted-L2 metrics), laid out depth-first by each rebuild, so a query reads a
-//! leaf without chasing a pointer and nodes stay 24 bytes.
+//! Leaves keep their points in one arena (ids by slot, coordinates column by column within
+//! each leaf, canonical coordinates for flat weighted-L2 metrics), laid out depth-first by
+//! each rebuild, so a query reads a leaf without chasing a pointer, nodes stay 24 bytes, and
+//! a leaf's squared distances are computed for all its points at once in SIMD lanes; the
+//! metric's own distance is then taken only for the leaf's best candidate and any other
+//! point whose squared distance passes the current threshold.
 //! **Removal** takes the point out of its leaf in O(leaf size); boxes stay valid (they only
 //! become looser) and the tree is rebuilt once half of it has been removed.
 //!
@@ -29,8 +32,8 @@
 
 use super::bound::{canonical_angle_distance, Bounder};
 use super::{
-    check_batch, k_nearest_by, nearest_by, slack, within_radius_by, Collect, NearestNeighbors, Neighbor,
-    Store,
+    check_batch, k_nearest_by, nearest_by, slack, within_radius_at_most_by, within_radius_by,
+    within_radius_unsorted_by, Collect, NearestNeighbors, Neighbor, Store,
 };
 use crate::space::{Metric, Topology};
 use crate::Result;
@@ -51,7 +54,9 @@ enum Node {
     },
     /// Points in arena slots `start .. start + len` (room for `cap`) of `leaf_ids` and
     /// `leaf_pts`, so a leaf is read without a pointer chase and neighbouring leaves of a
-    /// (re)built tree lie next to each other.
+    /// (re)built tree lie next to each other. Coordinates are stored by column: coordinate
+    /// `k` of the leaf's `i`-th point is `leaf_pts[start·d + k·cap + i]`, so a leaf's
+    /// distances are computed a coordinate at a time over all its points (vectorised).
     Leaf {
         start: u32,
         len: u32,
@@ -90,37 +95,27 @@ impl Flat {
         }
         s * (1.0 - 1e-12)
     }
-
-    /// ρ² between canonical points, rounded down (a filter: the metric decides).
-    #[inline(always)]
-    fn dist_sq<const D: usize>(&self, c: &[f64], p: &[f64]) -> f64 {
-        let n = if D == 0 { c.len() } else { D };
-        let (c, p, w, angle) = (&c[..n], &p[..n], &self.w[..n], &self.angle[..n]);
-        let mut s = 0.0;
-        for k in 0..n {
-            let g = if angle[k] { canonical_angle_distance(c[k], p[k]) } else { c[k] - p[k] };
-            s += w[k] * g * g;
-        }
-        s * (1.0 - 1e-12)
-    }
 }
 
 /// A LIFO stack of search entries on the machine stack, spilling to the heap past 64.
+/// The array is left uninitialised (a query that visits two leaves touches a few entries;
+/// filling all 64 cost more than the rest of a small query).
 struct Stack<T: Copy> {
-    arr: [T; 64],
+    arr: [std::mem::MaybeUninit<T>; 64],
     len: usize,
     spill: Vec<T>,
 }
 
 impl<T: Copy> Stack<T> {
-    fn new(fill: T) -> Self {
-        Stack { arr: [fill; 64], len: 0, spill: Vec::new() }
+    #[inline(always)]
+    fn new() -> Self {
+        Stack { arr: [const { std::mem::MaybeUninit::uninit() }; 64], len: 0, spill: Vec::new() }
     }
 
     #[inline(always)]
     fn push(&mut self, x: T) {
         if self.len < 64 {
-            self.arr[self.len] = x;
+            self.arr[self.len].write(x);
             self.len += 1;
         } else {
             self.spill.push(x);
@@ -134,8 +129,63 @@ impl<T: Copy> Stack<T> {
         }
         (self.len > 0).then(|| {
             self.len -= 1;
-            self.arr[self.len]
+            // SAFETY: entries below `len` were written by `push` and `T: Copy`.
+            unsafe { self.arr[self.len].assume_init() }
         })
+    }
+}
+
+/// Points of a leaf at a time: ρ² of up to this many are computed in one pass.
+const CHUNK: usize = 32;
+
+/// Scans a leaf's column block (stride `cap`) from canonical `c`: computes ρ² (Σ w_k g_k²,
+/// summed over k in order, so for weights of 1 it is the Euclidean square bit for bit) for
+/// a chunk of points a coordinate at a time, offers the chunk's smallest first (so the
+/// threshold drops at once), then every other point whose ρ²·`round` is within the
+/// threshold squared. `offer(id, ρ²)` decides with the metric's own distance.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn scan_leaf<const D: usize, C: Collect, F: Fn(u32, f64)>(
+    f: &Flat,
+    c: &[f64],
+    block: &[f64],
+    cap: usize,
+    ids: &[u32],
+    col: &C,
+    round: f64,
+    offer: F,
+) {
+    let n = if D == 0 { c.len() } else { D };
+    let mut buf = [0.0f64; CHUNK];
+    let mut base = 0;
+    while base < ids.len() {
+        let m = (ids.len() - base).min(CHUNK);
+        let out = &mut buf[..m];
+        out.fill(0.0);
+        for k in 0..n {
+            let col_k = &block[k * cap + base..k * cap + base + m];
+            let (ck, w) = (c[k], f.w[k]);
+            if f.angle[k] {
+                for (o, &x) in out.iter_mut().zip(col_k) {
+                    let g = (x - ck).abs();
+                    let g = g.min(std::f64::consts::TAU - g);
+                    *o += w * g * g;
+                }
+            } else {
+                for (o, &x) in out.iter_mut().zip(col_k) {
+                    let g = x - ck;
+                    *o += w * g * g;
+                }
+            }
+        }
+        let ids = &ids[base..base + m];
+        for i in 0..m {
+            let t = slack(col.threshold());
+            if out[i] * round <= t * t {
+                offer(ids[i], out[i]);
+            }
+        }
+        base += m;
     }
 }
 
@@ -144,6 +194,8 @@ pub struct KdTree<M> {
     metric: M,
     bounder: Bounder,
     flat: Option<Box<Flat>>,
+    /// Unit weights, no angles: the leaf scan of the Euclidean path.
+    ones: Box<Flat>,
     store: Store,
     /// Canonical coordinates by id.
     canon: Vec<f64>,
@@ -181,6 +233,7 @@ impl<M: Metric> KdTree<M> {
             metric,
             bounder,
             flat,
+            ones: Box::new(Flat { w: vec![1.0; d], angle: vec![false; d] }),
             store: Store::new(d),
             canon: vec![],
             nodes: vec![],
@@ -243,20 +296,26 @@ impl<M: Metric> KdTree<M> {
         (start as u32, cap as u32)
     }
 
-    /// A leaf's ids and coordinates.
+    /// A leaf's ids and its block of coordinate columns (stride `cap`).
     #[inline(always)]
-    fn leaf(&self, start: u32, len: u32) -> (&[u32], &[f64]) {
-        let (s, l, d) = (start as usize, len as usize, self.dim());
-        (&self.leaf_ids[s..s + l], &self.leaf_pts[s * d..(s + l) * d])
+    fn leaf(&self, start: u32, len: u32, cap: u32) -> (&[u32], &[f64]) {
+        let (s, l, c, d) = (start as usize, len as usize, cap as usize, self.dim());
+        (&self.leaf_ids[s..s + l], &self.leaf_pts[s * d..(s + c) * d])
     }
 
-    /// Writes point `id` into arena slot `slot`: canonical coordinates for a flat metric,
-    /// else as given.
-    fn put(&mut self, slot: usize, id: u32) {
-        let (d, i) = (self.dim(), id as usize);
-        self.leaf_ids[slot] = id;
-        let src = if self.flat.is_some() { &self.canon[i * d..(i + 1) * d] } else { self.store.get(i) };
-        self.leaf_pts[slot * d..(slot + 1) * d].copy_from_slice(src);
+    /// Writes point `id` as the `i`-th point of the leaf at `start` (room `cap`): canonical
+    /// coordinates for a flat metric, else as given.
+    fn put(&mut self, start: u32, cap: u32, i: usize, id: u32) {
+        let (d, s, c) = (self.dim(), start as usize, cap as usize);
+        self.leaf_ids[s + i] = id;
+        let src = if self.flat.is_some() {
+            &self.canon[id as usize * d..(id as usize + 1) * d]
+        } else {
+            self.store.get(id as usize)
+        };
+        for (k, &x) in src.iter().enumerate() {
+            self.leaf_pts[s * d + k * c + i] = x;
+        }
     }
 
     /// Tight box of the canonical points with the given ids.
@@ -294,7 +353,7 @@ impl<M: Metric> KdTree<M> {
         let Some(axis) = axis else {
             let (start, cap) = self.alloc(ids.len());
             for (k, &i) in ids.iter().enumerate() {
-                self.put(start as usize + k, i);
+                self.put(start, cap, k, i);
             }
             let leaf = Node::Leaf { start, len: ids.len() as u32, cap, no_split_below: 2 * ids.len() as u32 };
             let n = self.new_node(leaf, &lo, &hi);
@@ -384,12 +443,15 @@ impl<M: Metric> KdTree<M> {
         } else {
             // Full (a leaf that cannot split yet): move it to twice the room.
             let (s2, c2) = self.alloc(2 * cap as usize);
-            let (s, l) = (start as usize, len as usize);
+            let (s, l, c) = (start as usize, len as usize, cap as usize);
             self.leaf_ids.copy_within(s..s + l, s2 as usize);
-            self.leaf_pts.copy_within(s * d..(s + l) * d, s2 as usize * d);
+            for k in 0..d {
+                let from = s * d + k * c;
+                self.leaf_pts.copy_within(from..from + l, s2 as usize * d + k * c2 as usize);
+            }
             (s2, c2)
         };
-        self.put((start + len) as usize, id as u32);
+        self.put(start, cap, len as usize, id as u32);
         self.nodes[n as usize] = Node::Leaf { start, len: len + 1, cap, no_split_below };
         self.leaf_of[id] = n;
         if len as usize + 1 > self.leaf_size && len + 1 >= no_split_below {
@@ -399,8 +461,8 @@ impl<M: Metric> KdTree<M> {
 
     /// Splits an overflowing leaf at the median of its widest coordinate.
     fn split_leaf(&mut self, n: u32) {
-        let Node::Leaf { start, len, .. } = self.nodes[n as usize] else { return };
-        let mut ids = self.leaf(start, len).0.to_vec();
+        let Node::Leaf { start, len, cap, .. } = self.nodes[n as usize] else { return };
+        let mut ids = self.leaf(start, len, cap).0.to_vec();
         let (lo, hi) = self.bbox(&ids);
         let Some(axis) = self.split_axis(&lo, &hi) else {
             if let Node::Leaf { no_split_below, len, .. } = &mut self.nodes[n as usize] {
@@ -430,13 +492,15 @@ impl<M: Metric> KdTree<M> {
         if self.root == NONE {
             return 0;
         }
-        let d = self.dim();
         let mut evals = 0u64;
         // (node, lower bound, whether the bound is the node's own or inherited from its parent)
         let mut stack: Vec<(u32, f64, bool)> = Vec::with_capacity(64);
         let (lo, hi) = self.node_box(self.root);
         stack.push((self.root, self.bounder.lower_bound(c, lo, hi), true));
         while let Some((n, lb, own)) = stack.pop() {
+            if col.done() {
+                break;
+            }
             let t = slack(col.threshold());
             if lb > t {
                 continue;
@@ -448,9 +512,10 @@ impl<M: Metric> KdTree<M> {
                 }
             }
             match &self.nodes[n as usize] {
-                Node::Leaf { start, len, .. } => {
-                    let (ids, pts) = self.leaf(*start, *len);
-                    for (p, &id) in pts.chunks_exact(d).zip(ids) {
+                Node::Leaf { start, len, cap, .. } => {
+                    let (ids, _) = self.leaf(*start, *len, *cap);
+                    for &id in ids {
+                        let p = self.store.get(id as usize);
                         if let Some(dist) = self.metric.distance_within(q, p, slack(col.threshold())) {
                             col.offer(id as usize, dist);
                         }
@@ -479,32 +544,32 @@ impl<M: Metric> KdTree<M> {
         if self.root == NONE {
             return 0;
         }
-        let d = self.dim();
         let mut evals = 0u64;
         let bound = |n: u32| {
             let (lo, hi) = self.node_box(n);
             f.bound_sq::<D>(c, lo, hi)
         };
-        let mut stack = Stack::new((NONE, 0.0, false));
+        let mut stack = Stack::<(u32, f64, bool)>::new();
         stack.push((self.root, bound(self.root), true));
         while let Some((n, lb, own)) = stack.pop() {
+            if col.done() {
+                break;
+            }
             let t = slack(col.threshold());
             let t2 = t * t;
             if lb > t2 || (!own && t.is_finite() && bound(n) > t2) {
                 continue;
             }
             match &self.nodes[n as usize] {
-                Node::Leaf { start, len, .. } => {
-                    let (ids, pts) = self.leaf(*start, *len);
-                    for (p, &id) in pts.chunks_exact(d).zip(ids) {
+                Node::Leaf { start, len, cap, .. } => {
+                    let (ids, block) = self.leaf(*start, *len, *cap);
+                    let offer = |id: u32, _s: f64| {
                         let t = slack(col.threshold());
-                        if f.dist_sq::<D>(c, p) <= t * t {
-                            if let Some(dist) = self.metric.distance_within(q, self.store.get(id as usize), t)
-                            {
-                                col.offer(id as usize, dist);
-                            }
+                        if let Some(dist) = self.metric.distance_within(q, self.store.get(id as usize), t) {
+                            col.offer(id as usize, dist);
                         }
-                    }
+                    };
+                    scan_leaf::<D, _, _>(f, c, block, *cap as usize, ids, col, 1.0 - 1e-12, offer);
                     evals += ids.len() as u64;
                 }
                 Node::Inner { axis, split, left, right } => {
@@ -541,17 +606,18 @@ impl<M: Metric> KdTree<M> {
     }
 
     fn rec_l2<C: Collect>(&self, n: u32, rd: f64, off: &mut [f64], q: &[f64], col: &C, evals: &mut u64) {
+        if col.done() {
+            return;
+        }
         match &self.nodes[n as usize] {
-            Node::Leaf { start, len, .. } => {
-                let (ids, pts) = self.leaf(*start, *len);
-                let d = q.len();
-                for (p, &id) in pts.chunks_exact(d).zip(ids) {
-                    let mut s = 0.0;
-                    for k in 0..d {
-                        let t = q[k] - p[k];
-                        s += t * t;
-                    }
-                    col.offer_squared(id as usize, s);
+            Node::Leaf { start, len, cap, .. } => {
+                let (ids, block) = self.leaf(*start, *len, *cap);
+                let f = &self.ones;
+                let offer = |id: u32, s: f64| col.offer_squared(id as usize, s);
+                match q.len() {
+                    2 => scan_leaf::<2, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    3 => scan_leaf::<3, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    _ => scan_leaf::<0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
                 }
                 *evals += ids.len() as u64;
             }
@@ -632,8 +698,8 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
         self.store.kill(id)?;
         let d = self.store.dim;
         let n = self.leaf_of[id];
-        if let Node::Leaf { start, len, .. } = &mut self.nodes[n as usize] {
-            let (s, l) = (*start as usize, *len as usize);
+        if let Node::Leaf { start, len, cap, .. } = &mut self.nodes[n as usize] {
+            let (s, l, c) = (*start as usize, *len as usize, *cap as usize);
             let pos = self.leaf_ids[s..s + l]
                 .iter()
                 .position(|&i| i as usize == id)
@@ -641,7 +707,9 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
             let last = l - 1;
             if pos != last {
                 self.leaf_ids[s + pos] = self.leaf_ids[s + last];
-                self.leaf_pts.copy_within((s + last) * d..(s + last + 1) * d, (s + pos) * d);
+                for k in 0..d {
+                    self.leaf_pts[s * d + k * c + pos] = self.leaf_pts[s * d + k * c + last];
+                }
             }
             *len -= 1;
         }
@@ -661,6 +729,14 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
         within_radius_by(r, |c| self.collect(q, c))
+    }
+
+    fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
+        within_radius_unsorted_by(r, |c| self.collect(q, c))
+    }
+
+    fn within_radius_at_most(&self, q: &[f64], r: f64, max: usize) -> Result<Option<Vec<Neighbor>>> {
+        within_radius_at_most_by(r, max, |c| self.collect(q, c))
     }
 
     fn len(&self) -> usize {

@@ -78,6 +78,20 @@ pub trait NearestNeighbors {
     /// Every point within distance `r` ≥ 0 of `q` (inclusive), sorted by (distance, id).
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>>;
 
+    /// The same points as [`Self::within_radius`] in no particular order (no sort: for
+    /// callers that count the neighbours or visit each, like EST's density).
+    fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
+        self.within_radius(q, r)
+    }
+
+    /// The points within `r` of `q`, unsorted, when there are at most `max` of them; `None`
+    /// when there are more (the kd-tree stops searching as soon as it has found `max + 1`:
+    /// EST's density rejection needs the count only up to its threshold).
+    fn within_radius_at_most(&self, q: &[f64], r: f64, max: usize) -> Result<Option<Vec<Neighbor>>> {
+        let v = self.within_radius_unsorted(q, r)?;
+        Ok((v.len() <= max).then_some(v))
+    }
+
     /// Number of points stored.
     fn len(&self) -> usize;
 
@@ -253,6 +267,12 @@ pub(crate) trait Collect {
     /// The current pruning radius (∞ until k candidates are known).
     fn threshold(&self) -> f64;
 
+    /// Whether the search may stop now (the collector has what it needs).
+    #[inline(always)]
+    fn done(&self) -> bool {
+        false
+    }
+
     /// Offers a candidate by its squared Euclidean distance; the square root is taken only
     /// when the candidate can matter.
     #[inline]
@@ -303,6 +323,8 @@ impl Collect for BestK {
 /// Keeps every candidate within a radius.
 pub(crate) struct WithinRadius {
     r: f64,
+    /// Stop once more than this many are found.
+    max: usize,
     out: std::cell::RefCell<Vec<Neighbor>>,
 }
 
@@ -317,6 +339,11 @@ impl Collect for WithinRadius {
     #[inline]
     fn threshold(&self) -> f64 {
         self.r
+    }
+
+    #[inline]
+    fn done(&self) -> bool {
+        self.out.borrow().len() > self.max
     }
 }
 
@@ -342,12 +369,30 @@ pub(crate) fn within_radius_by(
     r: f64,
     collect: impl FnOnce(&WithinRadius) -> Result<()>,
 ) -> Result<Vec<Neighbor>> {
-    check_radius(r)?;
-    let c = WithinRadius { r, out: std::cell::RefCell::new(vec![]) };
-    collect(&c)?;
-    let mut out = c.out.into_inner();
+    let mut out = within_radius_unsorted_by(r, collect)?;
     sort_neighbors(&mut out);
     Ok(out)
+}
+
+/// See [`nearest_by`]: the points within `r` in the order the search found them.
+pub(crate) fn within_radius_unsorted_by(
+    r: f64,
+    collect: impl FnOnce(&WithinRadius) -> Result<()>,
+) -> Result<Vec<Neighbor>> {
+    Ok(within_radius_at_most_by(r, usize::MAX, collect)?.expect("no limit"))
+}
+
+/// See [`NearestNeighbors::within_radius_at_most`].
+pub(crate) fn within_radius_at_most_by(
+    r: f64,
+    max: usize,
+    collect: impl FnOnce(&WithinRadius) -> Result<()>,
+) -> Result<Option<Vec<Neighbor>>> {
+    check_radius(r)?;
+    let c = WithinRadius { r, max, out: std::cell::RefCell::new(vec![]) };
+    collect(&c)?;
+    let out = c.out.into_inner();
+    Ok((out.len() <= max).then_some(out))
 }
 
 /// Any of the three structures, chosen by name (one of [`NN_NAMES`]).
@@ -428,6 +473,12 @@ impl<M: Metric + Clone> NearestNeighbors for AnyNearestNeighbors<M> {
     }
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
         any_nn!(self, s => s.within_radius(q, r))
+    }
+    fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
+        any_nn!(self, s => s.within_radius_unsorted(q, r))
+    }
+    fn within_radius_at_most(&self, q: &[f64], r: f64, max: usize) -> Result<Option<Vec<Neighbor>>> {
+        any_nn!(self, s => s.within_radius_at_most(q, r, max))
     }
     fn len(&self) -> usize {
         any_nn!(self, s => s.len())

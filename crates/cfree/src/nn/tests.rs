@@ -174,12 +174,25 @@ fn compare_all(
             radii.push(n.distance);
         }
         for r in radii {
-            assert_same(
-                name,
-                &format!("within_radius({r})"),
-                &s.within_radius(q, r).unwrap(),
-                &reference.within_radius(q, r).unwrap(),
-            );
+            let want = reference.within_radius(q, r).unwrap();
+            assert_same(name, &format!("within_radius({r})"), &s.within_radius(q, r).unwrap(), &want);
+            let mut unsorted = s.within_radius_unsorted(q, r).unwrap();
+            super::sort_neighbors(&mut unsorted);
+            assert_same(name, &format!("within_radius_unsorted({r})"), &unsorted, &want);
+            // The early exit: None exactly when more than `max` points are within r.
+            for max in [0, 1, 2, want.len().saturating_sub(1), want.len(), want.len() + 1] {
+                let got = s.within_radius_at_most(q, r, max).unwrap();
+                match got {
+                    None => {
+                        assert!(want.len() > max, "{name}: at_most({r}, {max}) refused {} points", want.len())
+                    }
+                    Some(mut v) => {
+                        assert!(want.len() <= max, "{name}: at_most({r}, {max}) gave {} points", v.len());
+                        super::sort_neighbors(&mut v);
+                        assert_same(name, &format!("within_radius_at_most({r}, {max})"), &v, &want);
+                    }
+                }
+            }
         }
     }
 }

@@ -1,11 +1,16 @@
 //! EST, expansive-space trees (Hsu, Latombe & Motwani 1997), in the form of OMPL's `EST`:
 //! each node is weighted 1 / (1 + its neighbours within `range / 3`), a node is drawn with
-//! probability proportional to its weight (sparse regions grow), a state is drawn near it
-//! (OMPL's `sampleUniformNear`: each coordinate within ±`range`, from the planner's engine;
-//! for spaces with quaternions or opaque metrics a random direction from the sampler and a
-//! random distance up to `range`, uniform in volume) or, with probability `goal_bias`, the goal; the motion is checked and the new node's
-//! neighbours' weights updated. Weighted draws use a Fenwick tree: O(log n) a draw and an
-//! update. Cost per iteration: one sample, one radius query, one motion check.
+//! probability proportional to its weight (sparse regions grow), a *valid* state is drawn
+//! near it (OMPL's valid-state sampler over `sampleUniformNear`: each coordinate within
+//! ±`range`, from the planner's engine, up to [`NEAR_ATTEMPTS`] tries; for spaces with
+//! quaternions or opaque metrics a random direction from the sampler and a random distance
+//! up to `range`, uniform in volume) or, with probability `goal_bias`, the goal. A drawn
+//! state with n > 0 tree nodes within `range / 3` is then **rejected with probability
+//! 1 − 1/n** (OMPL's density rejection: without it the tree fills explored regions and
+//! grows ~20× the nodes before it crosses a narrow passage); a kept one's motion is checked
+//! and the new node's neighbours' weights updated. Weighted draws use a Fenwick tree:
+//! O(log n) a draw and an update. Cost per iteration: one to [`NEAR_ATTEMPTS`] state
+//! checks, one radius query, one motion check for the states that are kept.
 
 use super::ctx::Ctx;
 use super::rrt::Tree;
@@ -13,6 +18,9 @@ use super::{Outcome, PlannerData, Problem};
 use crate::nn::NearestNeighbors;
 use crate::space::{Space, Topology};
 use crate::Result;
+
+/// Tries for a valid state near the drawn node (OMPL's valid-state sampler's default).
+pub const NEAR_ATTEMPTS: usize = 100;
 
 /// Prefix sums over node weights (Fenwick 1994).
 #[derive(Debug, Default)]
@@ -107,34 +115,59 @@ where
     weights.push(1.0);
     let radius = ctx.range / 3.0;
     let d = ctx.space.dim();
-    let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
+    let (mut q_rand, mut q_new, mut q_from) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
     let dim = d as f64;
     let mut found = problem.in_goal(&problem.start).then_some(0);
     let mut total = 1.0;
     let topo = ctx.space.topology();
     while found.is_none() && ctx.next_iteration() {
         let pick = weights.find(ctx.unit() * total);
-        let q_from = tree.point(pick).to_vec();
-        if ctx.unit() < ctx.goal_bias {
+        q_from.copy_from_slice(tree.point(pick));
+        let near = if ctx.unit() < ctx.goal_bias {
             q_new.copy_from_slice(&problem.goal);
-        } else if box_near(ctx, &topo, &q_from, &mut q_new) {
-            ctx.space.enforce_bounds(&mut q_new);
+            ctx.nn_queries += 1;
+            tree.nn.within_radius_unsorted(&q_new, radius)?
         } else {
-            // A direction from the sampler, a distance r·u^(1/d) (uniform in volume).
-            ctx.sample(&mut q_rand);
-            let dist = ctx.space.distance(&q_from, &q_rand);
-            let want = ctx.range * ctx.unit().powf(1.0 / dim);
-            if dist > want && dist > 0.0 {
-                ctx.space.interpolate(&q_from, &q_rand, want / dist, &mut q_new);
-            } else {
-                q_new.copy_from_slice(&q_rand);
+            let mut ok = false;
+            for _ in 0..NEAR_ATTEMPTS {
+                if box_near(ctx, &topo, &q_from, &mut q_new) {
+                    ctx.space.enforce_bounds(&mut q_new);
+                } else {
+                    // A direction from the sampler, a distance r·u^(1/d) (uniform in volume).
+                    ctx.sample(&mut q_rand);
+                    let dist = ctx.space.distance(&q_from, &q_rand);
+                    let want = ctx.range * ctx.unit().powf(1.0 / dim);
+                    if dist > want && dist > 0.0 {
+                        ctx.space.interpolate(&q_from, &q_rand, want / dist, &mut q_new);
+                    } else {
+                        q_new.copy_from_slice(&q_rand);
+                    }
+                }
+                if ctx.valid(&q_new) {
+                    ok = true;
+                    break;
+                }
             }
-        }
+            if !ok {
+                continue;
+            }
+            // Density rejection: a state with n > 0 neighbours is rejected when u < 1 − 1/n,
+            // which needs n > 1/(1 − u): the query stops once it has found more than that
+            // (with one to spare, so rounding cannot turn a kept state into a rejected one).
+            let u = ctx.unit();
+            let max = (1.0 / (1.0 - u)).min(1e15) as usize + 1;
+            ctx.nn_queries += 1;
+            let Some(near) = tree.nn.within_radius_at_most(&q_new, radius, max)? else {
+                continue;
+            };
+            if !near.is_empty() && u < 1.0 - 1.0 / near.len() as f64 {
+                continue;
+            }
+            near
+        };
         if !ctx.motion(&q_from, &q_new) {
             continue;
         }
-        ctx.nn_queries += 1;
-        let near = tree.nn.within_radius(&q_new, radius)?;
         let id = tree.add(&q_new, pick)?;
         neighbours.push(near.len());
         weights.push(1.0 / (1.0 + near.len() as f64));

@@ -50,8 +50,8 @@ fn crosses_in_gap(r: &PlanResult) -> bool {
 fn every_first_solution_planner_solves_the_narrow_passage() {
     let scene = narrow_passage();
     let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
-    // (EST needs ~10⁵ iterations here, as OMPL's does: it is tested on the R² problems.)
     for (planner, nn) in [
+        ("est", "kdtree"),
         ("rrtconnect", "kdtree"),
         ("rrt", "gnat"),
         ("prm", "kdtree"),
@@ -59,13 +59,36 @@ fn every_first_solution_planner_solves_the_narrow_passage() {
         ("rrtconnect", "linear"),
     ] {
         for seed in 0..2 {
-            let o = PlanOptions { nn: nn.into(), simplify: seed == 1, ..opts(planner, seed) };
+            let mut o = PlanOptions { nn: nn.into(), simplify: seed == 1, ..opts(planner, seed) };
+            if planner == "est" {
+                // ~1.6·10⁵ iterations in the median, more than the default limit.
+                (o.max_iterations, o.time_limit) = (5_000_000, 60.0);
+            }
             let r = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
             assert_valid_path(&scene.space, &r, &scene.start, &scene.goal, 0.0, |q| scene.is_valid(q));
             assert!(crosses_in_gap(&r), "{planner} seed {seed}");
             assert!(r.length <= r.raw_length + 1e-12);
             assert_eq!(r.nn, nn);
         }
+    }
+}
+
+/// OMPL's density rejection keeps EST's tree sparse: a drawn state with n nodes within
+/// range/3 survives with probability 1/n, so in open space most draws are rejected and the
+/// tree is a small fraction of the iterations (without it every valid draw was a node).
+#[test]
+fn est_rejects_draws_in_dense_regions() {
+    let space = RealVector::new(&[0.0, 0.0], &[1.0, 1.0], 2.0).unwrap();
+    let problem = Problem::new(space.clone(), &[0.05, 0.05], &[0.95, 0.95]);
+    let o = PlanOptions { max_iterations: 20_000, goal_bias: Some(0.0), ..opts("est", 3) };
+    let r = plan(&problem, |_| true, &o).unwrap();
+    assert!(!r.solved && r.iterations == 20_000, "EST with no goal bias cannot hit a point goal");
+    // Nodes pack to ~1 per (range/3)-ball: a few hundred in the unit square, not 20,000.
+    assert!(r.vertices > 30 && r.vertices < 2_000, "{} vertices for 20,000 draws", r.vertices);
+    // Each edge is at most √2 · range long (each coordinate within ±range; range = 0.2 · √2).
+    let d = r.data.vertices.chunks_exact(2).collect::<Vec<_>>();
+    for &[a, b] in &r.data.edges {
+        assert!(space.distance(d[a], d[b]) <= 0.2 * 2f64.sqrt() * (1.0 + 1e-9) * 2f64.sqrt());
     }
 }
 
