@@ -243,8 +243,13 @@ impl KBest {
             }
             self.items.pop();
         }
-        let pos = self.items.partition_point(|n| better(n.distance, n.id, d, id));
-        self.items.insert(pos, Neighbor { id, distance: d });
+        // Insertion from the back: k is small, and most offers land near the end.
+        self.items.push(Neighbor { id, distance: d });
+        let mut i = self.items.len() - 1;
+        while i > 0 && better(d, id, self.items[i - 1].distance, self.items[i - 1].id) {
+            self.items.swap(i, i - 1);
+            i -= 1;
+        }
     }
 
     pub fn into_vec(self) -> Vec<Neighbor> {
@@ -303,20 +308,23 @@ impl Collect for BestOne {
 }
 
 /// Keeps the k nearest candidates.
-pub(crate) struct BestK(std::cell::RefCell<KBest>);
+/// The list, and its threshold copied out after every change.
+pub(crate) struct BestK(std::cell::RefCell<KBest>, std::cell::Cell<f64>);
 
 impl Collect for BestK {
     #[inline]
     fn offer(&self, id: usize, d: f64) {
-        let mut b = self.0.borrow_mut();
-        if d <= b.threshold() {
+        if d <= self.1.get() {
+            let mut b = self.0.borrow_mut();
             b.offer(id, d);
+            self.1.set(b.threshold());
         }
     }
 
+    /// Read from a copy kept beside the list (no borrow per leaf point).
     #[inline]
     fn threshold(&self) -> f64 {
-        self.0.borrow().threshold()
+        self.1.get()
     }
 }
 
@@ -359,7 +367,9 @@ pub(crate) fn nearest_by(collect: impl FnOnce(&BestOne) -> Result<()>) -> Result
 /// See [`nearest_by`].
 pub(crate) fn k_nearest_by(k: usize, collect: impl FnOnce(&BestK) -> Result<()>) -> Result<Vec<Neighbor>> {
     check_k(k)?;
-    let c = BestK(std::cell::RefCell::new(KBest::new(k)));
+    let kb = KBest::new(k);
+    let t = kb.threshold();
+    let c = BestK(std::cell::RefCell::new(kb), std::cell::Cell::new(t));
     collect(&c)?;
     Ok(c.0.into_inner().into_vec())
 }
