@@ -110,11 +110,18 @@ impl<S: Space> MotionValidator<S> {
             return false;
         }
         let n = self.segments(a, b);
-        let mut q = vec![0.0; a.len()];
+        // The interior state on the machine stack for the usual dimensions.
+        let (mut small, mut heap) = ([0.0f64; 16], Vec::new());
+        let q: &mut [f64] = if a.len() <= 16 {
+            &mut small[..a.len()]
+        } else {
+            heap.resize(a.len(), 0.0);
+            &mut heap
+        };
         for mid in BisectionOrder::new(n) {
-            self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
+            self.space.interpolate(a, b, mid as f64 / n as f64, q);
             self.checks.set(self.checks.get() + 1);
-            if !is_valid(&q) {
+            if !is_valid(q) {
                 return false;
             }
         }

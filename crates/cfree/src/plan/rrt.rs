@@ -89,9 +89,9 @@ where
     }
     ctx.nn_queries += 1;
     let near = tree.nearest(q_rand)?;
-    let q_near = tree.point(near).to_vec();
-    ctx.steer(&q_near, q_rand, q_new);
-    Ok(ctx.motion(&q_near, q_new).then_some(near))
+    let q_near = tree.point(near);
+    ctx.steer(q_near, q_rand, q_new);
+    Ok(ctx.motion(q_near, q_new).then_some(near))
 }
 
 pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>

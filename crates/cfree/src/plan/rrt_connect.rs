@@ -28,6 +28,7 @@ fn extend<S, V>(
     reversed: bool,
     target: &[f64],
     buf: &mut [f64],
+    from: &mut [f64],
     known_nearest: Option<usize>,
 ) -> Result<Step>
 where
@@ -41,9 +42,9 @@ where
             tree.nearest(target)?
         }
     };
-    let from = tree.point(near).to_vec();
-    ctx.steer(&from, target, buf);
-    let ok = if reversed { ctx.motion(buf, &from) } else { ctx.motion(&from, buf) };
+    from.copy_from_slice(tree.point(near));
+    ctx.steer(from, target, buf);
+    let ok = if reversed { ctx.motion(buf, from) } else { ctx.motion(from, buf) };
     if !ok {
         return Ok(Step::Trapped);
     }
@@ -65,7 +66,8 @@ where
     }
     let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, Tree::new(ctx.new_nn(), &problem.goal)?];
     let d = ctx.space.dim();
-    let (mut q_rand, mut buf) = (vec![0.0; d], vec![0.0; d]);
+    // Scratch states, reused every iteration.
+    let (mut q_rand, mut buf, mut from, mut q_new) = (vec![0.0; d], vec![0.0; d], vec![0.0; d], vec![0.0; d]);
     let mut found = None;
     if problem.start == problem.goal {
         found = Some(vec![problem.start.clone(), problem.goal.clone()]);
@@ -77,14 +79,14 @@ where
         ctx.sample(&mut q_rand);
         let (x, y) = trees.split_at_mut(1);
         let (ta, tb) = if a == 0 { (&mut x[0], &mut y[0]) } else { (&mut y[0], &mut x[0]) };
-        let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, None)? {
+        let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, &mut from, None)? {
             Step::Trapped => continue,
             Step::Advanced(id) | Step::Reached(id) => id,
         };
-        let q_new = ta.point(new_id).to_vec();
+        q_new.copy_from_slice(ta.point(new_id));
         let mut last = None;
         loop {
-            match extend(ctx, tb, b == 1, &q_new, &mut buf, last)? {
+            match extend(ctx, tb, b == 1, &q_new, &mut buf, &mut from, last)? {
                 Step::Trapped => break,
                 Step::Advanced(id) => last = Some(id),
                 Step::Reached(id_b) => {
