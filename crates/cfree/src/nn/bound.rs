@@ -60,7 +60,12 @@ pub(crate) fn canonical_angle_distance(a: f64, b: f64) -> f64 {
     // Branch-free (a minimum, not a jump: the comparison is a coin toss for random pairs);
     // the same value as choosing by d > π, since d ≤ π ⇒ d ≤ τ − d.
     let d = (a - b).abs();
-    d.min(std::f64::consts::TAU - d)
+    let e = std::f64::consts::TAU - d;
+    if e < d {
+        e
+    } else {
+        d
+    }
 }
 
 fn compile(

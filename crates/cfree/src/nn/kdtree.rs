@@ -84,12 +84,25 @@ impl Flat {
         let mut s = 0.0;
         for k in 0..n {
             let (x, l, h) = (c[k], lo[k], hi[k]);
+            // Comparisons written so that each is one maxsd / minsd (no NaN here: f64::max
+            // and min would add the NaN handling).
             let g = if !angle[k] {
-                (l - x).max(x - h).max(0.0)
+                let (a, b) = (l - x, x - h);
+                let m = if a > b { a } else { b };
+                if m > 0.0 {
+                    m
+                } else {
+                    0.0
+                }
             } else if x >= l && x <= h {
                 0.0
             } else {
-                canonical_angle_distance(x, l).min(canonical_angle_distance(x, h))
+                let (a, b) = (canonical_angle_distance(x, l), canonical_angle_distance(x, h));
+                if a < b {
+                    a
+                } else {
+                    b
+                }
             };
             s += w[k] * g * g;
         }
@@ -168,7 +181,8 @@ fn scan_leaf<const D: usize, C: Collect, F: Fn(u32, f64)>(
             if f.angle[k] {
                 for (o, &x) in out.iter_mut().zip(col_k) {
                     let g = (x - ck).abs();
-                    let g = g.min(std::f64::consts::TAU - g);
+                    let h = std::f64::consts::TAU - g;
+                    let g = if h < g { h } else { g };
                     *o += w * g * g;
                 }
             } else {
@@ -326,9 +340,15 @@ impl<M: Metric> KdTree<M> {
         let mut hi = vec![f64::NEG_INFINITY; d];
         for &i in ids {
             let c = &canon[i as usize * d..(i as usize + 1) * d];
-            for k in 0..d {
-                lo[k] = lo[k].min(c[k]);
-                hi[k] = hi[k].max(c[k]);
+            // Plain comparisons, not f64::min/max (coordinates are never NaN: every point
+            // is checked on the way in), so the loop is a compare and a move per bound.
+            for ((l, h), &x) in lo.iter_mut().zip(hi.iter_mut()).zip(c) {
+                if x < *l {
+                    *l = x;
+                }
+                if x > *h {
+                    *h = x;
+                }
             }
         }
         (lo, hi)
@@ -401,8 +421,12 @@ impl<M: Metric> KdTree<M> {
         let d = self.dim();
         let b = &mut self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
         for k in 0..d {
-            b[k] = b[k].min(c[k]);
-            b[d + k] = b[d + k].max(c[k]);
+            if c[k] < b[k] {
+                b[k] = c[k];
+            }
+            if c[k] > b[d + k] {
+                b[d + k] = c[k];
+            }
         }
     }
 
