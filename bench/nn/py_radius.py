@@ -1,6 +1,8 @@
 """Batch radius and knn(10) queries from Python on 100k uniform points of the unit cube
 (R^3), 10k queries, r chosen for ~10 neighbours; best and median of 9 rounds (µs a query).
-Compare with the Rust rows of `nn-compare --n 100000 --spaces r3` run just before or after.
+Each round also times the same radius queries inside the Rust core (`KDTree._time_radius`:
+the same search and sorted results, no Python objects), so the ratio of the batch call to
+the Rust figure comes from one process, rounds interleaved.
 
     target/py-venv/bin/python bench/nn/py_radius.py
 """
@@ -18,8 +20,9 @@ def main():
     tree = cfree.KDTree(cfree.RealVector([0, 0, 0], [1, 1, 1]))
     tree.add(pts)
     r = 0.0297
-    ts, tk = [], []
+    ts, tk, tr = [], [], []
     for _ in range(9):
+        tr.append(tree._time_radius(qs, r) / len(qs) * 1e6)
         t0 = time.perf_counter()
         _, ids = tree.radius(qs, r)
         ts.append((time.perf_counter() - t0) / len(qs) * 1e6)
@@ -29,6 +32,9 @@ def main():
     print(f"radius batch: best {min(ts):.2f} us, median {statistics.median(ts):.2f} us a query "
           f"({np.mean([len(x) for x in ids]):.1f} neighbours); knn(10) batch: best {min(tk):.2f} us, "
           f"median {statistics.median(tk):.2f} us")
+    print(f"radius in the Rust core, same queries: best {min(tr):.2f} us, median {statistics.median(tr):.2f} us; "
+          f"Python batch / Rust: {min(ts) / min(tr):.2f}x (best), "
+          f"{statistics.median(ts) / statistics.median(tr):.2f}x (median)")
 
 
 if __name__ == "__main__":

@@ -161,3 +161,17 @@ def test_exception_in_python_metric_propagates_and_the_structure_survives():
     bad.add(pts[:3])
     with pytest.raises(ValueError, match="must be ≥ 0"):
         bad.nearest(pts[0])
+
+
+def test_time_radius_helper_times_the_same_queries():
+    # The benchmark helper behind bench/nn/py_radius.py: a duration, and the same input checks.
+    rng = np.random.default_rng(3)
+    tree = cfree.KDTree(cfree.RealVector([0, 0, 0], [1, 1, 1]))
+    tree.add(rng.random((500, 3)))
+    qs = rng.random((50, 3))
+    t = tree._time_radius(qs, 0.1)
+    assert isinstance(t, float) and 0.0 < t < 10.0
+    with pytest.raises(ValueError, match="q"):
+        tree._time_radius(np.full((2, 3), np.nan), 0.1)
+    with pytest.raises(ValueError, match="r"):
+        tree._time_radius(qs, -1.0)

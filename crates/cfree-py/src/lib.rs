@@ -773,6 +773,26 @@ macro_rules! nn_class {
                 Ok((PyList::new(py, ds)?, PyList::new(py, is)?).into_pyobject(py)?.into_any().unbind())
             }
 
+            /// Benchmark helper (private): seconds the Rust core takes for `radius` on the rows
+            /// of `q` (the same queries and sorted results, without building Python objects),
+            /// so a script can set the Python call against the Rust figure in one process.
+            fn _time_radius(&self, py: Python<'_>, q: &Bound<'_, PyAny>, r: f64) -> PyResult<f64> {
+                let d = self.inner.dim();
+                let a = as_array(q, "q")?;
+                let p = points_of(&a, d)?;
+                let (inner, data) = (&self.inner, &p.data);
+                let t = py.allow_threads(|| {
+                    let t0 = std::time::Instant::now();
+                    for q in data.chunks_exact(d) {
+                        std::hint::black_box(inner.within_radius(q, r))?;
+                    }
+                    Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
+                });
+                let t = t.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
+                self.raise_metric_error()?;
+                Ok(t)
+            }
+
             /// The coordinates of point `id`.
             fn point<'py>(&self, py: Python<'py>, id: usize) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
                 match self.inner.point(id) {
