@@ -2,7 +2,7 @@
 (R^3), 10k queries, r chosen for ~10 neighbours; best and median of 9 rounds (µs a query).
 Each round also times the same radius queries inside the Rust core (`KDTree._time_radius`:
 the same search and sorted results, no Python objects), so the ratio of the batch call to
-the Rust figure comes from one process, rounds interleaved.
+the Rust figure comes from one process, rounds interleaved; and the flat (CSR) form.
 
     target/py-venv/bin/python bench/nn/py_radius.py
 """
@@ -20,12 +20,15 @@ def main():
     tree = cfree.KDTree(cfree.RealVector([0, 0, 0], [1, 1, 1]))
     tree.add(pts)
     r = 0.0297
-    ts, tk, tr = [], [], []
+    ts, tk, tr, tf = [], [], [], []
     for _ in range(9):
         tr.append(tree._time_radius(qs, r) / len(qs) * 1e6)
         t0 = time.perf_counter()
         _, ids = tree.radius(qs, r)
         ts.append((time.perf_counter() - t0) / len(qs) * 1e6)
+        t0 = time.perf_counter()
+        tree.radius(qs, r, flat=True)
+        tf.append((time.perf_counter() - t0) / len(qs) * 1e6)
         t0 = time.perf_counter()
         tree.knn(qs, 10)
         tk.append((time.perf_counter() - t0) / len(qs) * 1e6)
@@ -35,6 +38,9 @@ def main():
     print(f"radius in the Rust core, same queries: best {min(tr):.2f} us, median {statistics.median(tr):.2f} us; "
           f"Python batch / Rust: {min(ts) / min(tr):.2f}x (best), "
           f"{statistics.median(ts) / statistics.median(tr):.2f}x (median)")
+    print(f"radius batch, flat=True (distances, ids, offsets): best {min(tf):.2f} us, median "
+          f"{statistics.median(tf):.2f} us; / Rust: {min(tf) / min(tr):.2f}x (best), "
+          f"{statistics.median(tf) / statistics.median(tr):.2f}x (median)")
 
 
 if __name__ == "__main__":

@@ -175,3 +175,23 @@ def test_time_radius_helper_times_the_same_queries():
         tree._time_radius(np.full((2, 3), np.nan), 0.1)
     with pytest.raises(ValueError, match="r"):
         tree._time_radius(qs, -1.0)
+
+
+@pytest.mark.parametrize("cls", [cfree.KDTree, cfree.GNAT, cfree.Linear])
+def test_radius_flat_form_matches_the_lists(cls):
+    rng = np.random.default_rng(4)
+    tree = cls(R3)
+    tree.add(rng.random((800, 3)))
+    qs = rng.random((60, 3))
+    ds, ids = tree.radius(qs, 0.12)
+    fd, fi, off = tree.radius(qs, 0.12, flat=True)
+    assert off.dtype == np.int64 and len(off) == len(qs) + 1 and off[0] == 0 and off[-1] == len(fi)
+    for i in range(len(qs)):
+        assert np.array_equal(fd[off[i]:off[i + 1]], ds[i]) and np.array_equal(fi[off[i]:off[i + 1]], ids[i])
+    # One configuration: one row; no neighbours: empty arrays and offsets [0, 0].
+    d1, i1, o1 = tree.radius(qs[0], 0.12, flat=True)
+    assert np.array_equal(i1, ids[0]) and list(o1) == [0, len(ids[0])]
+    e = tree.radius(np.array([[5.0, 5.0, 5.0]]), 0.1, flat=True)
+    assert len(e[0]) == 0 and list(e[2]) == [0, 0]
+    with pytest.raises(ValueError, match="r"):
+        tree.radius(qs, float("nan"), flat=True)

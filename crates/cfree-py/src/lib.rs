@@ -751,7 +751,12 @@ macro_rules! nn_class {
 
             /// Every point within distance r (inclusive): (distances, ids) arrays sorted by
             /// (distance, id) for one configuration; lists of such arrays for m rows.
-            fn radius(&self, py: Python<'_>, q: &Bound<'_, PyAny>, r: f64) -> PyResult<PyObject> {
+            /// `flat=True` returns three arrays instead, (distances, ids, offsets), row i's
+            /// neighbours at `offsets[i]:offsets[i + 1]` (CSR form: three Python objects in
+            /// all instead of two per row, for batches where the per-row arrays cost more
+            /// than the search).
+            #[pyo3(signature = (q, r, flat=false))]
+            fn radius(&self, py: Python<'_>, q: &Bound<'_, PyAny>, r: f64, flat: bool) -> PyResult<PyObject> {
                 let d = self.inner.dim();
                 let a = as_array(q, "q")?;
                 let p = points_of(&a, d)?;
@@ -761,6 +766,18 @@ macro_rules! nn_class {
                     py.allow_threads(|| data.chunks_exact(d).map(|q| inner.within_radius(q, r)).collect());
                 let res = res.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
                 self.raise_metric_error()?;
+                if flat {
+                    let total: usize = res.iter().map(Vec::len).sum();
+                    let (mut ds, mut is) = (Vec::with_capacity(total), Vec::with_capacity(total));
+                    let mut offsets = Vec::with_capacity(res.len() + 1);
+                    offsets.push(0i64);
+                    for r in &res {
+                        ds.extend(r.iter().map(|n| n.distance));
+                        is.extend(r.iter().map(|n| n.id as i64));
+                        offsets.push(is.len() as i64);
+                    }
+                    return Ok((array1(py, ds), vector(py, is), vector(py, offsets)).into_pyobject(py)?.into_any().unbind());
+                }
                 let mut ds = vec![];
                 let mut is = vec![];
                 for r in &res {
