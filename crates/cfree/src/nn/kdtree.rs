@@ -19,8 +19,8 @@
 //! each leaf, canonical coordinates for flat weighted-L2 metrics), laid out depth-first by
 //! each rebuild, so a query reads a leaf without chasing a pointer, nodes stay 24 bytes, and
 //! a leaf's squared distances are computed for all its points at once in SIMD lanes; the
-//! metric's own distance is then taken only for the leaf's best candidate and any other
-//! point whose squared distance passes the current threshold.
+//! metric's own distance is then taken only for the points whose squared distance passes
+//! the current threshold.
 //! **Removal** takes the point out of its leaf in O(leaf size); boxes stay valid (they only
 //! become looser) and the tree is rebuilt once half of it has been removed.
 //!
@@ -153,9 +153,9 @@ const CHUNK: usize = 32;
 
 /// Scans a leaf's column block (stride `cap`) from canonical `c`: computes ρ² (Σ w_k g_k²,
 /// summed over k in order, so for weights of 1 it is the Euclidean square bit for bit) for
-/// a chunk of points a coordinate at a time, offers the chunk's smallest first (so the
-/// threshold drops at once), then every other point whose ρ²·`round` is within the
-/// threshold squared. `offer(id, ρ²)` decides with the metric's own distance.
+/// a chunk of points a coordinate at a time, then offers every point whose ρ²·`round` is
+/// within the current threshold squared (offering the chunk's minimum first was measured:
+/// more instructions, not fewer). `offer(id, ρ²)` decides with the metric's own distance.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn scan_leaf<const D: usize, C: Collect, F: Fn(u32, f64)>(
