@@ -216,11 +216,14 @@ pub struct KdTree<M> {
     nodes: Vec<Node>,
     /// Per node: `dim` lower then `dim` upper canonical coordinates.
     boxes: Vec<f64>,
-    /// The leaves' arena: ids and coordinates by slot (`dim` per slot). Slots of leaves that
-    /// split or moved stay unused until the next rebuild, which lays leaves out afresh in
-    /// depth-first order (the tree rebuilds as it doubles, so the arena stays O(n)).
+    /// The leaves' arena: ids and coordinates by slot (`pts_dim` per slot). Slots of leaves
+    /// that split or moved stay unused until the next rebuild, which lays leaves out afresh
+    /// in depth-first order (the tree rebuilds as it doubles, so the arena stays O(n)).
     leaf_ids: Vec<u32>,
     leaf_pts: Vec<f64>,
+    /// Coordinates per arena slot: `dim` where the leaf scan reads them (flat and Euclidean
+    /// metrics), 0 otherwise (the general search reads the points from the store).
+    pts_dim: usize,
     leaf_of: Vec<u32>,
     root: u32,
     leaf_size: usize,
@@ -243,6 +246,7 @@ impl<M: Metric> KdTree<M> {
             if topo.len() == d { Bounder::new(&topo) } else { Bounder::new(&Topology::Opaque { len: d }) };
         let leaf_size = if bounder.prunes() { leaf_size.max(1) } else { usize::MAX };
         let flat = bounder.flat_weights().map(|(w, angle)| Box::new(Flat { w, angle }));
+        let pts_dim = if flat.is_some() || bounder.is_euclidean() { d } else { 0 };
         KdTree {
             metric,
             bounder,
@@ -254,6 +258,7 @@ impl<M: Metric> KdTree<M> {
             boxes: vec![],
             leaf_ids: vec![],
             leaf_pts: vec![],
+            pts_dim,
             leaf_of: vec![],
             root: NONE,
             leaf_size,
@@ -306,26 +311,26 @@ impl<M: Metric> KdTree<M> {
         let cap = base.max(len);
         let start = self.leaf_ids.len();
         self.leaf_ids.resize(start + cap, NONE);
-        self.leaf_pts.resize((start + cap) * self.dim(), 0.0);
+        self.leaf_pts.resize((start + cap) * self.pts_dim, 0.0);
         (start as u32, cap as u32)
     }
 
     /// A leaf's ids and its block of coordinate columns (stride `cap`).
     #[inline(always)]
     fn leaf(&self, start: u32, len: u32, cap: u32) -> (&[u32], &[f64]) {
-        let (s, l, c, d) = (start as usize, len as usize, cap as usize, self.dim());
+        let (s, l, c, d) = (start as usize, len as usize, cap as usize, self.pts_dim);
         (&self.leaf_ids[s..s + l], &self.leaf_pts[s * d..(s + c) * d])
     }
 
     /// Writes point `id` as the `i`-th point of the leaf at `start` (room `cap`): canonical
-    /// coordinates for a flat metric, else as given.
+    /// coordinates for a flat metric, as given for a Euclidean one, none otherwise.
     fn put(&mut self, start: u32, cap: u32, i: usize, id: u32) {
-        let (d, s, c) = (self.dim(), start as usize, cap as usize);
+        let (d, s, c) = (self.pts_dim, start as usize, cap as usize);
         self.leaf_ids[s + i] = id;
         let src = if self.flat.is_some() {
             &self.canon[id as usize * d..(id as usize + 1) * d]
         } else {
-            self.store.get(id as usize)
+            &self.store.get(id as usize)[..d]
         };
         for (k, &x) in src.iter().enumerate() {
             self.leaf_pts[s * d + k * c + i] = x;
@@ -469,6 +474,7 @@ impl<M: Metric> KdTree<M> {
             let (s2, c2) = self.alloc(2 * cap as usize);
             let (s, l, c) = (start as usize, len as usize, cap as usize);
             self.leaf_ids.copy_within(s..s + l, s2 as usize);
+            let d = self.pts_dim;
             for k in 0..d {
                 let from = s * d + k * c;
                 self.leaf_pts.copy_within(from..from + l, s2 as usize * d + k * c2 as usize);
@@ -720,7 +726,7 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
 
     fn remove(&mut self, id: usize) -> Result<()> {
         self.store.kill(id)?;
-        let d = self.store.dim;
+        let d = self.pts_dim;
         let n = self.leaf_of[id];
         if let Node::Leaf { start, len, cap, .. } = &mut self.nodes[n as usize] {
             let (s, l, c) = (*start as usize, *len as usize, *cap as usize);
