@@ -3,7 +3,7 @@
 // lazyprm, rrtstar, prmstar; argv[2]: time limit in seconds, default 10 — the optimal
 // planners use all of it): SE(2) in [0, 1]^2, square robot of side 0.1,
 // wall x in [0.45, 0.55] with a gap of 0.11 centred at y = 0.8, robot kept inside the unit
-// square, validation resolution 1% of the extent, 20 seeds. The validity checker is an exact
+// square, validation resolution 1% of the extent, SEEDS (20) seeds. The validity checker is an exact
 // 2D separating-axis test of the rotated square against the axis-aligned wall boxes, native
 // C++ (the baseline setup). Prints the median time, vertices and checks.
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -15,6 +15,7 @@
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <cstdlib>
 #include <string>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -62,9 +63,12 @@ int main(int argc, char **argv) {
   std::string name = argc > 1 ? argv[1] : "rrtconnect";
   double limit = argc > 2 ? std::atof(argv[2]) : 10.0;
   int reps = argc > 3 ? std::max(1, std::atoi(argv[3])) : 1;  // each seed's fastest of `reps` runs
+  // SEEDS (default 20): the iteration counts are heavy-tailed, so a 20-seed median moves a lot.
+  const char *env = std::getenv("SEEDS");
+  unsigned seeds = env ? std::max(1, std::atoi(env)) : 20;
   std::vector<double> ms, verts, lens;
   int solved = 0;
-  for (unsigned seed = 1; seed <= 20; ++seed) {
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
    double best = 1e300;
    for (int rep = 0; rep < reps; ++rep) {
     ompl::RNG::setSeed(seed);
@@ -116,7 +120,8 @@ int main(int argc, char **argv) {
   std::sort(ms.begin(), ms.end());
   std::sort(verts.begin(), verts.end());
   std::sort(lens.begin(), lens.end());
-  std::printf("OMPL 1.5.2 %s, narrow passage, 20 seeds: median %.2f ms, %.0f vertices, length %.3f (%d/20 solved)\n",
-              name.c_str(), ms[10], verts[10], lens.empty() ? 0.0 : lens[lens.size() / 2], solved);
+  std::printf("OMPL 1.5.2 %s, narrow passage, %u seeds: median %.2f ms, %.0f vertices, length %.3f (%d/%u solved)\n",
+              name.c_str(), seeds, ms[seeds / 2], verts[seeds / 2], lens.empty() ? 0.0 : lens[lens.size() / 2],
+              solved, seeds);
   return 0;
 }

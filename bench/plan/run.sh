@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Every planner on the lecture's narrow-passage scene: cfree and OMPL 1.5.2 (Debian
-# libompl-dev, native C++ checker), 20 seeds each, back to back per planner, with the ratio
+# libompl-dev, native C++ checker), SEEDS (20) seeds each, back to back per planner, with the ratio
 # of median times (first-solution planners) or the path lengths after the same time
 # (RRT*, PRM*).
 # Usage: bench/plan/run.sh [PLANNER ...]   (default: all seven; OPT_TIME=1 for the optimal ones;
-# REPS=3: each seed's fastest of 3 runs on both sides, against this shared machine's CPU steal)
+# REPS=3: each seed's fastest of 3 runs on both sides, against this shared machine's CPU steal;
+# SEEDS=20 seeds on both sides: RRT-Connect's iteration counts run from a few hundred to 60k+
+# on this scene, so a 20-seed median moves by 2x from one set of seeds to the next — use 100+
+# for a ratio that holds)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 [ -f /usr/include/ompl-1.5/ompl/geometric/planners/rrt/RRTConnect.h ] || apt-get install -y libompl-dev >/dev/null
@@ -12,7 +15,7 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 g++ -O3 -march=native -std=c++17 -I/usr/include/ompl-1.5 -I/usr/include/eigen3 bench/plan/ompl_narrow_passage.cpp -o "$TMP/ompl_np" -lompl
 cargo build --release -q -p cfree --example narrow_passage
-echo "# narrow passage — $(date -u +%Y-%m-%d), ${REPS:-3} reps per seed (fastest kept), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+echo "# narrow passage — $(date -u +%Y-%m-%d), ${SEEDS:-20} seeds, ${REPS:-3} reps per seed (fastest kept), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 PLANNERS=${*:-rrtconnect rrt est prm lazyprm rrtstar prmstar}
 for p in $PLANNERS; do
   limit=10

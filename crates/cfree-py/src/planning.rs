@@ -498,12 +498,12 @@ fn with_callable(
         };
         plan_batched(problem, single, call_rows, o)
     } else {
+        let arg = StateArg::new(py, d);
         let check = |q: &[f64]| -> bool {
             if error.borrow().is_some() {
                 return false;
             }
-            let arr = numpy::PyArray1::from_slice(py, q);
-            match f.call1((arr,)).and_then(|v| v.is_truthy()) {
+            match arg.call(f, q) {
                 Ok(b) => b,
                 Err(e) => {
                     fail(e);
@@ -517,4 +517,58 @@ fn with_callable(
         return Err(e);
     }
     r.map_err(value_err)
+}
+
+/// The 1-D array handed to a per-state `is_valid`. Allocating a fresh numpy array per call
+/// costs about a fifth of a microsecond (allocation, header, deallocation), so one array is
+/// reused while the callable keeps no reference to it: after each call the array is taken
+/// back only when its reference count is 1 (nobody else can see it: no name, no view, no
+/// container holds it) and its dtype, shape, strides and data pointer are still the ones it
+/// was made with. Otherwise the next call gets a new array, so a callable that stores its
+/// argument (e.g. appends it to a list) sees each state unchanged.
+/// An array we alone hold, with its data pointer.
+type Reusable<'py> = (Bound<'py, numpy::PyArray1<f64>>, *mut f64);
+
+struct StateArg<'py> {
+    py: Python<'py>,
+    d: usize,
+    free: std::cell::RefCell<Option<Reusable<'py>>>,
+}
+
+impl<'py> StateArg<'py> {
+    fn new(py: Python<'py>, d: usize) -> Self {
+        StateArg { py, d, free: std::cell::RefCell::new(None) }
+    }
+
+    /// Calls `f(q)` and reads the answer's truth value.
+    fn call(&self, f: &Bound<'py, PyAny>, q: &[f64]) -> PyResult<bool> {
+        let taken = self.free.borrow_mut().take();
+        let (arr, data) = match taken {
+            Some((arr, data)) => {
+                // SAFETY: `arr` is referenced by nobody but us (checked when it came back),
+                // is C-contiguous float64 of length d = q.len(), and `data` is its buffer.
+                unsafe { std::ptr::copy_nonoverlapping(q.as_ptr(), data, q.len()) };
+                (arr, data)
+            }
+            None => {
+                let arr = numpy::PyArray1::from_slice(self.py, q);
+                let data = arr.data();
+                (arr, data)
+            }
+        };
+        let answer = f.call1((&arr,)).and_then(|v| v.is_truthy());
+        if arr.get_refcnt() == 1 && self.unchanged(&arr, data) {
+            *self.free.borrow_mut() = Some((arr, data));
+        }
+        answer
+    }
+
+    fn unchanged(&self, arr: &Bound<'py, numpy::PyArray1<f64>>, data: *mut f64) -> bool {
+        use numpy::{PyArrayDescrMethods, PyUntypedArrayMethods};
+        arr.data() == data
+            && arr.ndim() == 1
+            && arr.shape() == [self.d]
+            && arr.strides() == [std::mem::size_of::<f64>() as isize]
+            && arr.dtype().is_equiv_to(&numpy::dtype::<f64>(self.py))
+    }
 }

@@ -15,7 +15,9 @@ fn main() {
     let (mut iters, mut queries) = (vec![], vec![]);
     let reps: usize = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(1).max(1);
     let mut solved = 0;
-    for seed in 0..20 {
+    // SEEDS (default 20) widens the sample when comparing two builds' iteration counts.
+    let seeds: u64 = std::env::var("SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(20);
+    for seed in 0..seeds {
         let opts = PlanOptions {
             planner: planner.clone(),
             seed,
@@ -46,7 +48,7 @@ fn main() {
         v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
     };
     println!(
-        "cfree {planner}, narrow passage, 20 seeds: median {:.2} ms, {:.0} vertices, {:.0} checks, {:.0} iterations, {:.0} nearest queries, length {:.3} ({solved}/20 solved)",
+        "cfree {planner}, narrow passage, {seeds} seeds: median {:.2} ms, {:.0} vertices, {:.0} checks, {:.0} iterations, {:.0} nearest queries, length {:.3} ({solved}/{seeds} solved)",
         med(&mut ms),
         med(&mut verts),
         med(&mut checks),

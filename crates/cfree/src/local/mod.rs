@@ -66,6 +66,30 @@ impl Iterator for BisectionOrder {
     }
 }
 
+/// Which endpoints of a motion a → b are known to be valid (tree nodes, milestones), so the
+/// validator does not ask about them again.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Known {
+    /// a is valid; b is checked first (a tree grown forwards: a is the node, b the new state).
+    Start,
+    /// b is valid; a is checked first (a tree grown backwards, towards its root at the goal:
+    /// the new state a travels to the node b).
+    End,
+    /// Both are valid (an edge between milestones, a shortcut between path states): only the
+    /// interior is checked.
+    Both,
+}
+
+impl Known {
+    fn first<'a>(self, a: &'a [f64], b: &'a [f64]) -> Option<&'a [f64]> {
+        match self {
+            Known::Start => Some(b),
+            Known::End => Some(a),
+            Known::Both => None,
+        }
+    }
+}
+
 /// Checks motions state by state at a fixed resolution.
 #[derive(Debug)]
 pub struct MotionValidator<S> {
@@ -103,11 +127,27 @@ impl<S: Space> MotionValidator<S> {
         ((self.space.distance(a, b) / self.step).ceil() as usize).max(1)
     }
 
-    /// Whether every state along a → b is valid: b first, then bisection order.
+    /// Whether every state along a → b is valid: b first, then bisection order (a is known
+    /// valid: `check_known(a, b, Known::Start, ..)`).
     pub fn check(&self, a: &[f64], b: &[f64], is_valid: &mut impl FnMut(&[f64]) -> bool) -> bool {
-        self.checks.set(self.checks.get() + 1);
-        if !is_valid(b) {
-            return false;
+        self.check_known(a, b, Known::Start, is_valid)
+    }
+
+    /// Whether every state along a → b is valid, given that the endpoints `known` names are:
+    /// the other endpoint first (if any), then the interior in bisection order. A known
+    /// endpoint is never passed to `is_valid`.
+    pub fn check_known(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        known: Known,
+        is_valid: &mut impl FnMut(&[f64]) -> bool,
+    ) -> bool {
+        if let Some(end) = known.first(a, b) {
+            self.checks.set(self.checks.get() + 1);
+            if !is_valid(end) {
+                return false;
+            }
         }
         let n = self.segments(a, b);
         // The interior state on the machine stack for the usual dimensions.
@@ -135,10 +175,24 @@ impl<S: Space> MotionValidator<S> {
     /// n states costs at most ⌈log2 n⌉ + 1 calls (one or two when it fails early, as most
     /// do); the states of a failing chunk after the invalid one count as checked too.
     pub fn check_batch(&self, a: &[f64], b: &[f64], batch: &mut dyn FnMut(&[f64], &mut [bool])) -> bool {
+        self.check_batch_known(a, b, Known::Start, batch)
+    }
+
+    /// [`MotionValidator::check_known`] through a batch checker, chunked as
+    /// [`MotionValidator::check_batch`].
+    pub fn check_batch_known(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        known: Known,
+        batch: &mut dyn FnMut(&[f64], &mut [bool]),
+    ) -> bool {
         let n = self.segments(a, b);
         let d = a.len();
         let mut states = Vec::with_capacity(n * d);
-        states.extend_from_slice(b);
+        if let Some(end) = known.first(a, b) {
+            states.extend_from_slice(end);
+        }
         let mut q = vec![0.0; d];
         for mid in BisectionOrder::new(n) {
             self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);

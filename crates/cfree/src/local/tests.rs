@@ -44,6 +44,49 @@ fn check_visits_the_endpoint_first_then_bisection_order() {
 }
 
 #[test]
+fn known_endpoints_are_never_asked_about_and_the_other_is_asked_first() {
+    let r = RealVector::new(&[0.0], &[1.0], 2.0).unwrap();
+    let v = MotionValidator::new(r, 0.125).unwrap();
+    let interior = [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875];
+    for (known, first) in [(Known::Start, Some(1.0)), (Known::End, Some(0.0)), (Known::Both, None)] {
+        let mut seen = vec![];
+        assert!(v.check_known(&[0.0], &[1.0], known, &mut |q: &[f64]| {
+            seen.push(q[0]);
+            true
+        }));
+        let want: Vec<f64> = first.into_iter().chain(interior).collect();
+        assert_eq!(seen, want, "{known:?}");
+        // The same states, in the same order, through the batch checker; the same verdicts
+        // on every invalid set.
+        let mut rows = vec![];
+        assert!(v.check_batch_known(&[0.0], &[1.0], known, &mut |s: &[f64], out: &mut [bool]| {
+            rows.extend_from_slice(s);
+            out.fill(true);
+        }));
+        assert_eq!(rows, want, "{known:?} batch");
+        for bad in 0..=8 {
+            let x = bad as f64 / 8.0;
+            let ok = |q: &[f64]| q[0] != x;
+            let expect = want.iter().all(|&y| y != x);
+            assert_eq!(v.check_known(&[0.0], &[1.0], known, &mut |q: &[f64]| ok(q)), expect, "{known:?} {x}");
+            let mut batch = |s: &[f64], out: &mut [bool]| {
+                for (o, q) in out.iter_mut().zip(s.chunks(1)) {
+                    *o = ok(q);
+                }
+            };
+            assert_eq!(v.check_batch_known(&[0.0], &[1.0], known, &mut batch), expect, "{known:?} {x} batch");
+        }
+    }
+    // A one-segment motion between known states asks nothing.
+    let mut calls = 0;
+    assert!(v.check_known(&[0.0], &[0.1], Known::Both, &mut |_: &[f64]| {
+        calls += 1;
+        false
+    }));
+    assert_eq!(calls, 0);
+}
+
+#[test]
 fn last_valid_reports_the_state_before_the_first_collision() {
     let r = RealVector::new(&[0.0, 0.0], &[1.0, 1.0], 2.0).unwrap();
     let v = MotionValidator::new(r, 0.01).unwrap();

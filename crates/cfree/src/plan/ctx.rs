@@ -3,7 +3,7 @@
 //! found path (simplification, re-interpolation, the final re-check, statistics).
 
 use super::{simplify, Outcome, PlanOptions, PlanResult, Problem};
-use crate::local::{steer, MotionValidator};
+use crate::local::{steer, Known, MotionValidator};
 use crate::nn::AnyNearestNeighbors;
 use crate::sample::{AnyEngine, AnySource, Engine, SourceOptions, SpaceSampler};
 use crate::space::Space;
@@ -174,11 +174,16 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         (self.is_valid)(q)
     }
 
-    /// Whether the motion a → b is valid (b first, then bisection).
+    /// Whether the motion a → b is valid, a known valid (b first, then bisection).
     pub fn motion(&mut self, a: &[f64], b: &[f64]) -> bool {
+        self.motion_known(a, b, Known::Start)
+    }
+
+    /// Whether the motion a → b is valid, the endpoints `known` names taken as valid.
+    pub fn motion_known(&mut self, a: &[f64], b: &[f64], known: Known) -> bool {
         match &mut self.batch {
-            Some(batch) => self.validator.check_batch(a, b, batch.as_mut()),
-            None => self.validator.check(a, b, &mut self.is_valid),
+            Some(batch) => self.validator.check_batch_known(a, b, known, batch.as_mut()),
+            None => self.validator.check_known(a, b, known, &mut self.is_valid),
         }
     }
 

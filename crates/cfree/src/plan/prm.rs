@@ -20,6 +20,7 @@
 use super::ctx::Ctx;
 use super::graph::{Components, Graph};
 use super::{Outcome, PlanOptions, PlanResult, PlannerData, Problem};
+use crate::local::Known;
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
 use crate::space::Space;
 use crate::{Error, Result};
@@ -140,9 +141,11 @@ impl<S: Space + Clone> Roadmap<S> {
     }
 
     /// Whether the edge a – b is valid in both directions it may be travelled (one check
-    /// for symmetric spaces).
+    /// for symmetric spaces). Both ends are milestones, valid already: only the interior is
+    /// checked.
     fn edge_valid<V: FnMut(&[f64]) -> bool>(&self, ctx: &mut Ctx<'_, S, V>, a: &[f64], b: &[f64]) -> bool {
-        ctx.motion(a, b) && (self.space.is_symmetric() || ctx.motion(b, a))
+        ctx.motion_known(a, b, Known::Both)
+            && (self.space.is_symmetric() || ctx.motion_known(b, a, Known::Both))
     }
 
     /// Adds a milestone (checked by the caller) and connects it.

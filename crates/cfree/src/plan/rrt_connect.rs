@@ -9,6 +9,7 @@
 use super::ctx::Ctx;
 use super::rrt::Tree;
 use super::{Outcome, PlannerData, Problem};
+use crate::local::Known;
 use crate::space::Space;
 use crate::{Error, Result};
 
@@ -44,7 +45,8 @@ where
     };
     from.copy_from_slice(tree.point(near));
     ctx.steer(from, target, buf);
-    let ok = if reversed { ctx.motion(buf, from) } else { ctx.motion(from, buf) };
+    // The node `from` is valid; the new state `buf` is checked first, then the interior.
+    let ok = if reversed { ctx.motion_known(buf, from, Known::End) } else { ctx.motion(from, buf) };
     if !ok {
         return Ok(Step::Trapped);
     }

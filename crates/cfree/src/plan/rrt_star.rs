@@ -9,6 +9,7 @@
 use super::ctx::Ctx;
 use super::rrt::{grow_step, Tree};
 use super::{Outcome, PlannerData, Problem};
+use crate::local::Known;
 use crate::nn::NearestNeighbors;
 use crate::space::Space;
 use crate::Result;
@@ -68,7 +69,7 @@ where
             }
             let dd = ctx.space.distance(&q_new, tree.point(id));
             let through = best.0 + dd;
-            if through < cost[id] && ctx.motion(&q_new, tree.point(id)) {
+            if through < cost[id] && ctx.motion_known(&q_new, tree.point(id), Known::Both) {
                 let old = tree.parent[id];
                 children[old].retain(|&c| c != id);
                 children[new_id].push(id);

@@ -8,6 +8,7 @@
 //! O(n) motion checks per pass for n waypoints.
 
 use super::ctx::Ctx;
+use crate::local::Known;
 use crate::space::Space;
 
 /// Sum of the distances between consecutive states.
@@ -38,7 +39,7 @@ fn reduce_vertices<S: Space + Clone, V: FnMut(&[f64]) -> bool>(
     mut path: Vec<Vec<f64>>,
 ) -> Vec<Vec<f64>> {
     // Direct connection first: the straight answer when it is free.
-    if path.len() > 2 && ctx.motion(&path[0].clone(), &path[path.len() - 1].clone()) {
+    if path.len() > 2 && ctx.motion_known(&path[0].clone(), &path[path.len() - 1].clone(), Known::Both) {
         let last = path.pop().expect("non-empty");
         path.truncate(1);
         path.push(last);
@@ -60,7 +61,7 @@ fn reduce_vertices<S: Space + Clone, V: FnMut(&[f64]) -> bool>(
             continue;
         }
         let (a, b) = (path[i].clone(), path[j].clone());
-        if ctx.motion(&a, &b) {
+        if ctx.motion_known(&a, &b, Known::Both) {
             path.drain(i + 1..j);
             empty = 0;
         } else {
@@ -104,10 +105,11 @@ fn partial_shortcuts<S: Space + Clone, V: FnMut(&[f64]) -> bool>(
             continue;
         }
         // The pieces a → p1 and p2 → b are sub-geodesics of validated segments, but they
-        // are re-validated so that the whole new path is checked as it will be reported.
+        // are re-validated so that the whole new path is checked as it will be reported
+        // (p2 by the first motion, p1 by the second).
         if ctx.motion(&p1, &p2)
             && ctx.motion(&path[s1].clone(), &p1)
-            && ctx.motion(&p2, &path[s2 + 1].clone())
+            && ctx.motion_known(&p2, &path[s2 + 1].clone(), Known::Both)
         {
             let tail = path.split_off(s2 + 1);
             path.truncate(s1 + 1);

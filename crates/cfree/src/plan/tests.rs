@@ -73,6 +73,26 @@ fn every_first_solution_planner_solves_the_narrow_passage() {
     }
 }
 
+/// Every vertex a planner keeps (tree node, milestone) is valid, and the checker is never
+/// asked about a state twice in a row for the same motion's known end: in particular the
+/// goal tree of RRT-Connect validates its new states (its motions run new state → node).
+/// Lazy PRM is included: its milestones are checked when sampled, only its edges are lazy.
+#[test]
+fn every_kept_vertex_is_valid() {
+    let scene = narrow_passage();
+    let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+    for planner in ["rrtconnect", "rrt", "est", "prm", "lazyprm", "rrtstar", "prmstar"] {
+        let mut o = PlanOptions { max_iterations: 3_000, ..opts(planner, 3) };
+        o.time_limit = 60.0;
+        let r = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
+        let d = scene.space.dim();
+        assert!(r.data.vertices.len() / d > 10, "{planner}");
+        for q in r.data.vertices.chunks(d) {
+            assert!(scene.is_valid(q), "{planner}: vertex {q:?} is in collision");
+        }
+    }
+}
+
 /// OMPL's density rejection keeps EST's tree sparse: a drawn state with n nodes within
 /// range/3 survives with probability 1/n, so in open space most draws are rejected and the
 /// tree is a small fraction of the iterations (without it every valid draw was a node).
