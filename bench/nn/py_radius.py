@@ -2,7 +2,8 @@
 (R^3), 10k queries, r chosen for ~10 neighbours; best and median of 9 rounds (µs a query).
 Each round also times the same radius queries inside the Rust core (`KDTree._time_radius`:
 the same search and sorted results, no Python objects), so the ratio of the batch call to
-the Rust figure comes from one process, rounds interleaved; and the flat (CSR) form.
+the Rust figure comes from one process, rounds interleaved; and the flat (CSR) form, set
+against both Rust figures (one Vec per row, and `within_radius_into`'s one shared buffer).
 
     target/py-venv/bin/python bench/nn/py_radius.py
 """
@@ -20,7 +21,7 @@ def main():
     tree = cfree.KDTree(cfree.RealVector([0, 0, 0], [1, 1, 1]))
     tree.add(pts)
     r = 0.0297
-    ts, tk, tr, tf = [], [], [], []
+    ts, tk, tr, tf, ti = [], [], [], [], []
     for _ in range(9):
         tr.append(tree._time_radius(qs, r) / len(qs) * 1e6)
         t0 = time.perf_counter()
@@ -29,6 +30,7 @@ def main():
         t0 = time.perf_counter()
         tree.radius(qs, r, flat=True)
         tf.append((time.perf_counter() - t0) / len(qs) * 1e6)
+        ti.append(tree._time_radius(qs, r, into=True) / len(qs) * 1e6)
         t0 = time.perf_counter()
         tree.knn(qs, 10)
         tk.append((time.perf_counter() - t0) / len(qs) * 1e6)
@@ -41,6 +43,9 @@ def main():
     print(f"radius batch, flat=True (distances, ids, offsets): best {min(tf):.2f} us, median "
           f"{statistics.median(tf):.2f} us; / Rust: {min(tf) / min(tr):.2f}x (best), "
           f"{statistics.median(tf) / statistics.median(tr):.2f}x (median)")
+    print(f"radius in the Rust core into one buffer (within_radius_into, what flat=True calls): best "
+          f"{min(ti):.2f} us, median {statistics.median(ti):.2f} us; flat=True / that: {min(tf) / min(ti):.2f}x (best), "
+          f"{statistics.median(tf) / statistics.median(ti):.2f}x (median)")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,11 @@ validity callable on both sides (an exact 2D SAT of the rotated square against t
 RRT-Connect, 20 seeds, medians. Also cfree.plan on the Scene (Rust checker) vs the command
 line's figure.
 
-    pip install ompl==2.0.1 && python bench/plan/py_compare.py [--batch]
+    pip install ompl==2.0.1 && python bench/plan/py_compare.py [--batch] [--seeds N]
+
+--seeds N (default 20): RRT-Connect's iteration counts on this scene are heavy-tailed (a few
+hundred to 60k+), so a 20-seed median moves by up to 2x between seed sets; 100 gives a ratio
+that holds from run to run.
 """
 import math
 import pathlib
@@ -124,8 +128,10 @@ def ompl_run(seed):
 
 
 def main():
-    seeds = range(20)
-    print(f"# cfree.plan vs OMPL Python bindings — {time.strftime('%Y-%m-%d')}, narrow passage, RRT-Connect, 20 seeds")
+    n_seeds = int(sys.argv[sys.argv.index("--seeds") + 1]) if "--seeds" in sys.argv else 20
+    seeds = range(n_seeds)
+    print(f"# cfree.plan vs OMPL Python bindings — {time.strftime('%Y-%m-%d')}, narrow passage, RRT-Connect, "
+          f"{n_seeds} seeds")
     # The sides alternate seed by seed, so a slow spell of this shared machine hits both.
     rows = {"tolist": [], "index": [], "ompl": []}
     try:

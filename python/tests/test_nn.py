@@ -169,8 +169,11 @@ def test_time_radius_helper_times_the_same_queries():
     tree = cfree.KDTree(cfree.RealVector([0, 0, 0], [1, 1, 1]))
     tree.add(rng.random((500, 3)))
     qs = rng.random((50, 3))
-    t = tree._time_radius(qs, 0.1)
-    assert isinstance(t, float) and 0.0 < t < 10.0
+    for into in (False, True):
+        t = tree._time_radius(qs, 0.1, into=into)
+        assert isinstance(t, float) and 0.0 < t < 10.0
+        with pytest.raises(ValueError, match="r"):
+            tree._time_radius(qs, float("nan"), into=into)
     with pytest.raises(ValueError, match="q"):
         tree._time_radius(np.full((2, 3), np.nan), 0.1)
     with pytest.raises(ValueError, match="r"):

@@ -762,22 +762,28 @@ macro_rules! nn_class {
                 let p = points_of(&a, d)?;
                 let inner = &self.inner;
                 let data = &p.data;
+                if flat {
+                    // One buffer for every row's answer (no allocation per query).
+                    let res = py.allow_threads(|| {
+                        let mut all = Vec::new();
+                        let mut offsets = Vec::with_capacity(data.len() / d.max(1) + 1);
+                        offsets.push(0i64);
+                        for q in data.chunks_exact(d) {
+                            inner.within_radius_into(q, r, &mut all)?;
+                            offsets.push(all.len() as i64);
+                        }
+                        Ok::<_, cfree::Error>((all, offsets))
+                    });
+                    let (all, offsets) = res.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
+                    self.raise_metric_error()?;
+                    let ds = all.iter().map(|n| n.distance).collect();
+                    let is = all.iter().map(|n| n.id as i64).collect();
+                    return Ok((array1(py, ds), vector(py, is), vector(py, offsets)).into_pyobject(py)?.into_any().unbind());
+                }
                 let res: Result<Vec<Vec<Neighbor>>, cfree::Error> =
                     py.allow_threads(|| data.chunks_exact(d).map(|q| inner.within_radius(q, r)).collect());
                 let res = res.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
                 self.raise_metric_error()?;
-                if flat {
-                    let total: usize = res.iter().map(Vec::len).sum();
-                    let (mut ds, mut is) = (Vec::with_capacity(total), Vec::with_capacity(total));
-                    let mut offsets = Vec::with_capacity(res.len() + 1);
-                    offsets.push(0i64);
-                    for r in &res {
-                        ds.extend(r.iter().map(|n| n.distance));
-                        is.extend(r.iter().map(|n| n.id as i64));
-                        offsets.push(is.len() as i64);
-                    }
-                    return Ok((array1(py, ds), vector(py, is), vector(py, offsets)).into_pyobject(py)?.into_any().unbind());
-                }
                 let mut ds = vec![];
                 let mut is = vec![];
                 for r in &res {
@@ -793,15 +799,26 @@ macro_rules! nn_class {
             /// Benchmark helper (private): seconds the Rust core takes for `radius` on the rows
             /// of `q` (the same queries and sorted results, without building Python objects),
             /// so a script can set the Python call against the Rust figure in one process.
-            fn _time_radius(&self, py: Python<'_>, q: &Bound<'_, PyAny>, r: f64) -> PyResult<f64> {
+            /// `into=True` times `within_radius_into` (every row's answer appended to one
+            /// buffer, as `radius(..., flat=True)` does) instead of one `Vec` per row.
+            #[pyo3(signature = (q, r, into=false))]
+            fn _time_radius(&self, py: Python<'_>, q: &Bound<'_, PyAny>, r: f64, into: bool) -> PyResult<f64> {
                 let d = self.inner.dim();
                 let a = as_array(q, "q")?;
                 let p = points_of(&a, d)?;
                 let (inner, data) = (&self.inner, &p.data);
                 let t = py.allow_threads(|| {
                     let t0 = std::time::Instant::now();
-                    for q in data.chunks_exact(d) {
-                        std::hint::black_box(inner.within_radius(q, r))?;
+                    if into {
+                        let mut all = Vec::new();
+                        for q in data.chunks_exact(d) {
+                            inner.within_radius_into(q, r, &mut all)?;
+                        }
+                        std::hint::black_box(all);
+                    } else {
+                        for q in data.chunks_exact(d) {
+                            std::hint::black_box(inner.within_radius(q, r))?;
+                        }
                     }
                     Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
                 });

@@ -25,8 +25,8 @@
 //! the structure of choice in high dimension and on clustered (RRT-shaped) data.
 
 use super::{
-    check_batch, k_nearest_by, nearest_by, slack, within_radius_by, within_radius_unsorted_by, Collect,
-    NearestNeighbors, Neighbor, Store,
+    check_batch, k_nearest_by, nearest_by, slack, within_radius_by, within_radius_into_by,
+    within_radius_unsorted_by, Collect, NearestNeighbors, Neighbor, Store,
 };
 use crate::space::Metric;
 use crate::{Error, Result};
@@ -389,6 +389,10 @@ impl<M: Metric> NearestNeighbors for Gnat<M> {
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
         within_radius_by(r, |c| self.collect(q, c))
+    }
+
+    fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()> {
+        within_radius_into_by(r, out, |c| self.collect(q, c))
     }
 
     fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {

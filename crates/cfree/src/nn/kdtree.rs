@@ -33,7 +33,7 @@
 use super::bound::{canonical_angle_distance, Bounder};
 use super::{
     check_batch, k_nearest_by, nearest_by, slack, within_radius_at_most_by, within_radius_by,
-    within_radius_unsorted_by, Collect, NearestNeighbors, Neighbor, Store,
+    within_radius_into_by, within_radius_unsorted_by, Collect, NearestNeighbors, Neighbor, Store,
 };
 use crate::space::{Metric, Topology};
 use crate::Result;
@@ -759,6 +759,10 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
         within_radius_by(r, |c| self.collect(q, c))
+    }
+
+    fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()> {
+        within_radius_into_by(r, out, |c| self.collect(q, c))
     }
 
     fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {

@@ -4,8 +4,8 @@
 //! compiler vectorises for the Lp metrics. O(n) per query, O(1) per insert and remove.
 
 use super::{
-    check_batch, k_nearest_by, nearest_by, within_radius_by, within_radius_unsorted_by, Collect,
-    NearestNeighbors, Neighbor, Store,
+    check_batch, k_nearest_by, nearest_by, within_radius_by, within_radius_into_by,
+    within_radius_unsorted_by, Collect, NearestNeighbors, Neighbor, Store,
 };
 use crate::space::Metric;
 use crate::Result;
@@ -105,6 +105,10 @@ impl<M: Metric> NearestNeighbors for Linear<M> {
 
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
         within_radius_by(r, |c| self.collect(q, c))
+    }
+
+    fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()> {
+        within_radius_into_by(r, out, |c| self.collect(q, c))
     }
 
     fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {

@@ -78,6 +78,14 @@ pub trait NearestNeighbors {
     /// Every point within distance `r` ≥ 0 of `q` (inclusive), sorted by (distance, id).
     fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>>;
 
+    /// Appends to `out` the points [`Self::within_radius`] returns, in its order: for batches
+    /// of queries, whose answers then share one buffer (no allocation per query once `out`
+    /// has grown; rows are told apart by the caller's offsets). On error `out` is unchanged.
+    fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()> {
+        out.extend(self.within_radius(q, r)?);
+        Ok(())
+    }
+
     /// The same points as [`Self::within_radius`] in no particular order (no sort: for
     /// callers that count the neighbours or visit each, like EST's density).
     fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
@@ -384,6 +392,25 @@ pub(crate) fn within_radius_by(
     Ok(out)
 }
 
+/// See [`NearestNeighbors::within_radius_into`]: the search collects straight into `out`.
+pub(crate) fn within_radius_into_by(
+    r: f64,
+    out: &mut Vec<Neighbor>,
+    collect: impl FnOnce(&WithinRadius) -> Result<()>,
+) -> Result<()> {
+    check_radius(r)?;
+    let start = out.len();
+    let c = WithinRadius { r, max: usize::MAX, out: std::cell::RefCell::new(std::mem::take(out)) };
+    let found = collect(&c);
+    *out = c.out.into_inner();
+    if found.is_err() {
+        out.truncate(start);
+    }
+    found?;
+    sort_neighbors(&mut out[start..]);
+    Ok(())
+}
+
 /// See [`nearest_by`]: the points within `r` in the order the search found them.
 pub(crate) fn within_radius_unsorted_by(
     r: f64,
@@ -486,6 +513,9 @@ impl<M: Metric + Clone> NearestNeighbors for AnyNearestNeighbors<M> {
     }
     fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
         any_nn!(self, s => s.within_radius_unsorted(q, r))
+    }
+    fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()> {
+        any_nn!(self, s => s.within_radius_into(q, r, out))
     }
     fn within_radius_at_most(&self, q: &[f64], r: f64, max: usize) -> Result<Option<Vec<Neighbor>>> {
         any_nn!(self, s => s.within_radius_at_most(q, r, max))

@@ -179,6 +179,13 @@ fn compare_all(
             let mut unsorted = s.within_radius_unsorted(q, r).unwrap();
             super::sort_neighbors(&mut unsorted);
             assert_same(name, &format!("within_radius_unsorted({r})"), &unsorted, &want);
+            // Appended after what the buffer held, which stays; a bad radius leaves it alone.
+            let mut buf = vec![Neighbor { id: usize::MAX, distance: -1.0 }];
+            s.within_radius_into(q, r, &mut buf).unwrap();
+            assert_eq!((buf[0].id, buf[0].distance), (usize::MAX, -1.0), "{name}: within_radius_into kept");
+            assert_same(name, &format!("within_radius_into({r})"), &buf[1..], &want);
+            assert!(s.within_radius_into(q, f64::NAN, &mut buf).is_err());
+            assert_eq!(buf.len(), want.len() + 1, "{name}: within_radius_into(NaN) changed the buffer");
             // The early exit: None exactly when more than `max` points are within r.
             for max in [0, 1, 2, want.len().saturating_sub(1), want.len(), want.len() + 1] {
                 let got = s.within_radius_at_most(q, r, max).unwrap();
