@@ -12,9 +12,14 @@
 //!
 //! **Insertion** walks down by the split values, widens the boxes on the way (O(d log n)),
 //! and splits a leaf at its median when it overflows. Leaves split where the data is, so the
-//! tree follows the order an RRT inserts in (each point near an older one) without
-//! degenerating; as a safeguard the whole tree is rebuilt each time it doubles in size
-//! (amortised O(log n) per insert), which also re-chooses the split coordinates.
+//! tree follows the order an RRT inserts in (each point near an older one). Inserts in
+//! sorted order (points along a line, a trajectory) would still grow one spine a level per
+//! half leaf, so insertion keeps subtree sizes and, as in a scapegoat tree (Galperin &
+//! Rivest), rebuilds the lowest subtree on the path whose height exceeds
+//! log_{1/α}(size / leaf) + 2 for α = 0.7 (depth stays O(log n), amortised O(log n) work a
+//! point: 10⁵ sorted inserts went from depth 3,765 to ~20). The whole tree is also rebuilt
+//! each time it doubles in size, which re-chooses the split coordinates and drops the
+//! nodes that partial rebuilds left unused.
 //! Leaves keep their points in one arena (ids by slot, coordinates column by column within
 //! each leaf, canonical coordinates for flat weighted-L2 metrics), laid out depth-first by
 //! each rebuild, so a query reads a leaf without chasing a pointer, nodes stay 24 bytes, and
@@ -225,6 +230,12 @@ pub struct KdTree<M> {
     /// metrics), 0 otherwise (the general search reads the points from the store).
     pts_dim: usize,
     leaf_of: Vec<u32>,
+    /// Per node: points inserted under it since it was built (removals not subtracted).
+    sizes: Vec<u32>,
+    /// Nodes left unreachable by partial rebuilds (dropped by the next full rebuild).
+    garbage: usize,
+    /// Scratch: the node path of the insertion in progress.
+    path: Vec<u32>,
     root: u32,
     leaf_size: usize,
     built: usize,
@@ -260,6 +271,9 @@ impl<M: Metric> KdTree<M> {
             leaf_pts: vec![],
             pts_dim,
             leaf_of: vec![],
+            sizes: vec![],
+            garbage: 0,
+            path: vec![],
             root: NONE,
             leaf_size,
             built: 0,
@@ -292,8 +306,9 @@ impl<M: Metric> KdTree<M> {
         self.store.dim
     }
 
-    fn new_node(&mut self, node: Node, lo: &[f64], hi: &[f64]) -> u32 {
+    fn new_node(&mut self, node: Node, lo: &[f64], hi: &[f64], size: usize) -> u32 {
         self.nodes.push(node);
+        self.sizes.push(size as u32);
         self.boxes.extend_from_slice(lo);
         self.boxes.extend_from_slice(hi);
         (self.nodes.len() - 1) as u32
@@ -381,14 +396,19 @@ impl<M: Metric> KdTree<M> {
                 self.put(start, cap, k, i);
             }
             let leaf = Node::Leaf { start, len: ids.len() as u32, cap, no_split_below: 2 * ids.len() as u32 };
-            let n = self.new_node(leaf, &lo, &hi);
+            let n = self.new_node(leaf, &lo, &hi, ids.len());
             for &i in ids.iter() {
                 self.leaf_of[i as usize] = n;
             }
             return n;
         };
         let split = self.median_split(ids, axis);
-        let n = self.new_node(Node::Inner { axis: axis as u32, split, left: NONE, right: NONE }, &lo, &hi);
+        let n = self.new_node(
+            Node::Inner { axis: axis as u32, split, left: NONE, right: NONE },
+            &lo,
+            &hi,
+            ids.len(),
+        );
         let mid = ids.len() / 2;
         let (l, r) = ids.split_at_mut(mid);
         let left = self.build(l);
@@ -413,6 +433,8 @@ impl<M: Metric> KdTree<M> {
         let mut ids: Vec<u32> =
             (0..self.store.alive.len() as u32).filter(|&i| self.store.alive[i as usize]).collect();
         self.nodes.clear();
+        self.sizes.clear();
+        self.garbage = 0;
         self.boxes.clear();
         self.leaf_ids.clear();
         self.leaf_pts.clear();
@@ -453,11 +475,15 @@ impl<M: Metric> KdTree<M> {
         let ci = &c[id * d..(id + 1) * d];
         if self.root == NONE {
             let (start, cap) = self.alloc(0);
-            self.root = self.new_node(Node::Leaf { start, len: 0, cap, no_split_below: 0 }, ci, ci);
+            self.root = self.new_node(Node::Leaf { start, len: 0, cap, no_split_below: 0 }, ci, ci, 0);
         }
         let mut n = self.root;
+        let mut path = std::mem::take(&mut self.path);
+        path.clear();
         loop {
             self.widen(n, ci);
+            path.push(n);
+            self.sizes[n as usize] += 1;
             match &self.nodes[n as usize] {
                 Node::Inner { axis, split, left, right } => {
                     n = if ci[*axis as usize] < *split { *left } else { *right };
@@ -487,6 +513,57 @@ impl<M: Metric> KdTree<M> {
         if len as usize + 1 > self.leaf_size && len + 1 >= no_split_below {
             self.split_leaf(n);
         }
+        self.rebalance(&path);
+        self.path = path;
+    }
+
+    /// Whether a subtree of `size` points is too tall at `height` (α = 0.7 weight balance,
+    /// two levels of slack so that ordinary incremental trees never trigger it).
+    fn too_tall(&self, height: usize, size: u32) -> bool {
+        const LOG2_INV_ALPHA: f64 = 0.514_573_172_829_758; // log2(1 / 0.7)
+        let leaves = (size as f64 / self.leaf_size as f64).max(1.0);
+        height as f64 > leaves.log2() / LOG2_INV_ALPHA + 2.0
+    }
+
+    /// After an insertion along `path` (root first, the leaf last): rebuilds the lowest
+    /// subtree on it that is too tall for its size, if the leaf is too deep for the tree.
+    fn rebalance(&mut self, path: &[u32]) {
+        let depth = path.len() - 1;
+        if self.leaf_size == usize::MAX || !self.too_tall(depth, self.sizes[self.root as usize]) {
+            return;
+        }
+        for i in (0..depth).rev() {
+            if self.too_tall(depth - i, self.sizes[path[i] as usize]) {
+                self.rebuild_subtree(path[i]);
+                return;
+            }
+        }
+    }
+
+    /// Rebuilds the subtree at node `n` in place from the points in its leaves.
+    fn rebuild_subtree(&mut self, n: u32) {
+        let mut ids = vec![];
+        let mut stack = vec![n];
+        let mut old = 0;
+        while let Some(m) = stack.pop() {
+            old += 1;
+            match self.nodes[m as usize] {
+                Node::Inner { left, right, .. } => stack.extend([left, right]),
+                Node::Leaf { start, len, cap, .. } => ids.extend_from_slice(self.leaf(start, len, cap).0),
+            }
+        }
+        let new = self.build(&mut ids);
+        // The new root's contents move into slot n (its parent points there).
+        self.nodes[n as usize] = self.nodes[new as usize].clone();
+        self.sizes[n as usize] = self.sizes[new as usize];
+        let d = self.dim();
+        self.boxes.copy_within(new as usize * 2 * d..(new as usize + 1) * 2 * d, n as usize * 2 * d);
+        if let Node::Leaf { .. } = self.nodes[n as usize] {
+            for &i in &ids {
+                self.leaf_of[i as usize] = n;
+            }
+        }
+        self.garbage += old;
     }
 
     /// Splits an overflowing leaf at the median of its widest coordinate.
@@ -511,6 +588,7 @@ impl<M: Metric> KdTree<M> {
     fn maybe_rebuild(&mut self) {
         if self.store.live > 2 * self.built.max(self.leaf_size)
             || self.removed_since_build > self.built / 2 + 16
+            || self.garbage > self.nodes.len() / 2 + 16
         {
             self.rebuild();
         }
@@ -603,9 +681,15 @@ impl<M: Metric> KdTree<M> {
                     evals += ids.len() as u64;
                 }
                 Node::Inner { axis, split, left, right } => {
-                    let (near, far) =
-                        if c[*axis as usize] < *split { (*left, *right) } else { (*right, *left) };
-                    stack.push((far, bound(far), true));
+                    let a = *axis as usize;
+                    let diff = c[a] - *split;
+                    let (near, far) = if diff < 0.0 { (*left, *right) } else { (*right, *left) };
+                    // The far child starts from an O(1) bound: its points lie across the
+                    // split plane (left ≤ split ≤ right), so w·gap² along a real axis bounds
+                    // ρ² from below, as does the parent's bound. Its box bound is computed
+                    // only if it is popped with that cheaper bound still under the threshold.
+                    let plane = if f.angle[a] { 0.0 } else { f.w[a] * diff * diff * (1.0 - 1e-12) };
+                    stack.push((far, if plane > lb { plane } else { lb }, false));
                     stack.push((near, lb, false));
                 }
             }
@@ -781,6 +865,8 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
         self.store.clear();
         self.canon.clear();
         self.nodes.clear();
+        self.sizes.clear();
+        self.garbage = 0;
         self.boxes.clear();
         self.leaf_ids.clear();
         self.leaf_pts.clear();

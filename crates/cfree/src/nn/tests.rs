@@ -46,6 +46,9 @@ enum Layout {
     Duplicates,
     /// Angles on both sides of ±π, quaternions with both signs.
     WrapAround,
+    /// Uniform points sorted by their first coordinate, so one-by-one insertion grows a
+    /// single spine of the kd-tree (its partial rebuilds keep it shallow).
+    Sorted,
 }
 
 fn points(space: &dyn Space, n: usize, layout: Layout, seed: u64) -> Vec<f64> {
@@ -73,6 +76,11 @@ fn points(space: &dyn Space, n: usize, layout: Layout, seed: u64) -> Vec<f64> {
                 let _ = i;
                 out.extend_from_slice(&base[j * d..(j + 1) * d]);
             }
+        }
+        Layout::Sorted => {
+            let mut rows: Vec<Vec<f64>> = s.sample_n(n).chunks_exact(d).map(<[f64]>::to_vec).collect();
+            rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
+            out = rows.concat();
         }
         Layout::WrapAround => {
             let topo = space.topology();
@@ -266,12 +274,48 @@ proptest! {
     fn wrap_around_matches_linear(n in 1usize..300, seed in 0u64..1000, removals in 0usize..100, bulk in any::<bool>()) {
         run_case(n, Layout::WrapAround, seed, removals, bulk);
     }
+
+    #[test]
+    fn sorted_matches_linear(n in 1usize..400, seed in 0u64..1000, removals in 0usize..150) {
+        run_case(n, Layout::Sorted, seed, removals, false);
+    }
 }
 
 #[test]
 fn larger_sets_match_linear() {
     run_case(3000, Layout::Uniform, 7, 1000, false);
     run_case(3000, Layout::Clustered, 8, 200, true);
+    run_case(3000, Layout::Sorted, 9, 300, false);
+}
+
+/// Sorted insertion (points along a line) used to grow one spine a level per half leaf:
+/// 10⁵ points gave depth 3,765 and O(n²) inserts. Partial rebuilds keep the depth within a
+/// small multiple of log2(n / leaf), and the answers stay the linear scan's.
+#[test]
+fn sorted_insertion_keeps_the_kd_tree_shallow() {
+    for (n, reverse) in [(20_000usize, false), (20_000, true)] {
+        let r = RealVector::unit_cube(3).unwrap();
+        let mut t = KdTree::new(r.clone());
+        let mut lin = Linear::new(r);
+        for i in 0..n {
+            let x = if reverse { (n - i) as f64 } else { i as f64 } / n as f64;
+            let q = [x, 0.5, 0.25 + 0.5 * x];
+            t.add(&q).unwrap();
+            lin.add(&q).unwrap();
+        }
+        let bound = 3.0 * ((n / KDTREE_DEFAULT_LEAF_SIZE) as f64).log2() + 4.0;
+        assert!((t.depth() as f64) <= bound, "depth {} for {n} sorted points (bound {bound})", t.depth());
+        for q in [[0.0, 0.5, 0.25], [1.0, 0.5, 0.75], [0.5, 0.1, 0.9], [0.37, 0.5, 0.435]] {
+            let (a, b) = (t.nearest(&q).unwrap().unwrap(), lin.nearest(&q).unwrap().unwrap());
+            assert_eq!((a.id, a.distance.to_bits()), (b.id, b.distance.to_bits()));
+            assert_same(
+                "sorted kd-tree",
+                "k_nearest(7)",
+                &t.k_nearest(&q, 7).unwrap(),
+                &lin.k_nearest(&q, 7).unwrap(),
+            );
+        }
+    }
 }
 
 #[test]
