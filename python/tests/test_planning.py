@@ -230,3 +230,20 @@ def test_states_the_checker_keeps_are_never_overwritten():
     assert all(np.array_equal(a, b) for a, b in zip(kept, copies))
     assert len({id(a) for a in kept[:300]}) == 300
     assert np.array_equal(r.path, cfree.plan(is_valid=free_plain, **kw).path)
+
+    # A checker that reshapes or retypes its argument in place gets a fresh (2,) float64
+    # array next time, never the altered one.
+    seen = []
+
+    def vandal(q):
+        seen.append((q.shape, q.dtype, q.flags.c_contiguous))
+        ok = free_plain(q)
+        if len(seen) % 3 == 0:
+            q.shape = (2, 1)
+        elif len(seen) % 3 == 1:
+            q.dtype = np.int64
+        return ok
+
+    r2 = cfree.plan(is_valid=vandal, **kw)
+    assert np.array_equal(r2.path, r.path)
+    assert len(seen) > 100 and all(s == ((2,), np.float64, True) for s in seen)
