@@ -174,6 +174,11 @@ def test_time_radius_helper_times_the_same_queries():
         assert isinstance(t, float) and 0.0 < t < 10.0
         with pytest.raises(ValueError, match="r"):
             tree._time_radius(qs, float("nan"), into=into)
+    assert 0.0 < tree._time_knn(qs, 5) < 10.0 and 0.0 < tree._time_nearest(qs) < 10.0
+    with pytest.raises(ValueError, match="k"):
+        tree._time_knn(qs, 0)
+    with pytest.raises(ValueError, match="q"):
+        tree._time_nearest(np.full((2, 3), np.nan))
     with pytest.raises(ValueError, match="q"):
         tree._time_radius(np.full((2, 3), np.nan), 0.1)
     with pytest.raises(ValueError, match="r"):

@@ -709,13 +709,20 @@ macro_rules! nn_class {
                 }
                 let inner = &self.inner;
                 let data = &p.data;
-                let res: Result<Vec<Option<Neighbor>>, cfree::Error> =
-                    py.allow_threads(|| data.chunks_exact(d).map(|q| inner.nearest(q)).collect());
+                // Answers written straight into the two output columns (one pass, no
+                // intermediate Vec of neighbours).
+                let res = py.allow_threads(|| {
+                    let (mut dists, mut ids) = (Vec::with_capacity(p.rows), Vec::with_capacity(p.rows));
+                    for q in data.chunks_exact(d) {
+                        let Some(n) = inner.nearest(q)? else { return Ok(None) };
+                        dists.push(n.distance);
+                        ids.push(n.id as i64);
+                    }
+                    Ok::<_, cfree::Error>(Some((dists, ids)))
+                });
                 let res = res.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
                 self.raise_metric_error()?;
-                let res: Vec<Neighbor> = res.into_iter().map(|n| n.ok_or_else(no_nearest)).collect::<PyResult<_>>()?;
-                let dists: Vec<f64> = res.iter().map(|n| n.distance).collect();
-                let ids: Vec<i64> = res.iter().map(|n| n.id as i64).collect();
+                let (dists, ids) = res.ok_or_else(no_nearest)?;
                 Ok((array1(py, dists), vector(py, ids)).into_pyobject(py)?.into_any().unbind())
             }
 
@@ -823,6 +830,44 @@ macro_rules! nn_class {
                     Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
                 });
                 let t = t.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
+                self.raise_metric_error()?;
+                Ok(t)
+            }
+
+            /// Benchmark helper (private): seconds the Rust core takes for `knn(q, k)` on the
+            /// rows of `q` (the same k-nearest queries, no Python objects).
+            fn _time_knn(&self, py: Python<'_>, q: &Bound<'_, PyAny>, k: usize) -> PyResult<f64> {
+                let d = self.inner.dim();
+                let a = as_array(q, "q")?;
+                let p = points_of(&a, d)?;
+                let (inner, data) = (&self.inner, &p.data);
+                let t = py.allow_threads(|| {
+                    let t0 = std::time::Instant::now();
+                    for q in data.chunks_exact(d) {
+                        std::hint::black_box(inner.k_nearest(q, k))?;
+                    }
+                    Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
+                });
+                let t = t.map_err(|e| PyValueError::new_err(format!("q/k: {e}")))?;
+                self.raise_metric_error()?;
+                Ok(t)
+            }
+
+            /// Benchmark helper (private): seconds the Rust core takes for `nearest` on the
+            /// rows of `q`.
+            fn _time_nearest(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<f64> {
+                let d = self.inner.dim();
+                let a = as_array(q, "q")?;
+                let p = points_of(&a, d)?;
+                let (inner, data) = (&self.inner, &p.data);
+                let t = py.allow_threads(|| {
+                    let t0 = std::time::Instant::now();
+                    for q in data.chunks_exact(d) {
+                        std::hint::black_box(inner.nearest(q))?;
+                    }
+                    Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
+                });
+                let t = t.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
                 self.raise_metric_error()?;
                 Ok(t)
             }
