@@ -519,16 +519,17 @@ fn with_callable(
     r.map_err(value_err)
 }
 
+/// An array we alone hold, with its data pointer.
+type Reusable<'py> = (Bound<'py, numpy::PyArray1<f64>>, *mut f64);
+
 /// The 1-D array handed to a per-state `is_valid`. Allocating a fresh numpy array per call
-/// costs about a fifth of a microsecond (allocation, header, deallocation), so one array is
+/// costs ~1.1k instructions (allocation, header, deallocation: 4% of a Python-checked plan
+/// on the narrow passage, measured with cachegrind), so one array is
 /// reused while the callable keeps no reference to it: after each call the array is taken
 /// back only when its reference count is 1 (nobody else can see it: no name, no view, no
 /// container holds it) and its dtype, shape, strides and data pointer are still the ones it
 /// was made with. Otherwise the next call gets a new array, so a callable that stores its
 /// argument (e.g. appends it to a list) sees each state unchanged.
-/// An array we alone hold, with its data pointer.
-type Reusable<'py> = (Bound<'py, numpy::PyArray1<f64>>, *mut f64);
-
 struct StateArg<'py> {
     py: Python<'py>,
     d: usize,

@@ -6,7 +6,10 @@
 //!   the endpoint b first, then interior states in bisection order (largest gaps first), and
 //!   stops at the first invalid one; `last_valid` walks from a instead and reports the last
 //!   valid state and its fraction, which RRT-Connect's extend needs. The start `a` is taken as
-//!   valid (it is a tree node). Cost: ⌈ρ(a, b) / resolution⌉ validity checks at most.
+//!   valid (it is a tree node); [`MotionValidator::check_known`] names which endpoints are
+//!   known valid ([`Known`]: the start, the end — a tree grown towards the goal — or both, an
+//!   edge between milestones), and those are never passed to the checker. Cost:
+//!   ⌈ρ(a, b) / resolution⌉ validity checks at most.
 //!
 //! - [`dubins`] / [`reeds_shepp`]: shortest car paths, and [`DubinsSpace`] /
 //!   [`ReedsSheppSpace`], the spaces whose geodesics they are, so any planner uses them as

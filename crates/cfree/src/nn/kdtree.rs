@@ -17,7 +17,7 @@
 //! half leaf, so insertion keeps subtree sizes and, as in a scapegoat tree (Galperin &
 //! Rivest), rebuilds the lowest subtree on the path whose height exceeds
 //! log_{1/α}(size / leaf) + 2 for α = 0.7 (depth stays O(log n), amortised O(log n) work a
-//! point: 10⁵ sorted inserts went from depth 3,765 to ~20). The whole tree is also rebuilt
+//! point: 10⁵ sorted inserts went from depth 3,765 to 25). The whole tree is also rebuilt
 //! each time it doubles in size, which re-chooses the split coordinates and drops the
 //! nodes that partial rebuilds left unused.
 //! Leaves keep their points in one arena (ids by slot, coordinates column by column within
