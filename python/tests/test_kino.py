@@ -199,3 +199,20 @@ def test_mujoco_adapter_plans_a_swing_up_that_replays():
     assert np.array_equal(kino.replay(sim, r), r.states[1:])
     with pytest.raises(ValueError, match="controls"):
         sim.apply([1.0, 2.0])
+
+
+def test_ctrl_c_stops_a_kinodynamic_plan():
+    import _thread
+    import threading
+    import time
+
+    sim = kino.OdeSimulator(car(), [1.0, 1.0, 0.0])
+    t0 = time.perf_counter()
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        # An unreachable goal (only x < 5 is valid): runs for 60 s unless stopped.
+        kino.plan(sim, [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.01, goal_coords=[0, 1],
+                  is_valid=lambda x: x[0] < 5.0, time_limit=60.0, max_iterations=10**9)
+    timer.join()
+    assert time.perf_counter() - t0 < 20.0

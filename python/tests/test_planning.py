@@ -247,3 +247,37 @@ def test_states_the_checker_keeps_are_never_overwritten():
     r2 = cfree.plan(is_valid=vandal, **kw)
     assert np.array_equal(r2.path, r.path)
     assert len(seen) > 100 and all(s == ((2,), np.float64, True) for s in seen)
+
+
+def _interrupt_after(seconds):
+    """Simulates Ctrl-C: raises SIGINT's KeyboardInterrupt in the main thread after a delay."""
+    import _thread
+    import threading
+
+    t = threading.Timer(seconds, _thread.interrupt_main)
+    t.start()
+    return t
+
+
+def test_ctrl_c_stops_a_plan_with_the_gil_released_and_with_a_python_checker():
+    import time
+
+    scene = cfree.Scene.load(SCENES / "narrow_passage.toml")
+    # RRT* runs for its whole time limit; 60 s unless interrupted.
+    t0 = time.perf_counter()
+    timer = _interrupt_after(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        cfree.plan(scene, planner="rrtstar", time_limit=60.0)
+    timer.join()
+    assert time.perf_counter() - t0 < 20.0
+    space = cfree.RealVector([0, 0], [1, 1])
+    wall = lambda q: abs(q[0] - 0.5) > 0.02  # noqa: E731 — unsolvable
+    t0 = time.perf_counter()
+    timer = _interrupt_after(0.3)
+    with pytest.raises(KeyboardInterrupt):
+        cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=wall, planner="rrt",
+                   time_limit=60.0, max_iterations=10**9)
+    timer.join()
+    assert time.perf_counter() - t0 < 20.0
+    # Planning works again afterwards.
+    assert cfree.plan(scene, seed=1).solved

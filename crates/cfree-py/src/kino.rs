@@ -526,6 +526,7 @@ fn convert<T>(r: KinoResult<T>, step: f64, start: impl FnOnce(T) -> Start) -> Py
 /// `control_bounds=(lower, upper)` are required) from its current state `start` to the
 /// states within `goal_tolerance` of `goal` (over `goal_coords` only when given).
 /// `is_valid(x) -> bool` judges every stepped state (the space's bounds are checked too).
+/// Ctrl-C stops planning (polled every 256 iterations) and raises KeyboardInterrupt.
 #[pyfunction(name = "kino_plan")]
 #[pyo3(signature = (simulator, start, goal, goal_tolerance, *, space = None, control_bounds = None,
     is_valid = None, goal_coords = None, planner = "rrt", sampler = "random", rng = "pcg64",
@@ -561,7 +562,9 @@ pub(crate) fn plan(
     record: bool,
     range: f64,
 ) -> PyResult<PyKinoResult> {
+    let interrupt = super::Interrupt::default();
     let o = KinoOptions {
+        stop: Some(interrupt.hook()),
         planner: planner.into(),
         sampler: sampler.into(),
         rng: rng.into(),
@@ -602,6 +605,7 @@ pub(crate) fn plan(
             Ok(b) => b,
             Err(e) => {
                 error = Some(e);
+                interrupt.fail();
                 false
             }
         }
@@ -641,6 +645,7 @@ pub(crate) fn plan(
     if let Some(e) = error {
         return Err(e);
     }
+    interrupt.raise()?;
     out
 }
 

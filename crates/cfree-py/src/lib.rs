@@ -28,6 +28,47 @@ fn value_err(e: cfree::Error) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// Ctrl-C for a plan: a stop hook (polled by the planner between iterations) that runs
+/// Python's signal handlers — re-taking the GIL when planning had released it — and keeps
+/// the exception a handler raises (KeyboardInterrupt) to be raised once the planner has
+/// stopped. `fail()` also stops the planner: a Python checker raised.
+#[derive(Clone, Default)]
+pub(crate) struct Interrupt {
+    err: std::sync::Arc<std::sync::Mutex<Option<PyErr>>>,
+    failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl Interrupt {
+    pub(crate) fn hook(&self) -> cfree::plan::StopHook {
+        let me = self.clone();
+        cfree::plan::StopHook::new(move || {
+            if me.failed.load(std::sync::atomic::Ordering::Relaxed) {
+                return true;
+            }
+            Python::with_gil(|py| match py.check_signals() {
+                Ok(()) => false,
+                Err(e) => {
+                    *me.err.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+                    true
+                }
+            })
+        })
+    }
+
+    /// Stops the planner at its next poll (the checker's own error is kept by the caller).
+    pub(crate) fn fail(&self) {
+        self.failed.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// The exception a signal handler raised while planning, if any.
+    pub(crate) fn raise(&self) -> PyResult<()> {
+        match self.err.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
 /// A float64 view of any array-like, without a copy when it already is one.
 fn as_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     if let Ok(a) = obj.extract::<PyReadonlyArrayDyn<'py, f64>>() {

@@ -354,7 +354,9 @@ impl PyPlanResult {
 /// bool, called once per state checked; or, with `batch=True` (or a callable whose `batch`
 /// attribute is true), taking an (n, d) array and returning n bools, called once per
 /// motion — the same path, far fewer Python calls). Options left as None take the scene's
-/// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path.
+/// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path. The GIL is released
+/// while a scene's own checker plans; Ctrl-C stops planning (polled every 256 iterations)
+/// and raises KeyboardInterrupt, as does an exception raised by `is_valid` (re-raised).
 #[pyfunction]
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
@@ -401,6 +403,8 @@ pub fn plan(
         o.goal_bias = goal_bias;
     }
     o.interpolate = interpolate;
+    let interrupt = super::Interrupt::default();
+    o.stop = Some(interrupt.hook());
     let r = match (&scene, space) {
         (Some(s), None) => {
             let mut problem = s.inner.problem();
@@ -416,9 +420,11 @@ pub fn plan(
             match is_valid {
                 None => {
                     let sc = &s.inner;
-                    py.allow_threads(|| run_plan(&problem, |q| sc.is_valid(q), &o)).map_err(value_err)?
+                    let r = py.allow_threads(|| run_plan(&problem, |q| sc.is_valid(q), &o));
+                    interrupt.raise()?;
+                    r.map_err(value_err)?
                 }
-                Some(f) => with_callable(py, &problem, f, &o, batch)?,
+                Some(f) => with_callable(py, &problem, f, &o, batch, &interrupt)?,
             }
         }
         (None, Some(space)) => {
@@ -431,7 +437,7 @@ pub fn plan(
                 goal,
                 goal_tolerance: goal_tolerance.unwrap_or(0.0),
             };
-            with_callable(py, &problem, f, &o, batch)?
+            with_callable(py, &problem, f, &o, batch, &interrupt)?
         }
         (Some(_), Some(_)) => return Err(PyValueError::new_err("space: give a scene or a space, not both")),
         (None, None) => {
@@ -447,6 +453,7 @@ fn with_callable(
     f: PyObject,
     o: &PlanOptions,
     batch: Option<bool>,
+    interrupt: &super::Interrupt,
 ) -> PyResult<PlanResult> {
     let f = f.bind(py);
     if !f.is_callable() {
@@ -460,6 +467,7 @@ fn with_callable(
     let error: std::cell::RefCell<Option<PyErr>> = std::cell::RefCell::new(None);
     let fail = |e: PyErr| {
         error.borrow_mut().get_or_insert(e);
+        interrupt.fail();
     };
     let d = problem.start.len();
     // Calls f on an (n, d) array and writes its n answers into `out`.
@@ -516,6 +524,7 @@ fn with_callable(
     if let Some(e) = error.into_inner() {
         return Err(e);
     }
+    interrupt.raise()?;
     r.map_err(value_err)
 }
 

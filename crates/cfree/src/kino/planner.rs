@@ -119,6 +119,8 @@ pub struct KinoOptions {
     pub projection: Vec<usize>,
     /// EST's grid cell size along each projected coordinate; 0 = 1/30 of the space's extent.
     pub cell: f64,
+    /// Asked every [`crate::plan::STOP_POLL_ITERATIONS`] iterations whether to stop now.
+    pub stop: Option<crate::plan::StopHook>,
 }
 
 impl Default for KinoOptions {
@@ -143,6 +145,7 @@ impl Default for KinoOptions {
             range: 0.0,
             projection: vec![],
             cell: 0.0,
+            stop: None,
         }
     }
 }
@@ -440,6 +443,11 @@ where
     let mut u = vec![0.0; m];
     while best.0 > problem.goal_tolerance && iterations < opts.max_iterations {
         if iterations % 16 == 0 && Instant::now() >= deadline {
+            break;
+        }
+        if iterations.is_multiple_of(crate::plan::STOP_POLL_ITERATIONS)
+            && opts.stop.as_ref().is_some_and(|h| h.stop())
+        {
             break;
         }
         iterations += 1;

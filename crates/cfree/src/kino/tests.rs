@@ -207,6 +207,30 @@ fn a_diverging_system_never_puts_nan_in_the_tree() {
     assert!(r.vertices > 1, "small controls still give valid edges");
 }
 
+/// The stop hook ends a kinodynamic plan at its poll.
+#[test]
+fn a_stop_hook_ends_kinodynamic_planning() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let (sys, free) = car_world();
+    let problem = car_problem(&sys);
+    for planner in ["rrt", "est"] {
+        let polls = std::sync::Arc::new(AtomicUsize::new(0));
+        let p = polls.clone();
+        let stop = crate::plan::StopHook::new(move || p.fetch_add(1, Ordering::Relaxed) + 1 >= 2);
+        let mut sim = OdeSimulator::new(sys.clone(), Integrator::Rk4, 0.02, &problem.start).unwrap();
+        let opts = KinoOptions {
+            planner: planner.into(),
+            max_iterations: usize::MAX,
+            time_limit: 1e6,
+            stop: Some(stop),
+            ..Default::default()
+        };
+        let r = plan(&problem, &mut sim, free.clone(), &opts).unwrap();
+        assert_eq!(polls.load(Ordering::Relaxed), 2, "{planner}");
+        assert!(r.iterations == crate::plan::STOP_POLL_ITERATIONS || r.solved, "{planner}: {}", r.iterations);
+    }
+}
+
 fn car_world() -> (KinematicCar, impl Fn(&[f64]) -> bool + Clone) {
     let sys = KinematicCar::new([0.0, 0.0], [10.0, 10.0], [0.0, 1.0], 0.6, 0.5).unwrap();
     // A wall at x ∈ [4, 6] with a gap at y ∈ [6, 8].

@@ -33,6 +33,8 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub drawn: u64,
     started: Instant,
     deadline: Option<Instant>,
+    /// Set once the stop hook asked to stop.
+    stopped: bool,
 }
 
 impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
@@ -124,6 +126,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             drawn: 0,
             started: Instant::now(),
             deadline,
+            stopped: false,
         })
     }
 
@@ -134,8 +137,14 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
 
     /// Counts one iteration; false once the iteration or time limit is reached.
     pub fn next_iteration(&mut self) -> bool {
-        if self.iterations >= self.opts.max_iterations {
+        if self.iterations >= self.opts.max_iterations || self.stopped {
             return false;
+        }
+        if let Some(hook) = &self.opts.stop {
+            if self.iterations.is_multiple_of(super::STOP_POLL_ITERATIONS) && hook.stop() {
+                self.stopped = true;
+                return false;
+            }
         }
         if let Some(d) = self.deadline {
             // The clock is read every 16 iterations: ~1 ns an iteration.
@@ -147,9 +156,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         true
     }
 
-    /// Whether the time limit has passed.
+    /// Whether the time limit has passed (or the stop hook asked to stop).
     pub fn out_of_time(&self) -> bool {
-        self.deadline.is_some_and(|d| Instant::now() >= d)
+        self.stopped || self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
     /// One sample of the configured source.

@@ -101,6 +101,35 @@ pub struct PlanOptions {
     pub simplify: bool,
     /// Re-interpolate the returned path at the validation resolution.
     pub interpolate: bool,
+    /// Asked between iterations (every [`STOP_POLL_ITERATIONS`]) whether to stop now; planning
+    /// then ends as if the time limit had passed (the Python binding stops on Ctrl-C this way).
+    pub stop: Option<StopHook>,
+}
+
+/// Iterations between two calls of a [`StopHook`].
+pub const STOP_POLL_ITERATIONS: usize = 256;
+
+/// A stop request: a function that says whether planning should stop now (Ctrl-C, a GUI's
+/// cancel button, another thread's flag). It is called on the planning thread.
+#[derive(Clone)]
+pub struct StopHook(pub std::sync::Arc<dyn Fn() -> bool + Send + Sync>);
+
+impl StopHook {
+    /// A hook around `f`.
+    pub fn new(f: impl Fn() -> bool + Send + Sync + 'static) -> Self {
+        StopHook(std::sync::Arc::new(f))
+    }
+
+    /// Whether to stop now.
+    pub fn stop(&self) -> bool {
+        (self.0)()
+    }
+}
+
+impl std::fmt::Debug for StopHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("StopHook")
+    }
 }
 
 impl Default for PlanOptions {
@@ -120,6 +149,7 @@ impl Default for PlanOptions {
             radius: 0.0,
             simplify: false,
             interpolate: false,
+            stop: None,
         }
     }
 }

@@ -211,6 +211,32 @@ fn unsolvable_problems_are_not_solved() {
     assert!(!r.solved && r.iterations < usize::MAX && t.elapsed().as_secs_f64() < 5.0);
 }
 
+/// A stop hook ends every planner at the poll that asks, whatever the limits: the
+/// iteration count is that of the poll (polls come every STOP_POLL_ITERATIONS).
+#[test]
+fn a_stop_hook_ends_planning_at_its_poll() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Arc;
+    let space = RealVector::unit_cube(2).unwrap();
+    let problem = Problem::new(space, &[0.1, 0.5], &[0.9, 0.5]);
+    let wall = |q: &[f64]| (q[0] - 0.5).abs() > 0.02;
+    for planner in PLANNER_NAMES {
+        let polls = Arc::new(AtomicUsize::new(0));
+        let p = polls.clone();
+        let stop = StopHook::new(move || p.fetch_add(1, Ordering::Relaxed) + 1 >= 3);
+        let o = PlanOptions {
+            max_iterations: usize::MAX,
+            time_limit: f64::INFINITY,
+            stop: Some(stop),
+            ..opts(planner, 2)
+        };
+        let r = plan(&problem, wall, &o).unwrap();
+        assert!(!r.solved, "{planner}");
+        assert_eq!(polls.load(Ordering::Relaxed), 3, "{planner}");
+        assert_eq!(r.iterations, 2 * STOP_POLL_ITERATIONS, "{planner}");
+    }
+}
+
 #[test]
 fn goal_regions_are_reached() {
     let space = RealVector::unit_cube(2).unwrap();
