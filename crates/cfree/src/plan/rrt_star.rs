@@ -53,7 +53,8 @@ where
                 break;
             }
             let from = tree.point(id).to_vec();
-            if ctx.motion(&from, &q_new) {
+            // q_new passed grow_step's motion check: only the interior is new.
+            if ctx.motion_known(&from, &q_new, Known::Both) {
                 best = (c, id);
                 break;
             }
