@@ -526,7 +526,8 @@ fn convert<T>(r: KinoResult<T>, step: f64, start: impl FnOnce(T) -> Start) -> Py
 /// `control_bounds=(lower, upper)` are required) from its current state `start` to the
 /// states within `goal_tolerance` of `goal` (over `goal_coords` only when given).
 /// `is_valid(x) -> bool` judges every stepped state (the space's bounds are checked too).
-/// Ctrl-C stops planning (polled every 256 iterations) and raises KeyboardInterrupt.
+/// Ctrl-C stops planning (signals polled between iterations, at most every 20 ms) and raises
+/// KeyboardInterrupt.
 #[pyfunction(name = "kino_plan")]
 #[pyo3(signature = (simulator, start, goal, goal_tolerance, *, space = None, control_bounds = None,
     is_valid = None, goal_coords = None, planner = "rrt", sampler = "random", rng = "pcg64",

@@ -31,11 +31,27 @@ fn value_err(e: cfree::Error) -> PyErr {
 /// Ctrl-C for a plan: a stop hook (polled by the planner between iterations) that runs
 /// Python's signal handlers — re-taking the GIL when planning had released it — and keeps
 /// the exception a handler raises (KeyboardInterrupt) to be raised once the planner has
-/// stopped. `fail()` also stops the planner: a Python checker raised.
-#[derive(Clone, Default)]
+/// stopped. The handlers run at most every [`SIGNAL_POLL`], so a plan never waits on the GIL
+/// more than a few times a second when other Python threads hold it. `fail()` also stops
+/// the planner: a Python checker raised.
+#[derive(Clone)]
 pub(crate) struct Interrupt {
     err: std::sync::Arc<std::sync::Mutex<Option<PyErr>>>,
     failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    last_poll: std::sync::Arc<std::sync::Mutex<std::time::Instant>>,
+}
+
+/// Shortest time between two runs of the signal handlers during a plan.
+const SIGNAL_POLL: std::time::Duration = std::time::Duration::from_millis(20);
+
+impl Default for Interrupt {
+    fn default() -> Self {
+        Interrupt {
+            err: Default::default(),
+            failed: Default::default(),
+            last_poll: std::sync::Arc::new(std::sync::Mutex::new(std::time::Instant::now())),
+        }
+    }
 }
 
 impl Interrupt {
@@ -44,6 +60,13 @@ impl Interrupt {
         cfree::plan::StopHook::new(move || {
             if me.failed.load(std::sync::atomic::Ordering::Relaxed) {
                 return true;
+            }
+            {
+                let mut last = me.last_poll.lock().unwrap_or_else(|p| p.into_inner());
+                if last.elapsed() < SIGNAL_POLL {
+                    return false;
+                }
+                *last = std::time::Instant::now();
             }
             Python::with_gil(|py| match py.check_signals() {
                 Ok(()) => false,

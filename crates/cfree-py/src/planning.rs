@@ -355,7 +355,8 @@ impl PyPlanResult {
 /// attribute is true), taking an (n, d) array and returning n bools, called once per
 /// motion — the same path, far fewer Python calls). Options left as None take the scene's
 /// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path. The GIL is released
-/// while a scene's own checker plans; Ctrl-C stops planning (polled every 256 iterations)
+/// while a scene's own checker plans; Ctrl-C stops planning (signals are polled between
+/// iterations, at most every 20 ms)
 /// and raises KeyboardInterrupt, as does an exception raised by `is_valid` (re-raised).
 #[pyfunction]
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
