@@ -702,6 +702,29 @@ macro_rules! nn_class {
                     None => Ok(()),
                 }
             }
+
+            /// Seconds `query(inner, rows)` takes on the rows of `q`, the GIL released (the
+            /// benchmark helpers `_time_*`); errors name `what`.
+            fn time_rows(
+                &self,
+                py: Python<'_>,
+                q: &Bound<'_, PyAny>,
+                what: &str,
+                query: impl Fn(&$inner, std::slice::ChunksExact<'_, f64>) -> Result<(), cfree::Error> + Send + Sync,
+            ) -> PyResult<f64> {
+                let d = self.inner.dim();
+                let a = as_array(q, "q")?;
+                let p = points_of(&a, d)?;
+                let (inner, data) = (&self.inner, &p.data);
+                let t = py.allow_threads(|| {
+                    let t0 = std::time::Instant::now();
+                    query(inner, data.chunks_exact(d))?;
+                    Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
+                });
+                let t = t.map_err(|e| PyValueError::new_err(format!("{what}: {e}")))?;
+                self.raise_metric_error()?;
+                Ok(t)
+            }
         }
 
         #[pymethods]
@@ -874,66 +897,42 @@ macro_rules! nn_class {
             /// buffer, as `radius(..., flat=True)` does) instead of one `Vec` per row.
             #[pyo3(signature = (q, r, into=false))]
             fn _time_radius(&self, py: Python<'_>, q: &Bound<'_, PyAny>, r: f64, into: bool) -> PyResult<f64> {
-                let d = self.inner.dim();
-                let a = as_array(q, "q")?;
-                let p = points_of(&a, d)?;
-                let (inner, data) = (&self.inner, &p.data);
-                let t = py.allow_threads(|| {
-                    let t0 = std::time::Instant::now();
+                self.time_rows(py, q, "q/r", |inner, rows| {
                     if into {
                         let mut all = Vec::new();
-                        for q in data.chunks_exact(d) {
+                        for q in rows {
                             inner.within_radius_into(q, r, &mut all)?;
                         }
                         std::hint::black_box(all);
                     } else {
-                        for q in data.chunks_exact(d) {
+                        for q in rows {
                             std::hint::black_box(inner.within_radius(q, r))?;
                         }
                     }
-                    Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
-                });
-                let t = t.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
-                self.raise_metric_error()?;
-                Ok(t)
+                    Ok(())
+                })
             }
 
             /// Benchmark helper (private): seconds the Rust core takes for `knn(q, k)` on the
             /// rows of `q` (the same k-nearest queries, no Python objects).
             fn _time_knn(&self, py: Python<'_>, q: &Bound<'_, PyAny>, k: usize) -> PyResult<f64> {
-                let d = self.inner.dim();
-                let a = as_array(q, "q")?;
-                let p = points_of(&a, d)?;
-                let (inner, data) = (&self.inner, &p.data);
-                let t = py.allow_threads(|| {
-                    let t0 = std::time::Instant::now();
-                    for q in data.chunks_exact(d) {
+                self.time_rows(py, q, "q/k", |inner, rows| {
+                    for q in rows {
                         std::hint::black_box(inner.k_nearest(q, k))?;
                     }
-                    Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
-                });
-                let t = t.map_err(|e| PyValueError::new_err(format!("q/k: {e}")))?;
-                self.raise_metric_error()?;
-                Ok(t)
+                    Ok(())
+                })
             }
 
             /// Benchmark helper (private): seconds the Rust core takes for `nearest` on the
             /// rows of `q`.
             fn _time_nearest(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<f64> {
-                let d = self.inner.dim();
-                let a = as_array(q, "q")?;
-                let p = points_of(&a, d)?;
-                let (inner, data) = (&self.inner, &p.data);
-                let t = py.allow_threads(|| {
-                    let t0 = std::time::Instant::now();
-                    for q in data.chunks_exact(d) {
+                self.time_rows(py, q, "q", |inner, rows| {
+                    for q in rows {
                         std::hint::black_box(inner.nearest(q))?;
                     }
-                    Ok::<_, cfree::Error>(t0.elapsed().as_secs_f64())
-                });
-                let t = t.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
-                self.raise_metric_error()?;
-                Ok(t)
+                    Ok(())
+                })
             }
 
             /// The coordinates of point `id`.
