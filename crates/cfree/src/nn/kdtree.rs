@@ -77,42 +77,72 @@ enum Node {
 struct Flat {
     w: Vec<f64>,
     angle: Vec<bool>,
+    /// `w` on real axes, 0 on angles: the weight of a split plane's gap (an angle's plane
+    /// bounds nothing, the circle goes round it).
+    plane_w: Vec<f64>,
 }
 
 impl Flat {
-    /// A lower bound on ρ² from canonical `c` to the box `[lo, hi]`, rounded down. `D` is
-    /// the dimension when known at compile time (0: `c.len()`).
+    fn new(w: Vec<f64>, angle: Vec<bool>) -> Self {
+        let plane_w = w.iter().zip(&angle).map(|(&w, &a)| if a { 0.0 } else { w }).collect();
+        Flat { w, angle, plane_w }
+    }
+}
+
+/// Angle-axis mask for [`Flat`]'s compile-time specialisations: bit k set when coordinate k
+/// is an angle; `DYNAMIC` reads `Flat::angle` at run time instead.
+const DYNAMIC: u64 = u64::MAX;
+/// SE(2): x, y real, θ an angle.
+const SE2_MASK: u64 = 0b100;
+
+impl Flat {
+    /// Whether coordinate `k` is an angle (known at compile time unless `A` is `DYNAMIC`).
     #[inline(always)]
-    fn bound_sq<const D: usize>(&self, c: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+    fn is_angle<const A: u64>(&self, k: usize) -> bool {
+        if A == DYNAMIC {
+            self.angle[k]
+        } else {
+            A >> k & 1 == 1
+        }
+    }
+
+    /// A lower bound on ρ² from canonical `c` to the box `[lo, hi]`, rounded down. `D` is
+    /// the dimension when known at compile time (0: `c.len()`), `A` the angle axes.
+    #[inline(always)]
+    fn bound_sq<const D: usize, const A: u64>(&self, c: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
         let n = if D == 0 { c.len() } else { D };
-        let (c, lo, hi, w, angle) = (&c[..n], &lo[..n], &hi[..n], &self.w[..n], &self.angle[..n]);
+        let (c, lo, hi, w) = (&c[..n], &lo[..n], &hi[..n], &self.w[..n]);
         let mut s = 0.0;
         for k in 0..n {
             let (x, l, h) = (c[k], lo[k], hi[k]);
-            // Comparisons written so that each is one maxsd / minsd (no NaN here: f64::max
-            // and min would add the NaN handling).
-            let g = if !angle[k] {
-                let (a, b) = (l - x, x - h);
-                let m = if a > b { a } else { b };
-                if m > 0.0 {
-                    m
-                } else {
-                    0.0
-                }
-            } else if x >= l && x <= h {
-                0.0
-            } else {
+            // Selections by masks, not branches: the side of the box is a coin toss to a
+            // branch predictor (no NaN here: every point and query is checked on the way in).
+            let real = || {
+                let g = sel(l - x > x - h, l - x, x - h);
+                sel(g > 0.0, g, 0.0)
+            };
+            let arc = || {
                 let (a, b) = (canonical_angle_distance(x, l), canonical_angle_distance(x, h));
-                if a < b {
-                    a
-                } else {
-                    b
-                }
+                sel(x >= l && x <= h, 0.0, sel(a < b, a, b))
+            };
+            let g = if A == DYNAMIC {
+                sel(self.angle[k], arc(), real())
+            } else if self.is_angle::<A>(k) {
+                arc()
+            } else {
+                real()
             };
             s += w[k] * g * g;
         }
         s * (1.0 - 1e-12)
     }
+}
+
+/// `if c { a } else { b }` without a branch (a mask on the bits).
+#[inline(always)]
+fn sel(c: bool, a: f64, b: f64) -> f64 {
+    let m = (c as u64).wrapping_neg();
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }
 
 /// A LIFO stack of search entries on the machine stack, spilling to the heap past 64.
@@ -159,11 +189,17 @@ const CHUNK: usize = 32;
 /// Scans a leaf's column block (stride `cap`) from canonical `c`: computes ρ² (Σ w_k g_k²,
 /// summed over k in order, so for weights of 1 it is the Euclidean square bit for bit) for
 /// a chunk of points a coordinate at a time, then offers every point whose ρ²·`round` is
-/// within the current threshold squared (offering the chunk's minimum first was measured:
-/// more instructions, not fewer). `offer(id, ρ²)` decides with the metric's own distance.
+/// within the current threshold squared; `offer(id, ρ²)` decides with the metric's own
+/// distance. Written against branch mispredictions, which cost more here than instructions:
+/// a leaf that fits one chunk is computed over all `cap` slots (the same trip count for
+/// every leaf of a tree, so the loop exits are predicted; slots past the leaf's points hold
+/// finite stale values and are never offered), a chunk whose minimum fails the threshold is
+/// skipped on one branch, and a nearest-point search ([`Collect::NEAREST`]) offers the
+/// chunk's minimum first, so the threshold drops before the other points are compared and
+/// their comparisons almost all go the same way.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn scan_leaf<const D: usize, C: Collect, F: Fn(u32, f64)>(
+fn scan_leaf<const D: usize, const A: u64, C: Collect, F: Fn(u32, f64)>(
     f: &Flat,
     c: &[f64],
     block: &[f64],
@@ -178,33 +214,61 @@ fn scan_leaf<const D: usize, C: Collect, F: Fn(u32, f64)>(
     let mut base = 0;
     while base < ids.len() {
         let m = (ids.len() - base).min(CHUNK);
-        let out = &mut buf[..m];
-        out.fill(0.0);
+        let width = if base == 0 && cap <= CHUNK { cap } else { m };
+        let out = &mut buf[..width];
         for k in 0..n {
-            let col_k = &block[k * cap + base..k * cap + base + m];
+            let col_k = &block[k * cap + base..k * cap + base + width];
             let (ck, w) = (c[k], f.w[k]);
-            if f.angle[k] {
-                for (o, &x) in out.iter_mut().zip(col_k) {
-                    let g = (x - ck).abs();
-                    let h = std::f64::consts::TAU - g;
-                    let g = if h < g { h } else { g };
-                    *o += w * g * g;
+            // The first coordinate stores, the others add (0 + x = x: the same sums).
+            match (f.is_angle::<A>(k), k == 0) {
+                (true, first) => {
+                    for (o, &x) in out.iter_mut().zip(col_k) {
+                        let g = (x - ck).abs();
+                        let h = std::f64::consts::TAU - g;
+                        let g = if h < g { h } else { g };
+                        *o = if first { w * g * g } else { *o + w * g * g };
+                    }
                 }
-            } else {
-                for (o, &x) in out.iter_mut().zip(col_k) {
-                    let g = x - ck;
-                    *o += w * g * g;
+                (false, true) => {
+                    for (o, &x) in out.iter_mut().zip(col_k) {
+                        let g = x - ck;
+                        *o = w * g * g;
+                    }
+                }
+                (false, false) => {
+                    for (o, &x) in out.iter_mut().zip(col_k) {
+                        let g = x - ck;
+                        *o += w * g * g;
+                    }
                 }
             }
         }
-        let ids = &ids[base..base + m];
-        for i in 0..m {
-            let t = slack(col.threshold());
-            if out[i] * round <= t * t {
-                offer(ids[i], out[i]);
-            }
-        }
+        let (ids, out) = (&ids[base..base + m], &buf[..m]);
         base += m;
+        // The minimum and where it is, without a branch per point.
+        let (mut lo, mut at) = (out[0], 0);
+        for (i, &x) in out.iter().enumerate().skip(1) {
+            let less = x < lo;
+            lo = if less { x } else { lo };
+            at = if less { i } else { at };
+        }
+        let t = slack(col.threshold());
+        if lo * round > t * t {
+            continue;
+        }
+        if C::NEAREST {
+            offer(ids[at], lo);
+        }
+        // The threshold changes only when a point is offered.
+        let t = slack(col.threshold());
+        let mut t2 = t * t;
+        for i in 0..m {
+            if out[i] * round <= t2 && !(C::NEAREST && i == at) {
+                offer(ids[i], out[i]);
+                let t = slack(col.threshold());
+                t2 = t * t;
+            }
+        }
     }
 }
 
@@ -256,13 +320,13 @@ impl<M: Metric> KdTree<M> {
         let bounder =
             if topo.len() == d { Bounder::new(&topo) } else { Bounder::new(&Topology::Opaque { len: d }) };
         let leaf_size = if bounder.prunes() { leaf_size.max(1) } else { usize::MAX };
-        let flat = bounder.flat_weights().map(|(w, angle)| Box::new(Flat { w, angle }));
+        let flat = bounder.flat_weights().map(|(w, angle)| Box::new(Flat::new(w, angle)));
         let pts_dim = if flat.is_some() || bounder.is_euclidean() { d } else { 0 };
         KdTree {
             metric,
             bounder,
             flat,
-            ones: Box::new(Flat { w: vec![1.0; d], angle: vec![false; d] }),
+            ones: Box::new(Flat::new(vec![1.0; d], vec![false; d])),
             store: Store::new(d),
             canon: vec![],
             nodes: vec![],
@@ -648,14 +712,20 @@ impl<M: Metric> KdTree<M> {
     /// The flat weighted-L2 path: the same best-first walk as [`Self::search`] on squared
     /// bounds, leaves filtered on canonical coordinates, the metric's own distance (on the
     /// points as given) only for candidates that pass, so answers equal the linear scan's.
-    fn search_flat<C: Collect, const D: usize>(&self, f: &Flat, q: &[f64], c: &[f64], col: &C) -> u64 {
+    fn search_flat<C: Collect, const D: usize, const A: u64>(
+        &self,
+        f: &Flat,
+        q: &[f64],
+        c: &[f64],
+        col: &C,
+    ) -> u64 {
         if self.root == NONE {
             return 0;
         }
         let mut evals = 0u64;
         let bound = |n: u32| {
             let (lo, hi) = self.node_box(n);
-            f.bound_sq::<D>(c, lo, hi)
+            f.bound_sq::<D, A>(c, lo, hi)
         };
         let mut stack = Stack::<(u32, f64, bool)>::new();
         stack.push((self.root, bound(self.root), true));
@@ -677,7 +747,7 @@ impl<M: Metric> KdTree<M> {
                             col.offer(id as usize, dist);
                         }
                     };
-                    scan_leaf::<D, _, _>(f, c, block, *cap as usize, ids, col, 1.0 - 1e-12, offer);
+                    scan_leaf::<D, A, _, _>(f, c, block, *cap as usize, ids, col, 1.0 - 1e-12, offer);
                     evals += ids.len() as u64;
                 }
                 Node::Inner { axis, split, left, right } => {
@@ -688,7 +758,7 @@ impl<M: Metric> KdTree<M> {
                     // split plane (left ≤ split ≤ right), so w·gap² along a real axis bounds
                     // ρ² from below, as does the parent's bound. Its box bound is computed
                     // only if it is popped with that cheaper bound still under the threshold.
-                    let plane = if f.angle[a] { 0.0 } else { f.w[a] * diff * diff * (1.0 - 1e-12) };
+                    let plane = f.plane_w[a] * diff * diff * (1.0 - 1e-12);
                     stack.push((far, if plane > lb { plane } else { lb }, false));
                     stack.push((near, lb, false));
                 }
@@ -729,9 +799,9 @@ impl<M: Metric> KdTree<M> {
                 let f = &self.ones;
                 let offer = |id: u32, s: f64| col.offer_squared(id as usize, s);
                 match q.len() {
-                    2 => scan_leaf::<2, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
-                    3 => scan_leaf::<3, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
-                    _ => scan_leaf::<0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    2 => scan_leaf::<2, 0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    3 => scan_leaf::<3, 0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    _ => scan_leaf::<0, 0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
                 }
                 *evals += ids.len() as u64;
             }
@@ -771,8 +841,11 @@ impl<M: Metric> KdTree<M> {
             };
             self.bounder.canonical(q, c);
             match &self.flat {
-                Some(f) if d == 3 => self.search_flat::<C, 3>(f, q, c, col),
-                Some(f) => self.search_flat::<C, 0>(f, q, c, col),
+                Some(f) if f.angle == [false, false, true] => {
+                    self.search_flat::<C, 3, SE2_MASK>(f, q, c, col)
+                }
+                Some(f) if d == 3 => self.search_flat::<C, 3, DYNAMIC>(f, q, c, col),
+                Some(f) => self.search_flat::<C, 0, DYNAMIC>(f, q, c, col),
                 None => self.search(q, c, col),
             }
         };

@@ -280,6 +280,10 @@ pub(crate) trait Collect {
     /// The current pruning radius (∞ until k candidates are known).
     fn threshold(&self) -> f64;
 
+    /// Whether the collector keeps the one nearest point only (a leaf scan may then offer its
+    /// closest candidate first: the threshold falls before the rest are compared).
+    const NEAREST: bool = false;
+
     /// Whether the search may stop now (the collector has what it needs).
     #[inline(always)]
     fn done(&self) -> bool {
@@ -301,6 +305,8 @@ pub(crate) trait Collect {
 pub(crate) struct BestOne(std::cell::Cell<(f64, usize)>);
 
 impl Collect for BestOne {
+    const NEAREST: bool = true;
+
     #[inline]
     fn offer(&self, id: usize, d: f64) {
         let (bd, bi) = self.0.get();
