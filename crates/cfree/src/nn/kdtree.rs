@@ -18,7 +18,7 @@
 //! Rivest), rebuilds the lowest subtree on the path whose height exceeds
 //! log_{1/α}(size / leaf) + 2 for α = 0.7 (depth stays O(log n), amortised O(log n) work a
 //! point: 10⁵ sorted inserts went from depth 3,765 to 25). The whole tree is also rebuilt
-//! each time it doubles in size, which re-chooses the split coordinates and drops the
+//! each time it doubles in size past 16k points, which re-chooses the split coordinates and drops the
 //! nodes that partial rebuilds left unused.
 //! Leaves keep their points in one arena (ids by slot, coordinates column by column within
 //! each leaf, canonical coordinates for flat weighted-L2 metrics), laid out depth-first by
@@ -48,6 +48,13 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub const KDTREE_DEFAULT_LEAF_SIZE: usize = 24;
 
 const NONE: u32 = u32::MAX;
+
+/// Trees grown point by point are rebuilt whole each time they double past this size. Below
+/// it the leaf-by-leaf splits give as good a tree (SE(2), uniform inserts: 39.4 distance
+/// evaluations a nearest query at 3k points against 39.3 rebuilt, 41.0 against 42.3 at 10k),
+/// and the rebuilds were 6% of an RRT's instructions; past it, splits chosen from 25 points
+/// each drift (62.7 evaluations at 30k against 34.8, 72 against 38 at 10⁶).
+const FULL_REBUILD_FROM: usize = 16_384;
 
 #[derive(Debug, Clone)]
 enum Node {
@@ -143,6 +150,18 @@ impl Flat {
 fn sel(c: bool, a: f64, b: f64) -> f64 {
     let m = (c as u64).wrapping_neg();
     f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
+/// Whether this CPU has AVX2 (false off x86-64).
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 /// A LIFO stack of search entries on the machine stack, spilling to the heap past 64.
@@ -305,6 +324,8 @@ pub struct KdTree<M> {
     built: usize,
     removed_since_build: usize,
     evals: AtomicU64,
+    /// Whether the CPU has AVX2 (the flat search then runs its AVX2 build).
+    avx2: bool,
 }
 
 impl<M: Metric> KdTree<M> {
@@ -343,12 +364,26 @@ impl<M: Metric> KdTree<M> {
             built: 0,
             removed_since_build: 0,
             evals: AtomicU64::new(0),
+            avx2: has_avx2(),
         }
     }
 
     /// Whether the metric's topology lets the tree prune (false: it scans one leaf).
     pub fn prunes(&self) -> bool {
         self.bounder.prunes()
+    }
+
+    /// Which search the tree runs (for tests): "euclidean", "se2" (the flat search with
+    /// SE(2)'s layout compiled in), "flat3", "flat" or "general".
+    #[cfg(test)]
+    pub(crate) fn search_kind(&self) -> &'static str {
+        match &self.flat {
+            _ if self.bounder.is_euclidean() => "euclidean",
+            Some(f) if f.angle == [false, false, true] => "se2",
+            Some(f) if f.angle.len() == 3 => "flat3",
+            Some(_) => "flat",
+            None => "general",
+        }
     }
 
     /// Depth of the deepest leaf (0 for a single leaf).
@@ -650,7 +685,7 @@ impl<M: Metric> KdTree<M> {
     }
 
     fn maybe_rebuild(&mut self) {
-        if self.store.live > 2 * self.built.max(self.leaf_size)
+        if self.store.live > 2 * self.built.max(FULL_REBUILD_FROM / 2)
             || self.removed_since_build > self.built / 2 + 16
             || self.garbage > self.nodes.len() / 2 + 16
         {
@@ -712,6 +747,7 @@ impl<M: Metric> KdTree<M> {
     /// The flat weighted-L2 path: the same best-first walk as [`Self::search`] on squared
     /// bounds, leaves filtered on canonical coordinates, the metric's own distance (on the
     /// points as given) only for candidates that pass, so answers equal the linear scan's.
+    #[inline(always)]
     fn search_flat<C: Collect, const D: usize, const A: u64>(
         &self,
         f: &Flat,
@@ -765,6 +801,37 @@ impl<M: Metric> KdTree<M> {
             }
         }
         evals
+    }
+
+    /// [`Self::search_flat`] compiled for AVX2 (4 lanes in the leaf scan instead of SSE2's 2;
+    /// no FMA, so every sum is the same as the SSE2 build's, bit for bit).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn search_flat_avx2<C: Collect, const D: usize, const A: u64>(
+        &self,
+        f: &Flat,
+        q: &[f64],
+        c: &[f64],
+        col: &C,
+    ) -> u64 {
+        self.search_flat::<C, D, A>(f, q, c, col)
+    }
+
+    /// The flat search, on AVX2 where the CPU has it (detected once per tree).
+    #[inline(always)]
+    fn search_flat_best<C: Collect, const D: usize, const A: u64>(
+        &self,
+        f: &Flat,
+        q: &[f64],
+        c: &[f64],
+        col: &C,
+    ) -> u64 {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only where the CPU reports AVX2.
+            return unsafe { self.search_flat_avx2::<C, D, A>(f, q, c, col) };
+        }
+        self.search_flat::<C, D, A>(f, q, c, col)
     }
 
     /// Euclidean fast path (Arya & Mount's incremental distance): squared distances, and the
@@ -842,10 +909,10 @@ impl<M: Metric> KdTree<M> {
             self.bounder.canonical(q, c);
             match &self.flat {
                 Some(f) if f.angle == [false, false, true] => {
-                    self.search_flat::<C, 3, SE2_MASK>(f, q, c, col)
+                    self.search_flat_best::<C, 3, SE2_MASK>(f, q, c, col)
                 }
-                Some(f) if d == 3 => self.search_flat::<C, 3, DYNAMIC>(f, q, c, col),
-                Some(f) => self.search_flat::<C, 0, DYNAMIC>(f, q, c, col),
+                Some(f) if d == 3 => self.search_flat_best::<C, 3, DYNAMIC>(f, q, c, col),
+                Some(f) => self.search_flat_best::<C, 0, DYNAMIC>(f, q, c, col),
                 None => self.search(q, c, col),
             }
         };

@@ -35,6 +35,30 @@ fn spaces() -> Vec<Box<dyn Space>> {
             )
             .unwrap(),
         ),
+        // Four flat coordinates (the flat search at a run-time dimension).
+        Box::new(
+            Compound::new(
+                vec![
+                    (Box::new(RealVector::new(&[0.0; 2], &[1.0; 2], 2.0).unwrap()), 1.0),
+                    (Box::new(So2), 0.5),
+                    (Box::new(So2), 2.0),
+                ],
+                2.0,
+            )
+            .unwrap(),
+        ),
+        // Three flat coordinates with the angle first: the kd-tree's run-time angle mask at
+        // a compile-time dimension (SE(2)'s own layout has its compile-time mask).
+        Box::new(
+            Compound::new(
+                vec![
+                    (Box::new(So2), 2.0),
+                    (Box::new(RealVector::new(&[0.0; 2], &[1.0; 2], 2.0).unwrap()), 1.0),
+                ],
+                2.0,
+            )
+            .unwrap(),
+        ),
     ]
 }
 
@@ -291,6 +315,13 @@ fn larger_sets_match_linear() {
 /// Sorted insertion (points along a line) used to grow one spine a level per half leaf:
 /// 10⁵ points gave depth 3,765 and O(n²) inserts. Partial rebuilds keep the depth within a
 /// small multiple of log2(n / leaf), and the answers stay the linear scan's.
+#[test]
+fn the_test_spaces_reach_every_kd_tree_search() {
+    let kinds: std::collections::BTreeSet<&str> =
+        spaces().into_iter().map(|s| KdTree::new(s).search_kind()).collect();
+    assert_eq!(kinds.into_iter().collect::<Vec<_>>(), ["euclidean", "flat", "flat3", "general", "se2"]);
+}
+
 #[test]
 fn sorted_insertion_keeps_the_kd_tree_shallow() {
     for (n, reverse) in [(20_000usize, false), (20_000, true)] {

@@ -278,7 +278,19 @@ pub(crate) fn beyond(part: f64, limit: f64) -> bool {
 }
 
 /// Checks the length of `q` and that every coordinate is finite.
+#[inline]
 pub fn check_finite(dim: usize, q: &[f64]) -> Result<()> {
+    // One pass without early exit on the valid path (every query and every checked state
+    // comes through here); the error is built out of line.
+    if q.len() == dim && q.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return Ok(());
+    }
+    finite_error(dim, q)
+}
+
+#[cold]
+#[inline(never)]
+fn finite_error(dim: usize, q: &[f64]) -> Result<()> {
     if q.len() != dim {
         return Err(Error::invalid(
             "configuration length",
