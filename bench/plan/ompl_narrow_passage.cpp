@@ -15,6 +15,7 @@
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <ompl/util/Console.h>
@@ -22,6 +23,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -66,9 +68,18 @@ int main(int argc, char **argv) {
   // SEEDS (default 20): the iteration counts are heavy-tailed, so a 20-seed median moves a lot.
   const char *env = std::getenv("SEEDS");
   unsigned seeds = env ? std::max(1, std::atoi(env)) : 20;
+  // SEED0 (0): seeds SEED0 + 1 .. SEED0 + SEEDS; TIMES=FILE appends each seed's time in ms.
+  const char *env0 = std::getenv("SEED0");
+  unsigned seed0 = env0 ? std::max(0, std::atoi(env0)) : 0;
+  const char *times_path = std::getenv("TIMES");
+  FILE *times = times_path ? std::fopen(times_path, "a") : nullptr;
+  if (times_path && !times) {
+    std::fprintf(stderr, "TIMES: cannot open %s\n", times_path);
+    return 2;
+  }
   std::vector<double> ms, verts, lens;
   int solved = 0;
-  for (unsigned seed = 1; seed <= seeds; ++seed) {
+  for (unsigned seed = seed0 + 1; seed <= seed0 + seeds; ++seed) {
    double best = 1e300;
    for (int rep = 0; rep < reps; ++rep) {
     ompl::RNG::setSeed(seed);
@@ -114,9 +125,11 @@ int main(int argc, char **argv) {
     ob::PlannerData pd(ss.getSpaceInformation());
     ss.getPlannerData(pd);
     ms.push_back(best);
+    if (times) std::fprintf(times, "%.6f\n", best);
     verts.push_back(pd.numVertices());
    }
   }
+  if (times) std::fclose(times);
   std::sort(ms.begin(), ms.end());
   std::sort(verts.begin(), verts.end());
   std::sort(lens.begin(), lens.end());

@@ -7,7 +7,9 @@
 # REPS=3: each seed's fastest of 3 runs on both sides, against this shared machine's CPU steal;
 # SEEDS=20 seeds on both sides: RRT-Connect's iteration counts run from a few hundred to 60k+
 # on this scene, so a 20-seed median moves by 2x from one set of seeds to the next — use 100+
-# for a ratio that holds)
+# for a ratio that holds; CHUNK=10 interleaves the two sides ten seeds at a time and gives the
+# ratio of the medians of all seeds' times, so that both sides see the same machine — this shared
+# VM's speed drifts by 2x within minutes, more than one side's run takes)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 [ -f /usr/include/ompl-1.5/ompl/geometric/planners/rrt/RRTConnect.h ] || apt-get install -y libompl-dev >/dev/null
@@ -22,6 +24,23 @@ for p in $PLANNERS; do
   case $p in *star) limit=${OPT_TIME:-1} ;; esac
   reps=${REPS:-3}
   case $p in *star) reps=1 ;; esac
+  if [ -n "${CHUNK:-}" ] && [[ $p != *star ]]; then
+    n=${SEEDS:-20}
+    rm -f "$TMP/c.txt" "$TMP/o.txt"
+    for ((s = 0; s < n; s += CHUNK)); do
+      k=$((n - s < CHUNK ? n - s : CHUNK))
+      SEED0=$s SEEDS=$k TIMES="$TMP/c.txt" ./target/release/examples/narrow_passage "$p" "$limit" "$reps" >/dev/null
+      SEED0=$s SEEDS=$k TIMES="$TMP/o.txt" "$TMP/ompl_np" "$p" "$limit" "$reps" >/dev/null
+    done
+    python3 - "$TMP/c.txt" "$TMP/o.txt" "$p" "$CHUNK" <<'PY'
+import statistics, sys
+c, o = ([float(x) for x in open(f)] for f in sys.argv[1:3])
+mc, mo = statistics.median(c), statistics.median(o)
+print(f"  {sys.argv[3]}: interleaved {sys.argv[4]} seeds at a time, {len(c)} seeds: cfree median {mc:.2f} ms, "
+      f"OMPL median {mo:.2f} ms, ratio OMPL / cfree {mo / mc:.2f}x")
+PY
+    continue
+  fi
   C=$(./target/release/examples/narrow_passage "$p" "$limit" "$reps")
   O=$("$TMP/ompl_np" "$p" "$limit" "$reps")
   echo "$C"

@@ -1,7 +1,8 @@
 //! A planner on the lecture's narrow-passage scene, 20 seeds: prints the median time,
 //! vertices, checks and path length, and how many runs solved it.
 //! `cargo run --release -p cfree --example narrow_passage [PLANNER] [TIME_LIMIT_S] [REPS]`
-//! (REPS > 1 runs each seed that many times and keeps its fastest, for A/B timing on a noisy machine.)
+//! (REPS > 1 runs each seed that many times and keeps its fastest, for A/B timing on a noisy machine;
+//! SEEDS, SEED0 and TIMES are read from the environment, see below.)
 //! (RRT* and PRM* run for the whole time limit, as OMPL's do.)
 use cfree::plan::scenes::narrow_passage;
 use cfree::plan::{plan, PlanOptions, Problem};
@@ -17,7 +18,13 @@ fn main() {
     let mut solved = 0;
     // SEEDS (default 20) widens the sample when comparing two builds' iteration counts.
     let seeds: u64 = std::env::var("SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(20);
-    for seed in 0..seeds {
+    // SEED0 (0): the first seed; TIMES=FILE appends each seed's time in ms, a line each (for
+    // bench/plan/run.sh's interleaved runs).
+    let seed0: u64 = std::env::var("SEED0").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let mut times = std::env::var("TIMES").ok().map(|f| {
+        std::fs::OpenOptions::new().create(true).append(true).open(&f).expect("TIMES names a writable file")
+    });
+    for seed in seed0..seed0 + seeds {
         let opts = PlanOptions {
             planner: planner.clone(),
             seed,
@@ -33,6 +40,10 @@ fn main() {
             best = best.min(t.elapsed().as_secs_f64() * 1e3);
         }
         let sol = sol.unwrap();
+        if let Some(f) = times.as_mut() {
+            use std::io::Write;
+            writeln!(f, "{best}").expect("TIMES is writable");
+        }
         ms.push(best);
         verts.push(sol.vertices as f64);
         checks.push(sol.checks as f64);

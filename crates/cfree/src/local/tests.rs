@@ -99,3 +99,34 @@ fn last_valid_reports_the_state_before_the_first_collision() {
     assert!(MotionValidator::new(RealVector::unit_cube(1).unwrap(), 0.0).is_err());
     assert!(MotionValidator::new(RealVector::unit_cube(1).unwrap(), f64::NAN).is_err());
 }
+
+#[test]
+fn bisection_order_in_the_ring_equals_the_queue() {
+    // The order as first written, with a heap FIFO.
+    fn reference(n: usize) -> Vec<usize> {
+        let mut q = std::collections::VecDeque::new();
+        if n > 1 {
+            q.push_back((1usize, n - 1));
+        }
+        let mut out = vec![];
+        while let Some((lo, hi)) = q.pop_front() {
+            let mid = (lo + hi) / 2;
+            out.push(mid);
+            if lo < mid {
+                q.push_back((lo, mid - 1));
+            }
+            if mid < hi {
+                q.push_back((mid + 1, hi));
+            }
+        }
+        out
+    }
+    // Both sides of the ring's limit (2 · 63 segments), and the heap queue past it.
+    for n in (0..=300).chain([1000, 4097]) {
+        let got: Vec<usize> = BisectionOrder::new(n).collect();
+        assert_eq!(got, reference(n), "n = {n}");
+        let mut sorted = got.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (1..n.max(1)).collect::<Vec<_>>(), "every interior index once, n = {n}");
+    }
+}
