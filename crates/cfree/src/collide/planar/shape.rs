@@ -292,6 +292,7 @@ impl Aabb {
     /// Whether two boxes overlap (touching counts).
     #[inline]
     pub fn overlaps(&self, o: &Aabb) -> bool {
-        self.lo.cmple(o.hi).all() && o.lo.cmple(self.hi).all()
+        // Four comparisons and one branch (a short-circuit was two mispredicted branches).
+        (self.lo.cmple(o.hi) & o.lo.cmple(self.hi)).all()
     }
 }
