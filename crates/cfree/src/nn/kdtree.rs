@@ -26,6 +26,13 @@
 //! a leaf's squared distances are computed for all its points at once in SIMD lanes; the
 //! metric's own distance is then taken only for the points whose squared distance passes
 //! the current threshold.
+//! **Cost of a query** (SE(2), 3k points: ~2 leaves, ~10 inner nodes, ~20 bounds) is set as
+//! much by mispredicted branches as by instructions, so the flat search is written without
+//! data-dependent branches where it can be (bounds by bit masks, a leaf's minimum found
+//! without a branch per point and offered first, fixed trip counts); SE(2)'s axis layout is
+//! compiled in, and on x86-64 CPUs with AVX2 the whole flat search runs an AVX2 build
+//! (chosen at run time, no FMA, so answers are the same bit for bit). An AVX2 build of the
+//! leaf loop alone was tried: more instructions and 15-20% slower planners.
 //! **Removal** takes the point out of its leaf in O(leaf size); boxes stay valid (they only
 //! become looser) and the tree is rebuilt once half of it has been removed.
 //!

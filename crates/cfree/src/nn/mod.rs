@@ -326,7 +326,7 @@ impl Collect for BestOne {
 pub(crate) struct BestK(std::cell::RefCell<KBest>, std::cell::Cell<f64>);
 
 impl Collect for BestK {
-    #[inline]
+    #[inline(always)]
     fn offer(&self, id: usize, d: f64) {
         if d <= self.1.get() {
             let mut b = self.0.borrow_mut();

@@ -88,7 +88,9 @@ impl Metric for Se2 {
         3
     }
 
-    #[inline]
+    // Always inlined: the kd-tree calls it per candidate from its AVX2 build, which LLVM
+    // otherwise leaves as a call.
+    #[inline(always)]
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
         let dx = a[0] - b[0];
         let dy = a[1] - b[1];
@@ -96,7 +98,7 @@ impl Metric for Se2 {
         (self.wt * (dx * dx + dy * dy) + self.wr * dr * dr).sqrt()
     }
 
-    #[inline]
+    #[inline(always)]
     fn distance_within(&self, a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
         let dx = a[0] - b[0];
         let dy = a[1] - b[1];

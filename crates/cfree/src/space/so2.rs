@@ -30,7 +30,7 @@ pub fn angle_diff(a: f64, b: f64) -> f64 {
 }
 
 /// Distance between two angles on the circle.
-#[inline]
+#[inline(always)]
 pub fn angle_distance(a: f64, b: f64) -> f64 {
     let d = (a - b).abs();
     // The remainder only for differences beyond a full turn (same values as always taking it).
