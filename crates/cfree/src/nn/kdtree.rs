@@ -18,8 +18,8 @@
 //! Rivest), rebuilds the lowest subtree on the path whose height exceeds
 //! log_{1/α}(size / leaf) + 2 for α = 0.7 (depth stays O(log n), amortised O(log n) work a
 //! point: 10⁵ sorted inserts went from depth 3,765 to 25). The whole tree is also rebuilt
-//! each time it doubles in size past 16k points, which re-chooses the split coordinates and drops the
-//! nodes that partial rebuilds left unused.
+//! each time it doubles in size past 16k points, which re-chooses the split coordinates and
+//! drops the nodes that partial rebuilds left unused.
 //! Leaves keep their points in one arena (ids by slot, coordinates column by column within
 //! each leaf, canonical coordinates for flat weighted-L2 metrics), laid out depth-first by
 //! each rebuild, so a query reads a leaf without chasing a pointer, nodes stay 24 bytes, and
@@ -391,6 +391,14 @@ impl<M: Metric> KdTree<M> {
             Some(_) => "flat",
             None => "general",
         }
+    }
+
+    /// Turns the AVX2 build of the flat search off (for tests: the default build must give
+    /// the same answers bit for bit).
+    #[cfg(test)]
+    pub(crate) fn without_avx2(mut self) -> Self {
+        self.avx2 = false;
+        self
     }
 
     /// Depth of the deepest leaf (0 for a single leaf).

@@ -323,6 +323,29 @@ fn the_test_spaces_reach_every_kd_tree_search() {
 }
 
 #[test]
+fn the_kd_tree_answers_the_same_with_and_without_avx2() {
+    for space in spaces() {
+        let d = space.dim();
+        let pts = points(space.as_ref(), 3000, Layout::Uniform, 5);
+        let qs = points(space.as_ref(), 300, Layout::Uniform, 6);
+        let mut a = KdTree::new(space.boxed_clone());
+        let mut b = KdTree::new(space.boxed_clone()).without_avx2();
+        for p in pts.chunks_exact(d) {
+            a.add(p).unwrap();
+            b.add(p).unwrap();
+        }
+        let key = |v: Vec<Neighbor>| v.into_iter().map(|n| (n.id, n.distance.to_bits())).collect::<Vec<_>>();
+        for q in qs.chunks_exact(d) {
+            let (x, y) = (a.nearest(q).unwrap().unwrap(), b.nearest(q).unwrap().unwrap());
+            assert_eq!((x.id, x.distance.to_bits()), (y.id, y.distance.to_bits()), "{}", a.search_kind());
+            assert_eq!(key(a.k_nearest(q, 7).unwrap()), key(b.k_nearest(q, 7).unwrap()));
+            let r = x.distance * 3.0;
+            assert_eq!(key(a.within_radius(q, r).unwrap()), key(b.within_radius(q, r).unwrap()));
+        }
+    }
+}
+
+#[test]
 fn sorted_insertion_keeps_the_kd_tree_shallow() {
     for (n, reverse) in [(20_000usize, false), (20_000, true)] {
         let r = RealVector::unit_cube(3).unwrap();
