@@ -110,6 +110,11 @@ const DYNAMIC: u64 = u64::MAX;
 const SE2_MASK: u64 = 0b100;
 
 impl Flat {
+    /// Whether the axes are SE(2)'s (x, y real, θ an angle): the layout of [`SE2_MASK`].
+    fn is_se2(&self) -> bool {
+        self.angle == [false, false, true]
+    }
+
     /// Whether coordinate `k` is an angle (known at compile time unless `A` is `DYNAMIC`).
     #[inline(always)]
     fn is_angle<const A: u64>(&self, k: usize) -> bool {
@@ -278,21 +283,23 @@ fn scan_leaf<const D: usize, const A: u64, C: Collect, F: Fn(u32, f64)>(
             lo = if less { x } else { lo };
             at = if less { i } else { at };
         }
-        let t = slack(col.threshold());
-        if lo * round > t * t {
+        // The threshold, squared with its slack; it changes only when a point is offered.
+        let threshold_sq = || {
+            let t = slack(col.threshold());
+            t * t
+        };
+        let mut t2 = threshold_sq();
+        if lo * round > t2 {
             continue;
         }
         if C::NEAREST {
             offer(ids[at], lo);
+            t2 = threshold_sq();
         }
-        // The threshold changes only when a point is offered.
-        let t = slack(col.threshold());
-        let mut t2 = t * t;
         for i in 0..m {
             if out[i] * round <= t2 && !(C::NEAREST && i == at) {
                 offer(ids[i], out[i]);
-                let t = slack(col.threshold());
-                t2 = t * t;
+                t2 = threshold_sq();
             }
         }
     }
@@ -386,7 +393,7 @@ impl<M: Metric> KdTree<M> {
     pub(crate) fn search_kind(&self) -> &'static str {
         match &self.flat {
             _ if self.bounder.is_euclidean() => "euclidean",
-            Some(f) if f.angle == [false, false, true] => "se2",
+            Some(f) if f.is_se2() => "se2",
             Some(f) if f.angle.len() == 3 => "flat3",
             Some(_) => "flat",
             None => "general",
@@ -923,9 +930,7 @@ impl<M: Metric> KdTree<M> {
             };
             self.bounder.canonical(q, c);
             match &self.flat {
-                Some(f) if f.angle == [false, false, true] => {
-                    self.search_flat_best::<C, 3, SE2_MASK>(f, q, c, col)
-                }
+                Some(f) if f.is_se2() => self.search_flat_best::<C, 3, SE2_MASK>(f, q, c, col),
                 Some(f) if d == 3 => self.search_flat_best::<C, 3, DYNAMIC>(f, q, c, col),
                 Some(f) => self.search_flat_best::<C, 0, DYNAMIC>(f, q, c, col),
                 None => self.search(q, c, col),
