@@ -1005,18 +1005,20 @@ nn_class!(
     "KDTree",
     PyKdTree,
     KdTree<AnySpace>,
-    "A dynamic kd-tree, exact on every cfree space (SO(2) wrap-around, q ≡ −q quaternions, weights).\n\nKDTree(space, leaf_size=24). Methods take one configuration or an (m, dim) array.",
+    "A dynamic kd-tree, exact on every cfree space (SO(2) wrap-around, q ≡ −q quaternions, weights).\n\nKDTree(space, leaf_size=None): leaves of up to leaf_size points (default 24; 31 on SE(2)-like spaces on an AVX2 CPU). Methods take one configuration or an (m, dim) array.",
     {
     #[new]
-    #[pyo3(signature = (space, leaf_size = cfree::nn::KDTREE_DEFAULT_LEAF_SIZE))]
-    fn new(space: &Bound<'_, PyAny>, leaf_size: usize) -> PyResult<Self> {
+    #[pyo3(signature = (space, leaf_size = None))]
+    fn new(space: &Bound<'_, PyAny>, leaf_size: Option<usize>) -> PyResult<Self> {
         let space: PyRef<'_, PySpace> = space.extract().map_err(|_| {
             PyTypeError::new_err("space: KDTree needs a cfree space (a Python metric has no coordinates to split on; use GNAT or Linear)")
         })?;
-        if leaf_size == 0 {
-            return Err(PyValueError::new_err("leaf_size: 0 is out of range (need at least 1)"));
-        }
-        Ok(PyKdTree { inner: KdTree::with_leaf_size(space.inner.clone(), leaf_size), space: Some(space.clone()), metric_error: None })
+        let inner = match leaf_size {
+            None => KdTree::new(space.inner.clone()),
+            Some(0) => return Err(PyValueError::new_err("leaf_size: 0 is out of range (need at least 1)")),
+            Some(l) => KdTree::with_leaf_size(space.inner.clone(), l),
+        };
+        Ok(PyKdTree { inner, space: Some(space.clone()), metric_error: None })
     }
     }
 );

@@ -25,6 +25,7 @@
 
 pub mod collide;
 pub mod error;
+mod fastmath;
 pub mod kino;
 pub mod local;
 pub mod nn;

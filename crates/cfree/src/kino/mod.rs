@@ -18,7 +18,6 @@
 //! a NaN state never enters a tree.
 
 mod control;
-mod fastmath;
 mod integrate;
 mod planner;
 mod propagate;

@@ -3,8 +3,8 @@
 //! (sampling, distance and bounds for the planner) and its control box. Cost: a few flops
 //! per derivative.
 
-use super::fastmath::sin_cos;
 use super::ControlSpace;
+use crate::fastmath::sin_cos;
 use crate::space::{AnySpace, Compound, RealVector, Se2, So2, Space};
 use crate::{Error, Result};
 

@@ -42,10 +42,11 @@ pub fn steer<S: Space + ?Sized>(space: &S, from: &[f64], towards: &[f64], max_st
 /// The FIFO never holds more than n/2 + 1 halves, so motions of up to `2 · (RING − 1)`
 /// segments (every motion at ordinary resolutions) keep it in a ring on the stack: a motion
 /// check allocates nothing (the heap queue it replaced was 5% of an RRT-Connect).
-struct BisectionOrder {
-    /// Left uninitialised (filling it cost as much as the heap queue did); entries
+struct BisectionOrder<'r> {
+    /// The caller's ring, left uninitialised (filling it cost as much as the heap queue did;
+    /// owned, it was copied on every return, ~90 instructions a motion); entries
     /// `head .. head + len` (mod RING) are written before they are read.
-    ring: [std::mem::MaybeUninit<(u32, u32)>; RING],
+    ring: &'r mut Ring,
     head: usize,
     len: usize,
     /// Motions longer than the ring holds.
@@ -54,14 +55,15 @@ struct BisectionOrder {
 
 const RING: usize = 64;
 
-impl BisectionOrder {
-    fn new(n: usize) -> Self {
-        let mut o = BisectionOrder {
-            ring: [const { std::mem::MaybeUninit::uninit() }; RING],
-            head: 0,
-            len: 0,
-            queue: None,
-        };
+/// The storage of a [`BisectionOrder`], declared uninitialised by its caller:
+/// `let mut ring = EMPTY_RING;`.
+type Ring = [std::mem::MaybeUninit<(u32, u32)>; RING];
+const EMPTY_RING: Ring = [const { std::mem::MaybeUninit::uninit() }; RING];
+
+impl<'r> BisectionOrder<'r> {
+    #[inline(always)]
+    fn new(n: usize, ring: &'r mut Ring) -> Self {
+        let mut o = BisectionOrder { ring, head: 0, len: 0, queue: None };
         if n > 2 * (RING - 1) {
             o.queue = Some(std::collections::VecDeque::new());
         }
@@ -99,9 +101,10 @@ impl BisectionOrder {
     }
 }
 
-impl Iterator for BisectionOrder {
+impl Iterator for BisectionOrder<'_> {
     type Item = usize;
 
+    #[inline(always)]
     fn next(&mut self) -> Option<usize> {
         let (lo, hi) = self.pop()?;
         let mid = (lo + hi) / 2;
@@ -199,6 +202,9 @@ impl<S: Space> MotionValidator<S> {
             }
         }
         let n = self.segments(a, b);
+        if n == 1 {
+            return true;
+        }
         // The interior state on the machine stack for the usual dimensions.
         let (mut small, mut heap) = ([0.0f64; 16], Vec::new());
         let q: &mut [f64] = if a.len() <= 16 {
@@ -207,7 +213,8 @@ impl<S: Space> MotionValidator<S> {
             heap.resize(a.len(), 0.0);
             &mut heap
         };
-        for mid in BisectionOrder::new(n) {
+        let mut ring = EMPTY_RING;
+        for mid in BisectionOrder::new(n, &mut ring) {
             self.space.interpolate(a, b, mid as f64 / n as f64, q);
             self.checks.set(self.checks.get() + 1);
             if !is_valid(q) {
@@ -243,7 +250,8 @@ impl<S: Space> MotionValidator<S> {
             states.extend_from_slice(end);
         }
         let mut q = vec![0.0; d];
-        for mid in BisectionOrder::new(n) {
+        let mut ring = EMPTY_RING;
+        for mid in BisectionOrder::new(n, &mut ring) {
             self.space.interpolate(a, b, mid as f64 / n as f64, &mut q);
             states.extend_from_slice(&q);
         }

@@ -123,7 +123,8 @@ fn bisection_order_in_the_ring_equals_the_queue() {
     }
     // Both sides of the ring's limit (2 · 63 segments), and the heap queue past it.
     for n in (0..=300).chain([1000, 4097]) {
-        let got: Vec<usize> = BisectionOrder::new(n).collect();
+        let mut ring = EMPTY_RING;
+        let got: Vec<usize> = BisectionOrder::new(n, &mut ring).collect();
         assert_eq!(got, reference(n), "n = {n}");
         let mut sorted = got.clone();
         sorted.sort_unstable();

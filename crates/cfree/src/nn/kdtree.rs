@@ -54,6 +54,12 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Default bucket size of a leaf.
 pub const KDTREE_DEFAULT_LEAF_SIZE: usize = 24;
 
+/// Default bucket size of a leaf of a flat weighted-L2 metric (SE(2), R^n × SO(2)^k) on a CPU
+/// with AVX2: a leaf then fills its 32 slots before it splits, since the scan computes all 32
+/// anyway (RRT-Connect on the narrow passage: 3% fewer instructions, 5% fewer mispredicted
+/// branches than at 24; 40 and 48 slots were no better).
+pub const KDTREE_FLAT_LEAF_SIZE: usize = CHUNK - 1;
+
 const NONE: u32 = u32::MAX;
 
 /// Trees grown point by point are rebuilt whole each time they double past this size. Below
@@ -157,6 +163,47 @@ impl Flat {
     }
 }
 
+impl Flat {
+    /// [`Flat::bound_sq`] for three coordinates in AVX2 lanes: the same selections (`max`
+    /// and `min` are the comparisons `sel` makes), the same products and the same sum, in
+    /// the same order, so the same bound bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn bound3_avx2<const A: u64>(&self, c: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+        use std::arch::x86_64::*;
+        assert!(c.len() >= 3 && lo.len() >= 3 && hi.len() >= 3 && self.w.len() >= 3);
+        let three = _mm256_set_epi64x(0, -1, -1, -1);
+        let load = |p: &[f64]| _mm256_maskload_pd(p.as_ptr(), three);
+        let (x, l, h, w) = (load(c), load(lo), load(hi), load(&self.w));
+        let zero = _mm256_setzero_pd();
+        // Real axes: max(l − x, x − h, 0).
+        let real = _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(l, x), _mm256_sub_pd(x, h)), zero);
+        // Angles: 0 inside the arc [l, h], else the shorter way round to its nearer end.
+        let abs = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+        let tau = _mm256_set1_pd(std::f64::consts::TAU);
+        let circ = |a: __m256d, b: __m256d| {
+            let d = _mm256_and_pd(_mm256_sub_pd(a, b), abs);
+            _mm256_min_pd(_mm256_sub_pd(tau, d), d)
+        };
+        let inside = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(x, l), _mm256_cmp_pd::<_CMP_LE_OQ>(x, h));
+        let arc = _mm256_blendv_pd(_mm256_min_pd(circ(x, l), circ(x, h)), zero, inside);
+        let angle = if A == DYNAMIC {
+            let m = |k: usize| -(self.angle[k] as i64);
+            _mm256_castsi256_pd(_mm256_set_epi64x(0, m(2), m(1), m(0)))
+        } else {
+            let m = |k: usize| -((A >> k & 1) as i64);
+            _mm256_castsi256_pd(_mm256_set_epi64x(0, m(2), m(1), m(0)))
+        };
+        let g = _mm256_blendv_pd(real, arc, angle);
+        let v = _mm256_mul_pd(_mm256_mul_pd(w, g), g);
+        // ((v0 + v1) + v2), the scalar loop's order.
+        let v01 = _mm256_castpd256_pd128(v);
+        let s = _mm_add_sd(_mm_add_sd(v01, _mm_unpackhi_pd(v01, v01)), _mm256_extractf128_pd::<1>(v));
+        _mm_cvtsd_f64(s) * (1.0 - 1e-12)
+    }
+}
+
 /// `if c { a } else { b }` without a branch (a mask on the bits).
 #[inline(always)]
 fn sel(c: bool, a: f64, b: f64) -> f64 {
@@ -230,7 +277,7 @@ const CHUNK: usize = 32;
 /// their comparisons almost all go the same way.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn scan_leaf<const D: usize, const A: u64, C: Collect, F: Fn(u32, f64)>(
+fn scan_leaf<const D: usize, const A: u64, const AVX: bool, C: Collect, F: Fn(u32, f64)>(
     f: &Flat,
     c: &[f64],
     block: &[f64],
@@ -240,6 +287,11 @@ fn scan_leaf<const D: usize, const A: u64, C: Collect, F: Fn(u32, f64)>(
     round: f64,
     offer: F,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX && cap == CHUNK {
+        // SAFETY: `AVX` is set only in the AVX2 build of the search, run where the CPU has it.
+        return unsafe { scan_full_leaf_avx2::<D, A, C, F>(f, c, block, ids, col, round, offer) };
+    }
     let n = if D == 0 { c.len() } else { D };
     let mut buf = [0.0f64; CHUNK];
     let mut base = 0;
@@ -305,6 +357,108 @@ fn scan_leaf<const D: usize, const A: u64, C: Collect, F: Fn(u32, f64)>(
     }
 }
 
+/// [`scan_leaf`] for a leaf whose room is exactly [`CHUNK`] slots (every leaf of a tree with
+/// the default leaf size), in AVX2: the chunk's ρ² stay in eight registers of four lanes,
+/// their minimum is a tree of `min`s, and its position and the candidates are bit masks
+/// over the lanes (slots past the leaf's points are set to +∞ and masked off), so the scan
+/// has one data-dependent branch unless a point is offered. The same sums (no FMA, the
+/// coordinates added in order), the same offers in the same order as [`scan_leaf`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+#[allow(clippy::too_many_arguments)]
+unsafe fn scan_full_leaf_avx2<const D: usize, const A: u64, C: Collect, F: Fn(u32, f64)>(
+    f: &Flat,
+    c: &[f64],
+    block: &[f64],
+    ids: &[u32],
+    col: &C,
+    round: f64,
+    offer: F,
+) {
+    use std::arch::x86_64::*;
+    const Q: usize = CHUNK / 4;
+    let n = if D == 0 { c.len() } else { D };
+    assert!(block.len() >= n * CHUNK && ids.len() <= CHUNK);
+    if ids.is_empty() {
+        return;
+    }
+    let mut acc = [_mm256_setzero_pd(); Q];
+    let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+    let tau = _mm256_set1_pd(std::f64::consts::TAU);
+    for k in 0..n {
+        let (ck, w) = (_mm256_set1_pd(c[k]), _mm256_set1_pd(f.w[k]));
+        let angle = f.is_angle::<A>(k);
+        let col_k = block.as_ptr().add(k * CHUNK);
+        for (j, a) in acc.iter_mut().enumerate() {
+            let mut g = _mm256_sub_pd(_mm256_loadu_pd(col_k.add(4 * j)), ck);
+            if angle {
+                // |g|, then the shorter way round: `if h < g { h } else { g }` is min(h, g).
+                g = _mm256_and_pd(g, abs_mask);
+                g = _mm256_min_pd(_mm256_sub_pd(tau, g), g);
+            }
+            let v = _mm256_mul_pd(_mm256_mul_pd(w, g), g);
+            *a = if k == 0 { v } else { _mm256_add_pd(*a, v) };
+        }
+    }
+    let m = ids.len();
+    let live: u64 = (1u64 << m) - 1;
+    let mf = _mm256_set1_pd(m as f64);
+    let inf = _mm256_set1_pd(f64::INFINITY);
+    let mut lo4 = inf;
+    for (j, a) in acc.iter_mut().enumerate() {
+        let b = 4.0 * j as f64;
+        let slot = _mm256_set_pd(b + 3.0, b + 2.0, b + 1.0, b);
+        *a = _mm256_blendv_pd(inf, *a, _mm256_cmp_pd::<_CMP_LT_OQ>(slot, mf));
+        lo4 = _mm256_min_pd(*a, lo4);
+    }
+    let lo2 = _mm_min_pd(_mm256_castpd256_pd128(lo4), _mm256_extractf128_pd::<1>(lo4));
+    let lo = _mm_cvtsd_f64(_mm_min_sd(_mm_unpackhi_pd(lo2, lo2), lo2));
+    let threshold_sq = || {
+        let t = slack(col.threshold());
+        t * t
+    };
+    let mut t2 = threshold_sq();
+    if lo * round > t2 {
+        return;
+    }
+    let mut skip = 0u64;
+    if C::NEAREST {
+        let l = _mm256_set1_pd(lo);
+        let mut eq = 0u64;
+        for (j, a) in acc.iter().enumerate() {
+            eq |= (_mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(*a, l)) as u64) << (4 * j);
+        }
+        let at = (eq & live).trailing_zeros() as usize;
+        offer(ids[at], lo);
+        t2 = threshold_sq();
+        skip = 1u64 << at;
+    }
+    let (r, t) = (_mm256_set1_pd(round), _mm256_set1_pd(t2));
+    let mut cand = 0u64;
+    for (j, a) in acc.iter().enumerate() {
+        let pass = _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_mul_pd(*a, r), t);
+        cand |= (_mm256_movemask_pd(pass) as u64) << (4 * j);
+    }
+    cand &= live & !skip;
+    if cand == 0 {
+        return;
+    }
+    let mut out = [0.0f64; CHUNK];
+    for (j, a) in acc.iter().enumerate() {
+        _mm256_storeu_pd(out.as_mut_ptr().add(4 * j), *a);
+    }
+    while cand != 0 {
+        let i = cand.trailing_zeros() as usize;
+        cand &= cand - 1;
+        // The threshold may have fallen since the mask was taken.
+        if out[i] * round <= t2 {
+            offer(ids[i], out[i]);
+            t2 = threshold_sq();
+        }
+    }
+}
+
 /// A dynamic kd-tree over a metric with a known [`Topology`].
 pub struct KdTree<M> {
     metric: M,
@@ -343,9 +497,15 @@ pub struct KdTree<M> {
 }
 
 impl<M: Metric> KdTree<M> {
-    /// An empty tree over `metric` with the default leaf size.
+    /// An empty tree over `metric` with the default leaf size ([`KDTREE_DEFAULT_LEAF_SIZE`];
+    /// [`KDTREE_FLAT_LEAF_SIZE`] for weighted-L2 products of reals and angles on a CPU with
+    /// AVX2, whose leaves are scanned a chunk of slots at a time).
     pub fn new(metric: M) -> Self {
-        Self::with_leaf_size(metric, KDTREE_DEFAULT_LEAF_SIZE)
+        let mut t = Self::with_leaf_size(metric, KDTREE_DEFAULT_LEAF_SIZE);
+        if t.flat.is_some() && t.avx2 {
+            t.leaf_size = KDTREE_FLAT_LEAF_SIZE;
+        }
+        t
     }
 
     /// An empty tree with leaves of up to `leaf_size` (≥ 1) points.
@@ -444,6 +604,10 @@ impl<M: Metric> KdTree<M> {
     /// Room for a leaf of `len` points (and a little growth) at the end of the arena.
     fn alloc(&mut self, len: usize) -> (u32, u32) {
         let base = if self.leaf_size == usize::MAX { 16 } else { self.leaf_size + 1 };
+        // Where the AVX2 leaf scan runs, leaves of the usual sizes get exactly a chunk's room
+        // (it computes a whole chunk at once; elsewhere the scan's width is the room).
+        let full = self.flat.is_some() && self.avx2 && (CHUNK / 2..=CHUNK).contains(&base);
+        let base = if full { CHUNK } else { base };
         let cap = base.max(len);
         let start = self.leaf_ids.len();
         self.leaf_ids.resize(start + cap, NONE);
@@ -513,15 +677,7 @@ impl<M: Metric> KdTree<M> {
         let axis = if ids.len() > self.leaf_size { self.split_axis(&lo, &hi) } else { None };
         let Some(axis) = axis else {
             let (start, cap) = self.alloc(ids.len());
-            for (k, &i) in ids.iter().enumerate() {
-                self.put(start, cap, k, i);
-            }
-            let leaf = Node::Leaf { start, len: ids.len() as u32, cap, no_split_below: 2 * ids.len() as u32 };
-            let n = self.new_node(leaf, &lo, &hi, ids.len());
-            for &i in ids.iter() {
-                self.leaf_of[i as usize] = n;
-            }
-            return n;
+            return self.new_leaf(ids, start, cap, &lo, &hi);
         };
         let split = self.median_split(ids, axis);
         let n = self.new_node(
@@ -535,6 +691,19 @@ impl<M: Metric> KdTree<M> {
         let left = self.build(l);
         let right = self.build(r);
         self.nodes[n as usize] = Node::Inner { axis: axis as u32, split, left, right };
+        n
+    }
+
+    /// A leaf node of `ids` (box `lo`, `hi`) in the arena slots at `start` (room `cap`).
+    fn new_leaf(&mut self, ids: &[u32], start: u32, cap: u32, lo: &[f64], hi: &[f64]) -> u32 {
+        for (k, &i) in ids.iter().enumerate() {
+            self.put(start, cap, k, i);
+        }
+        let leaf = Node::Leaf { start, len: ids.len() as u32, cap, no_split_below: 2 * ids.len() as u32 };
+        let n = self.new_node(leaf, lo, hi, ids.len());
+        for &i in ids {
+            self.leaf_of[i as usize] = n;
+        }
         n
     }
 
@@ -642,6 +811,10 @@ impl<M: Metric> KdTree<M> {
     /// two levels of slack so that ordinary incremental trees never trigger it).
     fn too_tall(&self, height: usize, size: u32) -> bool {
         const LOG2_INV_ALPHA: f64 = 0.514_573_172_829_758; // log2(1 / 0.7)
+                                                           // The bound is at least log2⌊size / leaf⌋ + 2: below that, no logarithm is needed.
+        if height <= (size as usize / self.leaf_size).max(1).ilog2() as usize + 2 {
+            return false;
+        }
         let leaves = (size as f64 / self.leaf_size as f64).max(1.0);
         height as f64 > leaves.log2() / LOG2_INV_ALPHA + 2.0
     }
@@ -701,7 +874,14 @@ impl<M: Metric> KdTree<M> {
         let split = self.median_split(&mut ids, axis);
         let mid = ids.len() / 2;
         let (l, r) = ids.split_at_mut(mid);
-        let left = self.build(l);
+        // The lower half (a leaf: it holds at most half the leaf size) stays in the old
+        // leaf's slots, so a split takes new room for one leaf, not two.
+        let left = if l.len() <= self.leaf_size {
+            let (lo, hi) = self.bbox(l);
+            self.new_leaf(l, start, cap, &lo, &hi)
+        } else {
+            self.build(l)
+        };
         let right = self.build(r);
         self.nodes[n as usize] = Node::Inner { axis: axis as u32, split, left, right };
     }
@@ -770,7 +950,7 @@ impl<M: Metric> KdTree<M> {
     /// bounds, leaves filtered on canonical coordinates, the metric's own distance (on the
     /// points as given) only for candidates that pass, so answers equal the linear scan's.
     #[inline(always)]
-    fn search_flat<C: Collect, const D: usize, const A: u64>(
+    fn search_flat<C: Collect, const D: usize, const A: u64, const AVX: bool>(
         &self,
         f: &Flat,
         q: &[f64],
@@ -783,43 +963,72 @@ impl<M: Metric> KdTree<M> {
         let mut evals = 0u64;
         let bound = |n: u32| {
             let (lo, hi) = self.node_box(n);
+            #[cfg(target_arch = "x86_64")]
+            if AVX && D == 3 {
+                // SAFETY: `AVX` is set only in the AVX2 build, run where the CPU has it.
+                return unsafe { f.bound3_avx2::<A>(c, lo, hi) };
+            }
             f.bound_sq::<D, A>(c, lo, hi)
         };
-        let mut stack = Stack::<(u32, f64, bool)>::new();
-        stack.push((self.root, bound(self.root), true));
-        while let Some((n, lb, own)) = stack.pop() {
+        // Depth first, near child first: the walk goes straight on into the near child and
+        // stacks the far one (node, a lower bound on its ρ²); every stacked bound is inherited
+        // or a plane's, so a popped node's own box is bounded too when a best is known.
+        let mut stack = Stack::<(u32, f64)>::new();
+        let (mut n, mut lb, mut own) = (self.root, bound(self.root), true);
+        // The threshold (squared, with its slack) changes only in a leaf scan.
+        let threshold = || {
+            let t = slack(col.threshold());
+            (t * t, t.is_finite())
+        };
+        let (mut t2, mut finite) = threshold();
+        loop {
             if col.done() {
                 break;
             }
-            let t = slack(col.threshold());
-            let t2 = t * t;
-            if lb > t2 || (!own && t.is_finite() && bound(n) > t2) {
-                continue;
+            let pruned = lb > t2 || (!own && finite && bound(n) > t2);
+            if !pruned {
+                match &self.nodes[n as usize] {
+                    Node::Leaf { start, len, cap, .. } => {
+                        let (ids, block) = self.leaf(*start, *len, *cap);
+                        let offer = |id: u32, _s: f64| {
+                            let t = slack(col.threshold());
+                            if let Some(dist) = self.metric.distance_within(q, self.store.get(id as usize), t)
+                            {
+                                col.offer(id as usize, dist);
+                            }
+                        };
+                        scan_leaf::<D, A, AVX, _, _>(
+                            f,
+                            c,
+                            block,
+                            *cap as usize,
+                            ids,
+                            col,
+                            1.0 - 1e-12,
+                            offer,
+                        );
+                        evals += ids.len() as u64;
+                        (t2, finite) = threshold();
+                    }
+                    Node::Inner { axis, split, left, right } => {
+                        let a = *axis as usize;
+                        let diff = c[a] - *split;
+                        let (near, far) = if diff < 0.0 { (*left, *right) } else { (*right, *left) };
+                        // The far child starts from an O(1) bound: its points lie across the
+                        // split plane (left ≤ split ≤ right), so w·gap² along a real axis
+                        // bounds ρ² from below, as does the parent's bound. Its box bound is
+                        // computed only if it is popped with that bound still under the
+                        // threshold.
+                        let plane = f.plane_w[a] * diff * diff * (1.0 - 1e-12);
+                        stack.push((far, if plane > lb { plane } else { lb }));
+                        (n, own) = (near, false);
+                        continue;
+                    }
+                }
             }
-            match &self.nodes[n as usize] {
-                Node::Leaf { start, len, cap, .. } => {
-                    let (ids, block) = self.leaf(*start, *len, *cap);
-                    let offer = |id: u32, _s: f64| {
-                        let t = slack(col.threshold());
-                        if let Some(dist) = self.metric.distance_within(q, self.store.get(id as usize), t) {
-                            col.offer(id as usize, dist);
-                        }
-                    };
-                    scan_leaf::<D, A, _, _>(f, c, block, *cap as usize, ids, col, 1.0 - 1e-12, offer);
-                    evals += ids.len() as u64;
-                }
-                Node::Inner { axis, split, left, right } => {
-                    let a = *axis as usize;
-                    let diff = c[a] - *split;
-                    let (near, far) = if diff < 0.0 { (*left, *right) } else { (*right, *left) };
-                    // The far child starts from an O(1) bound: its points lie across the
-                    // split plane (left ≤ split ≤ right), so w·gap² along a real axis bounds
-                    // ρ² from below, as does the parent's bound. Its box bound is computed
-                    // only if it is popped with that cheaper bound still under the threshold.
-                    let plane = f.plane_w[a] * diff * diff * (1.0 - 1e-12);
-                    stack.push((far, if plane > lb { plane } else { lb }, false));
-                    stack.push((near, lb, false));
-                }
+            match stack.pop() {
+                Some((m, b)) => (n, lb, own) = (m, b, false),
+                None => break,
             }
         }
         evals
@@ -836,7 +1045,7 @@ impl<M: Metric> KdTree<M> {
         c: &[f64],
         col: &C,
     ) -> u64 {
-        self.search_flat::<C, D, A>(f, q, c, col)
+        self.search_flat::<C, D, A, true>(f, q, c, col)
     }
 
     /// The flat search, on AVX2 where the CPU has it (detected once per tree).
@@ -853,7 +1062,7 @@ impl<M: Metric> KdTree<M> {
             // SAFETY: `avx2` is set only where the CPU reports AVX2.
             return unsafe { self.search_flat_avx2::<C, D, A>(f, q, c, col) };
         }
-        self.search_flat::<C, D, A>(f, q, c, col)
+        self.search_flat::<C, D, A, false>(f, q, c, col)
     }
 
     /// Euclidean fast path (Arya & Mount's incremental distance): squared distances, and the
@@ -888,9 +1097,9 @@ impl<M: Metric> KdTree<M> {
                 let f = &self.ones;
                 let offer = |id: u32, s: f64| col.offer_squared(id as usize, s);
                 match q.len() {
-                    2 => scan_leaf::<2, 0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
-                    3 => scan_leaf::<3, 0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
-                    _ => scan_leaf::<0, 0, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    2 => scan_leaf::<2, 0, false, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    3 => scan_leaf::<3, 0, false, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
+                    _ => scan_leaf::<0, 0, false, _, _>(f, q, block, *cap as usize, ids, col, 1.0, offer),
                 }
                 *evals += ids.len() as u64;
             }

@@ -36,7 +36,7 @@ mod kdtree;
 mod linear;
 
 pub use gnat::{Gnat, GNAT_DEFAULT_DEGREE, GNAT_DEFAULT_LEAF_SIZE, GNAT_MAX_DEGREE, GNAT_MIN_DEGREE};
-pub use kdtree::{KdTree, KDTREE_DEFAULT_LEAF_SIZE};
+pub use kdtree::{KdTree, KDTREE_DEFAULT_LEAF_SIZE, KDTREE_FLAT_LEAF_SIZE};
 pub use linear::Linear;
 
 use crate::space::Metric;

@@ -21,7 +21,8 @@ impl Pose {
     /// The pose that rotates by `theta` (radians, counter-clockwise) and then translates by
     /// (x, y).
     pub fn new(x: f64, y: f64, theta: f64) -> Self {
-        let (s, c) = theta.sin_cos();
+        // Within 2 ulp of libm's, for a third of the cost (see `crate::fastmath`).
+        let (s, c) = crate::fastmath::sin_cos(theta);
         Pose { rotation: DVec2::new(c, s), translation: DVec2::new(x, y) }
     }
 

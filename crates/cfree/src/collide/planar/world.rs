@@ -1,8 +1,9 @@
 //! A planar world of static obstacles and a robot made of planar shapes on its body frame:
 //! `is_free(pose)` for rigid bodies in SE(2), the call a planner makes per state.
 //!
-//! Broad phase: each part's world box against the obstacles' precomputed boxes — a linear
-//! scan up to [`BVH_MIN_OBSTACLES`], above that a static box tree built once (median split
+//! Broad phase: each part's world box against the obstacles' precomputed boxes — up to
+//! [`BVH_MIN_OBSTACLES`], all of them at once (the boxes stored column by column, compared
+//! without a branch into a bit mask of the overlapping ones, ~2 instructions a box), above that a static box tree built once (median split
 //! on the widest axis of the centres, leaves of up to 4), O(log n + hits) per part. Narrow
 //! phase: [`intersects`] on the overlapping pairs, stopping at the first collision.
 //! Counters of box tests and narrow-phase tests explain a planner's time.
@@ -13,6 +14,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Worlds with more obstacles than this get a box tree.
 pub const BVH_MIN_OBSTACLES: usize = 12;
+
+/// Lanes of the column broad phase (≥ [`BVH_MIN_OBSTACLES`]).
+const COLUMN: usize = 16;
 
 impl crate::collide::tree::TreeBox for Aabb {
     const AXES: usize = 2;
@@ -27,11 +31,49 @@ impl crate::collide::tree::TreeBox for Aabb {
     }
 }
 
+/// Bit i set when box i of the first `n` in `c` overlaps `bb` (touching counts, as in
+/// [`Aabb::overlaps`]): two boxes a step in SSE2 lanes, compared without a branch.
+#[inline]
+fn overlap_mask(c: &[[f64; COLUMN]; 4], n: usize, bb: &Aabb) -> u32 {
+    let [lx, ly, hx, hy] = c;
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        let mut mask = 0u32;
+        // SAFETY: SSE2 is part of x86-64; the loads read lanes i, i + 1 < COLUMN.
+        unsafe {
+            let (blx, bly) = (_mm_set1_pd(bb.lo.x), _mm_set1_pd(bb.lo.y));
+            let (bhx, bhy) = (_mm_set1_pd(bb.hi.x), _mm_set1_pd(bb.hi.y));
+            for i in (0..n.min(COLUMN)).step_by(2) {
+                let ld = |col: &[f64; COLUMN]| _mm_loadu_pd(col.as_ptr().add(i));
+                let o = _mm_and_pd(
+                    _mm_and_pd(_mm_cmple_pd(blx, ld(hx)), _mm_cmple_pd(ld(lx), bhx)),
+                    _mm_and_pd(_mm_cmple_pd(bly, ld(hy)), _mm_cmple_pd(ld(ly), bhy)),
+                );
+                mask |= (_mm_movemask_pd(o) as u32) << i;
+            }
+        }
+        mask
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut mask = 0u32;
+        for i in 0..n.min(COLUMN) {
+            let o = (bb.lo.x <= hx[i]) & (lx[i] <= bb.hi.x) & (bb.lo.y <= hy[i]) & (ly[i] <= bb.hi.y);
+            mask |= (o as u32) << i;
+        }
+        mask
+    }
+}
+
 /// Static planar obstacles, each a shape at a pose.
 #[derive(Debug, Default)]
 pub struct World {
     obstacles: Vec<(Shape, Pose)>,
     tree: crate::collide::tree::StaticTree<Aabb>,
+    /// Up to [`BVH_MIN_OBSTACLES`] obstacles: their boxes by column (lo x, lo y, hi x, hi y),
+    /// padded to [`COLUMN`] with empty boxes (lo = +∞, hi = −∞: they overlap nothing).
+    columns: Option<Box<[[f64; COLUMN]; 4]>>,
     box_tests: AtomicU64,
     narrow_tests: AtomicU64,
 }
@@ -50,7 +92,16 @@ impl World {
             p.check(&format!("obstacle {i} pose"))?;
         }
         let boxes: Vec<Aabb> = obstacles.iter().map(|(s, p)| s.aabb(p)).collect();
+        let columns = (boxes.len() <= BVH_MIN_OBSTACLES).then(|| {
+            let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
+            let mut c = Box::new([[inf; COLUMN], [inf; COLUMN], [ninf; COLUMN], [ninf; COLUMN]]);
+            for (i, b) in boxes.iter().enumerate() {
+                (c[0][i], c[1][i], c[2][i], c[3][i]) = (b.lo.x, b.lo.y, b.hi.x, b.hi.y);
+            }
+            c
+        });
         let w = World {
+            columns,
             tree: crate::collide::tree::StaticTree::new(boxes, BVH_MIN_OBSTACLES),
             obstacles,
             ..Default::default()
@@ -85,11 +136,29 @@ impl World {
             let p = pose.mul(local);
             let bb = shape.aabb(&p);
             // The broad phase's overlapping obstacles, then the exact test; true on a collision.
-            let hit = self.tree.any(&bb, &mut nb, |i| {
-                nn += 1;
-                let (os, op) = &self.obstacles[i];
-                intersects(shape, &p, os, op)
-            })?;
+            let hit = match &self.columns {
+                Some(c) => {
+                    let mut mask = overlap_mask(c, self.obstacles.len(), &bb);
+                    nb += self.obstacles.len() as u64;
+                    let mut hit = false;
+                    while mask != 0 {
+                        let i = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        nn += 1;
+                        let (os, op) = &self.obstacles[i];
+                        if intersects(shape, &p, os, op)? {
+                            hit = true;
+                            break;
+                        }
+                    }
+                    hit
+                }
+                None => self.tree.any(&bb, &mut nb, |i| {
+                    nn += 1;
+                    let (os, op) = &self.obstacles[i];
+                    intersects(shape, &p, os, op)
+                })?,
+            };
             if hit {
                 free = false;
                 break;

@@ -1,8 +1,10 @@
-//! sin and cos together, faster than libm's for the moderate angles a propagation sees
-//! (headings are wrapped to (−π, π] after each step): Cody–Waite reduction by π/2 in three
-//! parts and fdlibm's minimax kernels on [−π/4, π/4]. Within 2 ulp of the correctly rounded
-//! values (tested against `f64::sin_cos`); |x| > 1e5 and non-finite x go to libm. Cost: one
-//! rounding and two degree-13 polynomials, no branches on the data but the quadrant.
+//! sin and cos together, faster than libm's for the moderate angles a planner sees (headings
+//! in (−π, π], a propagation's after each step, every SE(2) state a collision check poses):
+//! Cody–Waite reduction by π/2 in three parts and fdlibm's minimax kernels on [−π/4, π/4].
+//! Within 2 ulp of the correctly rounded values (tested against `f64::sin_cos`); |x| > 1e5
+//! and non-finite x go to libm. Cost: one rounding and two degree-13 polynomials (~45
+//! instructions against libm's ~120), and no branch on the data: the quadrant's swap and
+//! signs are selections (a branch on it was a coin toss for random headings).
 
 #![allow(clippy::excessive_precision)] // fdlibm's constants, as published
 
@@ -42,7 +44,7 @@ fn kernel_cos(r: f64) -> f64 {
 
 /// (sin x, cos x).
 #[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() <= std::f64::consts::FRAC_PI_4 {
         return (kernel_sin(x), kernel_cos(x));
     }
@@ -54,12 +56,12 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let k = ki as f64;
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
     let (s, c) = (kernel_sin(r), kernel_cos(r));
-    match ki & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // Quadrant k mod 4: (s, c), (c, −s), (−s, −c), (−c, s) — a swap on bit 0, the sign of
+    // sin on bit 1 of k, that of cos on bit 1 of k + 1.
+    let swap = ki & 1 != 0;
+    let (a, b) = (if swap { c } else { s }, if swap { s } else { c });
+    let flip = |v: f64, neg: bool| f64::from_bits(v.to_bits() ^ ((neg as u64) << 63));
+    (flip(a, ki & 2 != 0), flip(b, (ki + 1) & 2 != 0))
 }
 
 #[cfg(test)]
