@@ -176,7 +176,11 @@ impl<S: Space> MotionValidator<S> {
     }
 
     fn segments(&self, a: &[f64], b: &[f64]) -> usize {
-        ((self.space.distance(a, b) / self.step).ceil() as usize).max(1)
+        // ⌈x⌉ by a truncation and a comparison: x86-64's baseline has no rounding instruction,
+        // and `f64::ceil` was a call (NaN gives 0, +∞ saturates; at least one segment).
+        let x = self.space.distance(a, b) / self.step;
+        let n = x as usize;
+        n.saturating_add(((n as f64) < x) as usize).max(1)
     }
 
     /// Whether every state along a → b is valid: b first, then bisection order (a is known

@@ -246,7 +246,7 @@ impl<M: Metric> Gnat<M> {
         if self.nodes[0].bucket.len() > self.leaf_size {
             self.split(0, &mut evals);
         }
-        self.evals.fetch_add(evals, Ordering::Relaxed);
+        super::count(&self.evals, evals);
         self.built = self.store.live;
         self.removed_since_build = 0;
     }
@@ -336,7 +336,7 @@ impl<M: Metric> Gnat<M> {
     fn collect<C: Collect>(&self, q: &[f64], col: &C) -> Result<()> {
         self.metric.check(q)?;
         let evals = self.search(q, col);
-        self.evals.fetch_add(evals, Ordering::Relaxed);
+        super::count(&self.evals, evals);
         Ok(())
     }
 }
@@ -352,7 +352,7 @@ impl<M: Metric> NearestNeighbors for Gnat<M> {
         self.bucket_of.push(NONE);
         let mut evals = 0;
         self.insert(id as u32, &mut evals);
-        self.evals.fetch_add(evals, Ordering::Relaxed);
+        super::count(&self.evals, evals);
         self.maybe_rebuild();
         Ok(id)
     }

@@ -100,12 +100,15 @@ struct Flat {
     /// `w` on real axes, 0 on angles: the weight of a split plane's gap (an angle's plane
     /// bounds nothing, the circle goes round it).
     plane_w: Vec<f64>,
+    /// Whether the axes are SE(2)'s (x, y real, θ an angle): the layout of [`SE2_MASK`].
+    se2: bool,
 }
 
 impl Flat {
     fn new(w: Vec<f64>, angle: Vec<bool>) -> Self {
         let plane_w = w.iter().zip(&angle).map(|(&w, &a)| if a { 0.0 } else { w }).collect();
-        Flat { w, angle, plane_w }
+        let se2 = angle == [false, false, true];
+        Flat { w, angle, plane_w, se2 }
     }
 }
 
@@ -116,11 +119,6 @@ const DYNAMIC: u64 = u64::MAX;
 const SE2_MASK: u64 = 0b100;
 
 impl Flat {
-    /// Whether the axes are SE(2)'s (x, y real, θ an angle): the layout of [`SE2_MASK`].
-    fn is_se2(&self) -> bool {
-        self.angle == [false, false, true]
-    }
-
     /// Whether coordinate `k` is an angle (known at compile time unless `A` is `DYNAMIC`).
     #[inline(always)]
     fn is_angle<const A: u64>(&self, k: usize) -> bool {
@@ -553,7 +551,7 @@ impl<M: Metric> KdTree<M> {
     pub(crate) fn search_kind(&self) -> &'static str {
         match &self.flat {
             _ if self.bounder.is_euclidean() => "euclidean",
-            Some(f) if f.is_se2() => "se2",
+            Some(f) if f.se2 => "se2",
             Some(f) if f.angle.len() == 3 => "flat3",
             Some(_) => "flat",
             None => "general",
@@ -1127,6 +1125,11 @@ impl<M: Metric> KdTree<M> {
         self.metric.check(q)?;
         let evals = if self.bounder.is_euclidean() {
             self.search_l2(q, col)
+        } else if let Some(f) = self.flat.as_deref().filter(|f| f.se2) {
+            // SE(2)'s canonical coordinates, written out (the general copy-and-wrap loop was
+            // ~70 instructions a query).
+            let c = [q[0], q[1], crate::space::wrap_angle(q[2])];
+            self.search_flat_best::<C, 3, SE2_MASK>(f, q, &c, col)
         } else {
             let d = q.len();
             let mut buf = [0.0f64; 16];
@@ -1139,13 +1142,12 @@ impl<M: Metric> KdTree<M> {
             };
             self.bounder.canonical(q, c);
             match &self.flat {
-                Some(f) if f.is_se2() => self.search_flat_best::<C, 3, SE2_MASK>(f, q, c, col),
                 Some(f) if d == 3 => self.search_flat_best::<C, 3, DYNAMIC>(f, q, c, col),
                 Some(f) => self.search_flat_best::<C, 0, DYNAMIC>(f, q, c, col),
                 None => self.search(q, c, col),
             }
         };
-        self.evals.fetch_add(evals, Ordering::Relaxed);
+        super::count(&self.evals, evals);
         Ok(())
     }
 }

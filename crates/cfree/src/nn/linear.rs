@@ -58,7 +58,7 @@ impl<M: Metric> Linear<M> {
         for (p, &id) in self.dense.chunks_exact(d).zip(&self.ids) {
             c.offer(id, self.metric.distance(p, q));
         }
-        self.evals.fetch_add(self.ids.len() as u64, Ordering::Relaxed);
+        super::count(&self.evals, self.ids.len() as u64);
         Ok(())
     }
 }

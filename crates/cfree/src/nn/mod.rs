@@ -213,6 +213,15 @@ pub(crate) fn better(d: f64, id: usize, than_d: f64, than_id: usize) -> bool {
     d < than_d || (d == than_d && id < than_id)
 }
 
+/// Adds `n` to a structure's distance-evaluation counter: a load and a store, not a locked
+/// add (~20 cycles a query on x86-64). The count is a statistic: queries made from several
+/// threads at once may lose some of each other's counts, never corrupt one.
+#[inline(always)]
+pub(crate) fn count(c: &std::sync::atomic::AtomicU64, n: u64) {
+    use std::sync::atomic::Ordering::Relaxed;
+    c.store(c.load(Relaxed).wrapping_add(n), Relaxed);
+}
+
 /// Slack added to pruning thresholds so that rounding in a lower bound never prunes a point
 /// whose computed distance ties the current best.
 #[inline]

@@ -24,6 +24,15 @@ pub trait Engine: RngCore {
     fn next_unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
+
+    /// `out.len()` uniform numbers in [0, 1), in order: the same as as many `next_unit`s
+    /// ([`AnyEngine`] picks its engine once for them all).
+    #[inline]
+    fn fill_units(&mut self, out: &mut [f64]) {
+        for o in out {
+            *o = self.next_unit();
+        }
+    }
 }
 
 /// The names accepted by [`AnyEngine::new`].
@@ -300,5 +309,10 @@ impl Engine for AnyEngine {
     #[inline]
     fn next_unit(&mut self) -> f64 {
         dispatch!(self, e => e.next_unit())
+    }
+
+    #[inline]
+    fn fill_units(&mut self, out: &mut [f64]) {
+        dispatch!(self, e => e.fill_units(out))
     }
 }

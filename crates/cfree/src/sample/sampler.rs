@@ -31,9 +31,7 @@ impl<E: Engine> PointSource for E {
 
     #[inline]
     fn next_point(&mut self, out: &mut [f64]) {
-        for o in out {
-            *o = self.next_unit();
-        }
+        self.fill_units(out);
     }
 }
 

@@ -125,8 +125,14 @@ fn circle_rect(r: f64, pc: &Pose, e: [f64; 2], pr: &Pose) -> bool {
 /// pose.
 pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
     check(pa, pb)?;
+    Ok(intersects_finite(a, pa, b, pb))
+}
+
+/// [`intersects`] for poses known to be finite (a world checks its obstacles' once, and the
+/// robot's once per query).
+pub(crate) fn intersects_finite(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> bool {
     use Shape::*;
-    Ok(match (a, b) {
+    match (a, b) {
         (Circle { radius: r1 }, Circle { radius: r2 }) => {
             pa.translation.distance_squared(pb.translation) <= (r1 + r2) * (r1 + r2)
         }
@@ -135,10 +141,10 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
         (Rectangle { half_extents }, Circle { radius }) => circle_rect(*radius, pb, *half_extents, pa),
         (Polygon(_), _) | (_, Polygon(_)) => {
             if !a.aabb(pa).overlaps(&b.aabb(pb)) {
-                return Ok(false);
+                return false;
             }
             if let Some(hit) = polygon_pieces_sat(a, pa, b, pb) {
-                return Ok(hit);
+                return hit;
             }
             let mut hit = false;
             piece_pairs(a, pa, b, pb, false, &mut |_, ca, _, cb| {
@@ -151,7 +157,7 @@ pub fn intersects(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<bool> {
             Some(hit) => hit,
             None => core_intersects(&a.core(pa).expect("convex"), &b.core(pb).expect("convex")),
         },
-    })
+    }
 }
 
 /// A simple polygon against a polygon without margin, in the simple polygon's frame: the

@@ -8,6 +8,7 @@
 //! phase: [`intersects`] on the overlapping pairs, stopping at the first collision.
 //! Counters of box tests and narrow-phase tests explain a planner's time.
 
+use super::query::intersects_finite;
 use super::{intersects, Aabb, Pose, Shape};
 use crate::{Error, Result};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -146,7 +147,7 @@ impl World {
                         mask &= mask - 1;
                         nn += 1;
                         let (os, op) = &self.obstacles[i];
-                        if intersects(shape, &p, os, op)? {
+                        if intersects_finite(shape, &p, os, op) {
                             hit = true;
                             break;
                         }
