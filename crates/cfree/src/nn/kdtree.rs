@@ -644,14 +644,10 @@ impl<M: Metric> KdTree<M> {
         for &i in ids {
             let c = &canon[i as usize * d..(i as usize + 1) * d];
             // Plain comparisons, not f64::min/max (coordinates are never NaN: every point
-            // is checked on the way in), so the loop is a compare and a move per bound.
+            // is checked on the way in), so the loop is a compare and a select per bound.
             for ((l, h), &x) in lo.iter_mut().zip(hi.iter_mut()).zip(c) {
-                if x < *l {
-                    *l = x;
-                }
-                if x > *h {
-                    *h = x;
-                }
+                *l = if x < *l { x } else { *l };
+                *h = if x > *h { x } else { *h };
             }
         }
         (lo, hi)
@@ -735,13 +731,12 @@ impl<M: Metric> KdTree<M> {
     fn widen(&mut self, n: u32, c: &[f64]) {
         let d = self.dim();
         let b = &mut self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
-        for k in 0..d {
-            if c[k] < b[k] {
-                b[k] = c[k];
-            }
-            if c[k] > b[d + k] {
-                b[d + k] = c[k];
-            }
+        let (lo, hi) = b.split_at_mut(d);
+        // Selections, not branches (whether a point widens a box is a coin toss near the
+        // leaves: these were a tenth of an RRT-Connect's mispredicted branches).
+        for ((l, h), &x) in lo.iter_mut().zip(hi.iter_mut()).zip(&c[..d]) {
+            *l = if x < *l { x } else { *l };
+            *h = if x > *h { x } else { *h };
         }
     }
 
