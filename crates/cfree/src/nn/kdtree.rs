@@ -26,13 +26,20 @@
 //! a leaf's squared distances are computed for all its points at once in SIMD lanes; the
 //! metric's own distance is then taken only for the points whose squared distance passes
 //! the current threshold.
-//! **Cost of a query** (SE(2), 3k points: ~2 leaves, ~10 inner nodes, ~20 bounds) is set as
-//! much by mispredicted branches as by instructions, so the flat search is written without
-//! data-dependent branches where it can be (bounds by bit masks, a leaf's minimum found
-//! without a branch per point and offered first, fixed trip counts); SE(2)'s axis layout is
-//! compiled in, and on x86-64 CPUs with AVX2 the whole flat search runs an AVX2 build
-//! (chosen at run time, no FMA, so answers are the same bit for bit). An AVX2 build of the
-//! leaf loop alone was tried: more instructions and 15-20% slower planners.
+//! **Cost of a query** (SE(2), 3k points: ~20 nodes reached, ~2 leaves scanned, ~9 inner
+//! nodes expanded, ~7 box bounds, ~2,000 instructions) is set as much by mispredicted
+//! branches as by instructions, so the flat search is written without data-dependent
+//! branches where it can be (bounds by bit masks, a leaf's minimum found without a branch
+//! per point and offered first, fixed trip counts, boxes widened by selections). The walk
+//! is depth first, near child first: it goes straight on into the near child and stacks
+//! only the far one, with an O(1) plane bound; the threshold is re-read only after a leaf.
+//! SE(2)'s axis layout is compiled in, and on x86-64 CPUs with AVX2 the whole flat search
+//! runs an AVX2 build (chosen at run time, no FMA, so answers are the same bit for bit):
+//! there a leaf has exactly 32 slots (31 points by default, [`KDTREE_FLAT_LEAF_SIZE`]) and is
+//! scanned in eight registers of four lanes, its minimum, that minimum's slot and the other
+//! candidates taken as lane masks; box bounds are one register. (An AVX2 build of the leaf
+//! loop alone, without the rest of the search, was tried: 15-20% slower planners.)
+//! Splitting a leaf keeps its lower half in place, so the arena grows by one leaf a split.
 //! **Removal** takes the point out of its leaf in O(leaf size); boxes stay valid (they only
 //! become looser) and the tree is rebuilt once half of it has been removed.
 //!
