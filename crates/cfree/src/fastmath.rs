@@ -2,9 +2,9 @@
 //! in (−π, π], a propagation's after each step, every SE(2) state a collision check poses):
 //! Cody–Waite reduction by π/2 in three parts and fdlibm's minimax kernels on [−π/4, π/4].
 //! Within 2 ulp of the correctly rounded values (tested against `f64::sin_cos`); |x| > 1e5
-//! and non-finite x go to libm. Cost: one rounding and two degree-13 polynomials (~45
-//! instructions against libm's ~120), and no branch on the data: the quadrant's swap and
-//! signs are selections (a branch on it was a coin toss for random headings).
+//! and non-finite x go to libm. Cost: one rounding and two degree-13 polynomials (~70
+//! instructions against libm's ~120); the quadrant's swap and signs are selections, not a
+//! branch (which was a coin toss for random headings).
 
 #![allow(clippy::excessive_precision)] // fdlibm's constants, as published
 

@@ -810,11 +810,11 @@ impl<M: Metric> KdTree<M> {
     /// Whether a subtree of `size` points is too tall at `height` (α = 0.7 weight balance,
     /// two levels of slack so that ordinary incremental trees never trigger it).
     fn too_tall(&self, height: usize, size: u32) -> bool {
-        const LOG2_INV_ALPHA: f64 = 0.514_573_172_829_758; // log2(1 / 0.7)
-                                                           // The bound is at least log2⌊size / leaf⌋ + 2: below that, no logarithm is needed.
+        // The bound is at least log2⌊size / leaf⌋ + 2: below that, no logarithm is needed.
         if height <= (size as usize / self.leaf_size).max(1).ilog2() as usize + 2 {
             return false;
         }
+        const LOG2_INV_ALPHA: f64 = 0.514_573_172_829_758; // log2(1 / 0.7)
         let leaves = (size as f64 / self.leaf_size as f64).max(1.0);
         height as f64 > leaves.log2() / LOG2_INV_ALPHA + 2.0
     }

@@ -394,7 +394,8 @@ fn degenerate_shapes() {
 #[test]
 fn world_equals_the_brute_force() {
     let mut rng = Pcg64::seed_from_u64(9);
-    for count in [3usize, 40] {
+    // 3 and 12 obstacles: the column broad phase (odd: a padding lane); 13 and 40: the tree.
+    for count in [3usize, 12, 13, 40] {
         let obstacles: Vec<(Shape, Pose)> = (0..count)
             .map(|i| {
                 let s = random_shape(&mut rng, 2 + i % 6);

@@ -3,9 +3,10 @@
 //!
 //! Broad phase: each part's world box against the obstacles' precomputed boxes — up to
 //! [`BVH_MIN_OBSTACLES`], all of them at once (the boxes stored column by column, compared
-//! without a branch into a bit mask of the overlapping ones, ~2 instructions a box), above that a static box tree built once (median split
-//! on the widest axis of the centres, leaves of up to 4), O(log n + hits) per part. Narrow
-//! phase: [`intersects`] on the overlapping pairs, stopping at the first collision.
+//! without a branch into a bit mask of the overlapping ones, ~2 instructions a box); above
+//! that, a static box tree built once (median split on the widest axis of the centres,
+//! leaves of up to 4), O(log n + hits) per part. Narrow phase: [`intersects`] on the
+//! overlapping pairs, in obstacle order, stopping at the first collision.
 //! Counters of box tests and narrow-phase tests explain a planner's time.
 
 use super::query::intersects_finite;
