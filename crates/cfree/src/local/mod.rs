@@ -31,7 +31,10 @@ use std::cell::Cell;
 pub fn steer<S: Space + ?Sized>(space: &S, from: &[f64], towards: &[f64], max_step: f64, out: &mut [f64]) {
     let d = space.distance(from, towards);
     if d <= max_step || d == 0.0 {
-        out.copy_from_slice(towards);
+        // Element by element: `copy_from_slice` of a few coordinates was a `memcpy` call.
+        for (o, &t) in out.iter_mut().zip(towards) {
+            *o = t;
+        }
     } else {
         space.interpolate(from, towards, max_step / d, out);
     }

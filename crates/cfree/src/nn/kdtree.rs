@@ -753,7 +753,12 @@ impl<M: Metric> KdTree<M> {
         let d = self.dim();
         self.canon.resize(self.store.coords.len(), 0.0);
         let (store, canon) = (&self.store, &mut self.canon);
-        self.bounder.canonical(store.get(id), &mut canon[id * d..(id + 1) * d]);
+        let (q, c) = (store.get(id), &mut canon[id * d..(id + 1) * d]);
+        match self.flat.as_deref() {
+            // SE(2)'s canonical coordinates written out, as in `collect`.
+            Some(f) if f.se2 => (c[0], c[1], c[2]) = (q[0], q[1], crate::space::wrap_angle(q[2])),
+            _ => self.bounder.canonical(q, c),
+        }
         self.leaf_of.resize(self.store.alive.len(), NONE);
         id
     }
