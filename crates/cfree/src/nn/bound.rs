@@ -36,6 +36,10 @@ pub(crate) struct Bounder {
     /// For weighted-L2 products of R^n (L2) and angle blocks (SE(2), R^n × SO(2)^k, …): the
     /// bound squared is Σ w_i g_i² over coordinates, computed in one flat loop.
     flat: Option<Vec<(usize, bool, f64)>>,
+    /// Whether the coordinates are (x, y, θ) with only θ an angle (SE(2)'s layout): their
+    /// canonical coordinates are written out, not copied and wrapped in a loop (~70
+    /// instructions a kd-tree query).
+    xy_theta: bool,
 }
 
 /// Flattens a product of L2 blocks and angles under p = 2 into (coordinate, is_angle, w).
@@ -115,7 +119,8 @@ impl Bounder {
             let mut f = vec![];
             (matches!(b, Block::Product { .. }) && flatten(b, 1.0, &mut f)).then_some(f)
         });
-        Bounder { root, scale, angles, quats, flat }
+        let xy_theta = n == 3 && angles == [2] && quats.is_empty();
+        Bounder { root, scale, angles, quats, flat, xy_theta }
     }
 
     /// For a weighted-L2 product of L2 reals and angles: per coordinate, its weight and
@@ -144,6 +149,10 @@ impl Bounder {
     /// Writes the canonical coordinates of `q` into `out`.
     #[inline]
     pub fn canonical(&self, q: &[f64], out: &mut [f64]) {
+        if self.xy_theta {
+            out[..3].copy_from_slice(&Self::canonical_xy_theta(q));
+            return;
+        }
         out.copy_from_slice(q);
         for &a in &self.angles {
             out[a] = wrap_angle(out[a]);
@@ -155,6 +164,13 @@ impl Bounder {
                 }
             }
         }
+    }
+
+    /// [`Bounder::canonical`] for the (x, y, θ) layout, written out.
+    #[inline(always)]
+    pub fn canonical_xy_theta(q: &[f64]) -> [f64; 3] {
+        let q = &q[..3];
+        [q[0], q[1], wrap_angle(q[2])]
     }
 
     /// A lower bound on the distance from canonical `q` to any point of the box `[lo, hi]`.

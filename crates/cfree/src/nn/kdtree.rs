@@ -269,6 +269,13 @@ impl<T: Copy> Stack<T> {
 /// Points of a leaf at a time: ρ² of up to this many are computed in one pass.
 const CHUNK: usize = 32;
 
+/// The collector's threshold with its slack, squared: what a leaf's ρ² are compared with.
+#[inline(always)]
+fn threshold_sq<C: Collect>(col: &C) -> f64 {
+    let t = slack(col.threshold());
+    t * t
+}
+
 /// Scans a leaf's column block (stride `cap`) from canonical `c`: computes ρ² (Σ w_k g_k²,
 /// summed over k in order, so for weights of 1 it is the Euclidean square bit for bit) for
 /// a chunk of points a coordinate at a time, then offers every point whose ρ²·`round` is
@@ -340,23 +347,19 @@ fn scan_leaf<const D: usize, const A: u64, const AVX: bool, C: Collect, F: Fn(u3
             lo = if less { x } else { lo };
             at = if less { i } else { at };
         }
-        // The threshold, squared with its slack; it changes only when a point is offered.
-        let threshold_sq = || {
-            let t = slack(col.threshold());
-            t * t
-        };
-        let mut t2 = threshold_sq();
+        // The threshold changes only when a point is offered.
+        let mut t2 = threshold_sq(col);
         if lo * round > t2 {
             continue;
         }
         if C::NEAREST {
             offer(ids[at], lo);
-            t2 = threshold_sq();
+            t2 = threshold_sq(col);
         }
         for i in 0..m {
             if out[i] * round <= t2 && !(C::NEAREST && i == at) {
                 offer(ids[i], out[i]);
-                t2 = threshold_sq();
+                t2 = threshold_sq(col);
             }
         }
     }
@@ -419,11 +422,7 @@ unsafe fn scan_full_leaf_avx2<const D: usize, const A: u64, C: Collect, F: Fn(u3
     }
     let lo2 = _mm_min_pd(_mm256_castpd256_pd128(lo4), _mm256_extractf128_pd::<1>(lo4));
     let lo = _mm_cvtsd_f64(_mm_min_sd(_mm_unpackhi_pd(lo2, lo2), lo2));
-    let threshold_sq = || {
-        let t = slack(col.threshold());
-        t * t
-    };
-    let mut t2 = threshold_sq();
+    let mut t2 = threshold_sq(col);
     if lo * round > t2 {
         return;
     }
@@ -436,7 +435,7 @@ unsafe fn scan_full_leaf_avx2<const D: usize, const A: u64, C: Collect, F: Fn(u3
         }
         let at = (eq & live).trailing_zeros() as usize;
         offer(ids[at], lo);
-        t2 = threshold_sq();
+        t2 = threshold_sq(col);
         skip = 1u64 << at;
     }
     let (r, t) = (_mm256_set1_pd(round), _mm256_set1_pd(t2));
@@ -459,7 +458,7 @@ unsafe fn scan_full_leaf_avx2<const D: usize, const A: u64, C: Collect, F: Fn(u3
         // The threshold may have fallen since the mask was taken.
         if out[i] * round <= t2 {
             offer(ids[i], out[i]);
-            t2 = threshold_sq();
+            t2 = threshold_sq(col);
         }
     }
 }
@@ -754,11 +753,7 @@ impl<M: Metric> KdTree<M> {
         self.canon.resize(self.store.coords.len(), 0.0);
         let (store, canon) = (&self.store, &mut self.canon);
         let (q, c) = (store.get(id), &mut canon[id * d..(id + 1) * d]);
-        match self.flat.as_deref() {
-            // SE(2)'s canonical coordinates written out, as in `collect`.
-            Some(f) if f.se2 => (c[0], c[1], c[2]) = (q[0], q[1], crate::space::wrap_angle(q[2])),
-            _ => self.bounder.canonical(q, c),
-        }
+        self.bounder.canonical(q, c);
         self.leaf_of.resize(self.store.alive.len(), NONE);
         id
     }
@@ -982,8 +977,8 @@ impl<M: Metric> KdTree<M> {
         let (mut n, mut lb, mut own) = (self.root, bound(self.root), true);
         // The threshold (squared, with its slack) changes only in a leaf scan.
         let threshold = || {
-            let t = slack(col.threshold());
-            (t * t, t.is_finite())
+            let t2 = threshold_sq(col);
+            (t2, t2.is_finite())
         };
         let (mut t2, mut finite) = threshold();
         loop {
@@ -1133,9 +1128,8 @@ impl<M: Metric> KdTree<M> {
         let evals = if self.bounder.is_euclidean() {
             self.search_l2(q, col)
         } else if let Some(f) = self.flat.as_deref().filter(|f| f.se2) {
-            // SE(2)'s canonical coordinates, written out (the general copy-and-wrap loop was
-            // ~70 instructions a query).
-            let c = [q[0], q[1], crate::space::wrap_angle(q[2])];
+            // Its layout is (x, y, θ), the one `canonical` writes out.
+            let c = Bounder::canonical_xy_theta(q);
             self.search_flat_best::<C, 3, SE2_MASK>(f, q, &c, col)
         } else {
             let d = q.len();
