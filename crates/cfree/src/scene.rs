@@ -700,7 +700,8 @@ impl Scene {
             return self.space.check(q).is_ok();
         }
         if let Some((w, r)) = &self.planar {
-            return self.planar_pose(q).and_then(|p| w.is_free(r, &p)).unwrap_or(false);
+            // `planar_pose` checked the state finite.
+            return self.planar_pose(q).is_ok_and(|p| w.is_free_finite(r, &p));
         }
         self.pose(q).and_then(|p| self.world.is_free(&self.robot, &p)).unwrap_or(false)
     }

@@ -29,7 +29,7 @@ impl Scene {
     /// Whether configuration `q` (x, y, θ) is collision-free.
     pub fn is_valid(&self, q: &[f64]) -> bool {
         let (w, r) = &self.planar;
-        planar::Pose::from_se2(q).and_then(|p| w.is_free(r, &p)).unwrap_or(false)
+        planar::Pose::from_se2(q).is_ok_and(|p| w.is_free_finite(r, &p))
     }
 
     /// The same check on the 3D shapes (for comparison; slower).

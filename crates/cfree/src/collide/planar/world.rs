@@ -10,7 +10,7 @@
 //! Counters of box tests and narrow-phase tests explain a planner's time.
 
 use super::query::intersects_finite;
-use super::{intersects, Aabb, Pose, Shape};
+use super::{Aabb, Pose, Shape};
 use crate::{Error, Result};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -46,13 +46,16 @@ fn overlap_mask(c: &[[f64; COLUMN]; 4], n: usize, bb: &Aabb) -> u32 {
         unsafe {
             let (blx, bly) = (_mm_set1_pd(bb.lo.x), _mm_set1_pd(bb.lo.y));
             let (bhx, bhy) = (_mm_set1_pd(bb.hi.x), _mm_set1_pd(bb.hi.y));
-            for i in (0..n.min(COLUMN)).step_by(2) {
+            let n = n.min(COLUMN);
+            let mut i = 0;
+            while i < n {
                 let ld = |col: &[f64; COLUMN]| _mm_loadu_pd(col.as_ptr().add(i));
                 let o = _mm_and_pd(
                     _mm_and_pd(_mm_cmple_pd(blx, ld(hx)), _mm_cmple_pd(ld(lx), bhx)),
                     _mm_and_pd(_mm_cmple_pd(bly, ld(hy)), _mm_cmple_pd(ld(ly), bhy)),
                 );
                 mask |= (_mm_movemask_pd(o) as u32) << i;
+                i += 2;
             }
         }
         mask
@@ -132,10 +135,19 @@ impl World {
         if !pose.is_finite() {
             return Err(Error::invalid("robot pose", format!("{pose:?}"), "poses must be finite"));
         }
+        Ok(self.is_free_finite(robot, pose))
+    }
+
+    /// [`World::is_free`] for a pose the caller has checked finite (a planner's state,
+    /// checked once on its way in): no second check, no `Result`. A non-finite pose gets an
+    /// unspecified answer, never a panic.
+    #[inline]
+    pub(crate) fn is_free_finite(&self, robot: &Robot, pose: &Pose) -> bool {
         let (mut nb, mut nn) = (0u64, 0u64);
         let mut free = true;
         for (shape, local) in &robot.parts {
-            let p = pose.mul(local);
+            // Most robots are one part at the body frame's origin.
+            let p = if *local == Pose::IDENTITY { *pose } else { pose.mul(local) };
             // A rectangle's box inline (the robot part of most planar scenes); others by call.
             let bb = match shape {
                 Shape::Rectangle { half_extents: [x, y] } => {
@@ -162,11 +174,15 @@ impl World {
                     }
                     hit
                 }
-                None => self.tree.any(&bb, &mut nb, |i| {
-                    nn += 1;
-                    let (os, op) = &self.obstacles[i];
-                    intersects(shape, &p, os, op)
-                })?,
+                // The closure never errs (both poses are finite), so neither does `any`.
+                None => matches!(
+                    self.tree.any(&bb, &mut nb, |i| {
+                        nn += 1;
+                        let (os, op) = &self.obstacles[i];
+                        Ok(intersects_finite(shape, &p, os, op))
+                    }),
+                    Ok(true)
+                ),
             };
             if hit {
                 free = false;
@@ -175,7 +191,7 @@ impl World {
         }
         self.box_tests.store(self.box_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);
         self.narrow_tests.store(self.narrow_tests.load(Ordering::Relaxed) + nn, Ordering::Relaxed);
-        Ok(free)
+        free
     }
 
     /// (box tests, narrow-phase tests) made so far.
