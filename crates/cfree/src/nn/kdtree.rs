@@ -269,6 +269,20 @@ impl<T: Copy> Stack<T> {
 /// Points of a leaf at a time: ρ² of up to this many are computed in one pass.
 const CHUNK: usize = 32;
 
+/// Widens box `b` (lo then hi, `D` coordinates each; `D = 0`: `b.len() / 2`) to take `c`.
+/// Selections, not branches (whether a point widens a box is a coin toss near the leaves:
+/// these were a tenth of an RRT-Connect's mispredicted branches).
+#[inline(always)]
+fn widen_box<const D: usize>(b: &mut [f64], c: &[f64]) {
+    let d = if D == 0 { b.len() / 2 } else { D };
+    let (lo, hi) = b[..2 * d].split_at_mut(d);
+    for k in 0..d {
+        let x = c[k];
+        lo[k] = if x < lo[k] { x } else { lo[k] };
+        hi[k] = if x > hi[k] { x } else { hi[k] };
+    }
+}
+
 /// The collector's threshold with its slack, squared: what a leaf's ρ² are compared with.
 #[inline(always)]
 fn threshold_sq<C: Collect>(col: &C) -> f64 {
@@ -600,7 +614,13 @@ impl<M: Metric> KdTree<M> {
     }
 
     fn node_box(&self, n: u32) -> (&[f64], &[f64]) {
-        let d = self.dim();
+        self.node_box_d::<0>(n)
+    }
+
+    /// [`Self::node_box`] for a dimension known at compile time (`D = 0`: the tree's).
+    #[inline(always)]
+    fn node_box_d<const D: usize>(&self, n: u32) -> (&[f64], &[f64]) {
+        let d = if D == 0 { self.dim() } else { D };
         let b = &self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
         b.split_at(d)
     }
@@ -622,7 +642,15 @@ impl<M: Metric> KdTree<M> {
     /// A leaf's ids and its block of coordinate columns (stride `cap`).
     #[inline(always)]
     fn leaf(&self, start: u32, len: u32, cap: u32) -> (&[u32], &[f64]) {
-        let (s, l, c, d) = (start as usize, len as usize, cap as usize, self.pts_dim);
+        self.leaf_d::<0>(start, len, cap)
+    }
+
+    /// [`Self::leaf`] for a flat tree of a dimension known at compile time (`D = 0`: the
+    /// tree's `pts_dim`; a flat tree stores all `D` coordinates).
+    #[inline(always)]
+    fn leaf_d<const D: usize>(&self, start: u32, len: u32, cap: u32) -> (&[u32], &[f64]) {
+        let d = if D == 0 { self.pts_dim } else { D };
+        let (s, l, c) = (start as usize, len as usize, cap as usize);
         (&self.leaf_ids[s..s + l], &self.leaf_pts[s * d..(s + c) * d])
     }
 
@@ -737,12 +765,10 @@ impl<M: Metric> KdTree<M> {
     fn widen(&mut self, n: u32, c: &[f64]) {
         let d = self.dim();
         let b = &mut self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
-        let (lo, hi) = b.split_at_mut(d);
-        // Selections, not branches (whether a point widens a box is a coin toss near the
-        // leaves: these were a tenth of an RRT-Connect's mispredicted branches).
-        for ((l, h), &x) in lo.iter_mut().zip(hi.iter_mut()).zip(&c[..d]) {
-            *l = if x < *l { x } else { *l };
-            *h = if x > *h { x } else { *h };
+        // SE(2)'s three coordinates unrolled (the iterator chain was 2% of an RRT-Connect).
+        match d {
+            3 => widen_box::<3>(b, c),
+            _ => widen_box::<0>(b, c),
         }
     }
 
@@ -962,7 +988,7 @@ impl<M: Metric> KdTree<M> {
         }
         let mut evals = 0u64;
         let bound = |n: u32| {
-            let (lo, hi) = self.node_box(n);
+            let (lo, hi) = self.node_box_d::<D>(n);
             #[cfg(target_arch = "x86_64")]
             if AVX && D == 3 {
                 // SAFETY: `AVX` is set only in the AVX2 build, run where the CPU has it.
@@ -989,7 +1015,7 @@ impl<M: Metric> KdTree<M> {
             if !pruned {
                 match &self.nodes[n as usize] {
                     Node::Leaf { start, len, cap, .. } => {
-                        let (ids, block) = self.leaf(*start, *len, *cap);
+                        let (ids, block) = self.leaf_d::<D>(*start, *len, *cap);
                         let offer = |id: u32, _s: f64| {
                             let t = slack(col.threshold());
                             if let Some(dist) = self.metric.distance_within(q, self.store.get(id as usize), t)
