@@ -322,6 +322,45 @@ fn the_test_spaces_reach_every_kd_tree_search() {
     assert_eq!(kinds.into_iter().collect::<Vec<_>>(), ["euclidean", "flat", "flat3", "general", "se2"]);
 }
 
+/// The SE(2) leaf sweep (small trees, on AVX2) against the linear scan after every change,
+/// bit for bit: insertions past the sweep's leaf limit (it hands over to the walk),
+/// removals, and the rebuilds they trigger.
+#[test]
+fn the_se2_leaf_sweep_matches_linear_through_its_limits() {
+    let space = Se2::new(&[0.0; 2], &[1.0; 2]).unwrap();
+    let pts = points(&space, 8000, Layout::Uniform, 11);
+    let qs = points(&space, 64, Layout::WrapAround, 12);
+    let mut tree = KdTree::new(space.clone());
+    let mut lin = Linear::new(space.boxed_clone());
+    let mut rng = crate::sample::Pcg64::seed_from_u64(13);
+    let (mut swept, mut walked) = (0, 0);
+    let key = |n: Option<Neighbor>| n.map(|n| (n.id, n.distance.to_bits()));
+    for (i, p) in pts.chunks_exact(3).enumerate() {
+        assert_eq!(tree.add(p).unwrap(), lin.add(p).unwrap());
+        if i % 5 == 2 {
+            let v = (rng.next_unit() * i as f64) as usize;
+            if lin.point(v).is_some() {
+                lin.remove(v).unwrap();
+                tree.remove(v).unwrap();
+            }
+        }
+        match tree.sweeping() {
+            Some(true) => swept += 1,
+            Some(false) => walked += 1,
+            None => {}
+        }
+        let q = &qs[(i % 64) * 3..(i % 64) * 3 + 3];
+        assert_eq!(key(tree.nearest(q).unwrap()), key(lin.nearest(q).unwrap()), "after {i} insertions");
+    }
+    if tree.sweeping().is_some() {
+        assert!(
+            swept > 1000 && walked > 500,
+            "swept {swept} times, walked {walked}; {} leaves at the end",
+            tree.leaf_count()
+        );
+    }
+}
+
 #[test]
 fn the_kd_tree_answers_the_same_with_and_without_avx2() {
     for space in spaces() {
