@@ -36,8 +36,10 @@ for p in $PLANNERS; do
 import statistics, sys
 c, o = ([float(x) for x in open(f)] for f in sys.argv[1:3])
 mc, mo = statistics.median(c), statistics.median(o)
+# Also the median of the per-seed ratios: both sides ran that seed moments apart.
+per_seed = statistics.median(y / x for x, y in zip(c, o))
 print(f"  {sys.argv[3]}: interleaved {sys.argv[4]} seeds at a time, {len(c)} seeds: cfree median {mc:.2f} ms, "
-      f"OMPL median {mo:.2f} ms, ratio OMPL / cfree {mo / mc:.2f}x")
+      f"OMPL median {mo:.2f} ms, ratio OMPL / cfree {mo / mc:.2f}x (per seed, median {per_seed:.2f}x)")
 PY
     continue
   fi
