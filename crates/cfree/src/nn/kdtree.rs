@@ -487,7 +487,7 @@ unsafe fn scan_full_leaf_avx2<const D: usize, const A: u64, C: Collect, F: Fn(u3
     }
 }
 
-/// Leaves of a tree the sweep takes at most (≈ 3,000 points at the default leaf size): past
+/// Leaves of a tree the sweep takes at most (≈ 3,500 points at the default leaf size): past
 /// that, bounding every leaf costs more than the walk's mispredictions.
 const SWEEP_MAX: usize = 128;
 
@@ -854,6 +854,7 @@ impl<M: Metric> KdTree<M> {
         let sw = &mut self.sweep;
         (sw.version, sw.valid) = (self.version, false);
         sw.leaves.clear();
+        sw.slot.clear();
         if self.root != NONE {
             let mut stack = vec![self.root];
             while let Some(n) = stack.pop() {
@@ -867,7 +868,6 @@ impl<M: Metric> KdTree<M> {
             }
         }
         let padded = sw.leaves.len().div_ceil(4) * 4;
-        sw.slot.clear();
         sw.slot.resize(self.nodes.len(), NONE);
         for (k, col) in sw.cols.iter_mut().enumerate() {
             col.clear();
@@ -898,8 +898,8 @@ impl<M: Metric> KdTree<M> {
         sw.slot[n as usize] = NONE;
         sw.slot.resize(self.nodes.len(), NONE);
         if sw.leaves.len() == SWEEP_MAX {
-            sw.valid = false;
-            sw.version = self.version;
+            (sw.valid, sw.version) = (false, self.version);
+            sw.slot.clear();
             return;
         }
         sw.leaves[o as usize] = left;
@@ -1344,7 +1344,7 @@ impl<M: Metric> KdTree<M> {
         let zero = _mm256_setzero_pd();
         let abs = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
         let tau = _mm256_set1_pd(std::f64::consts::TAU);
-        let slack_lanes = _mm256_set1_pd(1.0 - 1e-12);
+        let slack_lanes = _mm256_set1_pd(ROUND);
         let real = |x: __m256d, l: __m256d, h: __m256d| {
             _mm256_max_pd(_mm256_max_pd(_mm256_sub_pd(l, x), _mm256_sub_pd(x, h)), zero)
         };
@@ -1370,7 +1370,10 @@ impl<M: Metric> KdTree<M> {
             within[g / 64] |= m << (g % 64);
             g += 4;
         }
-        within[first / 64] &= !(1u64 << (first % 64));
+        // (Every reachable leaf has an ordinal while the sweep is current.)
+        if let Some(w) = within.get_mut(first / 64) {
+            *w &= !(1u64 << (first % 64));
+        }
         let live = sw.leaves.len();
         for (wi, &word) in within.iter().enumerate() {
             let mut m = word;
