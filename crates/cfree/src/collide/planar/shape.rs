@@ -207,14 +207,21 @@ impl Shape {
     }
 
     /// The world-space bounding box at `pose`.
+    #[inline]
     pub fn aabb(&self, pose: &Pose) -> Aabb {
+        // A rectangle inline (the robot part of most planar scenes, boxed per state checked);
+        // the rest by call.
+        match self {
+            Shape::Rectangle { half_extents } => rectangle_aabb(*half_extents, pose),
+            _ => self.aabb_other(pose),
+        }
+    }
+
+    fn aabb_other(&self, pose: &Pose) -> Aabb {
         let r = pose.rotation;
         match self {
             Shape::Circle { radius } => Aabb::around(pose.translation, DVec2::splat(*radius)),
-            Shape::Rectangle { half_extents: [x, y] } => {
-                let e = DVec2::new(r.x.abs() * x + r.y.abs() * y, r.y.abs() * x + r.x.abs() * y);
-                Aabb::around(pose.translation, e)
-            }
+            Shape::Rectangle { half_extents } => rectangle_aabb(*half_extents, pose),
             Shape::Capsule { half_length, radius } => {
                 let e = DVec2::new(r.x.abs(), r.y.abs()) * *half_length + DVec2::splat(*radius);
                 Aabb::around(pose.translation, e)
@@ -271,6 +278,14 @@ pub struct Aabb {
     pub lo: DVec2,
     /// Upper corner.
     pub hi: DVec2,
+}
+
+/// The box of a rectangle of half extents `[x, y]` at `pose`.
+#[inline(always)]
+fn rectangle_aabb([x, y]: [f64; 2], pose: &Pose) -> Aabb {
+    let r = pose.rotation;
+    let e = DVec2::new(r.x.abs() * x + r.y.abs() * y, r.y.abs() * x + r.x.abs() * y);
+    Aabb::around(pose.translation, e)
 }
 
 impl Aabb {

@@ -148,14 +148,7 @@ impl World {
         for (shape, local) in &robot.parts {
             // Most robots are one part at the body frame's origin.
             let p = if *local == Pose::IDENTITY { *pose } else { pose.mul(local) };
-            // A rectangle's box inline (the robot part of most planar scenes); others by call.
-            let bb = match shape {
-                Shape::Rectangle { half_extents: [x, y] } => {
-                    let (c, s) = (p.rotation.x.abs(), p.rotation.y.abs());
-                    Aabb::around(p.translation, glam::DVec2::new(c * x + s * y, s * x + c * y))
-                }
-                _ => shape.aabb(&p),
-            };
+            let bb = shape.aabb(&p);
             // The broad phase's overlapping obstacles, then the exact test; true on a collision.
             let hit = match &self.columns {
                 Some(c) => {
