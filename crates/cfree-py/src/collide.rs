@@ -146,6 +146,12 @@ fn pose_of(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<cfree::collide::Pose>
                 return Err(PyValueError::new_err(format!("{name}: matrix entry {v} is not finite")));
             }
             let m = |i: usize, j: usize| data[i * 4 + j];
+            if [m(3, 0), m(3, 1), m(3, 2), m(3, 3)] != [0.0, 0.0, 0.0, 1.0] {
+                return Err(PyValueError::new_err(format!(
+                    "{name}: the last row of a 4×4 pose must be [0, 0, 0, 1], got {:?}",
+                    &data[12..16]
+                )));
+            }
             let r = glam::DMat3::from_cols(
                 glam::DVec3::new(m(0, 0), m(1, 0), m(2, 0)),
                 glam::DVec3::new(m(0, 1), m(1, 1), m(2, 1)),

@@ -105,13 +105,19 @@ fn as_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArra
         .map_err(|_| PyTypeError::new_err(format!("{name}: cannot be read as an array of floats")))
 }
 
-/// The array's values in row-major order, and its shape.
+/// The array's values in row-major (C) order, whatever its memory layout, and its shape.
+///
+/// Only a C-contiguous array is borrowed in place: rust-numpy's `as_slice` also accepts a
+/// Fortran-ordered one, whose memory order is not row-major, so that layout (and any strided
+/// view) is copied through `as_array`, which walks the array by shape and strides.
 fn flat<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>) -> (Cow<'a, [f64]>, &'a [usize]) {
     let shape = a.shape();
-    match a.as_slice() {
-        Ok(s) => (Cow::Borrowed(s), shape),
-        Err(_) => (Cow::Owned(a.as_array().iter().copied().collect()), shape),
+    if a.is_c_contiguous() {
+        if let Ok(s) = a.as_slice() {
+            return (Cow::Borrowed(s), shape);
+        }
     }
+    (Cow::Owned(a.as_array().iter().copied().collect()), shape)
 }
 
 /// Points given as one configuration (1-D) or rows of an (n, dim) array.
@@ -773,7 +779,7 @@ macro_rules! nn_class {
                 // Fast path for the one-query call: a contiguous float64 vector is read in
                 // place, without rust-numpy's borrow tracking (a third of the call's cost).
                 if let Ok(arr) = q.downcast::<numpy::PyArray1<f64>>() {
-                    if arr.len() == d && arr.is_contiguous() && !self.inner.is_empty() {
+                    if arr.len() == d && arr.is_c_contiguous() && !self.inner.is_empty() {
                         // SAFETY: the GIL is held for the whole call and cfree never holds a
                         // mutable view of a Python array, so nothing can write to it meanwhile.
                         let v = unsafe { arr.as_slice() }.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
