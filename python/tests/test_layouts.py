@@ -12,13 +12,12 @@ import cfree
 
 
 def layouts(a):
-    """The same values as `a` in several layouts and dtypes."""
+    """The same values as `a` in several layouts (dtypes: see the integer and float32 test)."""
     a = np.ascontiguousarray(a, dtype=np.float64)
     big = np.zeros((a.shape[0] * 2,) + a.shape[1:]) if a.ndim >= 1 else None
     out = [
         ("fortran", np.asfortranarray(a)),
         ("list", a.tolist()),
-        ("float32-exact", a.astype(np.float32).astype(np.float64)),
     ]
     if big is not None:
         big[::2] = a
