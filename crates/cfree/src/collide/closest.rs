@@ -1,40 +1,103 @@
-//! GJK that keeps its witnesses: each simplex vertex w = a − b remembers the support points
-//! a ∈ A and b ∈ B it came from, and the closest point of the simplex is found with its
-//! barycentric coordinates (Ericson, Real-Time Collision Detection §5.1.5 and §9.5), so the
-//! closest points of A and B are the same combinations of the a's and b's. On overlap it
-//! returns the simplex that encloses the origin, from which EPA starts.
-//! Cost: as [`super::gjk`] plus carrying two more points per vertex; used by the
-//! determination queries (contacts, closest points), not by detection.
+//! The closest-point kernels, one set for every query that needs one: point–segment and
+//! segment–segment (Ericson, Real-Time Collision Detection §5.1.2 and §5.1.9), the origin's
+//! Voronoi region of a triangle with its barycentric weights (§5.1.5) and the point of a
+//! triangle nearest a point, the face of a tetrahedron nearest the origin (the step both
+//! GJK loops take on a 4-vertex simplex), and the point–box and segment–box distances the
+//! capsule and sphere pairs use. Cost: O(1) each (the segment–box search: 80 point–box
+//! distances).
 
 use glam::DVec3;
 
-/// A vertex of the Minkowski difference with the support points it came from.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Vert {
-    pub w: DVec3,
-    pub a: DVec3,
-    pub b: DVec3,
+/// Closest points of segments p1q1 and p2q2 (Ericson, Real-Time Collision Detection §5.1.9):
+/// returns (c1, c2). Degenerate (point) segments are handled.
+pub(crate) fn segment_segment(p1: DVec3, q1: DVec3, p2: DVec3, q2: DVec3) -> (DVec3, DVec3) {
+    const EPS: f64 = 1e-300;
+    let d1 = q1 - p1;
+    let d2 = q2 - p2;
+    let r = p1 - p2;
+    let a = d1.dot(d1);
+    let e = d2.dot(d2);
+    let f = d2.dot(r);
+    let (s, t);
+    if a <= EPS && e <= EPS {
+        return (p1, p2);
+    }
+    if a <= EPS {
+        s = 0.0;
+        t = (f / e).clamp(0.0, 1.0);
+    } else {
+        let c = d1.dot(r);
+        if e <= EPS {
+            t = 0.0;
+            s = (-c / a).clamp(0.0, 1.0);
+        } else {
+            let b = d1.dot(d2);
+            let denom = a * e - b * b;
+            let mut s0 = if denom > 1e-14 * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+            let mut t0 = (b * s0 + f) / e;
+            if t0 < 0.0 {
+                t0 = 0.0;
+                s0 = (-c / a).clamp(0.0, 1.0);
+            } else if t0 > 1.0 {
+                t0 = 1.0;
+                s0 = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            s = s0;
+            t = t0;
+        }
+    }
+    (p1 + d1 * s, p2 + d2 * t)
 }
 
-/// What GJK found: the distance, the closest points, and the final simplex (on overlap,
-/// the simplex that holds the origin; its size `n` is 4 unless the origin lies on it).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Closest {
-    pub distance: f64,
-    pub pa: DVec3,
-    pub pb: DVec3,
-    pub simplex: [Vert; 4],
-    pub n: usize,
+/// The point of segment ab closest to p.
+pub(crate) fn point_segment(p: DVec3, a: DVec3, b: DVec3) -> DVec3 {
+    let d = b - a;
+    let l = d.dot(d);
+    if l <= 1e-300 {
+        return a;
+    }
+    a + d * ((p - a).dot(d) / l).clamp(0.0, 1.0)
 }
 
-/// Barycentric coordinates of the point of triangle abc nearest the origin; zero weights
-/// mark the vertices that do not support it.
-fn triangle_weights(a: DVec3, b: DVec3, c: DVec3) -> [f64; 3] {
-    triangle_region(a, b, c).0
+/// Distance from p (in the box frame) to the box of half extents e (0 inside).
+#[inline]
+pub(crate) fn point_box(p: DVec3, e: DVec3) -> f64 {
+    (p.abs() - e).max(DVec3::ZERO).length()
 }
 
-/// The weights of [`triangle_weights`] and the vertices of the Voronoi region the origin is
-/// in (Ericson §5.1.5): a vertex, an edge, or the face.
+/// Distance from segment ab (in the box frame) to the box of half extents e: the distance is
+/// convex along the segment, so a golden-section search finds its minimum (80 steps shrink
+/// the bracket by 0.618^80 ≈ 2e-17).
+pub(crate) fn segment_box(a: DVec3, b: DVec3, e: DVec3) -> f64 {
+    let f = |t: f64| point_box(a + (b - a) * t, e);
+    let g = 0.618_033_988_749_894_9;
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let mut x1 = hi - g * (hi - lo);
+    let mut x2 = lo + g * (hi - lo);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..80 {
+        if f1 <= f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - g * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + g * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    f(0.0).min(f(1.0)).min(f1).min(f2)
+}
+
+/// Barycentric weights of the point of triangle abc nearest the origin, and the vertices of
+/// the Voronoi region the origin is in (Ericson §5.1.5): a vertex, an edge, or the face.
+/// Zero weights mark vertices that do not support the point (a region's own vertex may
+/// still get weight 0 on its boundary, which is why GJK keeps the region's vertices and the
+/// witness GJK the non-zero weights).
 pub(crate) fn triangle_region(a: DVec3, b: DVec3, c: DVec3) -> ([f64; 3], [bool; 3]) {
     let (ab, ac, ap) = (b - a, c - a, -a);
     let (d1, d2) = (ab.dot(ap), ac.dot(ap));
@@ -73,163 +136,45 @@ pub(crate) fn triangle_region(a: DVec3, b: DVec3, c: DVec3) -> ([f64; 3], [bool;
 
 /// The point of triangle `t` nearest `p`.
 pub(crate) fn closest_on_triangle(p: DVec3, t: &[DVec3; 3]) -> DVec3 {
-    let w = triangle_weights(t[0] - p, t[1] - p, t[2] - p);
+    let w = triangle_region(t[0] - p, t[1] - p, t[2] - p).0;
     t[0] * w[0] + t[1] * w[1] + t[2] * w[2]
 }
 
-/// Keeps the vertices of `s[..n]` with non-zero weight; returns the weighted point.
-fn reduce(s: &mut [Vert; 4], n: &mut usize, wts: &[f64], lam: &mut [f64; 4]) -> DVec3 {
-    let src = *s;
-    let mut k = 0;
-    let mut p = DVec3::ZERO;
-    for (i, &l) in wts.iter().enumerate() {
-        if l > 0.0 {
-            s[k] = src[i];
-            lam[k] = l;
-            p += src[i].w * l;
-            k += 1;
-        }
-    }
-    *n = k;
-    p
+/// The face of a tetrahedron nearest the origin, as [`tetrahedron_face`] finds it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NearestFace {
+    /// The face's corners (indices into the tetrahedron).
+    pub idx: [usize; 3],
+    /// Its point nearest the origin.
+    pub point: DVec3,
+    /// That point's barycentric weights and Voronoi region (see [`triangle_region`]).
+    pub weights: [f64; 3],
+    pub region: [bool; 3],
 }
 
-/// The closest point of the simplex to the origin with its weights, the simplex reduced to
-/// its support; None when the origin is inside the tetrahedron.
-fn closest_on_simplex(s: &mut [Vert; 4], n: &mut usize, lam: &mut [f64; 4]) -> Option<DVec3> {
-    match *n {
-        1 => {
-            lam[0] = 1.0;
-            Some(s[0].w)
-        }
-        2 => {
-            let (a, b) = (s[0].w, s[1].w);
-            let ab = b - a;
-            let l = ab.dot(ab);
-            let t = if l > 0.0 { (-a.dot(ab) / l).clamp(0.0, 1.0) } else { 0.0 };
-            Some(reduce(s, n, &[1.0 - t, t], lam))
-        }
-        3 => {
-            let wts = triangle_weights(s[0].w, s[1].w, s[2].w);
-            Some(reduce(s, n, &wts, lam))
-        }
-        _ => {
-            let v = [s[0].w, s[1].w, s[2].w, s[3].w];
-            let faces = [[0, 1, 2, 3], [0, 2, 3, 1], [0, 3, 1, 2], [1, 3, 2, 0]];
-            let vol = (v[1] - v[0]).dot((v[2] - v[0]).cross(v[3] - v[0]));
-            let scale = (v[1] - v[0]).length().max((v[2] - v[0]).length()).max((v[3] - v[0]).length());
-            let flat = vol.abs() <= 1e-12 * scale * scale * scale;
-            let mut best: Option<(f64, [usize; 3], [f64; 3])> = None;
-            let mut inside = true;
-            for [p, q, r, o] in faces {
-                let nrm = (v[q] - v[p]).cross(v[r] - v[p]);
-                let side_origin = (-v[p]).dot(nrm);
-                let side_opp = (v[o] - v[p]).dot(nrm);
-                if flat || side_origin * side_opp < 0.0 {
-                    inside = false;
-                    let wts = triangle_weights(v[p], v[q], v[r]);
-                    let x = v[p] * wts[0] + v[q] * wts[1] + v[r] * wts[2];
-                    let d = x.length_squared();
-                    if best.is_none_or(|b| d < b.0) {
-                        best = Some((d, [p, q, r], wts));
-                    }
-                }
-            }
-            if inside && !flat {
-                return None;
-            }
-            let (_, idx, wts) = best.expect("a flat or outside tetrahedron has a face towards the origin");
-            let tri = [s[idx[0]], s[idx[1]], s[idx[2]]];
-            s[..3].copy_from_slice(&tri);
-            *n = 3;
-            Some(reduce(s, n, &wts, lam))
-        }
-    }
-}
-
-/// GJK between convex A and B (support functions in one frame) with the closest points.
-/// `distance` is 0 on overlap or touching (within `eps`), and then `simplex[..n]` holds
-/// the origin (up to `eps`).
-pub(crate) fn gjk_closest(
-    support_a: impl Fn(DVec3) -> DVec3,
-    support_b: impl Fn(DVec3) -> DVec3,
-    initial: DVec3,
-    eps: f64,
-) -> Closest {
-    let vert = |d: DVec3| {
-        let (a, b) = (support_a(d), support_b(-d));
-        Vert { w: a - b, a, b }
-    };
-    let first = vert(if initial.length_squared() > 0.0 { initial } else { DVec3::X });
-    let mut s = [first; 4];
-    let mut lam = [1.0, 0.0, 0.0, 0.0];
-    let mut n = 1usize;
-    let mut v = first.w;
-    let done = |s: &[Vert; 4], n: usize, lam: &[f64; 4], d: f64| {
-        let (mut pa, mut pb) = (DVec3::ZERO, DVec3::ZERO);
-        for i in 0..n {
-            pa += s[i].a * lam[i];
-            pb += s[i].b * lam[i];
-        }
-        Closest { distance: d, pa, pb, simplex: *s, n }
-    };
-    for _ in 0..128 {
-        let vv = v.length_squared();
-        if vv <= eps * eps {
-            return done(&s, n, &lam, 0.0);
-        }
-        let w = vert(-v);
-        if vv - v.dot(w.w) <= 1e-14 * vv || s[..n].iter().any(|x| x.w == w.w) {
-            break;
-        }
-        s[n] = w;
-        n += 1;
-        let mut trial = s;
-        let mut tn = n;
-        let mut tl = lam;
-        match closest_on_simplex(&mut trial, &mut tn, &mut tl) {
-            None => return done(&trial, 4, &lam, 0.0),
-            Some(p) => {
-                if p.length_squared() >= vv {
-                    // No progress (rounding): keep the previous simplex and point.
-                    n -= 1;
-                    break;
-                }
-                (s, n, lam, v) = (trial, tn, tl, p);
+/// The nearest face to the origin of tetrahedron `v` among the faces the origin lies outside
+/// of; None when the origin is inside. A flat tetrahedron (the new point in the old
+/// triangle's plane, common with box corners) has no inside: every face counts.
+pub(crate) fn tetrahedron_face(v: &[DVec3; 4]) -> Option<NearestFace> {
+    let faces = [[0, 1, 2, 3], [0, 2, 3, 1], [0, 3, 1, 2], [1, 3, 2, 0]];
+    let vol = (v[1] - v[0]).dot((v[2] - v[0]).cross(v[3] - v[0]));
+    let scale = (v[1] - v[0]).length().max((v[2] - v[0]).length()).max((v[3] - v[0]).length());
+    let flat = vol.abs() <= 1e-12 * scale * scale * scale;
+    let mut best: Option<(f64, NearestFace)> = None;
+    for [p, q, r, o] in faces {
+        let nrm = (v[q] - v[p]).cross(v[r] - v[p]);
+        let side_origin = (-v[p]).dot(nrm);
+        let side_opp = (v[o] - v[p]).dot(nrm);
+        // The origin is outside this face when it lies on the other side from the opposite
+        // vertex.
+        if flat || side_origin * side_opp < 0.0 {
+            let (weights, region) = triangle_region(v[p], v[q], v[r]);
+            let point = v[p] * weights[0] + v[q] * weights[1] + v[r] * weights[2];
+            let d2 = point.length_squared();
+            if best.is_none_or(|b| d2 < b.0) {
+                best = Some((d2, NearestFace { idx: [p, q, r], point, weights, region }));
             }
         }
     }
-    done(&s, n, &lam, v.length())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn witnesses_of_two_boxes_and_a_point_and_a_triangle() {
-        let unit_box = |c: DVec3, h: f64| {
-            move |d: DVec3| c + DVec3::new(h.copysign(d.x), h.copysign(d.y), h.copysign(d.z))
-        };
-        let r = gjk_closest(
-            unit_box(DVec3::ZERO, 0.5),
-            unit_box(DVec3::new(3.0, 0.2, 0.1), 0.5),
-            DVec3::X,
-            1e-12,
-        );
-        assert!((r.distance - 2.0).abs() < 1e-12, "{r:?}");
-        assert!((r.pa.x - 0.5).abs() < 1e-12 && (r.pb.x - 2.5).abs() < 1e-12);
-        assert!((r.pa.y - r.pb.y).abs() < 1e-12 && (r.pa.z - r.pb.z).abs() < 1e-12);
-        let tri = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(1.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0)];
-        let support_t = move |d: DVec3| super::super::triangle::tri_support(&tri, d);
-        let r = gjk_closest(|_| DVec3::new(0.2, 0.3, 0.0), support_t, -DVec3::Z, 1e-12);
-        assert!((r.distance - 1.0).abs() < 1e-12 && (r.pb - DVec3::new(0.2, 0.3, 1.0)).length() < 1e-12);
-        let r = gjk_closest(
-            unit_box(DVec3::ZERO, 0.5),
-            unit_box(DVec3::new(0.3, 0.0, 0.0), 0.5),
-            DVec3::X,
-            1e-12,
-        );
-        assert_eq!(r.distance, 0.0);
-    }
+    best.map(|b| b.1)
 }

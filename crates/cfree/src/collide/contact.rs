@@ -19,8 +19,8 @@
 //! primitives. Cost: a contact of two primitives ≈ GJK + EPA (≈ 1–5 µs for boxes); meshes add
 //! the traversal and one pair query per touching triangle.
 
-use super::closest::gjk_closest;
-use super::epa::epa;
+use super::gjk::gjk_closest;
+use super::gjk::epa;
 use super::intersect::check_pose;
 use super::mesh::{leaf_pairs, nearest_pair, nearest_to_convex, TriMesh};
 use super::triangle::{tri_support, tri_tri};
@@ -51,7 +51,7 @@ impl Contact {
         (self.point_a + self.point_b) * 0.5
     }
 
-    fn of(p: super::epa::Penetration) -> Contact {
+    fn of(p: super::gjk::Penetration) -> Contact {
         Contact { point_a: p.pa, point_b: p.pb, normal: p.normal, depth: p.depth, feature_a: 0, feature_b: 0 }
     }
 

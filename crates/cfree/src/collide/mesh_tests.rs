@@ -121,7 +121,7 @@ fn exact_round(m: &TriMesh, pm: &Pose, half_height: f64, r: f64, ps: &Pose) -> f
             best = best.min((closest_on_triangle(p, a, b, c) - p).length());
         }
         for (e0, e1) in [(a, b), (b, c), (c, a)] {
-            let (x, y) = super::geometry::segment_segment(p0, p1, e0, e1);
+            let (x, y) = super::closest::segment_segment(p0, p1, e0, e1);
             best = best.min((x - y).length());
         }
         // (A segment crossing the triangle would be an intersection; separated pairs only.)

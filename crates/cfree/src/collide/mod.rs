@@ -38,8 +38,6 @@
 
 mod closest;
 mod contact;
-mod epa;
-mod geometry;
 mod gjk;
 pub mod hull;
 pub mod kdop;

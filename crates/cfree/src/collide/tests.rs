@@ -132,7 +132,7 @@ fn every_pair_agrees_with_parry() {
                         );
                         let e = DVec3::from_array(half_extents);
                         let dense = (0..=2000)
-                            .map(|i| super::geometry::point_box(p0 + (p1 - p0) * (i as f64 / 2000.0), e))
+                            .map(|i| super::closest::point_box(p0 + (p1 - p0) * (i as f64 / 2000.0), e))
                             .fold(f64::INFINITY, f64::min)
                             - r;
                         assert!(
@@ -206,7 +206,7 @@ fn segment_kernel_matches_an_independent_oracle() {
         } else {
             v()
         };
-        let (c1, c2) = super::geometry::segment_segment(p0, p1, q0, q1);
+        let (c1, c2) = super::closest::segment_segment(p0, p1, q0, q1);
         let d = (c1 - c2).length();
         let brute = segment_distance_brute(p0, p1, q0, q1);
         assert!((d - brute).abs() <= 1e-12, "case {i}: {d} vs {brute}");
@@ -637,8 +637,8 @@ fn points_and_segments_agree_with_parry() {
 }
 
 /// The least distance between segments [p0, p1] and [q0, q1]: the closed form of
-/// `geometry` (the code under test here is GJK on a two-point hull, not this).
+/// `closest` (the code under test here is GJK on a two-point hull, not this).
 fn segment_segment(p0: glam::DVec3, p1: glam::DVec3, q0: glam::DVec3, q1: glam::DVec3) -> f64 {
-    let (a, b) = super::geometry::segment_segment(p0, p1, q0, q1);
+    let (a, b) = super::closest::segment_segment(p0, p1, q0, q1);
     (a - b).length()
 }

@@ -157,7 +157,7 @@ pub(crate) fn tri_tri_distance_sq(a: &[DVec3; 3], b: &[DVec3; 3], bound: f64) ->
     for i in 0..3 {
         let (p1, q1) = (a[i], a[(i + 1) % 3]);
         for j in 0..3 {
-            let (x, y) = super::geometry::segment_segment(p1, q1, b[j], b[(j + 1) % 3]);
+            let (x, y) = super::closest::segment_segment(p1, q1, b[j], b[(j + 1) % 3]);
             best = best.min((x - y).length_squared());
         }
     }
@@ -277,8 +277,11 @@ mod tests {
                 hits += want as usize;
             }
             let g = gjk_intersects(|d| tri_support(&a, d), |d| tri_support(&b, d), a[0] - b[0], 1e-12);
-            let gap =
-                super::super::gjk::gjk_distance(|d| tri_support(&a, d), |d| tri_support(&b, d), a[0] - b[0]);
+            let gap = crate::collide::gjk::gjk_distance(
+                |d| tri_support(&a, d),
+                |d| tri_support(&b, d),
+                a[0] - b[0],
+            );
             if gap > 1e-9 || gap == 0.0 {
                 assert_eq!(ours, g, "gap {gap}");
             }
@@ -327,8 +330,11 @@ mod tests {
             if tri_tri(&a, &b, 1e-12) {
                 continue;
             }
-            let g =
-                super::super::gjk::gjk_distance(|d| tri_support(&a, d), |d| tri_support(&b, d), a[0] - b[0]);
+            let g = crate::collide::gjk::gjk_distance(
+                |d| tri_support(&a, d),
+                |d| tri_support(&b, d),
+                a[0] - b[0],
+            );
             let d = tri_tri_distance_sq(&a, &b, f64::INFINITY).unwrap().sqrt();
             assert!((d - g).abs() <= 1e-9 * (1.0 + g), "{d} vs gjk {g}");
             // The bound prunes only pairs at least that far apart.
@@ -348,7 +354,7 @@ mod tests {
             let c = DVec3::new(unit(&mut rng), unit(&mut rng), unit(&mut rng)) * 1.6 - 0.8;
             let v = tri(&mut rng, c, 1.2);
             let half = |d: DVec3| DVec3::new(e.x.copysign(d.x), e.y.copysign(d.y), e.z.copysign(d.z));
-            let gap = super::super::gjk::gjk_distance(|d| tri_support(&v, d), half, v[0]);
+            let gap = crate::collide::gjk::gjk_distance(|d| tri_support(&v, d), half, v[0]);
             let ours = tri_box(&v, e, 1e-12);
             if gap > 1e-9 || gap == 0.0 {
                 assert_eq!(ours, gap == 0.0, "gap {gap} {v:?} {e:?}");

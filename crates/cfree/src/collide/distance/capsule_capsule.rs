@@ -1,6 +1,6 @@
 //! Capsule–capsule: distance between the axis segments, minus both radii.
 
-use crate::collide::geometry::segment_segment;
+use crate::collide::closest::segment_segment;
 use crate::collide::Pose;
 use glam::DVec3;
 

@@ -1,7 +1,7 @@
 //! Capsule–box: distance from the axis segment to the box (golden-section search along the
 //! segment, where it is convex), minus the radius.
 
-use crate::collide::geometry::segment_box;
+use crate::collide::closest::segment_box;
 use crate::collide::Pose;
 use glam::DVec3;
 

@@ -1,6 +1,6 @@
 //! Sphere–capsule: distance from the centre to the axis segment, minus both radii.
 
-use crate::collide::geometry::point_segment;
+use crate::collide::closest::point_segment;
 use crate::collide::Pose;
 use glam::DVec3;
 

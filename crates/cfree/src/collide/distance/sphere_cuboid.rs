@@ -1,6 +1,6 @@
 //! Sphere–box: distance from the centre (in the box frame) to the box, minus the radius.
 
-use crate::collide::geometry::point_box;
+use crate::collide::closest::point_box;
 use crate::collide::Pose;
 use glam::DVec3;
 

@@ -1,6 +1,6 @@
 //! Capsule–capsule: the axis segments' distance ≤ r1 + r2.
 
-use crate::collide::geometry::segment_segment;
+use crate::collide::closest::segment_segment;
 use crate::collide::Pose;
 use glam::DVec3;
 

@@ -3,7 +3,7 @@
 //! r + half the segment (separated: the point–box distance is 1-Lipschitz) — and only the
 //! undecided cases pay for the golden-section search along the segment.
 
-use crate::collide::geometry::{point_box, segment_box};
+use crate::collide::closest::{point_box, segment_box};
 use crate::collide::Pose;
 use glam::DVec3;
 

@@ -1,6 +1,6 @@
 //! Sphere–capsule: the centre's distance to the capsule's axis segment ≤ r_s + r_c.
 
-use crate::collide::geometry::point_segment;
+use crate::collide::closest::point_segment;
 use crate::collide::Pose;
 use glam::DVec3;
 

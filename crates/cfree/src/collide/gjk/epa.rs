@@ -8,7 +8,7 @@
 //! B. Exact for polytopes up to rounding; curved shapes stop at a relative gap of 1e-9 or
 //! after 128 supports. Cost: O(k²) for k supports (tens for boxes and hulls).
 
-use super::closest::Vert;
+use super::simplex::Vert;
 use glam::DVec3;
 
 /// A penetration: depth ≥ 0, unit normal from A to B, and the points of A and B deepest in
@@ -179,7 +179,7 @@ pub(crate) fn epa(
 
 #[cfg(test)]
 mod tests {
-    use super::super::closest::gjk_closest;
+    use super::super::gjk_closest;
     use super::*;
 
     #[test]
