@@ -8,44 +8,12 @@ use super::{Aabb, Pose, Shape};
 use crate::Result;
 use glam::DVec2;
 
-/// One contact between two planar shapes (conventions as in 3D, see [`super`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
-    /// The point of A deepest inside B (world frame).
-    pub point_a: DVec2,
-    /// The point of B deepest inside A (world frame).
-    pub point_b: DVec2,
-    /// Unit normal from A towards B: moving B by `depth · normal` separates the pair.
-    pub normal: DVec2,
-    /// Penetration depth, ≥ 0 (0 when touching).
-    pub depth: f64,
-    /// The triangle of A (a simple polygon) that touches, or 0.
-    pub feature_a: u32,
-    /// The triangle of B (a simple polygon) that touches, or 0.
-    pub feature_b: u32,
-}
+/// One contact between two planar shapes: the crate's [`crate::collide::Contact`] over
+/// `DVec2` (conventions as in 3D, see [`super`]; features are a simple polygon's triangles).
+pub type Contact = crate::collide::Contact<DVec2>;
 
-impl Contact {
-    /// The midpoint of the two deepest points.
-    pub fn point(&self) -> DVec2 {
-        (self.point_a + self.point_b) * 0.5
-    }
-}
-
-/// The nearest points of two planar shapes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ClosestPoints {
-    /// Their distance, ≥ 0 (0 when they touch or overlap).
-    pub distance: f64,
-    /// The point of A nearest B; on overlap, the contact point.
-    pub point_a: DVec2,
-    /// The point of B nearest A; on overlap, equal to `point_a`.
-    pub point_b: DVec2,
-    /// The triangle of A (a simple polygon) that holds `point_a`, or 0.
-    pub feature_a: u32,
-    /// The triangle of B (a simple polygon) that holds `point_b`, or 0.
-    pub feature_b: u32,
-}
+/// The nearest points of two planar shapes: [`crate::collide::ClosestPoints`] over `DVec2`.
+pub type ClosestPoints = crate::collide::ClosestPoints<DVec2>;
 
 /// Calls `f(feature, core)` for each convex piece of `s` at `p` whose box overlaps `bound`
 /// (every piece when there is none), until `f` returns false; false if it did.

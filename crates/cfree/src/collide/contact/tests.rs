@@ -4,8 +4,8 @@
 //! (depth − δ)·normal does not (the depth is the least translation, the normal its
 //! direction); closest points agree with parry's distance and lie on their shapes.
 
-use super::tests_support::*;
-use super::*;
+use crate::collide::tests_support::*;
+use crate::collide::*;
 use crate::sample::{Engine, Pcg64};
 use glam::DVec3;
 use rand_core::SeedableRng;
