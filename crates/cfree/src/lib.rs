@@ -26,6 +26,7 @@
 pub mod collide;
 pub mod error;
 mod fastmath;
+pub mod io;
 pub mod kino;
 pub mod local;
 pub mod nn;

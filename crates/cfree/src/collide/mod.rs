@@ -65,8 +65,6 @@ pub use shape::{Hull, Shape, HULL_CLIMB_MIN};
 pub use world::{aabb, Aabb, Robot, World};
 
 #[cfg(test)]
-mod mesh_tests;
-#[cfg(test)]
 mod tests;
 #[cfg(test)]
 use tests as tests_support;

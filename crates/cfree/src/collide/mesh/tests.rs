@@ -1,8 +1,8 @@
 //! Meshes against parry3d's TriMesh on random poses (detection away from contact, distances
 //! to 1e-9 relative), solid containment, the hierarchy, loading and bad input.
 
-use super::tests_support::*;
-use super::*;
+use crate::collide::tests_support::*;
+use crate::collide::*;
 use crate::sample::{Engine, Pcg64};
 use glam::DVec3;
 use rand_core::SeedableRng;
@@ -121,7 +121,7 @@ fn exact_round(m: &TriMesh, pm: &Pose, half_height: f64, r: f64, ps: &Pose) -> f
             best = best.min((closest_on_triangle(p, a, b, c) - p).length());
         }
         for (e0, e1) in [(a, b), (b, c), (c, a)] {
-            let (x, y) = super::closest::segment_segment(p0, p1, e0, e1);
+            let (x, y) = crate::collide::closest::segment_segment(p0, p1, e0, e1);
             best = best.min((x - y).length());
         }
         // (A segment crossing the triangle would be an intersection; separated pairs only.)
@@ -333,7 +333,7 @@ fn mesh_contacts_are_the_touching_triangles() {
         for i in 0..a.len() {
             for j in 0..b.len() {
                 let tb = b.triangle(j).map(|p| rel.transform_point(p));
-                if super::triangle::tri_tri(&a.triangle(i), &tb, 1e-12) {
+                if crate::collide::triangle::tri_tri(&a.triangle(i), &tb, 1e-12) {
                     want.insert((i as u32, j as u32));
                 }
             }
@@ -433,7 +433,7 @@ fn every_bounding_volume_gives_the_brute_force_answer() {
             (0..a.len()).map(|i| a.triangle(i).map(|p| pa.transform_point(p))).collect();
         let tb: Vec<[DVec3; 3]> =
             (0..b.len()).map(|i| b.triangle(i).map(|p| pb.transform_point(p))).collect();
-        let brute = ta.iter().any(|x| tb.iter().any(|y| super::triangle::tri_tri(x, y, eps)));
+        let brute = ta.iter().any(|x| tb.iter().any(|y| crate::collide::triangle::tri_tri(x, y, eps)));
         hits += brute as usize;
         for (k, (sa, sb)) in kinds.iter().zip(&shapes) {
             assert_eq!(intersects(sa, &pa, sb, &pb).unwrap(), brute, "{k:?}");
@@ -446,7 +446,7 @@ fn every_bounding_volume_gives_the_brute_force_answer() {
             let least = ta
                 .iter()
                 .flat_map(|x| {
-                    tb.iter().map(move |y| super::triangle::tri_tri_distance_sq(x, y, f64::INFINITY))
+                    tb.iter().map(move |y| crate::collide::triangle::tri_tri_distance_sq(x, y, f64::INFINITY))
                 })
                 .map(|d2| d2.expect("finite bound").sqrt())
                 .fold(f64::INFINITY, f64::min);
