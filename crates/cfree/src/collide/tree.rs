@@ -1,9 +1,54 @@
 //! The broad phase of both worlds: static axis-aligned boxes in 2D or 3D, scanned linearly
 //! when there are few, else held in a tree built once top-down (median split on the widest
 //! axis of the box centres, leaves of up to 4); a query visits every stored box that
-//! overlaps the query box, O(n) or O(log n + hits).
+//! overlaps the query box, O(n) or O(log n + hits). Also shared by the two worlds: the
+//! [`TreeBox`] impl of their box types ([`tree_box!`]) and their test [`Counters`].
 
 use crate::Result;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A world's counters of box tests (tree nodes included) and narrow-phase tests, added
+/// once per query with a relaxed load and store rather than an atomic add (cheaper;
+/// concurrent queries on one world may lose counts, never change answers).
+#[derive(Debug, Default)]
+pub(crate) struct Counters {
+    boxes: AtomicU64,
+    narrow: AtomicU64,
+}
+
+impl Counters {
+    /// Adds one query's `boxes` and `narrow` tests.
+    #[inline]
+    pub(crate) fn add(&self, boxes: u64, narrow: u64) {
+        self.boxes.store(self.boxes.load(Ordering::Relaxed) + boxes, Ordering::Relaxed);
+        self.narrow.store(self.narrow.load(Ordering::Relaxed) + narrow, Ordering::Relaxed);
+    }
+
+    /// (box tests, narrow-phase tests) so far.
+    pub(crate) fn get(&self) -> (u64, u64) {
+        (self.boxes.load(Ordering::Relaxed), self.narrow.load(Ordering::Relaxed))
+    }
+}
+
+/// [`TreeBox`] for a box type with `lo` / `hi` corners of `$axes` coordinates (glam
+/// vectors: `min`, `max`, indexing) and an inherent `overlaps`.
+macro_rules! tree_box {
+    ($Box:ty, $axes:literal) => {
+        impl $crate::collide::tree::TreeBox for $Box {
+            const AXES: usize = $axes;
+            fn union(&self, o: &Self) -> Self {
+                Self { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
+            }
+            fn overlaps(&self, o: &Self) -> bool {
+                <$Box>::overlaps(self, o)
+            }
+            fn centre(&self, axis: usize) -> f64 {
+                0.5 * (self.lo[axis] + self.hi[axis])
+            }
+        }
+    };
+}
+pub(crate) use tree_box;
 
 /// An axis-aligned box the tree can hold.
 pub(crate) trait TreeBox: Copy {

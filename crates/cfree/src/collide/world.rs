@@ -11,7 +11,6 @@
 use super::{intersects, Pose, Shape};
 use crate::{Error, Result};
 use glam::DVec3;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// An axis-aligned box `[lo, hi]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,26 +75,14 @@ pub fn aabb(shape: &Shape, pose: &Pose) -> Aabb {
 /// Worlds with more obstacles than this get an AABB tree.
 pub const BVH_MIN_OBSTACLES: usize = 12;
 
-impl super::tree::TreeBox for Aabb {
-    const AXES: usize = 3;
-    fn union(&self, o: &Self) -> Self {
-        Aabb { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
-    }
-    fn overlaps(&self, o: &Self) -> bool {
-        Aabb::overlaps(self, o)
-    }
-    fn centre(&self, axis: usize) -> f64 {
-        0.5 * (self.lo[axis] + self.hi[axis])
-    }
-}
+super::tree::tree_box!(Aabb, 3);
 
 /// Static obstacles, each a shape at a pose.
 #[derive(Debug, Default)]
 pub struct World {
     obstacles: Vec<(Shape, Pose)>,
     bvh: super::tree::StaticTree<Aabb>,
-    aabb_tests: AtomicU64,
-    narrow_tests: AtomicU64,
+    counters: super::tree::Counters,
 }
 
 /// A robot: shapes attached to its body frame.
@@ -162,13 +149,12 @@ impl World {
                 break;
             }
         }
-        self.aabb_tests.store(self.aabb_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);
-        self.narrow_tests.store(self.narrow_tests.load(Ordering::Relaxed) + nn, Ordering::Relaxed);
+        self.counters.add(nb, nn);
         Ok(free)
     }
 
     /// (AABB tests, narrow-phase tests) made so far.
     pub fn counters(&self) -> (u64, u64) {
-        (self.aabb_tests.load(Ordering::Relaxed), self.narrow_tests.load(Ordering::Relaxed))
+        self.counters.get()
     }
 }

@@ -12,7 +12,6 @@
 use super::query::intersects_finite;
 use super::{Aabb, Pose, Shape};
 use crate::{Error, Result};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Worlds with more obstacles than this get a box tree.
 pub const BVH_MIN_OBSTACLES: usize = 12;
@@ -20,18 +19,7 @@ pub const BVH_MIN_OBSTACLES: usize = 12;
 /// Lanes of the column broad phase (≥ [`BVH_MIN_OBSTACLES`]).
 const COLUMN: usize = 16;
 
-impl crate::collide::tree::TreeBox for Aabb {
-    const AXES: usize = 2;
-    fn union(&self, o: &Self) -> Self {
-        Aabb { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
-    }
-    fn overlaps(&self, o: &Self) -> bool {
-        Aabb::overlaps(self, o)
-    }
-    fn centre(&self, axis: usize) -> f64 {
-        0.5 * (self.lo[axis] + self.hi[axis])
-    }
-}
+crate::collide::tree::tree_box!(Aabb, 2);
 
 /// Bit i set when box i of the first `n` in `c` overlaps `bb` (touching counts, as in
 /// [`Aabb::overlaps`]): two boxes a step in SSE2 lanes, compared without a branch.
@@ -79,8 +67,7 @@ pub struct World {
     /// Up to [`BVH_MIN_OBSTACLES`] obstacles: their boxes by column (lo x, lo y, hi x, hi y),
     /// padded to [`COLUMN`] with empty boxes (lo = +∞, hi = −∞: they overlap nothing).
     columns: Option<Box<[[f64; COLUMN]; 4]>>,
-    box_tests: AtomicU64,
-    narrow_tests: AtomicU64,
+    counters: crate::collide::tree::Counters,
 }
 
 /// A planar robot: shapes attached to its body frame.
@@ -182,13 +169,12 @@ impl World {
                 break;
             }
         }
-        self.box_tests.store(self.box_tests.load(Ordering::Relaxed) + nb, Ordering::Relaxed);
-        self.narrow_tests.store(self.narrow_tests.load(Ordering::Relaxed) + nn, Ordering::Relaxed);
+        self.counters.add(nb, nn);
         free
     }
 
     /// (box tests, narrow-phase tests) made so far.
     pub fn counters(&self) -> (u64, u64) {
-        (self.box_tests.load(Ordering::Relaxed), self.narrow_tests.load(Ordering::Relaxed))
+        self.counters.get()
     }
 }
