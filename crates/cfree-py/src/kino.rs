@@ -267,9 +267,9 @@ impl PyRapier {
             .into_iter()
             .map(|c| {
                 let d = PyDict::new(py);
-                d.set_item("colliders", c.colliders)?;
-                d.set_item("point", c.point)?;
-                d.set_item("normal", c.normal)?;
+                d.set_item("colliders", [c.feature_a, c.feature_b])?;
+                d.set_item("point", c.point_a.to_array())?;
+                d.set_item("normal", c.normal.to_array())?;
                 d.set_item("depth", c.depth)?;
                 d.set_item("v_rel", c.v_rel)?;
                 d.set_item("kind", format!("{:?}", c.kind).to_lowercase())?;

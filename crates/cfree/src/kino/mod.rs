@@ -30,7 +30,7 @@ pub use control::ControlSpace;
 pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};
 pub use planner::{plan, replay, KinoOptions, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES};
 pub use propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
-pub use rapier::{Actuation, Contact, ContactKind, RapierSaved, RapierSim};
+pub use rapier::{Actuation, BodyContact, ContactKind, RapierSaved, RapierSim};
 pub use rapier3d::{Rapier3Saved, Rapier3Sim};
 pub use simulator::{OdeSimulator, Simulator};
 pub use system::{AnySystem, DoubleIntegrator, KinematicCar, Pendulum, SecondOrderCar, System, Unicycle};

@@ -9,11 +9,19 @@
 //! for a wheel). The state the planner sees is each observed body's pose (x, y, θ), with its
 //! velocities (v_x, v_y, ω) when asked. Two scenes ship: [`RapierSim::push_box`] (top-down,
 //! a disc robot pushes a box) and [`RapierSim::hill`] (side view, a wheel driven by a weak
-//! motor must swing back and forth to climb out of a valley).
+//! motor must swing back and forth to climb out of a valley). [`RapierSim::contacts`] lists
+//! the world's contact points as [`BodyContact`]s: the crate's one geometric contact type
+//! with the relative normal velocity and its class.
+//!
+//! What the 2D and 3D simulators share — the struct, the saved world, save / restore /
+//! apply / step — is written once, in the `rapier_sim!` macro here; each dimension adds its
+//! constructor, scenes, actuation and state reading.
 
 use super::{ControlSpace, Simulator};
+use crate::collide::Contact;
 use crate::space::{AnySpace, Compound, Metric, RealVector, Se2, Space};
 use crate::{Error, Result};
+use glam::DVec2;
 use rapier2d_f64::prelude::*;
 
 /// How the robot's control acts.
@@ -39,21 +47,26 @@ pub enum ContactKind {
     Colliding,
 }
 
-/// One contact point of the world.
+/// One contact point of a simulated world: the crate's geometric [`Contact`] with the
+/// relative normal velocity there and its class. It dereferences to the contact: `point_a`
+/// is the point on the first collider, `point_b = point_a − depth · normal` on the second,
+/// the normal is a unit vector from the first towards the second, `depth` ≥ 0 when touching
+/// or overlapping, and the features are the colliders' handle indices.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
-    /// Collider handles (index part) of the two shapes.
-    pub colliders: [u32; 2],
-    /// The contact point in world coordinates.
-    pub point: [f64; 2],
-    /// The normal from the first collider towards the second.
-    pub normal: [f64; 2],
-    /// Penetration depth (≥ 0 when touching or overlapping).
-    pub depth: f64,
+pub struct BodyContact {
+    /// Where the colliders touch and how deep (world coordinates).
+    pub contact: Contact<DVec2>,
     /// Relative normal velocity.
     pub v_rel: f64,
     /// Separating, resting or colliding.
     pub kind: ContactKind,
+}
+
+impl std::ops::Deref for BodyContact {
+    type Target = Contact<DVec2>;
+    fn deref(&self) -> &Contact<DVec2> {
+        &self.contact
+    }
 }
 
 impl ContactKind {
@@ -69,13 +82,31 @@ impl ContactKind {
     }
 }
 
-/// The saved-world type and the save / restore / apply / step half of [`Simulator`] shared by
-/// the 2D and 3D Rapier simulators; types resolve at the call site (`rapier2d_f64` or
-/// `rapier3d_f64`'s prelude). The simulator needs fields `world`, `robot`, `u`, `h`,
-/// `controls` and a method `actuate`.
-macro_rules! rapier_world {
-    ($Saved:ident, $Sim:ident, $doc:literal) => {
+/// What the 2D and 3D Rapier simulators share, written once: the simulator struct, its
+/// saved-world type, the accessors, and every [`Simulator`] method but reading the state
+/// (each dimension's `read_observed`) — save / restore clone the world's sets, `apply`
+/// checks and holds the control, `step(dt)` takes ⌈dt / h⌉ physics steps with the control
+/// applied (`actuate`) before each. Types resolve at the call site (`rapier2d_f64` or
+/// `rapier3d_f64`'s prelude).
+macro_rules! rapier_sim {
+    ($Sim:ident, $Saved:ident, $doc:literal, $saved_doc:literal) => {
         #[doc = $doc]
+        pub struct $Sim {
+            world: PhysicsWorld,
+            robot: RigidBodyHandle,
+            /// The bodies whose poses (and velocities) make up the state, the robot first.
+            observed: Vec<RigidBodyHandle>,
+            velocities: bool,
+            actuation: Actuation,
+            controls: ControlSpace,
+            /// The control held during the next steps.
+            u: Vec<f64>,
+            /// The physics step.
+            h: f64,
+            space: AnySpace,
+        }
+
+        #[doc = $saved_doc]
         #[derive(Clone)]
         pub struct $Saved {
             islands: IslandManager,
@@ -89,7 +120,39 @@ macro_rules! rapier_world {
         }
 
         impl $Sim {
-            fn save_world(&self) -> $Saved {
+            /// The state space the planner should measure in.
+            pub fn space(&self) -> &AnySpace {
+                &self.space
+            }
+
+            /// The Rapier world.
+            pub fn world(&self) -> &PhysicsWorld {
+                &self.world
+            }
+
+            /// The Rapier world, to add bodies or joints before planning.
+            pub fn world_mut(&mut self) -> &mut PhysicsWorld {
+                &mut self.world
+            }
+
+            /// The physics step h.
+            pub fn h(&self) -> f64 {
+                self.h
+            }
+        }
+
+        impl Simulator for $Sim {
+            type Saved = $Saved;
+
+            fn state_dim(&self) -> usize {
+                self.space.dim()
+            }
+
+            fn control_space(&self) -> &ControlSpace {
+                &self.controls
+            }
+
+            fn save(&self) -> $Saved {
                 let w = &self.world;
                 $Saved {
                     islands: w.islands.clone(),
@@ -103,7 +166,7 @@ macro_rules! rapier_world {
                 }
             }
 
-            fn restore_world(&mut self, s: &$Saved) -> Result<()> {
+            fn restore(&mut self, s: &$Saved) -> Result<()> {
                 if s.bodies.get(self.robot).is_none() || s.u.len() != self.u.len() {
                     return Err(Error::invalid(
                         "saved state",
@@ -123,14 +186,14 @@ macro_rules! rapier_world {
                 Ok(())
             }
 
-            fn apply_control(&mut self, u: &[f64]) -> Result<()> {
+            fn apply(&mut self, u: &[f64]) -> Result<()> {
                 self.controls.check(u)?;
                 self.u.copy_from_slice(u);
                 Ok(())
             }
 
             /// ⌈dt / h⌉ equal physics steps, the control applied before each.
-            fn step_world(&mut self, dt: f64) -> Result<()> {
+            fn step(&mut self, dt: f64) -> Result<()> {
                 if !(dt > 0.0 && dt.is_finite()) {
                     return Err(Error::invalid("time step", dt, "must be finite and > 0"));
                 }
@@ -150,25 +213,21 @@ macro_rules! rapier_world {
                 }
                 Ok(())
             }
+
+            fn read_state(&self, out: &mut [f64]) {
+                self.read_observed(out)
+            }
         }
     };
 }
-pub(crate) use rapier_world;
+pub(crate) use rapier_sim;
 
-rapier_world!(RapierSaved, RapierSim, "A saved Rapier 2D world.");
-
-/// A Rapier 2D world with one actuated robot body.
-pub struct RapierSim {
-    world: PhysicsWorld,
-    robot: RigidBodyHandle,
-    observed: Vec<RigidBodyHandle>,
-    velocities: bool,
-    actuation: Actuation,
-    controls: ControlSpace,
-    u: Vec<f64>,
-    h: f64,
-    space: AnySpace,
-}
+rapier_sim!(
+    RapierSim,
+    RapierSaved,
+    "A Rapier 2D world with one actuated robot body.",
+    "A saved Rapier 2D world."
+);
 
 impl std::fmt::Debug for RapierSim {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -294,32 +353,12 @@ impl RapierSim {
         RapierSim::new(w, r, vec![r], true, Actuation::Torque, controls, 1.0 / 60.0, space)
     }
 
-    /// The state space the planner should measure in.
-    pub fn space(&self) -> &AnySpace {
-        &self.space
-    }
-
-    /// The Rapier world.
-    pub fn world(&self) -> &PhysicsWorld {
-        &self.world
-    }
-
-    /// The Rapier world, to add bodies or joints before planning.
-    pub fn world_mut(&mut self) -> &mut PhysicsWorld {
-        &mut self.world
-    }
-
-    /// The physics step h.
-    pub fn h(&self) -> f64 {
-        self.h
-    }
-
     /// Every contact point of the world at its current poses and velocities (before the
     /// solver acts on them in the next step), classified with tolerance `tol` on v_rel.
     /// Collision detection is run on the current poses and its result discarded, so the
     /// simulation continues exactly as without the query. Cost: one collision-detection pass
     /// and a save/restore.
-    pub fn contacts(&mut self, tol: f64) -> Vec<Contact> {
+    pub fn contacts(&mut self, tol: f64) -> Vec<BodyContact> {
         let saved = self.save();
         self.world.detect_collisions(&(), &());
         let out = self.read_contacts(tol);
@@ -327,7 +366,7 @@ impl RapierSim {
         out
     }
 
-    fn read_contacts(&self, tol: f64) -> Vec<Contact> {
+    fn read_contacts(&self, tol: f64) -> Vec<BodyContact> {
         let mut out = Vec::new();
         let vel_at = |body: Option<RigidBodyHandle>, p: Vector| -> Vector {
             match body.and_then(|b| self.world.bodies.get(b)) {
@@ -352,14 +391,17 @@ impl RapierSim {
                     }
                     let p1 = c1.position() * pt.local_p1;
                     let v_rel = n.dot(vel_at(c2.parent(), p1) - vel_at(c1.parent(), p1));
-                    out.push(Contact {
-                        colliders: [pair.collider1.into_raw_parts().0, pair.collider2.into_raw_parts().0],
-                        point: [p1.x, p1.y],
-                        normal: [n.x, n.y],
-                        depth: -pt.dist,
-                        v_rel,
-                        kind: ContactKind::classify(v_rel, tol),
-                    });
+                    let (point_a, normal) = (DVec2::new(p1.x, p1.y), DVec2::new(n.x, n.y));
+                    let depth = -pt.dist;
+                    let contact = Contact {
+                        point_a,
+                        point_b: point_a - normal * depth,
+                        normal,
+                        depth,
+                        feature_a: pair.collider1.into_raw_parts().0,
+                        feature_b: pair.collider2.into_raw_parts().0,
+                    };
+                    out.push(BodyContact { contact, v_rel, kind: ContactKind::classify(v_rel, tol) });
                 }
             }
         }
@@ -390,36 +432,9 @@ impl RapierSim {
             }
         }
     }
-}
 
-impl Simulator for RapierSim {
-    type Saved = RapierSaved;
-
-    fn state_dim(&self) -> usize {
-        self.space.dim()
-    }
-
-    fn control_space(&self) -> &ControlSpace {
-        &self.controls
-    }
-
-    fn save(&self) -> RapierSaved {
-        self.save_world()
-    }
-
-    fn restore(&mut self, s: &RapierSaved) -> Result<()> {
-        self.restore_world(s)
-    }
-
-    fn apply(&mut self, u: &[f64]) -> Result<()> {
-        self.apply_control(u)
-    }
-
-    fn step(&mut self, dt: f64) -> Result<()> {
-        self.step_world(dt)
-    }
-
-    fn read_state(&self, out: &mut [f64]) {
+    /// Each observed body's (x, y, θ), with (v_x, v_y, ω) when velocities are observed.
+    fn read_observed(&self, out: &mut [f64]) {
         let per = if self.velocities { 6 } else { 3 };
         for (i, h) in self.observed.iter().enumerate() {
             let rb = &self.world.bodies[*h];

@@ -12,20 +12,12 @@ use crate::space::{AnySpace, Metric, RealVector, Space};
 use crate::{Error, Result};
 use rapier3d_f64::prelude::*;
 
-super::rapier::rapier_world!(Rapier3Saved, Rapier3Sim, "A saved Rapier 3D world.");
-
-/// A Rapier 3D world with one actuated robot body.
-pub struct Rapier3Sim {
-    world: PhysicsWorld,
-    robot: RigidBodyHandle,
-    observed: Vec<RigidBodyHandle>,
-    velocities: bool,
-    actuation: Actuation,
-    controls: ControlSpace,
-    u: Vec<f64>,
-    h: f64,
-    space: AnySpace,
-}
+super::rapier::rapier_sim!(
+    Rapier3Sim,
+    Rapier3Saved,
+    "A Rapier 3D world with one actuated robot body.",
+    "A saved Rapier 3D world."
+);
 
 impl std::fmt::Debug for Rapier3Sim {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -118,16 +110,6 @@ impl Rapier3Sim {
         Rapier3Sim::new(w, r, vec![r, b], false, Actuation::Velocity, controls, 1.0 / 60.0, space)
     }
 
-    /// The state space the planner should measure in.
-    pub fn space(&self) -> &AnySpace {
-        &self.space
-    }
-
-    /// The Rapier world.
-    pub fn world(&self) -> &PhysicsWorld {
-        &self.world
-    }
-
     fn actuate(&mut self) {
         let u = &self.u;
         let Some(rb) = self.world.bodies.get_mut(self.robot) else { return };
@@ -146,36 +128,9 @@ impl Rapier3Sim {
             }
         }
     }
-}
 
-impl Simulator for Rapier3Sim {
-    type Saved = Rapier3Saved;
-
-    fn state_dim(&self) -> usize {
-        self.space.dim()
-    }
-
-    fn control_space(&self) -> &ControlSpace {
-        &self.controls
-    }
-
-    fn save(&self) -> Rapier3Saved {
-        self.save_world()
-    }
-
-    fn restore(&mut self, s: &Rapier3Saved) -> Result<()> {
-        self.restore_world(s)
-    }
-
-    fn apply(&mut self, u: &[f64]) -> Result<()> {
-        self.apply_control(u)
-    }
-
-    fn step(&mut self, dt: f64) -> Result<()> {
-        self.step_world(dt)
-    }
-
-    fn read_state(&self, out: &mut [f64]) {
+    /// Each observed body's (x, y, z), with (v_x, v_y, v_z) when velocities are observed.
+    fn read_observed(&self, out: &mut [f64]) {
         let per = if self.velocities { 6 } else { 3 };
         for (i, h) in self.observed.iter().enumerate() {
             let rb = &self.world.bodies[*h];
