@@ -6,14 +6,24 @@
 //! Detection ([`intersects`]): exact tests for every pair of spheres, capsules and boxes,
 //! GJK for every pair with a cylinder or hull (`convex.rs`), and mesh queries over an AABB
 //! tree with triangle–triangle / triangle–box separating axes or GJK per triangle
-//! (`mesh.rs`, `triangle.rs`). Distance ([`distance()`]): closed forms, GJK, and a
+//! ([`mesh`], `triangle.rs`). Distance ([`distance()`]): closed forms, GJK, and a
 //! nearest-first branch and bound for meshes (AABB and oriented-box bounds, `obb.rs`).
-//! Determination ([`contact`], [`contacts`], [`closest_points`]): GJK with witnesses
-//! (`closest.rs`) and EPA (`epa.rs`), one contact per touching triangle for meshes
-//! (`contact.rs`). A [`World`] with a static AABB tree as broad phase, and [`SweepAndPrune`] for
-//! many moving objects. Bounding volumes: AABBs, oriented boxes (`obb.rs`), k-DOPs
-//! ([`kdop`]: 8 in 2D; 6, 14, 18, 26 in 3D). 2D shapes and queries: [`planar`]. Still to
-//! come (see the collision issue): OBB / k-DOP / sphere trees as a choice per mesh.
+//! Determination ([`contact`], [`contacts`], [`closest_points`]): GJK with witnesses and EPA
+//! (`gjk/`), one contact per touching triangle for meshes (`contact/`). A [`World`] with a
+//! static AABB tree as broad phase (`tree.rs`, shared with the planar world), and
+//! [`SweepAndPrune`] for many moving objects. Bounding volumes: AABBs, oriented boxes
+//! (`obb.rs`), k-DOPs ([`kdop`]: 8 in 2D; 6, 14, 18, 26 in 3D). 2D shapes and queries:
+//! [`planar`]. Mesh files are read by [`crate::io`]. Still to come (see the collision
+//! issue): OBB / k-DOP / sphere trees as a choice per mesh.
+//!
+//! | folder / file | what |
+//! |---|---|
+//! | `intersect/`, `distance/` | one file per primitive pair, and the dispatcher |
+//! | `contact/` | [`Contact`], [`ClosestPoints`]; convex–convex, mesh–convex, mesh–mesh |
+//! | `gjk/` | GJK (distance, yes/no, with witnesses), its simplex step, EPA |
+//! | `closest.rs` | the one set of closest-point kernels (segment, triangle, tetrahedron, box) |
+//! | `mesh/` | [`TriMesh`], its tree, its queries, generated meshes |
+//! | `world.rs`, `tree.rs`, `sap.rs` | the world of obstacles, the static broad phase, sweep and prune |
 //!
 //! Conventions (other libraries differ; these follow FCL/coal):
 //! - units are whatever the caller uses, consistently; angles in radians;
