@@ -5,7 +5,7 @@
 
 use crate::plan_cmd::{draw, write_pictures};
 use crate::CliError;
-use cfree::plan::{plan, PlanOptions};
+use cfree::plan::{plan, PlanOptions, PlannerKind};
 use cfree::scene::Scene;
 use clap::Args;
 use std::io::Write;
@@ -57,6 +57,7 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
     if a.runs == 0 {
         return Err(CliError("--runs: must be ≥ 1 (got 0)".into()));
     }
+    let planner: PlannerKind = a.planner.parse()?;
     let scene = Scene::parse(NARROW_PASSAGE, "scenes/narrow_passage.toml", "narrow_passage")?;
     let problem = scene.problem();
     println!("{}: {}", scene.name, scene.description);
@@ -73,9 +74,9 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
         for seed in 0..a.runs {
             // Quasi-random sequences have no seed: successive runs take successive stretches.
             let o = PlanOptions {
-                planner: a.planner.clone(),
-                sampler: sampler.into(),
-                rng: rng.into(),
+                planner,
+                sampler: sampler.parse()?,
+                rng: rng.parse()?,
                 seed,
                 time_limit: a.time_limit,
                 simplify: true,

@@ -16,7 +16,11 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = a.$f.clone() { o.$f = v; } )* };
     }
-    set!(planner, sampler, rng, nn, seed, time_limit, max_iterations, range);
+    macro_rules! parse {
+        ($($f:ident),*) => { $( if let Some(v) = &a.$f { o.$f = v.parse()?; } )* };
+    }
+    parse!(planner, sampler, rng, nn);
+    set!(seed, time_limit, max_iterations, range);
     if a.goal_bias.is_some() {
         o.goal_bias = a.goal_bias;
     }

@@ -61,8 +61,8 @@ pub struct PlanArgs {
     pub png: Option<String>,
 }
 
-/// The options after the scene's defaults and the flags.
-pub fn options(scene: &Scene, a: &PlanArgs) -> PlanOptions {
+/// The options after the scene's defaults and the flags (names parsed here).
+pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
     let mut o = scene.planner.clone();
     if !o.time_limit.is_finite() {
         o.time_limit = 10.0;
@@ -70,13 +70,17 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> PlanOptions {
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = a.$f.clone() { o.$f = v; } )* };
     }
-    set!(planner, sampler, rng, nn, seed, time_limit, max_iterations, range, resolution);
+    macro_rules! parse {
+        ($($f:ident),*) => { $( if let Some(v) = &a.$f { o.$f = v.parse()?; } )* };
+    }
+    parse!(planner, sampler, rng, nn);
+    set!(seed, time_limit, max_iterations, range, resolution);
     if a.goal_bias.is_some() {
         o.goal_bias = a.goal_bias;
     }
     o.simplify = !a.no_simplify;
     o.interpolate = a.interpolate;
-    o
+    Ok(o)
 }
 
 pub fn run(a: PlanArgs) -> Result<(), CliError> {
@@ -84,7 +88,7 @@ pub fn run(a: PlanArgs) -> Result<(), CliError> {
     if scene.kino.is_some() {
         return crate::kino_cmd::run(&scene, &a);
     }
-    let o = options(&scene, &a);
+    let o = options(&scene, &a)?;
     let r = plan(&scene.problem(), |q| scene.is_valid(q), &o)?;
     println!("{}", summary(&scene, &o, &r));
     if let Some(path) = &a.json {

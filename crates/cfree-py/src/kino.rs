@@ -566,11 +566,11 @@ pub(crate) fn plan(
     let interrupt = super::Interrupt::default();
     let o = KinoOptions {
         stop: Some(interrupt.hook()),
-        planner: planner.into(),
-        sampler: sampler.into(),
-        rng: rng.into(),
-        control_sampler: control_sampler.into(),
-        nn: nn.into(),
+        planner: planner.parse().map_err(value_err)?,
+        sampler: sampler.parse().map_err(value_err)?,
+        rng: rng.parse().map_err(value_err)?,
+        control_sampler: control_sampler.parse().map_err(value_err)?,
+        nn: nn.parse().map_err(value_err)?,
         seed,
         time_limit,
         max_iterations,

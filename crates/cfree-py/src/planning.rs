@@ -262,10 +262,10 @@ impl PyScene {
 
 fn options_dict<'py>(py: Python<'py>, o: &PlanOptions) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("planner", &o.planner)?;
-    d.set_item("sampler", &o.sampler)?;
-    d.set_item("rng", &o.rng)?;
-    d.set_item("nn", &o.nn)?;
+    d.set_item("planner", o.planner.name())?;
+    d.set_item("sampler", o.sampler.name())?;
+    d.set_item("rng", o.rng.name())?;
+    d.set_item("nn", o.nn.name())?;
     d.set_item("seed", o.seed)?;
     d.set_item("time_limit", o.time_limit)?;
     d.set_item("max_iterations", o.max_iterations)?;
@@ -324,8 +324,8 @@ impl PyPlanResult {
         d.set_item("nn_queries", self.r.nn_queries)?;
         d.set_item("length", self.r.length)?;
         d.set_item("raw_length", self.r.raw_length)?;
-        d.set_item("planner", &self.r.planner)?;
-        d.set_item("nn", &self.r.nn)?;
+        d.set_item("planner", self.r.planner)?;
+        d.set_item("nn", self.r.nn)?;
         Ok(d)
     }
 
@@ -399,7 +399,11 @@ pub fn plan(
     macro_rules! set {
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v; } )* };
     }
-    set!(planner, sampler, rng, nn, seed, time_limit, simplify, max_iterations, range, resolution, k, radius);
+    macro_rules! parse {
+        ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v.parse().map_err(value_err)?; } )* };
+    }
+    parse!(planner, sampler, rng, nn);
+    set!(seed, time_limit, simplify, max_iterations, range, resolution, k, radius);
     if goal_bias.is_some() {
         o.goal_bias = goal_bias;
     }

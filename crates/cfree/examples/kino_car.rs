@@ -1,7 +1,10 @@
 //! Control-based RRT / EST on the kinodynamic car scene of `bench/kino/ompl_kino_car.cpp`,
 //! 20 seeds: prints the median time, vertices and propagations, and how many runs solved it.
 //! `cargo run --release -p cfree --example kino_car [rrt|est] [TIME_LIMIT_S] [CONTROLS] [INTEGRATOR] [NN]`
-use cfree::kino::{plan, Integrator, KinematicCar, KinoOptions, KinoProblem, OdeSimulator, System};
+use cfree::kino::{
+    plan, Integrator, KinematicCar, KinoOptions, KinoPlannerKind, KinoProblem, OdeSimulator, System,
+};
+use cfree::nn::NnKind;
 
 fn free_at(x: f64, y: f64) -> bool {
     !((x > 3.0 && x < 3.5 && y < 6.0) || (x > 6.5 && x < 7.0 && y > 4.0))
@@ -9,11 +12,11 @@ fn free_at(x: f64, y: f64) -> bool {
 
 fn main() {
     let arg = |i: usize| std::env::args().nth(i);
-    let planner = arg(1).unwrap_or_else(|| "rrt".into());
+    let planner: KinoPlannerKind = arg(1).as_deref().unwrap_or("rrt").parse().unwrap();
     let limit: f64 = arg(2).and_then(|s| s.parse().ok()).unwrap_or(10.0);
     let controls: usize = arg(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     let integrator = Integrator::from_name(&arg(4).unwrap_or_else(|| "rk4".into())).unwrap();
-    let nn = arg(5).unwrap_or_else(|| "kdtree".into());
+    let nn: NnKind = arg(5).as_deref().unwrap_or("kdtree").parse().unwrap();
     let car = KinematicCar::new([0.0, 0.0], [10.0, 10.0], [0.0, 1.0], 0.6, 0.5).unwrap();
     let start = [1.0, 1.0, 0.0];
     let problem =
@@ -23,7 +26,7 @@ fn main() {
     for seed in 1..=20 {
         let mut sim = OdeSimulator::new(car.clone(), integrator, 0.02, &start).unwrap();
         let opts = KinoOptions {
-            planner: planner.clone(),
+            planner,
             seed,
             time_limit: limit,
             max_iterations: usize::MAX,
@@ -32,7 +35,7 @@ fn main() {
             min_steps: 1,
             max_steps: 10,
             record: false,
-            nn: nn.clone(),
+            nn,
             ..Default::default()
         };
         let t = std::time::Instant::now();

@@ -28,7 +28,9 @@ mod system;
 
 pub use control::ControlSpace;
 pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};
-pub use planner::{plan, replay, KinoOptions, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES};
+pub use planner::{
+    plan, replay, KinoOptions, KinoPlannerKind, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES,
+};
 pub use propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
 pub use rapier::{Actuation, Contact, ContactKind, RapierSaved, RapierSim};
 pub use rapier3d::{Rapier3Saved, Rapier3Sim};

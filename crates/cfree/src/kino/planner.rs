@@ -16,16 +16,28 @@
 
 use super::propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
 use super::Simulator;
-use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
+use crate::nn::{AnyNearestNeighbors, NearestNeighbors, NnKind};
 use crate::plan::est::Fenwick;
-use crate::sample::{AnyEngine, AnySource, Engine, PointSource, SourceOptions, SpaceSampler};
+use crate::sample::{
+    AnyEngine, AnySource, Engine, EngineKind, PointSource, SamplerKind, SourceOptions, SpaceSampler,
+};
 use crate::space::{Space, Topology};
 use crate::{Error, Result};
 use std::collections::HashMap;
 use std::time::Instant;
 
-/// The names accepted by [`KinoOptions::planner`].
-pub const KINO_PLANNER_NAMES: [&str; 2] = ["rrt", "est"];
+named_choice! {
+    /// Which kinodynamic planner (parsed with `FromStr`, error `kinodynamic planner`).
+    pub enum KinoPlannerKind("kinodynamic planner") {
+        /// Control-based RRT.
+        Rrt = "rrt",
+        /// Control-based EST.
+        Est = "est",
+    }
+}
+
+/// The names accepted for [`KinoOptions::planner`] (those of [`KinoPlannerKind`]).
+pub const KINO_PLANNER_NAMES: [&str; 2] = KinoPlannerKind::NAMES;
 
 const CONTROL_SEED_MIX: u64 = 0xD1B5_4A32_D192_ED03;
 const CHOICE_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -80,15 +92,15 @@ impl<S: Space> KinoProblem<S> {
 #[derive(Debug, Clone)]
 pub struct KinoOptions {
     /// `rrt` or `est`.
-    pub planner: String,
+    pub planner: KinoPlannerKind,
     /// State sampler (`random`, `halton`, `sobol`, …).
-    pub sampler: String,
+    pub sampler: SamplerKind,
     /// Engine of the random sampler and of every other random choice.
-    pub rng: String,
+    pub rng: EngineKind,
     /// Sampler of controls (`random` or a sequence over the control box).
-    pub control_sampler: String,
+    pub control_sampler: SamplerKind,
     /// Nearest-neighbour structure.
-    pub nn: String,
+    pub nn: NnKind,
     /// Seed of every engine.
     pub seed: u64,
     /// Wall-clock limit in seconds.
@@ -126,11 +138,11 @@ pub struct KinoOptions {
 impl Default for KinoOptions {
     fn default() -> Self {
         KinoOptions {
-            planner: "rrt".into(),
-            sampler: "random".into(),
-            rng: "pcg64".into(),
-            control_sampler: "random".into(),
-            nn: "kdtree".into(),
+            planner: KinoPlannerKind::Rrt,
+            sampler: SamplerKind::Random,
+            rng: EngineKind::Pcg64,
+            control_sampler: SamplerKind::Random,
+            nn: NnKind::KdTree,
             seed: 1,
             time_limit: 10.0,
             max_iterations: 100_000,
@@ -236,13 +248,6 @@ pub fn replay<Sim: Simulator + ?Sized>(
 }
 
 fn check_options(opts: &KinoOptions) -> Result<()> {
-    if !KINO_PLANNER_NAMES.contains(&opts.planner.as_str()) {
-        return Err(Error::UnknownName {
-            what: "kinodynamic planner".into(),
-            name: opts.planner.clone(),
-            expected: KINO_PLANNER_NAMES.join(", "),
-        });
-    }
     if !(opts.step > 0.0 && opts.step.is_finite()) {
         return Err(Error::invalid("step", opts.step, "must be finite and > 0"));
     }
@@ -396,20 +401,20 @@ where
     };
     let mut sampler = SpaceSampler::new(
         space.clone(),
-        AnySource::new(&opts.sampler, &opts.rng, space.unit_dim(), source_opts(0))?,
+        AnySource::from_kinds(opts.sampler, opts.rng, space.unit_dim(), source_opts(0))?,
     )?;
     let m = sim.control_space().dim();
     let controls = sim.control_space().clone();
     let mut control_source =
-        AnySource::new(&opts.control_sampler, &opts.rng, m, source_opts(CONTROL_SEED_MIX))?;
+        AnySource::from_kinds(opts.control_sampler, opts.rng, m, source_opts(CONTROL_SEED_MIX))?;
     if let Some(d) = control_source.dim() {
         if d != m {
             return Err(Error::invalid("control sampler dimension", d, format!("the controls have {m}")));
         }
     }
-    let mut rng = AnyEngine::new(&opts.rng, opts.seed ^ CHOICE_SEED_MIX)?;
-    let mut nn = AnyNearestNeighbors::new(&opts.nn, space.clone())?;
-    let est = opts.planner == "est";
+    let mut rng = AnyEngine::from_kind(opts.rng, opts.seed ^ CHOICE_SEED_MIX);
+    let mut nn = AnyNearestNeighbors::from_kind(opts.nn, space.clone());
+    let est = opts.planner == KinoPlannerKind::Est;
     let goal_bias = opts.goal_bias.unwrap_or(0.05);
     let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
     let mut grid = est.then(|| Grid::new(&opts.projection, opts.cell, &space)).transpose()?;
@@ -555,7 +560,7 @@ where
         sim_steps,
         checks,
         tree,
-        planner: if est { "est" } else { "rrt" },
+        planner: opts.planner.name(),
         nn: nn.name(),
     })
 }

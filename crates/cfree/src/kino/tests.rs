@@ -219,7 +219,7 @@ fn a_stop_hook_ends_kinodynamic_planning() {
         let stop = crate::plan::StopHook::new(move || p.fetch_add(1, Ordering::Relaxed) + 1 >= 2);
         let mut sim = OdeSimulator::new(sys.clone(), Integrator::Rk4, 0.02, &problem.start).unwrap();
         let opts = KinoOptions {
-            planner: planner.into(),
+            planner: planner.parse().unwrap(),
             max_iterations: usize::MAX,
             time_limit: 1e6,
             stop: Some(stop),
@@ -254,8 +254,12 @@ fn control_rrt_and_est_solve_the_car_through_a_gap_and_the_solution_replays() {
     let problem = car_problem(&sys);
     for planner in ["rrt", "est"] {
         let mut sim = OdeSimulator::new(sys.clone(), Integrator::Rk4, 0.02, &problem.start).unwrap();
-        let opts =
-            KinoOptions { planner: planner.into(), seed: 3, max_iterations: 50_000, ..Default::default() };
+        let opts = KinoOptions {
+            planner: planner.parse().unwrap(),
+            seed: 3,
+            max_iterations: 50_000,
+            ..Default::default()
+        };
         let r = plan(&problem, &mut sim, free.clone(), &opts).unwrap();
         assert!(r.solved, "{planner}: goal distance {}", r.goal_distance);
         assert!(problem.space.distance(r.states.last().unwrap(), &problem.goal) <= 0.5);
@@ -463,7 +467,6 @@ fn bad_planner_options_and_problems_are_errors() {
     let problem = car_problem(&sys);
     let mut sim = OdeSimulator::new(sys.clone(), Integrator::Rk4, 0.02, &problem.start).unwrap();
     let bad = [
-        KinoOptions { planner: "kpiece".into(), ..Default::default() },
         KinoOptions { step: 0.0, ..Default::default() },
         KinoOptions { step: f64::NAN, ..Default::default() },
         KinoOptions { min_steps: 0, ..Default::default() },
@@ -471,9 +474,11 @@ fn bad_planner_options_and_problems_are_errors() {
         KinoOptions { controls: 0, ..Default::default() },
         KinoOptions { time_limit: -1.0, ..Default::default() },
         KinoOptions { goal_bias: Some(1.5), ..Default::default() },
-        KinoOptions { nn: "octree".into(), ..Default::default() },
         KinoOptions { contact_tolerance: Some(0.0), ..Default::default() },
     ];
+    // Unknown names are refused where they are parsed.
+    assert!("kpiece".parse::<crate::kino::KinoPlannerKind>().is_err());
+    assert!("octree".parse::<crate::nn::NnKind>().is_err());
     for o in &bad {
         let r = plan(&problem, &mut sim, free.clone(), o);
         match r {

@@ -33,10 +33,12 @@
 mod bound;
 mod gnat;
 mod kdtree;
+mod kind;
 mod linear;
 
 pub use gnat::{Gnat, GNAT_DEFAULT_DEGREE, GNAT_DEFAULT_LEAF_SIZE, GNAT_MAX_DEGREE, GNAT_MIN_DEGREE};
 pub use kdtree::{KdTree, KDTREE_DEFAULT_LEAF_SIZE, KDTREE_FLAT_LEAF_SIZE};
+pub use kind::NnKind;
 pub use linear::Linear;
 
 use crate::space::Metric;

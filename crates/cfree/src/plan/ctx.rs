@@ -1,8 +1,8 @@
 //! The infrastructure every planner shares: the sampler and the engine for other random
-//! choices, the motion validator, counters, termination, and the post-processing of a
-//! found path (simplification, re-interpolation, the final re-check, statistics).
+//! choices, the motion validator, counters and termination. (What happens to a found path
+//! is in `finish.rs`.) Cost: the checks it counts; one clock read every 16 iterations.
 
-use super::{simplify, Outcome, PlanOptions, PlanResult, Problem};
+use super::{PlanOptions, Problem};
 use crate::local::{steer, Known, MotionValidator};
 use crate::nn::AnyNearestNeighbors;
 use crate::sample::{AnyEngine, AnySource, Engine, SourceOptions, SpaceSampler};
@@ -61,7 +61,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         if !(opts.range >= 0.0 && opts.range.is_finite()) {
             return Err(Error::invalid("range", opts.range, "must be finite and ≥ 0"));
         }
-        let goal_bias = opts.goal_bias.unwrap_or(if opts.planner == "est" { 0.5 } else { 0.05 });
+        let goal_bias = opts.goal_bias.unwrap_or(opts.planner.default_goal_bias());
         if !(0.0..=1.0).contains(&goal_bias) {
             return Err(Error::invalid("goal bias", goal_bias, "must be a probability in [0, 1]"));
         }
@@ -74,12 +74,10 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         if opts.max_iterations == 0 {
             return Err(Error::invalid("max iterations", 0, "must be ≥ 1"));
         }
-        // Checks the structure's name now, so a bad name fails before any planning.
-        AnyNearestNeighbors::new(&opts.nn, space.clone())?;
         let validator = MotionValidator::new(space.clone(), opts.resolution)?;
-        let source = AnySource::new(
-            &opts.sampler,
-            &opts.rng,
+        let source = AnySource::from_kinds(
+            opts.sampler,
+            opts.rng,
             space.unit_dim(),
             SourceOptions {
                 seed: opts.seed.wrapping_add(query.wrapping_mul(CHOICE_SEED_MIX)),
@@ -89,7 +87,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             },
         )?;
         let sampler = SpaceSampler::new(space.clone(), source)?;
-        let rng = AnyEngine::new(&opts.rng, (opts.seed ^ CHOICE_SEED_MIX).wrapping_add(query))?;
+        let rng = AnyEngine::from_kind(opts.rng, (opts.seed ^ CHOICE_SEED_MIX).wrapping_add(query));
         if !is_valid(&problem.start) {
             return Err(Error::invalid(
                 "start",
@@ -132,7 +130,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
 
     /// A fresh nearest-neighbour structure of the configured kind.
     pub fn new_nn(&self) -> AnyNearestNeighbors<S> {
-        AnyNearestNeighbors::new(&self.opts.nn, self.space.clone()).expect("checked in new")
+        AnyNearestNeighbors::from_kind(self.opts.nn, self.space.clone())
     }
 
     /// Counts one iteration; false once the iteration or time limit is reached.
@@ -205,48 +203,8 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         self.state_checks + self.validator.checks()
     }
 
-    /// Simplifies, re-interpolates and re-checks the path, and fills in the statistics.
-    pub fn finish(mut self, problem: &Problem<S>, out: Outcome) -> Result<PlanResult> {
-        let d = self.space.dim();
-        let mut result = PlanResult {
-            solved: false,
-            path: vec![],
-            dim: d,
-            length: f64::INFINITY,
-            raw_length: f64::INFINITY,
-            time: 0.0,
-            iterations: self.iterations,
-            vertices: out.data.vertices.len() / d.max(1),
-            checks: 0,
-            nn_queries: self.nn_queries,
-            planner: self.opts.planner.clone(),
-            nn: out.nn.into(),
-            data: out.data,
-        };
-        if let Some(mut path) = out.path {
-            result.raw_length = simplify::path_length(&self.space, &path);
-            if self.opts.simplify && path.len() > 2 {
-                path = simplify::shortcut(&mut self, path);
-            }
-            if self.opts.interpolate {
-                path = simplify::interpolate_path(&self.space, &path, self.validator.step());
-            }
-            let ends_ok = path.first().is_some_and(|s| *s == problem.start)
-                && path.last().is_some_and(|g| problem.in_goal(g));
-            let motions_ok = path.windows(2).all(|w| self.motion(&w[0], &w[1]));
-            if !(ends_ok && motions_ok) {
-                return Err(Error::invalid(
-                    "path",
-                    self.opts.planner.as_str(),
-                    "failed its final validity re-check",
-                ));
-            }
-            result.solved = true;
-            result.length = simplify::path_length(&self.space, &path);
-            result.path = path.concat();
-        }
-        result.checks = self.checks();
-        result.time = self.started.elapsed().as_secs_f64();
-        Ok(result)
+    /// Seconds since the context was made.
+    pub fn elapsed(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
     }
 }

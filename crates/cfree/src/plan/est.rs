@@ -14,7 +14,7 @@
 
 use super::ctx::Ctx;
 use super::rrt::Tree;
-use super::{Outcome, PlannerData, Problem};
+use super::{Outcome, Planner, PlannerData, Problem};
 use crate::nn::NearestNeighbors;
 use crate::space::{Space, Topology};
 use crate::Result;
@@ -104,86 +104,93 @@ where
     true
 }
 
-pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
-where
-    S: Space + Clone,
-    V: FnMut(&[f64]) -> bool,
-{
-    let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
-    let mut neighbours = vec![0usize];
-    let mut weights = Fenwick::default();
-    weights.push(1.0);
-    let radius = ctx.range / 3.0;
-    let d = ctx.space.dim();
-    let (mut q_rand, mut q_new, mut q_from) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
-    let dim = d as f64;
-    let mut found = problem.in_goal(&problem.start).then_some(0);
-    let mut total = 1.0;
-    let topo = ctx.space.topology();
-    while found.is_none() && ctx.next_iteration() {
-        let pick = weights.find(ctx.unit() * total);
-        q_from.copy_from_slice(tree.point(pick));
-        let near = if ctx.unit() < ctx.goal_bias {
-            q_new.copy_from_slice(&problem.goal);
-            ctx.nn_queries += 1;
-            tree.nn.within_radius_unsorted(&q_new, radius)?
-        } else {
-            let mut ok = false;
-            for _ in 0..NEAR_ATTEMPTS {
-                if box_near(ctx, &topo, &q_from, &mut q_new) {
-                    ctx.space.enforce_bounds(&mut q_new);
-                } else {
-                    // A direction from the sampler, a distance r·u^(1/d) (uniform in volume).
-                    ctx.sample(&mut q_rand);
-                    let dist = ctx.space.distance(&q_from, &q_rand);
-                    let want = ctx.range * ctx.unit().powf(1.0 / dim);
-                    if dist > want && dist > 0.0 {
-                        ctx.space.interpolate(&q_from, &q_rand, want / dist, &mut q_new);
+/// EST: the [`Planner`] registered as `est`.
+pub(crate) struct Est;
+
+impl Planner for Est {
+    /// OMPL's EST default.
+    const GOAL_BIAS: f64 = 0.5;
+    fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+    where
+        S: Space + Clone,
+        V: FnMut(&[f64]) -> bool,
+    {
+        let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
+        let mut neighbours = vec![0usize];
+        let mut weights = Fenwick::default();
+        weights.push(1.0);
+        let radius = ctx.range / 3.0;
+        let d = ctx.space.dim();
+        let (mut q_rand, mut q_new, mut q_from) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+        let dim = d as f64;
+        let mut found = problem.in_goal(&problem.start).then_some(0);
+        let mut total = 1.0;
+        let topo = ctx.space.topology();
+        while found.is_none() && ctx.next_iteration() {
+            let pick = weights.find(ctx.unit() * total);
+            q_from.copy_from_slice(tree.point(pick));
+            let near = if ctx.unit() < ctx.goal_bias {
+                q_new.copy_from_slice(&problem.goal);
+                ctx.nn_queries += 1;
+                tree.nn.within_radius_unsorted(&q_new, radius)?
+            } else {
+                let mut ok = false;
+                for _ in 0..NEAR_ATTEMPTS {
+                    if box_near(ctx, &topo, &q_from, &mut q_new) {
+                        ctx.space.enforce_bounds(&mut q_new);
                     } else {
-                        q_new.copy_from_slice(&q_rand);
+                        // A direction from the sampler, a distance r·u^(1/d) (uniform in volume).
+                        ctx.sample(&mut q_rand);
+                        let dist = ctx.space.distance(&q_from, &q_rand);
+                        let want = ctx.range * ctx.unit().powf(1.0 / dim);
+                        if dist > want && dist > 0.0 {
+                            ctx.space.interpolate(&q_from, &q_rand, want / dist, &mut q_new);
+                        } else {
+                            q_new.copy_from_slice(&q_rand);
+                        }
+                    }
+                    if ctx.valid(&q_new) {
+                        ok = true;
+                        break;
                     }
                 }
-                if ctx.valid(&q_new) {
-                    ok = true;
-                    break;
+                if !ok {
+                    continue;
                 }
-            }
-            if !ok {
-                continue;
-            }
-            // Density rejection: a state with n > 0 neighbours is rejected when u < 1 − 1/n,
-            // which needs n > 1/(1 − u): the query stops once it has found more than that
-            // (with one to spare, so rounding cannot turn a kept state into a rejected one).
-            let u = ctx.unit();
-            let max = (1.0 / (1.0 - u)).min(1e15) as usize + 1;
-            ctx.nn_queries += 1;
-            let Some(near) = tree.nn.within_radius_at_most(&q_new, radius, max)? else {
-                continue;
+                // Density rejection: a state with n > 0 neighbours is rejected when u < 1 − 1/n,
+                // which needs n > 1/(1 − u): the query stops once it has found more than that
+                // (with one to spare, so rounding cannot turn a kept state into a rejected one).
+                let u = ctx.unit();
+                let max = (1.0 / (1.0 - u)).min(1e15) as usize + 1;
+                ctx.nn_queries += 1;
+                let Some(near) = tree.nn.within_radius_at_most(&q_new, radius, max)? else {
+                    continue;
+                };
+                if !near.is_empty() && u < 1.0 - 1.0 / near.len() as f64 {
+                    continue;
+                }
+                near
             };
-            if !near.is_empty() && u < 1.0 - 1.0 / near.len() as f64 {
+            if !ctx.motion(&q_from, &q_new) {
                 continue;
             }
-            near
-        };
-        if !ctx.motion(&q_from, &q_new) {
-            continue;
+            let id = tree.add(&q_new, pick)?;
+            neighbours.push(near.len());
+            weights.push(1.0 / (1.0 + near.len() as f64));
+            for n in near {
+                neighbours[n.id] += 1;
+                weights.set(n.id, 1.0 / (1.0 + neighbours[n.id] as f64));
+            }
+            // Recomputed exactly now and then, so rounding in the running sum cannot drift.
+            total = if id % 1024 == 0 { weights.total() } else { weights.tree_total() };
+            if problem.in_goal(&q_new) {
+                found = Some(id);
+            }
         }
-        let id = tree.add(&q_new, pick)?;
-        neighbours.push(near.len());
-        weights.push(1.0 / (1.0 + near.len() as f64));
-        for n in near {
-            neighbours[n.id] += 1;
-            weights.set(n.id, 1.0 / (1.0 + neighbours[n.id] as f64));
-        }
-        // Recomputed exactly now and then, so rounding in the running sum cannot drift.
-        total = if id % 1024 == 0 { weights.total() } else { weights.tree_total() };
-        if problem.in_goal(&q_new) {
-            found = Some(id);
-        }
+        let mut data = PlannerData::default();
+        tree.append_to(&mut data);
+        Ok(Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
     }
-    let mut data = PlannerData::default();
-    tree.append_to(&mut data);
-    Ok(Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
 }
 
 impl Fenwick {

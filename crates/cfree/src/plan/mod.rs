@@ -1,7 +1,8 @@
 //! Sampling-based planners over any space, sampler, engine and nearest-neighbour structure.
 //!
-//! [`plan`] runs the planner named in [`PlanOptions::planner`] (one of [`PLANNER_NAMES`]) on
-//! a [`Problem`] with a validity callback, then post-processes the path (shortcutting,
+//! [`plan`] runs the planner [`PlanOptions::planner`] (a [`PlannerKind`], parsed from one of
+//! [`PLANNER_NAMES`] at the edges) on a [`Problem`] with a validity callback, then
+//! post-processes the path (shortcutting,
 //! optional re-interpolation at the validation resolution), re-checks every segment with the
 //! motion validator (a path the validator rejects is never reported) and returns a
 //! [`PlanResult`] with the statistics and the planner's tree or roadmap ([`PlannerData`]).
@@ -19,26 +20,95 @@
 //! Every random choice (samples, goal bias, node selection, shortcuts) flows from engines
 //! seeded by [`PlanOptions::seed`]: the same seed gives the same path bit for bit on the
 //! same build, unless a time limit cuts the run short. Costs are documented per planner.
+//!
+//! Each planner is one file: a unit type implementing `Planner` (its `solve` over the
+//! shared `Ctx`, its default goal bias), registered by one line in `planners!` below,
+//! which gives its [`PlannerKind`] variant, its name and its dispatch.
 
 mod ctx;
 pub(crate) mod est;
+mod finish;
 mod graph;
 mod prm;
 mod rrt;
 mod rrt_connect;
 mod rrt_star;
-pub mod scenes;
 mod simplify;
 
 pub use prm::Roadmap;
 pub use simplify::{interpolate_path, path_length};
 
+use crate::nn::NnKind;
+use crate::sample::{EngineKind, SamplerKind};
 use crate::space::Space;
-use crate::{Error, Result};
+use crate::Result;
 use ctx::Ctx;
 
-/// The names accepted by [`PlanOptions::planner`].
-pub const PLANNER_NAMES: [&str; 7] = ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar"];
+/// A planner over the shared [`Ctx`]: what each planner's file implements.
+pub(crate) trait Planner {
+    /// Probability of steering towards the goal when [`PlanOptions::goal_bias`] is `None`
+    /// (OMPL's default for the planner; 0.05 unless the planner says otherwise).
+    const GOAL_BIAS: f64 = 0.05;
+
+    /// Runs the planner until it solves `problem` or a limit stops it.
+    fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+    where
+        S: Space + Clone,
+        V: FnMut(&[f64]) -> bool;
+}
+
+/// The planner registry: one line per planner (variant = name => the type implementing
+/// [`Planner`]) gives [`PlannerKind`], its names and the dispatch in [`run`].
+macro_rules! planners {
+    ($( $(#[$m:meta])* $V:ident = $name:literal => $P:ty ),+ $(,)?) => {
+        named_choice! {
+            /// Which planner: the typed choice behind [`PLANNER_NAMES`] (parsed with
+            /// `FromStr`, error `planner`).
+            pub enum PlannerKind("planner") {
+                $( $(#[$m])* $V = $name ),+
+            }
+        }
+
+        impl PlannerKind {
+            /// The goal bias the planner takes when the options give none.
+            pub fn default_goal_bias(self) -> f64 {
+                match self {
+                    $( PlannerKind::$V => <$P as Planner>::GOAL_BIAS ),+
+                }
+            }
+        }
+
+        fn solve<S, V>(kind: PlannerKind, ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+        where
+            S: Space + Clone,
+            V: FnMut(&[f64]) -> bool,
+        {
+            match kind {
+                $( PlannerKind::$V => <$P as Planner>::solve(ctx, problem) ),+
+            }
+        }
+    };
+}
+
+planners! {
+    /// RRT
+    Rrt = "rrt" => rrt::Rrt,
+    /// RRT-Connect
+    RrtConnect = "rrtconnect" => rrt_connect::RrtConnect,
+    /// EST
+    Est = "est" => est::Est,
+    /// PRM
+    Prm = "prm" => prm::Prm,
+    /// Lazy PRM
+    LazyPrm = "lazyprm" => prm::LazyPrm,
+    /// RRT*
+    RrtStar = "rrtstar" => rrt_star::RrtStar,
+    /// PRM*
+    PrmStar = "prmstar" => prm::PrmStar,
+}
+
+/// The names accepted for [`PlanOptions::planner`] (those of [`PlannerKind`]).
+pub const PLANNER_NAMES: [&str; 7] = PlannerKind::NAMES;
 
 /// A planning query: a space, a start and a goal region (the ball of radius
 /// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state).
@@ -69,15 +139,14 @@ impl<S: Space> Problem<S> {
 /// How to plan: the planner, its sources of randomness, its structure and limits.
 #[derive(Debug, Clone)]
 pub struct PlanOptions {
-    /// One of [`PLANNER_NAMES`].
-    pub planner: String,
+    /// The planner.
+    pub planner: PlannerKind,
     /// Sample source: `random`, `halton`, `hammersley` or `sobol`.
-    pub sampler: String,
-    /// Engine (one of `sample::ENGINE_NAMES`) for `random` samples and for every other
-    /// random choice of the planner.
-    pub rng: String,
+    pub sampler: SamplerKind,
+    /// Engine for `random` samples and for every other random choice of the planner.
+    pub rng: EngineKind,
     /// Nearest-neighbour structure: `linear`, `kdtree` or `gnat`.
-    pub nn: String,
+    pub nn: NnKind,
     /// Seed of every engine.
     pub seed: u64,
     /// Wall-clock limit in seconds (`f64::INFINITY` for none).
@@ -135,10 +204,10 @@ impl std::fmt::Debug for StopHook {
 impl Default for PlanOptions {
     fn default() -> Self {
         PlanOptions {
-            planner: "rrtconnect".into(),
-            sampler: "random".into(),
-            rng: "pcg64".into(),
-            nn: "kdtree".into(),
+            planner: PlannerKind::RrtConnect,
+            sampler: SamplerKind::Random,
+            rng: EngineKind::Pcg64,
+            nn: NnKind::KdTree,
             seed: 0,
             time_limit: f64::INFINITY,
             max_iterations: 200_000,
@@ -186,11 +255,11 @@ pub struct PlanResult {
     pub checks: u64,
     /// Nearest-neighbour queries.
     pub nn_queries: u64,
-    /// The planner that ran.
-    pub planner: String,
-    /// The nearest-neighbour structure used (differs from the one asked for when the
-    /// metric is not symmetric: the linear scan).
-    pub nn: String,
+    /// The name of the planner that ran.
+    pub planner: &'static str,
+    /// The name of the nearest-neighbour structure used (differs from the one asked for when
+    /// the metric is not symmetric: the linear scan).
+    pub nn: &'static str,
     /// The tree or roadmap.
     pub data: PlannerData,
 }
@@ -211,21 +280,14 @@ pub(crate) struct Outcome {
 
 /// Plans for `problem`; `is_valid(q)` says whether a state is collision-free.
 ///
-/// Errors (named): an unknown planner, sampler, engine or structure; a start or goal of the
-/// wrong length, non-finite or in collision; out-of-range options. Not finding a path within
+/// Errors (named): a start or goal of the wrong length, non-finite or in collision;
+/// out-of-range options; a sequence that cannot sample the space. Not finding a path within
 /// the limits is not an error: `solved` is false.
 pub fn plan<S, V>(problem: &Problem<S>, is_valid: V, opts: &PlanOptions) -> Result<PlanResult>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    if !PLANNER_NAMES.contains(&opts.planner.as_str()) {
-        return Err(Error::UnknownName {
-            what: "planner".into(),
-            name: opts.planner.clone(),
-            expected: PLANNER_NAMES.join(", "),
-        });
-    }
     run(Ctx::new(problem, is_valid, opts)?, problem)
 }
 
@@ -245,13 +307,6 @@ where
     V: FnMut(&[f64]) -> bool,
     B: FnMut(&[f64], &mut [bool]) + 'o,
 {
-    if !PLANNER_NAMES.contains(&opts.planner.as_str()) {
-        return Err(Error::UnknownName {
-            what: "planner".into(),
-            name: opts.planner.clone(),
-            expected: PLANNER_NAMES.join(", "),
-        });
-    }
     let mut ctx = Ctx::new(problem, is_valid, opts)?;
     ctx.batch = Some(Box::new(batch));
     run(ctx, problem)
@@ -262,18 +317,8 @@ where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    let opts = ctx.opts;
-    let outcome = match opts.planner.as_str() {
-        "rrt" => rrt::solve(&mut ctx, problem)?,
-        "rrtconnect" => rrt_connect::solve(&mut ctx, problem)?,
-        "est" => est::solve(&mut ctx, problem)?,
-        "prm" => prm::solve(&mut ctx, problem, prm::Flavour::Prm)?,
-        "lazyprm" => prm::solve(&mut ctx, problem, prm::Flavour::Lazy)?,
-        "prmstar" => prm::solve(&mut ctx, problem, prm::Flavour::Star)?,
-        "rrtstar" => rrt_star::solve(&mut ctx, problem)?,
-        _ => unreachable!("checked above"),
-    };
-    ctx.finish(problem, outcome)
+    let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;
+    finish::finish(ctx, problem, outcome)
 }
 
 #[cfg(test)]

@@ -19,9 +19,9 @@
 
 use super::ctx::Ctx;
 use super::graph::{Components, Graph};
-use super::{Outcome, PlanOptions, PlanResult, PlannerData, Problem};
+use super::{finish, Outcome, PlanOptions, PlanResult, Planner, PlannerData, PlannerKind, Problem};
 use crate::local::Known;
-use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
+use crate::nn::{AnyNearestNeighbors, NearestNeighbors, NnKind};
 use crate::space::Space;
 use crate::{Error, Result};
 use std::collections::HashSet;
@@ -34,26 +34,26 @@ pub(crate) enum Flavour {
 }
 
 impl Flavour {
-    fn of(name: &str) -> Result<Self> {
-        Ok(match name {
-            "prm" => Flavour::Prm,
-            "prmstar" => Flavour::Star,
-            "lazyprm" => Flavour::Lazy,
+    fn of(kind: PlannerKind) -> Result<Self> {
+        Ok(match kind {
+            PlannerKind::Prm => Flavour::Prm,
+            PlannerKind::PrmStar => Flavour::Star,
+            PlannerKind::LazyPrm => Flavour::Lazy,
             _ => {
                 return Err(Error::UnknownName {
                     what: "roadmap planner".into(),
-                    name: name.into(),
+                    name: kind.name().into(),
                     expected: "prm, prmstar, lazyprm".into(),
                 })
             }
         })
     }
 
-    fn name(self) -> &'static str {
+    fn kind(self) -> PlannerKind {
         match self {
-            Flavour::Prm => "prm",
-            Flavour::Star => "prmstar",
-            Flavour::Lazy => "lazyprm",
+            Flavour::Prm => PlannerKind::Prm,
+            Flavour::Star => PlannerKind::PrmStar,
+            Flavour::Lazy => PlannerKind::LazyPrm,
         }
     }
 }
@@ -74,12 +74,12 @@ pub struct Roadmap<S: Space + Clone> {
 impl<S: Space + Clone> Roadmap<S> {
     /// An empty roadmap for the planner `opts.planner` (`prm`, `prmstar` or `lazyprm`).
     pub fn new(space: S, opts: &PlanOptions) -> Result<Self> {
-        Self::with_flavour(space, Flavour::of(&opts.planner)?, &opts.nn)
+        Ok(Self::with_flavour(space, Flavour::of(opts.planner)?, opts.nn))
     }
 
-    fn with_flavour(space: S, flavour: Flavour, nn: &str) -> Result<Self> {
-        let nn = AnyNearestNeighbors::new(nn, space.clone())?;
-        Ok(Roadmap {
+    fn with_flavour(space: S, flavour: Flavour, nn: NnKind) -> Self {
+        let nn = AnyNearestNeighbors::from_kind(nn, space.clone());
+        Roadmap {
             space,
             flavour,
             nn,
@@ -88,7 +88,7 @@ impl<S: Space + Clone> Roadmap<S> {
             unchecked: HashSet::new(),
             queries: 0,
             drawn: 0,
-        })
+        }
     }
 
     /// Number of milestones.
@@ -119,13 +119,13 @@ impl<S: Space + Clone> Roadmap<S> {
         opts: &PlanOptions,
     ) -> Result<PlanResult> {
         let mut o = opts.clone();
-        o.planner = self.flavour.name().into();
+        o.planner = self.flavour.kind();
         let mut ctx = Ctx::resume(problem, is_valid, &o, self.queries, self.drawn)?;
         self.queries += 1;
         let out = self.query(&mut ctx, problem);
         self.drawn += ctx.drawn;
         let out = out?;
-        ctx.finish(problem, out)
+        finish::finish(ctx, problem, out)
     }
 
     fn k_for(&self, opts: &PlanOptions) -> usize {
@@ -289,11 +289,31 @@ fn key(a: usize, b: usize) -> (usize, usize) {
     (a.min(b), a.max(b))
 }
 
-pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>, flavour: Flavour) -> Result<Outcome>
+fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>, flavour: Flavour) -> Result<Outcome>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    let mut rm = Roadmap::with_flavour(problem.space.clone(), flavour, &ctx.opts.nn)?;
+    let mut rm = Roadmap::with_flavour(problem.space.clone(), flavour, ctx.opts.nn);
     rm.query(ctx, problem)
 }
+
+/// One [`Planner`] per flavour of the roadmap, registered as `prm`, `lazyprm` and `prmstar`.
+macro_rules! roadmap_planner {
+    ($($P:ident => $flavour:expr),+) => {$(
+        #[doc = concat!("The roadmap planner of flavour `", stringify!($flavour), "`.")]
+        pub(crate) struct $P;
+
+        impl Planner for $P {
+            fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+            where
+                S: Space + Clone,
+                V: FnMut(&[f64]) -> bool,
+            {
+                solve(ctx, problem, $flavour)
+            }
+        }
+    )+};
+}
+
+roadmap_planner!(Prm => Flavour::Prm, LazyPrm => Flavour::Lazy, PrmStar => Flavour::Star);

@@ -8,7 +8,7 @@
 //! the parent array.
 
 use super::ctx::Ctx;
-use super::{Outcome, PlannerData, Problem};
+use super::{Outcome, Planner, PlannerData, Problem};
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
 use crate::space::Space;
 use crate::Result;
@@ -94,26 +94,31 @@ where
     Ok(ctx.motion(q_near, q_new).then_some(near))
 }
 
-pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
-where
-    S: Space + Clone,
-    V: FnMut(&[f64]) -> bool,
-{
-    let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
-    let d = ctx.space.dim();
-    let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
-    let mut found = None;
-    if problem.in_goal(&problem.start) {
-        found = Some(0);
-    }
-    while found.is_none() && ctx.next_iteration() {
-        let Some(near) = grow_step(ctx, &tree, problem, &mut q_rand, &mut q_new)? else { continue };
-        let id = tree.add(&q_new, near)?;
-        if problem.in_goal(&q_new) {
-            found = Some(id);
+/// RRT: the [`Planner`] registered as `rrt`.
+pub(crate) struct Rrt;
+
+impl Planner for Rrt {
+    fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+    where
+        S: Space + Clone,
+        V: FnMut(&[f64]) -> bool,
+    {
+        let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
+        let d = ctx.space.dim();
+        let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
+        let mut found = None;
+        if problem.in_goal(&problem.start) {
+            found = Some(0);
         }
+        while found.is_none() && ctx.next_iteration() {
+            let Some(near) = grow_step(ctx, &tree, problem, &mut q_rand, &mut q_new)? else { continue };
+            let id = tree.add(&q_new, near)?;
+            if problem.in_goal(&q_new) {
+                found = Some(id);
+            }
+        }
+        let mut data = PlannerData::default();
+        tree.append_to(&mut data);
+        Ok(Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
     }
-    let mut data = PlannerData::default();
-    tree.append_to(&mut data);
-    Ok(Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
 }

@@ -8,7 +8,7 @@
 
 use super::ctx::Ctx;
 use super::rrt::Tree;
-use super::{Outcome, PlannerData, Problem};
+use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::space::Space;
 use crate::{Error, Result};
@@ -54,60 +54,66 @@ where
     Ok(if buf == target { Step::Reached(id) } else { Step::Advanced(id) })
 }
 
-pub(crate) fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
-where
-    S: Space + Clone,
-    V: FnMut(&[f64]) -> bool,
-{
-    if !ctx.valid(&problem.goal) {
-        return Err(Error::invalid(
-            "goal",
-            format!("{:?}", problem.goal),
-            "RRT-Connect roots a tree at the goal state, which is in collision",
-        ));
-    }
-    let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, Tree::new(ctx.new_nn(), &problem.goal)?];
-    let d = ctx.space.dim();
-    // Scratch states, reused every iteration.
-    let (mut q_rand, mut buf, mut from, mut q_new) = (vec![0.0; d], vec![0.0; d], vec![0.0; d], vec![0.0; d]);
-    let mut found = None;
-    if problem.start == problem.goal {
-        found = Some(vec![problem.start.clone(), problem.goal.clone()]);
-    }
-    let mut it = 0usize;
-    while found.is_none() && ctx.next_iteration() {
-        let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
-        it += 1;
-        ctx.sample(&mut q_rand);
-        let (x, y) = trees.split_at_mut(1);
-        let (ta, tb) = if a == 0 { (&mut x[0], &mut y[0]) } else { (&mut y[0], &mut x[0]) };
-        let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, &mut from, None)? {
-            Step::Trapped => continue,
-            Step::Advanced(id) | Step::Reached(id) => id,
-        };
-        q_new.copy_from_slice(ta.point(new_id));
-        let mut last = None;
-        loop {
-            match extend(ctx, tb, b == 1, &q_new, &mut buf, &mut from, last)? {
-                Step::Trapped => break,
-                Step::Advanced(id) => last = Some(id),
-                Step::Reached(id_b) => {
-                    // root_a … q_new, then q_new's twin's ancestors … root_b.
-                    let mut pa = ta.path_from_root(new_id);
-                    let mut pb = tb.path_from_root(tb.parent[id_b]);
-                    pb.reverse();
-                    pa.extend(pb);
-                    if a == 1 {
-                        pa.reverse();
+/// RRT-Connect: the [`Planner`] registered as `rrtconnect`.
+pub(crate) struct RrtConnect;
+
+impl Planner for RrtConnect {
+    fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+    where
+        S: Space + Clone,
+        V: FnMut(&[f64]) -> bool,
+    {
+        if !ctx.valid(&problem.goal) {
+            return Err(Error::invalid(
+                "goal",
+                format!("{:?}", problem.goal),
+                "RRT-Connect roots a tree at the goal state, which is in collision",
+            ));
+        }
+        let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, Tree::new(ctx.new_nn(), &problem.goal)?];
+        let d = ctx.space.dim();
+        // Scratch states, reused every iteration.
+        let (mut q_rand, mut buf, mut from, mut q_new) =
+            (vec![0.0; d], vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+        let mut found = None;
+        if problem.start == problem.goal {
+            found = Some(vec![problem.start.clone(), problem.goal.clone()]);
+        }
+        let mut it = 0usize;
+        while found.is_none() && ctx.next_iteration() {
+            let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
+            it += 1;
+            ctx.sample(&mut q_rand);
+            let (x, y) = trees.split_at_mut(1);
+            let (ta, tb) = if a == 0 { (&mut x[0], &mut y[0]) } else { (&mut y[0], &mut x[0]) };
+            let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, &mut from, None)? {
+                Step::Trapped => continue,
+                Step::Advanced(id) | Step::Reached(id) => id,
+            };
+            q_new.copy_from_slice(ta.point(new_id));
+            let mut last = None;
+            loop {
+                match extend(ctx, tb, b == 1, &q_new, &mut buf, &mut from, last)? {
+                    Step::Trapped => break,
+                    Step::Advanced(id) => last = Some(id),
+                    Step::Reached(id_b) => {
+                        // root_a … q_new, then q_new's twin's ancestors … root_b.
+                        let mut pa = ta.path_from_root(new_id);
+                        let mut pb = tb.path_from_root(tb.parent[id_b]);
+                        pb.reverse();
+                        pa.extend(pb);
+                        if a == 1 {
+                            pa.reverse();
+                        }
+                        found = Some(pa);
+                        break;
                     }
-                    found = Some(pa);
-                    break;
                 }
             }
         }
+        let mut data = PlannerData::default();
+        trees[0].append_to(&mut data);
+        trees[1].append_to(&mut data);
+        Ok(Outcome { path: found, data, nn: trees[0].nn.name() })
     }
-    let mut data = PlannerData::default();
-    trees[0].append_to(&mut data);
-    trees[1].append_to(&mut data);
-    Ok(Outcome { path: found, data, nn: trees[0].nn.name() })
 }

@@ -3,13 +3,18 @@
 //! goal kept, same seed → same path, unsolvable problems reported as such, roadmap reuse,
 //! goal regions, Dubins, asymptotic optimality of RRT* / PRM*, and bad input named.
 
-use super::scenes::narrow_passage;
 use super::*;
 use crate::local::{DubinsSpace, MotionValidator, ReedsSheppSpace};
 use crate::space::{Metric, RealVector, Space};
 
+/// The lecture's narrow passage, as shipped (the one definition of the scene).
+fn narrow_passage() -> crate::scene::Scene {
+    crate::scene::Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/narrow_passage.toml"))
+        .unwrap()
+}
+
 fn opts(planner: &str, seed: u64) -> PlanOptions {
-    PlanOptions { planner: planner.into(), seed, ..Default::default() }
+    PlanOptions { planner: planner.parse().unwrap(), seed, ..Default::default() }
 }
 
 /// Independent re-check of a path at the planner's resolution; ends as asked.
@@ -59,7 +64,7 @@ fn every_first_solution_planner_solves_the_narrow_passage() {
         ("rrtconnect", "linear"),
     ] {
         for seed in 0..2 {
-            let mut o = PlanOptions { nn: nn.into(), simplify: seed == 1, ..opts(planner, seed) };
+            let mut o = PlanOptions { nn: nn.parse().unwrap(), simplify: seed == 1, ..opts(planner, seed) };
             if planner == "est" {
                 // ~1.6·10⁵ iterations in the median, more than the default limit.
                 (o.max_iterations, o.time_limit) = (5_000_000, 60.0);
@@ -129,7 +134,7 @@ fn same_seed_same_path_bit_for_bit_for_every_planner() {
         let a = run(&o);
         assert_eq!(a, run(&o), "{planner}");
         // The structure does not change the answer: all three are exact.
-        let b = run(&PlanOptions { nn: "gnat".into(), ..o.clone() });
+        let b = run(&PlanOptions { nn: NnKind::Gnat, ..o.clone() });
         assert_eq!((a.solved, &a.path), (b.solved, &b.path), "{planner} kdtree vs gnat");
         let c = run(&PlanOptions { seed: 8, ..o.clone() });
         assert!(!a.solved || a.path != c.path, "{planner}: seed 8 gave seed 7's path");
@@ -177,8 +182,8 @@ fn every_sampler_and_engine_drives_every_planner() {
         for rng in crate::sample::ENGINE_NAMES {
             for planner in PLANNER_NAMES {
                 let o = PlanOptions {
-                    sampler: sampler.into(),
-                    rng: rng.into(),
+                    sampler: sampler.parse().unwrap(),
+                    rng: rng.parse().unwrap(),
                     max_iterations: if planner.ends_with("star") { 1500 } else { 20_000 },
                     ..opts(planner, 1)
                 };
@@ -280,7 +285,7 @@ fn car_spaces_plan_with_their_own_paths() {
     let rs = ReedsSheppSpace::new(0.3, &[0.0, 0.0], &[4.0, 4.0]).unwrap();
     let (a, b) = ([0.5, 0.5, 0.0], [3.5, 0.5, std::f64::consts::PI]);
     for planner in ["rrt", "rrtconnect", "prm"] {
-        let o = PlanOptions { nn: "gnat".into(), ..opts(planner, 6) };
+        let o = PlanOptions { nn: NnKind::Gnat, ..opts(planner, 6) };
         let r = plan(&Problem::new(d.clone(), &a, &b), block, &o).unwrap();
         assert_valid_path(&d, &r, &a, &b, 0.0, block);
         assert_eq!(r.nn, "linear", "Dubins is not symmetric: the scan replaces GNAT");
@@ -297,10 +302,11 @@ fn bad_input_is_named() {
     let err = |p: &Problem<RealVector>, o: PlanOptions| {
         plan(p, |q: &[f64]| q[0] < 0.95, &o).unwrap_err().to_string()
     };
-    assert!(err(&p, opts("rrg", 0)).contains("rrg"));
-    assert!(err(&p, PlanOptions { nn: "octree".into(), ..opts("rrt", 0) }).contains("octree"));
-    assert!(err(&p, PlanOptions { sampler: "grid".into(), ..opts("rrt", 0) }).contains("grid"));
-    assert!(err(&p, PlanOptions { rng: "rand48".into(), ..opts("rrt", 0) }).contains("rand48"));
+    // Unknown names are refused where they are parsed, naming the name.
+    assert!("rrg".parse::<PlannerKind>().unwrap_err().to_string().contains("rrg"));
+    assert!("octree".parse::<NnKind>().unwrap_err().to_string().contains("octree"));
+    assert!("grid".parse::<SamplerKind>().unwrap_err().to_string().contains("grid"));
+    assert!("rand48".parse::<EngineKind>().unwrap_err().to_string().contains("rand48"));
     assert!(err(&p, PlanOptions { range: f64::NAN, ..opts("rrt", 0) }).contains("range"));
     assert!(err(&p, PlanOptions { goal_bias: Some(1.5), ..opts("rrt", 0) }).contains("goal bias"));
     assert!(err(&p, PlanOptions { time_limit: 0.0, ..opts("rrt", 0) }).contains("time limit"));

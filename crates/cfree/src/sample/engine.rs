@@ -14,7 +14,7 @@
 //! the high 16 bits of two successive outputs (the low bits of a power-of-two LCG are the
 //! weakest); `next_u64` joins two `next_u32`. Every engine costs a few ns per number.
 
-use crate::{Error, Result};
+use crate::Result;
 use rand_core::{RngCore, SeedableRng};
 
 /// A seedable random engine with its own map to a uniform float in [0, 1).
@@ -35,8 +35,46 @@ pub trait Engine: RngCore {
     }
 }
 
-/// The names accepted by [`AnyEngine::new`].
-pub const ENGINE_NAMES: [&str; 5] = ["lcg", "minstd", "mt19937", "pcg64", "xoshiro256pp"];
+named_choice! {
+    /// Which engine: the typed choice behind a name (parsed with `FromStr`, error `rng`).
+    pub enum EngineKind("rng") {
+        /// [`Lcg`]
+        Lcg = "lcg",
+        /// [`MinStd`]
+        MinStd = "minstd",
+        /// [`Mt19937`]
+        Mt19937 = "mt19937",
+        /// [`Pcg64`]
+        Pcg64 = "pcg64",
+        /// [`Xoshiro256pp`]
+        Xoshiro256pp = "xoshiro256pp",
+    }
+}
+
+/// The names accepted by [`AnyEngine::new`] (those of [`EngineKind`]).
+pub const ENGINE_NAMES: [&str; 5] = EngineKind::NAMES;
+
+/// `RngCore` for a 31-bit engine with `next_raw`: `next_u32` joins the high 16 bits of two
+/// outputs (the low bits of a power-of-two LCG are the weakest), `next_u64` two `next_u32`s.
+macro_rules! rng_core_31_bit {
+    ($E:ty) => {
+        impl RngCore for $E {
+            #[inline]
+            fn next_u32(&mut self) -> u32 {
+                let hi = self.next_raw() >> 15;
+                let lo = self.next_raw() >> 15;
+                (hi << 16) | lo
+            }
+            #[inline]
+            fn next_u64(&mut self) -> u64 {
+                ((self.next_u32() as u64) << 32) | self.next_u32() as u64
+            }
+            fn fill_bytes(&mut self, dst: &mut [u8]) {
+                rand_core::impls::fill_bytes_via_next(self, dst)
+            }
+        }
+    };
+}
 
 /// The classic C `rand()`: x ← (1103515245 x + 12345) mod 2^31, output x (31 bits).
 ///
@@ -65,21 +103,7 @@ impl Lcg {
     }
 }
 
-impl RngCore for Lcg {
-    #[inline]
-    fn next_u32(&mut self) -> u32 {
-        let hi = self.next_raw() >> 15;
-        let lo = self.next_raw() >> 15;
-        (hi << 16) | lo
-    }
-    #[inline]
-    fn next_u64(&mut self) -> u64 {
-        ((self.next_u32() as u64) << 32) | self.next_u32() as u64
-    }
-    fn fill_bytes(&mut self, dst: &mut [u8]) {
-        rand_core::impls::fill_bytes_via_next(self, dst)
-    }
-}
+rng_core_31_bit!(Lcg);
 
 impl Engine for Lcg {
     #[inline]
@@ -122,21 +146,7 @@ impl MinStd {
     }
 }
 
-impl RngCore for MinStd {
-    #[inline]
-    fn next_u32(&mut self) -> u32 {
-        let hi = self.next_raw() >> 15;
-        let lo = self.next_raw() >> 15;
-        (hi << 16) | lo
-    }
-    #[inline]
-    fn next_u64(&mut self) -> u64 {
-        ((self.next_u32() as u64) << 32) | self.next_u32() as u64
-    }
-    fn fill_bytes(&mut self, dst: &mut [u8]) {
-        rand_core::impls::fill_bytes_via_next(self, dst)
-    }
-}
+rng_core_31_bit!(MinStd);
 
 impl Engine for MinStd {
     #[inline]
@@ -247,35 +257,39 @@ pub enum AnyEngine {
 }
 
 impl AnyEngine {
-    /// The engine called `name` (one of [`ENGINE_NAMES`]) seeded with `seed`.
+    /// The engine called `name` (one of [`ENGINE_NAMES`]) seeded with `seed`: the edges'
+    /// form of [`AnyEngine::from_kind`].
+    pub fn new(name: &str, seed: u64) -> Result<Self> {
+        Ok(Self::from_kind(name.parse()?, seed))
+    }
+
+    /// The engine `kind` seeded with `seed`.
     ///
     /// `pcg64` and `xoshiro256pp` expand the seed with `SeedableRng::seed_from_u64`.
-    pub fn new(name: &str, seed: u64) -> Result<Self> {
-        Ok(match name {
-            "lcg" => AnyEngine::Lcg(Lcg::new(seed)),
-            "minstd" => AnyEngine::MinStd(MinStd::new(seed)),
-            "mt19937" => AnyEngine::Mt19937(Mt19937::new(seed)),
-            "pcg64" => AnyEngine::Pcg64(Pcg64::seed_from_u64(seed)),
-            "xoshiro256pp" => AnyEngine::Xoshiro256pp(Xoshiro256pp::seed_from_u64(seed)),
-            _ => {
-                return Err(Error::UnknownName {
-                    what: "rng".into(),
-                    name: name.into(),
-                    expected: ENGINE_NAMES.join(", "),
-                })
-            }
-        })
+    pub fn from_kind(kind: EngineKind, seed: u64) -> Self {
+        match kind {
+            EngineKind::Lcg => AnyEngine::Lcg(Lcg::new(seed)),
+            EngineKind::MinStd => AnyEngine::MinStd(MinStd::new(seed)),
+            EngineKind::Mt19937 => AnyEngine::Mt19937(Mt19937::new(seed)),
+            EngineKind::Pcg64 => AnyEngine::Pcg64(Pcg64::seed_from_u64(seed)),
+            EngineKind::Xoshiro256pp => AnyEngine::Xoshiro256pp(Xoshiro256pp::seed_from_u64(seed)),
+        }
+    }
+
+    /// Which engine this is.
+    pub fn kind(&self) -> EngineKind {
+        match self {
+            AnyEngine::Lcg(_) => EngineKind::Lcg,
+            AnyEngine::MinStd(_) => EngineKind::MinStd,
+            AnyEngine::Mt19937(_) => EngineKind::Mt19937,
+            AnyEngine::Pcg64(_) => EngineKind::Pcg64,
+            AnyEngine::Xoshiro256pp(_) => EngineKind::Xoshiro256pp,
+        }
     }
 
     /// The engine's name.
     pub fn name(&self) -> &'static str {
-        match self {
-            AnyEngine::Lcg(_) => "lcg",
-            AnyEngine::MinStd(_) => "minstd",
-            AnyEngine::Mt19937(_) => "mt19937",
-            AnyEngine::Pcg64(_) => "pcg64",
-            AnyEngine::Xoshiro256pp(_) => "xoshiro256pp",
-        }
+        self.kind().name()
     }
 }
 

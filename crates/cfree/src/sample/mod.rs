@@ -11,7 +11,8 @@
 //!   (Joe–Kuo direction numbers, optional linear matrix scramble + digital shift).
 //!
 //! [`SpaceSampler`] maps any source into any [`crate::space::Space`] through
-//! [`crate::space::Space::map_unit`]; [`AnySource`] picks source and engine by name.
+//! [`crate::space::Space::map_unit`]; [`AnySource`] picks source and engine by kind ([`SamplerKind`], [`EngineKind`], parsed
+//! from their names at the edges).
 //! [`quality`] measures the result: dispersion (largest empty ball) and L2-star discrepancy.
 
 pub mod engine;
@@ -20,13 +21,15 @@ mod primes;
 pub mod quality;
 mod sampler;
 mod sobol;
+mod uniform;
 
-pub use engine::{AnyEngine, Engine, Lcg, MinStd, Mt19937, Pcg64, Xoshiro256pp, ENGINE_NAMES};
+pub use engine::{AnyEngine, Engine, EngineKind, Lcg, MinStd, Mt19937, Pcg64, Xoshiro256pp, ENGINE_NAMES};
 pub use halton::{radical_inverse, Halton, Hammersley, MAX_HALTON_DIM};
 pub use primes::first_primes;
 pub use quality::{discrepancy_l2_star, dispersion, voronoi_edges_2d, Dispersion};
-pub use sampler::{AnySource, PointSource, SourceOptions, SpaceSampler, SAMPLER_NAMES};
+pub use sampler::{AnySource, PointSource, SamplerKind, SourceOptions, SpaceSampler, SAMPLER_NAMES};
 pub use sobol::{Sobol, MAX_SOBOL_DIM};
+pub use uniform::sample_uniform;
 
 #[cfg(test)]
 mod tests;

@@ -8,12 +8,27 @@
 //! source by name for the command line and for planners configured by name.
 //! Cost: one `map_unit` per sample plus the source's own cost; no allocation per sample.
 
-use super::{AnyEngine, Engine, Halton, Hammersley, Sobol};
+use super::{AnyEngine, Engine, EngineKind, Halton, Hammersley, Sobol};
 use crate::space::Space;
 use crate::{Error, Result};
 
-/// The names accepted by [`AnySource::new`].
-pub const SAMPLER_NAMES: [&str; 4] = ["random", "halton", "hammersley", "sobol"];
+named_choice! {
+    /// Which point source: the typed choice behind a name (parsed with `FromStr`, error
+    /// `sampler`; `uniform` is read as `random`).
+    pub enum SamplerKind("sampler") {
+        /// Independent draws from an engine.
+        Random = "random" | "uniform",
+        /// [`Halton`]
+        Halton = "halton",
+        /// [`Hammersley`]
+        Hammersley = "hammersley",
+        /// [`Sobol`]
+        Sobol = "sobol",
+    }
+}
+
+/// The names accepted by [`AnySource::new`] (those of [`SamplerKind`]).
+pub const SAMPLER_NAMES: [&str; 4] = SamplerKind::NAMES;
 
 /// A source of points in the unit cube.
 pub trait PointSource {
@@ -111,29 +126,33 @@ pub enum AnySource {
 
 impl AnySource {
     /// The source `sampler` (one of [`SAMPLER_NAMES`]) in `dim` dimensions; `rng` names the
-    /// engine (one of [`super::ENGINE_NAMES`]) and is used by `random` only.
+    /// engine (one of [`super::ENGINE_NAMES`]) and is used by `random` only: the edges'
+    /// form of [`AnySource::from_kinds`].
     pub fn new(sampler: &str, rng: &str, dim: usize, opts: SourceOptions) -> Result<Self> {
+        Self::from_kinds(sampler.parse()?, rng.parse()?, dim, opts)
+    }
+
+    /// The source `sampler` in `dim` dimensions; the engine `rng` is used by `random` only.
+    pub fn from_kinds(
+        sampler: SamplerKind,
+        rng: EngineKind,
+        dim: usize,
+        opts: SourceOptions,
+    ) -> Result<Self> {
         if dim == 0 {
             return Err(Error::invalid("dim", dim, "need at least one dimension"));
         }
         Ok(match sampler {
-            "random" | "uniform" => AnySource::Random(AnyEngine::new(rng, opts.seed)?),
-            "halton" => {
+            SamplerKind::Random => AnySource::Random(AnyEngine::from_kind(rng, opts.seed)),
+            SamplerKind::Halton => {
                 let h = Halton::new(dim)?.with_start(opts.start);
                 AnySource::Halton(if opts.scramble { h.scrambled(opts.seed) } else { h })
             }
-            "hammersley" => AnySource::Hammersley(Hammersley::new(opts.n, dim)?),
-            "sobol" => {
+            SamplerKind::Hammersley => AnySource::Hammersley(Hammersley::new(opts.n, dim)?),
+            SamplerKind::Sobol => {
                 let s = Sobol::new(dim)?;
                 let s = if opts.scramble { s.scrambled(opts.seed) } else { s };
                 AnySource::Sobol(s.with_start(opts.start))
-            }
-            _ => {
-                return Err(Error::UnknownName {
-                    what: "sampler".into(),
-                    name: sampler.into(),
-                    expected: SAMPLER_NAMES.join(", "),
-                })
             }
         })
     }

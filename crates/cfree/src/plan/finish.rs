@@ -1,0 +1,59 @@
+//! What happens to a planner's result before [`super::plan`] returns it: the path is
+//! shortened by shortcutting (when asked), re-interpolated at the validation resolution (when
+//! asked), re-checked end to end by the motion validator (a path it rejects is an error,
+//! never a result), and the statistics are filled in. Cost: the shortcutting's O(n) motion
+//! checks per pass for n waypoints, then one motion check per segment.
+
+use super::ctx::Ctx;
+use super::{simplify, Outcome, PlanResult, Problem};
+use crate::space::Space;
+use crate::{Error, Result};
+
+/// Simplifies, re-interpolates and re-checks the path of `out`, and fills in the statistics.
+pub(crate) fn finish<S, V>(mut ctx: Ctx<'_, S, V>, problem: &Problem<S>, out: Outcome) -> Result<PlanResult>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let d = ctx.space.dim();
+    let mut result = PlanResult {
+        solved: false,
+        path: vec![],
+        dim: d,
+        length: f64::INFINITY,
+        raw_length: f64::INFINITY,
+        time: 0.0,
+        iterations: ctx.iterations,
+        vertices: out.data.vertices.len() / d.max(1),
+        checks: 0,
+        nn_queries: ctx.nn_queries,
+        planner: ctx.opts.planner.name(),
+        nn: out.nn,
+        data: out.data,
+    };
+    if let Some(mut path) = out.path {
+        result.raw_length = simplify::path_length(&ctx.space, &path);
+        if ctx.opts.simplify && path.len() > 2 {
+            path = simplify::shortcut(&mut ctx, path);
+        }
+        if ctx.opts.interpolate {
+            path = simplify::interpolate_path(&ctx.space, &path, ctx.validator.step());
+        }
+        let ends_ok = path.first().is_some_and(|s| *s == problem.start)
+            && path.last().is_some_and(|g| problem.in_goal(g));
+        let motions_ok = path.windows(2).all(|w| ctx.motion(&w[0], &w[1]));
+        if !(ends_ok && motions_ok) {
+            return Err(Error::invalid(
+                "path",
+                ctx.opts.planner.name(),
+                "failed its final validity re-check",
+            ));
+        }
+        result.solved = true;
+        result.length = simplify::path_length(&ctx.space, &path);
+        result.path = path.concat();
+    }
+    result.checks = ctx.checks();
+    result.time = ctx.elapsed();
+    Ok(result)
+}
