@@ -13,13 +13,11 @@
 //!
 //! - [`dubins`] / [`reeds_shepp`]: shortest car paths, and [`DubinsSpace`] /
 //!   [`ReedsSheppSpace`], the spaces whose geodesics they are, so any planner uses them as
-//!   its local planner.
+//!   its local planner. They live in `space::car` (a car space is a space); they are
+//!   re-exported here, where a car's local planner is looked for.
 
-mod car;
-pub mod dubins;
-pub mod reeds_shepp;
-
-pub use car::{DubinsSpace, ReedsSheppSpace};
+pub use crate::space::car::{dubins, reeds_shepp};
+pub use crate::space::car::{DubinsSpace, ReedsSheppSpace};
 pub use dubins::{dubins, DubinsPath, Turn, DUBINS_WORDS};
 pub use reeds_shepp::{reeds_shepp, ReedsSheppPath};
 

@@ -21,9 +21,9 @@ pub enum AnySpace {
     /// A weighted compound.
     Compound(Compound),
     /// Dubins car poses.
-    Dubins(crate::local::DubinsSpace),
+    Dubins(super::DubinsSpace),
     /// Reeds–Shepp car poses.
-    ReedsShepp(crate::local::ReedsSheppSpace),
+    ReedsShepp(super::ReedsSheppSpace),
 }
 
 macro_rules! each {

@@ -12,6 +12,7 @@
 //! | [`Compound`] | the parts' coordinates, concatenated | (Σ c_i ρ_i^p)^{1/p} | same formula over the parts' extents |
 //! | [`Se2`] | `x y θ` | √(c_t (Δx² + Δy²) + c_r ρ_SO2²) | |
 //! | [`Se3`] | `x y z qx qy qz qw` | √(c_t \|Δp\|² + c_r ρ_SO3²) | |
+//! | [`DubinsSpace`], [`ReedsSheppSpace`] ([`car`]) | `x y θ` | shortest car path length for turning radius ρ (Dubins: not symmetric) | box diagonal + π ρ |
 //!
 //! Sampling goes through the unit cube: [`Space::map_unit`] maps a point of [0, 1)^k
 //! (k = [`Space::unit_dim`]) to a configuration, uniformly for the space's natural measure.
@@ -25,6 +26,7 @@
 //! [`Compound`] pays one virtual call per part.
 
 mod any;
+pub mod car;
 mod compound;
 mod real;
 mod se;
@@ -32,6 +34,7 @@ mod so2;
 mod so3;
 
 pub use any::AnySpace;
+pub use car::{DubinsSpace, ReedsSheppSpace};
 pub use compound::Compound;
 pub(crate) use real::check_box;
 pub use real::{Norm, RealVector};
@@ -302,25 +305,6 @@ fn finite_error(dim: usize, q: &[f64]) -> Result<()> {
         return Err(Error::invalid(format!("coordinate q[{i}]"), v, "coordinates must be finite"));
     }
     Ok(())
-}
-
-/// Draws a uniform configuration with any engine: fills `unit_dim` numbers and maps them.
-pub fn sample_uniform<S: Space + ?Sized, E: crate::sample::Engine + ?Sized>(
-    space: &S,
-    rng: &mut E,
-    out: &mut [f64],
-) {
-    let k = space.unit_dim();
-    let mut buf = [0.0f64; 32];
-    if k <= buf.len() {
-        for u in &mut buf[..k] {
-            *u = rng.next_unit();
-        }
-        space.map_unit(&buf[..k], out);
-    } else {
-        let u: Vec<f64> = (0..k).map(|_| rng.next_unit()).collect();
-        space.map_unit(&u, out);
-    }
 }
 
 #[cfg(test)]

@@ -17,11 +17,17 @@
 //!
 //! Cost: one distance ≈ 40 ns (Dubins) / 0.3 µs (Reeds–Shepp); interpolation recomputes
 //! the path.
+//!
+//! The curve maths is in [`dubins`] and [`reeds_shepp`] (re-exported as `cfree::local::dubins`
+//! and `cfree::local::reeds_shepp`: they are also the car's local planners).
 
-use super::dubins::{dubins, DubinsPath};
-use super::reeds_shepp::{reeds_shepp, ReedsSheppPath};
-use crate::space::{wrap_angle, Metric, Space, Topology};
+pub mod dubins;
+pub mod reeds_shepp;
+
+use super::{wrap_angle, Metric, Space, Topology};
 use crate::{Error, Result};
+use dubins::{dubins, DubinsPath};
+use reeds_shepp::{reeds_shepp, ReedsSheppPath};
 use std::f64::consts::PI;
 
 fn checked(radius: f64, lower: &[f64], upper: &[f64], what: &str) -> Result<([f64; 2], [f64; 2])> {
@@ -34,7 +40,7 @@ fn checked(radius: f64, lower: &[f64], upper: &[f64], what: &str) -> Result<([f6
     let hi: [f64; 2] = upper.try_into().map_err(|_| {
         Error::invalid(format!("upper bounds of {what}"), upper.len(), "need exactly 2 values")
     })?;
-    crate::space::check_box(&lo, &hi)?;
+    super::check_box(&lo, &hi)?;
     Ok((lo, hi))
 }
 
@@ -86,7 +92,7 @@ macro_rules! car_space {
             fn distance_within(&self, a: &[f64], b: &[f64], limit: f64) -> Option<f64> {
                 // Every car path is at least as long as the straight line.
                 let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                if crate::space::beyond(dx * dx + dy * dy, limit) {
+                if super::beyond(dx * dx + dy * dy, limit) {
                     return None;
                 }
                 let d = self.distance(a, b);
