@@ -4,13 +4,19 @@
 //! (REPS > 1 runs each seed that many times and keeps its fastest, for A/B timing on a noisy machine;
 //! SEEDS, SEED0 and TIMES are read from the environment, see below.)
 //! (RRT* and PRM* run for the whole time limit, as OMPL's do.)
-use cfree::plan::scenes::narrow_passage;
-use cfree::plan::{plan, PlanOptions, Problem};
+//! The scene is the shipped `scenes/narrow_passage.toml`; the planners run over its SE(2)
+//! space itself (monomorphised, as a program that knows its space would).
+use cfree::plan::{plan, PlanOptions, PlannerKind, Problem};
+use cfree::scene::Scene;
+use cfree::space::AnySpace;
 
 fn main() {
-    let scene = narrow_passage();
-    let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+    let scene =
+        Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/narrow_passage.toml")).unwrap();
+    let AnySpace::Se2(space) = scene.space.clone() else { panic!("the narrow passage is an SE(2) scene") };
+    let problem = Problem::new(space, &scene.start, &scene.goal);
     let planner = std::env::args().nth(1).unwrap_or_else(|| "rrtconnect".into());
+    let kind: PlannerKind = planner.parse().unwrap();
     let limit: f64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(10.0);
     let (mut ms, mut verts, mut checks, mut lens) = (vec![], vec![], vec![], vec![]);
     let (mut iters, mut queries) = (vec![], vec![]);
@@ -26,7 +32,7 @@ fn main() {
     });
     for seed in seed0..seed0 + seeds {
         let opts = PlanOptions {
-            planner: planner.clone(),
+            planner: kind,
             seed,
             time_limit: limit,
             max_iterations: usize::MAX,

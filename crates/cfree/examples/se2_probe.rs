@@ -67,13 +67,14 @@ fn r3(leaf: usize) {
 /// Queries on the vertices of an RRT-Connect run on the narrow passage (clustered data).
 #[allow(dead_code)]
 fn planner_tree(leaf: usize) {
-    use cfree::plan::{plan, scenes::narrow_passage, PlanOptions, Problem};
-    let scene = narrow_passage();
+    use cfree::plan::{plan, PlanOptions, PlannerKind, Problem};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/narrow_passage.toml");
+    let scene = cfree::scene::Scene::load(path).unwrap();
     let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
     let sol = plan(
         &problem,
         |q| scene.is_valid(q),
-        &PlanOptions { planner: "rrtconnect".into(), ..Default::default() },
+        &PlanOptions { planner: PlannerKind::RrtConnect, ..Default::default() },
     )
     .unwrap();
     let v = &sol.data.vertices;

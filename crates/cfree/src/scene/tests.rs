@@ -2,16 +2,68 @@
 //! planar ones, and every malformed input names the file, the field and the problem.
 
 use super::*;
+use crate::collide::Shape;
+use crate::kino::{AnySystem, Integrator};
 use crate::sample::{AnyEngine, Engine};
 
 const NARROW: &str = include_str!("../../../../scenes/narrow_passage.toml");
 
+/// The lecture's narrow passage written out: unit square workspace, a square robot of side
+/// 0.1, walls around the square, a wall x ∈ [0.45, 0.55] but for a gap of width 0.11 centred
+/// at y = 0.8; boxes of height 1 on the z = 0 plane. Returns the 3D world and robot and their
+/// planar sections.
+struct Lecture {
+    world: World,
+    robot: Robot,
+    planar: (planar::World, planar::Robot),
+}
+
+impl Lecture {
+    fn new() -> Self {
+        let wall = |lo: [f64; 2], hi: [f64; 2]| {
+            let c = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, 0.0];
+            let h = [(hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0, 0.5];
+            (Shape::cuboid(h).unwrap(), Pose::from_translation(c))
+        };
+        let world = World::new(vec![
+            wall([0.45, 0.0], [0.55, 0.745]),
+            wall([0.45, 0.855], [0.55, 1.0]),
+            wall([-1.0, -1.0], [0.0, 2.0]),
+            wall([1.0, -1.0], [2.0, 2.0]),
+            wall([-1.0, -1.0], [2.0, 0.0]),
+            wall([-1.0, 1.0], [2.0, 2.0]),
+        ])
+        .unwrap();
+        let robot = Robot { parts: vec![(Shape::cuboid([0.05, 0.05, 0.05]).unwrap(), Pose::IDENTITY)] };
+        let sections = |v: Vec<(&Shape, &Pose)>| -> Vec<(planar::Shape, planar::Pose)> {
+            v.into_iter().map(|(s, p)| planar::section(s, p).unwrap()).collect()
+        };
+        let planar_world = planar::World::new(sections(world.obstacles().collect())).unwrap();
+        let planar_robot =
+            planar::Robot { parts: sections(robot.parts.iter().map(|(s, p)| (s, p)).collect()) };
+        Lecture { world, robot, planar: (planar_world, planar_robot) }
+    }
+
+    fn is_valid(&self, q: &[f64]) -> bool {
+        let (w, r) = &self.planar;
+        planar::Pose::from_se2(q).is_ok_and(|p| w.is_free_finite(r, &p))
+    }
+
+    fn is_valid_3d(&self, q: &[f64]) -> bool {
+        Pose::from_se2(q).and_then(|p| self.world.is_free(&self.robot, &p)).unwrap_or(false)
+    }
+}
+
 #[test]
-fn shipped_narrow_passage_equals_the_built_in_scene() {
+fn shipped_narrow_passage_is_the_lecture_scene() {
     let file = Scene::parse(NARROW, "narrow_passage.toml", "x").unwrap();
-    let built = crate::plan::scenes::narrow_passage();
-    assert_eq!((file.start.clone(), file.goal.clone()), (built.start.clone(), built.goal.clone()));
+    let built = Lecture::new();
+    assert_eq!((file.start.clone(), file.goal.clone()), (vec![0.1, 0.5, 0.0], vec![0.9, 0.5, 0.0]));
     assert_eq!(file.name, "narrow_passage");
+    let unit_square = crate::space::Se2::new(&[0.0, 0.0], &[1.0, 1.0]).unwrap();
+    assert!(matches!(&file.space, AnySpace::Se2(s) if *s == unit_square), "{:?}", file.space);
+    // Its checker is the planar one.
+    assert!(file.planar.is_some() && file.placement == Placement::Planar && file.kino.is_none());
     let mut rng = AnyEngine::new("pcg64", 1).unwrap();
     let mut disagree = 0;
     let mut free = 0;
@@ -213,7 +265,7 @@ fn planar_sections_answer_as_the_3d_shapes_do() {
         let (mut free, mut n) = (0, 0);
         for _ in 0..20_000 {
             let mut q = vec![0.0; s.space.dim()];
-            crate::space::sample_uniform(&s.space, &mut rng, &mut q);
+            crate::sample::sample_uniform(&s.space, &mut rng, &mut q);
             // Also outside the bounds a little, where the walls are.
             q[0] = lo[0] + (hi[0] - lo[0]) * (rng.next_unit() * 1.2 - 0.1);
             q[1] = lo[1] + (hi[1] - lo[1]) * (rng.next_unit() * 1.2 - 0.1);
@@ -229,7 +281,7 @@ fn planar_sections_answer_as_the_3d_shapes_do() {
     for name in ["bug_trap", "maze", "narrow_passage"] {
         assert!(planar_scenes.iter().any(|s| s == name), "{name} is not planar: {planar_scenes:?}");
     }
-    let built = crate::plan::scenes::narrow_passage();
+    let built = Lecture::new();
     let mut rng = AnyEngine::new("pcg64", 4).unwrap();
     for _ in 0..20_000 {
         let q = [rng.next_unit() * 1.2 - 0.1, rng.next_unit() * 1.2 - 0.1, rng.next_unit() * 7.0 - 3.5];

@@ -1,0 +1,206 @@
+//! Planning scenes from TOML files: the space, the robot's shapes, the obstacles, the query
+//! and planner defaults. The format (documented in `scenes/README.md`, checked field by
+//! field, every error naming the file, the field and the problem):
+//!
+//! ```toml
+//! name = "narrow_passage"
+//! description = "..."
+//!
+//! [space]
+//! type = "se2"                 # rn | se2 | se3 | dubins | reedsshepp
+//! lower = [0.0, 0.0]           # position bounds (n values for rn)
+//! upper = [1.0, 1.0]
+//! weights = [1.0, 0.25]        # se2 / se3: translation and rotation weights (optional)
+//! radius = 0.2                 # dubins / reedsshepp: turning radius
+//!
+//! [[robot]]                    # parts on the body frame (rn: a point robot if omitted)
+//! shape = "box"
+//! half_extents = [0.05, 0.05, 0.05]
+//!
+//! [[obstacles]]
+//! shape = "box"                # box | sphere | circle | capsule | cylinder | polygon | convex_hull
+//! min = [0.45, 0.0]            # a box by corners (2 values: z from -0.5 to 0.5) …
+//! max = [0.55, 0.745]
+//! # … or half_extents = [hx, hy, hz] with position = [x, y(, z)], angle = θ (about z)
+//! # or quaternion = [qx, qy, qz, qw]; sphere / circle: radius; capsule: radius, half_height
+//!
+//! [query]
+//! start = [0.1, 0.5, 0.0]
+//! goal = [0.9, 0.5, 0.0]
+//! goal_tolerance = 0.0         # optional
+//!
+//! [planner]                    # optional defaults, overridden by the command line
+//! name = "rrtconnect"
+//! resolution = 0.01
+//! ```
+//!
+//! Conventions: planar scenes live in the z = 0 plane — a 2D robot pose `[x, y, θ]` is the
+//! rotation θ about z and a translation in the plane; 2D shapes are prisms or balls cut by
+//! that plane (a `circle` is a sphere, a 2D box is 1 unit tall), so the 3D kernels answer
+//! exactly the planar question. Units are the scene's own; angles are radians.
+//! Cost of a validity check: one pose, then the world's broad and narrow phase.
+//!
+//! | file | what |
+//! |---|---|
+//! | `schema.rs` | the TOML tables as serde reads them |
+//! | `shapes.rs` | one robot part or obstacle entry → a shape and its pose |
+//! | `build.rs` | [`Scene::parse`]: the tables → a checked [`Scene`] |
+//! | `kino.rs` | `[system]`: the kinodynamic model and its planner defaults |
+//! | `footprint.rs` | outlines from above, for drawing |
+//!
+//! Formats to come (arm scenes, MotionBenchMaker YAML, OMPL.app `.cfg`) join as siblings
+//! that build the same [`Scene`].
+
+mod build;
+mod footprint;
+mod kino;
+mod schema;
+mod shapes;
+
+pub use footprint::footprint;
+pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
+
+use crate::collide::{planar, Pose, Robot, World};
+use crate::kino::System;
+use crate::plan::{PlanOptions, Problem};
+use crate::space::{AnySpace, Metric};
+use crate::{Error, Result};
+use std::path::Path;
+
+/// How a configuration places the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Placement {
+    /// R^2 / R^3: a translation (x, y) in the plane or (x, y, z).
+    Point(usize),
+    /// SE(2), Dubins, Reeds–Shepp: `[x, y, θ]`.
+    Planar,
+    /// SE(3): `[x, y, z, qx, qy, qz, qw]`.
+    Spatial,
+}
+
+/// A loaded scene.
+#[derive(Debug)]
+pub struct Scene {
+    /// Name (the file stem unless given).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The configuration space.
+    pub space: AnySpace,
+    /// How configurations place the robot.
+    pub placement: Placement,
+    /// The obstacles.
+    pub world: World,
+    /// The robot's parts.
+    pub robot: Robot,
+    /// Start configuration.
+    pub start: Vec<f64>,
+    /// Goal configuration.
+    pub goal: Vec<f64>,
+    /// Goal region radius.
+    pub goal_tolerance: f64,
+    /// Planner defaults from the file (the command line overrides them).
+    pub planner: PlanOptions,
+    /// The workspace's xy bounds, for drawing.
+    pub extent: ([f64; 2], [f64; 2]),
+    /// A kinodynamic scene's system, simulator and planner defaults (`[system]`).
+    pub kino: Option<KinoSetup>,
+    /// The same world and robot as planar shapes, when the robot moves in the plane and
+    /// every shape is symmetric about z = 0 ([`planar::section`]): validity checks then run
+    /// on the planar kernels, with the same answers.
+    pub planar: Option<(planar::World, planar::Robot)>,
+}
+
+fn bad(origin: &str, field: &str, value: impl std::fmt::Display, why: &str) -> Error {
+    Error::invalid(format!("{origin}: {field}"), value, why)
+}
+
+fn fixed<const N: usize>(origin: &str, field: &str, v: &[f64]) -> Result<[f64; N]> {
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(bad(origin, field, x, "values must be finite"));
+    }
+    v.try_into().map_err(|_| bad(origin, field, format!("{v:?}"), &format!("need exactly {N} values")))
+}
+
+impl Scene {
+    /// Loads a scene file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
+        let path = path.as_ref();
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::invalid("scene file", &origin, e.to_string()))?;
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        Scene::parse(&text, &origin, &stem)
+    }
+    /// The robot's pose for configuration `q`.
+    pub fn pose(&self, q: &[f64]) -> Result<Pose> {
+        if let Some(KinoSetup { model: KinoModel::Ode { system, .. }, .. }) = &self.kino {
+            self.space.check(q)?;
+            let p = system
+                .planar_pose(q)
+                .ok_or_else(|| Error::invalid("system", system.name(), "has no planar pose"))?;
+            return Pose::from_se2(&p);
+        }
+        match self.placement {
+            Placement::Point(n) => {
+                crate::space::check_finite(n, q)?;
+                Ok(Pose::from_translation([q[0], q[1], if n == 3 { q[2] } else { 0.0 }]))
+            }
+            Placement::Planar => Pose::from_se2(q),
+            Placement::Spatial => Pose::from_se3(q),
+        }
+    }
+
+    /// The robot's planar pose for configuration `q` (for a scene that moves in the plane).
+    pub fn planar_pose(&self, q: &[f64]) -> Result<planar::Pose> {
+        if let Some(KinoSetup { model: KinoModel::Ode { system, .. }, .. }) = &self.kino {
+            self.space.check(q)?;
+            let p = system
+                .planar_pose(q)
+                .ok_or_else(|| Error::invalid("system", system.name(), "has no planar pose"))?;
+            return planar::Pose::from_se2(&p);
+        }
+        match self.placement {
+            Placement::Point(2) => {
+                crate::space::check_finite(2, q)?;
+                Ok(planar::Pose::new(q[0], q[1], 0.0))
+            }
+            Placement::Planar => planar::Pose::from_se2(q),
+            _ => Err(Error::invalid("scene placement", format!("{:?}", self.placement), "is not planar")),
+        }
+    }
+
+    /// The planar world and robot, when every shape is a symmetric section (see
+    /// [`Scene::planar`]).
+    fn planar_world(world: &World, robot: &Robot) -> Option<(planar::World, planar::Robot)> {
+        let obstacles = world.obstacles().map(|(s, p)| planar::section(s, p)).collect::<Option<Vec<_>>>()?;
+        let parts = robot.parts.iter().map(|(s, p)| planar::section(s, p)).collect::<Option<Vec<_>>>()?;
+        Some((planar::World::new(obstacles).ok()?, planar::Robot { parts }))
+    }
+
+    /// Whether configuration `q` is collision-free (false for malformed `q`; true for any
+    /// well-formed state of a Rapier scene, whose physics keeps bodies apart).
+    pub fn is_valid(&self, q: &[f64]) -> bool {
+        if self.kino.as_ref().is_some_and(|k| !matches!(k.model, KinoModel::Ode { .. })) {
+            return self.space.check(q).is_ok();
+        }
+        if let Some((w, r)) = &self.planar {
+            // `planar_pose` checked the state finite.
+            return self.planar_pose(q).is_ok_and(|p| w.is_free_finite(r, &p));
+        }
+        self.pose(q).and_then(|p| self.world.is_free(&self.robot, &p)).unwrap_or(false)
+    }
+
+    /// The scene's query as a [`Problem`].
+    pub fn problem(&self) -> Problem<AnySpace> {
+        Problem {
+            space: self.space.clone(),
+            start: self.start.clone(),
+            goal: self.goal.clone(),
+            goal_tolerance: self.goal_tolerance,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

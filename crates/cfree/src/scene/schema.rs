@@ -1,0 +1,131 @@
+//! The TOML schema of a scene file, as serde reads it: one struct per table, unknown fields
+//! refused (a typo is an error, not a silent default). Nothing here checks values; that is
+//! `build.rs`'s job, except the names of the planner's choices, parsed here into their
+//! kinds. Cost: one TOML parse.
+
+use super::bad;
+use crate::nn::NnKind;
+use crate::sample::{EngineKind, SamplerKind};
+use crate::{Error, Result};
+use serde::Deserialize;
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileScene {
+    pub(super) name: Option<String>,
+    pub(super) description: Option<String>,
+    pub(super) space: FileSpace,
+    #[serde(default)]
+    pub(super) robot: Vec<FileShape>,
+    #[serde(default)]
+    pub(super) obstacles: Vec<FileShape>,
+    pub(super) query: FileQuery,
+    pub(super) planner: Option<FilePlanner>,
+    pub(super) system: Option<FileSystem>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileSystem {
+    #[serde(rename = "type")]
+    pub(super) kind: String,
+    pub(super) speed: Option<Vec<f64>>,
+    pub(super) turn_rate: Option<f64>,
+    pub(super) max_steer: Option<f64>,
+    pub(super) wheelbase: Option<f64>,
+    pub(super) max_speed: Option<f64>,
+    pub(super) max_accel: Option<f64>,
+    pub(super) max_steer_rate: Option<f64>,
+    pub(super) integrator: Option<String>,
+    pub(super) h: Option<f64>,
+    pub(super) step: Option<f64>,
+    pub(super) min_steps: Option<usize>,
+    pub(super) max_steps: Option<usize>,
+    pub(super) controls: Option<usize>,
+    pub(super) contact_tolerance: Option<f64>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileSpace {
+    #[serde(rename = "type")]
+    pub(super) kind: String,
+    pub(super) lower: Vec<f64>,
+    pub(super) upper: Vec<f64>,
+    pub(super) weights: Option<Vec<f64>>,
+    pub(super) radius: Option<f64>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileShape {
+    pub(super) shape: String,
+    pub(super) half_extents: Option<Vec<f64>>,
+    pub(super) min: Option<Vec<f64>>,
+    pub(super) max: Option<Vec<f64>>,
+    pub(super) radius: Option<f64>,
+    pub(super) half_height: Option<f64>,
+    pub(super) vertices: Option<Vec<Vec<f64>>>,
+    pub(super) position: Option<Vec<f64>>,
+    pub(super) angle: Option<f64>,
+    pub(super) quaternion: Option<Vec<f64>>,
+    pub(super) file: Option<String>,
+    pub(super) scale: Option<f64>,
+    pub(super) solid: Option<bool>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileQuery {
+    pub(super) start: Vec<f64>,
+    pub(super) goal: Vec<f64>,
+    pub(super) goal_tolerance: Option<f64>,
+    pub(super) goal_coords: Option<Vec<usize>>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FilePlanner {
+    pub(super) name: Option<String>,
+    pub(super) sampler: Option<String>,
+    pub(super) rng: Option<String>,
+    pub(super) nn: Option<String>,
+    pub(super) seed: Option<u64>,
+    pub(super) time_limit: Option<f64>,
+    pub(super) max_iterations: Option<usize>,
+    pub(super) range: Option<f64>,
+    pub(super) goal_bias: Option<f64>,
+    pub(super) resolution: Option<f64>,
+    pub(super) k: Option<usize>,
+    pub(super) radius: Option<f64>,
+    pub(super) simplify: Option<bool>,
+}
+
+/// The choices a `[planner]` table names, parsed (each error names the file and the field).
+pub(super) struct PlannerNames {
+    pub(super) sampler: Option<SamplerKind>,
+    pub(super) rng: Option<EngineKind>,
+    pub(super) nn: Option<NnKind>,
+}
+
+impl FilePlanner {
+    pub(super) fn names(&self, origin: &str) -> Result<PlannerNames> {
+        fn parse<T: std::str::FromStr<Err = Error>>(
+            origin: &str,
+            field: &str,
+            v: &Option<String>,
+        ) -> Result<Option<T>> {
+            v.as_deref()
+                .map(|name| {
+                    name.parse()
+                        .map_err(|e: Error| bad(origin, &format!("planner.{field}"), name, &e.to_string()))
+                })
+                .transpose()
+        }
+        Ok(PlannerNames {
+            sampler: parse(origin, "sampler", &self.sampler)?,
+            rng: parse(origin, "rng", &self.rng)?,
+            nn: parse(origin, "nn", &self.nn)?,
+        })
+    }
+}
