@@ -81,6 +81,23 @@ fn se2(lower: [f64; 2], upper: [f64; 2]) -> Result<AnySpace> {
     Ok(AnySpace::Se2(Se2::new(&lower, &upper)?))
 }
 
+/// The steering limit both cars check: φ_max ∈ (0, π/2).
+fn check_max_steer(max_steer: f64) -> Result<()> {
+    if !(max_steer > 0.0 && max_steer < std::f64::consts::FRAC_PI_2) {
+        return Err(Error::invalid("max steer", max_steer, "must lie in (0, π/2)"));
+    }
+    Ok(())
+}
+
+/// The planar kinematics every car-like system shares: ẋ = v cos θ, ẏ = v sin θ, θ̇ = ω.
+#[inline]
+fn planar_motion(theta: f64, v: f64, omega: f64, dx: &mut [f64]) {
+    let (s, c) = sin_cos(theta);
+    dx[0] = v * c;
+    dx[1] = v * s;
+    dx[2] = omega;
+}
+
 /// Kinematic unicycle: state (x, y, θ), controls (v, ω): ẋ = v cos θ, ẏ = v sin θ, θ̇ = ω.
 #[derive(Debug, Clone)]
 pub struct Unicycle {
@@ -106,10 +123,7 @@ impl System for Unicycle {
     accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let (s, c) = sin_cos(x[2]);
-        dx[0] = u[0] * c;
-        dx[1] = u[0] * s;
-        dx[2] = u[1];
+        planar_motion(x[2], u[0], u[1], dx);
     }
     planar!();
 }
@@ -134,9 +148,7 @@ impl KinematicCar {
         wheelbase: f64,
     ) -> Result<Self> {
         check_positive("wheelbase", wheelbase)?;
-        if !(max_steer > 0.0 && max_steer < std::f64::consts::FRAC_PI_2) {
-            return Err(Error::invalid("max steer", max_steer, "must lie in (0, π/2)"));
-        }
+        check_max_steer(max_steer)?;
         Ok(KinematicCar {
             space: se2(lower, upper)?,
             controls: ControlSpace::new(&[speed[0], -max_steer], &[speed[1], max_steer])?,
@@ -152,10 +164,8 @@ impl System for KinematicCar {
     accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let (s, c) = sin_cos(x[2]);
-        dx[0] = u[0] * c;
-        dx[1] = u[0] * s;
-        dx[2] = u[1];
+        // `u` is the prepared control (v, θ̇).
+        planar_motion(x[2], u[0], u[1], dx);
     }
     /// (v, v tan φ / L): the turn rate is constant along an edge.
     fn prepare_control(&self, u: &[f64], out: &mut Vec<f64>) {
@@ -190,9 +200,7 @@ impl SecondOrderCar {
         check_positive("wheelbase", wheelbase)?;
         check_positive("max accel", max_accel)?;
         check_positive("max steer rate", max_steer_rate)?;
-        if !(max_steer > 0.0 && max_steer < std::f64::consts::FRAC_PI_2) {
-            return Err(Error::invalid("max steer", max_steer, "must lie in (0, π/2)"));
-        }
+        check_max_steer(max_steer)?;
         let pose: Box<dyn Space> = Box::new(Se2::new(&lower, &upper)?);
         let rates: Box<dyn Space> =
             Box::new(RealVector::new(&[speed[0], -max_steer], &[speed[1], max_steer], 2.0)?);
@@ -211,10 +219,7 @@ impl System for SecondOrderCar {
     accessors!();
     #[inline]
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let (s, c) = sin_cos(x[2]);
-        dx[0] = x[3] * c;
-        dx[1] = x[3] * s;
-        dx[2] = x[3] * x[4].tan() / self.wheelbase;
+        planar_motion(x[2], x[3], x[3] * x[4].tan() / self.wheelbase, dx);
         dx[3] = u[0];
         dx[4] = u[1];
     }
