@@ -180,7 +180,18 @@ impl Scene {
 
     /// Whether configuration `q` is collision-free (false for malformed `q`; true for any
     /// well-formed state of a Rapier scene, whose physics keeps bodies apart).
+    #[inline]
     pub fn is_valid(&self, q: &[f64]) -> bool {
+        // The common case first, small enough to inline into a planner's loop: a rigid robot
+        // in the plane, checked by the planar kernels on its SE(2) pose.
+        if let (Some((w, r)), Placement::Planar, None) = (&self.planar, self.placement, &self.kino) {
+            return planar::Pose::from_se2(q).is_ok_and(|p| w.is_free_finite(r, &p));
+        }
+        self.is_valid_any(q)
+    }
+
+    /// [`Scene::is_valid`] for every kind of scene.
+    fn is_valid_any(&self, q: &[f64]) -> bool {
         if self.kino.as_ref().is_some_and(|k| !matches!(k.model, KinoModel::Ode { .. })) {
             return self.space.check(q).is_ok();
         }
