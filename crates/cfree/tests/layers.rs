@@ -4,7 +4,8 @@
 //!
 //! A module may import only the modules of its own layer's allowance below; `error` and
 //! `fastmath` are for everyone. A file's imports are read from its `use crate::…` / `crate::…`
-//! paths and, for siblings, `super::…` paths; `mod.rs` files are left out of the cycle check
+//! paths and, for siblings, `super::…` paths, leaving out tests (test files and `#[cfg(test)]`
+//! items may use any layer); `mod.rs` files are left out of the cycle check
 //! (a parent re-exporting its children while the children import the parent's items is not a
 //! cycle of ideas).
 
@@ -30,7 +31,7 @@ fn allowed() -> BTreeMap<&'static str, &'static [&'static str]> {
 }
 
 /// Modules anyone may import.
-const SHARED: [&str; 2] = ["error", "fastmath"];
+const SHARED: [&str; 3] = ["error", "fastmath", "names"];
 
 fn src() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
@@ -80,6 +81,48 @@ fn code_of(text: &str) -> String {
         }
     }
     out
+}
+
+/// The code without its test items: whatever follows a `#[cfg(test)]` attribute up to the end
+/// of that item (a `mod tests;` line, or a braced block). Tests may use any layer (a planner's
+/// tests load a scene; collision tests draw random poses from an engine).
+fn without_tests(code: &str) -> String {
+    let mut out = String::with_capacity(code.len());
+    let mut rest = code;
+    while let Some(k) = rest.find("#[cfg(test)]") {
+        out.push_str(&rest[..k]);
+        let item = &rest[k..];
+        let semi = item.find(';').unwrap_or(item.len());
+        let brace = item.find('{').unwrap_or(item.len());
+        if semi < brace {
+            rest = &item[(semi + 1).min(item.len())..];
+        } else {
+            let mut depth = 0usize;
+            let mut end = item.len();
+            for (i, c) in item.char_indices().skip(brace) {
+                match c {
+                    '{' => depth += 1,
+                    '}' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            end = i + 1;
+                            break;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            rest = &item[end..];
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Whether a file holds only tests (`tests.rs`, `*_tests.rs`, or a file in a `tests/` folder).
+fn is_test_file(path: &Path) -> bool {
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+    stem == "tests" || stem.ends_with("_tests") || path.components().any(|c| c.as_os_str() == "tests")
 }
 
 /// The identifiers following each occurrence of `prefix` (e.g. `crate::` → `plan`), including
@@ -135,7 +178,10 @@ fn no_module_imports_one_above_it() {
             panic!("module `{top}` ({}) has no place in the layering table of tests/layers.rs", path.display())
         });
         seen.insert(top.clone());
-        let code = code_of(&fs::read_to_string(path).expect("readable source"));
+        if is_test_file(path.strip_prefix(src()).unwrap_or(path)) {
+            continue;
+        }
+        let code = without_tests(&code_of(&fs::read_to_string(path).expect("readable source")));
         for used in names_after(&code, "crate::") {
             let is_module = allowed.contains_key(used.as_str());
             if is_module && used != top && !ok.contains(&used.as_str()) {
@@ -158,8 +204,11 @@ fn sibling_files_have_no_import_cycles() {
         if stem == "mod" || stem == "lib" || stem.ends_with("tests") {
             continue;
         }
+        if is_test_file(path.strip_prefix(src()).unwrap_or(path)) {
+            continue;
+        }
         let folder = path.parent().expect("a parent").to_path_buf();
-        let code = code_of(&fs::read_to_string(path).expect("readable source"));
+        let code = without_tests(&code_of(&fs::read_to_string(path).expect("readable source")));
         let mut uses = names_after(&code, "super::");
         // `crate::a::b` names sibling `b` of a file in folder `src/a`.
         if let Ok(rel) = folder.strip_prefix(src()) {
@@ -223,4 +272,6 @@ fn the_checks_see_imports() {
     let got = names_after(&code, "crate::");
     assert_eq!(got, BTreeSet::from(["nn".to_string(), "plan".to_string(), "space".to_string()]));
     assert!(names_after(&code_of("let s = \"crate::scene\";"), "crate::").is_empty());
+    let code = without_tests("use crate::a;\n#[cfg(test)]\nmod tests { use crate::b; fn f() {} }\n#[cfg(test)]\nmod more;\nuse crate::c;");
+    assert_eq!(names_after(&code, "crate::"), BTreeSet::from(["a".to_string(), "c".to_string()]));
 }
