@@ -1,6 +1,6 @@
 """Batch radius, knn(10) and nearest queries from Python on 100k uniform points of the unit cube
 (R^3), 10k queries, r chosen for ~10 neighbours; best and median of 9 rounds (µs a query).
-Each round also times the same radius queries inside the Rust core (`KDTree._time_radius`:
+Each round also times the same radius queries inside the Rust core (`cfree._cfree._bench.time_radius`:
 the same search and sorted results, no Python objects), so the ratio of the batch call to
 the Rust figure comes from one process, rounds interleaved; and the flat (CSR) form, set
 against both Rust figures (one Vec per row, and `within_radius_into`'s one shared buffer);
@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 import cfree
+from cfree._cfree import _bench
 
 
 def main():
@@ -24,22 +25,22 @@ def main():
     r = 0.0297
     ts, tk, tr, tf, ti, rk, tn, rn = [], [], [], [], [], [], [], []
     for _ in range(9):
-        tr.append(tree._time_radius(qs, r) / len(qs) * 1e6)
+        tr.append(_bench.time_radius(tree, qs, r) / len(qs) * 1e6)
         t0 = time.perf_counter()
         _, ids = tree.radius(qs, r)
         ts.append((time.perf_counter() - t0) / len(qs) * 1e6)
         t0 = time.perf_counter()
         tree.radius(qs, r, flat=True)
         tf.append((time.perf_counter() - t0) / len(qs) * 1e6)
-        ti.append(tree._time_radius(qs, r, into=True) / len(qs) * 1e6)
+        ti.append(_bench.time_radius(tree, qs, r, into=True) / len(qs) * 1e6)
         t0 = time.perf_counter()
         tree.knn(qs, 10)
         tk.append((time.perf_counter() - t0) / len(qs) * 1e6)
-        rk.append(tree._time_knn(qs, 10) / len(qs) * 1e6)
+        rk.append(_bench.time_knn(tree, qs, 10) / len(qs) * 1e6)
         t0 = time.perf_counter()
         tree.nearest(qs)
         tn.append((time.perf_counter() - t0) / len(qs) * 1e6)
-        rn.append(tree._time_nearest(qs) / len(qs) * 1e6)
+        rn.append(_bench.time_nearest(tree, qs) / len(qs) * 1e6)
     print(f"radius batch: best {min(ts):.2f} us, median {statistics.median(ts):.2f} us a query "
           f"({np.mean([len(x) for x in ids]):.1f} neighbours); knn(10) batch: best {min(tk):.2f} us, "
           f"median {statistics.median(tk):.2f} us")

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from scipy.spatial import cKDTree
 
 import cfree
+from cfree._cfree import _bench
 
 R3 = cfree.RealVector([0] * 3, [1] * 3)
 
@@ -173,25 +174,27 @@ def test_exception_in_python_metric_propagates_and_the_structure_survives():
 
 
 def test_time_radius_helper_times_the_same_queries():
-    # The benchmark helper behind bench/nn/py_radius.py: a duration, and the same input checks.
+    # The benchmark hooks behind bench/nn/py_radius.py (a private submodule, not methods of the
+    # public classes): a duration, and the same input checks.
     rng = np.random.default_rng(3)
     tree = cfree.KDTree(cfree.RealVector([0, 0, 0], [1, 1, 1]))
     tree.add(rng.random((500, 3)))
     qs = rng.random((50, 3))
     for into in (False, True):
-        t = tree._time_radius(qs, 0.1, into=into)
+        t = _bench.time_radius(tree, qs, 0.1, into=into)
         assert isinstance(t, float) and 0.0 < t < 10.0
         with pytest.raises(ValueError, match="r"):
-            tree._time_radius(qs, float("nan"), into=into)
-    assert 0.0 < tree._time_knn(qs, 5) < 10.0 and 0.0 < tree._time_nearest(qs) < 10.0
+            _bench.time_radius(tree, qs, float("nan"), into=into)
+    assert 0.0 < _bench.time_knn(tree, qs, 5) < 10.0 and 0.0 < _bench.time_nearest(tree, qs) < 10.0
+    assert not any(n.startswith("_time") for n in dir(tree))
     with pytest.raises(ValueError, match="k"):
-        tree._time_knn(qs, 0)
+        _bench.time_knn(tree, qs, 0)
     with pytest.raises(ValueError, match="q"):
-        tree._time_nearest(np.full((2, 3), np.nan))
+        _bench.time_nearest(tree, np.full((2, 3), np.nan))
     with pytest.raises(ValueError, match="q"):
-        tree._time_radius(np.full((2, 3), np.nan), 0.1)
+        _bench.time_radius(tree, np.full((2, 3), np.nan), 0.1)
     with pytest.raises(ValueError, match="r"):
-        tree._time_radius(qs, -1.0)
+        _bench.time_radius(tree, qs, -1.0)
 
 
 @pytest.mark.parametrize("cls", [cfree.KDTree, cfree.GNAT, cfree.Linear])

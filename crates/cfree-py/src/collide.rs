@@ -3,7 +3,7 @@
 //! closest points, and the vectorised `World.is_free`.
 
 use super::planar::{pose2_of, PyShape2D};
-use super::{as_array, flat, value_err};
+use crate::convert::{as_array, flat, value_err};
 use cfree::collide::planar;
 use cfree::collide::{Shape, TriMesh};
 use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};

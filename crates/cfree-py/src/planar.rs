@@ -2,7 +2,7 @@
 //! `Segment2D`) and planar poses ((x, y, θ) or a 3×3 homogeneous matrix). The pair queries
 //! and `World` in `collide.rs` take these as well as 3D shapes.
 
-use super::{as_array, flat, value_err};
+use crate::convert::{as_array, flat, value_err};
 use cfree::collide::planar::{Pose, Shape};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

@@ -1,0 +1,431 @@
+//! Nearest neighbours from Python: `Linear`, `KDTree` and `GNAT`, all subclasses of one base
+//! class holding the structure behind a trait object, over a cfree space or a Python callable
+//! metric (`Linear`, `GNAT`: one Python call per distance). Batch queries release the GIL; a
+//! single query on a contiguous float64 vector is read in place (no copy, no borrow tracking).
+
+use crate::convert::{array1, array2, as_array, points, value_err, vector, Points};
+use crate::spaces::PySpace;
+use cfree::nn::{Gnat, KdTree, Linear, NearestNeighbors, Neighbor};
+use cfree::space::Metric;
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+use std::sync::{Arc, Mutex};
+
+fn ids_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
+    if let Ok(i) = obj.extract::<i64>() {
+        return usize::try_from(i)
+            .map(|i| vec![i])
+            .map_err(|_| PyValueError::new_err(format!("ids: {i} is negative")));
+    }
+    let v: Vec<i64> =
+        obj.extract().map_err(|_| PyTypeError::new_err("ids: expected an int or a sequence of ints"))?;
+    v.into_iter()
+        .map(|i| usize::try_from(i).map_err(|_| PyValueError::new_err(format!("ids: {i} is negative"))))
+        .collect()
+}
+
+/// A distance computed by a Python callable `metric(a, b) -> float` (numpy arrays in).
+/// The first exception it raises is kept in `error` and re-raised when the call returns;
+/// until then every distance is NaN, which no query reports.
+struct PyMetric {
+    dim: usize,
+    func: Py<PyAny>,
+    error: Arc<Mutex<Option<PyErr>>>,
+}
+
+impl Metric for PyMetric {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        Python::with_gil(|py| {
+            if self.error.lock().expect("metric error slot").is_some() {
+                return f64::NAN;
+            }
+            let call = || -> PyResult<f64> {
+                let (aa, bb) = (numpy::PyArray1::from_slice(py, a), numpy::PyArray1::from_slice(py, b));
+                let d: f64 = self.func.call1(py, (aa, bb))?.extract(py)?;
+                if d.is_nan() || d < 0.0 {
+                    return Err(PyValueError::new_err(format!(
+                        "metric: returned {d}; a distance must be ≥ 0"
+                    )));
+                }
+                Ok(d)
+            };
+            match call() {
+                Ok(d) => d,
+                Err(e) => {
+                    *self.error.lock().expect("metric error slot") = Some(e);
+                    f64::NAN
+                }
+            }
+        })
+    }
+}
+
+enum SpaceOrMetric {
+    Space(PySpace),
+    Metric(PyMetric, Arc<Mutex<Option<PyErr>>>),
+}
+
+fn space_or_metric(obj: &Bound<'_, PyAny>, dim: Option<usize>) -> PyResult<SpaceOrMetric> {
+    if let Ok(s) = obj.extract::<PyRef<'_, PySpace>>() {
+        return Ok(SpaceOrMetric::Space(s.clone()));
+    }
+    if !obj.is_callable() {
+        return Err(PyTypeError::new_err(
+            "space: expected a cfree space or a callable metric(a, b) -> float",
+        ));
+    }
+    let dim = match dim {
+        Some(d) if d > 0 => d,
+        _ => return Err(PyValueError::new_err("dim: a Python metric needs dim=<number of coordinates ≥ 1>")),
+    };
+    let slot = Arc::new(Mutex::new(None));
+    Ok(SpaceOrMetric::Metric(PyMetric { dim, func: obj.clone().unbind(), error: slot.clone() }, slot))
+}
+
+/// The structure behind `Linear`, `KDTree` and `GNAT` (their common methods), over a space or a
+/// Python metric.
+#[pyclass(subclass, name = "_NearestNeighbors", module = "cfree")]
+pub(crate) struct PyNearestNeighbors {
+    pub(crate) inner: Box<dyn NearestNeighbors + Send + Sync>,
+    /// The Python class name, for `repr`.
+    kind: &'static str,
+    space: Option<PySpace>,
+    /// The first exception raised by a Python metric during the current call.
+    metric_error: Option<Arc<Mutex<Option<PyErr>>>>,
+}
+
+impl PyNearestNeighbors {
+    /// Raises the Python metric's exception, if one was raised during the call.
+    pub(crate) fn raise_metric_error(&self) -> PyResult<()> {
+        match &self.metric_error {
+            Some(slot) => match slot.lock().expect("metric error slot").take() {
+                Some(e) => Err(e),
+                None => Ok(()),
+            },
+            None => Ok(()),
+        }
+    }
+}
+
+#[pymethods]
+impl PyNearestNeighbors {
+    /// Inserts one configuration (returns its id) or the rows of an (n, dim) array
+    /// (returns an array of ids; a bulk build when the structure is empty).
+    fn add(&mut self, py: Python<'_>, points: &Bound<'_, PyAny>) -> PyResult<PyObject> {
+        let d = self.inner.dim();
+        let a = as_array(points, "points")?;
+        let p = points_of(&a, d)?;
+        if p.single {
+            let id = self.inner.add(&p.data).map_err(|e| PyValueError::new_err(format!("points: {e}")))?;
+            if let Err(e) = self.raise_metric_error() {
+                let _ = self.inner.remove(id);
+                let _ = self.raise_metric_error();
+                return Err(e);
+            }
+            return Ok(id.into_pyobject(py)?.into_any().unbind());
+        }
+        let ids = self.inner.add_many(&p.data).map_err(|e| PyValueError::new_err(format!("points: {e}")))?;
+        if let Err(e) = self.raise_metric_error() {
+            for &id in &ids {
+                let _ = self.inner.remove(id);
+            }
+            let _ = self.raise_metric_error();
+            return Err(e);
+        }
+        let ids: Vec<i64> = ids.into_iter().map(|i| i as i64).collect();
+        Ok(vector(py, ids).into_any().unbind())
+    }
+
+    /// Removes the point(s) with the given id(s).
+    fn remove(&mut self, ids: &Bound<'_, PyAny>) -> PyResult<()> {
+        for id in ids_of(ids)? {
+            self.inner.remove(id).map_err(value_err)?;
+        }
+        Ok(())
+    }
+
+    /// (distance, id) of the nearest point to one configuration, or arrays
+    /// (distances, ids) for the rows of an (m, dim) array. Raises on an empty structure.
+    fn nearest(&self, py: Python<'_>, q: &Bound<'_, PyAny>) -> PyResult<PyObject> {
+        let d = self.inner.dim();
+        // Fast path for the one-query call: a contiguous float64 vector is read in
+        // place, without rust-numpy's borrow tracking (a third of the call's cost).
+        if let Ok(arr) = q.downcast::<numpy::PyArray1<f64>>() {
+            if arr.len() == d && arr.is_c_contiguous() && !self.inner.is_empty() {
+                // SAFETY: the GIL is held for the whole call and cfree never holds a
+                // mutable view of a Python array, so nothing can write to it meanwhile.
+                let v = unsafe { arr.as_slice() }.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+                let n = self.inner.nearest(v).map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+                self.raise_metric_error()?;
+                let n = n.ok_or_else(no_nearest)?;
+                return Ok((n.distance, n.id as i64).into_pyobject(py)?.into_any().unbind());
+            }
+        }
+        let a = as_array(q, "q")?;
+        let p = points_of(&a, d)?;
+        if self.inner.is_empty() {
+            return Err(PyValueError::new_err("nearest: the structure is empty"));
+        }
+        if p.single {
+            let n = self.inner.nearest(&p.data).map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+            self.raise_metric_error()?;
+            let n = n.ok_or_else(no_nearest)?;
+            return Ok((n.distance, n.id as i64).into_pyobject(py)?.into_any().unbind());
+        }
+        let inner = &self.inner;
+        let data = &p.data;
+        // Answers written straight into the two output columns (one pass, no
+        // intermediate Vec of neighbours).
+        let res = py.allow_threads(|| {
+            let (mut dists, mut ids) = (Vec::with_capacity(p.rows), Vec::with_capacity(p.rows));
+            for q in data.chunks_exact(d) {
+                let Some(n) = inner.nearest(q)? else { return Ok(None) };
+                dists.push(n.distance);
+                ids.push(n.id as i64);
+            }
+            Ok::<_, cfree::Error>(Some((dists, ids)))
+        });
+        let res = res.map_err(|e| PyValueError::new_err(format!("q: {e}")))?;
+        self.raise_metric_error()?;
+        let (dists, ids) = res.ok_or_else(no_nearest)?;
+        Ok((array1(py, dists), vector(py, ids)).into_pyobject(py)?.into_any().unbind())
+    }
+
+    /// The k nearest points: (distances, ids) arrays of length ≤ k for one
+    /// configuration; (m, k) arrays for m rows, padded with inf and -1 when fewer than
+    /// k points are stored. Sorted by (distance, id).
+    fn knn(&self, py: Python<'_>, q: &Bound<'_, PyAny>, k: usize) -> PyResult<PyObject> {
+        let d = self.inner.dim();
+        let a = as_array(q, "q")?;
+        let p = points_of(&a, d)?;
+        let inner = &self.inner;
+        let data = &p.data;
+        let res: Result<Vec<Vec<Neighbor>>, cfree::Error> =
+            py.allow_threads(|| data.chunks_exact(d).map(|q| inner.k_nearest(q, k)).collect());
+        let res = res.map_err(|e| PyValueError::new_err(format!("q/k: {e}")))?;
+        self.raise_metric_error()?;
+        if p.single {
+            let r = &res[0];
+            let dists: Vec<f64> = r.iter().map(|n| n.distance).collect();
+            let ids: Vec<i64> = r.iter().map(|n| n.id as i64).collect();
+            return Ok((array1(py, dists), vector(py, ids)).into_pyobject(py)?.into_any().unbind());
+        }
+        let mut dists = vec![f64::INFINITY; p.rows * k];
+        let mut ids = vec![-1i64; p.rows * k];
+        for (i, r) in res.iter().enumerate() {
+            for (j, n) in r.iter().enumerate() {
+                dists[i * k + j] = n.distance;
+                ids[i * k + j] = n.id as i64;
+            }
+        }
+        Ok((array2(py, dists, p.rows, k)?, array2(py, ids, p.rows, k)?)
+            .into_pyobject(py)?
+            .into_any()
+            .unbind())
+    }
+
+    /// Every point within distance r (inclusive): (distances, ids) arrays sorted by
+    /// (distance, id) for one configuration; lists of such arrays for m rows.
+    /// `flat=True` returns three arrays instead, (distances, ids, offsets), row i's
+    /// neighbours at `offsets[i]:offsets[i + 1]` (CSR form: three Python objects in
+    /// all instead of two per row, for batches where the per-row arrays cost more
+    /// than the search).
+    #[pyo3(signature = (q, r, flat=false))]
+    fn radius(&self, py: Python<'_>, q: &Bound<'_, PyAny>, r: f64, flat: bool) -> PyResult<PyObject> {
+        let d = self.inner.dim();
+        let a = as_array(q, "q")?;
+        let p = points_of(&a, d)?;
+        let inner = &self.inner;
+        let data = &p.data;
+        if flat {
+            // One buffer for every row's answer (no allocation per query).
+            let res = py.allow_threads(|| {
+                let mut all = Vec::new();
+                let mut offsets = Vec::with_capacity(data.len() / d.max(1) + 1);
+                offsets.push(0i64);
+                for q in data.chunks_exact(d) {
+                    inner.within_radius_into(q, r, &mut all)?;
+                    offsets.push(all.len() as i64);
+                }
+                Ok::<_, cfree::Error>((all, offsets))
+            });
+            let (all, offsets) = res.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
+            self.raise_metric_error()?;
+            let ds = all.iter().map(|n| n.distance).collect();
+            let is = all.iter().map(|n| n.id as i64).collect();
+            return Ok((array1(py, ds), vector(py, is), vector(py, offsets))
+                .into_pyobject(py)?
+                .into_any()
+                .unbind());
+        }
+        let res: Result<Vec<Vec<Neighbor>>, cfree::Error> =
+            py.allow_threads(|| data.chunks_exact(d).map(|q| inner.within_radius(q, r)).collect());
+        let res = res.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
+        self.raise_metric_error()?;
+        let mut ds = vec![];
+        let mut is = vec![];
+        for r in &res {
+            ds.push(array1(py, r.iter().map(|n| n.distance).collect()));
+            is.push(vector(py, r.iter().map(|n| n.id as i64).collect()));
+        }
+        if p.single {
+            return Ok((ds.pop().expect("one row"), is.pop().expect("one row"))
+                .into_pyobject(py)?
+                .into_any()
+                .unbind());
+        }
+        Ok((PyList::new(py, ds)?, PyList::new(py, is)?).into_pyobject(py)?.into_any().unbind())
+    }
+
+    /// The coordinates of point `id`.
+    fn point<'py>(&self, py: Python<'py>, id: usize) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        match self.inner.point(id) {
+            Some(p) => Ok(array1(py, p.to_vec())),
+            None => Err(PyValueError::new_err(format!("id: {id} is not stored"))),
+        }
+    }
+
+    /// Number of points stored.
+    fn len(&self) -> usize {
+        self.inner.len()
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// Removes every point; ids start at 0 again.
+    fn clear(&mut self) {
+        self.inner.clear()
+    }
+
+    /// Distance evaluations made so far (a cost counter).
+    #[getter]
+    fn distance_evaluations(&self) -> u64 {
+        self.inner.distance_evaluations()
+    }
+
+    /// The space the points live in (None for a Python metric).
+    #[getter]
+    fn space(&self) -> Option<PySpace> {
+        self.space.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        let what = self.space.as_ref().map_or("python metric".to_string(), |s| s.__repr__());
+        format!("cfree.{}({}, {} points)", self.kind, what, self.inner.len())
+    }
+}
+
+fn no_nearest() -> PyErr {
+    PyValueError::new_err("nearest: no point has a finite distance to the query")
+}
+
+pub(crate) fn points_of<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>, dim: usize) -> PyResult<Points<'a>> {
+    points(a, dim, "points")
+}
+
+/// Exhaustive nearest-neighbour search: the reference, fastest for small n.
+///
+/// Linear(space) or Linear(metric, dim=d) with a Python callable metric(a, b) -> float (slow: one Python call per distance).
+#[pyclass(extends = PyNearestNeighbors, name = "Linear", module = "cfree")]
+struct PyLinear;
+
+#[pymethods]
+impl PyLinear {
+    #[new]
+    #[pyo3(signature = (space, dim = None))]
+    fn new(space: &Bound<'_, PyAny>, dim: Option<usize>) -> PyResult<(Self, PyNearestNeighbors)> {
+        let nn = match space_or_metric(space, dim)? {
+            SpaceOrMetric::Space(s) => PyNearestNeighbors {
+                inner: Box::new(Linear::new(s.inner.clone())),
+                kind: "Linear",
+                space: Some(s),
+                metric_error: None,
+            },
+            SpaceOrMetric::Metric(m, slot) => PyNearestNeighbors {
+                inner: Box::new(Linear::new(m)),
+                kind: "Linear",
+                space: None,
+                metric_error: Some(slot),
+            },
+        };
+        Ok((PyLinear, nn))
+    }
+}
+
+/// A dynamic kd-tree, exact on every cfree space (SO(2) wrap-around, q ≡ −q quaternions, weights).
+///
+/// KDTree(space, leaf_size=None): leaves of up to leaf_size points (default 24; 31 on SE(2)-like spaces on an AVX2 CPU). Methods take one configuration or an (m, dim) array.
+#[pyclass(extends = PyNearestNeighbors, name = "KDTree", module = "cfree")]
+struct PyKdTree;
+
+#[pymethods]
+impl PyKdTree {
+    #[new]
+    #[pyo3(signature = (space, leaf_size = None))]
+    fn new(space: &Bound<'_, PyAny>, leaf_size: Option<usize>) -> PyResult<(Self, PyNearestNeighbors)> {
+        let space: PyRef<'_, PySpace> = space.extract().map_err(|_| {
+            PyTypeError::new_err("space: KDTree needs a cfree space (a Python metric has no coordinates to split on; use GNAT or Linear)")
+        })?;
+        let inner = match leaf_size {
+            None => KdTree::new(space.inner.clone()),
+            Some(0) => return Err(PyValueError::new_err("leaf_size: 0 is out of range (need at least 1)")),
+            Some(l) => KdTree::with_leaf_size(space.inner.clone(), l),
+        };
+        let nn = PyNearestNeighbors {
+            inner: Box::new(inner),
+            kind: "KDTree",
+            space: Some(space.clone()),
+            metric_error: None,
+        };
+        Ok((PyKdTree, nn))
+    }
+}
+
+/// Brin's geometric near-neighbour access tree, for any metric.
+///
+/// GNAT(space, degree=8, leaf_size=50), degree in 4..12; or GNAT(metric, dim=d) with a Python callable metric(a, b) -> float (slow: one Python call per distance; it must be a metric for results to be exact).
+#[pyclass(extends = PyNearestNeighbors, name = "GNAT", module = "cfree")]
+struct PyGnat;
+
+#[pymethods]
+impl PyGnat {
+    #[new]
+    #[pyo3(signature = (space, degree = 8, leaf_size = 50, dim = None))]
+    fn new(
+        space: &Bound<'_, PyAny>,
+        degree: usize,
+        leaf_size: usize,
+        dim: Option<usize>,
+    ) -> PyResult<(Self, PyNearestNeighbors)> {
+        let nn = match space_or_metric(space, dim)? {
+            SpaceOrMetric::Space(s) => PyNearestNeighbors {
+                inner: Box::new(Gnat::with_params(s.inner.clone(), degree, leaf_size).map_err(value_err)?),
+                kind: "GNAT",
+                space: Some(s),
+                metric_error: None,
+            },
+            SpaceOrMetric::Metric(m, slot) => PyNearestNeighbors {
+                inner: Box::new(Gnat::with_params(m, degree, leaf_size).map_err(value_err)?),
+                kind: "GNAT",
+                space: None,
+                metric_error: Some(slot),
+            },
+        };
+        Ok((PyGnat, nn))
+    }
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyLinear>()?;
+    m.add_class::<PyKdTree>()?;
+    m.add_class::<PyGnat>()?;
+    Ok(())
+}
