@@ -3,7 +3,8 @@
 //! over a number of seeds, prints a table (success, median time, vertices, checks), and
 //! draws one tree and path. Does the random number generator change planner performance?
 
-use crate::plan_cmd::{draw, write_pictures};
+use crate::plan_cmd::draw;
+use crate::render::write_pictures;
 use crate::CliError;
 use cfree::plan::{plan, PlanOptions};
 use cfree::scene::Scene;

@@ -3,8 +3,8 @@
 //! JSON (statistics, states, controls and durations, the dense trajectory) and a picture
 //! with the tree's trajectories (not straight edges) and the solution.
 
-use crate::plan_cmd::{robot_outline, scene_background, write_pictures, PlanArgs};
-use crate::render::{Color, Drawing, Style};
+use crate::plan_cmd::PlanArgs;
+use crate::render::{robot_outline, scene_background, write_pictures, Color, Drawing, Style};
 use crate::CliError;
 use cfree::kino::{plan, KinoOptions, KinoResult, OdeSimulator, System};
 use cfree::scene::{KinoModel, Scene};

@@ -43,6 +43,17 @@ impl<E: std::fmt::Display> From<E> for CliError {
     }
 }
 
+/// `cfree plan`: a kinodynamic scene (one with a `[system]` table) goes to `kino_cmd`, any
+/// other to `plan_cmd`.
+fn plan(args: plan_cmd::PlanArgs) -> Result<(), CliError> {
+    let scene = cfree::scene::Scene::load(&args.scene)?;
+    if scene.kino.is_some() {
+        kino_cmd::run(&scene, &args)
+    } else {
+        plan_cmd::run(&scene, &args)
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -69,7 +80,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Sample(args) => sample_cmd::run(args),
-        Command::Plan(args) => plan_cmd::run(args),
+        Command::Plan(args) => plan(args),
         Command::Demo(args) => demo_cmd::run(args),
     };
     match result {

@@ -2,10 +2,10 @@
 //! writes the result as JSON (statistics, path, tree or roadmap) and as a picture (the
 //! scene from above, the tree or roadmap, the path and the robot along it).
 
-use crate::render::{Color, Drawing, Style};
+use crate::render::{robot_outline, scene_background, write_pictures, Color, Drawing, Style};
 use crate::CliError;
 use cfree::plan::{interpolate_path, plan, PlanOptions, PlanResult};
-use cfree::scene::{footprint, Placement, Scene};
+use cfree::scene::Scene;
 use cfree::space::Space;
 use clap::Args;
 
@@ -79,35 +79,20 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> PlanOptions {
     o
 }
 
-pub fn run(a: PlanArgs) -> Result<(), CliError> {
-    let scene = Scene::load(&a.scene)?;
-    if scene.kino.is_some() {
-        return crate::kino_cmd::run(&scene, &a);
-    }
-    let o = options(&scene, &a);
+/// Plans on a geometric scene (main.rs sends a kinodynamic one to `kino_cmd::run`).
+pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
+    let o = options(scene, a);
     let r = plan(&scene.problem(), |q| scene.is_valid(q), &o)?;
-    println!("{}", summary(&scene, &o, &r));
+    println!("{}", summary(scene, &o, &r));
     if let Some(path) = &a.json {
         let text =
-            serde_json::to_string_pretty(&to_json(&scene, &o, &r)).map_err(|e| CliError(e.to_string()))?;
+            serde_json::to_string_pretty(&to_json(scene, &o, &r)).map_err(|e| CliError(e.to_string()))?;
         std::fs::write(path, text + "\n")
             .map_err(|e| CliError(format!("--json: cannot write '{path}': {e}")))?;
     }
     if a.svg.is_some() || a.png.is_some() {
-        let d = draw(&scene, &r, &format!("{} — {}", scene.name, summary_short(&o, &r)));
+        let d = draw(scene, &r, &format!("{} — {}", scene.name, summary_short(&o, &r)));
         write_pictures(&d, a.svg.as_deref(), a.png.as_deref())?;
-    }
-    Ok(())
-}
-
-pub fn write_pictures(d: &Drawing, svg: Option<&str>, png: Option<&str>) -> Result<(), CliError> {
-    if let Some(path) = svg {
-        std::fs::write(path, d.to_svg())
-            .map_err(|e| CliError(format!("--svg: cannot write '{path}': {e}")))?;
-    }
-    if let Some(path) = png {
-        let bytes = d.to_png().map_err(|e| CliError(format!("--png: {e}")))?;
-        std::fs::write(path, bytes).map_err(|e| CliError(format!("--png: cannot write '{path}': {e}")))?;
     }
     Ok(())
 }
@@ -167,25 +152,6 @@ pub fn to_json(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> serde_json::Va
     })
 }
 
-/// The canvas over [lo, hi] with the workspace box and the obstacles from above.
-pub fn scene_background(scene: &Scene, lo: [f64; 2], hi: [f64; 2]) -> Drawing {
-    let pad = 0.02 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    let mut d = Drawing::new([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad], 800);
-    d.rect(
-        lo,
-        hi,
-        Style { fill: Some(Color(250, 250, 250, 255)), stroke: Some(Color(120, 120, 120, 255)), width: 1.0 },
-    );
-    for fp in scene.world.footprints() {
-        let fp: Vec<[f64; 2]> = fp
-            .into_iter()
-            .map(|p| [p[0].clamp(lo[0] - pad, hi[0] + pad), p[1].clamp(lo[1] - pad, hi[1] + pad)])
-            .collect();
-        d.polygon(fp, Style::fill(Color(90, 90, 100, 255)));
-    }
-    d
-}
-
 /// The scene from above with the tree or roadmap, the path and the robot along it.
 pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
     let (lo, hi) = scene.extent;
@@ -238,20 +204,4 @@ pub fn draw(scene: &Scene, r: &PlanResult, caption: &str) -> Drawing {
     );
     d.text([lo[0], hi[1]], caption);
     d
-}
-
-/// The robot's outline from above at configuration `q`.
-pub fn robot_outline(d: &mut Drawing, scene: &Scene, q: &[f64], style: Style) {
-    let Ok(pose) = scene.pose(q) else { return };
-    if let Placement::Point(_) = scene.placement {
-        if scene.robot.parts.len() == 1
-            && matches!(scene.robot.parts[0].0, cfree::collide::Shape::Sphere { radius } if radius == 0.0)
-        {
-            d.dot([q[0], q[1]], 4.0, style);
-            return;
-        }
-    }
-    for (shape, local) in &scene.robot.parts {
-        d.polygon(footprint(shape, &pose.mul(local)), style);
-    }
 }

@@ -1,7 +1,10 @@
 //! A small 2D drawing: world-coordinate primitives rendered to SVG (text) or PNG
-//! (`tiny-skia` rasteriser). Used by `cfree sample` now and by `cfree plan`/`demo` later.
+//! (`tiny-skia` rasteriser), and the scene pictures `cfree plan` and `cfree demo` share (the
+//! workspace and obstacles from above, the robot's outline, writing SVG/PNG files).
 //! Cost: O(number of primitives); a 600 px PNG of 10k points takes a few milliseconds.
 
+use crate::CliError;
+use cfree::scene::{footprint, Placement, Scene};
 use std::fmt::Write as _;
 
 /// An RGBA colour.
@@ -238,5 +241,54 @@ impl Drawing {
             }
         }
         pm.encode_png().map_err(|e| e.to_string())
+    }
+}
+
+// ───────────────────────────── scene pictures ─────────────────────────────
+
+pub fn write_pictures(d: &Drawing, svg: Option<&str>, png: Option<&str>) -> Result<(), CliError> {
+    if let Some(path) = svg {
+        std::fs::write(path, d.to_svg())
+            .map_err(|e| CliError(format!("--svg: cannot write '{path}': {e}")))?;
+    }
+    if let Some(path) = png {
+        let bytes = d.to_png().map_err(|e| CliError(format!("--png: {e}")))?;
+        std::fs::write(path, bytes).map_err(|e| CliError(format!("--png: cannot write '{path}': {e}")))?;
+    }
+    Ok(())
+}
+
+/// The canvas over [lo, hi] with the workspace box and the obstacles from above.
+pub fn scene_background(scene: &Scene, lo: [f64; 2], hi: [f64; 2]) -> Drawing {
+    let pad = 0.02 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let mut d = Drawing::new([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad], 800);
+    d.rect(
+        lo,
+        hi,
+        Style { fill: Some(Color(250, 250, 250, 255)), stroke: Some(Color(120, 120, 120, 255)), width: 1.0 },
+    );
+    for fp in scene.world.footprints() {
+        let fp: Vec<[f64; 2]> = fp
+            .into_iter()
+            .map(|p| [p[0].clamp(lo[0] - pad, hi[0] + pad), p[1].clamp(lo[1] - pad, hi[1] + pad)])
+            .collect();
+        d.polygon(fp, Style::fill(Color(90, 90, 100, 255)));
+    }
+    d
+}
+
+/// The robot's outline from above at configuration `q`.
+pub fn robot_outline(d: &mut Drawing, scene: &Scene, q: &[f64], style: Style) {
+    let Ok(pose) = scene.pose(q) else { return };
+    if let Placement::Point(_) = scene.placement {
+        if scene.robot.parts.len() == 1
+            && matches!(scene.robot.parts[0].0, cfree::collide::Shape::Sphere { radius } if radius == 0.0)
+        {
+            d.dot([q[0], q[1]], 4.0, style);
+            return;
+        }
+    }
+    for (shape, local) in &scene.robot.parts {
+        d.polygon(footprint(shape, &pose.mul(local)), style);
     }
 }
