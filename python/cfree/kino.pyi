@@ -28,19 +28,19 @@ class System:
     ) -> FloatArray: ...
 
 def Unicycle(
-    lower: Sequence[float], upper: Sequence[float], speed: tuple[float, float] = (-1.0, 1.0), turn_rate: float = 1.0
+    lower: Sequence[float], upper: Sequence[float], speed: Sequence[float] = (-1.0, 1.0), turn_rate: float = 1.0
 ) -> System: ...
 def Car(
     lower: Sequence[float],
     upper: Sequence[float],
-    speed: tuple[float, float] = (0.0, 1.0),
+    speed: Sequence[float] = (0.0, 1.0),
     max_steer: float = 0.6,
     wheelbase: float = 0.5,
 ) -> System: ...
 def SecondOrderCar(
     lower: Sequence[float],
     upper: Sequence[float],
-    speed: tuple[float, float] = (-1.0, 2.0),
+    speed: Sequence[float] = (-1.0, 2.0),
     max_steer: float = 0.6,
     wheelbase: float = 0.5,
     max_accel: float = 1.0,

@@ -43,6 +43,39 @@ def test_engines_match_published_outputs():
         assert ((x >= 0) & (x < 1)).all() and abs(x.mean() - 0.5) < 0.05
 
 
+def test_next_raw_reproduces_c_rand_and_minstd_rand0():
+    # The lecture's generators, computed here by their recurrences: glibc's TYPE_0 rand()
+    # x <- (1103515245 x + 12345) mod 2^31 (srand(0) behaves as srand(1)) and C++
+    # minstd_rand0 x <- 16807 x mod (2^31 - 1) (seed 0 -> 1).
+    for seed in [1, 0, 42, 2**31 + 5]:
+        lcg, ms = cfree.Rng("lcg", seed), cfree.Rng("minstd", seed)
+        x = seed % 2**31 or 1
+        y = seed % (2**31 - 1) or 1
+        for _ in range(1000):
+            x = (1103515245 * x + 12345) % 2**31
+            y = 16807 * y % (2**31 - 1)
+            assert lcg.next_raw() == x
+            assert ms.next_raw() == y
+    lcg = cfree.Rng("lcg", 1)
+    assert [lcg.next_raw() >> 16 for _ in range(5)] == [16838, 5758, 10113, 17515, 31051]
+    ms = cfree.Rng("minstd", 1)
+    assert ms.next_raw() == 16807
+    for _ in range(9998):
+        ms.next_raw()
+    assert ms.next_raw() == 1043618065, "C++ minstd_rand0: 10000th output"
+    # next_u32 of a 31-bit engine joins the high 16 bits of two raw outputs.
+    a, b = cfree.Rng("lcg", 9), cfree.Rng("lcg", 9)
+    hi, lo = a.next_raw() >> 15, a.next_raw() >> 15
+    assert b.next_u32() == (hi << 16) | lo
+    # The other engines' raw output is their native word.
+    r = cfree.Rng("mt19937", 5489)
+    for _ in range(9999):
+        r.next_raw()
+    assert r.next_raw() == 4123659995
+    for name in ["pcg64", "xoshiro256pp"]:
+        assert cfree.Rng(name, 3).next_raw() == cfree.Rng(name, 3).next_u64()
+
+
 def test_quality_measures_order_as_the_lecture_says():
     rand = cfree.Rng("lcg", 1).random(2000).reshape(1000, 2)
     halton = cfree.halton(1000, 2)

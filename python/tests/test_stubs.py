@@ -33,3 +33,28 @@ def test_every_public_name_has_a_stub(module, stub):
     for n in classes:
         if not n.startswith("_") and n != "SimulatorProtocol":
             assert hasattr(module, n), f"{stub} declares class {n}, which the module lacks"
+
+
+@pytest.mark.parametrize("module,stub", [(cfree, "__init__.pyi"), (cfree.kino, "kino.pyi")])
+def test_every_stubbed_method_exists(module, stub):
+    # Methods and properties a stubbed class declares, its stubbed bases' included (Linear,
+    # KDTree and GNAT inherit _NearestNeighbors's, their base class at run time too).
+    classes = {n.name: n for n in ast.parse((PKG / stub).read_text()).body if isinstance(n, ast.ClassDef)}
+
+    def members(name):
+        node = classes[name]
+        out = {f.name for f in node.body if isinstance(f, ast.FunctionDef)}
+        for b in node.bases:
+            if isinstance(b, ast.Name) and b.id in classes and b.id != "SimulatorProtocol":
+                out |= members(b.id)
+        return out
+
+    for name, node in classes.items():
+        if name.startswith("_") or name == "SimulatorProtocol":
+            continue
+        cls = getattr(module, name)
+        for b in node.bases:
+            if isinstance(b, ast.Name) and b.id in classes and b.id != "SimulatorProtocol":
+                assert b.id in [c.__name__ for c in cls.__mro__], f"{name} does not derive from {b.id}"
+        missing = sorted(m for m in members(name) if not hasattr(cls, m))
+        assert not missing, f"{stub}: {name} lacks {missing}"

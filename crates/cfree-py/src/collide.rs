@@ -20,8 +20,25 @@ struct PyShape {
 
 #[pymethods]
 impl PyShape {
-    fn __repr__(&self) -> String {
-        format!("cfree.{:?}", self.inner)
+    /// `cfree.<class>(<arguments>)`: the Python class (`Box`, not the core's `Cuboid`) and
+    /// its dimensions, or the vertex and triangle counts of a hull or mesh.
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let args = match &slf.borrow().inner {
+            Shape::Sphere { radius } => format!("{radius:?}"),
+            Shape::Capsule { half_height, radius } | Shape::Cylinder { half_height, radius } => {
+                format!("{half_height:?}, {radius:?}")
+            }
+            Shape::Cuboid { half_extents } => format!("{half_extents:?}"),
+            Shape::ConvexHull(h) => format!("<{} vertices>", h.points().len()),
+            Shape::Mesh(m) => format!(
+                "<{} vertices, {} triangle{}{}>",
+                m.vertices().len(),
+                m.len(),
+                if m.len() == 1 { "" } else { "s" },
+                if m.is_solid() { ", solid" } else { "" }
+            ),
+        };
+        Ok(format!("cfree.{}({args})", slf.get_type().name()?))
     }
 }
 
@@ -108,16 +125,16 @@ fn points_n(a: &PyReadonlyArrayDyn<'_, f64>, d: usize, name: &str) -> PyResult<V
     }
 }
 
-/// A box centred on its frame with the given half extents (x, y, z).
+/// A box centred on its frame with the given half extents (x, y, z): any sequence of three
+/// numbers or a numpy array.
 #[pyclass(extends = PyShape, name = "Box", module = "cfree")]
 struct PyBox;
 
 #[pymethods]
 impl PyBox {
     #[new]
-    fn new(half_extents: (f64, f64, f64)) -> PyResult<(Self, PyShape)> {
-        let e = [half_extents.0, half_extents.1, half_extents.2];
-        Ok((PyBox, PyShape { inner: cfree::collide::Shape::cuboid(e).map_err(value_err)? }))
+    fn new(half_extents: [f64; 3]) -> PyResult<(Self, PyShape)> {
+        Ok((PyBox, PyShape { inner: cfree::collide::Shape::cuboid(half_extents).map_err(value_err)? }))
     }
 }
 

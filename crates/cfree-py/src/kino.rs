@@ -96,56 +96,44 @@ fn sys(inner: AnySystem) -> PySystem {
 
 /// Kinematic unicycle (x, y, θ) with controls (v, ω).
 #[pyfunction]
-#[pyo3(signature = (lower, upper, speed = (-1.0, 1.0), turn_rate = 1.0))]
+#[pyo3(signature = (lower, upper, speed = [-1.0, 1.0], turn_rate = 1.0))]
 pub(crate) fn unicycle(
     lower: [f64; 2],
     upper: [f64; 2],
-    speed: (f64, f64),
+    speed: [f64; 2],
     turn_rate: f64,
 ) -> PyResult<PySystem> {
-    Ok(sys(AnySystem::Unicycle(
-        Unicycle::new(lower, upper, [speed.0, speed.1], turn_rate).map_err(value_err)?,
-    )))
+    Ok(sys(AnySystem::Unicycle(Unicycle::new(lower, upper, speed, turn_rate).map_err(value_err)?)))
 }
 
 /// Kinematic car (x, y, θ) with controls (v, φ): θ' = v tan φ / wheelbase.
 #[pyfunction]
-#[pyo3(signature = (lower, upper, speed = (0.0, 1.0), max_steer = 0.6, wheelbase = 0.5))]
+#[pyo3(signature = (lower, upper, speed = [0.0, 1.0], max_steer = 0.6, wheelbase = 0.5))]
 pub(crate) fn car(
     lower: [f64; 2],
     upper: [f64; 2],
-    speed: (f64, f64),
+    speed: [f64; 2],
     max_steer: f64,
     wheelbase: f64,
 ) -> PyResult<PySystem> {
-    Ok(sys(AnySystem::Car(
-        KinematicCar::new(lower, upper, [speed.0, speed.1], max_steer, wheelbase).map_err(value_err)?,
-    )))
+    Ok(sys(AnySystem::Car(KinematicCar::new(lower, upper, speed, max_steer, wheelbase).map_err(value_err)?)))
 }
 
 /// Second-order car (x, y, θ, v, φ) with controls (acceleration, steering rate).
 #[pyfunction]
-#[pyo3(signature = (lower, upper, speed = (-1.0, 2.0), max_steer = 0.6, wheelbase = 0.5, max_accel = 1.0, max_steer_rate = 1.0))]
+#[pyo3(signature = (lower, upper, speed = [-1.0, 2.0], max_steer = 0.6, wheelbase = 0.5, max_accel = 1.0, max_steer_rate = 1.0))]
 pub(crate) fn second_order_car(
     lower: [f64; 2],
     upper: [f64; 2],
-    speed: (f64, f64),
+    speed: [f64; 2],
     max_steer: f64,
     wheelbase: f64,
     max_accel: f64,
     max_steer_rate: f64,
 ) -> PyResult<PySystem> {
     Ok(sys(AnySystem::Car2(
-        SecondOrderCar::new(
-            lower,
-            upper,
-            [speed.0, speed.1],
-            max_steer,
-            wheelbase,
-            max_accel,
-            max_steer_rate,
-        )
-        .map_err(value_err)?,
+        SecondOrderCar::new(lower, upper, speed, max_steer, wheelbase, max_accel, max_steer_rate)
+            .map_err(value_err)?,
     )))
 }
 

@@ -17,8 +17,20 @@ pub(crate) struct PyShape2D {
 
 #[pymethods]
 impl PyShape2D {
-    fn __repr__(&self) -> String {
-        format!("cfree.{:?}", self.inner)
+    /// `cfree.<class>(<arguments>)`: the Python class and its dimensions, or the vertex count
+    /// of a polygon.
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let args = match &slf.borrow().inner {
+            Shape::Point => String::new(),
+            Shape::Segment { a, b } => format!("{:?}, {:?}", a.to_array(), b.to_array()),
+            Shape::Circle { radius } => format!("{radius:?}"),
+            Shape::Capsule { half_length, radius } => format!("{half_length:?}, {radius:?}"),
+            Shape::Rectangle { half_extents } => format!("{half_extents:?}"),
+            Shape::Triangle(_) => "<3 vertices>".to_string(),
+            Shape::ConvexPolygon(v) => format!("<{} vertices>", v.len()),
+            Shape::Polygon(p) => format!("<{} vertices>", p.vertices().len()),
+        };
+        Ok(format!("cfree.{}({args})", slf.get_type().name()?))
     }
 
     /// The shape's world-space bounding box at `pose`: ((xmin, ymin), (xmax, ymax)).

@@ -100,6 +100,21 @@ impl PyRng {
         Ok(PyRng { inner: AnyEngine::new(engine, seed).map_err(value_err)? })
     }
 
+    /// The engine's own next output, as C or C++ code would see it: `rand()`'s 31-bit value
+    /// for 'lcg' (x ← 1103515245 x + 12345 mod 2^31), x ← 16807 x mod (2^31 − 1) for 'minstd'
+    /// (C++ `minstd_rand0`), the 32-bit word of 'mt19937' (C++ `std::mt19937`), the 64-bit
+    /// word of 'pcg64' and 'xoshiro256pp'. (`next_u32` of the two 31-bit engines joins the
+    /// high 16 bits of two outputs instead.)
+    fn next_raw(&mut self) -> u64 {
+        match &mut self.inner {
+            AnyEngine::Lcg(e) => e.next_raw() as u64,
+            AnyEngine::MinStd(e) => e.next_raw() as u64,
+            AnyEngine::Mt19937(e) => e.next_u32() as u64,
+            AnyEngine::Pcg64(e) => e.next_u64(),
+            AnyEngine::Xoshiro256pp(e) => e.next_u64(),
+        }
+    }
+
     /// The next 32-bit output.
     fn next_u32(&mut self) -> u32 {
         self.inner.next_u32()

@@ -186,9 +186,9 @@ struct PySe2;
 #[pymethods]
 impl PySe2 {
     #[new]
-    #[pyo3(signature = (lower, upper, weights = (1.0, 0.25)))]
-    fn new(lower: Vec<f64>, upper: Vec<f64>, weights: (f64, f64)) -> PyResult<(Self, PySpace)> {
-        let s = Se2::with_weights(&lower, &upper, weights.0, weights.1).map_err(value_err)?;
+    #[pyo3(signature = (lower, upper, weights = [1.0, 0.25]))]
+    fn new(lower: Vec<f64>, upper: Vec<f64>, weights: [f64; 2]) -> PyResult<(Self, PySpace)> {
+        let s = Se2::with_weights(&lower, &upper, weights[0], weights[1]).map_err(value_err)?;
         Ok((PySe2, space_of(s.into())))
     }
 }
@@ -200,9 +200,9 @@ struct PySe3;
 #[pymethods]
 impl PySe3 {
     #[new]
-    #[pyo3(signature = (lower, upper, weights = (1.0, 0.25)))]
-    fn new(lower: Vec<f64>, upper: Vec<f64>, weights: (f64, f64)) -> PyResult<(Self, PySpace)> {
-        let s = Se3::with_weights(&lower, &upper, weights.0, weights.1).map_err(value_err)?;
+    #[pyo3(signature = (lower, upper, weights = [1.0, 0.25]))]
+    fn new(lower: Vec<f64>, upper: Vec<f64>, weights: [f64; 2]) -> PyResult<(Self, PySpace)> {
+        let s = Se3::with_weights(&lower, &upper, weights[0], weights[1]).map_err(value_err)?;
         Ok((PySe3, space_of(s.into())))
     }
 }
