@@ -2,7 +2,7 @@
 //! `Segment2D`) and planar poses ((x, y, θ) or a 3×3 homogeneous matrix). The pair queries
 //! and `World` in `collide.rs` take these as well as 3D shapes.
 
-use super::{as_array, flat, value_err};
+use crate::convert::{as_array, flat, value_err};
 use cfree::collide::planar::{Pose, Shape};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -17,8 +17,20 @@ pub(crate) struct PyShape2D {
 
 #[pymethods]
 impl PyShape2D {
-    fn __repr__(&self) -> String {
-        format!("cfree.{:?}", self.inner)
+    /// `cfree.<class>(<arguments>)`: the Python class and its dimensions, or the vertex count
+    /// of a polygon.
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        let args = match &slf.borrow().inner {
+            Shape::Point => String::new(),
+            Shape::Segment { a, b } => format!("{:?}, {:?}", a.to_array(), b.to_array()),
+            Shape::Circle { radius } => format!("{radius:?}"),
+            Shape::Capsule { half_length, radius } => format!("{half_length:?}, {radius:?}"),
+            Shape::Rectangle { half_extents } => format!("{half_extents:?}"),
+            Shape::Triangle(_) => "<3 vertices>".to_string(),
+            Shape::ConvexPolygon(v) => format!("<{} vertices>", v.len()),
+            Shape::Polygon(p) => format!("<{} vertices>", p.vertices().len()),
+        };
+        Ok(format!("cfree.{}({args})", slf.get_type().name()?))
     }
 
     /// The shape's world-space bounding box at `pose`: ((xmin, ymin), (xmax, ymax)).
