@@ -15,6 +15,8 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy --all-targets -D warnings"
 cargo clippy --workspace --all-targets --release -- -D warnings
+echo "== cargo doc (the library's docs build without warnings: broken links, missing docs)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p cfree
 echo "== cargo test"
 cargo test --workspace --release
 echo "== Python package: pip install . (maturin), then pytest"

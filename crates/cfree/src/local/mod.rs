@@ -11,7 +11,7 @@
 //!   edge between milestones), and those are never passed to the checker. Cost:
 //!   ⌈ρ(a, b) / resolution⌉ validity checks at most.
 //!
-//! - [`dubins`] / [`reeds_shepp`]: shortest car paths, and [`DubinsSpace`] /
+//! - [`dubins()`] / [`reeds_shepp()`]: shortest car paths, and [`DubinsSpace`] /
 //!   [`ReedsSheppSpace`], the spaces whose geodesics they are, so any planner uses them as
 //!   its local planner. They live in `space::car` (a car space is a space); they are
 //!   re-exported here, where a car's local planner is looked for.

@@ -1,5 +1,5 @@
 //! Triangle meshes: a [`TriMesh`] with its bounding-volume hierarchy, the queries that
-//! [`super::intersects`], [`super::distance`] and the contacts dispatch to, and generated
+//! [`super::intersects`], [`super::distance()`] and the contacts dispatch to, and generated
 //! meshes. File formats (STL, OBJ) are read by [`crate::io`]; [`load_mesh`], [`parse_stl`]
 //! and [`parse_obj`] build a mesh from what it reads.
 //!

@@ -18,7 +18,7 @@
 //! Cost: one distance ≈ 40 ns (Dubins) / 0.3 µs (Reeds–Shepp); interpolation recomputes
 //! the path.
 //!
-//! The curve maths is in [`dubins`] and [`reeds_shepp`] (re-exported as `cfree::local::dubins`
+//! The curve maths is in [`dubins`](mod@dubins) and [`reeds_shepp`](mod@reeds_shepp) (re-exported as `cfree::local::dubins`
 //! and `cfree::local::reeds_shepp`: they are also the car's local planners).
 
 pub mod dubins;
