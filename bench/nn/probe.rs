@@ -14,9 +14,9 @@
 //! seed 2, engine pcg64), so two builds can be compared query for query.
 
 use cfree::nn::{Gnat, KdTree, NearestNeighbors};
-use cfree::scene::Scene;
 use cfree::plan::{plan, PlanOptions, Problem};
 use cfree::sample::{AnyEngine, SpaceSampler};
+use cfree::scene::Scene;
 use cfree::space::{Metric, RealVector, Se2, Space};
 use std::hint::black_box;
 use std::time::Instant;

@@ -175,7 +175,10 @@ fn no_module_imports_one_above_it() {
             continue;
         }
         let ok = allowed.get(top.as_str()).unwrap_or_else(|| {
-            panic!("module `{top}` ({}) has no place in the layering table of tests/layers.rs", path.display())
+            panic!(
+                "module `{top}` ({}) has no place in the layering table of tests/layers.rs",
+                path.display()
+            )
         });
         seen.insert(top.clone());
         if is_test_file(path.strip_prefix(src()).unwrap_or(path)) {
@@ -212,7 +215,8 @@ fn sibling_files_have_no_import_cycles() {
         let mut uses = names_after(&code, "super::");
         // `crate::a::b` names sibling `b` of a file in folder `src/a`.
         if let Ok(rel) = folder.strip_prefix(src()) {
-            let module: Vec<_> = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+            let module: Vec<_> =
+                rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
             if !module.is_empty() {
                 uses.extend(names_after(&code, &format!("crate::{}::", module.join("::"))));
             }
@@ -225,7 +229,10 @@ fn sibling_files_have_no_import_cycles() {
         let edges: BTreeMap<&str, Vec<&str>> = graph
             .iter()
             .map(|(f, uses)| {
-                (f.as_str(), uses.iter().filter(|u| *u != f && graph.contains_key(*u)).map(|u| u.as_str()).collect())
+                (
+                    f.as_str(),
+                    uses.iter().filter(|u| *u != f && graph.contains_key(*u)).map(|u| u.as_str()).collect(),
+                )
             })
             .collect();
         // Depth-first search for a back edge.

@@ -7,7 +7,8 @@
 //!   [`SecondOrderCar`], [`DoubleIntegrator`] (2D / 3D) and [`Pendulum`].
 //! - [`Integrator`]: explicit Euler, midpoint, Runge–Kutta 4 at a fixed step.
 //! - [`Simulator`]: save, restore, apply, step, read — [`OdeSimulator`] for systems, and a
-//!   physics engine (Rapier) or a Python class behind the same interface.
+//!   physics engine (Rapier, with the `physics` cargo feature, on by default) or a Python
+//!   class behind the same interface.
 //! - [`propagate`]: hold a control while every step is valid; optionally locate the first
 //!   contact t_c by bisection to a tolerance ε.
 //! - [`plan`]: control-based RRT and EST; [`replay`] reproduces a solution from its edges.
@@ -21,7 +22,9 @@ mod control;
 mod integrate;
 mod planner;
 mod propagate;
+#[cfg(feature = "physics")]
 mod rapier;
+#[cfg(feature = "physics")]
 mod rapier3d;
 mod simulator;
 mod system;
@@ -32,7 +35,9 @@ pub use planner::{
     plan, replay, KinoOptions, KinoPlannerKind, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES,
 };
 pub use propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
+#[cfg(feature = "physics")]
 pub use rapier::{Actuation, BodyContact, ContactKind, RapierSaved, RapierSim};
+#[cfg(feature = "physics")]
 pub use rapier3d::{Rapier3Saved, Rapier3Sim};
 pub use simulator::{OdeSimulator, Simulator};
 pub use system::{AnySystem, DoubleIntegrator, KinematicCar, Pendulum, SecondOrderCar, System, Unicycle};

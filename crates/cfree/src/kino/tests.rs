@@ -502,183 +502,189 @@ fn bad_planner_options_and_problems_are_errors() {
 
 // ---- Rapier ----
 
-fn run_for(sim: &mut RapierSim, u: &[f64], steps: usize) -> Vec<Vec<f64>> {
-    sim.apply(u).unwrap();
-    (0..steps)
-        .map(|_| {
-            sim.step(1.0 / 60.0).unwrap();
-            let mut x = vec![0.0; sim.state_dim()];
-            sim.read_state(&mut x);
-            x
-        })
-        .collect()
-}
+/// The Rapier simulators (the `physics` feature).
+#[cfg(feature = "physics")]
+mod rapier {
+    use super::*;
 
-#[test]
-fn rapier_restore_replays_bit_for_bit() {
-    let mut sim = RapierSim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
-    run_for(&mut sim, &[1.5, 0.1], 30); // into contact with the box
-    let saved = sim.save();
-    let first = run_for(&mut sim, &[1.0, -0.5], 120);
-    assert!(first.last().unwrap()[3] > 4.2, "the box was pushed: {:?}", first.last());
-    run_for(&mut sim, &[-1.0, 1.0], 50); // wander off
-    sim.restore(&saved).unwrap();
-    let again = run_for(&mut sim, &[1.0, -0.5], 120);
-    assert_eq!(first, again, "replay after restore is bit-identical");
-    // A restore from another simulator's state is refused.
-    let other = RapierSim::hill(5.0).unwrap();
-    assert!(sim.restore(&other.save()).is_err());
-    assert!(sim.apply(&[2.0, 0.0]).is_err());
-    assert!(sim.step(0.0).is_err());
-}
-
-#[test]
-fn rapier_contacts_are_classified_by_relative_normal_velocity() {
-    let mut sim = RapierSim::hill(5.0).unwrap();
-    // Lift the wheel and let it fall onto the valley floor.
-    let body = sim.world().bodies.iter().find(|(_, b)| b.is_dynamic()).map(|(h, _)| h).unwrap();
-    let rb = &mut sim.world_mut().bodies[body];
-    let t = rb.translation();
-    rb.set_translation(rapier2d_f64::prelude::Vector::new(t.x, t.y + 1.0), true);
-    sim.apply(&[0.0]).unwrap();
-    let mut kinds = vec![];
-    for _ in 0..300 {
-        sim.step(1.0 / 60.0).unwrap();
-        kinds.extend(sim.contacts(0.05).iter().map(|c| c.kind));
-        if kinds.contains(&ContactKind::Colliding) {
-            break;
-        }
-    }
-    assert!(kinds.contains(&ContactKind::Colliding), "the falling wheel hits the ground: {kinds:?}");
-    for _ in 0..300 {
-        sim.step(1.0 / 60.0).unwrap();
-    }
-    let resting = sim.contacts(0.05);
-    assert!(!resting.is_empty() && resting.iter().all(|c| c.kind == ContactKind::Resting), "{resting:?}");
-    assert!(resting
-        .iter()
-        .all(|c| c.depth >= 0.0 && c.depth < 0.05 && (c.normal[0].hypot(c.normal[1]) - 1.0).abs() < 1e-9));
-    // The query leaves the simulation as it was.
-    let saved = sim.save();
-    let a = run_for(&mut sim, &[0.2], 30);
-    sim.restore(&saved).unwrap();
-    sim.contacts(0.05);
-    let b = run_for(&mut sim, &[0.2], 30);
-    assert_eq!(a, b);
-    assert_eq!(ContactKind::classify(0.2, 0.05), ContactKind::Separating);
-    assert_eq!(ContactKind::classify(-0.2, 0.05), ContactKind::Colliding);
-}
-
-#[test]
-fn rapier_rrt_pushes_the_box_into_the_goal_region_and_replays() {
-    let mut sim = RapierSim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
-    let space = sim.space().clone();
-    let start = {
-        let mut x = vec![0.0; 6];
-        sim.read_state(&mut x);
-        x
-    };
-    let mut goal = start.clone();
-    goal[3] = 7.0;
-    goal[4] = 7.0;
-    let problem = KinoProblem::new(space, &start, &goal, 0.5).with_goal_coords(&[3, 4]);
-    let opts = KinoOptions {
-        seed: 2,
-        step: 0.25,
-        max_steps: 4,
-        goal_bias: Some(0.2),
-        max_iterations: 3000,
-        ..Default::default()
-    };
-    let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
-    assert!(r.solved, "box ends {:?} after {} iterations", r.states.last(), r.iterations);
-    let end = r.states.last().unwrap();
-    assert!((end[3] - 7.0).hypot(end[4] - 7.0) <= 0.5);
-    let replayed = replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap();
-    assert_eq!(replayed, r.states[1..], "the solution replays in Rapier bit for bit");
-    // Without restarts the edges do not replay.
-    let mut sim = RapierSim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
-    let o = KinoOptions { restore: false, max_iterations: 60, ..opts.clone() };
-    let r = plan(&problem, &mut sim, |_| true, &o).unwrap();
-    let (good, all) = replaying_edges(&mut sim, &r.tree, &r.start_saved, o.step);
-    eprintln!("rapier, no restarts: {good} of {all} edges replay");
-    assert!(all > 30 && (good as f64) < 0.2 * all as f64, "{good} of {all}");
-}
-
-#[test]
-fn rapier_hill_needs_a_swing_and_rrt_finds_it() {
-    // Full torque towards the rim does not get the wheel out of the valley…
-    let mut sim = RapierSim::hill(5.0).unwrap();
-    let straight = run_for(&mut sim, &[-0.25], 600);
-    let highest = straight.iter().map(|x| x[0]).fold(f64::MIN, f64::max);
-    assert!(highest < 8.5, "full torque alone reaches x = {highest}");
-    // …a plan that swings back and forth does.
-    let mut sim = RapierSim::hill(5.0).unwrap();
-    let mut start = vec![0.0; 6];
-    sim.read_state(&mut start);
-    let mut goal = start.clone();
-    goal[0] = 9.0;
-    let problem = KinoProblem::new(sim.space().clone(), &start, &goal, 0.4).with_goal_coords(&[0]);
-    let opts = KinoOptions {
-        seed: 1,
-        step: 0.25,
-        max_steps: 8,
-        controls: 1,
-        goal_bias: Some(0.1),
-        max_iterations: 20_000,
-        time_limit: 60.0,
-        ..Default::default()
-    };
-    let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
-    eprintln!(
-        "hill: {} iterations, {} vertices, {:.2} s, {} sim steps",
-        r.iterations, r.vertices, r.time, r.sim_steps
-    );
-    assert!(r.solved, "best x {:?} after {} iterations", r.states.last().map(|x| x[0]), r.iterations);
-    let reversals =
-        r.edges.windows(2).filter(|w| w[0].control[0].signum() != w[1].control[0].signum()).count();
-    assert!(reversals >= 1, "the solution changes the torque's direction");
-    let replayed = replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap();
-    assert_eq!(replayed, r.states[1..]);
-}
-
-#[test]
-fn rapier_3d_restores_bit_for_bit_and_rrt_pushes_the_box() {
-    let mut sim = Rapier3Sim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
-    let mut start = vec![0.0; 6];
-    sim.read_state(&mut start);
-    let saved = sim.save();
-    let step = |sim: &mut Rapier3Sim, u: &[f64], n: usize| -> Vec<Vec<f64>> {
+    fn run_for(sim: &mut RapierSim, u: &[f64], steps: usize) -> Vec<Vec<f64>> {
         sim.apply(u).unwrap();
-        (0..n)
+        (0..steps)
             .map(|_| {
                 sim.step(1.0 / 60.0).unwrap();
-                let mut x = vec![0.0; 6];
+                let mut x = vec![0.0; sim.state_dim()];
                 sim.read_state(&mut x);
                 x
             })
             .collect()
-    };
-    let a = step(&mut sim, &[1.5, 0.0], 120);
-    assert!(a.last().unwrap()[3] > 4.3, "the box moved: {:?}", a.last());
-    assert!((a.last().unwrap()[5] - 0.4).abs() < 0.05, "the box stays on the floor");
-    sim.restore(&saved).unwrap();
-    assert_eq!(step(&mut sim, &[1.5, 0.0], 120), a);
-    sim.restore(&saved).unwrap();
-    let mut goal = start.clone();
-    goal[3] = 5.5;
-    goal[4] = 6.0;
-    let problem = KinoProblem::new(sim.space().clone(), &start, &goal, 0.5).with_goal_coords(&[3, 4]);
-    let opts = KinoOptions {
-        seed: 2,
-        step: 0.25,
-        max_steps: 4,
-        goal_bias: Some(0.2),
-        max_iterations: 3000,
-        time_limit: 60.0,
-        ..Default::default()
-    };
-    let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
-    assert!(r.solved, "box ends {:?} after {} iterations", r.states.last(), r.iterations);
-    assert_eq!(replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap(), r.states[1..]);
+    }
+
+    #[test]
+    fn rapier_restore_replays_bit_for_bit() {
+        let mut sim = RapierSim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
+        run_for(&mut sim, &[1.5, 0.1], 30); // into contact with the box
+        let saved = sim.save();
+        let first = run_for(&mut sim, &[1.0, -0.5], 120);
+        assert!(first.last().unwrap()[3] > 4.2, "the box was pushed: {:?}", first.last());
+        run_for(&mut sim, &[-1.0, 1.0], 50); // wander off
+        sim.restore(&saved).unwrap();
+        let again = run_for(&mut sim, &[1.0, -0.5], 120);
+        assert_eq!(first, again, "replay after restore is bit-identical");
+        // A restore from another simulator's state is refused.
+        let other = RapierSim::hill(5.0).unwrap();
+        assert!(sim.restore(&other.save()).is_err());
+        assert!(sim.apply(&[2.0, 0.0]).is_err());
+        assert!(sim.step(0.0).is_err());
+    }
+
+    #[test]
+    fn rapier_contacts_are_classified_by_relative_normal_velocity() {
+        let mut sim = RapierSim::hill(5.0).unwrap();
+        // Lift the wheel and let it fall onto the valley floor.
+        let body = sim.world().bodies.iter().find(|(_, b)| b.is_dynamic()).map(|(h, _)| h).unwrap();
+        let rb = &mut sim.world_mut().bodies[body];
+        let t = rb.translation();
+        rb.set_translation(rapier2d_f64::prelude::Vector::new(t.x, t.y + 1.0), true);
+        sim.apply(&[0.0]).unwrap();
+        let mut kinds = vec![];
+        for _ in 0..300 {
+            sim.step(1.0 / 60.0).unwrap();
+            kinds.extend(sim.contacts(0.05).iter().map(|c| c.kind));
+            if kinds.contains(&ContactKind::Colliding) {
+                break;
+            }
+        }
+        assert!(kinds.contains(&ContactKind::Colliding), "the falling wheel hits the ground: {kinds:?}");
+        for _ in 0..300 {
+            sim.step(1.0 / 60.0).unwrap();
+        }
+        let resting = sim.contacts(0.05);
+        assert!(!resting.is_empty() && resting.iter().all(|c| c.kind == ContactKind::Resting), "{resting:?}");
+        assert!(resting.iter().all(|c| c.depth >= 0.0
+            && c.depth < 0.05
+            && (c.normal[0].hypot(c.normal[1]) - 1.0).abs() < 1e-9));
+        // The query leaves the simulation as it was.
+        let saved = sim.save();
+        let a = run_for(&mut sim, &[0.2], 30);
+        sim.restore(&saved).unwrap();
+        sim.contacts(0.05);
+        let b = run_for(&mut sim, &[0.2], 30);
+        assert_eq!(a, b);
+        assert_eq!(ContactKind::classify(0.2, 0.05), ContactKind::Separating);
+        assert_eq!(ContactKind::classify(-0.2, 0.05), ContactKind::Colliding);
+    }
+
+    #[test]
+    fn rapier_rrt_pushes_the_box_into_the_goal_region_and_replays() {
+        let mut sim = RapierSim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
+        let space = sim.space().clone();
+        let start = {
+            let mut x = vec![0.0; 6];
+            sim.read_state(&mut x);
+            x
+        };
+        let mut goal = start.clone();
+        goal[3] = 7.0;
+        goal[4] = 7.0;
+        let problem = KinoProblem::new(space, &start, &goal, 0.5).with_goal_coords(&[3, 4]);
+        let opts = KinoOptions {
+            seed: 2,
+            step: 0.25,
+            max_steps: 4,
+            goal_bias: Some(0.2),
+            max_iterations: 3000,
+            ..Default::default()
+        };
+        let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
+        assert!(r.solved, "box ends {:?} after {} iterations", r.states.last(), r.iterations);
+        let end = r.states.last().unwrap();
+        assert!((end[3] - 7.0).hypot(end[4] - 7.0) <= 0.5);
+        let replayed = replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap();
+        assert_eq!(replayed, r.states[1..], "the solution replays in Rapier bit for bit");
+        // Without restarts the edges do not replay.
+        let mut sim = RapierSim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
+        let o = KinoOptions { restore: false, max_iterations: 60, ..opts.clone() };
+        let r = plan(&problem, &mut sim, |_| true, &o).unwrap();
+        let (good, all) = replaying_edges(&mut sim, &r.tree, &r.start_saved, o.step);
+        eprintln!("rapier, no restarts: {good} of {all} edges replay");
+        assert!(all > 30 && (good as f64) < 0.2 * all as f64, "{good} of {all}");
+    }
+
+    #[test]
+    fn rapier_hill_needs_a_swing_and_rrt_finds_it() {
+        // Full torque towards the rim does not get the wheel out of the valley…
+        let mut sim = RapierSim::hill(5.0).unwrap();
+        let straight = run_for(&mut sim, &[-0.25], 600);
+        let highest = straight.iter().map(|x| x[0]).fold(f64::MIN, f64::max);
+        assert!(highest < 8.5, "full torque alone reaches x = {highest}");
+        // …a plan that swings back and forth does.
+        let mut sim = RapierSim::hill(5.0).unwrap();
+        let mut start = vec![0.0; 6];
+        sim.read_state(&mut start);
+        let mut goal = start.clone();
+        goal[0] = 9.0;
+        let problem = KinoProblem::new(sim.space().clone(), &start, &goal, 0.4).with_goal_coords(&[0]);
+        let opts = KinoOptions {
+            seed: 1,
+            step: 0.25,
+            max_steps: 8,
+            controls: 1,
+            goal_bias: Some(0.1),
+            max_iterations: 20_000,
+            time_limit: 60.0,
+            ..Default::default()
+        };
+        let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
+        eprintln!(
+            "hill: {} iterations, {} vertices, {:.2} s, {} sim steps",
+            r.iterations, r.vertices, r.time, r.sim_steps
+        );
+        assert!(r.solved, "best x {:?} after {} iterations", r.states.last().map(|x| x[0]), r.iterations);
+        let reversals =
+            r.edges.windows(2).filter(|w| w[0].control[0].signum() != w[1].control[0].signum()).count();
+        assert!(reversals >= 1, "the solution changes the torque's direction");
+        let replayed = replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap();
+        assert_eq!(replayed, r.states[1..]);
+    }
+
+    #[test]
+    fn rapier_3d_restores_bit_for_bit_and_rrt_pushes_the_box() {
+        let mut sim = Rapier3Sim::push_box([2.0, 5.0], [4.0, 5.0]).unwrap();
+        let mut start = vec![0.0; 6];
+        sim.read_state(&mut start);
+        let saved = sim.save();
+        let step = |sim: &mut Rapier3Sim, u: &[f64], n: usize| -> Vec<Vec<f64>> {
+            sim.apply(u).unwrap();
+            (0..n)
+                .map(|_| {
+                    sim.step(1.0 / 60.0).unwrap();
+                    let mut x = vec![0.0; 6];
+                    sim.read_state(&mut x);
+                    x
+                })
+                .collect()
+        };
+        let a = step(&mut sim, &[1.5, 0.0], 120);
+        assert!(a.last().unwrap()[3] > 4.3, "the box moved: {:?}", a.last());
+        assert!((a.last().unwrap()[5] - 0.4).abs() < 0.05, "the box stays on the floor");
+        sim.restore(&saved).unwrap();
+        assert_eq!(step(&mut sim, &[1.5, 0.0], 120), a);
+        sim.restore(&saved).unwrap();
+        let mut goal = start.clone();
+        goal[3] = 5.5;
+        goal[4] = 6.0;
+        let problem = KinoProblem::new(sim.space().clone(), &start, &goal, 0.5).with_goal_coords(&[3, 4]);
+        let opts = KinoOptions {
+            seed: 2,
+            step: 0.25,
+            max_steps: 4,
+            goal_bias: Some(0.2),
+            max_iterations: 3000,
+            time_limit: 60.0,
+            ..Default::default()
+        };
+        let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
+        assert!(r.solved, "box ends {:?} after {} iterations", r.states.last(), r.iterations);
+        assert_eq!(replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap(), r.states[1..]);
+    }
 }

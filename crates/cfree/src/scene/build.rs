@@ -4,12 +4,16 @@
 //! checker uses when the scene moves in the plane. Every value is checked; every error names
 //! the file, the field and the problem. Cost: linear in the file, plus mesh loading.
 
-use super::kino::{kino_model, sim_state};
+use super::kino::kino_model;
+#[cfg(feature = "physics")]
+use super::kino::sim_state;
 use super::schema::FileScene;
 use super::shapes::shape;
 use super::{bad, fixed, KinoModel, KinoSetup, Placement, Scene};
 use crate::collide::{Pose, Robot, Shape, World};
-use crate::kino::{KinoOptions, Rapier3Sim, RapierSim};
+use crate::kino::KinoOptions;
+#[cfg(feature = "physics")]
+use crate::kino::{Rapier3Sim, RapierSim};
 use crate::plan::PlanOptions;
 use crate::space::{AnySpace, DubinsSpace, Metric, RealVector, ReedsSheppSpace, Se2, Se3, Space};
 use crate::{Error, Result};
@@ -144,6 +148,7 @@ impl Scene {
         let q = &file.query;
         // A Rapier scene's start gives placements; the state is what the simulator then reads.
         let start = match kino.as_ref().map(|k| &k.model) {
+            #[cfg(feature = "physics")]
             Some(KinoModel::Rapier3PushBox) => {
                 let s = &q.start;
                 if s.len() != 4 || s.iter().any(|v| !v.is_finite()) {
@@ -154,6 +159,7 @@ impl Scene {
                     .map_err(|e| bad(origin, "query.start", format!("{s:?}"), &e.to_string()))?;
                 sim_state(&sim)
             }
+            #[cfg(feature = "physics")]
             Some(KinoModel::RapierPushBox | KinoModel::RapierHill) => {
                 let push = matches!(kino.as_ref().map(|k| &k.model), Some(KinoModel::RapierPushBox));
                 let (n, what) = if push { (4, "[robot x, robot y, box x, box y]") } else { (1, "[wheel x]") };

@@ -6,9 +6,11 @@
 use super::schema::FileSystem;
 use super::{bad, fixed, Scene};
 use crate::kino::{
-    AnySystem, DoubleIntegrator, Integrator, KinematicCar, KinoOptions, KinoProblem, Rapier3Sim, RapierSim,
-    SecondOrderCar, Simulator, System, Unicycle,
+    AnySystem, DoubleIntegrator, Integrator, KinematicCar, KinoOptions, KinoProblem, SecondOrderCar, System,
+    Unicycle,
 };
+#[cfg(feature = "physics")]
+use crate::kino::{Rapier3Sim, RapierSim};
 use crate::space::AnySpace;
 use crate::{Error, Result};
 
@@ -58,6 +60,7 @@ impl Scene {
     }
 
     /// A Rapier scene's simulator, set to the start state (`None` for other scenes).
+    #[cfg(feature = "physics")]
     pub fn rapier(&self) -> Option<Result<RapierSim>> {
         let s = &self.start;
         match self.kino.as_ref()?.model {
@@ -68,6 +71,7 @@ impl Scene {
     }
 
     /// A Rapier 3D scene's simulator, set to the start state (`None` for other scenes).
+    #[cfg(feature = "physics")]
     pub fn rapier3d(&self) -> Option<Result<Rapier3Sim>> {
         let s = &self.start;
         match self.kino.as_ref()?.model {
@@ -151,6 +155,16 @@ pub(super) fn kino_model(
                 .map_err(sys_err)?,
             )
         }
+        #[cfg(not(feature = "physics"))]
+        "rapier_push_box" | "rapier_hill" | "rapier3d_push_box" => {
+            return Err(bad(
+                origin,
+                "system.type",
+                &fs.kind,
+                "this build of cfree has no physics engine (enable the `physics` cargo feature)",
+            ));
+        }
+        #[cfg(feature = "physics")]
         "rapier_push_box" | "rapier_hill" | "rapier3d_push_box" => {
             let (model, space) = match fs.kind.as_str() {
                 "rapier_push_box" => {
@@ -196,7 +210,8 @@ pub(super) fn kino_model(
 }
 
 /// The state a simulator is in.
-pub(super) fn sim_state<S: Simulator>(sim: &S) -> Vec<f64> {
+#[cfg(feature = "physics")]
+pub(super) fn sim_state<S: crate::kino::Simulator>(sim: &S) -> Vec<f64> {
     let mut x = vec![0.0; sim.state_dim()];
     sim.read_state(&mut x);
     x

@@ -192,6 +192,7 @@ fn kinodynamic_scenes_load_with_their_system_and_goal_region() {
     assert!((p.goal_distance(&[9.0, 9.3, 2.0]) - 0.3).abs() < 1e-12);
     let s = Scene::parse(PUSH, "push_box.toml", "x").unwrap();
     assert_eq!(s.start, vec![2.0, 5.0, 0.0, 4.0, 5.0, 0.0], "the Rapier world's state at the placements");
+    #[cfg(feature = "physics")]
     assert!(s.rapier().unwrap().is_ok());
 }
 
