@@ -3,10 +3,7 @@
 //! the last point into the hole), so a query is one pass over contiguous memory that the
 //! compiler vectorises for the Lp metrics. O(n) per query, O(1) per insert and remove.
 
-use super::{
-    check_batch, k_nearest_by, nearest_by, within_radius_by, within_radius_into_by,
-    within_radius_unsorted_by, Collect, NearestNeighbors, Neighbor, Store,
-};
+use super::{check_batch, Collect, NearestNeighbors, Store};
 use crate::space::Metric;
 use crate::Result;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -95,25 +92,7 @@ impl<M: Metric> NearestNeighbors for Linear<M> {
         Ok(())
     }
 
-    fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
-        nearest_by(|c| self.collect(q, c))
-    }
-
-    fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
-        k_nearest_by(k, |c| self.collect(q, c))
-    }
-
-    fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
-        within_radius_by(r, |c| self.collect(q, c))
-    }
-
-    fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()> {
-        within_radius_into_by(r, out, |c| self.collect(q, c))
-    }
-
-    fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
-        within_radius_unsorted_by(r, |c| self.collect(q, c))
-    }
+    queries_by_collect!();
 
     fn len(&self) -> usize {
         self.store.live

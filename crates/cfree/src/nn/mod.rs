@@ -30,6 +30,48 @@
 //! coordinates, an unnormalised quaternion, k = 0, a negative or NaN radius, or an unknown
 //! id is a clear [`crate::Error`], and the structure is left as it was.
 
+/// The query methods of [`NearestNeighbors`], written once for every structure, inside its
+/// `impl NearestNeighbors`: each builds its collector (see [`nearest_by`] and the others) and
+/// hands it to the structure's `collect(q, collector)`, which checks `q`, runs the search and
+/// counts the distance evaluations.
+macro_rules! queries_by_collect {
+    () => {
+        fn nearest(&self, q: &[f64]) -> $crate::Result<Option<$crate::nn::Neighbor>> {
+            $crate::nn::nearest_by(|c| self.collect(q, c))
+        }
+
+        fn k_nearest(&self, q: &[f64], k: usize) -> $crate::Result<Vec<$crate::nn::Neighbor>> {
+            $crate::nn::k_nearest_by(k, |c| self.collect(q, c))
+        }
+
+        fn within_radius(&self, q: &[f64], r: f64) -> $crate::Result<Vec<$crate::nn::Neighbor>> {
+            $crate::nn::within_radius_by(r, |c| self.collect(q, c))
+        }
+
+        fn within_radius_into(
+            &self,
+            q: &[f64],
+            r: f64,
+            out: &mut Vec<$crate::nn::Neighbor>,
+        ) -> $crate::Result<()> {
+            $crate::nn::within_radius_into_by(r, out, |c| self.collect(q, c))
+        }
+
+        fn within_radius_unsorted(&self, q: &[f64], r: f64) -> $crate::Result<Vec<$crate::nn::Neighbor>> {
+            $crate::nn::within_radius_unsorted_by(r, |c| self.collect(q, c))
+        }
+
+        fn within_radius_at_most(
+            &self,
+            q: &[f64],
+            r: f64,
+            max: usize,
+        ) -> $crate::Result<Option<Vec<$crate::nn::Neighbor>>> {
+            $crate::nn::within_radius_at_most_by(r, max, |c| self.collect(q, c))
+        }
+    };
+}
+
 mod bound;
 mod gnat;
 mod kdtree;
@@ -494,58 +536,46 @@ impl<M: Metric + Clone> AnyNearestNeighbors<M> {
     }
 }
 
-macro_rules! any_nn {
-    ($self:ident, $s:ident => $e:expr) => {
+/// Each listed method of [`NearestNeighbors`], forwarded to the structure in use (one
+/// invocation for the `&self` methods, one for the `&mut self` ones).
+macro_rules! forward_to_any {
+    (@match $self:ident, $name:ident($($arg:ident),*)) => {
         match $self {
-            AnyNearestNeighbors::Linear($s) => $e,
-            AnyNearestNeighbors::KdTree($s) => $e,
-            AnyNearestNeighbors::Gnat($s) => $e,
+            AnyNearestNeighbors::Linear(s) => s.$name($($arg),*),
+            AnyNearestNeighbors::KdTree(s) => s.$name($($arg),*),
+            AnyNearestNeighbors::Gnat(s) => s.$name($($arg),*),
         }
+    };
+    ($(fn $name:ident(&self $(, $arg:ident: $ty:ty)*) $(-> $ret:ty)?;)*) => {
+        $(fn $name(&self $(, $arg: $ty)*) $(-> $ret)? {
+            forward_to_any!(@match self, $name($($arg),*))
+        })*
+    };
+    ($(fn $name:ident(&mut self $(, $arg:ident: $ty:ty)*) $(-> $ret:ty)?;)*) => {
+        $(fn $name(&mut self $(, $arg: $ty)*) $(-> $ret)? {
+            forward_to_any!(@match self, $name($($arg),*))
+        })*
     };
 }
 
 impl<M: Metric + Clone> NearestNeighbors for AnyNearestNeighbors<M> {
-    fn dim(&self) -> usize {
-        any_nn!(self, s => s.dim())
+    forward_to_any! {
+        fn dim(&self) -> usize;
+        fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>>;
+        fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>>;
+        fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>>;
+        fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>>;
+        fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()>;
+        fn within_radius_at_most(&self, q: &[f64], r: f64, max: usize) -> Result<Option<Vec<Neighbor>>>;
+        fn len(&self) -> usize;
+        fn point(&self, id: usize) -> Option<&[f64]>;
+        fn distance_evaluations(&self) -> u64;
     }
-    fn add(&mut self, q: &[f64]) -> Result<usize> {
-        any_nn!(self, s => s.add(q))
-    }
-    fn add_many(&mut self, points: &[f64]) -> Result<Vec<usize>> {
-        any_nn!(self, s => s.add_many(points))
-    }
-    fn remove(&mut self, id: usize) -> Result<()> {
-        any_nn!(self, s => s.remove(id))
-    }
-    fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>> {
-        any_nn!(self, s => s.nearest(q))
-    }
-    fn k_nearest(&self, q: &[f64], k: usize) -> Result<Vec<Neighbor>> {
-        any_nn!(self, s => s.k_nearest(q, k))
-    }
-    fn within_radius(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
-        any_nn!(self, s => s.within_radius(q, r))
-    }
-    fn within_radius_unsorted(&self, q: &[f64], r: f64) -> Result<Vec<Neighbor>> {
-        any_nn!(self, s => s.within_radius_unsorted(q, r))
-    }
-    fn within_radius_into(&self, q: &[f64], r: f64, out: &mut Vec<Neighbor>) -> Result<()> {
-        any_nn!(self, s => s.within_radius_into(q, r, out))
-    }
-    fn within_radius_at_most(&self, q: &[f64], r: f64, max: usize) -> Result<Option<Vec<Neighbor>>> {
-        any_nn!(self, s => s.within_radius_at_most(q, r, max))
-    }
-    fn len(&self) -> usize {
-        any_nn!(self, s => s.len())
-    }
-    fn clear(&mut self) {
-        any_nn!(self, s => s.clear())
-    }
-    fn point(&self, id: usize) -> Option<&[f64]> {
-        any_nn!(self, s => s.point(id))
-    }
-    fn distance_evaluations(&self) -> u64 {
-        any_nn!(self, s => s.distance_evaluations())
+    forward_to_any! {
+        fn add(&mut self, q: &[f64]) -> Result<usize>;
+        fn add_many(&mut self, points: &[f64]) -> Result<Vec<usize>>;
+        fn remove(&mut self, id: usize) -> Result<()>;
+        fn clear(&mut self);
     }
 }
 
