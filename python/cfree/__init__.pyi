@@ -310,4 +310,5 @@ def plan(
     radius: float | None = None,
     interpolate: bool = False,
     batch: bool | None = None,
+    deterministic: bool | None = None,
 ) -> PlanResult: ...

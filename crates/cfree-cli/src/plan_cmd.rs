@@ -26,9 +26,12 @@ pub struct PlanArgs {
     /// linear, kdtree or gnat.
     #[arg(long)]
     pub nn: Option<String>,
-    /// Seed of every random choice.
+    /// Seed of every random choice (quasi-random samplers are scrambled by it).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Plain Halton / Hammersley / Sobol sequences, the same for every seed (default: randomised by the seed).
+    #[arg(long)]
+    pub deterministic: bool,
     /// Wall-clock limit in seconds (default: the scene's, else 10; RRT* and PRM* use it all).
     #[arg(long, allow_negative_numbers = true)]
     pub time_limit: Option<f64>,
@@ -74,6 +77,7 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> PlanOptions {
     if a.goal_bias.is_some() {
         o.goal_bias = a.goal_bias;
     }
+    o.deterministic |= a.deterministic;
     o.simplify = !a.no_simplify;
     o.interpolate = a.interpolate;
     o
@@ -113,7 +117,8 @@ pub fn write_pictures(d: &Drawing, svg: Option<&str>, png: Option<&str>) -> Resu
 }
 
 fn summary_short(o: &PlanOptions, r: &PlanResult) -> String {
-    format!("{} ({} / {} / {}), seed {}", o.planner, o.sampler, o.rng, r.nn, o.seed)
+    let plain = if o.deterministic { ", deterministic" } else { "" };
+    format!("{} ({} / {} / {}), seed {}{plain}", o.planner, o.sampler, o.rng, r.nn, o.seed)
 }
 
 pub fn summary(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> String {
@@ -153,6 +158,7 @@ pub fn to_json(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> serde_json::Va
         "rng": o.rng,
         "nn": r.nn,
         "seed": o.seed,
+        "deterministic": o.deterministic,
         "solved": r.solved,
         "time_s": r.time,
         "iterations": r.iterations,

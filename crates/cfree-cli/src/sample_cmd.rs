@@ -108,7 +108,8 @@ pub fn run(a: SampleArgs) -> Result<(), CliError> {
             lower[k], upper[k]
         )));
     }
-    let opts = SourceOptions { seed: a.seed, start: a.start, scramble: a.scramble, n: a.n };
+    let opts =
+        SourceOptions { seed: a.seed, start: a.start, scramble: a.scramble, n: a.n, scramble_seed: None };
     let mut src = AnySource::new(&a.sampler, &a.rng, a.dim, opts).map_err(|e| {
         let flag = match &e {
             cfree::Error::UnknownName { what, .. } if what == "rng" => "--rng",

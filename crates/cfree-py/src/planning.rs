@@ -267,6 +267,7 @@ fn options_dict<'py>(py: Python<'py>, o: &PlanOptions) -> PyResult<Bound<'py, Py
     d.set_item("rng", &o.rng)?;
     d.set_item("nn", &o.nn)?;
     d.set_item("seed", o.seed)?;
+    d.set_item("deterministic", o.deterministic)?;
     d.set_item("time_limit", o.time_limit)?;
     d.set_item("max_iterations", o.max_iterations)?;
     d.set_item("range", o.range)?;
@@ -354,7 +355,9 @@ impl PyPlanResult {
 /// bool, called once per state checked; or, with `batch=True` (or a callable whose `batch`
 /// attribute is true), taking an (n, d) array and returning n bools, called once per
 /// motion — the same path, far fewer Python calls). Options left as None take the scene's
-/// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path. The GIL is released
+/// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path; a quasi-random
+/// `sampler` ('halton', 'hammersley', 'sobol') is scrambled by the seed unless
+/// `deterministic=True` asks for the plain sequence. The GIL is released
 /// while a scene's own checker plans; Ctrl-C stops planning (signals are polled between
 /// iterations, at most every 20 ms)
 /// and raises KeyboardInterrupt, as does an exception raised by `is_valid` (re-raised).
@@ -362,7 +365,7 @@ impl PyPlanResult {
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
     goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
-    k = None, radius = None, interpolate = false, batch = None))]
+    k = None, radius = None, interpolate = false, batch = None, deterministic = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -387,6 +390,7 @@ pub fn plan(
     radius: Option<f64>,
     interpolate: bool,
     batch: Option<bool>,
+    deterministic: Option<bool>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
         Some(s) => s.inner.planner.clone(),
@@ -400,6 +404,7 @@ pub fn plan(
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v; } )* };
     }
     set!(planner, sampler, rng, nn, seed, time_limit, simplify, max_iterations, range, resolution, k, radius);
+    set!(deterministic);
     if goal_bias.is_some() {
         o.goal_bias = goal_bias;
     }

@@ -134,6 +134,7 @@ struct FilePlanner {
     rng: Option<String>,
     nn: Option<String>,
     seed: Option<u64>,
+    deterministic: Option<bool>,
     time_limit: Option<f64>,
     max_iterations: Option<usize>,
     range: Option<f64>,
@@ -615,7 +616,7 @@ impl Scene {
         }
         take!(name => planner, sampler => sampler, rng => rng, nn => nn, seed => seed, time_limit => time_limit,
               max_iterations => max_iterations, range => range, resolution => resolution,
-              k => k, radius => radius, simplify => simplify);
+              k => k, radius => radius, simplify => simplify, deterministic => deterministic);
         if fp.goal_bias.is_some() {
             planner.goal_bias = fp.goal_bias;
         }

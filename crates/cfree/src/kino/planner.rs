@@ -393,6 +393,7 @@ where
         n: opts.max_iterations as u64,
         start: 0,
         scramble: false,
+        scramble_seed: None,
     };
     let mut sampler = SpaceSampler::new(
         space.clone(),

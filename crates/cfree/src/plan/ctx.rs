@@ -85,7 +85,8 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
                 seed: opts.seed.wrapping_add(query.wrapping_mul(CHOICE_SEED_MIX)),
                 n: opts.max_iterations as u64,
                 start: drawn,
-                ..Default::default()
+                scramble: !opts.deterministic,
+                scramble_seed: Some(opts.seed),
             },
         )?;
         let sampler = SpaceSampler::new(space.clone(), source)?;

@@ -18,7 +18,9 @@
 //!
 //! Every random choice (samples, goal bias, node selection, shortcuts) flows from engines
 //! seeded by [`PlanOptions::seed`]: the same seed gives the same path bit for bit on the
-//! same build, unless a time limit cuts the run short. Costs are documented per planner.
+//! same build, unless a time limit cuts the run short. A quasi-random sampler is randomised
+//! by the seed too (scrambled), unless [`PlanOptions::deterministic`] asks for the plain
+//! sequence. Costs are documented per planner.
 
 mod ctx;
 pub(crate) mod est;
@@ -78,8 +80,12 @@ pub struct PlanOptions {
     pub rng: String,
     /// Nearest-neighbour structure: `linear`, `kdtree` or `gnat`.
     pub nn: String,
-    /// Seed of every engine.
+    /// Seed of every engine, and of the scramble of a quasi-random sampler.
     pub seed: u64,
+    /// Take the plain quasi-random sequence (`halton`, `hammersley`, `sobol`), the same for
+    /// every seed, instead of the default: a sequence randomised by the seed (see
+    /// [`crate::sample::SourceOptions::scramble`]). Engines ignore it.
+    pub deterministic: bool,
     /// Wall-clock limit in seconds (`f64::INFINITY` for none).
     pub time_limit: f64,
     /// Iteration limit (samples drawn).
@@ -140,6 +146,7 @@ impl Default for PlanOptions {
             rng: "pcg64".into(),
             nn: "kdtree".into(),
             seed: 0,
+            deterministic: false,
             time_limit: f64::INFINITY,
             max_iterations: 200_000,
             range: 0.0,

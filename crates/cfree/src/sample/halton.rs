@@ -13,7 +13,19 @@
 //!   over enough digits to fill a double; it breaks the linear correlation between the
 //!   bases above ~ 17 that makes plain Halton streaky in high dimensions.
 //! - [`Hammersley`]: n points known in advance, point i = (i/n, φ_2(i), φ_3(i), …). After n
-//!   points it starts over.
+//!   points it starts over. Its randomisation (`scrambled(seed)`) applies the same random
+//!   digit permutations to the radical-inverse coordinates and a Cranley–Patterson rotation
+//!   to the first: i/n ↦ (i/n + u) mod 1 with u uniform in [0, 1) from the seed. The first
+//!   coordinate still puts one point in each interval [k/n, (k+1)/n), and an anchored box of
+//!   the rotated set is at most two boxes of the original (the interval wraps), so the star
+//!   discrepancy grows by a constant factor at most (≤ 4) and keeps its order
+//!   O((log n)^{d−1} / n). Cost: that of scrambled Halton plus one addition.
+//!
+//! Randomised quasi-Monte Carlo: every seed gives another sequence of the same structure
+//! (each scrambled Halton coordinate is still one point per interval of width b^−k over any
+//! b^k consecutive points from a multiple of b^k), so runs over several seeds measure a
+//! spread instead of repeating one run. Scrambled points cost O(digits of a double) per
+//! coordinate: 53 digits in base 2, 23 in base 5, … (plain ones O(log_b i)).
 
 use super::primes::first_primes;
 use super::sampler::PointSource;
@@ -71,7 +83,10 @@ struct DigitPermutations {
 
 impl DigitPermutations {
     fn new(bases: &[u64], seed: u64) -> Self {
-        let mut rng = super::Pcg64::seed_from_u64(seed);
+        Self::from_rng(bases, &mut super::Pcg64::seed_from_u64(seed))
+    }
+
+    fn from_rng(bases: &[u64], rng: &mut super::Pcg64) -> Self {
         let perms = bases
             .iter()
             .map(|&b| {
@@ -180,6 +195,9 @@ pub struct Hammersley {
     n: u64,
     bases: Vec<u64>,
     index: u64,
+    /// Cranley–Patterson shift of the first coordinate (0 unscrambled).
+    shift: f64,
+    scramble: Option<DigitPermutations>,
 }
 
 impl Hammersley {
@@ -189,7 +207,17 @@ impl Hammersley {
             return Err(Error::invalid("n", n, "Hammersley needs at least one point"));
         }
         check_dim("Hammersley", dim)?;
-        Ok(Hammersley { n, bases: first_primes(dim - 1), index: 0 })
+        Ok(Hammersley { n, bases: first_primes(dim - 1), index: 0, shift: 0.0, scramble: None })
+    }
+
+    /// Randomised from `seed`: random digit permutations of the radical-inverse coordinates
+    /// (as [`Halton::scrambled`]) and a Cranley–Patterson rotation of the first coordinate,
+    /// i/n ↦ (i/n + u) mod 1.
+    pub fn scrambled(mut self, seed: u64) -> Self {
+        let mut rng = super::Pcg64::seed_from_u64(seed);
+        self.scramble = Some(DigitPermutations::from_rng(&self.bases, &mut rng));
+        self.shift = rng.next_unit();
+        self
     }
 
     /// The number of points in the set.
@@ -204,9 +232,19 @@ impl Hammersley {
 
     /// Point `i` (< n) of the set.
     pub fn point(&self, i: u64, out: &mut [f64]) {
-        out[0] = i as f64 / self.n as f64;
-        for (o, &b) in out[1..].iter_mut().zip(&self.bases) {
-            *o = radical_inverse(b, i);
+        let x = i as f64 / self.n as f64 + self.shift;
+        out[0] = if x >= 1.0 { x - 1.0 } else { x };
+        match &self.scramble {
+            None => {
+                for (o, &b) in out[1..].iter_mut().zip(&self.bases) {
+                    *o = radical_inverse(b, i);
+                }
+            }
+            Some(s) => {
+                for (k, (o, &b)) in out[1..].iter_mut().zip(&self.bases).enumerate() {
+                    *o = s.scrambled(k, b, i);
+                }
+            }
         }
     }
 }

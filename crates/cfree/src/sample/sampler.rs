@@ -90,8 +90,14 @@ pub struct SourceOptions {
     pub seed: u64,
     /// First index of a Halton or Sobol sequence.
     pub start: u64,
-    /// Scramble Halton (digit permutations) or Sobol (matrix scramble + shift).
+    /// Randomise the sequence from the seed: Halton by random digit permutations, Hammersley
+    /// by the same plus a Cranley–Patterson rotation of its first coordinate, Sobol by a
+    /// linear matrix scramble and a digital shift. Off: the plain sequence, whatever the seed.
     pub scramble: bool,
+    /// Seed of the scramble when it must differ from `seed` (`None`: `seed`). A planner that
+    /// reuses a roadmap re-seeds its engine per query but keeps one scramble, so that the
+    /// sequence continues where the last query left it.
+    pub scramble_seed: Option<u64>,
     /// Number of points of a Hammersley set (it must be known in advance).
     pub n: u64,
 }
@@ -116,16 +122,20 @@ impl AnySource {
         if dim == 0 {
             return Err(Error::invalid("dim", dim, "need at least one dimension"));
         }
+        let scramble_seed = opts.scramble_seed.unwrap_or(opts.seed);
         Ok(match sampler {
             "random" | "uniform" => AnySource::Random(AnyEngine::new(rng, opts.seed)?),
             "halton" => {
                 let h = Halton::new(dim)?.with_start(opts.start);
-                AnySource::Halton(if opts.scramble { h.scrambled(opts.seed) } else { h })
+                AnySource::Halton(if opts.scramble { h.scrambled(scramble_seed) } else { h })
             }
-            "hammersley" => AnySource::Hammersley(Hammersley::new(opts.n, dim)?),
+            "hammersley" => {
+                let h = Hammersley::new(opts.n, dim)?;
+                AnySource::Hammersley(if opts.scramble { h.scrambled(scramble_seed) } else { h })
+            }
             "sobol" => {
                 let s = Sobol::new(dim)?;
-                let s = if opts.scramble { s.scrambled(opts.seed) } else { s };
+                let s = if opts.scramble { s.scrambled(scramble_seed) } else { s };
                 AnySource::Sobol(s.with_start(opts.start))
             }
             _ => {

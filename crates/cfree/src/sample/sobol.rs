@@ -9,7 +9,10 @@
 //!
 //! Scrambling (`scrambled(seed)`) applies, as SciPy does, a random lower-triangular binary
 //! matrix to each dimension's direction numbers (Matoušek's linear matrix scramble) and a
-//! random digital shift; the result stays a (t, s)-sequence in base 2.
+//! random digital shift; the result stays a (t, s)-sequence in base 2 (every block of 2^m
+//! points from a multiple of 2^m a (t, m, s)-net), another one per seed — randomised
+//! quasi-Monte Carlo, as the planners use it. Cost: O(32² · dim) once per scramble, none
+//! per point.
 //!
 //! Limits: [`MAX_SOBOL_DIM`] dimensions and 2^32 points (32-bit direction numbers).
 

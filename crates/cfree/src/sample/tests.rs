@@ -170,6 +170,42 @@ fn hammersley_first_coordinate_is_i_over_n() {
 }
 
 #[test]
+fn scrambled_hammersley_is_stratified_shifted_and_seeded() {
+    let (n, dim) = (125u64, 3);
+    let h = Hammersley::new(n, dim).unwrap().scrambled(7);
+    let mut p = [0.0; 3];
+    // First coordinate: one point per interval [k/n, (k+1)/n), rotated away from i/n.
+    let mut seen = vec![false; n as usize];
+    let mut rotated = false;
+    for i in 0..n {
+        h.point(i, &mut p);
+        assert!(p.iter().all(|x| (0.0..1.0).contains(x)), "{p:?}");
+        let cell = (p[0] * n as f64) as usize;
+        assert!(!seen[cell], "two points in cell {cell}");
+        seen[cell] = true;
+        rotated |= p[0] != i as f64 / n as f64;
+    }
+    assert!(rotated);
+    // The radical-inverse coordinates: the first b^2 points, one per interval of width b^-2.
+    for (k, b) in [(1, 2u64), (2, 3)] {
+        let m = (b * b) as usize;
+        let mut seen = vec![false; m];
+        for i in 0..m as u64 {
+            h.point(i, &mut p);
+            let cell = (p[k] * m as f64) as usize;
+            assert!(!seen[cell], "base {b}: two points in cell {cell}");
+            seen[cell] = true;
+        }
+    }
+    let (mut q, mut r) = ([0.0; 3], [0.0; 3]);
+    h.point(10, &mut p);
+    Hammersley::new(n, dim).unwrap().scrambled(8).point(10, &mut q);
+    Hammersley::new(n, dim).unwrap().scrambled(7).point(10, &mut r);
+    assert_ne!(p, q);
+    assert_eq!(p, r);
+}
+
+#[test]
 fn sobol_matches_published_points() {
     // SciPy's unscrambled Sobol (Joe–Kuo), first 8 points in 3D.
     let want = [
@@ -407,6 +443,96 @@ fn low_discrepancy_beats_rand_as_the_lecture_says() {
             disc[k],
             disc[0]
         );
+    }
+}
+
+/// `n` points of `source` in `dim` dimensions, flat.
+fn draw_points(mut source: impl PointSource, n: usize, dim: usize) -> Vec<f64> {
+    let mut v = vec![0.0; n * dim];
+    for p in v.chunks_exact_mut(dim) {
+        source.next_point(p);
+    }
+    v
+}
+
+#[test]
+fn scrambled_sequences_keep_their_low_discrepancy() {
+    // At n = 1000, every seeded scramble of every sequence stays well below the best of five
+    // seeds of every random engine (in 2 and in 3 dimensions, SE(2)'s unit dimension).
+    let n = 1000;
+    for dim in [2, 3] {
+        let (lo, hi) = (vec![0.0; dim], vec![1.0; dim]);
+        let disc = |v: &[f64]| discrepancy_l2_star(v, dim, &lo, &hi).unwrap();
+        let best_random = ENGINE_NAMES
+            .iter()
+            .flat_map(|&e| (0..5).map(move |seed| (e, seed)))
+            .map(|(e, seed)| {
+                let src = AnySource::new("random", e, dim, SourceOptions { seed, ..Default::default() });
+                disc(&draw_points(src.unwrap(), n, dim))
+            })
+            .fold(f64::INFINITY, f64::min);
+        for name in ["halton", "hammersley", "sobol"] {
+            let mut seen = vec![];
+            for seed in 0..5 {
+                let o = SourceOptions { seed, scramble: true, n: n as u64, ..Default::default() };
+                let pts = draw_points(AnySource::new(name, "pcg64", dim, o).unwrap(), n, dim);
+                let d = disc(&pts);
+                assert!(
+                    d < best_random / 2.0,
+                    "{name} seed {seed}, {dim}D: discrepancy {d} not well below random's best {best_random}"
+                );
+                assert!(!seen.contains(&pts), "{name}: seed {seed} repeats another seed's points");
+                seen.push(pts);
+            }
+        }
+    }
+}
+
+#[test]
+fn planner_randomises_quasi_random_samplers_per_seed() {
+    // Scrambled Halton fails on this scene for about half the seeds: its base-2 coordinate
+    // (x) alternates halves with the sample index, as RRT-Connect alternates its trees, and
+    // a scramble that flips the first digit sends every start-tree sample beyond the wall.
+    // So runs are compared by iterations and vertices, solved or not, within 20,000
+    // iterations.
+    use crate::plan::{plan, scenes::narrow_passage, PlanOptions, Problem};
+    let scene = narrow_passage();
+    let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+    let run = |sampler: &str, seed: u64, deterministic: bool| {
+        let o = PlanOptions {
+            sampler: sampler.into(),
+            seed,
+            deterministic,
+            max_iterations: 20_000,
+            ..Default::default()
+        };
+        plan(&problem, |q| scene.is_valid(q), &o).unwrap()
+    };
+    for sampler in ["halton", "sobol"] {
+        let runs: Vec<_> = (0..5).map(|seed| run(sampler, seed, false)).collect();
+        let mut iterations: Vec<usize> = runs.iter().map(|r| r.iterations).collect();
+        let mut outcomes: Vec<(usize, usize)> = runs.iter().map(|r| (r.iterations, r.vertices)).collect();
+        iterations.sort_unstable();
+        iterations.dedup();
+        outcomes.sort_unstable();
+        outcomes.dedup();
+        assert!(iterations.len() >= 2 && outcomes.len() >= 3, "{sampler}: 5 seeds, {outcomes:?}");
+        let again = run(sampler, 3, false);
+        assert_eq!(
+            (again.iterations, again.vertices, &again.path),
+            (runs[3].iterations, runs[3].vertices, &runs[3].path),
+            "{sampler}: same seed, same run"
+        );
+        // The plain sequence: one run, whatever the seed (RRT-Connect makes no random choice
+        // of its own before its path is found).
+        let plain: Vec<_> = (0..3).map(|seed| run(sampler, seed, true)).collect();
+        assert!(plain[0].solved, "{sampler}: plain");
+        for r in &plain {
+            assert_eq!(
+                (r.iterations, r.vertices, r.raw_length),
+                (plain[0].iterations, plain[0].vertices, plain[0].raw_length)
+            );
+        }
     }
 }
 
