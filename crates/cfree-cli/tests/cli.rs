@@ -234,6 +234,45 @@ fn plan_and_demo_errors_are_one_line_with_exit_2() {
 }
 
 #[test]
+fn demo_counts_distinct_runs_and_scrambles_quasi_random_rows() {
+    let png = std::env::temp_dir().join(format!("cfree-demo10-{}.png", std::process::id()));
+    let (code, out, err) = cfree(&["demo", "--runs", "10", "--png", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("distinct") && out.contains("IQR ms"), "{out}");
+    let distinct = |label: &str| -> String {
+        let line = out.lines().find(|l| l.starts_with(label)).unwrap_or_else(|| panic!("{label}: {out}"));
+        line[label.len()..].split_whitespace().nth(1).unwrap().to_string()
+    };
+    for label in ["halton / pcg64", "sobol / pcg64", "random / pcg64"] {
+        let n: usize = distinct(label).parse().unwrap();
+        assert!(n > 1, "{label}: {n} distinct runs of 10\n{out}");
+    }
+    for label in ["halton plain / pcg64", "sobol plain / pcg64"] {
+        assert_eq!(distinct(label), "1", "{label}\n{out}");
+        assert!(out.lines().any(|l| l.starts_with(label) && l.contains("1 (plain)")), "{out}");
+    }
+    assert!(out.contains("plain row is one run timed 10 times"), "{out}");
+}
+
+#[test]
+fn plan_scrambles_sobol_per_seed_unless_deterministic() {
+    let iterations = |args: &[&str]| -> String {
+        let np = scene("narrow_passage");
+        let mut a = vec!["plan", np.as_str(), "--sampler", "sobol"];
+        a.extend_from_slice(args);
+        let (code, out, err) = cfree(&a);
+        assert_eq!(code, 0, "{err}");
+        out.split(" iterations").next().unwrap().rsplit(' ').next().unwrap().to_string()
+    };
+    let seeded: Vec<String> = (0..4).map(|s| iterations(&["--seed", &s.to_string()])).collect();
+    assert!(seeded.iter().any(|n| *n != seeded[0]), "{seeded:?}");
+    assert_eq!(iterations(&["--seed", "2"]), seeded[2]);
+    let plain: Vec<String> =
+        (0..3).map(|s| iterations(&["--seed", &s.to_string(), "--deterministic"])).collect();
+    assert!(plain.iter().all(|n| *n == plain[0]), "{plain:?}");
+}
+
+#[test]
 fn demo_prints_the_table_and_draws() {
     let png = std::env::temp_dir().join(format!("cfree-demo-{}.png", std::process::id()));
     let (code, out, err) = cfree(&["demo", "--runs", "2", "--png", png.to_str().unwrap()]);
