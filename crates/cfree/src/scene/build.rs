@@ -245,7 +245,8 @@ impl Scene {
             ($($f:ident => $g:ident),*) => { $( if let Some(v) = fp.$f { planner.$g = v.into(); } )* };
         }
         take!(seed => seed, time_limit => time_limit, max_iterations => max_iterations, range => range,
-              resolution => resolution, k => k, radius => radius, simplify => simplify);
+              resolution => resolution, k => k, radius => radius, simplify => simplify,
+              deterministic => deterministic);
         if let Some(name) = &fp.name {
             planner.planner =
                 name.parse().map_err(|e: Error| bad(origin, "planner.name", name, &e.to_string()))?;

@@ -91,6 +91,7 @@ pub(super) struct FilePlanner {
     pub(super) rng: Option<String>,
     pub(super) nn: Option<String>,
     pub(super) seed: Option<u64>,
+    pub(super) deterministic: Option<bool>,
     pub(super) time_limit: Option<f64>,
     pub(super) max_iterations: Option<usize>,
     pub(super) range: Option<f64>,
