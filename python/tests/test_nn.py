@@ -109,7 +109,7 @@ def test_bad_input_is_rejected_and_the_tree_still_answers():
         cfree.KDTree(R3).nearest([0.5, 0.5, 0.5])
     with pytest.raises(ValueError, match="leaf_size"):
         cfree.KDTree(R3, leaf_size=0)
-    # A leaf size given or left to the tree (31 on SE(2) with AVX2): the same nearest point.
+    # A leaf size given or left to the tree (its own choice for the space): the same nearest point.
     se2 = cfree.SE2([0, 0], [1, 1])
     q = se2.sample(500, seed=3)
     a, b = cfree.KDTree(se2), cfree.KDTree(se2, leaf_size=4)

@@ -362,7 +362,7 @@ impl PyLinear {
 
 /// A dynamic kd-tree, exact on every cfree space (SO(2) wrap-around, q ≡ −q quaternions, weights).
 ///
-/// KDTree(space, leaf_size=None): leaves of up to leaf_size points (default 24; 31 on SE(2)-like spaces on an AVX2 CPU). Methods take one configuration or an (m, dim) array.
+/// KDTree(space, leaf_size=None): leaves of up to leaf_size points (default None: the tree picks the size that suits the space and the CPU). Methods take one configuration or an (m, dim) array.
 #[pyclass(extends = PyNearestNeighbors, name = "KDTree", module = "cfree")]
 struct PyKdTree;
 
