@@ -173,21 +173,37 @@ fn optimal_planners_approach_the_shortest_path() {
 fn every_sampler_and_engine_drives_every_planner() {
     let space = RealVector::unit_cube(2).unwrap();
     let problem = Problem::new(space.clone(), &[0.1, 0.5], &[0.9, 0.5]);
-    for sampler in crate::sample::SAMPLER_NAMES {
-        for rng in crate::sample::ENGINE_NAMES {
-            for planner in PLANNER_NAMES {
-                let o = PlanOptions {
-                    sampler: sampler.into(),
-                    rng: rng.into(),
-                    max_iterations: if planner.ends_with("star") { 1500 } else { 20_000 },
-                    ..opts(planner, 1)
-                };
-                let r = plan(&problem, square_obstacle, &o).unwrap();
-                assert!(r.solved, "{planner} with {sampler}/{rng}");
-                assert_valid_path(&space, &r, &[0.1, 0.5], &[0.9, 0.5], 0.0, square_obstacle);
+    // The plain sequences solve every pairing. Scrambled ones are randomised per seed, and
+    // a few pairings fail for some seeds (Halton's base-2 parity against RRT-Connect's
+    // alternating trees, Hammersley's x sweep from a random start for RRT* in 1,500
+    // iterations): they must plan, give valid paths, and solve nearly all pairings.
+    let (mut scrambled, mut scrambled_solved) = (0, 0);
+    for deterministic in [true, false] {
+        for sampler in crate::sample::SAMPLER_NAMES {
+            for rng in crate::sample::ENGINE_NAMES {
+                for planner in PLANNER_NAMES {
+                    let o = PlanOptions {
+                        sampler: sampler.into(),
+                        rng: rng.into(),
+                        deterministic,
+                        max_iterations: if planner.ends_with("star") { 1500 } else { 20_000 },
+                        ..opts(planner, 1)
+                    };
+                    let r = plan(&problem, square_obstacle, &o).unwrap();
+                    if deterministic {
+                        assert!(r.solved, "{planner} with {sampler}/{rng}");
+                    } else if sampler != "random" {
+                        scrambled += 1;
+                        scrambled_solved += r.solved as usize;
+                    }
+                    if r.solved {
+                        assert_valid_path(&space, &r, &[0.1, 0.5], &[0.9, 0.5], 0.0, square_obstacle);
+                    }
+                }
             }
         }
     }
+    assert!(scrambled_solved * 10 >= scrambled * 9, "scrambled: {scrambled_solved}/{scrambled} solved");
 }
 
 #[test]
