@@ -6,8 +6,7 @@
 //! portable build's bit for bit. Which build runs is decided once per tree ([`detected`]).
 
 use super::flat::{Flat, DYNAMIC};
-use super::leaf_scan::{threshold_sq, CHUNK, ROUND};
-use super::sweep::{SWEEP_MAX, WITHIN_WORDS};
+use super::sizes::{threshold_sq, CHUNK, ROUND, SWEEP_MAX, WITHIN_WORDS};
 use super::KdTree;
 use crate::nn::Collect;
 use crate::space::Metric;

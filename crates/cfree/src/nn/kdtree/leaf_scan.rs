@@ -4,21 +4,9 @@
 //! of exactly [`CHUNK`] slots in the AVX2 build of a search is scanned by
 //! [`super::avx2`]'s kernel instead, with the same sums and the same offers.
 
-use super::super::{slack, Collect};
+use super::super::Collect;
 use super::flat::Flat;
-
-/// Points of a leaf at a time: ρ² of up to this many are computed in one pass.
-pub(super) const CHUNK: usize = 32;
-
-/// A flat leaf scan's rounding allowance: ρ² · ROUND ≤ threshold² lets a point through.
-pub(super) const ROUND: f64 = 1.0 - 1e-12;
-
-/// The collector's threshold with its slack, squared: what a leaf's ρ² are compared with.
-#[inline(always)]
-pub(super) fn threshold_sq<C: Collect>(col: &C) -> f64 {
-    let t = slack(col.threshold());
-    t * t
-}
+pub(super) use super::sizes::{threshold_sq, CHUNK, ROUND};
 
 /// Scans a leaf's column block (stride `cap`) from canonical `c`: computes ρ² (Σ w_k g_k²,
 /// summed over k in order, so for weights of 1 it is the Euclidean square bit for bit) for

@@ -63,6 +63,7 @@ mod flat;
 mod insert;
 mod leaf_scan;
 mod node;
+mod sizes;
 mod sweep;
 mod walk;
 mod walk_flat;

@@ -12,13 +12,7 @@ use super::KdTree;
 use crate::nn::Collect;
 use crate::space::Metric;
 
-/// Leaves of a tree the sweep takes at most (≈ 3,500 points at the default leaf size): past
-/// that, bounding every leaf costs more than the walk's mispredictions.
-pub(super) const SWEEP_MAX: usize = 128;
-
-/// Words of the mask of leaves within the threshold (the columns hold up to
-/// `SWEEP_MAX + 3` slots).
-pub(super) const WITHIN_WORDS: usize = SWEEP_MAX.div_ceil(64) + 1;
+pub(super) use super::sizes::{SWEEP_MAX, WITHIN_WORDS};
 
 /// The leaves of a small SE(2) tree as columns of their boxes — lower x, y, θ, then upper —
 /// padded to a multiple of 4 with empty boxes (+∞ below, −∞ above: an infinite bound).
