@@ -7,8 +7,11 @@
 //!   [`Engine`], which adds the engine's own map to a unit float. Every engine is a
 //!   [`PointSource`] of any dimension (independent draws per coordinate).
 //! - **Quasi-random sequences**: [`Halton`] (first d primes as bases, optional random digit
-//!   permutations), [`Hammersley`] (n fixed in advance, first coordinate i/n), [`Sobol`]
-//!   (Joe–Kuo direction numbers, optional linear matrix scramble + digital shift).
+//!   permutations), [`Hammersley`] (n fixed in advance, first coordinate i/n; optional digit
+//!   permutations + a Cranley–Patterson rotation of i/n), [`Sobol`] (Joe–Kuo direction
+//!   numbers, optional linear matrix scramble + digital shift). Scrambled by a seed they are
+//!   randomised quasi-Monte Carlo: another low-discrepancy sequence per seed, which is what
+//!   the planners use unless asked for the plain sequence.
 //!
 //! [`SpaceSampler`] maps any source into any [`crate::space::Space`] through
 //! [`crate::space::Space::map_unit`]; [`AnySource`] picks source and engine by name.
