@@ -16,9 +16,9 @@ cargo fmt --all -- --check
 echo "== cargo clippy --all-targets -D warnings"
 cargo clippy --workspace --all-targets --release -- -D warnings
 echo "== cargo doc (the library's docs build without warnings: broken links, missing docs)"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p cfree
+RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps -p cfree
 echo "== the lean library build (no physics engine) compiles and lints clean"
-cargo clippy -p cfree --no-default-features --lib --tests -- -D warnings
+cargo clippy --release -p cfree --no-default-features --lib --tests -- -D warnings
 echo "== cargo test"
 cargo test --workspace --release
 echo "== Python package: pip install . (maturin), then pytest"
