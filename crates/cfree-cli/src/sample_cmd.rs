@@ -90,13 +90,19 @@ fn parse_metric(s: &str) -> Result<Norm, CliError> {
     Norm::from_p(p).map_err(|e| CliError(format!("--metric: {e}")))
 }
 
+/// The largest `--dim` (far above every sequence's own limit; a larger one is refused before
+/// the bounds are allocated).
+const MAX_DIM: usize = 1 << 16;
+
 pub fn run(a: SampleArgs) -> Result<(), CliError> {
     if a.n == 0 || a.n > MAX_N {
         return Err(CliError(format!("--n: {} is out of range (1 to {MAX_N})", a.n)));
     }
-    if a.dim == 0 {
-        return Err(CliError("--dim: 0 is out of range (need at least 1)".into()));
+    if a.dim == 0 || a.dim > MAX_DIM {
+        return Err(CliError(format!("--dim: {} is out of range (1 to {MAX_DIM})", a.dim)));
     }
+    // Checked before anything is allocated: n · dim coordinates.
+    cfree::sample::batch_len(a.n as usize, a.dim, "--n × --dim").map_err(|e| CliError(e.to_string()))?;
     let norm = parse_metric(&a.metric)?;
     let lower =
         a.lower.as_deref().map(|s| parse_list("lower", s, a.dim)).transpose()?.unwrap_or(vec![0.0; a.dim]);

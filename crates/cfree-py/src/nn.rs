@@ -216,8 +216,10 @@ impl PyNearestNeighbors {
             let ids: Vec<i64> = r.iter().map(|n| n.id as i64).collect();
             return Ok((array1(py, dists), vector(py, ids)).into_pyobject(py)?.into_any().unbind());
         }
-        let mut dists = vec![f64::INFINITY; p.rows * k];
-        let mut ids = vec![-1i64; p.rows * k];
+        // The padded (m, k) arrays: sized by k, checked first (k = 2^40 is an error).
+        let len = cfree::sample::batch_len(p.rows, k, "k").map_err(value_err)?;
+        let mut dists = vec![f64::INFINITY; len];
+        let mut ids = vec![-1i64; len];
         for (i, r) in res.iter().enumerate() {
             for (j, n) in r.iter().enumerate() {
                 dists[i * k + j] = n.distance;
@@ -362,6 +364,10 @@ impl PyLinear {
 
 /// A dynamic kd-tree, exact on every cfree space (SO(2) wrap-around, q ≡ −q quaternions, weights).
 ///
+/// The largest kd-tree leaf accepted from Python (leaves are scanned linearly; beyond this
+/// the tree is a linear scan and buffers sized by the leaf would be enormous).
+const MAX_LEAF_SIZE: usize = 1 << 20;
+
 /// KDTree(space, leaf_size=None): leaves of up to leaf_size points (default 24; 31 on SE(2)-like spaces on an AVX2 CPU). Methods take one configuration or an (m, dim) array.
 #[pyclass(extends = PyNearestNeighbors, name = "KDTree", module = "cfree")]
 struct PyKdTree;
@@ -377,6 +383,11 @@ impl PyKdTree {
         let inner = match leaf_size {
             None => KdTree::new(space.inner.clone()),
             Some(0) => return Err(PyValueError::new_err("leaf_size: 0 is out of range (need at least 1)")),
+            Some(l) if l > MAX_LEAF_SIZE => {
+                return Err(PyValueError::new_err(format!(
+                    "leaf_size: {l} is out of range (at most {MAX_LEAF_SIZE})"
+                )))
+            }
             Some(l) => KdTree::with_leaf_size(space.inner.clone(), l),
         };
         let nn = PyNearestNeighbors {

@@ -54,6 +54,11 @@ impl PyShape2D {
             Some(p) => pose2_of(p, "pose")?,
             None => Pose::new(0.0, 0.0, 0.0),
         };
+        if segments > MAX_OUTLINE_SEGMENTS {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "segments: {segments} is out of range (at most {MAX_OUTLINE_SEGMENTS})"
+            )));
+        }
         let pts = self.inner.outline(&pose, segments);
         let n = pts.len();
         let flat: Vec<f64> = pts.iter().flat_map(|p| [p.x, p.y]).collect();
@@ -188,3 +193,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPolygon2D>()?;
     Ok(())
 }
+
+/// The most segments an outline is drawn with (a drawing needs hundreds; a size beyond this
+/// would allocate gigabytes).
+const MAX_OUTLINE_SEGMENTS: usize = 1 << 20;

@@ -135,6 +135,7 @@ fn radius_ok(radius: f64) -> PyResult<()> {
 pub fn dubins(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResult<PyCarPath> {
     radius_ok(radius)?;
     let (a, b) = (pose3(a, "a")?, pose3(b, "b")?);
+    cfree::space::car::check_radius_for(&a, &b, radius).map_err(value_err)?;
     Ok(PyCarPath { path: Car::D(dubins_path(&a, &b, radius)), start: a })
 }
 
@@ -143,6 +144,7 @@ pub fn dubins(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResu
 pub fn reeds_shepp(a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>, radius: f64) -> PyResult<PyCarPath> {
     radius_ok(radius)?;
     let (a, b) = (pose3(a, "a")?, pose3(b, "b")?);
+    cfree::space::car::check_radius_for(&a, &b, radius).map_err(value_err)?;
     Ok(PyCarPath { path: Car::R(rs_path(&a, &b, radius)), start: a })
 }
 

@@ -7,7 +7,7 @@ use crate::convert::{array1, array2, as_array, flat, value_err};
 use cfree::sample::{AnyEngine, Engine, Halton, Hammersley, PointSource};
 use cfree::space::Norm;
 use numpy::{PyArrayDyn, PyReadonlyArrayDyn};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use rand_core::RngCore;
 use std::borrow::Cow;
@@ -19,7 +19,18 @@ fn check_n_dim(n: usize, dim: usize) -> PyResult<()> {
     if n > 100_000_000 {
         return Err(PyValueError::new_err(format!("n: {n} is too large (at most 100000000)")));
     }
+    cfree::sample::batch_len(n, dim, "n").map_err(value_err)?;
     Ok(())
+}
+
+/// A zeroed buffer of `len` floats, or MemoryError naming `what` (sizes are capped by
+/// [`cfree::sample::batch_len`] first).
+pub(crate) fn try_zeroed(len: usize, what: &str) -> PyResult<Vec<f64>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| PyMemoryError::new_err(format!("{what}: cannot allocate {len} floats")))?;
+    v.resize(len, 0.0);
+    Ok(v)
 }
 
 fn draw<'py, P: PointSource + Send>(
@@ -28,8 +39,8 @@ fn draw<'py, P: PointSource + Send>(
     n: usize,
     dim: usize,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let mut v = try_zeroed(cfree::sample::batch_len(n, dim, "n").map_err(value_err)?, "n")?;
     let v = py.allow_threads(|| {
-        let mut v = vec![0.0; n * dim];
         for p in v.chunks_exact_mut(dim) {
             src.next_point(p);
         }
@@ -126,9 +137,12 @@ impl PyRng {
     }
 
     /// `n` uniform floats in [0, 1) (the engine's own map; `lcg` divides rand() by 2^31).
-    fn random<'py>(&mut self, py: Python<'py>, n: usize) -> Bound<'py, PyArrayDyn<f64>> {
-        let v: Vec<f64> = (0..n).map(|_| self.inner.next_unit()).collect();
-        array1(py, v)
+    fn random<'py>(&mut self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let mut v = try_zeroed(cfree::sample::batch_len(n, 1, "n").map_err(value_err)?, "n")?;
+        for x in &mut v {
+            *x = self.inner.next_unit();
+        }
+        Ok(array1(py, v))
     }
 
     fn __repr__(&self) -> String {

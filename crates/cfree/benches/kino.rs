@@ -17,7 +17,7 @@ fn integrators(c: &mut Criterion) {
     for method in [Integrator::Euler, Integrator::Midpoint, Integrator::Rk4] {
         let mut sim = OdeSimulator::new(car.clone(), method, 0.02, &[1.0, 1.0, 0.0]).unwrap();
         let start = sim.save();
-        let opts = PropagateOptions { dt: 0.1, contact_tolerance: None, record: false };
+        let opts = PropagateOptions { dt: 0.1, contact_tolerance: None, record: false, deadline: None };
         g.bench_function(method.name(), |b| {
             b.iter(|| {
                 propagate(&mut sim, Some(&start), black_box(&[0.8, 0.3]), 10, &opts, &mut |_| true).unwrap()

@@ -642,3 +642,19 @@ fn segment_segment(p0: glam::DVec3, p1: glam::DVec3, q0: glam::DVec3, q1: glam::
     let (a, b) = super::closest::segment_segment(p0, p1, q0, q1);
     (a - b).length()
 }
+
+/// Mesh coordinates beyond ±1e150 (where squared distances overflow and the queries said a
+/// workspace-covering triangle missed everything, issue #22) are errors naming the vertex;
+/// generators refuse sizes that would abort the process.
+#[test]
+fn huge_mesh_coordinates_and_generator_sizes_are_errors() {
+    use super::mesh::MAX_MESH_COORD;
+    let big = 1e154;
+    let e = Shape::triangle([-big, -big, 0.0], [big, -big, 0.0], [0.0, big, 0.0]).unwrap_err().to_string();
+    assert!(e.contains("mesh vertex 0"), "{e}");
+    let m = MAX_MESH_COORD;
+    Shape::triangle([-m, -m, 0.0], [m, -m, 0.0], [0.0, m, 0.0]).unwrap();
+    assert!(super::icosphere(1.0, 30).unwrap_err().to_string().contains("subdivisions"));
+    assert!(super::torus(2.0, 0.5, 1 << 20, 1 << 20, 0.0).unwrap_err().to_string().contains("torus"));
+    super::icosphere(1.0, 2).unwrap();
+}

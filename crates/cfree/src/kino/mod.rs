@@ -34,7 +34,9 @@ pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};
 pub use planner::{
     plan, replay, KinoOptions, KinoPlannerKind, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES,
 };
-pub use propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
+pub use propagate::{
+    advance, check_contact_tolerance, propagate, Edge, PropagateOptions, Propagated, DEADLINE_POLL_STEPS,
+};
 #[cfg(feature = "physics")]
 pub use rapier::{Actuation, BodyContact, ContactKind, RapierSaved, RapierSim};
 #[cfg(feature = "physics")]

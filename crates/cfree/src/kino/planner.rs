@@ -267,6 +267,9 @@ fn check_options(opts: &KinoOptions) -> Result<()> {
     if opts.time_limit.is_nan() || opts.time_limit <= 0.0 {
         return Err(Error::invalid("time limit", opts.time_limit, "must be > 0 seconds"));
     }
+    if let Some(eps) = opts.contact_tolerance {
+        super::propagate::check_contact_tolerance(eps, opts.step)?;
+    }
     if !(opts.cell >= 0.0 && opts.cell.is_finite()) {
         return Err(Error::invalid("cell", opts.cell, "must be finite and ≥ 0"));
     }
@@ -420,8 +423,12 @@ where
     let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
     let mut grid = est.then(|| Grid::new(&opts.projection, opts.cell, &space)).transpose()?;
     let plain_box = plain(&space.topology());
-    let popts =
-        PropagateOptions { dt: opts.step, contact_tolerance: opts.contact_tolerance, record: opts.record };
+    let popts = PropagateOptions {
+        dt: opts.step,
+        contact_tolerance: opts.contact_tolerance,
+        record: opts.record,
+        deadline: Some(deadline),
+    };
 
     let start_saved = sim.save();
     let mut nodes =

@@ -55,6 +55,32 @@ pub struct PropagateOptions {
     pub contact_tolerance: Option<f64>,
     /// Keep every step's state in [`Propagated::trajectory`].
     pub record: bool,
+    /// Stop holding the control at this instant (polled every [`DEADLINE_POLL_STEPS`] steps
+    /// and in the contact bisection): the edge ends at the last step taken, as if `steps`
+    /// had been that many.
+    pub deadline: Option<std::time::Instant>,
+}
+
+/// Simulator steps between two reads of the clock.
+pub const DEADLINE_POLL_STEPS: usize = 256;
+
+/// Checks a contact tolerance ε against the step Δt: finite, > 0 and at least the float
+/// spacing of Δt (4 ulps), below which bisecting [0, Δt] cannot narrow the interval.
+pub fn check_contact_tolerance(eps: f64, dt: f64) -> Result<()> {
+    if !(eps > 0.0 && eps.is_finite()) {
+        return Err(Error::invalid("contact tolerance", eps, "must be finite and > 0"));
+    }
+    let spacing = 4.0 * f64::EPSILON * dt.abs();
+    if eps < spacing {
+        return Err(Error::invalid(
+            "contact tolerance",
+            eps,
+            format!(
+                "is below the float spacing {spacing:e} of the time step {dt}: bisection cannot reach it"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Advances `sim` along `edge` (apply, then the edge's steps), as [`propagate`] did.
@@ -89,10 +115,9 @@ where
         return Err(Error::invalid("time step", dt, "must be finite and > 0"));
     }
     if let Some(eps) = opts.contact_tolerance {
-        if !(eps > 0.0 && eps.is_finite()) {
-            return Err(Error::invalid("contact tolerance", eps, "must be finite and > 0"));
-        }
+        check_contact_tolerance(eps, dt)?;
     }
+    let late = || opts.deadline.is_some_and(|d| std::time::Instant::now() >= d);
     if let Some(s) = from {
         sim.restore(s)?;
     }
@@ -109,7 +134,12 @@ where
         sim.read_state(x);
         x.iter().all(|v| v.is_finite()) && is_valid(x)
     };
+    let mut held = steps;
     for k in 0..steps {
+        if k > 0 && k.is_multiple_of(DEADLINE_POLL_STEPS) && late() {
+            held = k;
+            break;
+        }
         let prev = opts.contact_tolerance.map(|_| sim.save());
         sim_steps += 1;
         if ok(sim, &mut x, dt) {
@@ -125,6 +155,10 @@ where
             let (mut lo, mut hi) = (0.0, dt);
             while hi - lo > eps {
                 let mid = 0.5 * (lo + hi);
+                // Guards: a midpoint that no longer splits the interval, or the deadline.
+                if mid <= lo || mid >= hi || late() {
+                    break;
+                }
                 sim.restore(prev)?;
                 sim.apply(u)?;
                 sim_steps += 1;
@@ -172,7 +206,7 @@ where
     }
     sim.read_state(&mut x);
     Ok(Propagated {
-        edge: Edge { control: u.to_vec(), steps, tail: 0.0 },
+        edge: Edge { control: u.to_vec(), steps: held, tail: 0.0 },
         end: x,
         saved: sim.save(),
         contact: None,

@@ -344,7 +344,7 @@ fn contact_time_is_located_by_bisection() {
     let start = sim.save();
     let mut free = |x: &[f64]| x[0] < 1.2345;
     for eps in [1e-2, 1e-4, 1e-8] {
-        let opts = PropagateOptions { dt: 0.1, contact_tolerance: Some(eps), record: true };
+        let opts = PropagateOptions { dt: 0.1, contact_tolerance: Some(eps), record: true, deadline: None };
         let p = propagate(&mut sim, Some(&start), &[1.0, 0.0], 20, &opts, &mut free).unwrap();
         let tc = p.contact.unwrap();
         assert!(tc >= 1.2345 - 1e-12 && tc <= 1.2345 + eps, "eps {eps}: t_c = {tc}");
@@ -358,7 +358,7 @@ fn contact_time_is_located_by_bisection() {
         assert_eq!(got[0], p.end);
     }
     // Without a tolerance: whole steps only.
-    let opts = PropagateOptions { dt: 0.1, contact_tolerance: None, record: false };
+    let opts = PropagateOptions { dt: 0.1, contact_tolerance: None, record: false, deadline: None };
     let p = propagate(&mut sim, Some(&start), &[1.0, 0.0], 20, &opts, &mut free).unwrap();
     assert_eq!((p.edge.steps, p.edge.tail), (12, 0.0));
     assert!((p.contact.unwrap() - 1.3).abs() < 1e-12);
@@ -475,6 +475,10 @@ fn bad_planner_options_and_problems_are_errors() {
         KinoOptions { time_limit: -1.0, ..Default::default() },
         KinoOptions { goal_bias: Some(1.5), ..Default::default() },
         KinoOptions { contact_tolerance: Some(0.0), ..Default::default() },
+        KinoOptions { contact_tolerance: Some(-1.0), ..Default::default() },
+        KinoOptions { contact_tolerance: Some(f64::NAN), ..Default::default() },
+        // Below the float spacing of the step: bisection could never reach it (issue #22).
+        KinoOptions { contact_tolerance: Some(1e-18), ..Default::default() },
     ];
     // Unknown names are refused where they are parsed.
     assert!("kpiece".parse::<crate::kino::KinoPlannerKind>().is_err());
@@ -686,5 +690,34 @@ mod rapier {
         let r = plan(&problem, &mut sim, |_| true, &opts).unwrap();
         assert!(r.solved, "box ends {:?} after {} iterations", r.states.last(), r.iterations);
         assert_eq!(replay(&mut sim, &r.start_saved, &r.edges, opts.step).unwrap(), r.states[1..]);
+    }
+}
+
+/// The kinodynamic planner honours its time limit inside one long propagation and in the
+/// contact bisection (issue #22): huge step counts and the finest contact tolerance allowed,
+/// measured around `plan`, end within the limit plus 0.1 s (plus a loaded-machine allowance).
+#[test]
+fn kinodynamic_planning_returns_within_its_time_limit_under_adversarial_parameters() {
+    let (sys, free) = car_world();
+    let problem = car_problem(&sys);
+    let tolerance = 4.0 * f64::EPSILON * 0.1;
+    for limit in [0.01, 0.1] {
+        for planner in ["rrt", "est"] {
+            let mut sim = OdeSimulator::new(sys.clone(), Integrator::Rk4, 0.02, &problem.start).unwrap();
+            let opts = KinoOptions {
+                planner: planner.parse().unwrap(),
+                time_limit: limit,
+                max_iterations: usize::MAX,
+                min_steps: 1_000_000_000,
+                max_steps: 1_000_000_000,
+                contact_tolerance: Some(tolerance),
+                ..Default::default()
+            };
+            let t = std::time::Instant::now();
+            let r = plan(&problem, &mut sim, free.clone(), &opts);
+            let elapsed = t.elapsed().as_secs_f64();
+            assert!(r.is_ok(), "{planner}: {:?}", r.err());
+            assert!(elapsed <= limit + 0.1 + 0.4, "{planner}: {elapsed} s for a {limit} s limit");
+        }
     }
 }

@@ -143,6 +143,11 @@ impl Known {
     }
 }
 
+/// The most states one motion across the whole space may need: a finer resolution is
+/// rejected by [`MotionValidator::new`] (1e7 checks are seconds, and the bisection queue of
+/// such a motion is ~80 MB).
+pub const MAX_MOTION_STATES: f64 = 1e7;
+
 /// Checks motions state by state at a fixed resolution.
 #[derive(Debug)]
 pub struct MotionValidator<S> {
@@ -152,10 +157,19 @@ pub struct MotionValidator<S> {
 }
 
 impl<S: Space> MotionValidator<S> {
-    /// Validates at `fraction` (> 0) of the space's extent; OMPL's default is 0.01.
+    /// Validates at `fraction` of the space's extent, in [1 / [`MAX_MOTION_STATES`], 1];
+    /// OMPL's default is 0.01. A smaller fraction is an error naming `resolution`: the
+    /// longest motion (the extent) would need more than [`MAX_MOTION_STATES`] checks.
     pub fn new(space: S, fraction: f64) -> crate::Result<Self> {
         if !(fraction > 0.0 && fraction <= 1.0) {
             return Err(crate::Error::invalid("resolution", fraction, "must be a fraction in (0, 1]"));
+        }
+        if fraction * MAX_MOTION_STATES < 1.0 {
+            return Err(crate::Error::invalid(
+                "resolution",
+                fraction,
+                format!("is too fine: a motion across the space would need more than {MAX_MOTION_STATES:e} checks"),
+            ));
         }
         let step = fraction * space.max_extent();
         Ok(MotionValidator { space, step, checks: Cell::new(0) })

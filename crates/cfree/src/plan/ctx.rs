@@ -33,9 +33,24 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub drawn: u64,
     started: Instant,
     deadline: Option<Instant>,
-    /// Set once the stop hook asked to stop.
+    /// Set once the stop hook asked to stop, or a motion check ran past the deadline.
     stopped: bool,
+    /// Whether motion checks poll the deadline (off for the final re-check of a found path,
+    /// which must run to completion).
+    pub poll_deadline: bool,
+    /// Set once [`Ctx::room_for`] refused (the vertex limit).
+    pub vertex_limit_reached: bool,
+    /// States checked in motions since the run began, for polling the clock every
+    /// [`MOTION_POLL_CHECKS`] of them (across motions: no clock read per short motion).
+    motion_states: u32,
 }
+
+/// Validity checks between two polls of the clock (and stop hook) inside one motion check.
+const MOTION_POLL_CHECKS: u32 = 1024;
+
+/// The shortest extension step, as a fraction of the space's extent: a range below it is an
+/// error naming `range` (steps near the float spacing of the coordinates do not move).
+pub(crate) const MIN_RANGE_FRACTION: f64 = 1e-12;
 
 impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
     pub fn new(problem: &Problem<S>, is_valid: V, opts: &'o PlanOptions) -> Result<Self> {
@@ -60,6 +75,16 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         }
         if !(opts.range >= 0.0 && opts.range.is_finite()) {
             return Err(Error::invalid("range", opts.range, "must be finite and ≥ 0"));
+        }
+        if opts.range > 0.0 && opts.range < MIN_RANGE_FRACTION * space.max_extent() {
+            return Err(Error::invalid(
+                "range",
+                opts.range,
+                format!(
+                    "is below {MIN_RANGE_FRACTION:e} of the space's extent {}: a step would not move",
+                    space.max_extent()
+                ),
+            ));
         }
         let goal_bias = opts.goal_bias.unwrap_or(opts.planner.default_goal_bias());
         if !(0.0..=1.0).contains(&goal_bias) {
@@ -126,6 +151,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             started: Instant::now(),
             deadline,
             stopped: false,
+            poll_deadline: true,
+            vertex_limit_reached: false,
+            motion_states: 0,
         })
     }
 
@@ -152,6 +180,16 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             }
         }
         self.iterations += 1;
+        true
+    }
+
+    /// Whether a planner holding `vertices` vertices may go on ([`PlanOptions::max_vertices`]);
+    /// false (and recorded) once it reached the limit.
+    pub fn room_for(&mut self, vertices: usize) -> bool {
+        if self.opts.max_vertices > 0 && vertices >= self.opts.max_vertices {
+            self.vertex_limit_reached = true;
+            return false;
+        }
         true
     }
 
@@ -188,11 +226,52 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
     }
 
     /// Whether the motion a → b is valid, the endpoints `known` names taken as valid.
+    /// While [`Ctx::poll_deadline`], a check past the time limit ends the motion as invalid
+    /// and stops the planner.
     pub fn motion_known(&mut self, a: &[f64], b: &[f64], known: Known) -> bool {
-        match &mut self.batch {
-            Some(batch) => self.validator.check_batch_known(a, b, known, batch.as_mut()),
-            None => self.validator.check_known(a, b, known, &mut self.is_valid),
+        if !self.poll_deadline {
+            return match &mut self.batch {
+                Some(batch) => self.validator.check_batch_known(a, b, known, batch.as_mut()),
+                None => self.validator.check_known(a, b, known, &mut self.is_valid),
+            };
         }
+        self.timed_motion(a, b, known)
+    }
+
+    /// [`Ctx::motion_known`] polling the clock every [`MOTION_POLL_CHECKS`] states (a
+    /// batch: before each chunk); the stop hook keeps its poll between iterations.
+    fn timed_motion(&mut self, a: &[f64], b: &[f64], known: Known) -> bool {
+        if self.stopped {
+            return false;
+        }
+        let deadline = self.deadline;
+        let mut late = false;
+        let poll = || deadline.is_some_and(|d| Instant::now() >= d);
+        let ok = match &mut self.batch {
+            Some(batch) => self.validator.check_batch_known(a, b, known, &mut |states, out| {
+                if late || poll() {
+                    late = true;
+                    out.fill(false);
+                } else {
+                    batch(states, out)
+                }
+            }),
+            None => {
+                let (is_valid, n) = (&mut self.is_valid, &mut self.motion_states);
+                self.validator.check_known(a, b, known, &mut |q| {
+                    *n = n.wrapping_add(1);
+                    if n.is_multiple_of(MOTION_POLL_CHECKS) && poll() {
+                        late = true;
+                        return false;
+                    }
+                    is_valid(q)
+                })
+            }
+        };
+        if late {
+            self.stopped = true;
+        }
+        ok
     }
 
     /// The state at most `range` from `from` towards `to`.

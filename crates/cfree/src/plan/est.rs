@@ -126,7 +126,7 @@ impl Planner for Est {
         let mut found = problem.in_goal(&problem.start).then_some(0);
         let mut total = 1.0;
         let topo = ctx.space.topology();
-        while found.is_none() && ctx.next_iteration() {
+        while found.is_none() && ctx.room_for(tree.len()) && ctx.next_iteration() {
             let pick = weights.find(ctx.unit() * total);
             q_from.copy_from_slice(tree.point(pick));
             let near = if ctx.unit() < ctx.goal_bias {

@@ -25,6 +25,7 @@ where
         time: 0.0,
         iterations: ctx.iterations,
         vertices: out.data.vertices.len() / d.max(1),
+        vertex_limit_reached: ctx.vertex_limit_reached,
         checks: 0,
         nn_queries: ctx.nn_queries,
         planner: ctx.opts.planner.name(),
@@ -41,6 +42,8 @@ where
         }
         let ends_ok = path.first().is_some_and(|s| *s == problem.start)
             && path.last().is_some_and(|g| problem.in_goal(g));
+        // The re-check runs to completion: a deadline must not turn a found path into an error.
+        ctx.poll_deadline = false;
         let motions_ok = path.windows(2).all(|w| ctx.motion(&w[0], &w[1]));
         if !(ends_ok && motions_ok) {
             return Err(Error::invalid(

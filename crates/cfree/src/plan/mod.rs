@@ -159,6 +159,10 @@ pub struct PlanOptions {
     pub time_limit: f64,
     /// Iteration limit (samples drawn).
     pub max_iterations: usize,
+    /// Vertex limit of the tree(s) or roadmap, a bound on the planner's memory (a roadmap
+    /// otherwise grows until the time limit, megabytes a second); 0 = none. Reaching it ends
+    /// the run as a limit does ([`PlanResult::vertex_limit_reached`]).
+    pub max_vertices: usize,
     /// Longest extension step of the tree planners; 0 picks 20% of the space's extent
     /// (OMPL's default).
     pub range: f64,
@@ -218,6 +222,7 @@ impl Default for PlanOptions {
             deterministic: false,
             time_limit: f64::INFINITY,
             max_iterations: 200_000,
+            max_vertices: 0,
             range: 0.0,
             goal_bias: None,
             resolution: 0.01,
@@ -258,6 +263,8 @@ pub struct PlanResult {
     pub iterations: usize,
     /// Vertices in the tree(s) or roadmap.
     pub vertices: usize,
+    /// Whether [`PlanOptions::max_vertices`] stopped the run.
+    pub vertex_limit_reached: bool,
     /// State validity checks, motion validation included.
     pub checks: u64,
     /// Nearest-neighbour queries.

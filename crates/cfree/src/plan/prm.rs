@@ -216,7 +216,7 @@ impl<S: Space + Clone> Roadmap<S> {
                 }
                 _ => {}
             }
-            if !ctx.next_iteration() {
+            if !ctx.room_for(self.len()) || !ctx.next_iteration() {
                 break;
             }
             ctx.sample(&mut q);

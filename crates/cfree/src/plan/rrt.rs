@@ -34,6 +34,11 @@ impl<S: Space + Clone> Tree<S> {
         Ok(id)
     }
 
+    /// Nodes in the tree.
+    pub fn len(&self) -> usize {
+        self.parent.len()
+    }
+
     pub fn point(&self, id: usize) -> &[f64] {
         self.nn.point(id).expect("tree nodes are never removed")
     }
@@ -110,7 +115,7 @@ impl Planner for Rrt {
         if problem.in_goal(&problem.start) {
             found = Some(0);
         }
-        while found.is_none() && ctx.next_iteration() {
+        while found.is_none() && ctx.room_for(tree.len()) && ctx.next_iteration() {
             let Some(near) = grow_step(ctx, &tree, problem, &mut q_rand, &mut q_new)? else { continue };
             let id = tree.add(&q_new, near)?;
             if problem.in_goal(&q_new) {

@@ -80,7 +80,7 @@ impl Planner for RrtConnect {
             found = Some(vec![problem.start.clone(), problem.goal.clone()]);
         }
         let mut it = 0usize;
-        while found.is_none() && ctx.next_iteration() {
+        while found.is_none() && ctx.room_for(trees[0].len() + trees[1].len()) && ctx.next_iteration() {
             let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
             it += 1;
             ctx.sample(&mut q_rand);
@@ -92,7 +92,13 @@ impl Planner for RrtConnect {
             };
             q_new.copy_from_slice(ta.point(new_id));
             let mut last = None;
+            let mut steps = 0u32;
             loop {
+                // A connect can take millions of steps (a tiny range): the deadline is polled.
+                steps = steps.wrapping_add(1);
+                if (steps.is_multiple_of(64) && ctx.out_of_time()) || !ctx.room_for(ta.len() + tb.len()) {
+                    break;
+                }
                 match extend(ctx, tb, b == 1, &q_new, &mut buf, &mut from, last)? {
                     Step::Trapped => break,
                     Step::Advanced(id) => last = Some(id),

@@ -33,7 +33,7 @@ impl Planner for RrtStar {
         let d = ctx.space.dim();
         let k_rrt = 1.1 * std::f64::consts::E * (1.0 + 1.0 / d as f64);
         let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
-        while ctx.next_iteration() {
+        while ctx.room_for(tree.len()) && ctx.next_iteration() {
             let Some(near) = grow_step(ctx, &tree, problem, &mut q_rand, &mut q_new)? else { continue };
             let q_near = tree.point(near).to_vec();
             ctx.nn_queries += 1; // the k-nearest query below

@@ -312,6 +312,15 @@ fn bad_input_is_named() {
     assert!(err(&p, PlanOptions { time_limit: 0.0, ..opts("rrt", 0) }).contains("time limit"));
     assert!(err(&p, PlanOptions { resolution: 0.0, ..opts("rrt", 0) }).contains("resolution"));
     assert!(err(&p, PlanOptions { max_iterations: 0, ..opts("rrt", 0) }).contains("iterations"));
+    // Parameters no plan can use (issue #22): a motion of > 1e7 states, a step that cannot move.
+    assert!(err(&p, PlanOptions { resolution: 1e-9, ..opts("rrt", 0) }).contains("resolution"));
+    assert!(err(&p, PlanOptions { range: 1e-300, ..opts("rrtconnect", 0) }).contains("range"));
+    assert!(plan(
+        &p,
+        |q: &[f64]| q[0] < 0.95,
+        &PlanOptions { resolution: 1e-7, max_iterations: 1, ..opts("rrt", 0) }
+    )
+    .is_ok());
     let nan = Problem::new(space.clone(), &[0.1, f64::NAN], &[0.9, 0.9]);
     let e = err(&nan, opts("rrt", 0));
     assert!(e.contains("start") && e.contains("NaN"), "{e}");
@@ -372,5 +381,73 @@ fn a_batch_checker_takes_the_same_decisions() {
         assert_eq!((one.solved, one.vertices), (batched.solved, batched.vertices), "{planner}");
         assert!(batched.checks >= one.checks, "{planner}");
         assert!(calls > 0, "{planner}");
+    }
+}
+
+/// Time limits are honoured inside long inner loops (issue #22): every planner, under
+/// parameters that make one motion check or one connect take far longer than the limit,
+/// returns within the limit plus 0.1 s (plus an allowance for a loaded machine), measured
+/// around `plan`.
+#[test]
+fn every_planner_returns_within_its_time_limit_under_adversarial_parameters() {
+    const MARGIN: f64 = 0.1;
+    // A loaded CI machine may deschedule the thread; the bound a healthy run meets is MARGIN.
+    const LOADED_ALLOWANCE: f64 = 0.4;
+    let space = RealVector::unit_cube(2).unwrap();
+    let problem = Problem::new(space, &[0.05, 0.5], &[0.95, 0.5]);
+    // A wall with a slit too thin for any sample to find: unsolvable in practice.
+    let wall = |q: &[f64]| !(q[0] > 0.49 && q[0] < 0.51 && (q[1] - 0.5).abs() > 1e-9);
+    let adversarial = [
+        // A 1e7-state motion check (the finest resolution allowed).
+        PlanOptions { resolution: 1e-7, ..Default::default() },
+        // A connect loop of ~1e11 steps.
+        PlanOptions { range: 1e-11, ..Default::default() },
+    ];
+    for limit in [0.01, 0.1] {
+        for planner in PLANNER_NAMES {
+            for base in &adversarial {
+                let o = PlanOptions {
+                    planner: planner.parse().unwrap(),
+                    time_limit: limit,
+                    max_iterations: usize::MAX,
+                    ..base.clone()
+                };
+                let t = std::time::Instant::now();
+                let r = plan(&problem, wall, &o).unwrap();
+                let elapsed = t.elapsed().as_secs_f64();
+                assert!(
+                    elapsed <= limit + MARGIN + LOADED_ALLOWANCE,
+                    "{planner} (resolution {}, range {}): {elapsed} s for a {limit} s limit",
+                    o.resolution,
+                    o.range
+                );
+                assert!(!r.solved || r.path.len() >= 4, "{planner}: a reported path has its states");
+            }
+        }
+    }
+    let o =
+        PlanOptions { time_limit: 1.0, max_iterations: usize::MAX, range: 1e-11, ..opts("rrtconnect", 1) };
+    let t = std::time::Instant::now();
+    let r = plan(&problem, wall, &o).unwrap();
+    let elapsed = t.elapsed().as_secs_f64();
+    assert!(elapsed <= 1.0 + MARGIN + LOADED_ALLOWANCE, "rrtconnect: {elapsed} s for a 1 s limit");
+    assert!(!r.solved);
+}
+
+/// `max_vertices` bounds the roadmap (and trees), and the result says it stopped the run.
+#[test]
+fn max_vertices_bounds_every_planner_and_is_reported() {
+    let space = RealVector::unit_cube(2).unwrap();
+    let problem = Problem::new(space, &[0.05, 0.5], &[0.95, 0.5]);
+    let wall = |q: &[f64]| !(q[0] > 0.49 && q[0] < 0.51);
+    for planner in PLANNER_NAMES {
+        let o = PlanOptions { max_vertices: 50, max_iterations: 100_000, ..opts(planner, 4) };
+        let r = plan(&problem, wall, &o).unwrap();
+        assert!(!r.solved && r.vertex_limit_reached, "{planner}");
+        // RRT-Connect's connect loop may add the last few nodes of one connect.
+        assert!(r.vertices <= 52, "{planner}: {} vertices", r.vertices);
+        assert!(r.iterations < 100_000, "{planner}");
+        let free = plan(&problem, wall, &PlanOptions { max_iterations: 200, ..opts(planner, 4) }).unwrap();
+        assert!(!free.vertex_limit_reached, "{planner}");
     }
 }

@@ -250,3 +250,36 @@ fn huge_and_degenerate_boxes() {
     assert_eq!(r.max_extent(), 2e300);
     assert!(r.check(&[f64::INFINITY, 5.0]).is_err());
 }
+
+/// Turning radii outside the range the car maths holds are errors naming the radius
+/// (issue #22: ρ = 1e-155 gave a Dubins length of 0, a Dubins space of ρ = 1e-300 "solved"
+/// with one state); at the boundaries the lengths are right.
+#[test]
+fn car_radii_outside_their_range_are_errors_and_the_boundaries_hold() {
+    use crate::space::car::dubins::dubins;
+    use crate::space::car::reeds_shepp::reeds_shepp;
+    use crate::space::car::{check_radius_for, DubinsSpace, ReedsSheppSpace};
+    let (a, b) = ([0.0, 0.0, 0.0], [5.0, 0.0, 0.0]);
+    for r in [1e-155, 1e20, 0.0, -1.0, f64::NAN, f64::INFINITY, 5e-10, 5e10] {
+        let e = check_radius_for(&a, &b, r).unwrap_err().to_string();
+        assert!(e.contains("radius"), "{r}: {e}");
+    }
+    for r in [5.0 / 1e9, 5.0 / 1e-9, 1.0] {
+        check_radius_for(&a, &b, r).unwrap();
+        let (d, rs) = (dubins(&a, &b, r).length(), reeds_shepp(&a, &b, r).length());
+        assert!(
+            (d - 5.0).abs() < 1e-6 && (rs - 5.0).abs() < 1e-6,
+            "radius {r}: dubins {d}, reeds-shepp {rs}"
+        );
+    }
+    // A turn at the smallest radius: the length is at least the straight distance.
+    let turned = [5.0, 0.0, 1.0];
+    let r = 5.0 / 1e9;
+    assert!(dubins(&a, &turned, r).length() >= 5.0 - 1e-9);
+    assert!(DubinsSpace::new(1e-300, &[0.0, 0.0], &[10.0, 10.0]).unwrap_err().to_string().contains("radius"));
+    assert!(ReedsSheppSpace::new(1e20, &[0.0, 0.0], &[10.0, 10.0])
+        .unwrap_err()
+        .to_string()
+        .contains("radius"));
+    DubinsSpace::new(1e-7, &[0.0, 0.0], &[10.0, 10.0]).unwrap();
+}

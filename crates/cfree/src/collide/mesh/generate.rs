@@ -7,6 +7,13 @@ use glam::DVec3;
 
 /// A closed icosphere of `radius`, `subdivisions` times refined (20·4^s triangles).
 pub fn icosphere(radius: f64, subdivisions: u32) -> Result<TriMesh> {
+    if subdivisions > 12 || 20u64 << (2 * subdivisions) > super::MAX_GENERATED_TRIANGLES {
+        return Err(Error::invalid(
+            "icosphere subdivisions",
+            subdivisions,
+            format!("20·4^s triangles must be at most {}", super::MAX_GENERATED_TRIANGLES),
+        ));
+    }
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut v: Vec<DVec3> = [
         [-1.0, t, 0.0],
@@ -70,6 +77,13 @@ pub fn icosphere(radius: f64, subdivisions: u32) -> Result<TriMesh> {
 pub fn torus(big_r: f64, r: f64, n: u32, m: u32, bump: f64) -> Result<TriMesh> {
     if n < 3 || m < 3 {
         return Err(Error::invalid("torus segments", format!("{n} × {m}"), "need at least 3 × 3"));
+    }
+    if 2 * n as u64 * m as u64 > super::MAX_GENERATED_TRIANGLES {
+        return Err(Error::invalid(
+            "torus segments",
+            format!("{n} × {m}"),
+            format!("2·n·m triangles must be at most {}", super::MAX_GENERATED_TRIANGLES),
+        ));
     }
     let mut v = Vec::with_capacity((n * m) as usize);
     for i in 0..n {

@@ -102,6 +102,14 @@ pub struct TriMesh {
 
 const LEAF: usize = 4;
 
+/// The largest coordinate magnitude of a mesh vertex: squared distances and cross products
+/// of coordinates up to 1e150 stay finite (1e154 and beyond overflow to ∞ and the queries
+/// answer nonsense), so larger vertices are an error.
+pub const MAX_MESH_COORD: f64 = 1e150;
+
+/// The most triangles a generator makes (2^26, ~6 GB of hierarchy); more is an error.
+pub const MAX_GENERATED_TRIANGLES: u64 = 1 << 26;
+
 impl PartialEq for TriMesh {
     fn eq(&self, o: &Self) -> bool {
         self.vertices == o.vertices && self.triangles == o.triangles && self.solid == o.solid
@@ -110,7 +118,8 @@ impl PartialEq for TriMesh {
 
 impl TriMesh {
     /// A mesh of `vertices` and `triangles` (indices into the vertices), hierarchy by SAH.
-    /// Errors on a non-finite vertex, an index out of range or no triangles; zero-area
+    /// Errors on a non-finite vertex or one beyond ±[`MAX_MESH_COORD`], an index out of
+    /// range or no triangles; zero-area
     /// triangles and repeated vertices are kept (they are harmless to the queries).
     pub fn new(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Result<Self> {
         Self::with_split(vertices, triangles, Split::Sah)
@@ -124,6 +133,15 @@ impl TriMesh {
         for (i, v) in vertices.iter().enumerate() {
             if v.iter().any(|c| !c.is_finite()) {
                 return Err(Error::invalid(format!("mesh vertex {i}"), format!("{v:?}"), "must be finite"));
+            }
+            if v.iter().any(|c| c.abs() > MAX_MESH_COORD) {
+                return Err(Error::invalid(
+                    format!("mesh vertex {i}"),
+                    format!("{v:?}"),
+                    format!(
+                        "coordinates must be within ±{MAX_MESH_COORD:e} (squared distances overflow beyond)"
+                    ),
+                ));
             }
         }
         let n = vertices.len() as u32;

@@ -30,6 +30,38 @@ use dubins::{dubins, DubinsPath};
 use reeds_shepp::{reeds_shepp, ReedsSheppPath};
 use std::f64::consts::PI;
 
+/// The valid range of a turning radius ρ relative to the distances it turns over: the car
+/// maths works on distances in units of ρ, so a distance d between positions is usable for
+/// `d / ρ` in [[`MIN_NORMALISED`], [`MAX_NORMALISED`]] (or d = 0). Beyond the top, squares
+/// overflow and lengths come out 0 (issue #22); below the bottom, the turn is lost in the
+/// float spacing of the angles.
+pub const MAX_NORMALISED: f64 = 1e9;
+/// See [`MAX_NORMALISED`].
+pub const MIN_NORMALISED: f64 = 1e-9;
+
+/// Checks a turning radius for a path between the positions of poses `a` and `b`: finite,
+/// > 0, and with `|b − a| / radius` in [[`MIN_NORMALISED`], [`MAX_NORMALISED`]] unless the
+/// positions coincide. The error names `radius`.
+pub fn check_radius_for(a: &[f64], b: &[f64], radius: f64) -> Result<()> {
+    if !(radius > 0.0 && radius.is_finite()) {
+        return Err(Error::invalid("radius", radius, "must be finite and > 0"));
+    }
+    let d = (b[0] - a[0]).hypot(b[1] - a[1]);
+    check_ratio(d, radius, "radius", "the distance between the poses")
+}
+
+fn check_ratio(d: f64, radius: f64, what: &str, of: &str) -> Result<()> {
+    let r = d / radius;
+    if d > 0.0 && !(MIN_NORMALISED..=MAX_NORMALISED).contains(&r) {
+        return Err(Error::invalid(
+            what,
+            radius,
+            format!("{of} ({d}) over the radius is {r:e}, outside [{MIN_NORMALISED:e}, {MAX_NORMALISED:e}]"),
+        ));
+    }
+    Ok(())
+}
+
 fn checked(radius: f64, lower: &[f64], upper: &[f64], what: &str) -> Result<([f64; 2], [f64; 2])> {
     if !(radius > 0.0 && radius.is_finite()) {
         return Err(Error::invalid(format!("turning radius of {what}"), radius, "must be finite and > 0"));
@@ -41,6 +73,8 @@ fn checked(radius: f64, lower: &[f64], upper: &[f64], what: &str) -> Result<([f6
         Error::invalid(format!("upper bounds of {what}"), upper.len(), "need exactly 2 values")
     })?;
     super::check_box(&lo, &hi)?;
+    let diagonal = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+    check_ratio(diagonal, radius, &format!("turning radius of {what}"), "the box diagonal")?;
     Ok((lo, hi))
 }
 
@@ -56,7 +90,8 @@ macro_rules! car_space {
 
         impl $name {
             /// The space of poses with positions in `[lower, upper]` (2 values each) for a car
-            /// with turning radius `radius` (> 0).
+            /// with turning radius `radius` (> 0, and the box diagonal over it in
+            /// [[`MIN_NORMALISED`], [`MAX_NORMALISED`]]).
             pub fn new(radius: f64, lower: &[f64], upper: &[f64]) -> Result<Self> {
                 let (lower, upper) = checked(radius, lower, upper, $label)?;
                 Ok($name { radius, lower, upper })
