@@ -40,7 +40,7 @@ pub const MAX_NORMALISED: f64 = 1e9;
 pub const MIN_NORMALISED: f64 = 1e-9;
 
 /// Checks a turning radius for a path between the positions of poses `a` and `b`: finite,
-/// > 0, and with `|b − a| / radius` in [[`MIN_NORMALISED`], [`MAX_NORMALISED`]] unless the
+/// positive, and with `|b − a| / radius` in [[`MIN_NORMALISED`], [`MAX_NORMALISED`]] unless the
 /// positions coincide. The error names `radius`.
 pub fn check_radius_for(a: &[f64], b: &[f64], radius: f64) -> Result<()> {
     if !(radius > 0.0 && radius.is_finite()) {
