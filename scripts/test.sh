@@ -19,8 +19,8 @@ echo "== cargo doc (the library's docs build without warnings: broken links, mis
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p cfree
 echo "== the lean library build (no physics engine) compiles and lints clean"
 cargo clippy -p cfree --no-default-features --lib --tests -- -D warnings
-echo "== cargo test"
-cargo test --workspace --release
+echo "== cargo test (the fuzz targets run CFREE_FUZZ_SECS each: 2 s by default)"
+CFREE_FUZZ_SECS=${CFREE_FUZZ_SECS:-2} cargo test --workspace --release
 echo "== Python package: pip install . (maturin), then pytest"
 PY=${PYTHON:-python3}
 VENV=target/py-venv

@@ -146,6 +146,8 @@ fn conclusion(rows: &[Row], runs: u64, planner: &str) -> String {
 }
 
 pub fn run(a: DemoArgs) -> Result<(), CliError> {
+    // The pictures' files are checked before the runs, not after minutes of planning.
+    crate::render::check_outputs(&[("--svg", a.svg.as_deref()), ("--png", Some(&a.png))])?;
     if a.runs == 0 {
         return Err(CliError("--runs: must be ≥ 1 (got 0)".into()));
     }

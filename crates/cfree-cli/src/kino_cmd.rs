@@ -33,7 +33,13 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
     Ok(o)
 }
 
-pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
+/// Returns whether the plan solved the scene (main.rs turns `false` into exit status 1).
+pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
+    crate::render::check_outputs(&[
+        ("--json", a.json.as_deref()),
+        ("--svg", a.svg.as_deref()),
+        ("--png", a.png.as_deref()),
+    ])?;
     let o = options(scene, a)?;
     let problem = scene.kino_problem().expect("a kinodynamic scene");
     let k = scene.kino.as_ref().expect("a kinodynamic scene");
@@ -85,7 +91,7 @@ fn report<T>(
     r: &KinoResult<T>,
     label: &str,
     a: &PlanArgs,
-) -> Result<(), CliError> {
+) -> Result<bool, CliError> {
     let line = summary(scene, o, r, label);
     println!("{line}");
     if let Some(path) = &a.json {
@@ -119,7 +125,7 @@ fn report<T>(
         let d = draw(scene, r, &caption);
         write_pictures(&d, a.svg.as_deref(), a.png.as_deref())?;
     }
-    Ok(())
+    Ok(r.solved)
 }
 
 /// The scene, every tree edge as the trajectory it simulated, the solution and the robot.

@@ -1,8 +1,9 @@
 //! `cfree`, the command line: `cfree demo` runs the lecture's narrow-passage experiment,
 //! `cfree plan` solves a scene file, `cfree sample` draws and measures point sets.
 //!
-//! Every error is one line on stderr naming the flag (or file) and the value, with exit
-//! status 2; nothing panics on user input.
+//! Exit status: 0 done (for `cfree plan`: solved), 1 `cfree plan` ran but found no solution
+//! in its limits, 2 bad input. Every error is one line on stderr naming the flag (or file) and
+//! the value; nothing panics on user input.
 
 mod demo_cmd;
 mod kino_cmd;
@@ -25,11 +26,14 @@ struct Cli {
 enum Command {
     /// The lecture's experiment: RRT-Connect on the narrow-passage scene with several
     /// sampler/engine pairs; prints a table and draws a tree and path.
+    #[command(allow_negative_numbers = true)]
     Demo(demo_cmd::DemoArgs),
     /// Solve a scene file: print a summary, write the result as JSON and draw it.
+    #[command(allow_negative_numbers = true)]
     Plan(plan_cmd::PlanArgs),
     /// Draw a point set with a random engine or a quasi-random sequence, print its dispersion
     /// and discrepancy, and write it as CSV, SVG or PNG.
+    #[command(allow_negative_numbers = true)]
     Sample(sample_cmd::SampleArgs),
 }
 
@@ -45,7 +49,7 @@ impl<E: std::fmt::Display> From<E> for CliError {
 
 /// `cfree plan`: a kinodynamic scene (one with a `[system]` table) goes to `kino_cmd`, any
 /// other to `plan_cmd`.
-fn plan(args: plan_cmd::PlanArgs) -> Result<(), CliError> {
+fn plan(args: plan_cmd::PlanArgs) -> Result<bool, CliError> {
     let scene = cfree::scene::Scene::load(&args.scene)?;
     if scene.kino.is_some() {
         kino_cmd::run(&scene, &args)
@@ -79,12 +83,13 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Sample(args) => sample_cmd::run(args),
+        Command::Sample(args) => sample_cmd::run(args).map(|()| true),
         Command::Plan(args) => plan(args),
-        Command::Demo(args) => demo_cmd::run(args),
+        Command::Demo(args) => demo_cmd::run(args).map(|()| true),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
         Err(CliError(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(2)

@@ -88,7 +88,13 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
 }
 
 /// Plans on a geometric scene (main.rs sends a kinodynamic one to `kino_cmd::run`).
-pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
+/// Returns whether the plan solved the scene (main.rs turns `false` into exit status 1).
+pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
+    crate::render::check_outputs(&[
+        ("--json", a.json.as_deref()),
+        ("--svg", a.svg.as_deref()),
+        ("--png", a.png.as_deref()),
+    ])?;
     let o = options(scene, a)?;
     let r = plan(&scene.problem(), |q| scene.is_valid(q), &o)?;
     println!("{}", summary(scene, &o, &r));
@@ -102,7 +108,7 @@ pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
         let d = draw(scene, &r, &format!("{} — {}", scene.name, summary_short(&o, &r)));
         write_pictures(&d, a.svg.as_deref(), a.png.as_deref())?;
     }
-    Ok(())
+    Ok(r.solved)
 }
 
 fn summary_short(o: &PlanOptions, r: &PlanResult) -> String {

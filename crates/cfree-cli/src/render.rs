@@ -246,6 +246,23 @@ impl Drawing {
 
 // ───────────────────────────── scene pictures ─────────────────────────────
 
+/// Checks, before any work, that each output file can be written: opened for writing
+/// (created when missing, its contents kept until the real write). A bad path is an error
+/// naming the flag, at once rather than after the runs.
+pub fn check_outputs(outputs: &[(&str, Option<&str>)]) -> Result<(), CliError> {
+    for &(flag, path) in outputs {
+        if let Some(path) = path {
+            std::fs::OpenOptions::new()
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(path)
+                .map_err(|e| CliError(format!("{flag}: cannot write '{path}': {e}")))?;
+        }
+    }
+    Ok(())
+}
+
 pub fn write_pictures(d: &Drawing, svg: Option<&str>, png: Option<&str>) -> Result<(), CliError> {
     if let Some(path) = svg {
         std::fs::write(path, d.to_svg())

@@ -12,6 +12,8 @@ use std::io::Write;
 /// Largest n for which the O(n²) discrepancy is computed unless `--discrepancy` forces it.
 const DISCREPANCY_AUTO_MAX: usize = 20_000;
 /// Largest n accepted.
+/// The largest index + 1 a quasi-random sequence is drawn to.
+const MAX_INDEX: u64 = 1 << 32;
 const MAX_N: u64 = 10_000_000;
 
 #[derive(Args, Debug)]
@@ -31,7 +33,7 @@ pub struct SampleArgs {
     /// Seed of the engine (and of the scramble).
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// First index of a Halton or Sobol sequence.
+    /// First index of a Halton or Sobol sequence (--start + --n at most 2^32).
     #[arg(long, default_value_t = 0)]
     start: u64,
     /// Scramble Halton (digit permutations) or Sobol (matrix scramble + digital shift).
@@ -91,8 +93,22 @@ fn parse_metric(s: &str) -> Result<Norm, CliError> {
 }
 
 pub fn run(a: SampleArgs) -> Result<(), CliError> {
+    let csv = a.csv.as_deref().filter(|&p| p != "-");
+    crate::render::check_outputs(&[
+        ("--csv", csv),
+        ("--svg", a.svg.as_deref()),
+        ("--png", a.png.as_deref()),
+    ])?;
     if a.n == 0 || a.n > MAX_N {
         return Err(CliError(format!("--n: {} is out of range (1 to {MAX_N})", a.n)));
+    }
+    // Beyond 2^32 indices Halton's radical inverses round up to 1.0 (outside [0, 1)) and
+    // Sobol's 32-bit direction numbers repeat; start + n also must not wrap around u64.
+    if a.start.checked_add(a.n).is_none_or(|end| end > MAX_INDEX) {
+        return Err(CliError(format!(
+            "--start: {} is out of range (--start + --n must be at most 2^32 = {MAX_INDEX})",
+            a.start
+        )));
     }
     if a.dim == 0 {
         return Err(CliError("--dim: 0 is out of range (need at least 1)".into()));

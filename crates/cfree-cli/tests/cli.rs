@@ -66,7 +66,11 @@ fn bad_input_is_one_line_naming_the_flag_with_exit_2() {
     let cases: &[(&[&str], &str)] = &[
         (&["sample", "--n", "0"], "--n"),
         (&["sample", "--n", "abc"], "--n"),
-        (&["sample", "--n", "-3"], "-3"),
+        (&["sample", "--n", "-3"], "--n"),
+        (&["sample", "--n", "-1", "--dim", "2"], "'-1' for '--n"),
+        (&["sample", "--sampler", "halton", "--start", "18446744073709551615"], "--start"),
+        (&["sample", "--sampler", "halton", "--start", "4294967295", "--n", "2"], "2^32"),
+        (&["sample", "--png", "/nonexistent/dir/x.png"], "--png"),
         (&["sample", "--dim", "0"], "--dim"),
         (&["sample", "--sampler", "sobol", "--dim", "41"], "--dim"),
         (&["sample", "--sampler", "halton", "--dim", "1001"], "--dim"),
@@ -282,4 +286,45 @@ fn demo_prints_the_table_and_draws() {
     }
     assert!(out.contains("2/2"), "{out}");
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+}
+
+#[test]
+fn unsolved_plans_exit_1_and_bad_files_are_named_at_once() {
+    // 0 solved, 1 not solved, 2 bad input (README).
+    let (code, out, err) = cfree(&[
+        "plan",
+        &scene("narrow_passage"),
+        "--planner",
+        "rrt",
+        "--max-iterations",
+        "1",
+        "--seed",
+        "1",
+    ]);
+    assert_eq!(code, 1, "{out} {err}");
+    assert!(out.contains("NOT"), "{out}");
+    // The output file is checked before the 140 runs, not after them.
+    let t0 = std::time::Instant::now();
+    let (code, _, err) = cfree(&["demo", "--png", "/nonexistent/dir/demo.png"]);
+    assert!(code == 2 && err.contains("--png") && err.contains("/nonexistent/dir/demo.png"), "{err}");
+    assert!(t0.elapsed().as_secs() < 60, "the bad --png is refused before the runs");
+    let (code, _, err) = cfree(&["plan", &scene("maze"), "--json", "/nonexistent/dir/m.json"]);
+    assert!(code == 2 && err.contains("--json"), "{err}");
+    // A file without end is refused once it passes the size limit.
+    if std::path::Path::new("/dev/zero").exists() {
+        let (code, _, err) = cfree(&["plan", "/dev/zero"]);
+        assert!(code == 2 && err.contains("/dev/zero") && err.contains("limit"), "{err}");
+    }
+    // An invalid coordinate names the file and the field.
+    let bad = std::env::temp_dir().join(format!("cfree-nan-{}.toml", std::process::id()));
+    let text = std::fs::read_to_string(scene("narrow_passage")).unwrap();
+    let start = text.lines().find(|l| l.trim_start().starts_with("start")).expect("a start line").to_string();
+    std::fs::write(&bad, text.replace(&start, "start = [nan, 0.5, 0.0]")).unwrap();
+    let (code, _, err) = cfree(&["plan", bad.to_str().unwrap()]);
+    assert!(code == 2 && err.contains(bad.to_str().unwrap()) && err.contains("query.start"), "{err}");
+    // Long numbers print in exponent form.
+    let (code, _, err) = cfree(&["plan", &scene("maze"), "--resolution", "1e308"]);
+    if code == 2 {
+        assert!(!err.contains("00000000000000000000"), "{err}");
+    }
 }

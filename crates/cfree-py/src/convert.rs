@@ -9,6 +9,43 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use std::borrow::Cow;
 
+/// A callback's answer as a bool: a Python `bool` or a numpy bool scalar (`numpy.bool_`, or a
+/// 0-d bool array), else `TypeError` naming the callback and the type it returned. Truthiness
+/// is not accepted: `None`, `""`, `"yes"`, `0` and NaN are mistakes, not answers.
+pub(crate) fn strict_bool(v: &Bound<'_, PyAny>, name: &str) -> PyResult<bool> {
+    if let Ok(b) = v.downcast::<pyo3::types::PyBool>() {
+        return Ok(b.is_true());
+    }
+    let np = v.py().import("numpy")?;
+    let is_np_bool = v.is_instance(&np.getattr("bool_")?)?
+        || (v.is_instance(&np.getattr("ndarray")?)?
+            && v.getattr("ndim")?.extract::<usize>()? == 0
+            && v.getattr("dtype")?.eq(np.getattr("bool_")?)?);
+    if is_np_bool {
+        return v.is_truthy();
+    }
+    Err(PyTypeError::new_err(format!(
+        "{name}: must return a bool (or a numpy bool), got {} {}",
+        v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into()),
+        v.repr().map(|r| r.to_string()).unwrap_or_default()
+    )))
+}
+
+/// A batch callback's answers as bools: an array-like whose numpy dtype is bool (a list of
+/// bools, a bool array), else `TypeError`; flattened in row-major order.
+pub(crate) fn strict_bools(v: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<bool>> {
+    let np = v.py().import("numpy")?;
+    let a = np.call_method1("asarray", (v,))?;
+    let dtype = a.getattr("dtype")?;
+    if !dtype.eq(np.getattr("bool_")?)? {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: must return bools (a bool array or a list of bools), got dtype {}",
+            dtype.str().map(|s| s.to_string()).unwrap_or_default()
+        )));
+    }
+    a.call_method0("ravel")?.extract::<Vec<bool>>()
+}
+
 /// The core's error as a Python `ValueError` (its message names the argument and value).
 pub(crate) fn value_err(e: cfree::Error) -> PyErr {
     PyValueError::new_err(e.to_string())

@@ -5,6 +5,7 @@
 //! the planner stops.
 
 use super::{array2, value_err, PySpace};
+use crate::convert::strict_bool;
 use cfree::kino::{
     self, AnySystem, ControlSpace, DoubleIntegrator, Edge, Integrator, KinematicCar, KinoOptions,
     KinoProblem, KinoResult, OdeSimulator, Pendulum, Rapier3Saved, Rapier3Sim, RapierSaved, RapierSim,
@@ -551,6 +552,13 @@ pub(crate) fn plan(
     record: bool,
     range: f64,
 ) -> PyResult<PyKinoResult> {
+    if let Some(eps) = contact_tolerance {
+        if !(eps > 0.0 && eps.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "contact_tolerance: {eps} must be finite and > 0 (or None for no contact bisection)"
+            )));
+        }
+    }
     let interrupt = super::Interrupt::default();
     let o = KinoOptions {
         stop: Some(interrupt.hook()),
@@ -590,7 +598,7 @@ pub(crate) fn plan(
         if error.is_some() {
             return false;
         }
-        match f.call1((numpy::PyArray1::from_slice(py, x),)).and_then(|v| v.is_truthy()) {
+        match f.call1((numpy::PyArray1::from_slice(py, x),)).and_then(|v| strict_bool(&v, "is_valid")) {
             Ok(b) => b,
             Err(e) => {
                 error = Some(e);

@@ -142,12 +142,9 @@ impl PyNearestNeighbors {
         Ok(vector(py, ids).into_any().unbind())
     }
 
-    /// Removes the point(s) with the given id(s).
+    /// Removes the point(s) with the given id(s): all of them or, on an error, none.
     fn remove(&mut self, ids: &Bound<'_, PyAny>) -> PyResult<()> {
-        for id in ids_of(ids)? {
-            self.inner.remove(id).map_err(value_err)?;
-        }
-        Ok(())
+        self.inner.remove_many(&ids_of(ids)?).map_err(value_err)
     }
 
     /// (distance, id) of the nearest point to one configuration, or arrays

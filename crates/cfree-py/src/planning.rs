@@ -5,6 +5,7 @@
 //! exceptions re-raised after the planner stops.
 
 use super::{array2, as_array, points, space_of, value_err, PySpace};
+use crate::convert::{strict_bool, strict_bools};
 use cfree::local::{dubins as dubins_path, reeds_shepp as rs_path, DubinsSpace, ReedsSheppSpace};
 use cfree::plan::{plan as run_plan, plan_batched, PlanOptions, PlanResult, Problem};
 use cfree::scene::Scene;
@@ -490,9 +491,7 @@ fn with_callable(
         let result = numpy::PyArray1::from_slice(py, states)
             .reshape([n, d])
             .and_then(|arr| f.call1((arr,)))
-            .and_then(|v| py.import("numpy")?.call_method1("asarray", (v, "bool")))
-            .and_then(|v| v.call_method0("ravel"))
-            .and_then(|v| v.extract::<Vec<bool>>());
+            .and_then(|v| strict_bools(&v, "is_valid"));
         match result {
             Ok(v) if v.len() == n => out.copy_from_slice(&v),
             Ok(v) => {
@@ -560,7 +559,7 @@ impl<'py> StateArg<'py> {
         StateArg { py, d, free: std::cell::RefCell::new(None) }
     }
 
-    /// Calls `f(q)` and reads the answer's truth value.
+    /// Calls `f(q)` and reads its answer, which must be a bool (`strict_bool`).
     fn call(&self, f: &Bound<'py, PyAny>, q: &[f64]) -> PyResult<bool> {
         let taken = self.free.borrow_mut().take();
         let (arr, data) = match taken {
@@ -576,7 +575,7 @@ impl<'py> StateArg<'py> {
                 (arr, data)
             }
         };
-        let answer = f.call1((&arr,)).and_then(|v| v.is_truthy());
+        let answer = f.call1((&arr,)).and_then(|v| strict_bool(&v, "is_valid"));
         if arr.get_refcnt() == 1 && self.unchanged(&arr, data) {
             *self.free.borrow_mut() = Some((arr, data));
         }

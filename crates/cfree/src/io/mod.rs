@@ -14,6 +14,24 @@ fn file_err(origin: &str, line: usize, why: impl std::fmt::Display) -> Error {
     Error::invalid(format!("mesh file {origin}"), format!("line {line}"), why.to_string())
 }
 
+/// The largest mesh file read (bytes): 512 MiB, about 10 million binary-STL triangles.
+pub const MAX_MESH_BYTES: u64 = 512 << 20;
+
+/// Reads a file of at most `limit` bytes: a longer one (or an endless one, `/dev/zero`) is an
+/// error naming `what` and the path once `limit + 1` bytes have been read, not a read without
+/// end. Costs one read of at most `limit + 1` bytes.
+pub fn read_limited(path: &std::path::Path, limit: u64, what: &str) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let origin = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| Error::invalid(what, &origin, e.to_string()))?;
+    let mut bytes = vec![];
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| Error::invalid(what, &origin, e.to_string()))?;
+    if bytes.len() as u64 > limit {
+        return Err(Error::invalid(what, &origin, format!("is larger than the limit of {limit} bytes")));
+    }
+    Ok(bytes)
+}
+
 /// Reads an STL (binary or ASCII) or OBJ file, chosen by its extension, into what `build`
 /// makes of its vertices and triangles.
 pub fn load_mesh<T>(
@@ -22,7 +40,7 @@ pub fn load_mesh<T>(
 ) -> Result<T> {
     let path = path.as_ref();
     let origin = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| Error::invalid("mesh file", &origin, e.to_string()))?;
+    let bytes = read_limited(path, MAX_MESH_BYTES, "mesh file")?;
     match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
         Some("stl") => stl::parse(&bytes, &origin, build),
         Some("obj") => {

@@ -297,6 +297,13 @@ impl RapierSim {
     /// at `robot`, a box (0.8 × 0.8, ground friction as damping) at `box_at`, walls around.
     /// State: robot (x, y, θ) then box (x, y, θ); distance weighs the robot by 0.3.
     pub fn push_box(robot: [f64; 2], box_at: [f64; 2]) -> Result<Self> {
+        for (what, v) in [("robot", robot), ("box", box_at)] {
+            for (i, x) in v.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(Error::invalid(format!("{what}[{i}]"), x, "a start position must be finite"));
+                }
+            }
+        }
         let mut w = PhysicsWorld::new();
         w.gravity = v2(0.0, 0.0);
         for (c, he) in [
@@ -332,6 +339,9 @@ impl RapierSim {
     /// climb the slope directly. State: (x, y, θ, v_x, v_y, ω); distance: pose (θ ignored)
     /// plus 0.3 × velocity.
     pub fn hill(start_x: f64) -> Result<Self> {
+        if !start_x.is_finite() {
+            return Err(Error::invalid("start x", start_x, "a start position must be finite"));
+        }
         let mut w = PhysicsWorld::new();
         let ground: Vec<Vector> = (0..=100)
             .map(|i| {

@@ -75,6 +75,13 @@ impl Rapier3Sim {
     /// (radius 0.3, |v_x|, |v_y| ≤ 1.5) at `robot` and a 0.8 m box cube at `box_at`, gravity
     /// −9.81 along z. State: robot (x, y, z) then box (x, y, z); distance weighs the robot by 0.3.
     pub fn push_box(robot: [f64; 2], box_at: [f64; 2]) -> Result<Self> {
+        for (what, v) in [("robot", robot), ("box", box_at)] {
+            for (i, x) in v.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(Error::invalid(format!("{what}[{i}]"), x, "a start position must be finite"));
+                }
+            }
+        }
         let v = Vector::new;
         let mut w = PhysicsWorld::new();
         w.gravity = v(0.0, 0.0, -9.81);

@@ -113,6 +113,37 @@ pub trait NearestNeighbors {
     /// Removes the point with id `id`.
     fn remove(&mut self, id: usize) -> Result<()>;
 
+    /// Removes every point in `ids`, or none: every id is checked first (stored, and listed
+    /// once), then they are removed, so an error leaves the structure as it was.
+    /// O(n log n) for the checks plus n removals.
+    fn remove_many(&mut self, ids: &[usize]) -> Result<()> {
+        let mut sorted: Vec<(usize, usize)> =
+            ids.iter().copied().enumerate().map(|(i, id)| (id, i)).collect();
+        sorted.sort_unstable();
+        for w in sorted.windows(2) {
+            if w[0].0 == w[1].0 {
+                return Err(Error::invalid(
+                    format!("ids[{}]", w[1].1.max(w[0].1)),
+                    w[1].0,
+                    "this id is listed twice",
+                ));
+            }
+        }
+        for (i, &id) in ids.iter().enumerate() {
+            if self.point(id).is_none() {
+                return Err(Error::invalid(
+                    format!("ids[{i}]"),
+                    id,
+                    "no stored point has this id (never added, or removed already)",
+                ));
+            }
+        }
+        for &id in ids {
+            self.remove(id)?;
+        }
+        Ok(())
+    }
+
     /// The nearest point to `q`, or `None` when the structure is empty.
     fn nearest(&self, q: &[f64]) -> Result<Option<Neighbor>>;
 

@@ -562,6 +562,16 @@ fn bad_input_is_rejected_and_the_structure_still_answers() {
         let e = msg(s.add_many(&bad_batch).map(|_| ()));
         assert!(e.contains("point 1"), "{name}: {e}");
         assert_eq!(s.len(), 199, "{name}: nothing inserted by failed calls");
+        // A batch removal with one bad id removes nothing (issue #22, class 4).
+        let e = msg(s.remove_many(&[0, 1_000_000_000]));
+        assert!(e.contains("ids[1]") && e.contains("1000000000"), "{name}: {e}");
+        let e = msg(s.remove_many(&[0, 5, 0]));
+        assert!(e.contains("listed twice"), "{name}: {e}");
+        let e = msg(s.remove_many(&[0, 3]));
+        assert!(e.contains("ids[1]") && e.contains("removed already"), "{name}: {e}");
+        assert!(s.point(0).is_some() && s.point(5).is_some(), "{name}: failed batches removed nothing");
+        assert_eq!(s.len(), 199, "{name}: nothing removed by failed calls");
+        s.remove_many(&[]).unwrap();
         let mut r2 = Linear::new(se3.clone());
         r2.add_many(&pts).unwrap();
         r2.remove(3).unwrap();

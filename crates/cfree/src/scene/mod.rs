@@ -122,13 +122,17 @@ fn fixed<const N: usize>(origin: &str, field: &str, v: &[f64]) -> Result<[f64; N
     v.try_into().map_err(|_| bad(origin, field, format!("{v:?}"), &format!("need exactly {N} values")))
 }
 
+/// The largest scene file read (bytes): 16 MiB (the shipped scenes are a few kB).
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+
 impl Scene {
-    /// Loads a scene file.
+    /// Loads a scene file (at most [`MAX_SCENE_BYTES`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
         let path = path.as_ref();
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::invalid("scene file", &origin, e.to_string()))?;
+        let bytes = crate::io::read_limited(path, MAX_SCENE_BYTES, "scene file")?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| Error::invalid("scene file", &origin, format!("is not UTF-8 text: {e}")))?;
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         Scene::parse(&text, &origin, &stem)
     }
