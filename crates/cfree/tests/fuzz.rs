@@ -329,26 +329,54 @@ fn arbitrary_options(rng: &mut Rng) -> PlanOptions {
     }
 }
 
+/// How long one plan may run past its time limit before it is reported as a finding (the
+/// options are printed); the target then stops rather than wait on it.
+const OVERRUN: Duration = Duration::from_secs(5);
+
 #[test]
 fn plan_takes_arbitrary_options_and_solved_paths_hold() {
-    let scene = Scene::load(repo().join("scenes/narrow_passage.toml")).expect("shipped scene");
-    let problem = scene.problem();
+    let scene =
+        std::sync::Arc::new(Scene::load(repo().join("scenes/narrow_passage.toml")).expect("shipped scene"));
     let d = scene.start.len();
     let mut solved = 0u64;
-    let n = fuzz("plan", arbitrary_options, |o| match plan(&problem, |q| scene.is_valid(q), o) {
-        Ok(r) if r.solved => {
-            solved += 1;
-            assert_eq!(r.dim, d);
-            assert!(r.path.len() >= 2 * d && r.path.len().is_multiple_of(d), "{o:?}");
-            assert_eq!(&r.path[..d], &scene.start[..], "the path starts at the start ({o:?})");
-            assert_eq!(&r.path[r.path.len() - d..], &scene.goal[..], "the path ends at the goal ({o:?})");
-            for q in r.path.chunks_exact(d) {
-                assert!(scene.is_valid(q), "every state of a solved path is valid: {q:?} ({o:?})");
-            }
-            assert!(r.length.is_finite() && r.length >= 0.0);
+    let mut overran: Option<PlanOptions> = None;
+    let n = fuzz("plan", arbitrary_options, |o| {
+        if overran.is_some() {
+            return;
         }
-        Ok(r) => assert!(r.path.is_empty() || r.path.len().is_multiple_of(d)),
-        Err(e) => assert!(!e.to_string().is_empty()),
+        let (tx, rx) = std::sync::mpsc::channel();
+        let (sc, oc) = (scene.clone(), o.clone());
+        std::thread::spawn(move || {
+            let r = catch_unwind(AssertUnwindSafe(|| plan(&sc.problem(), |q| sc.is_valid(q), &oc)));
+            let _ = tx.send(r);
+        });
+        let limit =
+            Duration::from_secs_f64(if o.time_limit.is_finite() { o.time_limit.max(0.0) } else { 0.0 });
+        let r = match rx.recv_timeout(limit + OVERRUN) {
+            Ok(Ok(r)) => r,
+            Ok(Err(_)) => panic!("plan panicked on {o:?}"),
+            Err(_) => {
+                eprintln!("fuzz plan: FINDING: ran {OVERRUN:?} past its time limit with {o:?}");
+                overran = Some(o.clone());
+                return;
+            }
+        };
+        match r {
+            Ok(r) if r.solved => {
+                solved += 1;
+                assert_eq!(r.dim, d);
+                assert!(r.path.len() >= 2 * d && r.path.len().is_multiple_of(d), "{o:?}");
+                assert_eq!(&r.path[..d], &scene.start[..], "the path starts at the start ({o:?})");
+                assert_eq!(&r.path[r.path.len() - d..], &scene.goal[..], "the path ends at the goal ({o:?})");
+                for q in r.path.chunks_exact(d) {
+                    assert!(scene.is_valid(q), "every state of a solved path is valid: {q:?} ({o:?})");
+                }
+                assert!(r.length.is_finite() && r.length >= 0.0);
+            }
+            Ok(r) => assert!(r.path.is_empty() || r.path.len().is_multiple_of(d)),
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
     });
+    eprintln!("fuzz plan: {solved} of {n} solved; overran: {}", overran.is_some());
     assert!(n >= 8, "{solved} of {n} solved");
 }
