@@ -315,4 +315,5 @@ def plan(
     interpolate: bool = False,
     batch: bool | None = None,
     deterministic: bool | None = None,
+    validation: str | None = None,
 ) -> PlanResult: ...

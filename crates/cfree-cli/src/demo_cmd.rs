@@ -14,7 +14,7 @@
 use crate::plan_cmd::draw;
 use crate::render::write_pictures;
 use crate::CliError;
-use cfree::plan::{plan, PlanOptions, PlannerKind};
+use cfree::plan::{PlanOptions, PlannerKind, Validation};
 use cfree::scene::Scene;
 use clap::Args;
 use std::io::Write;
@@ -33,6 +33,9 @@ pub struct DemoArgs {
     /// Time limit per run, seconds.
     #[arg(long, default_value_t = 10.0)]
     pub time_limit: f64,
+    /// Motion validation: certified (default) or discrete (OMPL's).
+    #[arg(long, default_value = "certified")]
+    pub validation: String,
     /// Picture of the first run's tree and path (PNG).
     #[arg(long, default_value = "demo.png")]
     pub png: String,
@@ -151,11 +154,11 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
     }
     let planner: PlannerKind = a.planner.parse()?;
     let scene = Scene::parse(NARROW_PASSAGE, "scenes/narrow_passage.toml", "narrow_passage")?;
-    let problem = scene.problem();
+    let validation: Validation = a.validation.parse()?;
     println!("{}: {}", scene.name, scene.description);
     println!(
-        "{} × {} runs per sampler/engine pair (seeds 0–{}), time limit {} s; halton and sobol are \
-         scrambled by the seed, plain rows are not\n",
+        "{} × {} runs per sampler/engine pair (seeds 0–{}), time limit {} s, {validation} validation; \
+         halton and sobol are scrambled by the seed, plain rows are not\n",
         a.planner,
         a.runs,
         a.runs - 1,
@@ -182,9 +185,10 @@ pub fn run(a: DemoArgs) -> Result<(), CliError> {
                 deterministic,
                 time_limit: a.time_limit,
                 simplify: true,
+                validation,
                 ..scene.planner.clone()
             };
-            let r = plan(&problem, |q| scene.is_valid(q), &o)?;
+            let r = scene.plan(&o)?;
             if r.solved {
                 solved += 1;
                 len.push(r.length);

@@ -4,7 +4,7 @@
 
 use crate::render::{robot_outline, scene_background, write_pictures, Color, Drawing, Style};
 use crate::CliError;
-use cfree::plan::{interpolate_path, plan, PlanOptions, PlanResult};
+use cfree::plan::{interpolate_path, PlanOptions, PlanResult};
 use cfree::scene::Scene;
 use cfree::space::Space;
 use clap::Args;
@@ -47,6 +47,10 @@ pub struct PlanArgs {
     /// Validation resolution, a fraction of the space's extent.
     #[arg(long, allow_negative_numbers = true)]
     pub resolution: Option<f64>,
+    /// Motion validation: certified (every state proven free by clearance queries; the
+    /// default for scenes with a clearance query) or discrete (OMPL's: states at the resolution).
+    #[arg(long)]
+    pub validation: Option<String>,
     /// Keep the path as found (no shortcutting).
     #[arg(long)]
     pub no_simplify: bool,
@@ -76,7 +80,7 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
     macro_rules! parse {
         ($($f:ident),*) => { $( if let Some(v) = &a.$f { o.$f = v.parse()?; } )* };
     }
-    parse!(planner, sampler, rng, nn);
+    parse!(planner, sampler, rng, nn, validation);
     set!(seed, time_limit, max_iterations, range, resolution);
     if a.goal_bias.is_some() {
         o.goal_bias = a.goal_bias;
@@ -90,7 +94,7 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
 /// Plans on a geometric scene (main.rs sends a kinodynamic one to `kino_cmd::run`).
 pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
     let o = options(scene, a)?;
-    let r = plan(&scene.problem(), |q| scene.is_valid(q), &o)?;
+    let r = scene.plan(&o)?;
     println!("{}", summary(scene, &o, &r));
     if let Some(path) = &a.json {
         let text =
@@ -107,7 +111,7 @@ pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
 
 fn summary_short(o: &PlanOptions, r: &PlanResult) -> String {
     let plain = if o.deterministic { ", deterministic" } else { "" };
-    format!("{} ({} / {} / {}), seed {}{plain}", o.planner, o.sampler, o.rng, r.nn, o.seed)
+    format!("{} ({} / {} / {}, {}), seed {}{plain}", o.planner, o.sampler, o.rng, r.nn, r.validation, o.seed)
 }
 
 pub fn summary(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> String {
@@ -146,6 +150,7 @@ pub fn to_json(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> serde_json::Va
         "sampler": o.sampler,
         "rng": o.rng,
         "nn": r.nn,
+        "validation": r.validation.name(),
         "seed": o.seed,
         "deterministic": o.deterministic,
         "solved": r.solved,

@@ -6,7 +6,9 @@
 
 use super::{array2, as_array, points, space_of, value_err, PySpace};
 use cfree::local::{dubins as dubins_path, reeds_shepp as rs_path, DubinsSpace, ReedsSheppSpace};
-use cfree::plan::{plan as run_plan, plan_batched, PlanOptions, PlanResult, Problem};
+use cfree::plan::{
+    plan as run_plan, plan_batched, plan_with_clearance, PlanOptions, PlanResult, Problem, Validation,
+};
 use cfree::scene::Scene;
 use cfree::space::{AnySpace, Metric, Space};
 use numpy::PyArrayMethods;
@@ -274,6 +276,7 @@ fn options_dict<'py>(py: Python<'py>, o: &PlanOptions) -> PyResult<Bound<'py, Py
     d.set_item("goal_bias", o.goal_bias)?;
     d.set_item("resolution", o.resolution)?;
     d.set_item("simplify", o.simplify)?;
+    d.set_item("validation", o.validation.name())?;
     Ok(d)
 }
 
@@ -327,6 +330,7 @@ impl PyPlanResult {
         d.set_item("raw_length", self.r.raw_length)?;
         d.set_item("planner", self.r.planner)?;
         d.set_item("nn", self.r.nn)?;
+        d.set_item("validation", self.r.validation.name())?;
         Ok(d)
     }
 
@@ -354,7 +358,9 @@ impl PyPlanResult {
 /// `is_valid` — a callable taking one configuration as a 1-D float64 array and returning a
 /// bool, called once per state checked; or, with `batch=True` (or a callable whose `batch`
 /// attribute is true), taking an (n, d) array and returning n bools, called once per
-/// motion — the same path, far fewer Python calls). Options left as None take the scene's
+/// motion — the same path, far fewer Python calls). `validation`: "certified" (a scene's default when
+/// the scene checks validity: every state on each motion proven free by clearance queries) or
+/// "discrete" (OMPL's; the only mode for a callable is_valid). Options left as None take the scene's
 /// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path; a quasi-random
 /// `sampler` ('halton', 'hammersley', 'sobol') is scrambled by the seed unless
 /// `deterministic=True` asks for the plain sequence. The GIL is released
@@ -365,7 +371,7 @@ impl PyPlanResult {
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
     goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
-    k = None, radius = None, interpolate = false, batch = None, deterministic = None))]
+    k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -391,6 +397,7 @@ pub fn plan(
     interpolate: bool,
     batch: Option<bool>,
     deterministic: Option<bool>,
+    validation: Option<String>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
         Some(s) => s.inner.planner.clone(),
@@ -407,6 +414,12 @@ pub fn plan(
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v.parse().map_err(value_err)?; } )* };
     }
     parse!(planner, sampler, rng, nn);
+    // A boolean is_valid cannot be certified: discrete unless certified was asked for (an
+    // error then, from cfree::plan, naming `validation`).
+    if is_valid.is_some() || scene.is_none() {
+        o.validation = Validation::Discrete;
+    }
+    parse!(validation);
     set!(seed, time_limit, simplify, max_iterations, range, resolution, k, radius);
     set!(deterministic);
     if goal_bias.is_some() {
@@ -430,7 +443,9 @@ pub fn plan(
             match is_valid {
                 None => {
                     let sc = &s.inner;
-                    let r = py.allow_threads(|| run_plan(&problem, |q| sc.is_valid(q), &o));
+                    let r = py.allow_threads(|| {
+                        plan_with_clearance(&problem, |q| sc.is_valid(q), sc.clearance_query(), &o)
+                    });
                     interrupt.raise()?;
                     r.map_err(value_err)?
                 }

@@ -2,11 +2,11 @@
 //! vertices, checks and path length, and how many runs solved it.
 //! `cargo run --release -p cfree --example narrow_passage [PLANNER] [TIME_LIMIT_S] [REPS]`
 //! (REPS > 1 runs each seed that many times and keeps its fastest, for A/B timing on a noisy machine;
-//! SEEDS, SEED0 and TIMES are read from the environment, see below.)
+//! SEEDS, SEED0, TIMES and VALIDATION are read from the environment, see below.)
 //! (RRT* and PRM* run for the whole time limit, as OMPL's do.)
 //! The scene is the shipped `scenes/narrow_passage.toml`; the planners run over its SE(2)
 //! space itself (monomorphised, as a program that knows its space would).
-use cfree::plan::{plan, PlanOptions, PlannerKind, Problem};
+use cfree::plan::{plan, plan_with_clearance, PlanOptions, PlannerKind, Problem, Validation};
 use cfree::scene::Scene;
 use cfree::space::AnySpace;
 
@@ -30,8 +30,12 @@ fn main() {
     let mut times = std::env::var("TIMES").ok().map(|f| {
         std::fs::OpenOptions::new().create(true).append(true).open(&f).expect("TIMES names a writable file")
     });
+    // VALIDATION=certified|discrete (default discrete, OMPL's, as this example always ran).
+    let validation: Validation =
+        std::env::var("VALIDATION").ok().map(|s| s.parse().unwrap()).unwrap_or(Validation::Discrete);
     for seed in seed0..seed0 + seeds {
         let opts = PlanOptions {
+            validation,
             planner: kind,
             seed,
             time_limit: limit,
@@ -42,7 +46,13 @@ fn main() {
         let mut sol = None;
         for _ in 0..reps {
             let t = std::time::Instant::now();
-            sol = Some(plan(&problem, |q| scene.is_valid(q), &opts).unwrap());
+            sol = Some(match validation {
+                Validation::Discrete => plan(&problem, |q| scene.is_valid(q), &opts).unwrap(),
+                Validation::Certified => {
+                    plan_with_clearance(&problem, |q| scene.is_valid(q), scene.clearance_query(), &opts)
+                        .unwrap()
+                }
+            });
             best = best.min(t.elapsed().as_secs_f64() * 1e3);
         }
         let sol = sol.unwrap();

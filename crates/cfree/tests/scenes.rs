@@ -47,7 +47,10 @@ fn every_scene_is_solved_by_its_default_planner() {
             continue;
         }
         let opts = PlanOptions { seed: 1, time_limit: 20.0, simplify: true, ..scene.planner.clone() };
-        let r = plan(&scene.problem(), |q| scene.is_valid(q), &opts).unwrap();
+        // The scene's default validation: certified for every geometric scene.
+        assert_eq!(opts.validation, cfree::plan::Validation::Certified, "{}", scene.name);
+        let r = scene.plan(&opts).unwrap();
+        assert_eq!(r.validation, cfree::plan::Validation::Certified);
         assert!(r.solved, "{}: not solved by {}", scene.name, opts.planner);
         let v = MotionValidator::new(scene.space.clone(), opts.resolution).unwrap();
         let mut ok = |q: &[f64]| scene.is_valid(q);

@@ -82,6 +82,8 @@ super::tree::tree_box!(Aabb, 3);
 pub struct World {
     obstacles: Vec<(Shape, Pose)>,
     bvh: super::tree::StaticTree<Aabb>,
+    /// The obstacles' boxes, for the clearance query's early exits.
+    boxes: Vec<Aabb>,
     counters: super::tree::Counters,
 }
 
@@ -90,6 +92,20 @@ pub struct World {
 pub struct Robot {
     /// Each part and its pose in the body frame.
     pub parts: Vec<(Shape, Pose)>,
+}
+
+impl Robot {
+    /// An upper bound on the distance from the body frame's origin to any point of the robot
+    /// (the farthest corner of each part's box in the body frame).
+    pub fn radius(&self) -> f64 {
+        self.parts
+            .iter()
+            .map(|(s, p)| {
+                let b = aabb(s, p);
+                b.lo.abs().max(b.hi.abs()).length()
+            })
+            .fold(0.0, f64::max)
+    }
 }
 
 impl World {
@@ -106,7 +122,8 @@ impl World {
         }
         let boxes: Vec<Aabb> = obstacles.iter().map(|(s, p)| aabb(s, p)).collect();
         let w = World {
-            bvh: super::tree::StaticTree::new(boxes, BVH_MIN_OBSTACLES),
+            bvh: super::tree::StaticTree::new(boxes.clone(), BVH_MIN_OBSTACLES),
+            boxes,
             obstacles,
             ..Default::default()
         };
@@ -151,6 +168,43 @@ impl World {
         }
         self.counters.add(nb, nn);
         Ok(free)
+    }
+
+    /// The clearance of `robot` at `pose`: its distance to the nearest obstacle (0 when it
+    /// touches or overlaps one), exact below `enough` and otherwise some value ≥ `enough`.
+    /// Obstacles whose box is at least the best distance so far (or `enough`) from the
+    /// part's box are skipped (the box gap is a lower bound of the distance). Cost: a box gap
+    /// per obstacle and part, a [`super::distance`] query for the near ones.
+    ///
+    /// A mesh's distance is to its surface: a robot wholly inside a solid mesh has a
+    /// positive distance, so a caller that certifies motions gates this by [`World::is_free`].
+    pub fn clearance(&self, robot: &Robot, pose: &Pose, enough: f64) -> Result<f64> {
+        if !pose.is_finite() {
+            return Err(Error::invalid("robot pose", format!("{pose:?}"), "poses must be finite"));
+        }
+        let mut best = if enough.is_nan() { f64::INFINITY } else { enough };
+        for (shape, local) in &robot.parts {
+            let p = pose.mul(local);
+            let bb = aabb(shape, &p);
+            for (i, ob) in self.boxes.iter().enumerate() {
+                let gap = (ob.lo - bb.hi).max(bb.lo - ob.hi).max(DVec3::ZERO).length();
+                if gap >= best {
+                    continue;
+                }
+                let (os, op) = &self.obstacles[i];
+                best = best.min(super::distance(shape, &p, os, op)?);
+                if best <= 0.0 {
+                    return Ok(0.0);
+                }
+            }
+        }
+        Ok(best)
+    }
+
+    /// Whether the clearance of `robot` at `pose` is at least `d` ([`World::clearance`]
+    /// stopping as soon as that is known).
+    pub fn clearance_at_least(&self, robot: &Robot, pose: &Pose, d: f64) -> Result<bool> {
+        Ok(self.clearance(robot, pose, d)? >= d)
     }
 
     /// (AABB tests, narrow-phase tests) made so far.

@@ -11,10 +11,17 @@
 //!   edge between milestones), and those are never passed to the checker. Cost:
 //!   ⌈ρ(a, b) / resolution⌉ validity checks at most.
 //!
+//! - [`CertifiedValidator`]: accepts a motion only when every state on it is proven free,
+//!   from clearance queries ([`Clearance`]) and a bound on how far the robot's points move
+//!   ([`rigid_motion_bound`]): conservative advancement (see `certified.rs`).
+//!
 //! - [`dubins()`] / [`reeds_shepp()`]: shortest car paths, and [`DubinsSpace`] /
 //!   [`ReedsSheppSpace`], the spaces whose geodesics they are, so any planner uses them as
 //!   its local planner. They live in `space::car` (a car space is a space); they are
 //!   re-exported here, where a car's local planner is looked for.
+
+mod certified;
+pub use certified::{rigid_motion_bound, CertifiedValidator, Clearance, FnClearance};
 
 pub use crate::space::car::{dubins, reeds_shepp};
 pub use crate::space::car::{DubinsSpace, ReedsSheppSpace};
@@ -159,6 +166,15 @@ impl<S: Space> MotionValidator<S> {
         }
         let step = fraction * space.max_extent();
         Ok(MotionValidator { space, step, checks: Cell::new(0) })
+    }
+
+    /// Caps the gap between checked states at `max` (metric units; ignored unless > 0):
+    /// a scene bounds it by its robot's and obstacles' sizes, so that a distorted extent
+    /// (huge bounds, a huge turning radius) cannot make the resolution coarser than them.
+    pub fn cap_step(&mut self, max: f64) {
+        if max > 0.0 {
+            self.step = self.step.min(max);
+        }
     }
 
     /// The space.

@@ -131,3 +131,87 @@ fn bisection_order_in_the_ring_equals_the_queue() {
         assert_eq!(sorted, (1..n.max(1)).collect::<Vec<_>>(), "every interior index once, n = {n}");
     }
 }
+
+/// A point robot in the plane and one disc obstacle of radius 0.2 at (0.5, 0.5): the exact
+/// clearance of a state, and of a whole segment (the oracle: the segment's distance to the
+/// centre, minus the radius).
+mod certified {
+    use super::super::{CertifiedValidator, FnClearance, Known};
+    use crate::sample::{Engine, Mt19937};
+    use crate::space::RealVector;
+
+    const C: [f64; 2] = [0.5, 0.5];
+    const R: f64 = 0.2;
+
+    fn state_clearance(q: &[f64]) -> f64 {
+        ((q[0] - C[0]).hypot(q[1] - C[1]) - R).max(0.0)
+    }
+
+    fn segment_clearance(a: &[f64], b: &[f64]) -> f64 {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l2 = dx * dx + dy * dy;
+        let t =
+            if l2 == 0.0 { 0.0 } else { (((C[0] - a[0]) * dx + (C[1] - a[1]) * dy) / l2).clamp(0.0, 1.0) };
+        (a[0] + t * dx - C[0]).hypot(a[1] + t * dy - C[1]) - R
+    }
+
+    fn world() -> FnClearance<impl FnMut(&[f64], f64) -> f64, impl Fn(&[f64], &[f64]) -> f64> {
+        FnClearance {
+            clearance: |q: &[f64], _enough: f64| state_clearance(q),
+            bound: |a: &[f64], b: &[f64]| (b[0] - a[0]).hypot(b[1] - a[1]),
+        }
+    }
+
+    #[test]
+    fn accepts_exactly_the_motions_the_exact_oracle_finds_clear() {
+        let v = CertifiedValidator::new(RealVector::new(&[0.0; 2], &[1.0; 2], 2.0).unwrap());
+        let mut c = world();
+        let mut rng = Mt19937::new(7);
+        let (mut accepted, mut rejected, mut clear) = (0, 0, 0);
+        for _ in 0..20_000 {
+            let mut q = || [rng.next_unit(), rng.next_unit()];
+            let (a, b) = (q(), q());
+            if state_clearance(&a) <= 0.0 {
+                continue;
+            }
+            let exact = segment_clearance(&a, &b);
+            let ok = v.check(&a, &b, &mut c);
+            // Never accepts a motion through the disc (or touching it).
+            assert!(!ok || exact > 0.0, "accepted {a:?} → {b:?}, exact clearance {exact}");
+            // Accepts every motion that stays 1e-6 away.
+            assert!(ok || exact < 1e-6, "rejected {a:?} → {b:?}, exact clearance {exact}");
+            if ok {
+                accepted += 1;
+            } else {
+                rejected += 1;
+            }
+            clear += (exact > 0.0) as usize;
+        }
+        assert!(accepted > 1000 && rejected > 1000, "{accepted} accepted, {rejected} rejected");
+        assert!(clear >= accepted);
+    }
+
+    #[test]
+    fn one_query_certifies_a_motion_far_from_obstacles_and_grazing_is_rejected() {
+        let v = CertifiedValidator::new(RealVector::new(&[0.0; 2], &[1.0; 2], 2.0).unwrap());
+        let mut c = world();
+        assert!(v.check(&[0.0, 0.0], &[0.1, 0.0], &mut c));
+        assert_eq!(v.queries(), 1, "the endpoint's clearance covers the whole motion");
+        // Tangent to the disc: touches it at (0.5, 0.3) only.
+        let y = C[1] - R;
+        assert!(!v.check(&[0.1, y], &[0.9, y], &mut c));
+        assert!(!v.check_known(&[0.1, y], &[0.9, y], Known::Both, &mut c));
+        // 1e-3 away: accepted, with the endpoints known or not.
+        let y = C[1] - R - 1e-3;
+        for known in [Known::Start, Known::End, Known::Both] {
+            assert!(v.check_known(&[0.1, y], &[0.9, y], known, &mut c), "{known:?}");
+        }
+        // Through the centre: rejected; an endpoint inside: rejected.
+        assert!(!v.check_known(&[0.1, 0.5], &[0.9, 0.5], Known::Both, &mut c));
+        assert!(!v.check(&[0.1, 0.1], &[0.5, 0.5], &mut c));
+        // No bound: rejected, never accepted.
+        let mut unbounded =
+            FnClearance { clearance: |_: &[f64], _: f64| 1.0, bound: |_: &[f64], _: &[f64]| f64::NAN };
+        assert!(!v.check(&[0.0, 0.0], &[0.1, 0.0], &mut unbounded));
+    }
+}

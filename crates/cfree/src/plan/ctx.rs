@@ -3,7 +3,7 @@
 //! is in `finish.rs`.) Cost: the checks it counts; one clock read every 16 iterations.
 
 use super::{PlanOptions, Problem};
-use crate::local::{steer, Known, MotionValidator};
+use crate::local::{steer, CertifiedValidator, Clearance, Known, MotionValidator};
 use crate::nn::AnyNearestNeighbors;
 use crate::sample::{AnyEngine, AnySource, Engine, SourceOptions, SpaceSampler};
 use crate::space::Space;
@@ -25,6 +25,9 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     is_valid: V,
     /// A batch checker for whole motions (see [`super::plan_batched`]).
     pub batch: Option<BatchCheck<'o>>,
+    /// The certified validator and its clearance query: when set, every motion check is
+    /// certified (see [`super::plan_with_clearance`]).
+    pub cert: Option<(CertifiedValidator<S>, Box<dyn Clearance + 'o>)>,
     pub range: f64,
     pub goal_bias: f64,
     pub nn_queries: u64,
@@ -74,7 +77,11 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         if opts.max_iterations == 0 {
             return Err(Error::invalid("max iterations", 0, "must be ≥ 1"));
         }
-        let validator = MotionValidator::new(space.clone(), opts.resolution)?;
+        if !(opts.max_step >= 0.0 && opts.max_step.is_finite()) {
+            return Err(Error::invalid("max step", opts.max_step, "must be finite and ≥ 0 (0 = no cap)"));
+        }
+        let mut validator = MotionValidator::new(space.clone(), opts.resolution)?;
+        validator.cap_step(opts.max_step);
         let source = AnySource::from_kinds(
             opts.sampler,
             opts.rng,
@@ -117,6 +124,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             validator,
             is_valid,
             batch: None,
+            cert: None,
             range,
             goal_bias,
             nn_queries: 0,
@@ -189,6 +197,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
 
     /// Whether the motion a → b is valid, the endpoints `known` names taken as valid.
     pub fn motion_known(&mut self, a: &[f64], b: &[f64], known: Known) -> bool {
+        if let Some((v, c)) = &mut self.cert {
+            return v.check_known(a, b, known, c.as_mut());
+        }
         match &mut self.batch {
             Some(batch) => self.validator.check_batch_known(a, b, known, batch.as_mut()),
             None => self.validator.check_known(a, b, known, &mut self.is_valid),
@@ -201,7 +212,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
     }
 
     pub fn checks(&self) -> u64 {
-        self.state_checks + self.validator.checks()
+        self.state_checks + self.validator.checks() + self.cert.as_ref().map_or(0, |(v, _)| v.queries())
     }
 
     /// Seconds since the context was made.

@@ -29,6 +29,11 @@ where
         nn_queries: ctx.nn_queries,
         planner: ctx.opts.planner.name(),
         nn: out.nn,
+        validation: if ctx.cert.is_some() {
+            super::Validation::Certified
+        } else {
+            super::Validation::Discrete
+        },
         data: out.data,
     };
     if let Some(mut path) = out.path {

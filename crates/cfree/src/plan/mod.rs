@@ -40,6 +40,7 @@ mod simplify;
 pub use prm::Roadmap;
 pub use simplify::{interpolate_path, path_length};
 
+use crate::local::{CertifiedValidator, Clearance};
 use crate::nn::NnKind;
 use crate::sample::{EngineKind, SamplerKind};
 use crate::space::Space;
@@ -109,6 +110,19 @@ planners! {
     PrmStar = "prmstar" => prm::PrmStar,
 }
 
+named_choice! {
+    /// How motions are validated ([`PlanOptions::validation`]).
+    pub enum Validation("validation") {
+        /// OMPL's: states every [`PlanOptions::resolution`] along the motion; whatever lies
+        /// between them is assumed free.
+        Discrete = "discrete",
+        /// Every state on the motion proven free by clearance queries
+        /// ([`crate::local::CertifiedValidator`]); needs a [`Clearance`]
+        /// ([`plan_with_clearance`], or a scene's).
+        Certified = "certified",
+    }
+}
+
 /// The names accepted for [`PlanOptions::planner`] (those of [`PlannerKind`]).
 pub const PLANNER_NAMES: [&str; 7] = PlannerKind::NAMES;
 
@@ -165,8 +179,17 @@ pub struct PlanOptions {
     /// Probability of steering towards the goal instead of a sample (RRT, EST, RRT*);
     /// `None` takes the planner's default, OMPL's: 0.05 for RRT and RRT*, 0.5 for EST.
     pub goal_bias: Option<f64>,
-    /// Motion validation resolution, a fraction of the space's extent (OMPL: 0.01).
+    /// Motion validation resolution, a fraction of the space's extent (OMPL: 0.01); also the
+    /// spacing of `interpolate`.
     pub resolution: f64,
+    /// How motions are validated: [`Validation::Discrete`] (the default for [`plan`], whose
+    /// boolean checker cannot certify) or [`Validation::Certified`] (scenes' default; needs
+    /// [`plan_with_clearance`]).
+    pub validation: Validation,
+    /// The largest gap between the states discrete validation checks, in the metric's units
+    /// (0 = none: [`PlanOptions::resolution`] of the extent alone). Scenes set it from their
+    /// robot's and obstacles' sizes (issue #22).
+    pub max_step: f64,
     /// Roadmap neighbours (PRM, Lazy PRM); 0 = 10, OMPL's default. PRM* and RRT* pick
     /// k = e(1 + 1/d) log n themselves.
     pub k: usize,
@@ -221,6 +244,8 @@ impl Default for PlanOptions {
             range: 0.0,
             goal_bias: None,
             resolution: 0.01,
+            validation: Validation::Discrete,
+            max_step: 0.0,
             k: 0,
             radius: 0.0,
             simplify: false,
@@ -267,6 +292,9 @@ pub struct PlanResult {
     /// The name of the nearest-neighbour structure used (differs from the one asked for when
     /// the metric is not symmetric: the linear scan).
     pub nn: &'static str,
+    /// How the returned path's motions were validated (every check of the run, the final
+    /// re-check included).
+    pub validation: Validation,
     /// The tree or roadmap.
     pub data: PlannerData,
 }
@@ -319,11 +347,40 @@ where
     run(ctx, problem)
 }
 
+/// [`plan`] with a clearance query, so that [`Validation::Certified`] (when the options ask
+/// for it) proves every motion free: `clearance` gives a lower bound on the robot's distance
+/// to the obstacles and a bound on how far its points move ([`Clearance`]). With
+/// [`Validation::Discrete`] the clearance is not used.
+pub fn plan_with_clearance<'o, S, V, C>(
+    problem: &Problem<S>,
+    is_valid: V,
+    clearance: C,
+    opts: &'o PlanOptions,
+) -> Result<PlanResult>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+    C: Clearance + 'o,
+{
+    let mut ctx = Ctx::new(problem, is_valid, opts)?;
+    if opts.validation == Validation::Certified {
+        ctx.cert = Some((CertifiedValidator::new(problem.space.clone()), Box::new(clearance)));
+    }
+    run(ctx, problem)
+}
+
 fn run<S, V>(mut ctx: Ctx<'_, S, V>, problem: &Problem<S>) -> Result<PlanResult>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
+    if ctx.opts.validation == Validation::Certified && ctx.cert.is_none() {
+        return Err(crate::Error::invalid(
+            "validation",
+            "certified",
+            "needs a clearance query (plan_with_clearance, or a scene); a boolean checker can only be validated discretely",
+        ));
+    }
     let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;
     finish::finish(ctx, problem, outcome)
 }

@@ -14,7 +14,7 @@ use crate::collide::{Pose, Robot, Shape, World};
 use crate::kino::KinoOptions;
 #[cfg(feature = "physics")]
 use crate::kino::{Rapier3Sim, RapierSim};
-use crate::plan::PlanOptions;
+use crate::plan::{PlanOptions, Validation};
 use crate::space::{AnySpace, DubinsSpace, Metric, RealVector, ReedsSheppSpace, Se2, Se3, Space};
 use crate::{Error, Result};
 
@@ -48,6 +48,7 @@ impl Scene {
                     "se2" => {
                         let w = sp.weights.clone().unwrap_or(vec![1.0, 0.25]);
                         let w = fixed::<2>(origin, "space.weights", &w)?;
+                        positive_weights(origin, &w)?;
                         AnySpace::Se2(
                             Se2::with_weights(&lo, &hi, w[0], w[1])
                                 .map_err(|e| bad(origin, "space", "se2", &e.to_string()))?,
@@ -72,6 +73,7 @@ impl Scene {
                 let hi = fixed::<3>(origin, "space.upper", &sp.upper)?;
                 let w = sp.weights.clone().unwrap_or(vec![1.0, 0.25]);
                 let w = fixed::<2>(origin, "space.weights", &w)?;
+                positive_weights(origin, &w)?;
                 let space = Se3::with_weights(&lo, &hi, w[0], w[1])
                     .map_err(|e| bad(origin, "space", "se3", &e.to_string()))?;
                 (AnySpace::Se3(space), Placement::Spatial, ([lo[0], lo[1]], [hi[0], hi[1]]))
@@ -259,6 +261,21 @@ impl Scene {
             planner.goal_bias = fp.goal_bias;
         }
         let robot = Robot { parts };
+        // Certified validation wherever the scene has a clearance query (every rigid or
+        // point scene: see `Scene::certifiable`); the file may ask for discrete.
+        use crate::space::AnySpace as A;
+        let certifiable = kino.is_none()
+            && matches!(space, A::Real(_) | A::Se2(_) | A::Se3(_) | A::Dubins(_) | A::ReedsShepp(_));
+        planner.validation = if certifiable { Validation::Certified } else { Validation::Discrete };
+        if let Some(v) = &fp.validation {
+            let v: Validation =
+                v.parse().map_err(|e: Error| bad(origin, "planner.validation", v, &e.to_string()))?;
+            if v == Validation::Certified && !certifiable {
+                return Err(bad(origin, "planner.validation", v, "this scene has no clearance query"));
+            }
+            planner.validation = v;
+        }
+        planner.max_step = discrete_step_cap(&space, &world, &robot, placement);
         let moves_in_plane = matches!(placement, Placement::Planar | Placement::Point(2))
             && kino.as_ref().is_none_or(|k| matches!(k.model, KinoModel::Ode { .. }));
         let planar = if moves_in_plane { Scene::planar_world(&world, &robot) } else { None };
@@ -285,4 +302,62 @@ impl Scene {
         }
         Ok(scene)
     }
+}
+
+/// Zero weights make the metric blind to a component: discrete validation would take whole
+/// rotations (or translations) in one step (issue #22).
+fn positive_weights(origin: &str, w: &[f64; 2]) -> Result<()> {
+    match w.iter().find(|&&x| !(x > 0.0)) {
+        Some(x) => Err(bad(
+            origin,
+            "space.weights",
+            x,
+            "must be > 0: a zero weight hides that component's motion from the metric, and validation would skip it",
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The largest metric step of discrete validation such that no robot point moves more than
+/// half the smallest robot part or obstacle (box sides in the plane of motion; parts of size
+/// 0, a point robot, are left out): the resolution, a fraction of the extent, cannot then
+/// grow coarser than the obstacles however large the bounds or the turning radius (#22).
+/// With weights c_t, c_r a metric step d moves a point at most d/√c_t + r·d/√c_r (SE(2),
+/// SE(3)); R^n under any of its norms at most √n·d; a car path of length d at most
+/// d·(1 + r/ρ). 0 (no cap) where there is nothing to bound by.
+fn discrete_step_cap(space: &AnySpace, world: &World, robot: &Robot, placement: Placement) -> f64 {
+    let planar = !matches!(placement, Placement::Spatial | Placement::Point(3));
+    let size = |b: crate::collide::Aabb| {
+        let e = b.hi - b.lo;
+        if planar {
+            e.x.min(e.y)
+        } else {
+            e.min_element()
+        }
+    };
+    let s = world
+        .obstacles()
+        .map(|(sh, p)| size(crate::collide::aabb(sh, p)))
+        .chain(robot.parts.iter().map(|(sh, p)| size(crate::collide::aabb(sh, p))))
+        .filter(|&x| x > 0.0 && x.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    if !s.is_finite() {
+        return 0.0;
+    }
+    let r = robot.radius();
+    let per_step = match space {
+        AnySpace::Real(rv) => (crate::space::Metric::dim(rv) as f64).sqrt(),
+        AnySpace::Se2(se) => {
+            let (wt, wr) = se.weights();
+            1.0 / wt.sqrt() + r / wr.sqrt()
+        }
+        AnySpace::Se3(se) => {
+            let (wt, wr) = se.weights();
+            1.0 / wt.sqrt() + r / wr.sqrt()
+        }
+        AnySpace::Dubins(c) => 1.0 + r / c.radius(),
+        AnySpace::ReedsShepp(c) => 1.0 + r / c.radius(),
+        _ => return 0.0,
+    };
+    0.5 * s / per_step
 }

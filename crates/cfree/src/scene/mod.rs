@@ -62,7 +62,8 @@ pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
 
 use crate::collide::{planar, Pose, Robot, World};
 use crate::kino::System;
-use crate::plan::{PlanOptions, Problem};
+use crate::local::Clearance;
+use crate::plan::{plan_with_clearance, PlanOptions, PlanResult, Problem};
 use crate::space::{AnySpace, Metric};
 use crate::{Error, Result};
 use std::path::Path;
@@ -202,6 +203,43 @@ impl Scene {
         self.pose(q).and_then(|p| self.world.is_free(&self.robot, &p)).unwrap_or(false)
     }
 
+    /// The clearance of the robot at `q`: its distance to the nearest obstacle, exact below
+    /// `enough` (see [`World::clearance`]); 0 when `q` is in collision or malformed. The
+    /// validity check gates the distance (a robot inside a solid mesh or a polygon has a
+    /// positive distance to its outline), so a positive clearance means a free state.
+    pub fn clearance(&self, q: &[f64], enough: f64) -> f64 {
+        if self.kino.is_some() || !self.is_valid(q) {
+            return 0.0;
+        }
+        let d = match &self.planar {
+            Some((w, r)) => self.planar_pose(q).and_then(|p| w.clearance(r, &p, enough)),
+            None => self.pose(q).and_then(|p| self.world.clearance(&self.robot, &p, enough)),
+        };
+        d.unwrap_or(0.0)
+    }
+
+    /// An upper bound on the distance from the robot's reference point to any of its points
+    /// (0 for a point robot): the `r` of [`crate::local::rigid_motion_bound`].
+    pub fn robot_radius(&self) -> f64 {
+        match &self.planar {
+            Some((_, r)) => r.radius(),
+            None => self.robot.radius(),
+        }
+    }
+
+    /// The scene's [`Clearance`] for certified validation: [`Scene::clearance`] and the
+    /// rigid motion bound of the scene's space with [`Scene::robot_radius`].
+    pub fn clearance_query(&self) -> SceneClearance<'_> {
+        SceneClearance { scene: self, radius: self.robot_radius() }
+    }
+
+    /// Plans the scene's query with `opts`: certified or discrete as
+    /// [`PlanOptions::validation`] says (the scene's default: certified where the scene has
+    /// a clearance query).
+    pub fn plan(&self, opts: &PlanOptions) -> Result<PlanResult> {
+        plan_with_clearance(&self.problem(), |q| self.is_valid(q), self.clearance_query(), opts)
+    }
+
     /// The scene's query as a [`Problem`].
     pub fn problem(&self) -> Problem<AnySpace> {
         Problem {
@@ -210,6 +248,23 @@ impl Scene {
             goal: self.goal.clone(),
             goal_tolerance: self.goal_tolerance,
         }
+    }
+}
+
+/// A scene's [`Clearance`] ([`Scene::clearance_query`]).
+#[derive(Debug, Clone, Copy)]
+pub struct SceneClearance<'s> {
+    scene: &'s Scene,
+    radius: f64,
+}
+
+impl Clearance for SceneClearance<'_> {
+    fn clearance(&mut self, q: &[f64], enough: f64) -> f64 {
+        self.scene.clearance(q, enough)
+    }
+
+    fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
+        crate::local::rigid_motion_bound(&self.scene.space, self.radius, a, b).unwrap_or(f64::INFINITY)
     }
 }
 

@@ -100,6 +100,7 @@ pub(super) struct FilePlanner {
     pub(super) k: Option<usize>,
     pub(super) radius: Option<f64>,
     pub(super) simplify: Option<bool>,
+    pub(super) validation: Option<String>,
 }
 
 /// The choices a `[planner]` table names, parsed (each error names the file and the field).

@@ -9,7 +9,7 @@
 //! overlapping pairs, in obstacle order, stopping at the first collision.
 //! Counters of box tests and narrow-phase tests explain a planner's time.
 
-use super::query::intersects_finite;
+use super::query::{distance, intersects_finite};
 use super::{Aabb, Pose, Shape};
 use crate::{Error, Result};
 
@@ -67,6 +67,8 @@ pub struct World {
     /// Up to [`BVH_MIN_OBSTACLES`] obstacles: their boxes by column (lo x, lo y, hi x, hi y),
     /// padded to [`COLUMN`] with empty boxes (lo = +∞, hi = −∞: they overlap nothing).
     columns: Option<Box<[[f64; COLUMN]; 4]>>,
+    /// The obstacles' boxes, for the clearance query's early exits.
+    boxes: Vec<Aabb>,
     counters: crate::collide::tree::Counters,
 }
 
@@ -75,6 +77,21 @@ pub struct World {
 pub struct Robot {
     /// Each part and its pose in the body frame.
     pub parts: Vec<(Shape, Pose)>,
+}
+
+impl Robot {
+    /// An upper bound on the distance from the body frame's origin to any point of the robot
+    /// (the farthest corner of each part's box in the body frame): the `r` of a rigid motion
+    /// bound ([`crate::local::rigid_motion_bound`]).
+    pub fn radius(&self) -> f64 {
+        self.parts
+            .iter()
+            .map(|(s, p)| {
+                let b = s.aabb(p);
+                b.lo.abs().max(b.hi.abs()).length()
+            })
+            .fold(0.0, f64::max)
+    }
 }
 
 impl World {
@@ -94,7 +111,8 @@ impl World {
         });
         let w = World {
             columns,
-            tree: crate::collide::tree::StaticTree::new(boxes, BVH_MIN_OBSTACLES),
+            tree: crate::collide::tree::StaticTree::new(boxes.clone(), BVH_MIN_OBSTACLES),
+            boxes,
             obstacles,
             ..Default::default()
         };
@@ -171,6 +189,44 @@ impl World {
         }
         self.counters.add(nb, nn);
         free
+    }
+
+    /// The clearance of `robot` at `pose`: its distance to the nearest obstacle (0 when it
+    /// touches or overlaps one), exact below `enough` and otherwise some value ≥ `enough`
+    /// (`f64::INFINITY` for `enough` = ∞ and no obstacles). Obstacles whose box is at least
+    /// the best distance so far (or `enough`) from the part's box are skipped: the box gap is
+    /// a lower bound of the shapes' distance. Cost: a box gap per obstacle and part, a
+    /// distance query for the near ones. Errors on a non-finite pose.
+    ///
+    /// A simple polygon's distance is to its outline: a robot wholly inside one has a
+    /// positive distance, so a caller that certifies motions gates this by [`World::is_free`].
+    pub fn clearance(&self, robot: &Robot, pose: &Pose, enough: f64) -> Result<f64> {
+        if !pose.is_finite() {
+            return Err(Error::invalid("robot pose", format!("{pose:?}"), "poses must be finite"));
+        }
+        let mut best = if enough.is_nan() { f64::INFINITY } else { enough };
+        for (shape, local) in &robot.parts {
+            let p = if *local == Pose::IDENTITY { *pose } else { pose.mul(local) };
+            let bb = shape.aabb(&p);
+            for (i, ob) in self.boxes.iter().enumerate() {
+                let gap = (ob.lo - bb.hi).max(bb.lo - ob.hi).max(glam::DVec2::ZERO).length();
+                if gap >= best {
+                    continue;
+                }
+                let (os, op) = &self.obstacles[i];
+                best = best.min(distance(shape, &p, os, op)?);
+                if best <= 0.0 {
+                    return Ok(0.0);
+                }
+            }
+        }
+        Ok(best)
+    }
+
+    /// Whether the clearance of `robot` at `pose` is at least `d`: [`World::clearance`]
+    /// stopping as soon as that is known either way.
+    pub fn clearance_at_least(&self, robot: &Robot, pose: &Pose, d: f64) -> Result<bool> {
+        Ok(self.clearance(robot, pose, d)? >= d)
     }
 
     /// (box tests, narrow-phase tests) made so far.

@@ -1,0 +1,182 @@
+//! Certified motion validation against an independent exact oracle (issue #21): on the
+//! narrow passage and the maze, (1) every path every planner returns with certified
+//! validation, re-checked at 1e-4 spacing with an exact convex-polygon intersection written
+//! here (separating axes), penetrates nothing, while discrete validation (measured) does
+//! return some penetrating paths; (2) on random motions near the obstacles, the certified
+//! validator never accepts a motion the oracle rejects, and accepts motions that stay well
+//! clear. Cost: a few seconds in release.
+
+use cfree::collide::planar::{Pose, Shape};
+use cfree::local::{CertifiedValidator, Known, MotionValidator};
+use cfree::plan::{PlanOptions, PlannerKind, Validation};
+use cfree::sample::{Engine, Mt19937};
+use cfree::scene::Scene;
+use cfree::space::{AnySpace, Space};
+
+fn scene(name: &str) -> Scene {
+    Scene::load(format!("{}/../../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+/// The oracle's view of a scene: the robot's corners in its body frame and every obstacle's
+/// corners in the world (all shapes of these scenes are rectangles).
+struct Oracle {
+    robot: Vec<[f64; 2]>,
+    obstacles: Vec<Vec<[f64; 2]>>,
+}
+
+fn corners(shape: &Shape, pose: &Pose) -> Vec<[f64; 2]> {
+    assert!(matches!(shape, Shape::Rectangle { .. }), "the oracle knows rectangles only");
+    shape.outline(pose, 4).iter().map(|p| [p.x, p.y]).collect()
+}
+
+impl Oracle {
+    fn new(s: &Scene) -> Oracle {
+        let (w, r) = s.planar.as_ref().expect("a planar scene");
+        let robot = r.parts.iter().flat_map(|(sh, p)| corners(sh, p)).collect();
+        let obstacles = w.obstacles().map(|(sh, p)| corners(sh, p)).collect();
+        Oracle { robot, obstacles }
+    }
+
+    /// Whether the robot at q = [x, y, θ] overlaps (or touches) an obstacle: separating axes
+    /// of two convex polygons, the edge normals of both.
+    fn collides(&self, q: &[f64]) -> bool {
+        let (s, c) = q[2].sin_cos();
+        let robot: Vec<[f64; 2]> =
+            self.robot.iter().map(|p| [q[0] + c * p[0] - s * p[1], q[1] + s * p[0] + c * p[1]]).collect();
+        self.obstacles.iter().any(|o| {
+            let separated_on = |poly: &[[f64; 2]]| {
+                (0..poly.len()).any(|i| {
+                    let (p, r) = (poly[i], poly[(i + 1) % poly.len()]);
+                    let n = [r[1] - p[1], p[0] - r[0]];
+                    let proj = |v: &[f64; 2]| v[0] * n[0] + v[1] * n[1];
+                    let (lo_a, hi_a) =
+                        robot.iter().map(proj).fold((f64::MAX, f64::MIN), |(l, h), x| (l.min(x), h.max(x)));
+                    let (lo_b, hi_b) =
+                        o.iter().map(proj).fold((f64::MAX, f64::MIN), |(l, h), x| (l.min(x), h.max(x)));
+                    hi_a < lo_b || hi_b < lo_a
+                })
+            };
+            !(separated_on(&robot) || separated_on(o))
+        })
+    }
+
+    /// Whether some state of the straight SE(2) motion a → b, sampled so that no robot
+    /// point moves more than `spacing` between samples, collides.
+    fn motion_collides(&self, space: &AnySpace, a: &[f64], b: &[f64], spacing: f64) -> bool {
+        let r = self.robot.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+        let dth = cfree::space::wrap_angle(b[2] - a[2]).abs();
+        let sweep = (b[0] - a[0]).hypot(b[1] - a[1]) + r * dth;
+        let n = ((sweep / spacing).ceil() as usize).max(1);
+        let mut q = vec![0.0; 3];
+        (0..=n).any(|i| {
+            space.interpolate(a, b, i as f64 / n as f64, &mut q);
+            self.collides(&q)
+        })
+    }
+}
+
+/// Penetrating paths among those returned by every planner over `seeds`.
+fn penetrations(s: &Scene, validation: Validation, seeds: u64) -> (usize, usize) {
+    let oracle = Oracle::new(s);
+    let (mut solved, mut bad) = (0, 0);
+    for planner in PlannerKind::ALL {
+        for seed in 0..seeds {
+            let star = matches!(planner, PlannerKind::RrtStar | PlannerKind::PrmStar);
+            let o = PlanOptions {
+                planner,
+                seed,
+                validation,
+                simplify: true,
+                time_limit: 5.0,
+                max_iterations: if star { 1500 } else { 20_000 },
+                ..s.planner.clone()
+            };
+            let r = s.plan(&o).unwrap();
+            assert_eq!(r.validation, validation);
+            if !r.solved {
+                continue;
+            }
+            solved += 1;
+            let states = r.states();
+            if states.windows(2).any(|w| oracle.motion_collides(&s.space, w[0], w[1], 1e-4)) {
+                bad += 1;
+            }
+        }
+    }
+    (solved, bad)
+}
+
+#[test]
+fn certified_paths_of_every_planner_penetrate_nothing_and_discrete_ones_do() {
+    let mut discrete_bad = 0;
+    for name in ["narrow_passage", "maze"] {
+        let s = scene(name);
+        assert_eq!(s.planner.validation, Validation::Certified, "certified is the scenes' default");
+        let (solved, bad) = penetrations(&s, Validation::Certified, 4);
+        assert!(solved >= 10, "{name}: only {solved} solved");
+        assert_eq!(bad, 0, "{name}: {bad} of {solved} certified paths penetrate an obstacle");
+        let (_, bad) = penetrations(&s, Validation::Discrete, 4);
+        discrete_bad += bad;
+    }
+    assert!(discrete_bad > 0, "discrete validation returned no penetrating path in this sample");
+}
+
+#[test]
+fn certified_validation_never_accepts_what_the_oracle_rejects() {
+    for name in ["narrow_passage", "maze"] {
+        let s = scene(name);
+        let oracle = Oracle::new(&s);
+        let v = CertifiedValidator::new(s.space.clone());
+        let discrete = MotionValidator::new(s.space.clone(), 0.01).unwrap();
+        let mut c = s.clearance_query();
+        let mut rng = Mt19937::new(11);
+        let (mut accepted, mut rejected, mut discrete_wrong) = (0, 0, 0);
+        let mut a = vec![0.0; 3];
+        let mut tries = 0;
+        while accepted + rejected < 600 && tries < 1_000_000 {
+            tries += 1;
+            let mut u = || rng.next_unit();
+            s.space.map_unit(&[u(), u(), u()], &mut a);
+            // Near obstacles: a free start within 0.03 of one.
+            let d = s.clearance(&a, 0.03);
+            if !(d > 0.0 && d < 0.03) {
+                continue;
+            }
+            let b = [
+                a[0] + 0.3 * (u() - 0.5),
+                a[1] + 0.3 * (u() - 0.5),
+                cfree::space::wrap_angle(a[2] + 2.0 * (u() - 0.5)),
+            ];
+            let hit = oracle.motion_collides(&s.space, &a, &b, 1e-4);
+            let ok = v.check_known(&a, &b, Known::Start, &mut c);
+            assert!(!(ok && hit), "{name}: certified accepted {a:?} → {b:?}, which the oracle rejects");
+            if ok {
+                accepted += 1;
+            } else {
+                rejected += 1;
+            }
+            discrete_wrong += (hit && discrete.check(&a, &b, &mut |q: &[f64]| s.is_valid(q))) as usize;
+        }
+        assert!(accepted > 50 && rejected > 50, "{name}: {accepted} accepted, {rejected} rejected");
+        eprintln!(
+            "{name}: {accepted} accepted, {rejected} rejected; discrete accepted {discrete_wrong} colliding"
+        );
+    }
+}
+
+#[test]
+fn certified_validation_accepts_motions_that_stay_clear() {
+    // The narrow passage's left room: a robot of half side 0.05 (radius 0.0707) with its
+    // centre in [0.1, 0.35] × [0.1, 0.9] stays ≥ 0.029 from every wall, at any angle.
+    let s = scene("narrow_passage");
+    let v = CertifiedValidator::new(s.space.clone());
+    let mut c = s.clearance_query();
+    let mut rng = Mt19937::new(5);
+    for _ in 0..2000 {
+        let mut q =
+            || [0.1 + 0.25 * rng.next_unit(), 0.1 + 0.8 * rng.next_unit(), 6.0 * rng.next_unit() - 3.0];
+        let (a, b) = (q(), q());
+        assert!(v.check(&a, &b, &mut c), "rejected {a:?} → {b:?}");
+        assert!(v.check_known(&a, &b, Known::Both, &mut c), "rejected {a:?} → {b:?} (both known)");
+    }
+}
