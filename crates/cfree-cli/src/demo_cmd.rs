@@ -33,8 +33,8 @@ pub struct DemoArgs {
     /// Time limit per run, seconds.
     #[arg(long, default_value_t = 10.0)]
     pub time_limit: f64,
-    /// Motion validation: certified (default) or discrete (OMPL's).
-    #[arg(long, default_value = "certified")]
+    /// Motion validation: discrete (default, OMPL's) or certified.
+    #[arg(long, default_value = "discrete")]
     pub validation: String,
     /// Picture of the first run's tree and path (PNG).
     #[arg(long, default_value = "demo.png")]

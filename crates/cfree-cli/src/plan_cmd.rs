@@ -111,7 +111,7 @@ pub fn run(scene: &Scene, a: &PlanArgs) -> Result<(), CliError> {
 
 fn summary_short(o: &PlanOptions, r: &PlanResult) -> String {
     let plain = if o.deterministic { ", deterministic" } else { "" };
-    format!("{} ({} / {} / {}, {}), seed {}{plain}", o.planner, o.sampler, o.rng, r.nn, r.validation, o.seed)
+    format!("{} ({} / {} / {}), seed {}{plain}", o.planner, o.sampler, o.rng, r.nn, o.seed)
 }
 
 pub fn summary(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> String {

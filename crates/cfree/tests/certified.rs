@@ -111,7 +111,6 @@ fn certified_paths_of_every_planner_penetrate_nothing_and_discrete_ones_do() {
     let mut discrete_bad = 0;
     for name in ["narrow_passage", "maze"] {
         let s = scene(name);
-        assert_eq!(s.planner.validation, Validation::Certified, "certified is the scenes' default");
         let (solved, bad) = penetrations(&s, Validation::Certified, 4);
         assert!(solved >= 10, "{name}: only {solved} solved");
         assert_eq!(bad, 0, "{name}: {bad} of {solved} certified paths penetrate an obstacle");

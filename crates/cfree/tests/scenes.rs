@@ -47,10 +47,8 @@ fn every_scene_is_solved_by_its_default_planner() {
             continue;
         }
         let opts = PlanOptions { seed: 1, time_limit: 20.0, simplify: true, ..scene.planner.clone() };
-        // The scene's default validation: certified for every geometric scene.
-        assert_eq!(opts.validation, cfree::plan::Validation::Certified, "{}", scene.name);
         let r = scene.plan(&opts).unwrap();
-        assert_eq!(r.validation, cfree::plan::Validation::Certified);
+        assert_eq!(r.validation, opts.validation);
         assert!(r.solved, "{}: not solved by {}", scene.name, opts.planner);
         let v = MotionValidator::new(scene.space.clone(), opts.resolution).unwrap();
         let mut ok = |q: &[f64]| scene.is_valid(q);

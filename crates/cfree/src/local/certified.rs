@@ -8,9 +8,9 @@
 //! how far any robot point moves per unit of the interpolation parameter along a → b
 //! (constant along the motion for the spaces here: see [`rigid_motion_bound`]), so the state
 //! with clearance d certifies the parameter interval `[t − d/rate, t + d/rate]`. The
-//! validator queries the unknown endpoint first (one query certifies the whole motion when it
-//! is farther than the motion's sweep from every obstacle), then the middles of the
-//! uncertified intervals, widest first, until every interval is certified (accept), a state
+//! validator queries the unknown endpoint first (rejecting the motion when it is not free),
+//! then the middles of the uncertified intervals, widest first (the first, the middle of the
+//! motion, certifies it whole when it is farther than half the sweep from every obstacle), until every interval is certified (accept), a state
 //! has clearance ≤ the tolerance (reject: in collision or touching), an uncertified interval
 //! sweeps less than [`CertifiedValidator::min_sweep`] (reject: grazing contact is never
 //! accepted), or [`CertifiedValidator::max_queries`] queries were spent (reject).
@@ -116,7 +116,8 @@ impl<S: Space> CertifiedValidator<S> {
     }
 
     /// Whether every state on a → b is proven free; the endpoints `known` names are taken as
-    /// valid (they are still queried when their clearance helps: never for a known one).
+    /// valid (never queried); the answer for a motion between free states does not depend on
+    /// `known`.
     pub fn check_known(
         &self,
         a: &[f64],
@@ -128,30 +129,25 @@ impl<S: Space> CertifiedValidator<S> {
         if !(rate >= 0.0 && rate.is_finite()) {
             return false;
         }
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
         let mut q = vec![0.0; a.len()];
-        // The unknown endpoint first: it rejects most failing motions at once.
-        match known {
-            super::Known::Start => {
-                let d = self.query(c, b, rate);
-                if d <= 0.0 {
-                    return false;
-                }
-                hi = 1.0 - d / rate;
+        // The unknown endpoint first, as a rejection test only (it rejects most failing
+        // motions at once): what is certified below depends on (a, b) alone, not on which
+        // endpoints are known, so a motion accepted during planning is accepted again by the
+        // final re-check of the path.
+        let unknown = match known {
+            super::Known::Start => Some(b),
+            super::Known::End => Some(a),
+            super::Known::Both => None,
+        };
+        if let Some(e) = unknown {
+            if self.query(c, e, 0.0) <= 0.0 {
+                return false;
             }
-            super::Known::End => {
-                let d = self.query(c, a, rate);
-                if d <= 0.0 {
-                    return false;
-                }
-                lo = d / rate;
-            }
-            super::Known::Both => {}
         }
-        if rate == 0.0 || lo >= hi {
+        if rate == 0.0 {
             return true;
         }
-        let mut queue = VecDeque::from([(lo, hi)]);
+        let mut queue = VecDeque::from([(0.0f64, 1.0f64)]);
         let mut spent = 0u64;
         while let Some((lo, hi)) = queue.pop_front() {
             let half = 0.5 * (hi - lo);

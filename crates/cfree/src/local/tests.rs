@@ -196,7 +196,7 @@ mod certified {
         let v = CertifiedValidator::new(RealVector::new(&[0.0; 2], &[1.0; 2], 2.0).unwrap());
         let mut c = world();
         assert!(v.check(&[0.0, 0.0], &[0.1, 0.0], &mut c));
-        assert_eq!(v.queries(), 1, "the endpoint's clearance covers the whole motion");
+        assert_eq!(v.queries(), 2, "the endpoint, then the middle's clearance covers the whole motion");
         // Tangent to the disc: touches it at (0.5, 0.3) only.
         let y = C[1] - R;
         assert!(!v.check(&[0.1, y], &[0.9, y], &mut c));

@@ -261,12 +261,14 @@ impl Scene {
             planner.goal_bias = fp.goal_bias;
         }
         let robot = Robot { parts };
-        // Certified validation wherever the scene has a clearance query (every rigid or
-        // point scene: see `Scene::certifiable`); the file may ask for discrete.
+        // Certified validation is possible wherever the scene has a clearance query (every
+        // rigid or point scene); `[planner] validation` picks.
         use crate::space::AnySpace as A;
         let certifiable = kino.is_none()
             && matches!(space, A::Real(_) | A::Se2(_) | A::Se3(_) | A::Dubins(_) | A::ReedsShepp(_));
-        planner.validation = if certifiable { Validation::Certified } else { Validation::Discrete };
+        // Discrete stays the default until certified has passed the planning oracle tests
+        // over every planner (tests/certified.rs); the file or the command line opts in.
+        planner.validation = Validation::Discrete;
         if let Some(v) = &fp.validation {
             let v: Validation =
                 v.parse().map_err(|e: Error| bad(origin, "planner.validation", v, &e.to_string()))?;
