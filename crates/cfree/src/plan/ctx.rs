@@ -3,7 +3,7 @@
 //! is in `finish.rs`.) Cost: the checks it counts; one clock read every 16 iterations.
 
 use super::{PlanOptions, Problem};
-use crate::local::{steer, Known, MotionValidator};
+use crate::local::{steer, CertifiedValidator, Clearance, Known, MotionValidator};
 use crate::nn::AnyNearestNeighbors;
 use crate::sample::{AnyEngine, AnySource, Engine, SourceOptions, SpaceSampler};
 use crate::space::Space;
@@ -25,6 +25,9 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     is_valid: V,
     /// A batch checker for whole motions (see [`super::plan_batched`]).
     pub batch: Option<BatchCheck<'o>>,
+    /// The certified validator and its clearance query: when set, every motion check is
+    /// certified (see [`super::plan_with_clearance`]).
+    pub cert: Option<(CertifiedValidator<S>, Box<dyn Clearance + 'o>)>,
     pub range: f64,
     pub goal_bias: f64,
     pub nn_queries: u64,
@@ -99,7 +102,11 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         if opts.max_iterations == 0 {
             return Err(Error::invalid("max iterations", 0, "must be ≥ 1"));
         }
-        let validator = MotionValidator::new(space.clone(), opts.resolution)?;
+        if !(opts.max_step >= 0.0 && opts.max_step.is_finite()) {
+            return Err(Error::invalid("max step", opts.max_step, "must be finite and ≥ 0 (0 = no cap)"));
+        }
+        let mut validator = MotionValidator::new(space.clone(), opts.resolution)?;
+        validator.cap_step(opts.max_step);
         let source = AnySource::from_kinds(
             opts.sampler,
             opts.rng,
@@ -142,6 +149,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             validator,
             is_valid,
             batch: None,
+            cert: None,
             range,
             goal_bias,
             nn_queries: 0,
@@ -229,6 +237,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
     /// While [`Ctx::poll_deadline`], a check past the time limit ends the motion as invalid
     /// and stops the planner.
     pub fn motion_known(&mut self, a: &[f64], b: &[f64], known: Known) -> bool {
+        if self.cert.is_some() {
+            return self.certified_motion(a, b, known);
+        }
         if !self.poll_deadline {
             return match &mut self.batch {
                 Some(batch) => self.validator.check_batch_known(a, b, known, batch.as_mut()),
@@ -236,6 +247,24 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             };
         }
         self.timed_motion(a, b, known)
+    }
+
+    /// A certified motion check; while [`Ctx::poll_deadline`], the clock is polled every
+    /// [`CERT_POLL_QUERIES`] clearance queries and a check past the time limit ends the motion
+    /// as invalid and stops the planner.
+    fn certified_motion(&mut self, a: &[f64], b: &[f64], known: Known) -> bool {
+        if self.stopped {
+            return false;
+        }
+        let deadline = if self.poll_deadline { self.deadline } else { None };
+        let Some((v, c)) = &mut self.cert else { return false };
+        let mut timed = TimedClearance { inner: c.as_mut(), deadline, queries: 0, late: false };
+        let ok = v.check_known(a, b, known, &mut timed);
+        if timed.late {
+            self.stopped = true;
+            return false;
+        }
+        ok
     }
 
     /// [`Ctx::motion_known`] polling the clock every [`MOTION_POLL_CHECKS`] states (a
@@ -280,11 +309,41 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
     }
 
     pub fn checks(&self) -> u64 {
-        self.state_checks + self.validator.checks()
+        self.state_checks + self.validator.checks() + self.cert.as_ref().map_or(0, |(v, _)| v.queries())
     }
 
     /// Seconds since the context was made.
     pub fn elapsed(&self) -> f64 {
         self.started.elapsed().as_secs_f64()
+    }
+}
+
+/// How many clearance queries a certified check makes between polls of the clock.
+const CERT_POLL_QUERIES: u64 = 64;
+
+/// A clearance query that reports collision once its deadline has passed (polled every
+/// [`CERT_POLL_QUERIES`] queries), so that a certified check ends soon after the time limit.
+struct TimedClearance<'a> {
+    inner: &'a mut dyn Clearance,
+    deadline: Option<Instant>,
+    queries: u64,
+    late: bool,
+}
+
+impl Clearance for TimedClearance<'_> {
+    fn clearance(&mut self, q: &[f64], enough: f64) -> f64 {
+        self.queries += 1;
+        if self.late
+            || (self.queries.is_multiple_of(CERT_POLL_QUERIES)
+                && self.deadline.is_some_and(|d| Instant::now() >= d))
+        {
+            self.late = true;
+            return -1.0;
+        }
+        self.inner.clearance(q, enough)
+    }
+
+    fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.inner.motion_bound(a, b)
     }
 }
