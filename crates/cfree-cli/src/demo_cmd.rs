@@ -33,8 +33,9 @@ pub struct DemoArgs {
     /// Time limit per run, seconds.
     #[arg(long, default_value_t = 10.0)]
     pub time_limit: f64,
-    /// Motion validation: discrete (default, OMPL's) or certified.
-    #[arg(long, default_value = "discrete")]
+    /// Motion validation: certified (default: every returned path is proven free) or discrete
+    /// (OMPL's: states checked at the resolution).
+    #[arg(long, default_value = "certified")]
     pub validation: String,
     /// Picture of the first run's tree and path (PNG).
     #[arg(long, default_value = "demo.png")]

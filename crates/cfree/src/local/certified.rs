@@ -11,9 +11,12 @@
 //! validator queries the unknown endpoint first (rejecting the motion when it is not free),
 //! then the middles of the uncertified intervals, widest first (the first, the middle of the
 //! motion, certifies it whole when it is farther than half the sweep from every obstacle), until every interval is certified (accept), a state
-//! has clearance ≤ the tolerance (reject: in collision or touching), an uncertified interval
-//! sweeps less than [`CertifiedValidator::min_sweep`] (reject: grazing contact is never
-//! accepted), or [`CertifiedValidator::max_queries`] queries were spent (reject).
+//! has clearance below [`CertifiedValidator::min_clearance`] (reject: in collision, touching
+//! or grazing; this also bounds the queries, since every query then certifies an interval of
+//! at least `2 · min_clearance / rate`), or [`CertifiedValidator::max_queries`] queries were
+//! spent (reject). A query asks for `enough` = the interval's half sweep plus twice the
+//! tolerance, so a clearance that covers the interval certifies it whole despite rounding
+//! (no sliver of it is left to split further).
 //!
 //! Floating point: the rate is inflated by a relative 1e-9 and every clearance is lowered by
 //! an absolute tolerance ([`CertifiedValidator::tolerance`], default 1e-9 in the scene's
@@ -76,20 +79,21 @@ pub struct CertifiedValidator<S> {
     space: S,
     /// Absolute amount taken off every clearance before it certifies anything.
     pub tolerance: f64,
-    /// An uncertified interval that sweeps less than this (scene units) rejects the motion.
-    pub min_sweep: f64,
+    /// A state on the motion closer than this to an obstacle (scene units, after the
+    /// tolerance) rejects the motion.
+    pub min_clearance: f64,
     /// Clearance queries allowed per motion before it is rejected.
     pub max_queries: u64,
     queries: Cell<u64>,
 }
 
 impl<S: Space> CertifiedValidator<S> {
-    /// A validator with tolerance 1e-9, minimum sweep 1e-7 and 100 000 queries a motion.
+    /// A validator with tolerance 1e-9, minimum clearance 1e-7 and 100 000 queries a motion.
     pub fn new(space: S) -> Self {
         CertifiedValidator {
             space,
             tolerance: 1e-9,
-            min_sweep: 1e-7,
+            min_clearance: 1e-7,
             max_queries: 100_000,
             queries: Cell::new(0),
         }
@@ -107,7 +111,7 @@ impl<S: Space> CertifiedValidator<S> {
 
     fn query(&self, c: &mut (impl Clearance + ?Sized), q: &[f64], enough: f64) -> f64 {
         self.queries.set(self.queries.get() + 1);
-        let d = c.clearance(q, enough + self.tolerance);
+        let d = c.clearance(q, enough + 2.0 * self.tolerance);
         if d.is_nan() {
             -1.0
         } else {
@@ -151,20 +155,21 @@ impl<S: Space> CertifiedValidator<S> {
         let mut spent = 0u64;
         while let Some((lo, hi)) = queue.pop_front() {
             let half = 0.5 * (hi - lo);
-            if half * rate < 0.5 * self.min_sweep || spent >= self.max_queries {
+            if spent >= self.max_queries {
                 return false;
             }
             let mid = lo + half;
             self.space.interpolate(a, b, mid, &mut q);
             spent += 1;
-            let d = self.query(c, &q, half * rate);
-            if d <= 0.0 {
+            let sweep = half * rate;
+            let d = self.query(c, &q, sweep);
+            if !(d >= self.min_clearance) {
                 return false;
             }
-            let r = d / rate;
-            if r >= half {
+            if d >= sweep {
                 continue;
             }
+            let r = d / rate;
             queue.push_back((lo, mid - r));
             queue.push_back((mid + r, hi));
         }

@@ -266,9 +266,10 @@ impl Scene {
         use crate::space::AnySpace as A;
         let certifiable = kino.is_none()
             && matches!(space, A::Real(_) | A::Se2(_) | A::Se3(_) | A::Dubins(_) | A::ReedsShepp(_));
-        // Discrete stays the default until certified has passed the planning oracle tests
-        // over every planner (tests/certified.rs); the file or the command line opts in.
-        planner.validation = Validation::Discrete;
+        // Certified is the default wherever it is possible (tests/certified.rs re-checks every
+        // planner's paths against an exact oracle); `[planner] validation = "discrete"` (or the
+        // command line) asks for OMPL's discrete checks instead.
+        planner.validation = if certifiable { Validation::Certified } else { Validation::Discrete };
         if let Some(v) = &fp.validation {
             let v: Validation =
                 v.parse().map_err(|e: Error| bad(origin, "planner.validation", v, &e.to_string()))?;
