@@ -290,6 +290,8 @@ class PlanResult:
     def stats(self) -> dict[str, object]: ...
     @property
     def planner_data(self) -> dict[str, npt.NDArray[Any]]: ...
+    @property
+    def validation(self) -> str: ...
 
 def plan(
     scene: Scene | None = None,
@@ -316,4 +318,6 @@ def plan(
     batch: bool | None = None,
     deterministic: bool | None = None,
     validation: str | None = None,
+    clearance: Callable[[FloatArray], float] | None = None,
+    robot_radius: float | None = None,
 ) -> PlanResult: ...

@@ -6,7 +6,7 @@
 
 use super::{array2, as_array, points, space_of, value_err, PySpace};
 use crate::convert::{strict_bool, strict_bools};
-use cfree::local::{dubins as dubins_path, reeds_shepp as rs_path, DubinsSpace, ReedsSheppSpace};
+use cfree::local::{dubins as dubins_path, reeds_shepp as rs_path, Clearance, DubinsSpace, ReedsSheppSpace};
 use cfree::plan::{
     plan as run_plan, plan_batched, plan_with_clearance, PlanOptions, PlanResult, Problem, Validation,
 };
@@ -319,6 +319,12 @@ impl PyPlanResult {
         self.r.time
     }
 
+    /// How motions were validated: "certified" (every state proven free) or "discrete".
+    #[getter]
+    fn validation(&self) -> &'static str {
+        self.r.validation.name()
+    }
+
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -363,7 +369,11 @@ impl PyPlanResult {
 /// attribute is true), taking an (n, d) array and returning n bools, called once per
 /// motion — the same path, far fewer Python calls). `validation`: "certified" (a scene's default when
 /// the scene checks validity: every state on each motion proven free by clearance queries) or
-/// "discrete" (OMPL's; the only mode for a callable is_valid). Options left as None take the scene's
+/// "discrete" (OMPL's; a callable is_valid's default). With `is_valid`, a `clearance(q) -> float`
+/// callable (the distance from the robot at q to the nearest obstacle, ≤ 0 in collision; a
+/// lower bound is enough) makes certified validation possible and the default: on R^n the
+/// robot is a point, on SE(2) and SE(3) `robot_radius` (the largest distance of a robot point
+/// from its reference point) must be given; `result.validation` says which mode ran. Options left as None take the scene's
 /// defaults (or cfree's). Returns a `PlanResult`. Same seed, same path; a quasi-random
 /// `sampler` ('halton', 'hammersley', 'sobol') is scrambled by the seed unless
 /// `deterministic=True` asks for the plain sequence. The GIL is released
@@ -374,7 +384,8 @@ impl PyPlanResult {
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
     goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
-    k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None))]
+    k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None,
+    clearance = None, robot_radius = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -401,6 +412,8 @@ pub fn plan(
     batch: Option<bool>,
     deterministic: Option<bool>,
     validation: Option<String>,
+    clearance: Option<PyObject>,
+    robot_radius: Option<f64>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
         Some(s) => s.inner.planner.clone(),
@@ -417,11 +430,24 @@ pub fn plan(
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v.parse().map_err(value_err)?; } )* };
     }
     parse!(planner, sampler, rng, nn);
-    // A boolean is_valid cannot be certified: discrete unless certified was asked for (an
-    // error then, from cfree::plan, naming `validation`).
+    // A boolean is_valid cannot be certified: discrete unless a clearance callable comes
+    // with it, or certified was asked for (an error then, from cfree::plan, naming
+    // `validation`).
     if is_valid.is_some() || scene.is_none() {
-        o.validation = Validation::Discrete;
+        o.validation = if clearance.is_some() { Validation::Certified } else { Validation::Discrete };
     }
+    if clearance.is_some() && is_valid.is_none() {
+        return Err(PyValueError::new_err(
+            "clearance: give it with is_valid (a scene without is_valid uses its own clearance)",
+        ));
+    }
+    let user_clearance = match &clearance {
+        Some(c) => match plan_space(&scene, &space) {
+            Some(sp) => Some(UserClearance::new(py, c, &sp, robot_radius)?),
+            None => None,
+        },
+        None => None,
+    };
     parse!(validation);
     set!(seed, time_limit, simplify, max_iterations, range, resolution, k, radius);
     set!(deterministic);
@@ -452,7 +478,7 @@ pub fn plan(
                     interrupt.raise()?;
                     r.map_err(value_err)?
                 }
-                Some(f) => with_callable(py, &problem, f, &o, batch, &interrupt)?,
+                Some(f) => with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt)?,
             }
         }
         (None, Some(space)) => {
@@ -465,7 +491,7 @@ pub fn plan(
                 goal,
                 goal_tolerance: goal_tolerance.unwrap_or(0.0),
             };
-            with_callable(py, &problem, f, &o, batch, &interrupt)?
+            with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt)?
         }
         (Some(_), Some(_)) => return Err(PyValueError::new_err("space: give a scene or a space, not both")),
         (None, None) => {
@@ -481,6 +507,7 @@ fn with_callable(
     f: PyObject,
     o: &PlanOptions,
     batch: Option<bool>,
+    clearance: Option<UserClearance<'_, '_>>,
     interrupt: &super::Interrupt,
 ) -> PyResult<PlanResult> {
     let f = f.bind(py);
@@ -524,7 +551,31 @@ fn with_callable(
             }
         }
     };
-    let r = if batch {
+    let r = if let Some(mut c) = clearance {
+        // Certified: motions are proven free by the clearance callable; is_valid checks the
+        // sampled states only (one row at a time for a batch callable).
+        c.error = Some(&error);
+        c.interrupt = Some(interrupt);
+        let arg = StateArg::new(py, d);
+        let check = |q: &[f64]| -> bool {
+            if error.borrow().is_some() {
+                return false;
+            }
+            if batch {
+                let mut out = [false];
+                call_rows(q, &mut out);
+                return out[0];
+            }
+            match arg.call(f, q) {
+                Ok(b) => b,
+                Err(e) => {
+                    fail(e);
+                    false
+                }
+            }
+        };
+        plan_with_clearance(problem, check, c, o)
+    } else if batch {
         let single = |q: &[f64]| {
             let mut out = [false];
             call_rows(q, &mut out);
@@ -552,6 +603,114 @@ fn with_callable(
     }
     interrupt.raise()?;
     r.map_err(value_err)
+}
+
+/// The space a plan runs in: the scene's, or the one given.
+fn plan_space(scene: &Option<PyRef<'_, PyScene>>, space: &Option<PyRef<'_, PySpace>>) -> Option<AnySpace> {
+    match (scene, space) {
+        (_, Some(sp)) => Some(sp.inner.clone()),
+        (Some(sc), None) => Some(sc.inner.space.clone()),
+        (None, None) => None,
+    }
+}
+
+/// A Python `clearance(q) -> float` callable as a [`Clearance`]: the distance from the robot
+/// at q to the nearest obstacle (≤ 0 in collision), with the rigid motion bound of the space
+/// ([`cfree::local::rigid_motion_bound`]; SE(2) and SE(3) need `robot_radius`, the largest
+/// distance of a robot point from its reference point). An exception, or an answer that is
+/// not a finite or infinite float (NaN, a string), stops the plan and is raised.
+struct UserClearance<'py, 'e> {
+    f: Bound<'py, PyAny>,
+    arg: numpy::ndarray::Array1<f64>,
+    space: AnySpace,
+    radius: f64,
+    error: Option<&'e std::cell::RefCell<Option<PyErr>>>,
+    interrupt: Option<&'e super::Interrupt>,
+}
+
+impl<'py> UserClearance<'py, '_> {
+    fn new(py: Python<'py>, f: &PyObject, space: &AnySpace, radius: Option<f64>) -> PyResult<Self> {
+        let f = f.bind(py).clone();
+        if !f.is_callable() {
+            return Err(PyTypeError::new_err("clearance: must be callable (q: numpy array) -> float"));
+        }
+        let rigid = matches!(space, AnySpace::Se2(_) | AnySpace::Se3(_));
+        let radius = match radius {
+            Some(r) if r.is_finite() && r >= 0.0 => r,
+            Some(r) => {
+                return Err(PyValueError::new_err(format!(
+                    "robot_radius: {r} must be a finite distance ≥ 0"
+                )))
+            }
+            None if rigid => {
+                return Err(PyValueError::new_err(format!(
+                    "robot_radius: required with clearance= on {} (the largest distance of a robot point from its reference point bounds how far the robot moves when it turns)",
+                    space.name()
+                )))
+            }
+            None => 0.0,
+        };
+        let probe = vec![0.0; space.dim()];
+        if cfree::local::rigid_motion_bound(space, radius, &probe, &probe).is_none() {
+            return Err(PyValueError::new_err(format!(
+                "clearance: certified validation has no motion bound on {} (R^n, SE(2), SE(3), Dubins and Reeds–Shepp spaces have one)",
+                space.name()
+            )));
+        }
+        Ok(UserClearance {
+            f,
+            arg: numpy::ndarray::Array1::zeros(space.dim()),
+            space: space.clone(),
+            radius,
+            error: None,
+            interrupt: None,
+        })
+    }
+
+    fn fail(&self, e: PyErr) {
+        if let Some(err) = self.error {
+            err.borrow_mut().get_or_insert(e);
+        }
+        if let Some(i) = self.interrupt {
+            i.fail();
+        }
+    }
+}
+
+impl Clearance for UserClearance<'_, '_> {
+    fn clearance(&mut self, q: &[f64], _enough: f64) -> f64 {
+        if self.error.is_some_and(|e| e.borrow().is_some()) {
+            return -1.0;
+        }
+        self.arg.as_slice_mut().expect("contiguous").copy_from_slice(q);
+        let arr = numpy::PyArray1::from_array(self.f.py(), &self.arg);
+        let answer = self.f.call1((arr,)).and_then(|v| {
+            if v.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(PyTypeError::new_err("clearance: must return a float (a distance), not a bool"));
+            }
+            v.extract::<f64>().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "clearance: must return a float (a distance), got {}",
+                    v.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+                ))
+            })
+        });
+        match answer {
+            Ok(d) if !d.is_nan() => d,
+            Ok(_) => {
+                self.fail(PyValueError::new_err(format!("clearance: returned nan at {q:?}")));
+                -1.0
+            }
+            Err(e) => {
+                self.fail(e);
+                -1.0
+            }
+        }
+    }
+
+    fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
+        cfree::local::rigid_motion_bound(&self.space, self.radius, a, b).unwrap_or(f64::INFINITY)
+    }
 }
 
 /// An array we alone hold, with its data pointer.

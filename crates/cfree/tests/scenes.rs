@@ -3,7 +3,7 @@
 
 use cfree::kino::{self, KinoOptions, OdeSimulator};
 use cfree::local::MotionValidator;
-use cfree::plan::{plan, PlanOptions};
+use cfree::plan::PlanOptions;
 use cfree::scene::Scene;
 
 fn scenes() -> Vec<std::path::PathBuf> {

@@ -163,7 +163,7 @@ impl<S: Space> CertifiedValidator<S> {
             spent += 1;
             let sweep = half * rate;
             let d = self.query(c, &q, sweep);
-            if !(d >= self.min_clearance) {
+            if d.is_nan() || d < self.min_clearance {
                 return false;
             }
             if d >= sweep {

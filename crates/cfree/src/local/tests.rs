@@ -155,6 +155,7 @@ mod certified {
         (a[0] + t * dx - C[0]).hypot(a[1] + t * dy - C[1]) - R
     }
 
+    #[allow(clippy::type_complexity)] // two closure types, named once here
     fn world() -> FnClearance<impl FnMut(&[f64], f64) -> f64, impl Fn(&[f64], &[f64]) -> f64> {
         FnClearance {
             clearance: |q: &[f64], _enough: f64| state_clearance(q),
