@@ -96,6 +96,11 @@ def test_distance_and_interpolate_match_the_c_order_answer(which, data, layout):
     n = min(len(a), len(b))
     a, b = a[:n], b[:n]
     la, exact = lay_out(a, layout)
+    if layout == "list" and n == 0:
+        # [] has lost the (0, d) shape: it is no configuration and no rows of d.
+        with pytest.raises(ValueError, match="does not fit dimension"):
+            space.distance(la, b)
+        return
     ref_a = as_f64(la) if not exact else a
     try:
         want = space.distance(np.ascontiguousarray(ref_a), b)
@@ -215,6 +220,11 @@ def test_world_is_free_matches_the_c_order_answer(poses, layout, r):
     p = np.array(poses, dtype=np.float64).reshape(-1, 7)
     p[:, 3:] = [0, 0, 0, 1]  # unit quaternions; positions are arbitrary
     lp, exact = lay_out(p, layout)
+    if layout == "list" and len(p) == 0:
+        # [] has lost the (0, 7) shape: it is neither a pose nor rows of poses.
+        with pytest.raises(ValueError, match="poses: shape"):
+            world.is_free(robot, lp)
+        return
     ref = as_f64(lp).reshape(-1, 7) if not exact else p
     try:
         want = world.is_free(robot, np.ascontiguousarray(ref))

@@ -159,3 +159,20 @@ def test_planar_pose_matrix_read_by_shape():
     d = cfree.distance(a, m, b, (0.0, 0.0, 0.0))
     assert cfree.distance(a, np.asfortranarray(m), b, (0.0, 0.0, 0.0)) == d
     assert d == pytest.approx(cfree.distance(a, (0.4, 0.1, 0.3), b, (0.0, 0.0, 0.0)), abs=1e-12)
+
+
+def test_complex_arrays_are_refused_not_truncated():
+    # numpy would cast to float64 by dropping the imaginary part (a warning): a silently
+    # different configuration.
+    space = cfree.RealVector([0, 0, 0], [1, 1, 1])
+    z = np.array([0.5 + 0.25j, 0.0, 0.0])
+    with pytest.raises(TypeError, match="complex"):
+        space.distance(z, np.zeros(3))
+    tree = cfree.KDTree(space)
+    with pytest.raises(TypeError, match="complex"):
+        tree.add(np.array([[0.1 + 1j, 0.2, 0.3]]))
+    assert len(tree) == 0
+    identity = (0, 0, 0, 0, 0, 0, 1)
+    world = cfree.World([(cfree.Sphere(0.1), identity)])
+    with pytest.raises(TypeError, match="complex"):
+        world.is_free([(cfree.Sphere(0.1), identity)], np.array([1.0 + 0j, 0.0, 0.0]))

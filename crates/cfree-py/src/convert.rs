@@ -56,6 +56,18 @@ pub(crate) fn as_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyR
     if let Ok(a) = obj.extract::<PyReadonlyArrayDyn<'py, f64>>() {
         return Ok(a);
     }
+    // numpy casts a complex array to float64 by dropping the imaginary part (a warning, not
+    // an error): a silently different value, so complex input is refused here.
+    let complex = obj
+        .getattr("dtype")
+        .and_then(|dt| dt.getattr("kind"))
+        .and_then(|k| k.extract::<String>())
+        .is_ok_and(|k| k == "c");
+    if complex {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: complex values cannot be read as real coordinates (pass the real part explicitly)"
+        )));
+    }
     let np = obj.py().import("numpy")?;
     let conv = np
         .call_method1("asarray", (obj, "float64"))
