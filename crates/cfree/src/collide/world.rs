@@ -174,7 +174,7 @@ impl World {
     /// touches or overlaps one), exact below `enough` and otherwise some value ≥ `enough`.
     /// Obstacles whose box is at least the best distance so far (or `enough`) from the
     /// part's box are skipped (the box gap is a lower bound of the distance). Cost: a box gap
-    /// per obstacle and part, a [`super::distance`] query for the near ones.
+    /// per obstacle and part, a [`super::distance()`] query for the near ones.
     ///
     /// A mesh's distance is to its surface: a robot wholly inside a solid mesh has a
     /// positive distance, so a caller that certifies motions gates this by [`World::is_free`].

@@ -155,11 +155,20 @@ impl Known {
 /// such a motion is ~80 MB).
 pub const MAX_MOTION_STATES: f64 = 1e7;
 
-/// Checks motions state by state at a fixed resolution.
+/// Checks motions state by state at a fixed resolution, OMPL's way: a motion a → b gets
+/// ⌈[`Space::extent_fraction`]`(a, b)` / fraction⌉ segments (each component of a compound
+/// space at its own resolution, the largest count), and at least ⌈distance / cap⌉ when a cap
+/// is set ([`MotionValidator::cap_step`]).
 #[derive(Debug)]
 pub struct MotionValidator<S> {
     space: S,
+    /// 1 / the resolution fraction.
+    per_fraction: f64,
+    /// The largest gap between checked states in the metric (fraction · extent, or the cap).
     step: f64,
+    /// Whether a cap below fraction · extent is set (then ⌈distance / step⌉ also bounds the
+    /// count from below).
+    capped: bool,
     checks: Cell<u64>,
 }
 
@@ -179,15 +188,16 @@ impl<S: Space> MotionValidator<S> {
             ));
         }
         let step = fraction * space.max_extent();
-        Ok(MotionValidator { space, step, checks: Cell::new(0) })
+        Ok(MotionValidator { space, per_fraction: 1.0 / fraction, step, capped: false, checks: Cell::new(0) })
     }
 
     /// Caps the gap between checked states at `max` (metric units; ignored unless > 0):
     /// a scene bounds it by its robot's and obstacles' sizes, so that a distorted extent
     /// (huge bounds, a huge turning radius) cannot make the resolution coarser than them.
     pub fn cap_step(&mut self, max: f64) {
-        if max > 0.0 {
-            self.step = self.step.min(max);
+        if max > 0.0 && max < self.step {
+            self.step = max;
+            self.capped = true;
         }
     }
 
@@ -196,7 +206,8 @@ impl<S: Space> MotionValidator<S> {
         &self.space
     }
 
-    /// The largest gap between checked states.
+    /// The largest gap between checked states in the metric's units (a compound space's
+    /// component may be checked more finely: see the type's doc).
     pub fn step(&self) -> f64 {
         self.step
     }
@@ -209,7 +220,10 @@ impl<S: Space> MotionValidator<S> {
     fn segments(&self, a: &[f64], b: &[f64]) -> usize {
         // ⌈x⌉ by a truncation and a comparison: x86-64's baseline has no rounding instruction,
         // and `f64::ceil` was a call (NaN gives 0, +∞ saturates; at least one segment).
-        let x = self.space.distance(a, b) / self.step;
+        let mut x = self.space.extent_fraction(a, b) * self.per_fraction;
+        if self.capped {
+            x = x.max(self.space.distance(a, b) / self.step);
+        }
         let n = x as usize;
         n.saturating_add(((n as f64) < x) as usize).max(1)
     }

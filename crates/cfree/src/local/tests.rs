@@ -1,7 +1,55 @@
 //! Steering and motion validation: step lengths, endpoints, bisection order, last valid state.
 
 use super::*;
-use crate::space::{Metric, RealVector, Se2, So2};
+use crate::space::{Metric, RealVector, Se2, Se3, So2};
+
+/// The states a motion check visits (the known start excluded).
+fn visited<S: Space>(v: &MotionValidator<S>, a: &[f64], b: &[f64]) -> usize {
+    let mut n = 0;
+    assert!(v.check(a, b, &mut |_| {
+        n += 1;
+        true
+    }));
+    n
+}
+
+#[test]
+fn each_component_is_checked_at_its_own_resolution_as_in_ompl() {
+    // SE(2) on the unit square, resolution 0.01: translation steps of 0.01·√2, turns of
+    // 0.01·π, whatever the weights (OMPL's compound rule: the largest count).
+    for (wt, wr) in [(1.0, 0.25), (1.0, 1.0), (4.0, 0.01)] {
+        let se2 = Se2::with_weights(&[0.0, 0.0], &[1.0, 1.0], wt, wr).unwrap();
+        let v = MotionValidator::new(se2, 0.01).unwrap();
+        let turn = visited(&v, &[0.5, 0.5, 0.0], &[0.5, 0.5, std::f64::consts::FRAC_PI_2]);
+        assert_eq!(turn, 50, "a quarter turn at weights ({wt}, {wr})");
+        let across = visited(&v, &[0.0, 0.0, 0.0], &[1.0, 1.0, 0.0]);
+        assert_eq!(across, 100, "the diagonal at weights ({wt}, {wr})");
+        // Both at once: the larger count.
+        let both = visited(&v, &[0.0, 0.0, 0.0], &[0.5, 0.5, 3.0]);
+        assert_eq!(both, (3.0 / (0.01 * std::f64::consts::PI)).ceil() as usize);
+    }
+    let se3 = Se3::new(&[0.0; 3], &[2.0; 3]).unwrap();
+    let v = MotionValidator::new(se3, 0.02).unwrap();
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let half_turn_about_z = [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    assert_eq!(visited(&v, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], &half_turn_about_z), 50);
+    // A quarter turn: 25 segments (26 where the angle's rounding lands just above π/2).
+    let quarter = visited(&v, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], &[0.0, 0.0, 0.0, 0.0, 0.0, h, h]);
+    assert!((25..=26).contains(&quarter), "{quarter}");
+}
+
+#[test]
+fn a_cap_keeps_its_metric_bound_beside_the_component_counts() {
+    let se2 = Se2::new(&[0.0, 0.0], &[1.0, 1.0]).unwrap();
+    let mut v = MotionValidator::new(se2.clone(), 0.01).unwrap();
+    v.cap_step(0.001);
+    let (a, b) = ([0.0, 0.0, 0.0], [0.1, 0.0, 0.0]);
+    assert_eq!(visited(&v, &a, &b), (se2.distance(&a, &b) / 0.001).ceil() as usize);
+    // A cap above fraction · extent changes nothing.
+    let mut w = MotionValidator::new(se2, 0.01).unwrap();
+    w.cap_step(10.0);
+    assert_eq!(visited(&w, &a, &b), 8);
+}
 
 #[test]
 fn steer_moves_at_most_max_step_along_the_geodesic() {

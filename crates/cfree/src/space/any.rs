@@ -84,6 +84,9 @@ impl Space for AnySpace {
     fn max_extent(&self) -> f64 {
         each!(self, s => s.max_extent())
     }
+    fn extent_fraction(&self, a: &[f64], b: &[f64]) -> f64 {
+        each!(self, s => s.extent_fraction(a, b))
+    }
     fn name(&self) -> String {
         each!(self, s => s.name())
     }

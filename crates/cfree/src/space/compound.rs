@@ -153,6 +153,17 @@ impl Space for Compound {
         self.combine(self.parts.iter().map(|p| (p.weight, p.space.max_extent())))
     }
 
+    /// The largest over the parts (each part's own fraction), as OMPL's compound spaces.
+    fn extent_fraction(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.parts
+            .iter()
+            .map(|p| {
+                let r = p.offset..p.offset + p.space.dim();
+                p.space.extent_fraction(&a[r.clone()], &b[r])
+            })
+            .fold(0.0, f64::max)
+    }
+
     fn name(&self) -> String {
         let parts: Vec<String> =
             self.parts.iter().map(|p| format!("{}·{}", p.weight, p.space.name())).collect();

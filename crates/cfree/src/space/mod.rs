@@ -198,6 +198,15 @@ pub trait Space: Metric + std::fmt::Debug {
     /// The largest distance between two configurations of the space (or its bounded box).
     fn max_extent(&self) -> f64;
 
+    /// How long the motion a → b is as a fraction of the extent, the largest over the space's
+    /// components: OMPL's rule for the states a discrete check needs (a compound state space
+    /// counts each component's distance over that component's own extent, and takes the
+    /// largest count), so that a rotation is checked at the rotation's resolution whatever
+    /// the weights. The default, for spaces of one component: `distance / max_extent`.
+    fn extent_fraction(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.distance(a, b) / self.max_extent()
+    }
+
     /// A short human-readable description, e.g. `R^3(L2)` or `SE(2)`.
     fn name(&self) -> String;
 
@@ -262,6 +271,10 @@ impl Space for Box<dyn Space> {
 
     fn max_extent(&self) -> f64 {
         self.as_ref().max_extent()
+    }
+
+    fn extent_fraction(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.as_ref().extent_fraction(a, b)
     }
 
     fn name(&self) -> String {

@@ -146,6 +146,15 @@ impl Space for Se2 {
         (self.wt * (dx * dx + dy * dy) + self.wr * pi * pi).sqrt()
     }
 
+    /// The larger of the translation over the bounds' diagonal and the turn over π (OMPL's
+    /// SE(2): R² and SO(2) components, each at its own resolution).
+    fn extent_fraction(&self, a: &[f64], b: &[f64]) -> f64 {
+        let (ex, ey) = (self.upper[0] - self.lower[0], self.upper[1] - self.lower[1]);
+        let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+        let t = ((dx * dx + dy * dy) / (ex * ex + ey * ey)).sqrt();
+        t.max(angle_distance(a[2], b[2]) / std::f64::consts::PI)
+    }
+
     fn name(&self) -> String {
         "SE(2)".into()
     }
@@ -267,6 +276,15 @@ impl Space for Se3 {
         let d2: f64 = (0..3).map(|i| (self.upper[i] - self.lower[i]).powi(2)).sum();
         let pi = std::f64::consts::PI;
         (self.wt * d2 + self.wr * pi * pi).sqrt()
+    }
+
+    /// The larger of the translation over the bounds' diagonal and the rotation angle over
+    /// π (OMPL's SE(3): R³ and SO(3) components, each at its own resolution; OMPL's SO(3)
+    /// distance is half the angle, its extent π/2, the same fraction).
+    fn extent_fraction(&self, a: &[f64], b: &[f64]) -> f64 {
+        let e2: f64 = (0..3).map(|i| (self.upper[i] - self.lower[i]).powi(2)).sum();
+        let d2: f64 = (0..3).map(|i| (a[i] - b[i]).powi(2)).sum();
+        (d2 / e2).sqrt().max(quaternion_angle(&a[3..7], &b[3..7]) / std::f64::consts::PI)
     }
 
     fn name(&self) -> String {

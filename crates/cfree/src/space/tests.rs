@@ -136,6 +136,7 @@ proptest! {
         let (a, b) = (config(&se2, &ua), config(&se2, &ub));
         prop_assert!((se2.distance(&a, &b) - c.distance(&a, &b)).abs() <= 1e-12);
         prop_assert!((se2.max_extent() - c.max_extent()).abs() <= 1e-12);
+        prop_assert!((se2.extent_fraction(&a, &b) - c.extent_fraction(&a, &b)).abs() <= 1e-12);
         let (mut g1, mut g2) = (vec![0.0; 3], vec![0.0; 3]);
         se2.interpolate(&a, &b, 0.3, &mut g1);
         c.interpolate(&a, &b, 0.3, &mut g2);
@@ -148,6 +149,7 @@ proptest! {
         let c = Compound::new(vec![(Box::new(RealVector::unit_cube(3).unwrap()), wt), (Box::new(So3), wr)], 2.0).unwrap();
         let (a, b) = (config(&se3, &ua), config(&se3, &ub));
         prop_assert!((se3.distance(&a, &b) - c.distance(&a, &b)).abs() <= 1e-12);
+        prop_assert!((se3.extent_fraction(&a, &b) - c.extent_fraction(&a, &b)).abs() <= 1e-12);
         let mut g = vec![0.0; 7];
         let mut h = vec![0.0; 7];
         se3.interpolate(&a, &b, 0.7, &mut g);
