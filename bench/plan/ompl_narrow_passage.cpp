@@ -72,6 +72,11 @@ int main(int argc, char **argv) {
   const char *env0 = std::getenv("SEED0");
   unsigned seed0 = env0 ? std::max(0, std::atoi(env0)) : 0;
   const char *times_path = std::getenv("TIMES");
+  // PATHS=FILE appends each solved seed's path, a line each ("x,y,yaw x,y,yaw ..."), for
+  // bench/plan/penetrations.py; SIMPLIFY=1 runs OMPL's simplifySolution first (not timed).
+  const char *paths_path = std::getenv("PATHS");
+  FILE *paths = paths_path ? std::fopen(paths_path, "a") : nullptr;
+  bool simplify = std::getenv("SIMPLIFY") && std::string(std::getenv("SIMPLIFY")) == "1";
   FILE *times = times_path ? std::fopen(times_path, "a") : nullptr;
   if (times_path && !times) {
     std::fprintf(stderr, "TIMES: cannot open %s\n", times_path);
@@ -115,6 +120,15 @@ int main(int argc, char **argv) {
       lens.push_back(ss.getSolutionPath().length());
     }
     best = std::min(best, dt);
+    if (rep + 1 == reps && paths && res == ob::PlannerStatus::EXACT_SOLUTION) {
+      if (simplify) ss.simplifySolution();
+      auto &path = ss.getSolutionPath();
+      for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+        auto *s = path.getState(i)->as<ob::SE2StateSpace::StateType>();
+        std::fprintf(paths, "%s%.17g,%.17g,%.17g", i ? " " : "", s->getX(), s->getY(), s->getYaw());
+      }
+      std::fprintf(paths, "\n");
+    }
     if (rep + 1 < reps) {
       if (res == ob::PlannerStatus::EXACT_SOLUTION) {
         solved--;
@@ -130,6 +144,7 @@ int main(int argc, char **argv) {
    }
   }
   if (times) std::fclose(times);
+  if (paths) std::fclose(paths);
   std::sort(ms.begin(), ms.end());
   std::sort(verts.begin(), verts.end());
   std::sort(lens.begin(), lens.end());

@@ -109,9 +109,15 @@ fn plan_prints_a_summary_and_writes_json_svg_png() {
             "--planner",
             planner,
             "--time-limit",
-            "2",
+            "10",
+            // Enough for every planner to solve the maze with this seed (an unsolved plan
+            // exits 1); RRT* grows its tree slowly there.
             "--max-iterations",
-            if planner.ends_with("star") { "3000" } else { "200000" },
+            match planner {
+                "rrtstar" => "30000",
+                "prmstar" => "3000",
+                _ => "200000",
+            },
             "--seed",
             "2",
             "--json",

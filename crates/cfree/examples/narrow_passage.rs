@@ -30,6 +30,11 @@ fn main() {
     let mut times = std::env::var("TIMES").ok().map(|f| {
         std::fs::OpenOptions::new().create(true).append(true).open(&f).expect("TIMES names a writable file")
     });
+    // PATHS=FILE appends each solved seed's path, a line each ("x,y,θ x,y,θ ..."), for
+    // bench/plan/penetrations.py.
+    let mut paths = std::env::var("PATHS").ok().map(|f| {
+        std::fs::OpenOptions::new().create(true).append(true).open(&f).expect("PATHS names a writable file")
+    });
     // VALIDATION=certified|discrete (default discrete, OMPL's, as this example always ran).
     let validation: Validation =
         std::env::var("VALIDATION").ok().map(|s| s.parse().unwrap()).unwrap_or(Validation::Discrete);
@@ -39,6 +44,8 @@ fn main() {
             planner: kind,
             seed,
             time_limit: limit,
+            // SIMPLIFY=1: shortcut the path (the timed plan includes it).
+            simplify: std::env::var("SIMPLIFY").is_ok_and(|v| v == "1"),
             max_iterations: usize::MAX,
             ..Default::default()
         };
@@ -59,6 +66,12 @@ fn main() {
         if let Some(f) = times.as_mut() {
             use std::io::Write;
             writeln!(f, "{best}").expect("TIMES is writable");
+        }
+        if let (Some(f), true) = (paths.as_mut(), sol.solved) {
+            use std::io::Write;
+            let line: Vec<String> =
+                sol.states().iter().map(|q| format!("{:?},{:?},{:?}", q[0], q[1], q[2])).collect();
+            writeln!(f, "{}", line.join(" ")).expect("PATHS is writable");
         }
         ms.push(best);
         verts.push(sol.vertices as f64);

@@ -4,7 +4,11 @@
 //! here (separating axes), penetrates nothing, while discrete validation (measured) does
 //! return some penetrating paths; (2) on random motions near the obstacles, the certified
 //! validator never accepts a motion the oracle rejects, and accepts motions that stay well
-//! clear. Cost: a few seconds in release.
+//! clear; (3) on the SE(3) mesh scene, certified paths pass a fine discrete re-check (every
+//! 1e-4 of each component's extent, exact mesh intersection tests). Cost: a few seconds in
+//! release. The long version: `CFREE_CERT_SEEDS=100 CFREE_CERT_MOTIONS=100000 cargo test
+//! --release -p cfree --test certified` (seeds per planner and scene; random motions per
+//! scene).
 
 use cfree::collide::planar::{Pose, Shape};
 use cfree::local::{CertifiedValidator, Known, MotionValidator};
@@ -12,6 +16,11 @@ use cfree::plan::{PlanOptions, PlannerKind, Validation};
 use cfree::sample::{Engine, Mt19937};
 use cfree::scene::Scene;
 use cfree::space::{AnySpace, Space};
+
+/// A count from the environment (the long run), or the quick default.
+fn env_count(name: &str, default: u64) -> u64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
 
 fn scene(name: &str) -> Scene {
     Scene::load(format!("{}/../../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap()
@@ -111,10 +120,12 @@ fn certified_paths_of_every_planner_penetrate_nothing_and_discrete_ones_do() {
     let mut discrete_bad = 0;
     for name in ["narrow_passage", "maze"] {
         let s = scene(name);
-        let (solved, bad) = penetrations(&s, Validation::Certified, 4);
+        let seeds = env_count("CFREE_CERT_SEEDS", 4);
+        let (solved, bad) = penetrations(&s, Validation::Certified, seeds);
         assert!(solved >= 10, "{name}: only {solved} solved");
         assert_eq!(bad, 0, "{name}: {bad} of {solved} certified paths penetrate an obstacle");
-        let (_, bad) = penetrations(&s, Validation::Discrete, 4);
+        let (dsolved, bad) = penetrations(&s, Validation::Discrete, seeds);
+        eprintln!("{name}: certified 0 of {solved} paths penetrate; discrete {bad} of {dsolved}");
         discrete_bad += bad;
     }
     assert!(discrete_bad > 0, "discrete validation returned no penetrating path in this sample");
@@ -132,7 +143,8 @@ fn certified_validation_never_accepts_what_the_oracle_rejects() {
         let (mut accepted, mut rejected, mut discrete_wrong) = (0, 0, 0);
         let mut a = vec![0.0; 3];
         let mut tries = 0;
-        while accepted + rejected < 600 && tries < 1_000_000 {
+        let motions = env_count("CFREE_CERT_MOTIONS", 600) as usize;
+        while accepted + rejected < motions && tries < 1000 * motions {
             tries += 1;
             let mut u = || rng.next_unit();
             s.space.map_unit(&[u(), u(), u()], &mut a);
@@ -178,4 +190,29 @@ fn certified_validation_accepts_motions_that_stay_clear() {
         assert!(v.check(&a, &b, &mut c), "rejected {a:?} → {b:?}");
         assert!(v.check_known(&a, &b, Known::Both, &mut c), "rejected {a:?} → {b:?} (both known)");
     }
+}
+
+#[test]
+fn certified_mesh_paths_pass_a_fine_discrete_recheck() {
+    let s = scene("mesh_ring");
+    let fine = MotionValidator::new(s.space.clone(), 1e-4).unwrap();
+    let mut solved = 0;
+    for seed in 0..env_count("CFREE_CERT_SEEDS", 2) {
+        let o = PlanOptions { seed, simplify: true, time_limit: 30.0, ..s.planner.clone() };
+        assert_eq!(o.validation, Validation::Certified, "the mesh scene certifies by default");
+        let r = s.plan(&o).unwrap();
+        if !r.solved {
+            continue;
+        }
+        solved += 1;
+        for w in r.states().windows(2) {
+            assert!(
+                fine.check_known(w[0], w[1], Known::Both, &mut |q: &[f64]| s.is_valid(q)),
+                "seed {seed}: a certified motion {:?} → {:?} fails the fine re-check",
+                w[0],
+                w[1]
+            );
+        }
+    }
+    assert!(solved >= 1, "mesh_ring: nothing solved");
 }

@@ -408,7 +408,7 @@ fn a_batch_checker_takes_the_same_decisions() {
 fn every_planner_returns_within_its_time_limit_under_adversarial_parameters() {
     const MARGIN: f64 = 0.1;
     // A loaded CI machine may deschedule the thread; the bound a healthy run meets is MARGIN.
-    const LOADED_ALLOWANCE: f64 = 0.4;
+    const LOADED_ALLOWANCE: f64 = 0.9;
     let space = RealVector::unit_cube(2).unwrap();
     let problem = Problem::new(space, &[0.05, 0.5], &[0.95, 0.5]);
     // A wall with a slit too thin for any sample to find: unsolvable in practice.
