@@ -15,7 +15,7 @@ use cfree::local::{CertifiedValidator, Known, MotionValidator};
 use cfree::plan::{PlanOptions, PlannerKind, Validation};
 use cfree::sample::{Engine, Mt19937};
 use cfree::scene::Scene;
-use cfree::space::{AnySpace, Space};
+use cfree::space::{AnySpace, Metric, Space};
 
 /// A count from the environment (the long run), or the quick default.
 fn env_count(name: &str, default: u64) -> u64 {
@@ -215,4 +215,59 @@ fn certified_mesh_paths_pass_a_fine_discrete_recheck() {
         }
     }
     assert!(solved >= 1, "mesh_ring: nothing solved");
+}
+
+/// Every shipped geometric scene: random motions from free states near obstacles (clearance
+/// below a tenth of the extent); whatever the certified validator accepts, a fine discrete
+/// re-check (1e-4 of each component's extent, the scene's exact intersection tests) accepts
+/// too, and the validator is not trivial (it accepts and rejects some).
+#[test]
+fn on_every_geometric_scene_certified_accepts_only_what_a_fine_recheck_accepts() {
+    let motions = env_count("CFREE_CERT_MOTIONS", 300) as usize;
+    for name in [
+        "narrow_passage",
+        "maze",
+        "bug_trap",
+        "rigid_3d",
+        "mesh_ring",
+        "dubins_parking",
+        "reeds_shepp_parallel",
+    ] {
+        let s = scene(name);
+        assert!(s.kino.is_none());
+        let v = CertifiedValidator::new(s.space.clone());
+        let fine = MotionValidator::new(s.space.clone(), 1e-4).unwrap();
+        let mut c = s.clearance_query();
+        let mut rng = Mt19937::new(3);
+        let (dim, udim) = (s.space.dim(), s.space.unit_dim());
+        let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
+        let (mut accepted, mut rejected, mut tries) = (0, 0, 0);
+        let near = 0.1 * s.space.max_extent();
+        while accepted + rejected < motions && tries < 1000 * motions {
+            tries += 1;
+            let u: Vec<f64> = (0..udim).map(|_| rng.next_unit()).collect();
+            s.space.map_unit(&u, &mut a);
+            let d = s.clearance(&a, near);
+            if !(d > 0.0 && d < near) {
+                continue;
+            }
+            // b: a short step towards a random state (a few times the clearance).
+            let u: Vec<f64> = (0..udim).map(|_| rng.next_unit()).collect();
+            s.space.map_unit(&u, &mut b);
+            let t = (4.0 * d / s.space.distance(&a, &b).max(1e-12)).min(1.0);
+            let target = b.clone();
+            s.space.interpolate(&a, &target, t, &mut b);
+            if v.check_known(&a, &b, Known::Start, &mut c) {
+                accepted += 1;
+                assert!(
+                    fine.check_known(&a, &b, Known::Start, &mut |q: &[f64]| s.is_valid(q)),
+                    "{name}: certified accepted {a:?} → {b:?}, which the fine re-check rejects"
+                );
+            } else {
+                rejected += 1;
+            }
+        }
+        eprintln!("{name}: {accepted} accepted, {rejected} rejected ({tries} tries)");
+        assert!(accepted > motions / 20 && rejected > 0, "{name}: {accepted} accepted, {rejected} rejected");
+    }
 }
