@@ -111,16 +111,52 @@ impl<S: Space + Clone> Roadmap<S> {
     }
 
     /// Answers one query, growing the roadmap as needed; statistics count this query only
-    /// (`vertices` is the whole roadmap).
+    /// (`vertices` is the whole roadmap). Discrete validation only: options asking for
+    /// [`super::Validation::Certified`] are an error naming `validation` (use
+    /// [`Roadmap::solve_with_clearance`]).
     pub fn solve<V: FnMut(&[f64]) -> bool>(
         &mut self,
         problem: &Problem<S>,
         is_valid: V,
         opts: &PlanOptions,
     ) -> Result<PlanResult> {
+        self.answer(problem, is_valid, None, opts)
+    }
+
+    /// [`Roadmap::solve`] with a clearance query: with [`super::Validation::Certified`] the
+    /// edges this query adds, and the returned path, are proven free (edges kept from earlier
+    /// queries were validated the way those queries asked).
+    pub fn solve_with_clearance<'c, V: FnMut(&[f64]) -> bool>(
+        &mut self,
+        problem: &Problem<S>,
+        is_valid: V,
+        clearance: impl crate::local::Clearance + 'c,
+        opts: &'c PlanOptions,
+    ) -> Result<PlanResult> {
+        self.answer(problem, is_valid, Some(Box::new(clearance)), opts)
+    }
+
+    fn answer<'c, V: FnMut(&[f64]) -> bool>(
+        &mut self,
+        problem: &Problem<S>,
+        is_valid: V,
+        clearance: Option<Box<dyn crate::local::Clearance + 'c>>,
+        opts: &'c PlanOptions,
+    ) -> Result<PlanResult> {
+        let certified = opts.validation == super::Validation::Certified;
+        if certified && clearance.is_none() {
+            return Err(crate::Error::invalid(
+                "validation",
+                "certified",
+                "needs a clearance query (Roadmap::solve_with_clearance); a boolean checker can only be validated discretely",
+            ));
+        }
         let mut o = opts.clone();
         o.planner = self.flavour.kind();
         let mut ctx = Ctx::resume(problem, is_valid, &o, self.queries, self.drawn)?;
+        if let (true, Some(c)) = (certified, clearance) {
+            ctx.cert = Some((crate::local::CertifiedValidator::new(problem.space.clone()), c));
+        }
         self.queries += 1;
         let out = self.query(&mut ctx, problem);
         self.drawn += ctx.drawn;

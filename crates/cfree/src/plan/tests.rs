@@ -4,7 +4,7 @@
 //! goal regions, Dubins, asymptotic optimality of RRT* / PRM*, and bad input named.
 
 use super::*;
-use crate::local::{DubinsSpace, MotionValidator, ReedsSheppSpace};
+use crate::local::{DubinsSpace, Known, MotionValidator, ReedsSheppSpace};
 use crate::space::{Metric, RealVector, Space};
 
 /// The lecture's narrow passage, as shipped (the one definition of the scene).
@@ -291,6 +291,27 @@ fn roadmaps_are_reused_across_queries() {
         assert!(r2.iterations * 4 < r1.iterations, "{planner}: {} then {}", r1.iterations, r2.iterations);
         assert!(rm.len() >= after_first + 2 && rm.data().vertices.len() == 3 * rm.len());
     }
+}
+
+#[test]
+fn roadmaps_certify_with_a_clearance_and_refuse_certified_without_one() {
+    let scene = narrow_passage();
+    let o = PlanOptions { validation: Validation::Certified, ..opts("prm", 5) };
+    let mut rm = Roadmap::new(scene.space.clone(), &o).unwrap();
+    let p = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+    let e = rm.solve(&p, |q| scene.is_valid(q), &o).unwrap_err().to_string();
+    assert!(e.contains("validation"), "{e}");
+    let r = rm.solve_with_clearance(&p, |q| scene.is_valid(q), scene.clearance_query(), &o).unwrap();
+    assert!(r.solved && r.validation == Validation::Certified);
+    // Every returned motion passes a certified re-check made here.
+    let v = crate::local::CertifiedValidator::new(scene.space.clone());
+    let mut c = scene.clearance_query();
+    for w in r.states().windows(2) {
+        assert!(v.check_known(w[0], w[1], Known::Both, &mut c));
+    }
+    let d =
+        rm.solve(&p, |q| scene.is_valid(q), &PlanOptions { validation: Validation::Discrete, ..o.clone() });
+    assert_eq!(d.unwrap().validation, Validation::Discrete);
 }
 
 #[test]
