@@ -29,16 +29,20 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
             "--resolution, --no-simplify and --interpolate apply to geometric scenes; a kinodynamic plan is validated at every step and kept as simulated".into(),
         ));
     }
-    o.record = a.svg.is_some() || a.png.is_some() || a.json.is_some();
+    o.record = a.svg.is_some() || a.png.is_some() || a.json.is_some() || a.html.is_some();
     Ok(o)
 }
 
 /// Returns whether the plan solved the scene (main.rs turns `false` into exit status 1).
 pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
+    if a.html.is_some() {
+        cfree::scene::viewable(scene).map_err(|e| CliError(format!("--html: {e}")))?;
+    }
     crate::render::check_outputs(&[
         ("--json", a.json.as_deref()),
         ("--svg", a.svg.as_deref()),
         ("--png", a.png.as_deref()),
+        ("--html", a.html.as_deref()),
     ])?;
     let o = options(scene, a)?;
     let problem = scene.kino_problem().expect("a kinodynamic scene");
@@ -124,6 +128,10 @@ fn report<T>(
         let caption = line.split(':').take(2).collect::<Vec<_>>().join(":");
         let d = draw(scene, r, &caption);
         write_pictures(&d, a.svg.as_deref(), a.png.as_deref())?;
+    }
+    if let Some(path) = &a.html {
+        let view = cfree::scene::ViewPath::of_kino(scene, r, o.step, &line)?;
+        crate::render::write_html(scene, &view, path)?;
     }
     Ok(r.solved)
 }

@@ -66,6 +66,10 @@ pub struct PlanArgs {
     /// Draw the scene, tree and path as PNG.
     #[arg(long)]
     pub png: Option<String>,
+    /// Write an interactive 3D viewer: one self-contained HTML page (obstacles, the robot
+    /// animated along the path, the tree or roadmap; works offline).
+    #[arg(long)]
+    pub html: Option<String>,
 }
 
 /// The options after the scene's defaults and the flags (names parsed here).
@@ -98,6 +102,7 @@ pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
         ("--json", a.json.as_deref()),
         ("--svg", a.svg.as_deref()),
         ("--png", a.png.as_deref()),
+        ("--html", a.html.as_deref()),
     ])?;
     let o = options(scene, a)?;
     let r = scene.plan(&o)?;
@@ -111,6 +116,10 @@ pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
     if a.svg.is_some() || a.png.is_some() {
         let d = draw(scene, &r, &format!("{} — {}", scene.name, summary_short(&o, &r)));
         write_pictures(&d, a.svg.as_deref(), a.png.as_deref())?;
+    }
+    if let Some(path) = &a.html {
+        let view = cfree::scene::ViewPath::of_plan(scene, &r, &summary(scene, &o, &r))?;
+        crate::render::write_html(scene, &view, path)?;
     }
     Ok(r.solved)
 }

@@ -1,6 +1,7 @@
 //! A small 2D drawing: world-coordinate primitives rendered to SVG (text) or PNG
 //! (`tiny-skia` rasteriser), and the scene pictures `cfree plan` and `cfree demo` share (the
-//! workspace and obstacles from above, the robot's outline, writing SVG/PNG files).
+//! workspace and obstacles from above, the robot's outline, writing SVG/PNG files and the
+//! HTML viewer page of `cfree::scene::view_html`).
 //! Cost: O(number of primitives); a 600 px PNG of 10k points takes a few milliseconds.
 
 use crate::CliError;
@@ -273,6 +274,12 @@ pub fn write_pictures(d: &Drawing, svg: Option<&str>, png: Option<&str>) -> Resu
         std::fs::write(path, bytes).map_err(|e| CliError(format!("--png: cannot write '{path}': {e}")))?;
     }
     Ok(())
+}
+
+/// Writes the viewer page of `view` to `path` (the `--html` output).
+pub fn write_html(scene: &Scene, view: &cfree::scene::ViewPath, path: &str) -> Result<(), CliError> {
+    let page = cfree::scene::view_html(scene, view).map_err(|e| CliError(format!("--html: {e}")))?;
+    std::fs::write(path, page).map_err(|e| CliError(format!("--html: cannot write '{path}': {e}")))
 }
 
 /// The canvas over [lo, hi] with the workspace box and the obstacles from above.

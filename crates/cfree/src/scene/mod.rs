@@ -47,6 +47,7 @@
 //! | `build.rs` | [`Scene::parse`]: the tables → a checked [`Scene`] |
 //! | `kino.rs` | `[system]`: the kinodynamic model and its planner defaults |
 //! | `footprint.rs` | outlines from above, for drawing |
+//! | `view.rs` | the interactive 3D viewer page (one HTML file: three.js, the scene, the path, the tree) |
 //!
 //! Formats to come (arm scenes, MotionBenchMaker YAML, OMPL.app `.cfg`) join as siblings
 //! that build the same [`Scene`].
@@ -56,8 +57,10 @@ mod footprint;
 mod kino;
 mod schema;
 mod shapes;
+mod view;
 
 pub use footprint::footprint;
+pub use view::{view_html, view_json, viewable, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
 pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
 
 use crate::collide::{planar, Pose, Robot, World};

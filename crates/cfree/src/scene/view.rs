@@ -1,0 +1,486 @@
+//! The interactive viewer: one self-contained HTML page (`cfree plan --html`,
+//! `cfree.plot.view`) showing a scene's obstacles, the robot moving along the path on a time
+//! slider with play/pause, the tree or roadmap (as lines through the robot's reference
+//! point), the path's trace, the start and the goal, with orbit / pan / zoom. Planar scenes
+//! show as their prisms, from above to begin with.
+//!
+//! The page inlines a trimmed three.js build (`assets/viewer/three.bundle.min.js`, MIT, see
+//! `LICENSE-three.txt`; `build-three.sh` rebuilds it), the viewer script and the data as one
+//! JSON document (`<script type="application/json" id="cfree-data">`), so it opens offline
+//! from the disk and inside a Jupyter iframe.
+//!
+//! The data (`"format": "cfree-view", "version": 1`): `obstacles` (each a shape and a pose),
+//! `bodies` (each a list of parts — shape and pose on the body — and one pose per frame), the
+//! `frames` along the path with their `times`, the reference point's `path`, the `tree`'s
+//! points and segments, and `start` / `goal` poses per body. Poses are
+//! `[x, y, z, qx, qy, qz, qw]`; a rigid robot is one body, and an arm would be a body per
+//! link with its own poses. Bulk arrays are little-endian `f32` / `u32`, base64: mesh
+//! vertices and triangles (shared by index in `meshes`), body poses, times, tree and path
+//! points.
+//!
+//! Cost: O(frames · parts + tree segments + mesh triangles) to build; the page is about
+//! 0.55 MB of script plus ~16 bytes per mesh vertex and triangle (a 40k-triangle scene is
+//! about 1.5 MB), 40 bytes per frame and 24 per tree segment. The tree is cut at
+//! [`MAX_TREE_SEGMENTS`] segments, the path at [`MAX_FRAMES`] frames.
+
+use super::{KinoModel, Placement, Scene};
+use crate::collide::{aabb, Pose, Shape, TriMesh};
+use crate::kino::KinoResult;
+use crate::plan::{interpolate_path, PlanResult};
+use crate::space::{AnySpace, Metric, Space};
+use crate::{Error, Result};
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+/// The three.js bundle the page inlines.
+const THREE_JS: &str = include_str!("../../assets/viewer/three.bundle.min.js");
+/// The page's script.
+const VIEWER_JS: &str = include_str!("../../assets/viewer/viewer.js");
+/// The page around them.
+const TEMPLATE: &str = include_str!("../../assets/viewer/viewer.html");
+
+/// The most frames a page holds (a longer dense path is resampled more coarsely).
+pub const MAX_FRAMES: usize = 4000;
+/// The most tree or roadmap segments a page draws (the rest are left out, and counted).
+pub const MAX_TREE_SEGMENTS: usize = 200_000;
+
+/// What a page shows besides the scene: the robot's motion and the planner's tree.
+#[derive(Debug, Clone, Default)]
+pub struct ViewPath {
+    /// A line of text under the title (the planner, the result).
+    pub caption: String,
+    /// Whether the plan solved the scene (the page says so).
+    pub solved: bool,
+    /// The states the slider walks through, dense enough to animate (just the start when
+    /// unsolved).
+    pub frames: Vec<Vec<f64>>,
+    /// One time per frame, non-decreasing: seconds for a kinodynamic plan, the path
+    /// length so far for a geometric one.
+    pub times: Vec<f64>,
+    /// Whether `times` are seconds (else path length).
+    pub seconds: bool,
+    /// States on the returned path (before densifying).
+    pub waypoints: usize,
+    /// Tree or roadmap vertices.
+    pub tree_vertices: usize,
+    /// Tree or roadmap edges.
+    pub tree_edges: usize,
+    /// The edges as polylines of the robot's reference point (curved for the car spaces and
+    /// for kinodynamic trajectories).
+    pub tree: Vec<Vec<[f64; 3]>>,
+}
+
+/// The reference point of a state: the robot frame's origin.
+fn point(scene: &Scene, q: &[f64]) -> [f64; 3] {
+    match scene.pose(q) {
+        Ok(p) => p.translation.to_array(),
+        Err(_) => [q[0], q.get(1).copied().unwrap_or(0.0), 0.0],
+    }
+}
+
+/// Whether the viewer can draw `scene`: an error naming the scene for a Rapier scene (its
+/// bodies are in the physics world, not in the scene).
+pub fn viewable(scene: &Scene) -> Result<()> {
+    match scene.kino.as_ref().map(|k| &k.model) {
+        None | Some(KinoModel::Ode { .. }) => Ok(()),
+        Some(_) => Err(Error::invalid(
+            "viewer scene",
+            &scene.name,
+            "is a Rapier scene, whose bodies live in the physics world rather than the scene; the viewer draws geometric and ODE kinodynamic scenes (use --svg or --png)",
+        )),
+    }
+}
+
+impl ViewPath {
+    /// A geometric plan's view: the path densified at 0.4% of the space's extent (coarser
+    /// when that gives over [`MAX_FRAMES`] frames), timed by the path length so far; the tree
+    /// or roadmap's edges (interpolated on the car spaces).
+    pub fn of_plan(scene: &Scene, r: &PlanResult, caption: &str) -> Result<ViewPath> {
+        viewable(scene)?;
+        let space = &scene.space;
+        let dim = r.dim.max(1);
+        let states: Vec<Vec<f64>> = r.states().iter().map(|s| s.to_vec()).collect();
+        let (frames, times) = if r.solved && !states.is_empty() {
+            let length: f64 = states.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+            let step = (0.004 * space.max_extent()).max(length / MAX_FRAMES as f64 * 1.01);
+            let mut frames = interpolate_path(space, &states, step);
+            if frames.len() > MAX_FRAMES {
+                let every = frames.len().div_ceil(MAX_FRAMES);
+                let last = frames.last().cloned();
+                frames = frames.into_iter().step_by(every).collect();
+                if let Some(l) = last {
+                    if frames.last() != Some(&l) {
+                        frames.push(l);
+                    }
+                }
+            }
+            let mut times = vec![0.0];
+            for w in frames.windows(2) {
+                times.push(times.last().copied().unwrap_or(0.0) + space.distance(&w[0], &w[1]));
+            }
+            (frames, times)
+        } else {
+            (vec![scene.start.clone()], vec![0.0])
+        };
+        let curved = matches!(space, AnySpace::Dubins(_) | AnySpace::ReedsShepp(_));
+        let verts: Vec<&[f64]> = r.data.vertices.chunks_exact(dim).collect();
+        let mut tree = vec![];
+        let mut segments = 0;
+        for e in &r.data.edges {
+            if segments >= MAX_TREE_SEGMENTS {
+                break;
+            }
+            let (a, b) = (verts[e[0]], verts[e[1]]);
+            let line: Vec<[f64; 3]> = if curved {
+                interpolate_path(space, &[a.to_vec(), b.to_vec()], 0.02 * space.max_extent())
+                    .iter()
+                    .map(|q| point(scene, q))
+                    .collect()
+            } else {
+                vec![point(scene, a), point(scene, b)]
+            };
+            segments += line.len().saturating_sub(1);
+            tree.push(line);
+        }
+        Ok(ViewPath {
+            caption: caption.to_string(),
+            solved: r.solved,
+            frames,
+            times,
+            seconds: false,
+            waypoints: states.len(),
+            tree_vertices: verts.len(),
+            tree_edges: r.data.edges.len(),
+            tree,
+        })
+    }
+
+    /// A kinodynamic plan's view: every simulated step (`step_s` seconds each; the result
+    /// must have been planned with `record`), the tree's edges as the trajectories they
+    /// simulated. Errors for a Rapier scene.
+    pub fn of_kino<T>(scene: &Scene, r: &KinoResult<T>, step_s: f64, caption: &str) -> Result<ViewPath> {
+        viewable(scene)?;
+        let (frames, times) = if r.solved && !r.trajectory.is_empty() {
+            let mut frames = r.trajectory.clone();
+            let mut times: Vec<f64> = (0..frames.len()).map(|i| i as f64 * step_s).collect();
+            if frames.len() > MAX_FRAMES {
+                let every = frames.len().div_ceil(MAX_FRAMES);
+                frames = frames.into_iter().step_by(every).collect();
+                times = times.into_iter().step_by(every).collect();
+            }
+            (frames, times)
+        } else {
+            (vec![scene.start.clone()], vec![0.0])
+        };
+        let t = &r.tree;
+        let mut tree = vec![];
+        let mut segments = 0;
+        for i in 1..t.len() {
+            if segments >= MAX_TREE_SEGMENTS || t.parents[i] == usize::MAX {
+                continue;
+            }
+            let mut line = vec![point(scene, t.state(t.parents[i]))];
+            line.extend(t.trajectories[i].chunks_exact(t.dim.max(1)).map(|q| point(scene, q)));
+            if line.len() == 1 {
+                line.push(point(scene, t.state(i)));
+            }
+            segments += line.len() - 1;
+            tree.push(line);
+        }
+        Ok(ViewPath {
+            caption: caption.to_string(),
+            solved: r.solved,
+            frames,
+            times,
+            seconds: true,
+            waypoints: r.states.len(),
+            tree_vertices: t.len(),
+            tree_edges: t.len().saturating_sub(1),
+            tree,
+        })
+    }
+}
+
+// ───────────────────────────── encoding ─────────────────────────────
+
+/// Standard base64 with padding.
+fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        s.push(A[(n >> 18) as usize & 63] as char);
+        s.push(A[(n >> 12) as usize & 63] as char);
+        s.push(if c.len() > 1 { A[(n >> 6) as usize & 63] as char } else { '=' });
+        s.push(if c.len() > 2 { A[n as usize & 63] as char } else { '=' });
+    }
+    s
+}
+
+fn f32s(v: impl IntoIterator<Item = f64>) -> String {
+    let bytes: Vec<u8> = v.into_iter().flat_map(|x| (x as f32).to_le_bytes()).collect();
+    format!("\"{}\"", base64(&bytes))
+}
+
+fn u32s(v: impl IntoIterator<Item = u32>) -> String {
+    let bytes: Vec<u8> = v.into_iter().flat_map(|x| x.to_le_bytes()).collect();
+    format!("\"{}\"", base64(&bytes))
+}
+
+/// A JSON string; `</` is written `<\/` so that the text cannot close the page's script tag.
+fn string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    let mut prev = '\0';
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            '/' if prev == '<' => out.push_str("\\/"),
+            c if (c as u32) < 0x20 => {
+                let _ = write!(out, "\\u{:04x}", c as u32);
+            }
+            c => out.push(c),
+        }
+        prev = c;
+    }
+    out.push('"');
+    out
+}
+
+/// A JSON number (`null` when not finite).
+fn num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        "null".into()
+    }
+}
+
+fn nums(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|&x| num(x)).collect();
+    format!("[{}]", parts.join(","))
+}
+
+fn pose7(p: &Pose) -> [f64; 7] {
+    let (t, r) = (p.translation, p.rotation);
+    [t.x, t.y, t.z, r.x, r.y, r.z, r.w]
+}
+
+/// Meshes by identity, each written once.
+#[derive(Default)]
+struct Meshes {
+    keys: Vec<usize>,
+    json: Vec<String>,
+}
+
+impl Meshes {
+    fn add(&mut self, key: usize, positions: &[glam::DVec3], triangles: &[[u32; 3]]) -> usize {
+        if let Some(i) = self.keys.iter().position(|&k| k == key) {
+            return i;
+        }
+        self.keys.push(key);
+        self.json.push(format!(
+            "{{\"vertices\":{},\"triangles\":{},\"positions\":{},\"indices\":{}}}",
+            positions.len(),
+            triangles.len(),
+            f32s(positions.iter().flat_map(|p| p.to_array())),
+            u32s(triangles.iter().flatten().copied())
+        ));
+        self.json.len() - 1
+    }
+}
+
+fn shape_json(shape: &Shape, meshes: &mut Meshes) -> String {
+    match shape {
+        Shape::Sphere { radius } => format!("{{\"type\":\"sphere\",\"radius\":{}}}", num(*radius)),
+        Shape::Capsule { half_height, radius } => format!(
+            "{{\"type\":\"capsule\",\"radius\":{},\"half_height\":{}}}",
+            num(*radius),
+            num(*half_height)
+        ),
+        Shape::Cylinder { half_height, radius } => format!(
+            "{{\"type\":\"cylinder\",\"radius\":{},\"half_height\":{}}}",
+            num(*radius),
+            num(*half_height)
+        ),
+        Shape::Cuboid { half_extents } => {
+            format!("{{\"type\":\"box\",\"half_extents\":{}}}", nums(half_extents))
+        }
+        Shape::Mesh(m) => {
+            let i = meshes.add(Arc::as_ptr(m) as *const TriMesh as usize, m.vertices(), m.triangles());
+            format!("{{\"type\":\"mesh\",\"mesh\":{i}}}")
+        }
+        Shape::ConvexHull(h) => {
+            let i = meshes.add(Arc::as_ptr(h) as usize, h.points(), &h.polytope().faces);
+            format!("{{\"type\":\"mesh\",\"mesh\":{i}}}")
+        }
+    }
+}
+
+/// The view's data as the JSON document the page reads (see the module's doc).
+pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
+    viewable(scene)?;
+    if view.frames.is_empty() || view.frames.len() != view.times.len() {
+        return Err(Error::invalid(
+            "view frames",
+            format!("{} frames, {} times", view.frames.len(), view.times.len()),
+            "need at least one frame and one time per frame",
+        ));
+    }
+    let body_pose = |q: &[f64]| -> Result<Pose> {
+        scene.pose(q).map_err(|e| Error::invalid("view state", format!("{q:?}"), e.to_string()))
+    };
+    let mut meshes = Meshes::default();
+    let (mut lo, mut hi) = (
+        glam::DVec3::new(scene.extent.0[0], scene.extent.0[1], 0.0),
+        glam::DVec3::new(scene.extent.1[0], scene.extent.1[1], 0.0),
+    );
+    // The bounds the camera frames: the workspace's xy extent (not the walls round it), the
+    // z range of the obstacles, the path and the query.
+    let mut grow = |p: glam::DVec3, xy: bool| {
+        if p.is_finite() {
+            lo.z = lo.z.min(p.z);
+            hi.z = hi.z.max(p.z);
+            if xy {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+    };
+    let mut obstacles = vec![];
+    for (s, p) in scene.world.obstacles() {
+        let b = aabb(s, p);
+        grow(b.lo, false);
+        grow(b.hi, false);
+        obstacles.push(format!("{{\"shape\":{},\"pose\":{}}}", shape_json(s, &mut meshes), nums(&pose7(p))));
+    }
+    let parts: Vec<String> = scene
+        .robot
+        .parts
+        .iter()
+        .map(|(s, p)| format!("{{\"shape\":{},\"pose\":{}}}", shape_json(s, &mut meshes), nums(&pose7(p))))
+        .collect();
+    let mut poses = Vec::with_capacity(view.frames.len() * 7);
+    let mut path = Vec::with_capacity(view.frames.len() * 3);
+    for q in &view.frames {
+        let p = body_pose(q)?;
+        poses.extend(pose7(&p));
+        path.extend(p.translation.to_array());
+        grow(p.translation, true);
+    }
+    let start = body_pose(&scene.start)?;
+    // A goal may fix only some coordinates (a kinodynamic goal region): its pose is then the
+    // start's with the goal's reference point.
+    let goal = body_pose(&scene.goal).unwrap_or(start);
+    grow(start.translation, true);
+    grow(goal.translation, true);
+    let mut points = vec![];
+    let mut segments = vec![];
+    for line in &view.tree {
+        let first = (points.len() / 3) as u32;
+        for (k, p) in line.iter().enumerate() {
+            points.extend(p);
+            if k > 0 {
+                segments.extend([first + k as u32 - 1, first + k as u32]);
+            }
+        }
+    }
+    let space = scene.space.name();
+    let planar = !matches!(scene.placement, Placement::Spatial | Placement::Point(3));
+    let mut j = String::new();
+    let _ = write!(
+        j,
+        "{{\"format\":\"cfree-view\",\"version\":1,\"name\":{},\"description\":{},\"caption\":{},\"space\":{},\"planar\":{planar},\"solved\":{},",
+        string(&scene.name),
+        string(&scene.description),
+        string(&view.caption),
+        string(&space),
+        view.solved
+    );
+    let _ = write!(
+        j,
+        "\"bounds\":{{\"lo\":{},\"hi\":{}}},\"meshes\":[{}],\"obstacles\":[{}],",
+        nums(&lo.to_array()),
+        nums(&hi.to_array()),
+        meshes.json.join(","),
+        obstacles.join(",")
+    );
+    let _ = write!(
+        j,
+        "\"bodies\":[{{\"name\":\"robot\",\"parts\":[{}],\"poses\":{}}}],",
+        parts.join(","),
+        f32s(poses)
+    );
+    let _ = write!(
+        j,
+        "\"frames\":{},\"waypoints\":{},\"time_unit\":{},\"times\":{},\"path\":{},",
+        view.frames.len(),
+        view.waypoints,
+        string(if view.seconds { "s" } else { "path length" }),
+        f32s(view.times.iter().copied()),
+        f32s(path)
+    );
+    let _ = write!(
+        j,
+        "\"start\":{{\"poses\":[{}]}},\"goal\":{{\"poses\":[{}],\"tolerance\":{}}},",
+        nums(&pose7(&start)),
+        nums(&pose7(&goal)),
+        num(scene.goal_tolerance)
+    );
+    let _ = write!(
+        j,
+        "\"tree\":{{\"vertices\":{},\"edges\":{},\"drawn_edges\":{},\"points\":{},\"segments\":{}}}}}",
+        view.tree_vertices,
+        view.tree_edges,
+        view.tree.len(),
+        f32s(points),
+        u32s(segments)
+    );
+    Ok(j)
+}
+
+/// The self-contained HTML page of the view (see the module's doc).
+pub fn view_html(scene: &Scene, view: &ViewPath) -> Result<String> {
+    let data = view_json(scene, view)?;
+    let title = format!("cfree — {}", scene.name)
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;");
+    let mut out = String::with_capacity(TEMPLATE.len() + THREE_JS.len() + VIEWER_JS.len() + data.len());
+    // The template's slots, filled in order (the filling is never searched for slots).
+    let mut rest = TEMPLATE;
+    for (slot, fill) in
+        [("{{TITLE}}", title.as_str()), ("{{DATA}}", &data), ("{{THREE}}", THREE_JS), ("{{VIEWER}}", VIEWER_JS)]
+    {
+        let at = rest.find(slot).expect("the viewer template has each slot once, in order");
+        out.push_str(&rest[..at]);
+        out.push_str(fill);
+        rest = &rest[at + slot.len()..];
+    }
+    out.push_str(rest);
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_the_standard() {
+        assert_eq!(base64(b""), "");
+        assert_eq!(base64(b"f"), "Zg==");
+        assert_eq!(base64(b"fo"), "Zm8=");
+        assert_eq!(base64(b"foo"), "Zm9v");
+        assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+    }
+
+    #[test]
+    fn strings_cannot_close_the_script() {
+        assert_eq!(string("a</script>\"\n"), "\"a<\\/script>\\\"\\n\"");
+        assert_eq!(num(f64::NAN), "null");
+    }
+}
