@@ -35,9 +35,6 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
 
 /// Returns whether the plan solved the scene (main.rs turns `false` into exit status 1).
 pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
-    if a.html.is_some() {
-        cfree::scene::viewable(scene).map_err(|e| CliError(format!("--html: {e}")))?;
-    }
     crate::render::check_outputs(&[
         ("--json", a.json.as_deref()),
         ("--svg", a.svg.as_deref()),

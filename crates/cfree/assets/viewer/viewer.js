@@ -137,14 +137,32 @@
   }
 
   const ghost = (color) => new T.MeshPhongMaterial({ color, transparent: true, opacity: 0.45, flatShading: true, depthWrite: false });
+  // The start (every body, green), the goal (the body the goal constrains, red) and the
+  // goal region (a ball of the tolerance, or a slab across x).
   data.bodies.forEach((body, b) => {
     const s = bodyGroup(body, ghost(0x2faa55));
     place(s, data.start.poses[b]);
     root.add(s);
-    const g = bodyGroup(body, ghost(0xd03030));
-    place(g, data.goal.poses[b]);
-    root.add(g);
   });
+  const region = data.goal.region;
+  if (!region || region.shape !== 'slab') {
+    const g = bodyGroup(data.bodies[data.goal.body], ghost(0xd03030));
+    place(g, data.goal.pose);
+    root.add(g);
+  }
+  if (region) {
+    const m = new T.MeshBasicMaterial({ color: 0xd03030, transparent: true, opacity: 0.15, depthWrite: false });
+    const c = region.center;
+    let g;
+    if (region.shape === 'slab') {
+      g = new T.BoxGeometry(2 * region.radius, hi.y - lo.y, Math.max(data.bounds.hi[2] - data.bounds.lo[2], 1e-3));
+      g.translate(c[0], (lo.y + hi.y) / 2, (data.bounds.lo[2] + data.bounds.hi[2]) / 2);
+    } else {
+      g = new T.SphereGeometry(region.radius, 32, 16);
+      g.translate(c[0], c[1], c[2]);
+    }
+    root.add(new T.Mesh(g, m));
+  }
 
   const robotMaterial = new T.MeshPhongMaterial({ color: 0xf08c1e, flatShading: true });
   const bodies = data.bodies.map((body) => {

@@ -60,7 +60,7 @@ mod shapes;
 mod view;
 
 pub use footprint::footprint;
-pub use view::{view_html, view_json, viewable, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
+pub use view::{view_html, view_json, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
 pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
 
 use crate::collide::{planar, Pose, Robot, World};

@@ -68,26 +68,139 @@ pub struct ViewPath {
     /// The edges as polylines of the robot's reference point (curved for the car spaces and
     /// for kinodynamic trajectories).
     pub tree: Vec<Vec<[f64; 3]>>,
+    /// The start state (a Rapier scene's file gives placements; its tree's root is the state).
+    pub start: Vec<f64>,
 }
 
-/// The reference point of a state: the robot frame's origin.
-fn point(scene: &Scene, q: &[f64]) -> [f64; 3] {
-    match scene.pose(q) {
-        Ok(p) => p.translation.to_array(),
-        Err(_) => [q[0], q.get(1).copied().unwrap_or(0.0), 0.0],
+/// How a body's pose follows from a state.
+#[derive(Debug, Clone, Copy)]
+enum Placed {
+    /// The scene's robot pose ([`Scene::pose`]).
+    Robot,
+    /// `[x, y, θ]` at this offset of the state.
+    Se2(usize),
+    /// `[x, y, z]` at this offset of the state.
+    Point(usize),
+}
+
+/// One moving body: its parts on the body frame and how the state places it.
+struct Body {
+    name: &'static str,
+    parts: Vec<(Shape, Pose)>,
+    placed: Placed,
+}
+
+/// What the page draws of a scene: the fixed obstacles and the moving bodies (the first is
+/// the robot, whose origin is the reference point of the path and the tree), and which body
+/// the goal region constrains.
+struct Layout {
+    obstacles: Vec<(Shape, Pose)>,
+    bodies: Vec<Body>,
+    planar: bool,
+    goal_body: usize,
+}
+
+fn cuboid(h: [f64; 3], at: [f64; 3]) -> (Shape, Pose) {
+    (Shape::Cuboid { half_extents: h }, Pose::from_translation(at))
+}
+
+impl Layout {
+    /// The scene's own obstacles and robot; a Rapier scene's bodies and fixed colliders as
+    /// `kino::RapierSim::push_box` / `hill` and `kino::Rapier3Sim::push_box` build them.
+    fn of(scene: &Scene) -> Layout {
+        let walls2 = [([5.0, -0.5], [5.5, 0.5]), ([5.0, 10.5], [5.5, 0.5]), ([-0.5, 5.0], [0.5, 5.5]), ([10.5, 5.0], [0.5, 5.5])];
+        match scene.kino.as_ref().map(|k| &k.model) {
+            None | Some(KinoModel::Ode { .. }) => Layout {
+                obstacles: scene.world.obstacles().map(|(s, p)| (s.clone(), *p)).collect(),
+                bodies: vec![Body { name: "robot", parts: scene.robot.parts.clone(), placed: Placed::Robot }],
+                planar: !matches!(scene.placement, Placement::Spatial | Placement::Point(3)),
+                goal_body: 0,
+            },
+            Some(KinoModel::RapierPushBox) => Layout {
+                obstacles: walls2.iter().map(|(c, h)| cuboid([h[0], h[1], 0.3], [c[0], c[1], 0.0])).collect(),
+                bodies: vec![
+                    Body { name: "robot", parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)], placed: Placed::Se2(0) },
+                    Body { name: "box", parts: vec![cuboid([0.4, 0.4, 0.3], [0.0; 3])], placed: Placed::Se2(3) },
+                ],
+                planar: true,
+                goal_body: 1,
+            },
+            Some(KinoModel::Rapier3PushBox) => {
+                let mut obstacles = vec![cuboid([6.0, 6.0, 0.5], [5.0, 5.0, -0.5])];
+                for (c, h) in [
+                    ([5.0, -0.25, 0.25], [5.5, 0.25, 0.25]),
+                    ([5.0, 10.25, 0.25], [5.5, 0.25, 0.25]),
+                    ([-0.25, 5.0, 0.25], [0.25, 5.5, 0.25]),
+                    ([10.25, 5.0, 0.25], [0.25, 5.5, 0.25]),
+                ] {
+                    obstacles.push(cuboid(h, c));
+                }
+                Layout {
+                    obstacles,
+                    bodies: vec![
+                        Body { name: "robot", parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)], placed: Placed::Point(0) },
+                        Body { name: "box", parts: vec![cuboid([0.4; 3], [0.0; 3])], placed: Placed::Point(3) },
+                    ],
+                    planar: false,
+                    goal_body: 1,
+                }
+            }
+            Some(KinoModel::RapierHill) => {
+                // The valley y = 1 + cos(x π / 5), a polyline of 100 segments: thin slabs.
+                let y = |x: f64| 1.0 + (x * std::f64::consts::PI / 5.0).cos();
+                let obstacles = (0..100)
+                    .map(|i| {
+                        let (x0, x1) = (i as f64 * 0.1, (i + 1) as f64 * 0.1);
+                        let (dx, dy) = (x1 - x0, y(x1) - y(x0));
+                        let mut pose = Pose::from_se2(&[(x0 + x1) / 2.0, (y(x0) + y(x1)) / 2.0, dy.atan2(dx)])
+                            .unwrap_or(Pose::IDENTITY);
+                        // Below the line, so that the wheel rolls on the slab's top.
+                        pose.translation -= pose.rotation * glam::DVec3::new(0.0, 0.02, 0.0);
+                        (Shape::Cuboid { half_extents: [dx.hypot(dy) / 2.0, 0.02, 0.3] }, pose)
+                    })
+                    .collect();
+                Layout {
+                    obstacles,
+                    bodies: vec![Body {
+                        name: "wheel",
+                        // A disc and a spoke, so that its turning shows.
+                        parts: vec![
+                            (Shape::Cylinder { half_height: 0.1, radius: 0.3 }, Pose::IDENTITY),
+                            cuboid([0.14, 0.03, 0.12], [0.15, 0.0, 0.0]),
+                        ],
+                        placed: Placed::Se2(0),
+                    }],
+                    planar: true,
+                    goal_body: 0,
+                }
+            }
+        }
     }
-}
 
-/// Whether the viewer can draw `scene`: an error naming the scene for a Rapier scene (its
-/// bodies are in the physics world, not in the scene).
-pub fn viewable(scene: &Scene) -> Result<()> {
-    match scene.kino.as_ref().map(|k| &k.model) {
-        None | Some(KinoModel::Ode { .. }) => Ok(()),
-        Some(_) => Err(Error::invalid(
-            "viewer scene",
-            &scene.name,
-            "is a Rapier scene, whose bodies live in the physics world rather than the scene; the viewer draws geometric and ODE kinodynamic scenes (use --svg or --png)",
-        )),
+    /// Body `b`'s pose at state `q`.
+    fn pose(&self, scene: &Scene, b: usize, q: &[f64]) -> Result<Pose> {
+        let at = |i: usize, n: usize| {
+            q.get(i..i + n).ok_or_else(|| {
+                Error::invalid("view state", format!("{q:?}"), format!("needs {n} values from index {i}"))
+            })
+        };
+        let p = match self.bodies[b].placed {
+            Placed::Robot => scene.pose(q),
+            Placed::Se2(i) => Pose::from_se2(at(i, 3)?),
+            Placed::Point(i) => {
+                let v = at(i, 3)?;
+                Ok(Pose::from_translation([v[0], v[1], v[2]]))
+            }
+        };
+        p.map_err(|e| Error::invalid("view state", format!("{q:?}"), e.to_string()))
+    }
+
+    /// The reference point of a state: the robot's origin.
+    fn point(&self, scene: &Scene, q: &[f64]) -> [f64; 3] {
+        match self.pose(scene, 0, q) {
+            Ok(p) => p.translation.to_array(),
+            Err(_) => [q[0], q.get(1).copied().unwrap_or(0.0), 0.0],
+        }
     }
 }
 
@@ -96,7 +209,8 @@ impl ViewPath {
     /// when that gives over [`MAX_FRAMES`] frames), timed by the path length so far; the tree
     /// or roadmap's edges (interpolated on the car spaces).
     pub fn of_plan(scene: &Scene, r: &PlanResult, caption: &str) -> Result<ViewPath> {
-        viewable(scene)?;
+        let layout = Layout::of(scene);
+        let point = |q: &[f64]| layout.point(scene, q);
         let space = &scene.space;
         let dim = r.dim.max(1);
         let states: Vec<Vec<f64>> = r.states().iter().map(|s| s.to_vec()).collect();
@@ -134,10 +248,10 @@ impl ViewPath {
             let line: Vec<[f64; 3]> = if curved {
                 interpolate_path(space, &[a.to_vec(), b.to_vec()], 0.02 * space.max_extent())
                     .iter()
-                    .map(|q| point(scene, q))
+                    .map(|q| point(q))
                     .collect()
             } else {
-                vec![point(scene, a), point(scene, b)]
+                vec![point(a), point(b)]
             };
             segments += line.len().saturating_sub(1);
             tree.push(line);
@@ -152,14 +266,18 @@ impl ViewPath {
             tree_vertices: verts.len(),
             tree_edges: r.data.edges.len(),
             tree,
+            start: scene.start.clone(),
         })
     }
 
     /// A kinodynamic plan's view: every simulated step (`step_s` seconds each; the result
     /// must have been planned with `record`), the tree's edges as the trajectories they
-    /// simulated. Errors for a Rapier scene.
+    /// simulated.
     pub fn of_kino<T>(scene: &Scene, r: &KinoResult<T>, step_s: f64, caption: &str) -> Result<ViewPath> {
-        viewable(scene)?;
+        let layout = Layout::of(scene);
+        let point = |q: &[f64]| layout.point(scene, q);
+        let t = &r.tree;
+        let start = if t.is_empty() { scene.start.clone() } else { t.state(0).to_vec() };
         let (frames, times) = if r.solved && !r.trajectory.is_empty() {
             let mut frames = r.trajectory.clone();
             let mut times: Vec<f64> = (0..frames.len()).map(|i| i as f64 * step_s).collect();
@@ -170,19 +288,18 @@ impl ViewPath {
             }
             (frames, times)
         } else {
-            (vec![scene.start.clone()], vec![0.0])
+            (vec![start.clone()], vec![0.0])
         };
-        let t = &r.tree;
         let mut tree = vec![];
         let mut segments = 0;
         for i in 1..t.len() {
             if segments >= MAX_TREE_SEGMENTS || t.parents[i] == usize::MAX {
                 continue;
             }
-            let mut line = vec![point(scene, t.state(t.parents[i]))];
-            line.extend(t.trajectories[i].chunks_exact(t.dim.max(1)).map(|q| point(scene, q)));
+            let mut line = vec![point(t.state(t.parents[i]))];
+            line.extend(t.trajectories[i].chunks_exact(t.dim.max(1)).map(point));
             if line.len() == 1 {
-                line.push(point(scene, t.state(i)));
+                line.push(point(t.state(i)));
             }
             segments += line.len() - 1;
             tree.push(line);
@@ -197,6 +314,7 @@ impl ViewPath {
             tree_vertices: t.len(),
             tree_edges: t.len().saturating_sub(1),
             tree,
+            start,
         })
     }
 }
@@ -321,9 +439,13 @@ fn shape_json(shape: &Shape, meshes: &mut Meshes) -> String {
     }
 }
 
-/// The view's data as the JSON document the page reads (see the module's doc).
+fn part_json(s: &Shape, p: &Pose, meshes: &mut Meshes) -> String {
+    format!("{{\"shape\":{},\"pose\":{}}}", shape_json(s, meshes), nums(&pose7(p)))
+}
+
+/// The view's data as the JSON document the page reads (see the module's doc). Errors when
+/// `view` has no frames, or a time per frame is missing, or a state cannot place the robot.
 pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
-    viewable(scene)?;
     if view.frames.is_empty() || view.frames.len() != view.times.len() {
         return Err(Error::invalid(
             "view frames",
@@ -331,16 +453,14 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
             "need at least one frame and one time per frame",
         ));
     }
-    let body_pose = |q: &[f64]| -> Result<Pose> {
-        scene.pose(q).map_err(|e| Error::invalid("view state", format!("{q:?}"), e.to_string()))
-    };
+    let layout = Layout::of(scene);
     let mut meshes = Meshes::default();
     let (mut lo, mut hi) = (
         glam::DVec3::new(scene.extent.0[0], scene.extent.0[1], 0.0),
         glam::DVec3::new(scene.extent.1[0], scene.extent.1[1], 0.0),
     );
     // The bounds the camera frames: the workspace's xy extent (not the walls round it), the
-    // z range of the obstacles, the path and the query.
+    // z range of the obstacles, and the bodies along the path.
     let mut grow = |p: glam::DVec3, xy: bool| {
         if p.is_finite() {
             lo.z = lo.z.min(p.z);
@@ -352,32 +472,58 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
         }
     };
     let mut obstacles = vec![];
-    for (s, p) in scene.world.obstacles() {
+    for (s, p) in &layout.obstacles {
         let b = aabb(s, p);
         grow(b.lo, false);
         grow(b.hi, false);
-        obstacles.push(format!("{{\"shape\":{},\"pose\":{}}}", shape_json(s, &mut meshes), nums(&pose7(p))));
+        obstacles.push(part_json(s, p, &mut meshes));
     }
-    let parts: Vec<String> = scene
-        .robot
-        .parts
-        .iter()
-        .map(|(s, p)| format!("{{\"shape\":{},\"pose\":{}}}", shape_json(s, &mut meshes), nums(&pose7(p))))
-        .collect();
-    let mut poses = Vec::with_capacity(view.frames.len() * 7);
+    let mut bodies = vec![];
+    let mut start_poses = vec![];
     let mut path = Vec::with_capacity(view.frames.len() * 3);
-    for q in &view.frames {
-        let p = body_pose(q)?;
-        poses.extend(pose7(&p));
-        path.extend(p.translation.to_array());
-        grow(p.translation, true);
+    for (b, body) in layout.bodies.iter().enumerate() {
+        let parts: Vec<String> = body.parts.iter().map(|(s, p)| part_json(s, p, &mut meshes)).collect();
+        let mut poses = Vec::with_capacity(view.frames.len() * 7);
+        for q in &view.frames {
+            let p = layout.pose(scene, b, q)?;
+            poses.extend(pose7(&p));
+            grow(p.translation, true);
+            if b == 0 {
+                path.extend(p.translation.to_array());
+            }
+        }
+        let start = layout.pose(scene, b, &view.start)?;
+        grow(start.translation, true);
+        start_poses.push(nums(&pose7(&start)));
+        bodies.push(format!(
+            "{{\"name\":{},\"parts\":[{}],\"poses\":{}}}",
+            string(body.name),
+            parts.join(","),
+            f32s(poses)
+        ));
     }
-    let start = body_pose(&scene.start)?;
-    // A goal may fix only some coordinates (a kinodynamic goal region): its pose is then the
-    // start's with the goal's reference point.
-    let goal = body_pose(&scene.goal).unwrap_or(start);
-    grow(start.translation, true);
-    grow(goal.translation, true);
+    // The goal: the goal body's pose at the goal state (or its start pose moved to the goal's
+    // reference point when the goal is not a state that places it), and the goal region — a
+    // ball of the tolerance round that point, or a slab across x when the goal constrains x
+    // alone (the hill scene).
+    let g = layout.goal_body;
+    let goal = layout.pose(scene, g, &scene.goal).unwrap_or_else(|_| {
+        let mut p = layout.pose(scene, g, &view.start).unwrap_or(Pose::IDENTITY);
+        p.translation.x = scene.goal[0];
+        p.translation.y = scene.goal.get(1).copied().unwrap_or(p.translation.y);
+        p
+    });
+    let coords = scene.kino.as_ref().map(|k| k.goal_coords.len()).unwrap_or(0);
+    let region = if scene.goal_tolerance > 0.0 {
+        format!(
+            "{{\"shape\":{},\"center\":{},\"radius\":{}}}",
+            string(if coords == 1 { "slab" } else { "ball" }),
+            nums(&goal.translation.to_array()),
+            num(scene.goal_tolerance)
+        )
+    } else {
+        "null".into()
+    };
     let mut points = vec![];
     let mut segments = vec![];
     for line in &view.tree {
@@ -390,30 +536,25 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
         }
     }
     let space = scene.space.name();
-    let planar = !matches!(scene.placement, Placement::Spatial | Placement::Point(3));
     let mut j = String::new();
     let _ = write!(
         j,
-        "{{\"format\":\"cfree-view\",\"version\":1,\"name\":{},\"description\":{},\"caption\":{},\"space\":{},\"planar\":{planar},\"solved\":{},",
+        "{{\"format\":\"cfree-view\",\"version\":1,\"name\":{},\"description\":{},\"caption\":{},\"space\":{},\"planar\":{},\"solved\":{},",
         string(&scene.name),
         string(&scene.description),
         string(&view.caption),
         string(&space),
+        layout.planar,
         view.solved
     );
     let _ = write!(
         j,
-        "\"bounds\":{{\"lo\":{},\"hi\":{}}},\"meshes\":[{}],\"obstacles\":[{}],",
+        "\"bounds\":{{\"lo\":{},\"hi\":{}}},\"meshes\":[{}],\"obstacles\":[{}],\"bodies\":[{}],",
         nums(&lo.to_array()),
         nums(&hi.to_array()),
         meshes.json.join(","),
-        obstacles.join(",")
-    );
-    let _ = write!(
-        j,
-        "\"bodies\":[{{\"name\":\"robot\",\"parts\":[{}],\"poses\":{}}}],",
-        parts.join(","),
-        f32s(poses)
+        obstacles.join(","),
+        bodies.join(",")
     );
     let _ = write!(
         j,
@@ -426,8 +567,8 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
     );
     let _ = write!(
         j,
-        "\"start\":{{\"poses\":[{}]}},\"goal\":{{\"poses\":[{}],\"tolerance\":{}}},",
-        nums(&pose7(&start)),
+        "\"start\":{{\"poses\":[{}]}},\"goal\":{{\"body\":{g},\"pose\":{},\"tolerance\":{},\"region\":{region}}},",
+        start_poses.join(","),
         nums(&pose7(&goal)),
         num(scene.goal_tolerance)
     );
