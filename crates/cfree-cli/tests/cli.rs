@@ -328,3 +328,212 @@ fn unsolved_plans_exit_1_and_bad_files_are_named_at_once() {
         assert!(!err.contains("00000000000000000000"), "{err}");
     }
 }
+
+/// Standard base64 (with padding) to bytes.
+fn unbase64(s: &str) -> Vec<u8> {
+    let val = |c: u8| match c {
+        b'A'..=b'Z' => c - b'A',
+        b'a'..=b'z' => c - b'a' + 26,
+        b'0'..=b'9' => c - b'0' + 52,
+        b'+' => 62,
+        b'/' => 63,
+        _ => panic!("not base64: {c}"),
+    };
+    let mut out = vec![];
+    for chunk in s.as_bytes().chunks(4) {
+        let pad = chunk.iter().filter(|&&c| c == b'=').count();
+        let n = chunk.iter().fold(0u32, |n, &c| (n << 6) | if c == b'=' { 0 } else { val(c) as u32 });
+        out.extend(&n.to_be_bytes()[1..4 - pad]);
+    }
+    out
+}
+
+fn f32s(v: &serde_json::Value) -> Vec<f32> {
+    unbase64(v.as_str().expect("a base64 string"))
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect()
+}
+
+fn u32s(v: &serde_json::Value) -> Vec<u32> {
+    unbase64(v.as_str().expect("a base64 string"))
+        .chunks_exact(4)
+        .map(|b| u32::from_le_bytes(b.try_into().unwrap()))
+        .collect()
+}
+
+/// The data a viewer page embeds.
+fn page_data(html: &str) -> serde_json::Value {
+    let open = "<script type=\"application/json\" id=\"cfree-data\">";
+    let at = html.find(open).expect("the page embeds its data") + open.len();
+    let end = at + html[at..].find("</script>").expect("the data's script closes");
+    serde_json::from_str(&html[at..end]).expect("the embedded data is JSON")
+}
+
+#[test]
+fn html_viewer_is_written_for_every_shipped_scene_with_its_data() {
+    let dir = std::env::temp_dir().join(format!("cfree-html-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenes = format!("{}/../../scenes", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(&scenes)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "toml").then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 11, "{names:?}");
+    for name in &names {
+        let (html, json) = (dir.join(format!("{name}.html")), dir.join(format!("{name}.json")));
+        let (code, out, err) = cfree(&[
+            "plan",
+            &scene(name),
+            "--seed",
+            "1",
+            "--html",
+            html.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{name}: {err}");
+        assert!(!out.contains("NOT solved"), "{name}: {out}");
+        let page = std::fs::read_to_string(&html).unwrap();
+        let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        // Self-contained: three.js and the viewer inlined, nothing loaded from elsewhere.
+        assert!(
+            page.starts_with("<!DOCTYPE html>")
+                && page.contains("CFREE_THREE")
+                && page.contains("OrbitControls")
+        );
+        assert!(
+            !page.contains("<script src") && !page.contains("<link") && !page.contains("import "),
+            "{name}"
+        );
+        assert!(page.len() < 3 << 20, "{name}: {} bytes", page.len());
+        let v = page_data(&page);
+        assert_eq!((v["format"].as_str(), v["version"].as_u64()), (Some("cfree-view"), Some(1)), "{name}");
+        assert_eq!(v["name"], *name);
+        assert_eq!(v["solved"], true, "{name}");
+        // Obstacles: the file's, or a Rapier scene's fixed colliders.
+        let text = std::fs::read_to_string(scene(name)).unwrap();
+        let listed = text.lines().filter(|l| l.trim() == "[[obstacles]]").count();
+        let expected = match name.as_str() {
+            "push_box" => 4,
+            "push_box_3d" => 5,
+            "hill" => 100,
+            _ => listed,
+        };
+        assert_eq!(v["obstacles"].as_array().unwrap().len(), expected, "{name}");
+        // Frames: every body has a pose per frame; the reference point's trace and the times
+        // too; the path's states (or the kinodynamic solution's) are counted.
+        let frames = v["frames"].as_u64().unwrap() as usize;
+        let kino = r.get("states").is_some();
+        let waypoints = if kino { &r["states"] } else { &r["path"] }.as_array().unwrap().len();
+        assert_eq!(v["waypoints"].as_u64().unwrap() as usize, waypoints, "{name}");
+        assert!(frames >= waypoints && frames > 2, "{name}: {frames} frames");
+        let times = f32s(&v["times"]);
+        assert_eq!(times.len(), frames);
+        assert!(times.windows(2).all(|w| w[0] <= w[1]) && times[frames - 1] > 0.0, "{name}");
+        let bodies = v["bodies"].as_array().unwrap();
+        let want_bodies = if name.starts_with("push_box") { 2 } else { 1 };
+        assert_eq!(bodies.len(), want_bodies, "{name}");
+        for b in bodies {
+            assert_eq!(f32s(&b["poses"]).len(), 7 * frames, "{name}");
+            assert!(!b["parts"].as_array().unwrap().is_empty(), "{name}");
+        }
+        let path = f32s(&v["path"]);
+        assert_eq!(path.len(), 3 * frames);
+        // The trace ends where the plan ends (x, y of the last state).
+        let last = if kino {
+            r["trajectory"].as_array().unwrap().last()
+        } else {
+            r["path"].as_array().unwrap().last()
+        };
+        let last: Vec<f64> = last.unwrap().as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        if !kino || frames == r["trajectory"].as_array().unwrap().len() {
+            let (x, y) = (path[3 * frames - 3] as f64, path[3 * frames - 2] as f64);
+            assert!(
+                (x - last[0]).abs() < 1e-4 && (y - last[1]).abs() < 1e-4,
+                "{name}: ({x}, {y}) vs {last:?}"
+            );
+        }
+        // The tree: as many vertices and edges as the plan's, segments indexing its points.
+        let tree = &v["tree"];
+        let (tv, te) = (tree["vertices"].as_u64().unwrap(), tree["edges"].as_u64().unwrap());
+        if kino {
+            assert_eq!(tv, r["vertices"].as_u64().unwrap(), "{name}");
+            assert_eq!(te, tv - 1, "{name}");
+        } else {
+            assert_eq!(tv, r["vertices"].as_u64().unwrap(), "{name}");
+            assert_eq!(te, r["edges"].as_u64().unwrap(), "{name}");
+        }
+        assert_eq!(tree["drawn_edges"], tree["edges"], "{name}: every edge drawn");
+        let points = f32s(&tree["points"]);
+        let segments = u32s(&tree["segments"]);
+        assert!(segments.len() >= 2 * te as usize && segments.len() % 2 == 0, "{name}");
+        assert!(segments.iter().all(|&i| (i as usize) < points.len() / 3), "{name}");
+        // The mesh scene's meshes: the ring's 1536 triangles among them.
+        for m in v["meshes"].as_array().unwrap() {
+            let (nv, nt) =
+                (m["vertices"].as_u64().unwrap() as usize, m["triangles"].as_u64().unwrap() as usize);
+            assert_eq!(f32s(&m["positions"]).len(), 3 * nv);
+            let idx = u32s(&m["indices"]);
+            assert_eq!(idx.len(), 3 * nt);
+            assert!(idx.iter().all(|&i| (i as usize) < nv));
+        }
+        if name == "mesh_ring" {
+            let tris: Vec<u64> =
+                v["meshes"].as_array().unwrap().iter().map(|m| m["triangles"].as_u64().unwrap()).collect();
+            assert!(tris.contains(&1536), "{tris:?}");
+        }
+        assert_eq!(v["planar"], !matches!(name.as_str(), "mesh_ring" | "rigid_3d" | "push_box_3d"), "{name}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_bad_html_path_is_named_before_planning() {
+    let t = std::time::Instant::now();
+    let (code, out, err) = cfree(&[
+        "plan",
+        &scene("maze"),
+        "--planner",
+        "rrtstar",
+        "--time-limit",
+        "30",
+        "--html",
+        "/nonexistent/dir/plan.html",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "nothing planned: {out}");
+    assert!(err.contains("--html") && err.contains("/nonexistent/dir/plan.html"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(t.elapsed().as_secs_f64() < 10.0, "checked before the 30 s plan");
+    // The same for a kinodynamic scene.
+    let (code, _, err) = cfree(&["plan", &scene("car_slalom"), "--html", "/nonexistent/dir/plan.html"]);
+    assert!(code == 2 && err.contains("--html"), "{err}");
+}
+
+#[test]
+fn an_unsolved_plan_still_writes_its_page() {
+    let dir = std::env::temp_dir().join(format!("cfree-html-unsolved-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let html = dir.join("p.html");
+    let (code, out, _) = cfree(&[
+        "plan",
+        &scene("narrow_passage"),
+        "--planner",
+        "rrt",
+        "--max-iterations",
+        "5",
+        "--html",
+        html.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{out}");
+    let v = page_data(&std::fs::read_to_string(&html).unwrap());
+    assert_eq!(v["solved"], false);
+    assert_eq!(v["frames"], 1, "the robot at the start");
+    assert_eq!(f32s(&v["bodies"][0]["poses"]).len(), 7);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -60,8 +60,8 @@ mod shapes;
 mod view;
 
 pub use footprint::footprint;
-pub use view::{view_html, view_json, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
 pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
+pub use view::{view_html, view_json, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
 
 use crate::collide::{planar, Pose, Robot, World};
 use crate::kino::System;

@@ -108,7 +108,12 @@ impl Layout {
     /// The scene's own obstacles and robot; a Rapier scene's bodies and fixed colliders as
     /// `kino::RapierSim::push_box` / `hill` and `kino::Rapier3Sim::push_box` build them.
     fn of(scene: &Scene) -> Layout {
-        let walls2 = [([5.0, -0.5], [5.5, 0.5]), ([5.0, 10.5], [5.5, 0.5]), ([-0.5, 5.0], [0.5, 5.5]), ([10.5, 5.0], [0.5, 5.5])];
+        let walls2 = [
+            ([5.0, -0.5], [5.5, 0.5]),
+            ([5.0, 10.5], [5.5, 0.5]),
+            ([-0.5, 5.0], [0.5, 5.5]),
+            ([10.5, 5.0], [0.5, 5.5]),
+        ];
         match scene.kino.as_ref().map(|k| &k.model) {
             None | Some(KinoModel::Ode { .. }) => Layout {
                 obstacles: scene.world.obstacles().map(|(s, p)| (s.clone(), *p)).collect(),
@@ -119,8 +124,16 @@ impl Layout {
             Some(KinoModel::RapierPushBox) => Layout {
                 obstacles: walls2.iter().map(|(c, h)| cuboid([h[0], h[1], 0.3], [c[0], c[1], 0.0])).collect(),
                 bodies: vec![
-                    Body { name: "robot", parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)], placed: Placed::Se2(0) },
-                    Body { name: "box", parts: vec![cuboid([0.4, 0.4, 0.3], [0.0; 3])], placed: Placed::Se2(3) },
+                    Body {
+                        name: "robot",
+                        parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)],
+                        placed: Placed::Se2(0),
+                    },
+                    Body {
+                        name: "box",
+                        parts: vec![cuboid([0.4, 0.4, 0.3], [0.0; 3])],
+                        placed: Placed::Se2(3),
+                    },
                 ],
                 planar: true,
                 goal_body: 1,
@@ -138,8 +151,16 @@ impl Layout {
                 Layout {
                     obstacles,
                     bodies: vec![
-                        Body { name: "robot", parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)], placed: Placed::Point(0) },
-                        Body { name: "box", parts: vec![cuboid([0.4; 3], [0.0; 3])], placed: Placed::Point(3) },
+                        Body {
+                            name: "robot",
+                            parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)],
+                            placed: Placed::Point(0),
+                        },
+                        Body {
+                            name: "box",
+                            parts: vec![cuboid([0.4; 3], [0.0; 3])],
+                            placed: Placed::Point(3),
+                        },
                     ],
                     planar: false,
                     goal_body: 1,
@@ -152,8 +173,9 @@ impl Layout {
                     .map(|i| {
                         let (x0, x1) = (i as f64 * 0.1, (i + 1) as f64 * 0.1);
                         let (dx, dy) = (x1 - x0, y(x1) - y(x0));
-                        let mut pose = Pose::from_se2(&[(x0 + x1) / 2.0, (y(x0) + y(x1)) / 2.0, dy.atan2(dx)])
-                            .unwrap_or(Pose::IDENTITY);
+                        let mut pose =
+                            Pose::from_se2(&[(x0 + x1) / 2.0, (y(x0) + y(x1)) / 2.0, dy.atan2(dx)])
+                                .unwrap_or(Pose::IDENTITY);
                         // Below the line, so that the wheel rolls on the slab's top.
                         pose.translation -= pose.rotation * glam::DVec3::new(0.0, 0.02, 0.0);
                         (Shape::Cuboid { half_extents: [dx.hypot(dy) / 2.0, 0.02, 0.3] }, pose)
@@ -587,16 +609,17 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
 /// The self-contained HTML page of the view (see the module's doc).
 pub fn view_html(scene: &Scene, view: &ViewPath) -> Result<String> {
     let data = view_json(scene, view)?;
-    let title = format!("cfree — {}", scene.name)
-        .replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;");
+    let title =
+        format!("cfree — {}", scene.name).replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
     let mut out = String::with_capacity(TEMPLATE.len() + THREE_JS.len() + VIEWER_JS.len() + data.len());
     // The template's slots, filled in order (the filling is never searched for slots).
     let mut rest = TEMPLATE;
-    for (slot, fill) in
-        [("{{TITLE}}", title.as_str()), ("{{DATA}}", &data), ("{{THREE}}", THREE_JS), ("{{VIEWER}}", VIEWER_JS)]
-    {
+    for (slot, fill) in [
+        ("{{TITLE}}", title.as_str()),
+        ("{{DATA}}", &data),
+        ("{{THREE}}", THREE_JS),
+        ("{{VIEWER}}", VIEWER_JS),
+    ] {
         let at = rest.find(slot).expect("the viewer template has each slot once, in order");
         out.push_str(&rest[..at]);
         out.push_str(fill);
