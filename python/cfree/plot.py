@@ -8,6 +8,9 @@
 
 Scenes are drawn from above (3D scenes projected on the xy plane), as ``cfree plan --png``
 draws them. Every function takes an optional ``ax`` and returns the axes it drew on.
+
+``view(scene, result)`` is the interactive 3D viewer instead (no matplotlib needed): the page
+``cfree plan --html`` writes, shown inline in Jupyter or saved as one offline HTML file.
 """
 
 from __future__ import annotations
@@ -171,3 +174,44 @@ def points(pts: Any, ax: Any = None, **kw: Any) -> Any:
     ax.scatter(p[:, 0], p[:, 1], s=kw.pop("s", 4), **kw)
     ax.set_aspect("equal")
     return ax
+
+
+class View:
+    """The interactive viewer page of a plan (``cfree.plot.view``): one self-contained HTML
+    document (three.js and the data inlined; it works offline). In Jupyter it shows inline
+    (``_repr_html_``, in a sandboxed iframe); ``save(path)`` writes the file that
+    ``cfree plan --html`` writes; ``html`` is the page's text."""
+
+    def __init__(self, html: str, height: int = 560):
+        self.html = html
+        self.height = int(height)
+
+    def save(self, path: Any) -> Any:
+        """Writes the page to ``path`` (UTF-8) and returns the path."""
+        from pathlib import Path
+
+        p = Path(path)
+        p.write_text(self.html, encoding="utf-8")
+        return p
+
+    def _repr_html_(self) -> str:
+        import html as _html
+
+        return (
+            f'<iframe srcdoc="{_html.escape(self.html, quote=True)}" sandbox="allow-scripts" '
+            f'style="width: 100%; height: {self.height}px; border: 0;"></iframe>'
+        )
+
+    def __repr__(self) -> str:
+        return f"<cfree.plot.View: {len(self.html)} bytes of HTML; .save(path) writes it>"
+
+
+def view(sc: Any, res: Any, caption: str | None = None, height: int = 560) -> View:
+    """The interactive 3D viewer of ``res`` (a ``cfree.plan`` result) on scene ``sc``: the
+    obstacles, the robot animated along the path (time slider, play/pause), the tree or
+    roadmap, the start and the goal; orbit, pan and zoom with the mouse. ``caption`` replaces
+    the line under the title (default: the planner and the result); ``height`` is the inline
+    frame's height in pixels."""
+    from cfree._cfree import _view_html
+
+    return View(_view_html(sc, res, caption), height)

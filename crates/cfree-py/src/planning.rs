@@ -608,3 +608,30 @@ impl<'py> StateArg<'py> {
             && arr.dtype().is_equiv_to(&numpy::dtype::<f64>(self.py))
     }
 }
+
+/// The viewer page of `result` planned on `scene` (one self-contained HTML document, see
+/// `cfree::scene::view_html`): what `cfree.plot.view` wraps. `caption` defaults to the
+/// planner and the result.
+#[pyfunction]
+#[pyo3(name = "_view_html", signature = (scene, result, caption = None))]
+pub fn view_html(scene: PyRef<'_, PyScene>, result: PyRef<'_, PyPlanResult>, caption: Option<String>) -> PyResult<String> {
+    let r = &result.r;
+    let caption = caption.unwrap_or_else(|| {
+        if r.solved {
+            format!(
+                "{} ({}, {}): solved in {:.2} ms, length {:.4}, {} states, {} vertices",
+                r.planner,
+                r.nn,
+                r.validation.name(),
+                r.time * 1e3,
+                r.length,
+                r.states().len(),
+                r.vertices
+            )
+        } else {
+            format!("{} ({}): not solved in {:.2} ms, {} vertices", r.planner, r.nn, r.time * 1e3, r.vertices)
+        }
+    });
+    let view = cfree::scene::ViewPath::of_plan(&scene.inner, r, &caption).map_err(value_err)?;
+    cfree::scene::view_html(&scene.inner, &view).map_err(value_err)
+}

@@ -1,11 +1,12 @@
 // The cfree viewer: reads the page's JSON (crates/cfree/src/scene/view.rs documents it),
 // builds a three.js scene (z up) and animates the robot's bodies along the frames.
-// Exposes window.cfreeViewer for tests and scripts: ready, frame, frames, setFrame(i),
-// bodyPosition(b), toScreen([x, y, z]) (canvas pixels), errors.
+// Exposes window.cfreeViewer for tests and scripts: ready (a frame was drawn), renders (how
+// many), frame, frames, setFrame(i), bodyPosition(b), toScreen([x, y, z]) (scene coordinates
+// to canvas pixels), errors (uncaught, as strings).
 (function () {
   'use strict';
   const T = window.CFREE_THREE;
-  const api = { ready: false, frame: 0, frames: 0, errors: [] };
+  const api = { ready: false, renders: 0, frame: 0, frames: 0, errors: [] };
   window.cfreeViewer = api;
   window.addEventListener('error', (e) => api.errors.push(String(e.message)));
 
@@ -289,6 +290,7 @@
       camera.updateProjectionMatrix();
     }
     renderer.render(scene, camera);
+    api.renders += 1;
     api.ready = true;
   }
   function requestRender() {
