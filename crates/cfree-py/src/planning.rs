@@ -614,7 +614,11 @@ impl<'py> StateArg<'py> {
 /// planner and the result.
 #[pyfunction]
 #[pyo3(name = "_view_html", signature = (scene, result, caption = None))]
-pub fn view_html(scene: PyRef<'_, PyScene>, result: PyRef<'_, PyPlanResult>, caption: Option<String>) -> PyResult<String> {
+pub fn view_html(
+    scene: PyRef<'_, PyScene>,
+    result: PyRef<'_, PyPlanResult>,
+    caption: Option<String>,
+) -> PyResult<String> {
     let r = &result.r;
     let caption = caption.unwrap_or_else(|| {
         if r.solved {

@@ -226,11 +226,31 @@ impl Layout {
     }
 }
 
+/// Whether a result's states of dimension `dim` are states of `scene`'s space.
+fn fits(scene: &Scene, dim: usize) -> Result<()> {
+    let d = scene.space.dim();
+    if dim == d {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "view state",
+            format!("dimension {dim}"),
+            format!(
+                "the result does not fit scene '{}', whose {} states have {d} values",
+                scene.name,
+                scene.space.name()
+            ),
+        ))
+    }
+}
+
 impl ViewPath {
     /// A geometric plan's view: the path densified at 0.4% of the space's extent (coarser
     /// when that gives over [`MAX_FRAMES`] frames), timed by the path length so far; the tree
     /// or roadmap's edges (interpolated on the car spaces).
+    /// Errors when the result's states do not fit the scene's space.
     pub fn of_plan(scene: &Scene, r: &PlanResult, caption: &str) -> Result<ViewPath> {
+        fits(scene, r.dim)?;
         let layout = Layout::of(scene);
         let point = |q: &[f64]| layout.point(scene, q);
         let space = &scene.space;
@@ -295,7 +315,11 @@ impl ViewPath {
     /// A kinodynamic plan's view: every simulated step (`step_s` seconds each; the result
     /// must have been planned with `record`), the tree's edges as the trajectories they
     /// simulated.
+    /// Errors when the result's states do not fit the scene's space.
     pub fn of_kino<T>(scene: &Scene, r: &KinoResult<T>, step_s: f64, caption: &str) -> Result<ViewPath> {
+        if !r.tree.is_empty() {
+            fits(scene, r.tree.dim)?;
+        }
         let layout = Layout::of(scene);
         let point = |q: &[f64]| layout.point(scene, q);
         let t = &r.tree;
@@ -640,6 +664,36 @@ mod tests {
         assert_eq!(base64(b"fo"), "Zm8=");
         assert_eq!(base64(b"foo"), "Zm9v");
         assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+    }
+
+    #[test]
+    fn a_40k_triangle_scene_is_a_small_page() {
+        let mut scene =
+            Scene::parse(include_str!("../../../../scenes/narrow_passage.toml"), "np.toml", "np").unwrap();
+        let ring = crate::collide::torus(0.3, 0.1, 200, 100, 0.0).unwrap();
+        assert_eq!(ring.len(), 40_000);
+        scene.world = crate::collide::World::new(vec![(
+            Shape::Mesh(Arc::new(ring)),
+            Pose::from_translation([0.5, 0.5, 0.0]),
+        )])
+        .unwrap();
+        let view = ViewPath {
+            frames: vec![scene.start.clone(), scene.goal.clone()],
+            times: vec![0.0, 1.0],
+            waypoints: 2,
+            start: scene.start.clone(),
+            ..ViewPath::default()
+        };
+        let page = view_html(&scene, &view).unwrap();
+        let data = view_json(&scene, &view).unwrap();
+        assert!(data.contains("\"triangles\":40000"), "the mesh is written once");
+        let script = THREE_JS.len() + VIEWER_JS.len();
+        // 20k vertices × 12 bytes and 40k triangles × 12 bytes, base64: under 1 MB.
+        assert!(page.len() - script < 1 << 20, "{} bytes besides the script", page.len() - script);
+        assert!(page.len() < 2 << 20, "{} bytes", page.len());
+        // No frames: an error naming them.
+        let empty = ViewPath { frames: vec![], times: vec![], ..ViewPath::default() };
+        assert!(view_json(&scene, &empty).unwrap_err().to_string().contains("view frames"));
     }
 
     #[test]
