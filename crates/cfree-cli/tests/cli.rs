@@ -471,7 +471,7 @@ fn html_viewer_is_written_for_every_shipped_scene_with_its_data() {
         assert_eq!(tree["drawn_edges"], tree["edges"], "{name}: every edge drawn");
         let points = f32s(&tree["points"]);
         let segments = u32s(&tree["segments"]);
-        assert!(segments.len() >= 2 * te as usize && segments.len() % 2 == 0, "{name}");
+        assert!(segments.len() >= 2 * te as usize && segments.len().is_multiple_of(2), "{name}");
         assert!(segments.iter().all(|&i| (i as usize) < points.len() / 3), "{name}");
         // The mesh scene's meshes: the ring's 1536 triangles among them.
         for m in v["meshes"].as_array().unwrap() {

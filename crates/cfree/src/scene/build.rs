@@ -309,7 +309,7 @@ impl Scene {
 /// Zero weights make the metric blind to a component: discrete validation would take whole
 /// rotations (or translations) in one step (issue #22).
 fn positive_weights(origin: &str, w: &[f64; 2]) -> Result<()> {
-    match w.iter().find(|&&x| !(x > 0.0)) {
+    match w.iter().find(|&&x| x.is_nan() || x <= 0.0) {
         Some(x) => Err(bad(
             origin,
             "space.weights",

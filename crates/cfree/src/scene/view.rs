@@ -24,7 +24,7 @@
 //! [`MAX_TREE_SEGMENTS`] segments, the path at [`MAX_FRAMES`] frames.
 
 use super::{KinoModel, Placement, Scene};
-use crate::collide::{aabb, Pose, Shape, TriMesh};
+use crate::collide::{aabb, Pose, Shape};
 use crate::kino::KinoResult;
 use crate::plan::{interpolate_path, PlanResult};
 use crate::space::{AnySpace, Metric, Space};
@@ -475,7 +475,7 @@ fn shape_json(shape: &Shape, meshes: &mut Meshes) -> String {
             format!("{{\"type\":\"box\",\"half_extents\":{}}}", nums(half_extents))
         }
         Shape::Mesh(m) => {
-            let i = meshes.add(Arc::as_ptr(m) as *const TriMesh as usize, m.vertices(), m.triangles());
+            let i = meshes.add(Arc::as_ptr(m) as usize, m.vertices(), m.triangles());
             format!("{{\"type\":\"mesh\",\"mesh\":{i}}}")
         }
         Shape::ConvexHull(h) => {
