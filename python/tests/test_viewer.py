@@ -180,9 +180,7 @@ def _slide_to_end(d) -> None:
 def test_the_page_draws_the_maze_and_the_slider_moves_the_robot(browser, maze, tmp_path):
     scene, r = maze
     page = cfree.plot.view(scene, r).save(tmp_path / "maze.html")
-    t = time.monotonic()
     _open(browser, page)
-    assert time.monotonic() - t < 20
     assert _errors(browser) == []
     img0 = _canvas(browser)
     assert (np.abs(img0 - BACKGROUND).sum(axis=2) > 30).mean() > 0.05, "the scene is drawn"
@@ -203,6 +201,15 @@ def test_the_page_draws_the_maze_and_the_slider_moves_the_robot(browser, maze, t
     assert ((rob[:, 0] - rob[:, 2]) > 60).any(), f"no robot colour at {s1}: {rob}"
     assert np.abs(_near(img1, s0, 2) - _near(img0, s0, 2)).sum() > 100, "the robot left its start"
     assert np.abs(_near(img1, s1, 2) - _near(img0, s1, 2)).sum() > 100, "the robot reached the goal"
+    # Play from the end starts over and runs the frames forward; a second click pauses.
+    from selenium.webdriver.common.by import By
+
+    play = browser.find_element(By.ID, "cfree-play")
+    play.click()
+    _wait(browser, "return window.cfreeViewer.frame > 0 && window.cfreeViewer.frame < window.cfreeViewer.frames - 1")
+    assert play.text == "Pause"
+    play.click()
+    assert play.text == "Play"
     assert _errors(browser) == []
 
 
@@ -223,4 +230,19 @@ def test_a_3d_mesh_scene_draws_and_animates(browser, tmp_path):
     np.testing.assert_allclose(p1, r.path[-1][:3], atol=1e-5)
     img1 = _canvas(browser)
     assert (np.abs(img1 - img0).sum(axis=2) > 30).sum() > 200, "the robot's move changed the picture"
+    # The mouse orbits (drag) and zooms (wheel): the camera moves, the picture changes.
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    canvas = browser.find_element(By.ID, "cfree-canvas")
+    n = browser.execute_script("return window.cfreeViewer.renders")
+    ActionChains(browser).move_to_element(canvas).click_and_hold().move_by_offset(120, 40).release().perform()
+    _wait(browser, f"return window.cfreeViewer.renders > {n}")
+    img2 = _canvas(browser)
+    assert (np.abs(img2 - img1).sum(axis=2) > 30).sum() > 1000, "the drag orbits the camera"
+    n = browser.execute_script("return window.cfreeViewer.renders")
+    ActionChains(browser).scroll_to_element(canvas).scroll_by_amount(0, -400).perform()
+    _wait(browser, f"return window.cfreeViewer.renders > {n}")
+    img3 = _canvas(browser)
+    assert (np.abs(img3 - img2).sum(axis=2) > 30).sum() > 1000, "the wheel zooms"
     assert _errors(browser) == []

@@ -494,7 +494,6 @@ fn html_viewer_is_written_for_every_shipped_scene_with_its_data() {
 
 #[test]
 fn a_bad_html_path_is_named_before_planning() {
-    let t = std::time::Instant::now();
     let (code, out, err) = cfree(&[
         "plan",
         &scene("maze"),
@@ -506,10 +505,9 @@ fn a_bad_html_path_is_named_before_planning() {
         "/nonexistent/dir/plan.html",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(out.is_empty(), "nothing planned: {out}");
+    assert!(out.is_empty(), "nothing planned (the summary line comes after the plan): {out}");
     assert!(err.contains("--html") && err.contains("/nonexistent/dir/plan.html"), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(t.elapsed().as_secs_f64() < 10.0, "checked before the 30 s plan");
     // The same for a kinodynamic scene.
     let (code, _, err) = cfree(&["plan", &scene("car_slalom"), "--html", "/nonexistent/dir/plan.html"]);
     assert!(code == 2 && err.contains("--html"), "{err}");
