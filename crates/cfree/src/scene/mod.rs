@@ -61,7 +61,7 @@ mod view;
 
 pub use footprint::footprint;
 pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
-pub use view::{view_html, view_json, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
+pub use view::{view_html, view_json, TreeLines, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
 
 use crate::collide::{planar, Pose, Robot, World};
 use crate::kino::System;

@@ -18,10 +18,11 @@
 //! vertices and triangles (shared by index in `meshes`), body poses, times, tree and path
 //! points.
 //!
-//! Cost: O(frames · parts + tree segments + mesh triangles) to build; the page is about
-//! 0.55 MB of script plus ~16 bytes per mesh vertex and triangle (a 40k-triangle scene is
-//! about 1.5 MB), 40 bytes per frame and 24 per tree segment. The tree is cut at
-//! [`MAX_TREE_SEGMENTS`] segments, the path at [`MAX_FRAMES`] frames.
+//! Cost: O(frames · bodies + tree segments + mesh triangles) to build. The page is 0.55 MB
+//! of script plus, after base64's 4/3: 16 bytes per mesh vertex and per triangle (a
+//! 40k-triangle mesh adds about 1 MB), 53 per frame and body, 16 per tree vertex and 11 per
+//! tree segment (a 47k-vertex PRM* roadmap cut at [`MAX_TREE_SEGMENTS`] is about 3 MB). The
+//! path is resampled to at most [`MAX_FRAMES`] frames.
 
 use super::{KinoModel, Placement, Scene};
 use crate::collide::{aabb, Pose, Shape};
@@ -65,11 +66,44 @@ pub struct ViewPath {
     pub tree_vertices: usize,
     /// Tree or roadmap edges.
     pub tree_edges: usize,
-    /// The edges as polylines of the robot's reference point (curved for the car spaces and
-    /// for kinodynamic trajectories).
-    pub tree: Vec<Vec<[f64; 3]>>,
+    /// The edges as lines through the robot's reference point (polylines for the car
+    /// spaces and for kinodynamic trajectories).
+    pub tree: TreeLines,
     /// The start state (a Rapier scene's file gives placements; its tree's root is the state).
     pub start: Vec<f64>,
+}
+
+/// A tree or roadmap as line segments between points, each vertex's point written once.
+#[derive(Debug, Clone, Default)]
+pub struct TreeLines {
+    /// The points: the vertices' reference points, then the inner points of curved edges.
+    pub points: Vec<[f64; 3]>,
+    /// Segments as pairs of indices into `points`.
+    pub segments: Vec<[u32; 2]>,
+    /// How many of the planner's edges are drawn (all, unless [`MAX_TREE_SEGMENTS`] cut them).
+    pub drawn_edges: usize,
+}
+
+impl TreeLines {
+    /// Adds an edge from point `a` through `inner` (new points) to point `b`, unless the
+    /// segment budget is spent; returns whether it was added.
+    fn edge(&mut self, a: usize, inner: impl IntoIterator<Item = [f64; 3]>, b: Option<usize>) -> bool {
+        if self.segments.len() >= MAX_TREE_SEGMENTS {
+            return false;
+        }
+        let mut prev = a as u32;
+        for p in inner {
+            self.points.push(p);
+            let i = self.points.len() as u32 - 1;
+            self.segments.push([prev, i]);
+            prev = i;
+        }
+        if let Some(b) = b {
+            self.segments.push([prev, b as u32]);
+        }
+        self.drawn_edges += 1;
+        true
+    }
 }
 
 /// How a body's pose follows from a state.
@@ -280,23 +314,19 @@ impl ViewPath {
         };
         let curved = matches!(space, AnySpace::Dubins(_) | AnySpace::ReedsShepp(_));
         let verts: Vec<&[f64]> = r.data.vertices.chunks_exact(dim).collect();
-        let mut tree = vec![];
-        let mut segments = 0;
+        let mut tree = TreeLines { points: verts.iter().map(|q| point(q)).collect(), ..TreeLines::default() };
         for e in &r.data.edges {
-            if segments >= MAX_TREE_SEGMENTS {
+            let added = if curved {
+                let (a, b) = (verts[e[0]], verts[e[1]]);
+                let dense = interpolate_path(space, &[a.to_vec(), b.to_vec()], 0.02 * space.max_extent());
+                let inner = dense.len().saturating_sub(2);
+                tree.edge(e[0], dense.iter().skip(1).take(inner).map(|q| point(q)), Some(e[1]))
+            } else {
+                tree.edge(e[0], [], Some(e[1]))
+            };
+            if !added {
                 break;
             }
-            let (a, b) = (verts[e[0]], verts[e[1]]);
-            let line: Vec<[f64; 3]> = if curved {
-                interpolate_path(space, &[a.to_vec(), b.to_vec()], 0.02 * space.max_extent())
-                    .iter()
-                    .map(|q| point(q))
-                    .collect()
-            } else {
-                vec![point(a), point(b)]
-            };
-            segments += line.len().saturating_sub(1);
-            tree.push(line);
         }
         Ok(ViewPath {
             caption: caption.to_string(),
@@ -336,19 +366,19 @@ impl ViewPath {
         } else {
             (vec![start.clone()], vec![0.0])
         };
-        let mut tree = vec![];
-        let mut segments = 0;
+        // Each node's point, then each edge's simulated steps from its parent (the last step
+        // is the node itself).
+        let mut tree =
+            TreeLines { points: (0..t.len()).map(|i| point(t.state(i))).collect(), ..TreeLines::default() };
         for i in 1..t.len() {
-            if segments >= MAX_TREE_SEGMENTS || t.parents[i] == usize::MAX {
+            if t.parents[i] == usize::MAX {
                 continue;
             }
-            let mut line = vec![point(t.state(t.parents[i]))];
-            line.extend(t.trajectories[i].chunks_exact(t.dim.max(1)).map(point));
-            if line.len() == 1 {
-                line.push(point(t.state(i)));
+            let steps: Vec<&[f64]> = t.trajectories[i].chunks_exact(t.dim.max(1)).collect();
+            let inner = steps.len().saturating_sub(1);
+            if !tree.edge(t.parents[i], steps.into_iter().take(inner).map(point), Some(i)) {
+                break;
             }
-            segments += line.len() - 1;
-            tree.push(line);
         }
         Ok(ViewPath {
             caption: caption.to_string(),
@@ -570,16 +600,13 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
     } else {
         "null".into()
     };
-    let mut points = vec![];
-    let mut segments = vec![];
-    for line in &view.tree {
-        let first = (points.len() / 3) as u32;
-        for (k, p) in line.iter().enumerate() {
-            points.extend(p);
-            if k > 0 {
-                segments.extend([first + k as u32 - 1, first + k as u32]);
-            }
-        }
+    let tree = &view.tree;
+    if let Some(s) = tree.segments.iter().flatten().find(|&&i| i as usize >= tree.points.len()) {
+        return Err(Error::invalid(
+            "view tree segment",
+            s,
+            format!("indexes past the tree's {} points", tree.points.len()),
+        ));
     }
     let space = scene.space.name();
     let mut j = String::new();
@@ -623,9 +650,9 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
         "\"tree\":{{\"vertices\":{},\"edges\":{},\"drawn_edges\":{},\"points\":{},\"segments\":{}}}}}",
         view.tree_vertices,
         view.tree_edges,
-        view.tree.len(),
-        f32s(points),
-        u32s(segments)
+        tree.drawn_edges,
+        f32s(tree.points.iter().flatten().copied()),
+        u32s(tree.segments.iter().flatten().copied())
     );
     Ok(j)
 }
