@@ -176,7 +176,9 @@
   const tree = new T.BufferGeometry();
   tree.setAttribute('position', new T.BufferAttribute(f32(data.tree.points), 3));
   tree.setIndex(new T.BufferAttribute(u32(data.tree.segments), 1));
-  const treeLines = new T.LineSegments(tree, new T.LineBasicMaterial({ color: 0x5a8fd8, transparent: true, opacity: 0.55 }));
+  // A dense tree fades so that it does not hide the scene.
+  const treeOpacity = Math.min(0.55, Math.max(0.08, 0.55 * Math.sqrt(500 / Math.max(data.tree.drawn_edges, 1))));
+  const treeLines = new T.LineSegments(tree, new T.LineBasicMaterial({ color: 0x5a8fd8, transparent: true, opacity: treeOpacity, depthWrite: false }));
   root.add(treeLines);
   const trace = new T.BufferGeometry();
   trace.setAttribute('position', new T.BufferAttribute(f32(data.path), 3));
