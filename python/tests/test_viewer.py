@@ -246,3 +246,21 @@ def test_a_3d_mesh_scene_draws_and_animates(browser, tmp_path):
     img3 = _canvas(browser)
     assert (np.abs(img3 - img2).sum(axis=2) > 30).sum() > 1000, "the wheel zooms"
     assert _errors(browser) == []
+
+
+def test_the_inline_frame_runs_the_page(browser, maze, tmp_path):
+    # What Jupyter shows: _repr_html_ in a notebook's output, here in a bare page.
+    from selenium.webdriver.common.by import By
+
+    scene, r = maze
+    host = tmp_path / "notebook.html"
+    host.write_text("<!DOCTYPE html><html><body><div>output</div>"
+                    + cfree.plot.view(scene, r, height=400)._repr_html_() + "</body></html>", encoding="utf-8")
+    browser.get(host.as_uri())
+    browser.switch_to.frame(browser.find_element(By.TAG_NAME, "iframe"))
+    try:
+        _wait(browser, "return window.cfreeViewer && window.cfreeViewer.ready")
+        assert _errors(browser) == []
+        assert (np.abs(_canvas(browser) - BACKGROUND).sum(axis=2) > 30).mean() > 0.05
+    finally:
+        browser.switch_to.default_content()
