@@ -16,7 +16,8 @@ cp "$here/three-entry.js" .
 npx esbuild three-entry.js --bundle --minify --format=iife --global-name=CFREE_THREE \
   --legal-comments=none --outfile=bundle.js
 {
-  printf '/**\n * three.js r%s (npm three@%s), the parts the cfree viewer uses, with OrbitControls:\n' "${version#0.}" "$version"
+  release=${version#0.}
+  printf '/**\n * three.js r%s (npm three@%s), the parts the cfree viewer uses, with OrbitControls:\n' "${release%%.*}" "$version"
   printf ' * bundled by build-three.sh (esbuild, IIFE, global CFREE_THREE).\n * @license\n'
   printf ' * Copyright 2010-2025 Three.js Authors\n * SPDX-License-Identifier: MIT (see LICENSE-three.txt)\n */\n'
   cat bundle.js
