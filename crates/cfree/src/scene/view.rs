@@ -12,7 +12,8 @@
 //! The data (`"format": "cfree-view", "version": 1`): `obstacles` (each a shape and a pose),
 //! `bodies` (each a list of parts — shape and pose on the body — and one pose per frame), the
 //! `frames` along the path with their `times`, the reference point's `path`, the `tree`'s
-//! points and segments, and `start` / `goal` poses per body. Poses are
+//! points and segments, the `start` pose of each body, and the `goal`: the body it
+//! constrains, that body's pose and the goal region (a ball, or a slab across x). Poses are
 //! `[x, y, z, qx, qy, qz, qw]`; a rigid robot is one body, and an arm would be a body per
 //! link with its own poses. Bulk arrays are little-endian `f32` / `u32`, base64: mesh
 //! vertices and triangles (shared by index in `meshes`), body poses, times, tree and path
@@ -520,13 +521,21 @@ fn part_json(s: &Shape, p: &Pose, meshes: &mut Meshes) -> String {
 }
 
 /// The view's data as the JSON document the page reads (see the module's doc). Errors when
-/// `view` has no frames, or a time per frame is missing, or a state cannot place the robot.
+/// `view` has no frames, a time per frame is missing, the times decrease, or a state cannot
+/// place the robot.
 pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
     if view.frames.is_empty() || view.frames.len() != view.times.len() {
         return Err(Error::invalid(
             "view frames",
             format!("{} frames, {} times", view.frames.len(), view.times.len()),
             "need at least one frame and one time per frame",
+        ));
+    }
+    if view.times.iter().any(|t| !t.is_finite()) || view.times.windows(2).any(|w| w[0] > w[1]) {
+        return Err(Error::invalid(
+            "view times",
+            format!("{:?}", &view.times[..view.times.len().min(8)]),
+            "must be finite and non-decreasing",
         ));
     }
     let layout = Layout::of(scene);
@@ -721,6 +730,8 @@ mod tests {
         // No frames: an error naming them.
         let empty = ViewPath { frames: vec![], times: vec![], ..ViewPath::default() };
         assert!(view_json(&scene, &empty).unwrap_err().to_string().contains("view frames"));
+        let backwards = ViewPath { times: vec![1.0, 0.0], ..view };
+        assert!(view_json(&scene, &backwards).unwrap_err().to_string().contains("view times"));
     }
 
     #[test]
