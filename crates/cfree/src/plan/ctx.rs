@@ -72,6 +72,18 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         let space = problem.space.clone();
         for (what, q) in [("start", &problem.start), ("goal", &problem.goal)] {
             space.check(q).map_err(|e| Error::invalid(what, format!("{q:?}"), e.to_string()))?;
+            // OMPL reports "invalid start" for a state outside the bounds; planning from it
+            // would return a path that leaves the space (issue #28).
+            if !space.satisfies_bounds(q) {
+                return Err(Error::invalid(
+                    what,
+                    format!("{q:?}"),
+                    format!(
+                        "is outside the bounds of {} (coordinates within the bounds, angles in [−π, π])",
+                        space.name()
+                    ),
+                ));
+            }
         }
         if !(problem.goal_tolerance >= 0.0 && problem.goal_tolerance.is_finite()) {
             return Err(Error::invalid("goal tolerance", problem.goal_tolerance, "must be finite and ≥ 0"));
@@ -253,7 +265,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
     /// [`CERT_POLL_QUERIES`] clearance queries and a check past the time limit ends the motion
     /// as invalid and stops the planner.
     fn certified_motion(&mut self, a: &[f64], b: &[f64], known: Known) -> bool {
-        if self.stopped {
+        // A stopped planner's remaining checks fail fast, but the final re-check (which turns
+        // polling off) runs whatever stopped the planner.
+        if self.poll_deadline && self.stopped {
             return false;
         }
         let deadline = if self.poll_deadline { self.deadline } else { None };

@@ -4,7 +4,9 @@
 //! tree are validated in the direction the path will travel them (child → parent), which
 //! matters for asymmetric spaces (Dubins). Cost per iteration: one sample, two nearest
 //! queries (the connect phase reuses the node it just added, which is provably the nearest)
-//! and one motion check per extension step.
+//! and one motion check per extension step. With a goal tolerance > 0 the search also ends
+//! when the start tree adds a node within the tolerance of the goal (a goal region, as
+//! RRT and EST treat it), not only when the trees meet.
 
 use super::ctx::Ctx;
 use super::rrt::Tree;
@@ -79,6 +81,7 @@ impl Planner for RrtConnect {
         if problem.start == problem.goal {
             found = Some(vec![problem.start.clone(), problem.goal.clone()]);
         }
+        let region = problem.goal_tolerance > 0.0;
         let mut it = 0usize;
         while found.is_none() && ctx.room_for(trees[0].len() + trees[1].len()) && ctx.next_iteration() {
             let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
@@ -90,6 +93,10 @@ impl Planner for RrtConnect {
                 Step::Trapped => continue,
                 Step::Advanced(id) | Step::Reached(id) => id,
             };
+            if region && a == 0 && problem.in_goal(ta.point(new_id)) {
+                found = Some(ta.path_from_root(new_id));
+                break;
+            }
             q_new.copy_from_slice(ta.point(new_id));
             let mut last = None;
             let mut steps = 0u32;
@@ -101,7 +108,13 @@ impl Planner for RrtConnect {
                 }
                 match extend(ctx, tb, b == 1, &q_new, &mut buf, &mut from, last)? {
                     Step::Trapped => break,
-                    Step::Advanced(id) => last = Some(id),
+                    Step::Advanced(id) => {
+                        last = Some(id);
+                        if region && b == 0 && problem.in_goal(tb.point(id)) {
+                            found = Some(tb.path_from_root(id));
+                            break;
+                        }
+                    }
                     Step::Reached(id_b) => {
                         // root_a … q_new, then q_new's twin's ancestors … root_b.
                         let mut pa = ta.path_from_root(new_id);

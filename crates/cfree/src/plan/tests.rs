@@ -488,3 +488,83 @@ fn max_vertices_bounds_every_planner_and_is_reported() {
         assert!(!free.vertex_limit_reached, "{planner}");
     }
 }
+
+/// A goal tolerance is a goal region for every planner (issue #28: RRT-Connect and EST
+/// ignored it): the path ends within it, and RRT-Connect stops when its start tree enters
+/// it, even where the goal state itself lies behind a wall the region reaches across.
+#[test]
+fn every_planner_honours_a_goal_region() {
+    let space = RealVector::unit_cube(2).unwrap();
+    // A closed wall at x ∈ [0.7, 0.72]: the goal (0.9, 0.5) cannot be reached, but the region
+    // of radius 0.25 around it reaches the start side (x ≥ 0.65), so every planner must
+    // stop there.
+    let wall = |q: &[f64]| !(0.7..=0.72).contains(&q[0]);
+    let mut problem = Problem::new(space.clone(), &[0.1, 0.5], &[0.9, 0.5]);
+    problem.goal_tolerance = 0.25;
+    for planner in PLANNER_NAMES {
+        for seed in 0..3 {
+            let star = planner.ends_with("star");
+            let o = PlanOptions { max_iterations: if star { 2000 } else { 50_000 }, ..opts(planner, seed) };
+            let r = plan(&problem, wall, &o).unwrap();
+            assert!(r.solved, "{planner} seed {seed}");
+            let end = &r.path[r.path.len() - 2..];
+            assert!(space.distance(end, &problem.goal) <= 0.25 + 1e-12, "{planner}: ends at {end:?}");
+            assert!(end[0] < 0.7, "{planner} seed {seed}: crossed the wall to {end:?}");
+        }
+    }
+}
+
+/// A start or goal outside the bounds is an error naming it, as OMPL's "invalid start"
+/// (issue #28: such a start came back solved, its path leaving the space).
+#[test]
+fn a_start_or_goal_outside_the_bounds_is_an_error() {
+    let se2 = crate::space::Se2::new(&[-1.0, -1.0], &[1.0, 1.0]).unwrap();
+    let free = |_: &[f64]| true;
+    for (start, goal, what) in [
+        ([1.5, 0.2, 0.0], [0.0, 0.0, 0.0], "start"),
+        ([0.2, 0.2, 4.0], [0.0, 0.0, 0.0], "start"),
+        ([0.0, 0.0, 0.0], [0.0, -1.01, 0.0], "goal"),
+    ] {
+        for planner in PLANNER_NAMES {
+            let e = plan(&Problem::new(se2.clone(), &start, &goal), free, &opts(planner, 1)).unwrap_err();
+            let msg = e.to_string();
+            assert!(msg.contains(what) && msg.contains("outside the bounds"), "{planner}: {msg}");
+        }
+    }
+    // On the bounds is inside.
+    let r =
+        plan(&Problem::new(se2, &[1.0, -1.0, std::f64::consts::PI], &[0.0, 0.0, 0.0]), free, &opts("rrt", 1));
+    assert!(r.unwrap().solved);
+}
+
+/// A certified plan stopped by its stop hook or its clock still returns the path it found:
+/// the final re-check runs whatever stopped the planner (a stopped run's re-check failed
+/// every motion, an error "failed its final validity re-check", found by `cfree bench`'s
+/// memory limit on PRM*).
+#[test]
+fn stopped_certified_plans_return_their_paths() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Arc;
+    let scene = narrow_passage();
+    let problem = scene.problem();
+    for planner in ["prmstar", "rrtstar", "prm"] {
+        // Stopped by the hook after 40 polls (10k iterations): PRM* and RRT* have a path by
+        // then on this scene, PRM stops at its first solution.
+        let polls = Arc::new(AtomicUsize::new(0));
+        let p = polls.clone();
+        let o = PlanOptions {
+            validation: Validation::Certified,
+            max_iterations: usize::MAX,
+            time_limit: f64::INFINITY,
+            simplify: true,
+            stop: Some(StopHook::new(move || p.fetch_add(1, Ordering::Relaxed) + 1 >= 40)),
+            ..opts(planner, 1)
+        };
+        let r = plan_with_clearance(&problem, |q| scene.is_valid(q), scene.clearance_query(), &o).unwrap();
+        assert!(r.solved, "{planner}: stopped by the hook");
+        // Stopped by the clock, polled inside certified checks too.
+        let o = PlanOptions { stop: None, time_limit: 0.3, ..o };
+        let r = plan_with_clearance(&problem, |q| scene.is_valid(q), scene.clearance_query(), &o).unwrap();
+        assert_eq!(r.validation, Validation::Certified, "{planner}");
+    }
+}
