@@ -1,10 +1,13 @@
 //! `cfree`, the command line: `cfree demo` runs the lecture's narrow-passage experiment,
-//! `cfree plan` solves a scene file, `cfree sample` draws and measures point sets.
+//! `cfree plan` solves a scene file, `cfree sample` draws and measures point sets,
+//! `cfree bench` runs a benchmark config into a Planner Arena database.
 //!
 //! Exit status: 0 done (for `cfree plan`: solved), 1 `cfree plan` ran but found no solution
 //! in its limits, 2 bad input. Every error is one line on stderr naming the flag (or file) and
 //! the value; nothing panics on user input.
 
+mod bench_cmd;
+mod bench_db;
 mod demo_cmd;
 mod kino_cmd;
 mod plan_cmd;
@@ -35,6 +38,9 @@ enum Command {
     /// and discrepancy, and write it as CSV, SVG or PNG.
     #[command(allow_negative_numbers = true)]
     Sample(sample_cmd::SampleArgs),
+    /// Run a benchmark config (problems × planner configs × seeds) into a Planner Arena
+    /// SQLite database; runs already recorded are skipped.
+    Bench(bench_cmd::BenchArgs),
 }
 
 /// A user-facing error: one line, exit status 2.
@@ -86,6 +92,7 @@ fn main() -> ExitCode {
         Command::Sample(args) => sample_cmd::run(args).map(|()| true),
         Command::Plan(args) => plan(args),
         Command::Demo(args) => demo_cmd::run(args).map(|()| true),
+        Command::Bench(args) => bench_cmd::run(args).map(|()| true),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -1,0 +1,313 @@
+//! `cfree bench` as a user meets it: the database it writes (Planner Arena's schema, one row
+//! per run), determinism per seed, resuming, failed runs recorded, bad configs refused.
+
+use rusqlite::types::Value;
+use rusqlite::Connection;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn cfree(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cfree")).args(args).output().expect("run cfree");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+/// A fresh folder for one test.
+fn dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cfree-bench-{test}-{}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scene(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes").join(name).display().to_string()
+}
+
+/// The tiny benchmark: 2 scenes × 2 planner configs × 3 seeds.
+fn tiny(d: &Path) -> String {
+    let text = format!(
+        r#"
+name = "tiny"
+runs = 3
+seed = 5
+time_limit = 5.0
+memory_limit = 2048
+
+[[problems]]
+path = "{}"
+
+[[problems]]
+kind = "scene"
+path = "{}"
+name = "bugtrap"
+
+[[planners]]
+name = "RRTConnect_fast"
+planner = "rrtconnect"
+range = 0.2
+
+[[planners]]
+planner = "rrt"
+sampler = "halton"
+rng = "xoshiro256pp"
+goal_bias = 0.1
+max_iterations = 20000
+simplify = false
+"#,
+        scene("narrow_passage.toml"),
+        scene("bug_trap.toml")
+    );
+    let p = d.join("tiny.toml");
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn bench(config: &str, db: &Path) -> String {
+    let (code, out, err) = cfree(&["bench", config, "--db", db.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    out
+}
+
+fn count(c: &Connection, sql: &str) -> i64 {
+    c.query_row(sql, [], |r| r.get(0)).unwrap()
+}
+
+fn columns(c: &Connection, table: &str) -> Vec<String> {
+    let mut st = c.prepare(&format!("PRAGMA table_info({table})")).unwrap();
+    let v = st.query_map([], |r| r.get::<_, String>(1)).unwrap();
+    v.map(Result::unwrap).collect()
+}
+
+/// Every run's row without its id and the columns that depend on timing (time, memory),
+/// ordered by (experiment, planner, seed).
+fn rows_but_timings(c: &Connection) -> Vec<Vec<Value>> {
+    let keep: Vec<String> =
+        columns(c, "runs").into_iter().filter(|n| !["id", "time", "memory"].contains(&n.as_str())).collect();
+    let sql = format!("SELECT {} FROM runs ORDER BY experimentid, plannerid, seed", keep.join(", "));
+    let mut st = c.prepare(&sql).unwrap();
+    let n = keep.len();
+    let rows = st.query_map([], |r| (0..n).map(|i| r.get::<_, Value>(i)).collect()).unwrap();
+    rows.map(Result::unwrap).collect()
+}
+
+#[test]
+fn bench_writes_planner_arena_tables_with_one_row_per_run() {
+    let d = dir("schema");
+    let db = d.join("out.db");
+    let out = bench(&tiny(&d), &db);
+    assert!(out.contains("tiny: 12 runs") && out.contains("0 already recorded"), "{out}");
+    let c = Connection::open(&db).unwrap();
+    let exp = columns(&c, "experiments");
+    let head = [
+        "id",
+        "name",
+        "totaltime",
+        "timelimit",
+        "memorylimit",
+        "runcount",
+        "version",
+        "hostname",
+        "cpuinfo",
+        "date",
+        "seed",
+        "setup",
+    ];
+    assert_eq!(exp[..12], head, "OMPL's experiment columns, in order");
+    assert_eq!(exp[12..], ["benchmark"]);
+    assert_eq!(columns(&c, "plannerConfigs"), ["id", "name", "settings"]);
+    assert_eq!(columns(&c, "enums"), ["name", "value", "description"]);
+    assert_eq!(columns(&c, "progress"), ["runid", "time", "best_cost"]);
+    let runs = columns(&c, "runs");
+    assert_eq!(runs[..3], ["id", "experimentid", "plannerid"]);
+    for col in [
+        "time",
+        "memory",
+        "status",
+        "solved",
+        "approximate_solution",
+        "solution_length",
+        "solution_clearance",
+        "solution_segments",
+        "simplified_solution_length",
+        "graph_states",
+        "graph_motions",
+        "iterations",
+        "collision_checks",
+        "nn_queries",
+        "seed",
+        "sampler",
+        "engine",
+        "validation",
+    ] {
+        assert!(runs.iter().any(|r| r == col), "runs has no column {col}: {runs:?}");
+    }
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM experiments"), 2);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM experiments WHERE runcount = 3 AND timelimit = 5.0 AND memorylimit = 2048 AND benchmark = 'tiny' AND version LIKE 'cfree %'"), 2);
+    let names: Vec<String> = {
+        let mut st = c.prepare("SELECT name FROM experiments ORDER BY id").unwrap();
+        let v = st.query_map([], |r| r.get(0)).unwrap();
+        v.map(Result::unwrap).collect()
+    };
+    assert_eq!(names, ["narrow_passage", "bugtrap"]);
+    let planners: Vec<(String, String)> = {
+        let mut st = c.prepare("SELECT name, settings FROM plannerConfigs ORDER BY id").unwrap();
+        let v = st.query_map([], |r| Ok((r.get(0)?, r.get(1)?))).unwrap();
+        v.map(Result::unwrap).collect()
+    };
+    assert_eq!(planners[0].0, "geometric_RRTConnect_fast");
+    assert_eq!(planners[1].0, "geometric_RRT");
+    assert!(planners[1].1.contains("planner=rrt; sampler=halton; rng=xoshiro256pp"), "{:?}", planners[1]);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs"), 12);
+    assert_eq!(count(&c, "SELECT COUNT(DISTINCT seed) FROM runs"), 3);
+    assert_eq!(count(&c, "SELECT MIN(seed) FROM runs"), 5);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM enums WHERE name = 'status'"), 10);
+    let exact: String = c
+        .query_row("SELECT description FROM enums WHERE name = 'status' AND value = 6", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(exact, "Exact solution");
+    // Every status agrees with `solved`: a solution, or no path within the 20000 iterations.
+    let agree = "SELECT COUNT(*) FROM runs WHERE (solved = 1 AND status = 6) OR (solved = 0 AND status = 4 AND plannerid = 2 AND iterations = 20000)";
+    assert_eq!(count(&c, agree), 12);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs WHERE time > 0 AND graph_states > 0 AND collision_checks > 0 AND nn_queries > 0"), 12);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs WHERE (solved = 1) != (solution_length > 0)"), 0);
+    // RRT-Connect solves both scenes and simplifies: its raw path's segments are unknown,
+    // the simplified path's are not.
+    let rrtc = "SELECT COUNT(*) FROM runs WHERE plannerid = 1 AND solved = 1 AND sampler = 'random' \
+                AND simplified_solution_length <= solution_length + 1e-9 AND simplified_solution_segments >= 1 \
+                AND simplified_solution_clearance > 0 AND solution_segments IS NULL";
+    assert_eq!(count(&c, rrtc), 6);
+    // RRT does not simplify: the path as found is described, nothing after simplification.
+    let rrt = "SELECT COUNT(*) FROM runs WHERE plannerid = 2 AND solution_segments >= 1 AND solution_clearance > 0 \
+               AND simplified_solution_length IS NULL AND sampler = 'halton' AND engine = 'xoshiro256pp'";
+    assert_eq!(count(&c, rrt), count(&c, "SELECT COUNT(*) FROM runs WHERE plannerid = 2 AND solved = 1"));
+    assert!(count(&c, "SELECT COUNT(*) FROM runs WHERE plannerid = 2 AND solved = 1") >= 3);
+    let total: f64 = c.query_row("SELECT SUM(totaltime) FROM experiments", [], |r| r.get(0)).unwrap();
+    let times: f64 = c.query_row("SELECT SUM(time) FROM runs", [], |r| r.get(0)).unwrap();
+    assert!(total >= times * 0.99 && total > 0.0, "total {total}, runs {times}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bench_same_seeds_give_the_same_rows_but_timings() {
+    let d = dir("determinism");
+    let config = tiny(&d);
+    let (a, b) = (d.join("a.db"), d.join("b.db"));
+    bench(&config, &a);
+    bench(&config, &b);
+    let (ra, rb) =
+        (rows_but_timings(&Connection::open(&a).unwrap()), rows_but_timings(&Connection::open(&b).unwrap()));
+    assert_eq!(ra.len(), 12);
+    assert_eq!(ra, rb);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bench_resumes_skipping_recorded_runs_and_refills_lost_ones() {
+    let d = dir("resume");
+    let config = tiny(&d);
+    let db = d.join("out.db");
+    bench(&config, &db);
+    let before = rows_but_timings(&Connection::open(&db).unwrap());
+    let out = bench(&config, &db);
+    assert!(out.contains("tiny: 0 runs") && out.contains("12 already recorded"), "{out}");
+    let c = Connection::open(&db).unwrap();
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs"), 12);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM experiments"), 2);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM plannerConfigs"), 2);
+    // A benchmark killed after 7 runs: the last 5 are missing; the rerun does just those.
+    c.execute("DELETE FROM runs WHERE id > 7", []).unwrap();
+    drop(c);
+    let out = bench(&config, &db);
+    assert!(out.contains("tiny: 5 runs") && out.contains("7 already recorded"), "{out}");
+    assert_eq!(rows_but_timings(&Connection::open(&db).unwrap()), before);
+    // Another seed list adds only the new seeds' runs.
+    let more =
+        std::fs::read_to_string(&config).unwrap().replace("runs = 3\nseed = 5", "seeds = [5, 6, 7, 8]");
+    std::fs::write(&config, more).unwrap();
+    let out = bench(&config, &db);
+    assert!(out.contains("tiny: 4 runs") && out.contains("12 already recorded"), "{out}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bench_records_a_failing_run_with_its_status_and_goes_on() {
+    let d = dir("failing");
+    // A range below the least step the planner accepts on this scene's extent: planning
+    // returns an error, for every seed.
+    let config = format!(
+        "name = \"failing\"\nseeds = [1, 2]\ntime_limit = 5.0\n[[problems]]\npath = \"{}\"\n\
+         [[planners]]\nname = \"no_step\"\nplanner = \"rrtconnect\"\nrange = 1e-12\n\
+         [[planners]]\nplanner = \"rrtconnect\"\n",
+        scene("narrow_passage.toml")
+    );
+    std::fs::write(d.join("failing.toml"), config).unwrap();
+    let db = d.join("out.db");
+    let (code, out, err) =
+        cfree(&["bench", d.join("failing.toml").to_str().unwrap(), "--db", db.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("2 errors"), "{out}");
+    assert!(err.contains("2 runs failed") && err.contains("range"), "{err}");
+    let c = Connection::open(&db).unwrap();
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs"), 4);
+    let crash = "SELECT COUNT(*) FROM runs JOIN plannerConfigs p ON p.id = plannerid \
+                 WHERE p.name = 'geometric_no_step' AND status = 7 AND solved = 0 AND time >= 0 AND graph_states IS NULL";
+    assert_eq!(count(&c, crash), 2);
+    let fine = "SELECT COUNT(*) FROM runs JOIN plannerConfigs p ON p.id = plannerid \
+                WHERE p.name = 'geometric_RRTConnect' AND status = 6 AND solved = 1";
+    assert_eq!(count(&c, fine), 2);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bench_bad_config_is_one_line_naming_the_key_with_exit_2() {
+    let d = dir("bad");
+    let good = std::fs::read_to_string(tiny(&d)).unwrap();
+    let cases: &[(&str, &str, &[&str])] = &[
+        ("range = 0.2", "rangee = 0.2", &["rangee"]),
+        ("sampler = \"halton\"", "sampler = \"latin\"", &["planners[1].sampler", "latin", "halton"]),
+        ("rng = \"xoshiro256pp\"", "rng = 3", &["rng = 3"]),
+        ("planner = \"rrt\"", "planner = \"rrtx\"", &["planners[1].planner", "rrtx"]),
+        ("time_limit = 5.0", "time_limit = -1.0", &["time_limit", "-1"]),
+        ("runs = 3", "runs = 0", &["runs", "0"]),
+        ("goal_bias = 0.1", "goal_bias = 1.5", &["planners[1].goal_bias", "1.5"]),
+        ("kind = \"scene\"", "kind = \"arm\"", &["arm"]),
+        ("name = \"bugtrap\"", "name = \"narrow_passage\"", &["problems[1].name", "narrow_passage"]),
+        (
+            "planner = \"rrt\"",
+            "planner = \"rrtconnect\"\nname = \"RRTConnect_fast\"",
+            &["planners[1].name", "RRTConnect_fast"],
+        ),
+        ("memory_limit = 2048", "memory_limit = -5", &["memory_limit", "-5"]),
+        ("seed = 5", "seed = 5\nseeds = [1]", &["seeds"]),
+    ];
+    for (from, to, want) in cases {
+        assert!(good.contains(from), "{from}");
+        let p = d.join("bad.toml");
+        std::fs::write(&p, good.replacen(from, to, 1)).unwrap();
+        let (code, out, err) =
+            cfree(&["bench", p.to_str().unwrap(), "--db", d.join("bad.db").to_str().unwrap()]);
+        assert_eq!(code, 2, "{to}: {err}");
+        assert!(out.is_empty(), "{to}: {out}");
+        assert_eq!(err.lines().count(), 1, "{to}: {err}");
+        assert!(err.contains("bad.toml"), "{to}: {err}");
+        for w in *want {
+            assert!(err.contains(w), "{to}: wanted '{w}' in {err}");
+        }
+    }
+    let missing = good.replace(&scene("bug_trap.toml"), "no/such/scene.toml");
+    std::fs::write(d.join("missing.toml"), missing).unwrap();
+    let (code, _, err) = cfree(&[
+        "bench",
+        d.join("missing.toml").to_str().unwrap(),
+        "--db",
+        d.join("bad.db").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("problems[1].path") && err.contains("no/such/scene.toml"), "{err}");
+    assert!(!d.join("bad.db").exists(), "a bad config writes no database");
+    std::fs::remove_dir_all(&d).ok();
+}
