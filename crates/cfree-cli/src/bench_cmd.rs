@@ -25,7 +25,9 @@
 //! benchmark must not share the CPU with itself). A run already in the database for the same
 //! benchmark name, problem, planner config (name and settings) and seed is skipped, so an
 //! interrupted benchmark resumes where it stopped; each finished run is committed in its own
-//! transaction. A run whose planning fails is recorded with its status (`Invalid start`,
+//! transaction. `max_vertices` is part of each planner config's settings (another value is
+//! another config); a `time_limit` or `memory_limit` other than the one a benchmark's
+//! problem was recorded under is refused (rename the benchmark or use another database). A run whose planning fails is recorded with its status (`Invalid start`,
 //! `Invalid goal`, or `Crash` for any other error or a panic) and the benchmark goes on.
 //! Statuses: `Exact solution` (solved), `Timeout` (no path within the limits), `Abort`
 //! (stopped by `memory_limit` or `max_vertices` before a path).
@@ -121,6 +123,15 @@ struct FilePlanner {
     simplify: Option<bool>,
 }
 
+impl ProblemKind {
+    /// The kind's name in a config.
+    pub fn name(self) -> &'static str {
+        match self {
+            ProblemKind::Scene => "scene",
+        }
+    }
+}
+
 /// A problem of the benchmark, loaded.
 pub struct Problem {
     /// Its name: the `experiments.name` Planner Arena shows.
@@ -154,9 +165,10 @@ pub struct PlannerConfig {
 }
 
 impl PlannerConfig {
-    /// `key=value` for the planner and every option the config sets, `; `-separated, in a
-    /// fixed order: `plannerConfigs.settings`, part of the config's identity on resume.
-    pub fn settings(&self) -> String {
+    /// `key=value` for the planner, every option the config sets and the benchmark's
+    /// `max_vertices` (when set), `; `-separated, in a fixed order: `plannerConfigs.settings`,
+    /// part of the config's identity on resume.
+    pub fn settings(&self, max_vertices: usize) -> String {
         let mut s = vec![format!("planner={}", self.planner)];
         macro_rules! push {
             ($($f:ident),*) => { $( if let Some(v) = &self.$f { s.push(format!("{}={}", stringify!($f), v)); } )* };
@@ -175,6 +187,9 @@ impl PlannerConfig {
             deterministic
         );
         s.push(format!("simplify={}", self.simplify));
+        if max_vertices > 0 {
+            s.push(format!("max_vertices={max_vertices}"));
+        }
         s.join("; ")
     }
 
@@ -609,11 +624,11 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
     let mut skipped = 0usize;
     for (pi, p) in bench.problems.iter().enumerate() {
         let setup = format!(
-            "benchmark: {} ({})\nproblem: {} ({:?}: {})\n{}\n{}",
+            "benchmark: {} ({})\nproblem: {} ({}: {})\n{}\n{}",
             bench.name,
             bench.file,
             p.name,
-            p.kind,
+            p.kind.name(),
             p.path.display(),
             p.scene.description,
             bench.description
@@ -633,7 +648,7 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
         };
         let eid = db.experiment(&e)?;
         for (ci, c) in bench.planners.iter().enumerate() {
-            let pid = db.planner_config(&format!("geometric_{}", c.name), &c.settings())?;
+            let pid = db.planner_config(&format!("geometric_{}", c.name), &c.settings(bench.max_vertices))?;
             let done = db.recorded_seeds(eid, pid)?;
             let todo: Vec<u64> =
                 bench.seeds.iter().copied().filter(|s| !done.contains(&(*s as i64))).collect();

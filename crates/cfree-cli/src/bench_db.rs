@@ -15,8 +15,11 @@
 //! cfree's runs can sit next to OMPL's. Each run is one transaction: a killed process
 //! leaves every finished run and no partial one.
 //!
-//! Cost: one `INSERT` and one `UPDATE` in a transaction per run (a journal sync, about a
-//! millisecond on a local disk), nothing during planning.
+//! The file is in SQLite's write-ahead-log mode with `synchronous = NORMAL`: a commit is a
+//! write to `out.db-wal`, synced at checkpoints; closing the database folds the log back
+//! into the file (copy `out.db` only after `cfree bench` has finished, or copy the `-wal`
+//! file with it). Cost: one `INSERT` and one `UPDATE` in a transaction per run, tens of
+//! microseconds; nothing during planning.
 
 use crate::CliError;
 use rusqlite::types::Value;
@@ -219,6 +222,11 @@ impl Db {
 
     fn migrate(&self) -> rusqlite::Result<()> {
         self.conn.busy_timeout(std::time::Duration::from_secs(10))?;
+        // Write-ahead log, synced at checkpoints only: a commit costs no fsync (a sync per run
+        // took ~20 ms here, 30 times a quick run), a killed process loses no committed run, and
+        // a power cut can lose the last runs but never leaves the file inconsistent.
+        self.conn.pragma_update(None, "journal_mode", "WAL")?;
+        self.conn.pragma_update(None, "synchronous", "NORMAL")?;
         self.conn.execute_batch(SCHEMA)?;
         self.add_columns("experiments", &[("benchmark", "TEXT")])?;
         self.add_columns("runs", &RUN_COLUMNS)?;
@@ -237,24 +245,35 @@ impl Db {
     }
 
     /// The id of the experiment of `e.benchmark` and `e.name`, inserted if new; an existing
-    /// one gets `e`'s limits and run count (its date and total time stay).
+    /// one gets `e`'s run count, version and setup (its date and total time stay). An
+    /// existing one recorded under other limits is an error: its runs would not compare.
     pub fn experiment(&self, e: &Experiment) -> Result<i64, CliError> {
-        let f = || -> rusqlite::Result<i64> {
-            let id: Option<i64> = self
-                .conn
+        let f = || -> rusqlite::Result<Option<(i64, f64, f64)>> {
+            self.conn
                 .query_row(
-                    "SELECT id FROM experiments WHERE name = ?1 AND benchmark = ?2 ORDER BY id LIMIT 1",
+                    "SELECT id, timelimit, memorylimit FROM experiments WHERE name = ?1 AND benchmark = ?2 ORDER BY id LIMIT 1",
                     params![e.name, e.benchmark],
-                    |r| r.get(0),
+                    |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
                 )
-                .optional()?;
-            if let Some(id) = id {
-                self.conn.execute(
-                    "UPDATE experiments SET timelimit = ?2, memorylimit = ?3, runcount = ?4, version = ?5, setup = ?6 WHERE id = ?1",
-                    params![id, e.timelimit, e.memorylimit, e.runcount, e.version, e.setup],
-                )?;
-                return Ok(id);
+                .optional()
+        };
+        if let Some((id, time, memory)) = f().map_err(|err| db_err(&self.path, err))? {
+            if time != e.timelimit || memory != e.memorylimit {
+                return Err(CliError(format!(
+                    "--db '{}': benchmark '{}' recorded problem '{}' with time_limit {time} and memory_limit {memory} \
+                     (the config says {} and {}): rename the benchmark or write another database",
+                    self.path, e.benchmark, e.name, e.timelimit, e.memorylimit
+                )));
             }
+            self.conn
+                .execute(
+                    "UPDATE experiments SET runcount = ?2, version = ?3, setup = ?4 WHERE id = ?1",
+                    params![id, e.runcount, e.version, e.setup],
+                )
+                .map_err(|err| db_err(&self.path, err))?;
+            return Ok(id);
+        }
+        let f = || -> rusqlite::Result<i64> {
             self.conn.execute(
                 "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname, cpuinfo, date, seed, setup, benchmark)
                  VALUES (?1, 0.0, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",

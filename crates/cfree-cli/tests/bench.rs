@@ -230,6 +230,16 @@ fn bench_resumes_skipping_recorded_runs_and_refills_lost_ones() {
     std::fs::write(&config, more).unwrap();
     let out = bench(&config, &db);
     assert!(out.contains("tiny: 4 runs") && out.contains("12 already recorded"), "{out}");
+    // Other limits under the same benchmark name would not compare: refused.
+    let other = std::fs::read_to_string(&config).unwrap().replace("time_limit = 5.0", "time_limit = 2.0");
+    std::fs::write(&config, other).unwrap();
+    let (code, out, err) = cfree(&["bench", &config, "--db", db.to_str().unwrap()]);
+    assert_eq!(code, 2, "{out}");
+    assert!(
+        err.contains("time_limit 5") && err.contains("says 2") && err.contains("rename the benchmark"),
+        "{err}"
+    );
+    assert_eq!(count(&Connection::open(&db).unwrap(), "SELECT COUNT(*) FROM runs"), 16);
     std::fs::remove_dir_all(&d).ok();
 }
 
@@ -309,5 +319,108 @@ fn bench_bad_config_is_one_line_naming_the_key_with_exit_2() {
     assert_eq!(code, 2);
     assert!(err.contains("problems[1].path") && err.contains("no/such/scene.toml"), "{err}");
     assert!(!d.join("bad.db").exists(), "a bad config writes no database");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bench_memory_limit_stops_a_growing_roadmap() {
+    // PRM* grows its roadmap until the time limit; 2 MB of growth stops it long before 3 s.
+    let d = dir("memory");
+    let config = format!(
+        "name = \"memory\"\nseeds = [1, 2]\ntime_limit = 3.0\nmemory_limit = 2\n[[problems]]\npath = \"{}\"\n\
+         [[planners]]\nplanner = \"prmstar\"\n",
+        scene("narrow_passage.toml")
+    );
+    std::fs::write(d.join("memory.toml"), config).unwrap();
+    let db = d.join("out.db");
+    let (code, _, err) =
+        cfree(&["bench", d.join("memory.toml").to_str().unwrap(), "--db", db.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let c = Connection::open(&db).unwrap();
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs"), 2);
+    assert_eq!(
+        count(&c, "SELECT COUNT(*) FROM runs WHERE time < 1.5 AND status != 4"),
+        2,
+        "stopped early, not timed out"
+    );
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM experiments WHERE memorylimit = 2"), 1);
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bench_killed_midway_keeps_finished_runs_and_resumes_to_the_same_rows() {
+    let d = dir("killed");
+    let config = format!(
+        "name = \"killed\"\nruns = 150\ntime_limit = 5.0\n[[problems]]\npath = \"{}\"\n[[planners]]\nplanner = \"rrtconnect\"\nrange = 0.2\n",
+        scene("bug_trap.toml")
+    );
+    let file = d.join("killed.toml");
+    std::fs::write(&file, config).unwrap();
+    let db = d.join("out.db");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cfree"))
+        .args(["bench", file.to_str().unwrap(), "--db", db.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill it (SIGKILL: no clean-up) once a few runs are in.
+    let t0 = std::time::Instant::now();
+    loop {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+        assert!(child.try_wait().unwrap().is_none(), "finished before it could be killed");
+        let n = Connection::open(&db)
+            .and_then(|c| {
+                c.busy_timeout(std::time::Duration::from_secs(5))?;
+                c.query_row("SELECT COUNT(*) FROM runs", [], |r| r.get::<_, i64>(0))
+            })
+            .unwrap_or(0);
+        if n >= 3 || t0.elapsed().as_secs() > 20 {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            break;
+        }
+    }
+    let c = Connection::open(&db).unwrap();
+    let ok: String = c.query_row("PRAGMA integrity_check", [], |r| r.get(0)).unwrap();
+    assert_eq!(ok, "ok");
+    let kept = count(&c, "SELECT COUNT(*) FROM runs");
+    assert!((3..150).contains(&kept), "{kept}");
+    let total: f64 = c.query_row("SELECT totaltime FROM experiments", [], |r| r.get(0)).unwrap();
+    let times: f64 = c.query_row("SELECT SUM(time) FROM runs", [], |r| r.get(0)).unwrap();
+    assert!(total >= times * 0.99, "every recorded run's time is in the total: {total} < {times}");
+    drop(c);
+    let out = bench(file.to_str().unwrap(), &db);
+    assert!(
+        out.contains(&format!("killed: {} runs", 150 - kept))
+            && out.contains(&format!("{kept} already recorded")),
+        "{out}"
+    );
+    let fresh = d.join("fresh.db");
+    bench(file.to_str().unwrap(), &fresh);
+    assert_eq!(
+        rows_but_timings(&Connection::open(&db).unwrap()),
+        rows_but_timings(&Connection::open(&fresh).unwrap())
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn bench_vertex_limit_aborts_runs_and_is_part_of_the_settings() {
+    let d = dir("vertices");
+    let config = format!(
+        "name = \"vertices\"\nseeds = [1, 2, 3]\ntime_limit = 5.0\nmax_vertices = 20\n[[problems]]\npath = \"{}\"\n\
+         [[planners]]\nplanner = \"rrtconnect\"\nrange = 0.05\n",
+        scene("narrow_passage.toml")
+    );
+    std::fs::write(d.join("vertices.toml"), config).unwrap();
+    let db = d.join("out.db");
+    bench(d.join("vertices.toml").to_str().unwrap(), &db);
+    let c = Connection::open(&db).unwrap();
+    let settings: String = c.query_row("SELECT settings FROM plannerConfigs", [], |r| r.get(0)).unwrap();
+    assert_eq!(settings, "planner=rrtconnect; range=0.05; simplify=true; max_vertices=20");
+    // Twenty vertices of steps 0.05 cannot cross the unit square: every run stops at the limit.
+    assert_eq!(
+        count(&c, "SELECT COUNT(*) FROM runs WHERE status = 8 AND solved = 0 AND graph_states <= 21"),
+        3
+    );
     std::fs::remove_dir_all(&d).ok();
 }
