@@ -68,10 +68,28 @@ def db(tmp_path_factory):
     cfg = d / "pytest.toml"
     cfg.write_text(CONFIG.format(root=ROOT))
     out = d / "out.db"
-    res = subprocess.run([CFREE, "bench", str(cfg), "--db", str(out)], capture_output=True, text=True)
+    logs = d / "logs"
+    res = subprocess.run([CFREE, "bench", str(cfg), "--db", str(out), "--log", str(logs)],
+                         capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     assert "pytest: 8 runs" in res.stdout, res.stdout
     return out
+
+
+def _runs(db):
+    """Every run with its problem and planner names, without ids, in a fixed order."""
+    c = sqlite3.connect(db)
+    cols = [r[1] for r in c.execute("PRAGMA table_info(runs)")][3:]
+    sql = f"""SELECT e.name, p.name, {', '.join('r.' + x for x in cols)} FROM runs r
+        JOIN experiments e ON e.id = r.experimentid JOIN plannerConfigs p ON p.id = r.plannerid
+        ORDER BY e.name, p.name, r.seed"""
+    return cols, c.execute(sql).fetchall()
+
+
+def _experiments(db):
+    c = sqlite3.connect(db)
+    return c.execute("""SELECT name, totaltime, timelimit, memorylimit, runcount, version, hostname,
+        cpuinfo, date, seed, setup, benchmark FROM experiments ORDER BY name""").fetchall()
 
 
 def _cols(c, table):
@@ -112,6 +130,20 @@ def test_ompls_views_compute_on_it(db):
     rows = c.execute(s1).fetchall()
     assert len(rows) == 4
     assert all(0.0 <= r[3] <= 1.0 and r[4] > 0.0 for r in rows)
+
+
+def test_ompls_statistics_script_reads_the_logs_into_the_same_rows(db, tmp_path):
+    tools = pytest.importorskip("ompl.tools", reason="OMPL's Python package is not installed")
+    logs = sorted(str(p) for p in (db.parent / "logs").glob("*.log"))
+    assert [Path(p).name for p in logs] == ["pytest.bug_trap.log", "pytest.narrow_passage.log"]
+    ompl_db = tmp_path / "from_logs.db"
+    tools.readBenchmarkLog(str(ompl_db), logs, False)
+    cols, ours = _runs(db)
+    ompl_cols, theirs = _runs(ompl_db)
+    assert ompl_cols == cols
+    assert len(ours) == 8
+    assert theirs == ours
+    assert _experiments(ompl_db) == _experiments(db)
 
 
 def test_planner_arena_loads_it(db):

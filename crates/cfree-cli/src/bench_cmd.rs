@@ -1,5 +1,8 @@
-//! `cfree bench CONFIG.toml --db out.db`: runs every (problem, planner config, seed) of a
-//! benchmark config and records each run in a Planner Arena database ([`crate::bench_db`]).
+//! `cfree bench CONFIG.toml --db out.db [--log DIR]`: runs every (problem, planner config,
+//! seed) of a benchmark config and records each run in a Planner Arena database
+//! ([`crate::bench_db`]); `--log` also writes each problem's runs as an OMPL benchmark log
+//! (`DIR/<benchmark>.<problem>.log`, which `ompl_benchmark_statistics.py` reads into the same
+//! rows).
 //!
 //! # The config (TOML; `bench/configs/example.toml` shows every key)
 //!
@@ -66,6 +69,10 @@ pub struct BenchArgs {
     /// The SQLite database to write (created if missing; runs already in it are skipped).
     #[arg(long)]
     pub db: String,
+    /// Also write each problem's runs as an OMPL benchmark log, DIR/<benchmark>.<problem>.log
+    /// (what `ompl_benchmark_statistics.py` reads).
+    #[arg(long, value_name = "DIR")]
+    pub log: Option<String>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -615,6 +622,9 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
 /// Runs the benchmark; prints one line per (problem, planner config) and a total.
 pub fn run(a: BenchArgs) -> Result<(), CliError> {
     let bench = load(&a.config)?;
+    if let Some(dir) = &a.log {
+        std::fs::create_dir_all(dir).map_err(|e| CliError(format!("--log: cannot create '{dir}': {e}")))?;
+    }
     let mut db = Db::open(&a.db)?;
     let date = utc_now();
     let (host, cpu) = (hostname(), cpuinfo());
@@ -641,10 +651,11 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
             runcount: bench.seeds.len() as i64,
             version: version.clone(),
             hostname: host.clone(),
-            cpuinfo: cpu.clone(),
+            cpuinfo: format!("{cpu}\n"),
             date: date.clone(),
             seed: bench.seeds[0].to_string(),
-            setup: setup.trim_end().to_string(),
+            // OMPL's multi-line values end with a newline.
+            setup: format!("{}\n", setup.trim_end()),
         };
         let eid = db.experiment(&e)?;
         for (ci, c) in bench.planners.iter().enumerate() {
@@ -693,6 +704,18 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
         t0.elapsed().as_secs_f64(),
         a.db
     );
+    if let Some(dir) = &a.log {
+        let mut seen = std::collections::HashSet::new();
+        for (pi, _, eid, _, _) in &plan {
+            if seen.insert(*eid) {
+                let file = Path::new(dir).join(
+                    format!("{}.{}.log", bench.name, bench.problems[*pi].name).replace(['/', ' '], "_"),
+                );
+                std::fs::write(&file, db.ompl_log(*eid)?)
+                    .map_err(|e| CliError(format!("--log: cannot write '{}': {e}", file.display())))?;
+            }
+        }
+    }
     if let Some(e) = first_error {
         eprintln!("warning: {errors} runs failed and are recorded with their status; the first: {e}");
     }

@@ -386,6 +386,117 @@ impl Db {
     }
 }
 
+impl Db {
+    /// The experiment `experiment` in OMPL's benchmark log format (what
+    /// `ompl::tools::Benchmark` writes and `ompl_benchmark_statistics.py` reads): the
+    /// experiment's columns, the `status` enum, then per planner config its settings, the
+    /// run properties and one line per run (NULL as an empty field). Reading it with OMPL's
+    /// script gives the same experiment, planner names and runs; the settings become one
+    /// `key = value` line each. Names with spaces have them replaced by `_` (OMPL reads the
+    /// experiment name as one word).
+    pub fn ompl_log(&self, experiment: i64) -> Result<String, CliError> {
+        self.ompl_log_inner(experiment).map_err(|e| db_err(&self.path, e))
+    }
+
+    fn ompl_log_inner(&self, experiment: i64) -> rusqlite::Result<String> {
+        use std::fmt::Write;
+        type Head = (String, f64, f64, f64, i64, String, String, String, String, String, String, String);
+        let h: Head = self.conn.query_row(
+            "SELECT name, totaltime, timelimit, memorylimit, runcount, version, hostname, cpuinfo, date, seed, setup, benchmark \
+             FROM experiments WHERE id = ?1",
+            params![experiment],
+            |r| {
+                Ok((
+                    r.get(0)?,
+                    r.get(1)?,
+                    r.get(2)?,
+                    r.get(3)?,
+                    r.get(4)?,
+                    r.get(5)?,
+                    r.get(6)?,
+                    r.get(7)?,
+                    r.get(8)?,
+                    r.get(9)?,
+                    r.get(10)?,
+                    r.get(11)?,
+                ))
+            },
+        )?;
+        let word = |s: &str| s.split_whitespace().collect::<Vec<_>>().join("_");
+        let (lib, version) = h.5.split_once(' ').unwrap_or(("cfree", &h.5));
+        let mut out = String::new();
+        let _ = writeln!(out, "{lib} version {version}");
+        let _ = writeln!(out, "Experiment {}", word(&h.0));
+        let _ = writeln!(out, "1 experiment properties\nbenchmark TEXT = {}", h.11.replace('\n', " "));
+        let _ = writeln!(out, "Running on {}", word(&h.6));
+        let _ = writeln!(out, "Starting at {}", h.8);
+        let _ = writeln!(out, "<<<|\n{}\n|>>>", h.10.trim_end());
+        let _ = writeln!(out, "<<<|\n{}\n|>>>", h.7.trim_end());
+        let _ = writeln!(out, "{} is the random seed", h.9);
+        let _ = writeln!(out, "{} seconds per run", h.2);
+        let _ = writeln!(out, "{} MB per run", h.3);
+        let _ = writeln!(out, "{} runs per planner", h.4);
+        let _ = writeln!(out, "{} seconds spent to collect the data", h.1);
+        let _ = writeln!(out, "1 enum type\nstatus|{}", STATUS.join("|"));
+        let mut st = self.conn.prepare(
+            "SELECT DISTINCT p.id, p.name, p.settings FROM plannerConfigs p JOIN runs r ON r.plannerid = p.id \
+             WHERE r.experimentid = ?1 ORDER BY p.id",
+        )?;
+        let planners = st.query_map(params![experiment], |r| {
+            Ok((r.get::<_, i64>(0)?, r.get::<_, String>(1)?, r.get::<_, Option<String>>(2)?))
+        })?;
+        let planners: Vec<(i64, String, Option<String>)> = planners.collect::<rusqlite::Result<_>>()?;
+        let _ = writeln!(out, "{} planners", planners.len());
+        let names: Vec<&str> = RUN_COLUMNS.iter().map(|c| c.0).collect();
+        let sql = format!(
+            "SELECT {} FROM runs WHERE experimentid = ?1 AND plannerid = ?2 ORDER BY id",
+            names.join(", ")
+        );
+        for (id, name, settings) in &planners {
+            let _ = writeln!(out, "{name}");
+            let settings: Vec<String> = settings
+                .as_deref()
+                .unwrap_or("")
+                .split("; ")
+                .filter(|s| !s.is_empty())
+                .map(|kv| kv.replacen('=', " = ", 1))
+                .collect();
+            let _ = writeln!(out, "{} common properties", settings.len());
+            for s in &settings {
+                let _ = writeln!(out, "{s}");
+            }
+            let _ = writeln!(out, "{} properties for each run", RUN_COLUMNS.len());
+            for (n, ty) in RUN_COLUMNS {
+                let _ = writeln!(out, "{} {ty}", n.replace('_', " "));
+            }
+            let mut st = self.conn.prepare(&sql)?;
+            let rows = st.query_map(params![experiment, id], |r| {
+                (0..RUN_COLUMNS.len())
+                    .map(|i| {
+                        Ok(match r.get::<_, Value>(i)? {
+                            Value::Null => String::new(),
+                            Value::Integer(v) => v.to_string(),
+                            Value::Real(v) => format!("{v:?}"),
+                            Value::Text(t) => t.replace(';', ","),
+                            Value::Blob(_) => String::new(),
+                        })
+                    })
+                    .collect::<rusqlite::Result<Vec<String>>>()
+            })?;
+            let rows: Vec<Vec<String>> = rows.collect::<rusqlite::Result<_>>()?;
+            let _ = writeln!(out, "{} runs", rows.len());
+            for row in rows {
+                for v in row {
+                    let _ = write!(out, "{v}; ");
+                }
+                out.push('\n');
+            }
+            out.push_str(".\n");
+        }
+        Ok(out)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

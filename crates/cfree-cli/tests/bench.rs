@@ -424,3 +424,35 @@ fn bench_vertex_limit_aborts_runs_and_is_part_of_the_settings() {
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn bench_log_writes_one_ompl_log_per_problem() {
+    let d = dir("log");
+    let config = tiny(&d);
+    let logs = d.join("logs");
+    let (code, _, err) = cfree(&[
+        "bench",
+        &config,
+        "--db",
+        d.join("out.db").to_str().unwrap(),
+        "--log",
+        logs.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for problem in ["narrow_passage", "bugtrap"] {
+        let text = std::fs::read_to_string(logs.join(format!("tiny.{problem}.log"))).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[0].starts_with("cfree version "), "{}", lines[0]);
+        assert_eq!(lines[1], format!("Experiment {problem}"));
+        assert!(lines.contains(&"5 seconds per run") && lines.contains(&"2048 MB per run"), "{text}");
+        assert!(lines.contains(&"3 runs per planner") && lines.contains(&"2 planners"), "{text}");
+        assert!(lines.contains(&"geometric_RRTConnect_fast") && lines.contains(&"geometric_RRT"), "{text}");
+        assert_eq!(lines.iter().filter(|l| **l == "3 runs").count(), 2, "{text}");
+        assert_eq!(lines.iter().filter(|l| **l == ".").count(), 2, "{text}");
+        // One line per run: the 20 properties, each followed by "; ".
+        let runs: Vec<&&str> = lines.iter().filter(|l| l.ends_with("; ")).collect();
+        assert_eq!(runs.len(), 6);
+        assert!(runs.iter().all(|l| l.matches("; ").count() == 20), "{runs:?}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
