@@ -612,10 +612,8 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
-    let style = indicatif::ProgressStyle::with_template(
-        "{bar:30} {pos}/{len} runs · {msg} · {elapsed_precise}, ETA {eta}",
-    )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style = indicatif::ProgressStyle::with_template("{bar:24} {pos}/{len} runs · {msg} · ETA {eta}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     indicatif::ProgressBar::new(n).with_style(style)
 }
 
@@ -671,7 +669,7 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
     let bar = progress_bar(total as u64);
     let (mut unsolved, mut errors) = (0usize, 0usize);
     let mut first_error: Option<String> = None;
-    bar.set_message("0 failed");
+    bar.set_message("failed: 0 unsolved, 0 errors");
     let t0 = Instant::now();
     for (pi, ci, eid, pid, todo) in &plan {
         let (p, c) = (&bench.problems[*pi], &bench.planners[*ci]);
@@ -686,7 +684,7 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
             }
             db.record(*eid, *pid, &row, t.elapsed().as_secs_f64())?;
             bar.inc(1);
-            bar.set_message(format!("{} failed ({unsolved} unsolved, {errors} errors)", unsolved + errors));
+            bar.set_message(format!("failed: {unsolved} unsolved, {errors} errors"));
         }
     }
     bar.finish_and_clear();

@@ -222,8 +222,8 @@ impl Db {
 
     fn migrate(&self) -> rusqlite::Result<()> {
         self.conn.busy_timeout(std::time::Duration::from_secs(10))?;
-        // Write-ahead log, synced at checkpoints only: a commit costs no fsync (a sync per run
-        // took ~20 ms here, 30 times a quick run), a killed process loses no committed run, and
+        // Write-ahead log, synced at checkpoints only: a commit costs no fsync (measured in
+        // bench/results/bench-db-2026-12-17.md), a killed process loses no committed run, and
         // a power cut can lose the last runs but never leaves the file inconsistent.
         self.conn.pragma_update(None, "journal_mode", "WAL")?;
         self.conn.pragma_update(None, "synchronous", "NORMAL")?;
