@@ -35,6 +35,7 @@
 //! Statuses: `Exact solution` (solved), `Timeout` (no path within the limits), `Abort`
 //! (stopped by `memory_limit` or `max_vertices` before a path).
 //!
+//! `approximate_solution` is always 0: cfree's planners return an exact solution or none.
 //! Measured per run: the planner's [`cfree::plan::PlanResult`] statistics; `time` is
 //! planning plus simplification (cfree does not time them apart, so there is no
 //! `simplification_time` column); `memory` is the peak resident-set growth in MB (Linux:
@@ -667,7 +668,7 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
     }
     let total: usize = plan.iter().map(|p| p.4.len()).sum();
     let bar = progress_bar(total as u64);
-    let (mut unsolved, mut errors) = (0usize, 0usize);
+    let (mut unsolved, mut errors, mut ran) = (0usize, 0usize, 0usize);
     let mut first_error: Option<String> = None;
     bar.set_message("failed: 0 unsolved, 0 errors");
     let t0 = Instant::now();
@@ -682,7 +683,11 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
             } else if !row.solved {
                 unsolved += 1;
             }
-            db.record(*eid, *pid, &row, t.elapsed().as_secs_f64())?;
+            if db.record(*eid, *pid, &row, t.elapsed().as_secs_f64())? {
+                ran += 1;
+            } else {
+                skipped += 1;
+            }
             bar.inc(1);
             bar.set_message(format!("failed: {unsolved} unsolved, {errors} errors"));
         }
@@ -697,7 +702,7 @@ pub fn run(a: BenchArgs) -> Result<(), CliError> {
         );
     }
     println!(
-        "{}: {total} runs in {:.2} s ({skipped} already recorded, skipped; {unsolved} unsolved, {errors} errors) → {}",
+        "{}: {ran} runs in {:.2} s ({skipped} already recorded, skipped; {unsolved} unsolved, {errors} errors) → {}",
         bench.name,
         t0.elapsed().as_secs_f64(),
         a.db

@@ -332,31 +332,36 @@ impl Db {
     }
 
     /// Records one run and adds `elapsed` seconds to its experiment's total time, in one
-    /// transaction.
+    /// transaction. A run whose key (experiment, planner config, seed) is in the database
+    /// already (another `cfree bench` on the same file recorded it meanwhile) is left as it
+    /// is: `Ok(false)`.
     pub fn record(
         &mut self,
         experiment: i64,
         planner: i64,
         run: &RunRow,
         elapsed: f64,
-    ) -> Result<(), CliError> {
+    ) -> Result<bool, CliError> {
         let names: Vec<&str> = RUN_COLUMNS.iter().map(|(n, _)| *n).collect();
         let sql = format!(
-            "INSERT INTO runs (experimentid, plannerid, {}) VALUES (?1, ?2, {})",
+            "INSERT OR IGNORE INTO runs (experimentid, plannerid, {}) VALUES (?1, ?2, {})",
             names.join(", "),
             (3..3 + names.len()).map(|i| format!("?{i}")).collect::<Vec<_>>().join(", ")
         );
         let mut values = vec![Value::Integer(experiment), Value::Integer(planner)];
         values.extend(run.values());
         let path = self.path.clone();
-        let f = |conn: &mut Connection| -> rusqlite::Result<()> {
+        let f = |conn: &mut Connection| -> rusqlite::Result<bool> {
             let tx = conn.transaction()?;
-            tx.execute(&sql, rusqlite::params_from_iter(values.iter()))?;
+            if tx.execute(&sql, rusqlite::params_from_iter(values.iter()))? == 0 {
+                return Ok(false);
+            }
             tx.execute(
                 "UPDATE experiments SET totaltime = totaltime + ?2 WHERE id = ?1",
                 params![experiment, elapsed],
             )?;
-            tx.commit()
+            tx.commit()?;
+            Ok(true)
         };
         f(&mut self.conn).map_err(|err| db_err(&path, err))
     }
@@ -513,7 +518,7 @@ mod tests {
     }
 
     #[test]
-    fn reopening_keeps_rows_and_refuses_a_second_run_with_the_same_key() {
+    fn reopening_keeps_rows_and_keeps_the_first_run_of_a_key() {
         let path = std::env::temp_dir().join(format!("cfree-bench-db-{}.db", std::process::id()));
         let p = path.to_str().unwrap();
         std::fs::remove_file(&path).ok();
@@ -532,15 +537,49 @@ mod tests {
         };
         let mut db = Db::open(p).unwrap();
         let (x, pl) = (db.experiment(&e).unwrap(), db.planner_config("geometric_RRT", "").unwrap());
-        db.record(x, pl, &RunRow { seed: 3, ..Default::default() }, 0.25).unwrap();
-        assert!(db.record(x, pl, &RunRow { seed: 3, ..Default::default() }, 0.25).is_err());
+        assert!(db.record(x, pl, &RunRow { seed: 3, ..Default::default() }, 0.25).unwrap());
+        assert!(!db.record(x, pl, &RunRow { seed: 3, time: 9.0, ..Default::default() }, 0.25).unwrap());
         drop(db);
         let db = Db::open(p).unwrap();
         assert_eq!(db.experiment(&e).unwrap(), x);
         assert_eq!(db.planner_config("geometric_RRT", "").unwrap(), pl);
         assert_eq!(db.recorded_seeds(x, pl).unwrap(), HashSet::from([3]));
         let total: f64 = db.conn.query_row("SELECT totaltime FROM experiments", [], |r| r.get(0)).unwrap();
-        assert_eq!(total, 0.25, "the failed insert rolled back its time too");
+        assert_eq!(total, 0.25, "the ignored run adds no time");
+        let time: f64 = db.conn.query_row("SELECT time FROM runs", [], |r| r.get(0)).unwrap();
+        assert_eq!(time, 0.0, "the first run of the key stays");
+        std::fs::remove_file(&path).ok();
+    }
+
+    #[test]
+    fn a_database_ompl_wrote_gets_cfrees_columns_and_keeps_its_rows() {
+        let path = std::env::temp_dir().join(format!("cfree-bench-ompl-{}.db", std::process::id()));
+        let p = path.to_str().unwrap();
+        std::fs::remove_file(&path).ok();
+        {
+            // What ompl_benchmark_statistics.py creates, with the columns of one OMPL log.
+            let c = Connection::open(p).unwrap();
+            c.execute_batch(SCHEMA).unwrap();
+            c.execute_batch(
+                "ALTER TABLE runs ADD time REAL; ALTER TABLE runs ADD status ENUM;
+                 INSERT INTO experiments (name, timelimit) VALUES ('omplproblem', 1.0);
+                 INSERT INTO plannerConfigs (name, settings) VALUES ('geometric_RRT', 'range 0.1\n;');
+                 INSERT INTO runs (experimentid, plannerid, time, status) VALUES (1, 1, 0.5, 6);",
+            )
+            .unwrap();
+        }
+        let db = Db::open(p).unwrap();
+        let cols = db.columns("runs").unwrap();
+        assert!(RUN_COLUMNS.iter().all(|(n, _)| cols.contains(*n)), "{cols:?}");
+        assert!(db.columns("experiments").unwrap().contains("benchmark"));
+        let row: (f64, i64) =
+            db.conn.query_row("SELECT time, status FROM runs", [], |r| Ok((r.get(0)?, r.get(1)?))).unwrap();
+        assert_eq!(row, (0.5, 6));
+        assert_eq!(
+            db.recorded_seeds(1, 1).unwrap(),
+            HashSet::new(),
+            "OMPL's runs have no seed: none is skipped"
+        );
         std::fs::remove_file(&path).ok();
     }
 }
