@@ -10,6 +10,7 @@
 //! | [`collide`] | collision detection, distance, contacts and closest points for 2D and 3D shapes, convex hulls and triangle meshes; worlds with a broad phase; sweep and prune |
 //! | [`io`] | geometry file formats (STL, OBJ) |
 //! | [`local`] | steering and motion validation; Dubins and Reeds–Shepp paths (re-exported from `space::car`) |
+//! | [`robot`] | arms from URDF: kinematic tree, planning groups, FK (single and batched), sphere models, MotionBenchMaker problems |
 //! | [`plan`] | RRT, RRT-Connect, EST, PRM, Lazy PRM, RRT*, PRM* behind one [`plan::plan`]; shortcutting; reusable roadmaps |
 //! | [`kino`] | kinodynamic planning: controls, systems, integrators, simulators (ODE, Rapier 2D/3D), control-based RRT and EST |
 //! | [`scene`] | the one `Scene` type and its file formats (TOML) |
@@ -38,6 +39,7 @@ pub mod kino;
 pub mod local;
 pub mod nn;
 pub mod plan;
+pub mod robot;
 pub mod sample;
 pub mod scene;
 pub mod space;

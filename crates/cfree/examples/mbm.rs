@@ -1,0 +1,221 @@
+//! MotionBenchMaker benchmark: every problem of one robot, planned with a cfree planner
+//! (RRT-Connect by default) on the sphere model, every returned path re-checked at a fine
+//! resolution.
+//!
+//! ```sh
+//! cargo run --release -p cfree --example mbm -- --robot panda [--data ../shared/data/robots]
+//!     [--planner rrtconnect] [--seed 0] [--simplify] [--csv out.csv] [--limit N]
+//! ```
+//!
+//! The problems are read from `<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a
+//! temporary folder. Settings follow VAMP's defaults: motions checked every 1/32 (L2, radians),
+//! RRT-Connect range 2.0, no time limit, 100,000 iterations. Planning time is the wall time of
+//! `plan` (start/goal checks, planning, and the final re-check of every returned motion).
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::Instant;
+
+use cfree::plan::{plan, PlanOptions, PlannerKind, Problem};
+use cfree::robot::{mbm, Checker, Robot};
+use cfree::space::{Metric, Space};
+
+const SETS: [&str; 7] =
+    ["table_pick", "table_under_pick", "box", "bookshelf_small", "bookshelf_tall", "bookshelf_thin", "cage"];
+
+struct Args {
+    robot: String,
+    data: PathBuf,
+    planner: PlannerKind,
+    seed: u64,
+    simplify: bool,
+    csv: Option<PathBuf>,
+    limit: usize,
+    sets: Vec<String>,
+}
+
+fn args() -> Result<Args, String> {
+    let mut a = Args {
+        robot: "panda".into(),
+        data: PathBuf::from("../shared/data/robots"),
+        planner: PlannerKind::RrtConnect,
+        seed: 0,
+        simplify: false,
+        csv: None,
+        limit: usize::MAX,
+        sets: SETS.iter().map(|s| s.to_string()).collect(),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(k) = it.next() {
+        let mut val = || it.next().ok_or(format!("{k} needs a value"));
+        match k.as_str() {
+            "--robot" => a.robot = val()?,
+            "--data" => a.data = PathBuf::from(val()?),
+            "--planner" => a.planner = val()?.parse().map_err(|e: cfree::Error| e.to_string())?,
+            "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
+            "--simplify" => a.simplify = true,
+            "--csv" => a.csv = Some(PathBuf::from(val()?)),
+            "--limit" => a.limit = val()?.parse().map_err(|e| format!("--limit: {e}"))?,
+            "--sets" => a.sets = val()?.split(',').map(str::to_string).collect(),
+            _ => return Err(format!("unknown argument {k}")),
+        }
+    }
+    Ok(a)
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i]
+}
+
+/// Whether every state along the path, every `step` (L2), is valid.
+fn recheck(space: &impl Space, path: &[f64], d: usize, step: f64, checker: &mut Checker) -> usize {
+    let mut bad = 0;
+    let mut q = vec![0.0; d];
+    for w in path.chunks_exact(d).collect::<Vec<_>>().windows(2) {
+        let n = (space.distance(w[0], w[1]) / step).ceil().max(1.0) as usize;
+        let ok = (0..=n).all(|i| {
+            space.interpolate(w[0], w[1], i as f64 / n as f64, &mut q);
+            checker.is_valid(&q)
+        });
+        bad += usize::from(!ok);
+    }
+    bad
+}
+
+fn main() {
+    let a = match args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("mbm: {e}");
+            std::process::exit(2)
+        }
+    };
+    let dir = a.data.join(&a.robot);
+    let archive = dir.join("problems.tar.bz2");
+    if !archive.exists() {
+        eprintln!("mbm: {} not found (give --data)", archive.display());
+        std::process::exit(2)
+    }
+    let tmp = std::env::temp_dir().join(format!("cfree-mbm-{}-{}", a.robot, std::process::id()));
+    std::fs::create_dir_all(&tmp).expect("temporary folder");
+    let st = Command::new("tar").arg("xjf").arg(&archive).arg("-C").arg(&tmp).status();
+    if !st.is_ok_and(|s| s.success()) {
+        eprintln!("mbm: could not unpack {} with tar", archive.display());
+        std::process::exit(2)
+    }
+    let urdf = dir.join(format!("{}.urdf", a.robot));
+    let srdf = dir.join(format!("{}.srdf", a.robot));
+    let spheres = dir.join(format!("{}_spherized.urdf", a.robot));
+    let group = match a.robot.as_str() {
+        "panda" => "panda_arm",
+        "ur5" => "manipulator",
+        "fetch" => "arm_with_torso",
+        _ => "",
+    };
+    let base =
+        match Robot::from_urdf(&urdf, Some(&srdf), (!group.is_empty()).then_some(group), Some(&spheres)) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("mbm: {e}");
+                std::process::exit(1)
+            }
+        };
+    let mut csv =
+        String::from("set,index,valid,solved,time_s,iterations,checks,waypoints,length,bad_motions\n");
+    let (mut times, mut total, mut valid, mut solved, mut bad_paths) = (Vec::new(), 0, 0, 0, 0);
+    let mut load_time = 0.0;
+    let t_all = Instant::now();
+    for set in &a.sets {
+        for i in 1..=100usize.min(a.limit) {
+            let folder = tmp.join("problems").join(format!("{set}_{}", a.robot));
+            let t0 = Instant::now();
+            let env = mbm::load_scene(folder.join(format!("scene{i:04}.yaml")));
+            let mut robot = base.clone();
+            let req = mbm::load_request(folder.join(format!("request{i:04}.yaml")), &mut robot);
+            load_time += t0.elapsed().as_secs_f64();
+            let (env, req) = match (env, req) {
+                (Ok(e), Ok(r)) => (e, r),
+                (Err(e), _) | (_, Err(e)) => {
+                    eprintln!("mbm: {set} {i}: {e}");
+                    std::process::exit(1)
+                }
+            };
+            total += 1;
+            let space = robot.group.space().expect("joint limits make a space");
+            let mut checker = Checker::new(&robot, &env);
+            let ok = checker.is_valid(&req.start) && checker.is_valid(&req.goal);
+            if !ok {
+                csv.push_str(&format!("{set},{i},0,0,,,,,,\n"));
+                continue;
+            }
+            valid += 1;
+            let opts = PlanOptions {
+                planner: a.planner,
+                seed: a.seed,
+                range: 2.0,
+                max_step: 1.0 / 32.0,
+                max_iterations: 100_000,
+                simplify: a.simplify,
+                ..PlanOptions::default()
+            };
+            let problem = Problem::new(space.clone(), &req.start, &req.goal);
+            let t = Instant::now();
+            let res = {
+                let mut c = Checker::new(&robot, &env);
+                plan(&problem, |q: &[f64]| c.is_valid(q), &opts)
+            };
+            let dt = t.elapsed().as_secs_f64();
+            match res {
+                Ok(r) if r.solved => {
+                    solved += 1;
+                    times.push(dt);
+                    let bad = recheck(&space, &r.path, space.dim(), 1.0 / 1024.0, &mut checker);
+                    bad_paths += usize::from(bad > 0);
+                    csv.push_str(&format!(
+                        "{set},{i},1,1,{dt:.9},{},{},{},{:.6},{bad}\n",
+                        r.iterations,
+                        r.checks,
+                        r.path.len() / space.dim(),
+                        r.length
+                    ));
+                }
+                Ok(r) => csv.push_str(&format!("{set},{i},1,0,{dt:.9},{},{},,,\n", r.iterations, r.checks)),
+                Err(e) => {
+                    eprintln!("mbm: {set} {i}: {e}");
+                    csv.push_str(&format!("{set},{i},1,0,,,,,,\n"));
+                }
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    times.sort_by(f64::total_cmp);
+    let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
+    println!(
+        "cfree {} {} (sphere model, seed {}{}): valid {valid} / solved {solved} / total {total}",
+        a.robot,
+        a.planner.name(),
+        a.seed,
+        if a.simplify { ", simplified" } else { "" }
+    );
+    println!(
+        "planning time: median {:.1} us, mean {:.1} us, p95 {:.1} us, max {:.1} us",
+        percentile(&times, 0.5) * 1e6,
+        mean * 1e6,
+        percentile(&times, 0.95) * 1e6,
+        times.last().copied().unwrap_or(f64::NAN) * 1e6
+    );
+    println!(
+        "paths with a motion in collision at 1/1024 rad: {bad_paths} of {solved}; loading {:.3} s, all {:.3} s",
+        load_time,
+        t_all.elapsed().as_secs_f64()
+    );
+    if let Some(p) = a.csv {
+        if let Err(e) = std::fs::write(&p, csv) {
+            eprintln!("mbm: cannot write {}: {e}", p.display());
+        }
+    }
+}
