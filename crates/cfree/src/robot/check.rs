@@ -166,10 +166,16 @@ impl<'a> Checker<'a> {
             if dist2(&self.bounds[3 * a..3 * a + 3], &self.bounds[3 * b..3 * b + 3]) > (ra + rb) * (ra + rb) {
                 continue;
             }
+            let cb = &self.bounds[3 * b..3 * b + 3];
             for i in s.ranges[a].clone() {
+                // Each sphere of `a` against `b`'s bounding sphere, before `b`'s spheres.
+                let wi = &self.world[3 * i..3 * i + 3];
+                if dist2(wi, cb) > (s.radii[i] + rb) * (s.radii[i] + rb) {
+                    continue;
+                }
                 for k in s.ranges[b].clone() {
                     let rr = s.radii[i] + s.radii[k];
-                    if dist2(&self.world[3 * i..3 * i + 3], &self.world[3 * k..3 * k + 3]) <= rr * rr {
+                    if dist2(wi, &self.world[3 * k..3 * k + 3]) <= rr * rr {
                         return false;
                     }
                 }

@@ -78,7 +78,7 @@ impl Obstacle {
     }
 
     /// Whether the sphere (c, r) meets this obstacle (exactly; touching counts).
-    #[inline]
+    #[inline(always)]
     pub fn hits_sphere(&self, c: [f64; 3], r: f64) -> bool {
         let t = [self.pose[9], self.pose[10], self.pose[11]];
         let d = [c[0] - t[0], c[1] - t[1], c[2] - t[2]];

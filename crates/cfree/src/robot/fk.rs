@@ -33,21 +33,26 @@ impl Model {
     pub(crate) fn fk_unchecked(&self, q: &[f64], out: &mut [f64]) {
         out[..POSE_LEN].copy_from_slice(&IDENTITY);
         for (k, joint) in self.joints.iter().enumerate() {
-            // Joint k moves link k + 1 (links in topological order, see `model.rs`).
-            let local: Iso = match joint.kind {
-                JointKind::Fixed => joint.origin,
+            // Joint k moves link k + 1 (links in topological order, see `model.rs`); the
+            // parent comes first, so it is already written.
+            let p = joint.parent * POSE_LEN;
+            let parent: &[f64; POSE_LEN] = out[p..p + POSE_LEN].try_into().expect("12 numbers");
+            let mut m = pose::mul(parent, &joint.origin);
+            match joint.kind {
+                JointKind::Fixed => {}
                 JointKind::Revolute | JointKind::Continuous => {
-                    pose::mul(&joint.origin, &pose::rotation(joint.axis, self.joint_value(k, q)))
+                    rotate(&mut m, joint.axis, self.joint_value(k, q))
                 }
                 JointKind::Prismatic => {
-                    pose::mul(&joint.origin, &pose::translation(joint.axis, self.joint_value(k, q)))
+                    let x = self.joint_value(k, q);
+                    let a = joint.axis;
+                    for i in 0..3 {
+                        m[9 + i] += x * (m[3 * i] * a[0] + m[3 * i + 1] * a[1] + m[3 * i + 2] * a[2]);
+                    }
                 }
-            };
-            let p = joint.parent * POSE_LEN;
-            let mut parent = [0.0; POSE_LEN];
-            parent.copy_from_slice(&out[p..p + POSE_LEN]);
+            }
             let c = joint.child * POSE_LEN;
-            out[c..c + POSE_LEN].copy_from_slice(&pose::mul(&parent, &local));
+            out[c..c + POSE_LEN].copy_from_slice(&m);
         }
     }
 
@@ -111,5 +116,31 @@ impl Model {
             self.fk_unchecked(q, o);
         }
         Ok(())
+    }
+}
+
+/// m ← m · Rot(axis, q): for a coordinate axis only the two columns it mixes change
+/// (12 multiplications); any other axis composes Rodrigues' matrix.
+#[inline]
+fn rotate(m: &mut Iso, axis: [f64; 3], q: f64) {
+    let (i, j, sign) = match axis {
+        [x, 0.0, 0.0] if x.abs() == 1.0 => (1, 2, x),
+        [0.0, y, 0.0] if y.abs() == 1.0 => (2, 0, y),
+        [0.0, 0.0, z] if z.abs() == 1.0 => (0, 1, z),
+        _ => {
+            let r = pose::rotation(axis, q);
+            let t = [m[9], m[10], m[11]];
+            *m = pose::mul(m, &r);
+            m[9..12].copy_from_slice(&t);
+            return;
+        }
+    };
+    // Rotation about axis e_k by θ = sign · q maps column i to c·col_i + s·col_j and column j
+    // to −s·col_i + c·col_j, with (i, j, k) cyclic.
+    let (s, c) = (sign * q).sin_cos();
+    for r in 0..3 {
+        let (a, b) = (m[3 * r + i], m[3 * r + j]);
+        m[3 * r + i] = c * a + s * b;
+        m[3 * r + j] = c * b - s * a;
     }
 }

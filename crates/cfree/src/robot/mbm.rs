@@ -141,24 +141,25 @@ pub fn scene_from_str(text: &str, source: &Path) -> Result<Environment> {
                 }
                 Ok(&p.dimensions[..n])
             };
-            let shape =
-                match p.kind.as_str() {
-                    "box" => {
-                        let d = dims(3)?;
-                        Shape::Box { half: [d[0] / 2.0, d[1] / 2.0, d[2] / 2.0] }
-                    }
-                    "cylinder" => {
-                        let d = dims(2)?;
-                        Shape::Cylinder { radius: d[1], half_length: d[0] / 2.0 }
-                    }
-                    "sphere" => Shape::Sphere { radius: dims(1)?[0] },
-                    other => return Err(yaml_error(
+            let shape = match p.kind.as_str() {
+                "box" => {
+                    let d = dims(3)?;
+                    Shape::Box { half: [d[0] / 2.0, d[1] / 2.0, d[2] / 2.0] }
+                }
+                "cylinder" => {
+                    let d = dims(2)?;
+                    Shape::Cylinder { radius: d[1], half_length: d[0] / 2.0 }
+                }
+                "sphere" => Shape::Sphere { radius: dims(1)?[0] },
+                other => {
+                    return Err(yaml_error(
                         source,
                         format!(
                             "object '{name}' has primitive type '{other}' (expected box, cylinder or sphere)"
                         ),
-                    )),
-                };
+                    ))
+                }
+            };
             let placed = pose::mul(&base, &pp.iso());
             env.obstacles
                 .push(Obstacle::new(name, placed, shape).map_err(|e| yaml_error(source, e.to_string()))?);
