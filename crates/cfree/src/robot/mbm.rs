@@ -177,13 +177,18 @@ pub struct Request {
     pub goal: Vec<f64>,
     /// The request's `group_name`.
     pub group_name: Option<String>,
+    /// Start-state joints the robot lacks, left out (MotionBenchMaker's Fetch requests carry
+    /// the mobile base's wheel joints, which the arm's URDF does not have).
+    pub unknown_joints: Vec<String>,
 }
 
 /// Reads a MotionPlanRequest for `robot`: the start state's joints outside the group become
 /// the group's held values (fingers); start and goal come out in group order.
 ///
-/// Errors (naming the file and joint): a joint the robot lacks, a group joint missing from
-/// the start or the goal, a non-finite value, names and positions of different lengths.
+/// Errors (naming the file and joint): a goal constraint on a joint the robot lacks, a group
+/// joint missing from the start or the goal, a non-finite value, names and positions of
+/// different lengths. Start-state joints the robot lacks are listed in
+/// [`Request::unknown_joints`], not an error.
 pub fn load_request(path: impl AsRef<Path>, robot: &mut Robot) -> Result<Request> {
     let path = path.as_ref();
     request_from_str(&read(path)?, path, robot)
@@ -201,8 +206,12 @@ pub fn request_from_str(text: &str, source: &Path, robot: &mut Robot) -> Result<
         ));
     }
     let mut start = vec![f64::NAN; robot.group.dim()];
+    let mut unknown_joints = Vec::new();
     for (n, &v) in js.name.iter().zip(&js.position) {
-        let j = robot.model.joint_named(n).map_err(|e| yaml_error(source, format!("start_state: {e}")))?;
+        let Some(j) = robot.model.joint_index(n) else {
+            unknown_joints.push(n.clone());
+            continue;
+        };
         if !v.is_finite() {
             return Err(yaml_error(source, format!("start_state: joint '{n}' has position {v}")));
         }
@@ -239,5 +248,5 @@ pub fn request_from_str(text: &str, source: &Path, robot: &mut Robot) -> Result<
     if let Some(i) = goal.iter().position(|v| v.is_nan()) {
         return Err(yaml_error(source, format!("goal_constraints lack group joint '{}'", g.joint_names[i])));
     }
-    Ok(Request { start, goal, group_name: req.group_name })
+    Ok(Request { start, goal, group_name: req.group_name, unknown_joints })
 }

@@ -2,15 +2,17 @@
 //! elements that are `<sphere>`s), each link's bounding sphere, and the link pairs checked for
 //! self-collision.
 //!
-//! Self-collision pairs are every two links with spheres, except adjacent links (joined by a
-//! joint, or by a chain of fixed joints through links without spheres) and the SRDF's
-//! `<disable_collisions>` pairs. A link's bounding sphere is centred on the mean of its sphere
+//! Self-collision pairs are every two links with spheres, except adjacent links and the SRDF's
+//! `<disable_collisions>` pairs. Links joined by fixed joints form one rigid body; two links
+//! are adjacent when they lie in one body or in two bodies joined by one moving joint (a
+//! gripper fixed to the last link is adjacent to the link before the wrist joint: a sphere
+//! model is coarser than the meshes an SRDF's pairs were computed on). A link's bounding sphere is centred on the mean of its sphere
 //! centres, with radius max |c_i − c| + r_i, so one test culls a link. Cost: O(spheres² + links²)
 //! to build, once.
 
 use std::path::Path;
 
-use super::model::{Geometry, Model};
+use super::model::{Geometry, JointKind, Model};
 use super::pose;
 use super::srdf::Srdf;
 use crate::{Error, Result};
@@ -78,24 +80,23 @@ impl SphereModel {
             bounds.push(bounding(s));
         }
         let has = |l: usize| !per_link[l].is_empty();
-        // The link each link is rigidly attached to through fixed joints and links without
-        // spheres, walking up; adjacency is between a link and the first sphere-carrying link
-        // found that way, or links with the same rigid parent through fixed joints.
-        let mut adjacent = vec![vec![false; n]; n];
+        // Rigid bodies: links joined by fixed joints move as one (link 0 is the root and
+        // parents come first). Two links are adjacent when they lie in one body, or in two
+        // bodies joined by one moving joint.
+        let mut body: Vec<usize> = (0..n).collect();
         for l in 1..n {
             if let Some(j) = model.links[l].parent_joint {
-                let mut p = model.joints[j].parent;
-                adjacent[l][p] = true;
-                adjacent[p][l] = true;
-                // Through links without spheres: the next link up with spheres is adjacent too.
-                while !has(p) {
-                    match model.links[p].parent_joint {
-                        Some(pj) => p = model.joints[pj].parent,
-                        None => break,
-                    }
-                    adjacent[l][p] = true;
-                    adjacent[p][l] = true;
+                if model.joints[j].kind == JointKind::Fixed {
+                    body[l] = body[model.joints[j].parent];
                 }
+            }
+        }
+        let body_parent = |b: usize| model.links[b].parent_joint.map(|j| body[model.joints[j].parent]);
+        let mut adjacent = vec![vec![false; n]; n];
+        for a in 0..n {
+            for c in 0..n {
+                let (ba, bc) = (body[a], body[c]);
+                adjacent[a][c] = ba == bc || body_parent(ba) == Some(bc) || body_parent(bc) == Some(ba);
             }
         }
         if let Some(s) = srdf {
