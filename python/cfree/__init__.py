@@ -15,6 +15,9 @@ is_free(robot, poses) vectorised over (n, 7) SE(3) or (n, 3) SE(2) poses.
 Car paths: Dubins, ReedsShepp (spaces); dubins, reeds_shepp → CarPath.
 Planning: Scene.load(path); plan(scene, planner=..., ...) or plan(space=..., start=...,
 goal=..., is_valid=callable) → PlanResult. Drawing: cfree.plot (needs matplotlib).
+Robot arms: Robot.from_urdf(path, srdf=None, group=None, spheres=None) with batched fk(q)
+(n, links, 4, 4) and is_valid(q, world); cfree.mbm.load(scene, request, robot) → (world,
+start, goal) for MotionBenchMaker problems.
 Kinodynamics: cfree.kino (systems, integrators, OdeSimulator, RapierSim, the simulator
 protocol, control-based RRT / EST, replay); cfree.mujoco.MujocoSimulator (needs mujoco).
 
@@ -53,6 +56,8 @@ from ._cfree import (  # noqa: F401
     Shape,
     Sphere,
     World,
+    Robot,
+    Environment,
     distance,
     intersects,
     SE2,
@@ -123,6 +128,9 @@ __all__ = [
     "Scene",
     "plan",
     "PlanResult",
+    "Robot",
+    "Environment",
 ]
 
 from . import kino  # noqa: E402,F401
+from . import mbm  # noqa: E402,F401

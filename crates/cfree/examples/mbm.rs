@@ -8,8 +8,9 @@
 //! ```
 //!
 //! The problems are read from `<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a
-//! temporary folder. Settings follow VAMP's defaults: motions checked every 1/32 (L2, radians),
-//! RRT-Connect range 2.0, no time limit, 100,000 iterations. Planning time is the wall time of
+//! temporary folder. Settings follow VAMP 0.6.4's defaults (`vamp.constants`): motions checked
+//! every 1/32 (L2, radians), RRT-Connect range 1.0 (Panda, Fetch) or 1.5 (UR5), no time limit,
+//! 1,000,000 iterations. Planning time is the wall time of
 //! `plan` (start/goal checks, planning, and the final re-check of every returned motion).
 
 use std::path::PathBuf;
@@ -124,6 +125,7 @@ fn main() {
                 std::process::exit(1)
             }
         };
+    let range = if a.robot == "ur5" { 1.5 } else { 1.0 };
     let mut csv =
         String::from("set,index,valid,solved,time_s,iterations,checks,waypoints,length,bad_motions\n");
     let (mut times, mut total, mut valid, mut solved, mut bad_paths) = (Vec::new(), 0, 0, 0, 0);
@@ -156,9 +158,9 @@ fn main() {
             let opts = PlanOptions {
                 planner: a.planner,
                 seed: a.seed,
-                range: 2.0,
+                range,
                 max_step: 1.0 / 32.0,
-                max_iterations: 100_000,
+                max_iterations: 1_000_000,
                 simplify: a.simplify,
                 ..PlanOptions::default()
             };

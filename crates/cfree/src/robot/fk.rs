@@ -95,7 +95,7 @@ impl Model {
     /// n × links × [`POSE_LEN`]).
     pub fn fk_batch(&self, qs: &[f64], out: &mut [f64]) -> Result<()> {
         let d = self.dof();
-        if d == 0 || qs.len() % d != 0 {
+        if d == 0 || !qs.len().is_multiple_of(d) {
             return Err(Error::invalid(
                 "configurations length",
                 qs.len(),

@@ -1,0 +1,198 @@
+//! Robot arms: `Robot.from_urdf` (kinematic tree, planning group, sphere model), batched
+//! forward kinematics and validity, `Environment` (boxes, exact cylinders, spheres) and the
+//! MotionBenchMaker loader behind `cfree.mbm.load`. Configurations are the planning group's
+//! joints, one row (dim,) or an (n, dim) array; batches release the GIL.
+
+use std::path::PathBuf;
+
+use numpy::{PyArrayDyn, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use cfree::robot::{mbm, Checker, Environment, Robot, POSE_LEN};
+
+use crate::convert::{as_array, points, value_err, vector};
+
+/// A robot arm loaded from a URDF: its planning group's joints and a sphere collision model.
+#[pyclass(name = "Robot", module = "cfree")]
+#[derive(Clone)]
+pub(crate) struct PyRobot {
+    pub(crate) robot: Robot,
+}
+
+/// Obstacles for a robot: boxes, exact cylinders and spheres (from `cfree.mbm.load`).
+#[pyclass(name = "Environment", module = "cfree")]
+#[derive(Clone)]
+pub(crate) struct PyEnvironment {
+    pub(crate) env: Environment,
+}
+
+#[pymethods]
+impl PyEnvironment {
+    /// Number of obstacles.
+    fn __len__(&self) -> usize {
+        self.env.obstacles.len()
+    }
+
+    /// The obstacles' names.
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.env.obstacles.iter().map(|o| o.name.clone()).collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Environment({} obstacles)", self.env.obstacles.len())
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Loads `path` (a URDF), with an optional SRDF (groups, disabled collision pairs), the
+    /// planning group `group` (an SRDF group; default the SRDF's first group, or every joint
+    /// without an SRDF) and `spheres`, a spherized URDF of the same robot.
+    #[staticmethod]
+    #[pyo3(signature = (path, srdf = None, group = None, spheres = None))]
+    fn from_urdf(
+        path: PathBuf,
+        srdf: Option<PathBuf>,
+        group: Option<String>,
+        spheres: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let robot = Robot::from_urdf(&path, srdf.as_deref(), group.as_deref(), spheres.as_deref())
+            .map_err(value_err)?;
+        Ok(PyRobot { robot })
+    }
+
+    /// The planning group's joint names, in configuration order.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.robot.group.joint_names.clone()
+    }
+
+    /// Link names, in the order of `fk`'s second axis.
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.robot.model.links.iter().map(|l| l.name.clone()).collect()
+    }
+
+    /// Number of planned joints.
+    #[getter]
+    fn dim(&self) -> usize {
+        self.robot.group.dim()
+    }
+
+    /// Lower joint limits of the group.
+    #[getter]
+    fn lower<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vector(py, self.robot.group.lower.clone())
+    }
+
+    /// Upper joint limits of the group.
+    #[getter]
+    fn upper<'py>(&self, py: Python<'py>) -> Bound<'py, PyArrayDyn<f64>> {
+        vector(py, self.robot.group.upper.clone())
+    }
+
+    /// Number of collision spheres.
+    #[getter]
+    fn n_spheres(&self) -> usize {
+        self.robot.spheres.len()
+    }
+
+    /// Holds joint `name` (outside the group) at `value`.
+    fn set_held(&mut self, name: &str, value: f64) -> PyResult<()> {
+        let Robot { model, group, .. } = &mut self.robot;
+        group.set_held(model, name, value).map_err(value_err)
+    }
+
+    /// Link poses as 4 × 4 matrices: shape (links, 4, 4) for one configuration, (n, links,
+    /// 4, 4) for n.
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let arr = as_array(q, "q")?;
+        let g = &self.robot.group;
+        let pts = points(&arr, g.dim(), "q")?;
+        let (rows, single) = (pts.rows, pts.single);
+        let data = pts.data.into_owned();
+        let m = &self.robot.model;
+        let links = m.links.len();
+        let out = py.allow_threads(|| -> cfree::Result<Vec<f64>> {
+            let mut full = vec![0.0; rows * m.dof()];
+            for (qg, f) in data.chunks_exact(g.dim()).zip(full.chunks_exact_mut(m.dof())) {
+                g.expand(qg, f);
+            }
+            let mut poses = vec![0.0; rows * links * POSE_LEN];
+            m.fk_batch(&full, &mut poses)?;
+            let mut out = Vec::with_capacity(rows * links * 16);
+            for p in poses.chunks_exact(POSE_LEN) {
+                out.extend_from_slice(&cfree::robot::pose::to_matrix(p.try_into().expect("12 numbers")));
+            }
+            Ok(out)
+        });
+        let out = out.map_err(value_err)?;
+        let shape = if single { vec![links, 4, 4] } else { vec![rows, links, 4, 4] };
+        Ok(numpy::IntoPyArray::into_pyarray(out, py).reshape(shape)?.to_dyn().clone())
+    }
+
+    /// Whether each configuration is free of collisions with `world` (an `Environment`,
+    /// default none) and between the robot's links: a bool for one configuration, a bool
+    /// array for n.
+    #[pyo3(signature = (q, world = None))]
+    fn is_valid<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        world: Option<PyRef<'py, PyEnvironment>>,
+    ) -> PyResult<PyObject> {
+        let arr = as_array(q, "q")?;
+        let d = self.robot.group.dim();
+        let pts = points(&arr, d, "q")?;
+        let empty = Environment::default();
+        let env = world.as_ref().map(|w| &w.env).unwrap_or(&empty);
+        let (single, data) = (pts.single, pts.data.into_owned());
+        let robot = &self.robot;
+        let out: Vec<bool> = py.allow_threads(|| {
+            let mut c = Checker::new(robot, env);
+            data.chunks_exact(d).map(|x| c.is_valid(x)).collect()
+        });
+        if single {
+            Ok(out[0].into_pyobject(py)?.to_owned().into_any().unbind())
+        } else {
+            Ok(vector(py, out).into_any().unbind())
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Robot('{}', group '{}', {} joints, {} spheres)",
+            self.robot.model.name,
+            self.robot.group.name,
+            self.robot.group.dim(),
+            self.robot.spheres.len()
+        )
+    }
+}
+
+/// Reads a MotionBenchMaker problem for `robot`: the obstacles of `scene` (PlanningScene
+/// YAML), and the start and goal of `request` (MotionPlanRequest YAML) in the group's joint
+/// order. The request's start state sets the robot's joints outside the group (fingers).
+#[pyfunction]
+pub(crate) fn mbm_load<'py>(
+    py: Python<'py>,
+    scene: PathBuf,
+    request: PathBuf,
+    mut robot: PyRefMut<'py, PyRobot>,
+) -> PyResult<(PyEnvironment, Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    let env = mbm::load_scene(&scene).map_err(value_err)?;
+    let req = mbm::load_request(&request, &mut robot.robot).map_err(value_err)?;
+    if req.start.is_empty() {
+        return Err(PyValueError::new_err("request: the group has no joints"));
+    }
+    Ok((PyEnvironment { env }, vector(py, req.start), vector(py, req.goal)))
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyRobot>()?;
+    m.add_class::<PyEnvironment>()?;
+    m.add_function(wrap_pyfunction!(mbm_load, m)?)?;
+    Ok(())
+}
