@@ -13,7 +13,7 @@ use std::path::Path;
 use super::env::Environment;
 use super::fk::POSE_LEN;
 use super::group::Group;
-use super::model::{Geometry, Model};
+use super::model::{Geometry, JointKind, Model};
 use super::pose;
 use super::spheres::SphereModel;
 use super::srdf::Srdf;
@@ -101,19 +101,103 @@ pub struct Checker<'a> {
     world: Vec<f64>,
     bounds: Vec<f64>,
     checks: u64,
+    /// Per link in check order: the link and the obstacles within its reach.
+    plan: Vec<(usize, Vec<usize>)>,
+    /// A link that never moves (no planned joint above it) meets an obstacle: nothing is valid.
+    always_invalid: bool,
 }
 
 impl<'a> Checker<'a> {
     /// A checker of `robot` among `env`.
+    ///
+    /// It keeps, for each link, only the obstacles the link can reach: with P the world
+    /// position of the first planned joint above the link (fixed, as nothing above it moves)
+    /// and L the sum of the joint offsets from there plus the prismatic travel plus the
+    /// distance of the link's bounding centre from its frame, the link's bounding sphere
+    /// stays within L of P (triangle inequality), so an obstacle whose bounding sphere lies
+    /// farther than L + r_link from P is never met. Links above every planned joint never
+    /// move: their obstacle tests run here, once.
     pub fn new(robot: &'a Robot, env: &'a Environment) -> Checker<'a> {
+        let m = &robot.model;
+        let s = &robot.spheres;
+        let mut poses = vec![0.0; m.links.len() * POSE_LEN];
+        m.fk_unchecked(&robot.group.held, &mut poses);
+        // Which variables move in this group (mimics of planned joints move too).
+        let mut moving = vec![false; m.dof()];
+        for &v in &robot.group.active {
+            moving[v] = true;
+        }
+        let joint_moves = |j: usize| -> bool {
+            let jt = &m.joints[j];
+            match (jt.variable, jt.mimic) {
+                (Some(v), _) | (None, Some((v, _, _))) => moving[v],
+                _ => false,
+            }
+        };
+        let mut plan = Vec::new();
+        let mut always_invalid = false;
+        for &l in &s.check_order {
+            // Walk up from the link: the reach accumulated until the topmost moving joint.
+            let (bc, br) = s.bounds[l];
+            let mut reach = (bc[0] * bc[0] + bc[1] * bc[1] + bc[2] * bc[2]).sqrt();
+            let mut pivot: Option<[f64; 3]> = None;
+            let mut acc = reach;
+            let mut link = l;
+            while let Some(j) = m.links[link].parent_joint {
+                let jt = &m.joints[j];
+                let o = &jt.origin;
+                acc += (o[9] * o[9] + o[10] * o[10] + o[11] * o[11]).sqrt();
+                if jt.kind == JointKind::Prismatic && joint_moves(j) {
+                    acc += match jt.mimic {
+                        Some((v, mul, off)) => {
+                            let src = &m.joints[m.variables[v]];
+                            mul.abs() * src.lower.abs().max(src.upper.abs()) + off.abs()
+                        }
+                        None => jt.lower.abs().max(jt.upper.abs()),
+                    };
+                }
+                if joint_moves(j) {
+                    // The joint frame's origin in the world: the parent's pose times the offset.
+                    let p = jt.parent * POSE_LEN;
+                    let parent: &[f64; 12] = poses[p..p + POSE_LEN].try_into().expect("12 numbers");
+                    let t = pose::apply(parent, [o[9], o[10], o[11]]);
+                    pivot = Some(t);
+                    // The offset itself is fixed relative to the parent: measure from its end.
+                    reach = acc - (o[9] * o[9] + o[10] * o[10] + o[11] * o[11]).sqrt();
+                }
+                link = jt.parent;
+            }
+            let t: &[f64; 12] = poses[l * POSE_LEN..(l + 1) * POSE_LEN].try_into().expect("12 numbers");
+            let near: Vec<usize> = match pivot {
+                Some(p) => (0..env.obstacles.len())
+                    .filter(|&k| {
+                        let o = &env.obstacles[k];
+                        let d = dist2(&p, &o.pose[9..12]).sqrt();
+                        d <= reach + br + o.bound + 1e-9 * (1.0 + d)
+                    })
+                    .collect(),
+                None => {
+                    // Never moves: test it once, here.
+                    for i in s.ranges[l].clone() {
+                        let c =
+                            pose::apply(t, [s.centers[3 * i], s.centers[3 * i + 1], s.centers[3 * i + 2]]);
+                        always_invalid |= env.hits_sphere(c, s.radii[i]);
+                    }
+                    Vec::new()
+                }
+            };
+            plan.push((l, near));
+        }
         Checker {
             robot,
             env,
-            vars: vec![0.0; robot.model.dof()],
-            poses: vec![0.0; robot.model.links.len() * POSE_LEN],
-            world: vec![0.0; robot.spheres.len() * 3],
-            bounds: vec![0.0; robot.model.links.len() * 3],
+            vars: vec![0.0; m.dof()],
+            poses,
+            world: vec![0.0; s.len() * 3],
+            bounds: vec![0.0; m.links.len() * 3],
             checks: 0,
+            plan,
+            always_invalid,
         }
     }
 
@@ -139,7 +223,11 @@ impl<'a> Checker<'a> {
         r.group.expand(q, &mut self.vars);
         r.model.fk_unchecked(&self.vars, &mut self.poses);
         let s = &r.spheres;
-        for &l in &s.check_order {
+        if self.always_invalid {
+            return false;
+        }
+        for (l, near) in &self.plan {
+            let l = *l;
             let t: &[f64; 12] = self.poses[l * POSE_LEN..(l + 1) * POSE_LEN].try_into().expect("12 numbers");
             let (bc, br) = s.bounds[l];
             let bw = pose::apply(t, bc);
@@ -149,7 +237,8 @@ impl<'a> Checker<'a> {
                 let c = [s.centers[3 * i], s.centers[3 * i + 1], s.centers[3 * i + 2]];
                 self.world[3 * i..3 * i + 3].copy_from_slice(&pose::apply(t, c));
             }
-            for o in &self.env.obstacles {
+            for &k in near {
+                let o = &self.env.obstacles[k];
                 if !o.hits_sphere(bw, br) {
                     continue;
                 }
