@@ -44,14 +44,36 @@ def quat_to_euler_xyz(q):
     return [roll, pitch, yaw]
 
 
+def quat_mul(a, b):
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return [
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+        aw * bw - ax * bx - ay * by - az * bz,
+    ]
+
+
+def quat_rotate(q, v):
+    x, y, z, w = q
+    p = quat_mul(quat_mul(q, [v[0], v[1], v[2], 0.0]), [-x, -y, -z, w])
+    return p[:3]
+
+
 def vamp_env(vamp, scene, set_name):
     env = vamp.Environment()
     for obj in scene["world"]["collision_objects"]:
-        if obj.get("pose"):
-            raise SystemExit("object poses are not converted for VAMP (none in MotionBenchMaker)")
+        base = obj.get("pose") or {}
+        bq = list(base.get("orientation", [0, 0, 0, 1]))
+        n = math.sqrt(sum(c * c for c in bq)) or 1.0
+        bq = [c / n for c in bq]
+        bt = list(base.get("position", [0, 0, 0]))
         for prim, pose in zip(obj["primitives"], obj["primitive_poses"]):
-            pos = list(pose["position"])
-            eul = quat_to_euler_xyz(pose["orientation"])
+            # Primitive poses are relative to the object's pose (MoveIt).
+            r = quat_rotate(bq, pose["position"])
+            pos = [r[0] + bt[0], r[1] + bt[1], r[2] + bt[2]]
+            eul = quat_to_euler_xyz(quat_mul(bq, list(pose["orientation"])))
             d = prim["dimensions"]
             if prim["type"] == "box":
                 env.add_cuboid(vamp.Cuboid(pos, eul, [d[0] / 2, d[1] / 2, d[2] / 2]))

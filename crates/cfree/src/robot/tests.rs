@@ -451,3 +451,53 @@ fn robot_request_errors_name_the_joint() {
     let env = mbm::scene_from_str(scene, Path::new("s.yaml")).unwrap();
     assert_close(&env.obstacles[0].pose[9..], &[1.0, 1.0, 0.0], 1e-12, "composed pose");
 }
+
+#[test]
+fn robot_every_planner_solves_an_arm_problem() {
+    use crate::plan::{plan, PlanOptions, PlannerKind, Problem, PLANNER_NAMES};
+    let Some(d) = data() else { return };
+    let Some(dir) = unpack(&d, "panda") else { return };
+    let mut robot = load(&d, "panda", "panda_arm");
+    let f = dir.join("table_pick_panda");
+    let req = mbm::load_request(f.join("request0002.yaml"), &mut robot).unwrap();
+    // A box behind the arm: single-tree RRT reaches an exact goal among the table's
+    // obstacles too rarely for a test, so the table itself is left out.
+    let mut env = Environment::default();
+    env.obstacles.push(
+        Obstacle::new(
+            "post",
+            pose::from_xyz_rpy([-0.5, 0.3, 0.5], [0.0; 3]),
+            Shape::Box { half: [0.1, 0.1, 0.5] },
+        )
+        .unwrap(),
+    );
+    let space = robot.group.space().unwrap();
+    let problem = Problem::new(space.clone(), &req.start, &req.goal);
+    let mut c = Checker::new(&robot, &env);
+    for name in PLANNER_NAMES {
+        let planner: PlannerKind = name.parse().unwrap();
+        let optimising = matches!(planner, PlannerKind::RrtStar | PlannerKind::PrmStar);
+        let opts = PlanOptions {
+            planner,
+            range: 1.0,
+            max_step: 1.0 / 32.0,
+            simplify: true,
+            max_iterations: if optimising { 3000 } else { 200_000 },
+            goal_bias: Some(0.2),
+            time_limit: 20.0,
+            ..PlanOptions::default()
+        };
+        let res = plan(&problem, |q: &[f64]| c.is_valid(q), &opts).unwrap();
+        println!("{name}: solved {} in {:.3} s, {} iterations", res.solved, res.time, res.iterations);
+        assert!(res.solved, "{name}");
+        let mut q = vec![0.0; 7];
+        for w in res.states().windows(2) {
+            let n = (space.distance(w[0], w[1]) * 1024.0).ceil() as usize;
+            for k in 0..=n {
+                space.interpolate(w[0], w[1], k as f64 / n.max(1) as f64, &mut q);
+                assert!(c.is_valid(&q), "{name}: a returned motion collides");
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
