@@ -1,9 +1,9 @@
 //! State validity for an arm with a sphere model: forward kinematics, then every link's
 //! spheres against the obstacles and the self-collision pairs, with early exit.
 //!
-//! Order: links tip first ([`SphereModel::check_order`]); for each, its spheres go to world
-//! coordinates and its bounding sphere is tested against each obstacle's before the spheres
-//! are; then the self-collision pairs, bounding spheres first. Cost per state: FK (O(links))
+//! Order: links tip first ([`SphereModel::check_order`]); for each, its bounding sphere is
+//! tested against each obstacle within its reach, and only when it meets one do its spheres
+//! go to world coordinates and get tested; then the self-collision pairs, bounding spheres first. Cost per state: FK (O(links))
 //! plus O(spheres) transforms plus, in the worst case, spheres × obstacles exact tests and
 //! the pairs' sphere products; the bounding spheres cut most of that. The checker owns its
 //! scratch buffers: no allocation per call.
@@ -100,6 +100,7 @@ pub struct Checker<'a> {
     poses: Vec<f64>,
     world: Vec<f64>,
     bounds: Vec<f64>,
+    done: Vec<bool>,
     checks: u64,
     /// Per link in check order: the link and the obstacles within its reach.
     plan: Vec<(usize, Vec<usize>)>,
@@ -195,6 +196,7 @@ impl<'a> Checker<'a> {
             poses,
             world: vec![0.0; s.len() * 3],
             bounds: vec![0.0; m.links.len() * 3],
+            done: vec![false; m.links.len()],
             checks: 0,
             plan,
             always_invalid,
@@ -226,23 +228,20 @@ impl<'a> Checker<'a> {
         if self.always_invalid {
             return false;
         }
+        self.done.fill(false);
         for (l, near) in &self.plan {
             let l = *l;
             let t: &[f64; 12] = self.poses[l * POSE_LEN..(l + 1) * POSE_LEN].try_into().expect("12 numbers");
             let (bc, br) = s.bounds[l];
             let bw = pose::apply(t, bc);
             self.bounds[3 * l..3 * l + 3].copy_from_slice(&bw);
-            let range = s.ranges[l].clone();
-            for i in range.clone() {
-                let c = [s.centers[3 * i], s.centers[3 * i + 1], s.centers[3 * i + 2]];
-                self.world[3 * i..3 * i + 3].copy_from_slice(&pose::apply(t, c));
-            }
             for &k in near {
                 let o = &self.env.obstacles[k];
                 if !o.hits_sphere(bw, br) {
                     continue;
                 }
-                for i in range.clone() {
+                spheres_to_world(s, &self.poses, &mut self.world, &mut self.done, l);
+                for i in s.ranges[l].clone() {
                     let c = [self.world[3 * i], self.world[3 * i + 1], self.world[3 * i + 2]];
                     if o.hits_sphere(c, s.radii[i]) {
                         return false;
@@ -255,6 +254,8 @@ impl<'a> Checker<'a> {
             if dist2(&self.bounds[3 * a..3 * a + 3], &self.bounds[3 * b..3 * b + 3]) > (ra + rb) * (ra + rb) {
                 continue;
             }
+            spheres_to_world(s, &self.poses, &mut self.world, &mut self.done, a);
+            spheres_to_world(s, &self.poses, &mut self.world, &mut self.done, b);
             let cb = &self.bounds[3 * b..3 * b + 3];
             for i in s.ranges[a].clone() {
                 // Each sphere of `a` against `b`'s bounding sphere, before `b`'s spheres.
@@ -287,6 +288,20 @@ impl<'a> Checker<'a> {
             *o = self.is_valid(q);
         }
         Ok(())
+    }
+}
+
+/// Link `l`'s spheres to world coordinates, once per state (`done` marks the links done).
+#[inline]
+fn spheres_to_world(s: &SphereModel, poses: &[f64], world: &mut [f64], done: &mut [bool], l: usize) {
+    if done[l] {
+        return;
+    }
+    done[l] = true;
+    let t: &[f64; 12] = poses[l * POSE_LEN..(l + 1) * POSE_LEN].try_into().expect("12 numbers");
+    for i in s.ranges[l].clone() {
+        let c = [s.centers[3 * i], s.centers[3 * i + 1], s.centers[3 * i + 2]];
+        world[3 * i..3 * i + 3].copy_from_slice(&pose::apply(t, c));
     }
 }
 
