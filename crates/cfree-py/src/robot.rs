@@ -116,15 +116,17 @@ impl PyRobot {
         let m = &self.robot.model;
         let links = m.links.len();
         let out = py.allow_threads(|| -> cfree::Result<Vec<f64>> {
-            let mut full = vec![0.0; rows * m.dof()];
-            for (qg, f) in data.chunks_exact(g.dim()).zip(full.chunks_exact_mut(m.dof())) {
-                g.expand(qg, f);
-            }
-            let mut poses = vec![0.0; rows * links * POSE_LEN];
-            m.fk_batch(&full, &mut poses)?;
+            // One configuration at a time through small scratch buffers, straight into the
+            // (n, links, 4, 4) output.
+            let mut full = vec![0.0; m.dof()];
+            let mut poses = vec![0.0; links * POSE_LEN];
             let mut out = Vec::with_capacity(rows * links * 16);
-            for p in poses.chunks_exact(POSE_LEN) {
-                out.extend_from_slice(&cfree::robot::pose::to_matrix(p.try_into().expect("12 numbers")));
+            for qg in data.chunks_exact(g.dim()) {
+                g.expand(qg, &mut full);
+                m.fk(&full, &mut poses)?;
+                for p in poses.chunks_exact(POSE_LEN) {
+                    out.extend_from_slice(&cfree::robot::pose::to_matrix(p.try_into().expect("12 numbers")));
+                }
             }
             Ok(out)
         });
