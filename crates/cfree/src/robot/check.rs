@@ -103,7 +103,7 @@ pub struct Checker<'a> {
     done: Vec<bool>,
     checks: u64,
     /// Per link in check order: the link and the obstacles within its reach.
-    plan: Vec<(usize, Vec<usize>)>,
+    pub(crate) plan: Vec<(usize, Vec<usize>)>,
     /// A link that never moves (no planned joint above it) meets an obstacle: nothing is valid.
     always_invalid: bool,
 }

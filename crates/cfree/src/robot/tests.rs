@@ -501,3 +501,58 @@ fn robot_every_planner_solves_an_arm_problem() {
     }
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
+
+#[test]
+fn robot_static_links_and_far_obstacles() {
+    let Some(d) = data() else { return };
+    let robot = load(&d, "panda", "panda_arm");
+    let q = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    // A box around the fixed base link: every state is in collision.
+    let mut env = Environment::default();
+    env.obstacles.push(
+        Obstacle::new("base", pose::from_xyz_rpy([0.0, 0.0, 0.05], [0.0; 3]), Shape::Sphere { radius: 0.01 })
+            .unwrap(),
+    );
+    assert!(!Checker::new(&robot, &env).is_valid(&q));
+    // Obstacles beyond the arm's reach never collide and are culled for every link; one within
+    // reach of the hand only is tested against it.
+    let mut env = Environment::default();
+    env.obstacles.push(
+        Obstacle::new("far", pose::from_xyz_rpy([5.0, 0.0, 0.5], [0.0; 3]), Shape::Box { half: [0.5; 3] })
+            .unwrap(),
+    );
+    let mut c = Checker::new(&robot, &env);
+    assert!(c.is_valid(&q));
+    assert!(c.plan.iter().all(|(_, near)| near.is_empty()));
+    let mut rng = Pcg64::seed_from_u64(9);
+    let mut env = random_env(&mut rng, 0);
+    for k in 0..30 {
+        // Obstacles on a shell 0.3 to 1.6 m from the base: some within reach, some not.
+        let r = 0.3 + 1.3 * uniform(&mut rng);
+        let (th, z) = (std::f64::consts::TAU * uniform(&mut rng), 1.2 * uniform(&mut rng));
+        let t = [r * th.cos(), r * th.sin(), z];
+        env.obstacles.push(
+            Obstacle::new(format!("s{k}"), pose::from_xyz_rpy(t, [0.0; 3]), Shape::Sphere { radius: 0.05 })
+                .unwrap(),
+        );
+    }
+    let mut c = Checker::new(&robot, &env);
+    let (mut agree, mut culled) = (0, 0);
+    for _ in 0..500 {
+        let q: Vec<f64> = (0..7)
+            .map(|i| robot.group.lower[i] + uniform(&mut rng) * (robot.group.upper[i] - robot.group.lower[i]))
+            .collect();
+        let fast = c.is_valid(&q);
+        let mut full = vec![0.0; robot.model.dof()];
+        robot.group.expand(&q, &mut full);
+        let mut poses = vec![0.0; robot.model.links.len() * POSE_LEN];
+        robot.model.fk(&full, &mut poses).unwrap();
+        let (lo, hi) = (brute(&robot, &env, &poses, -1e-7), brute(&robot, &env, &poses, 1e-7));
+        if lo == hi {
+            assert_eq!(fast, lo, "q = {q:?}");
+            agree += 1;
+        }
+    }
+    culled += c.plan.iter().map(|(_, near)| env.obstacles.len() - near.len()).sum::<usize>();
+    assert!(agree > 490 && culled > 0, "{agree} compared, {culled} link-obstacle pairs culled");
+}
