@@ -5,8 +5,8 @@
 //! Scene: `world.collision_objects[]` with `id`, `primitives[{type: box|cylinder|sphere,
 //! dimensions}]`, `primitive_poses[{position, orientation: [x, y, z, w]}]` and an optional
 //! object `pose`, to which the primitive poses are relative (MoveIt's convention). Box
-//! dimensions are full side lengths; a cylinder is [height, radius] about local z; a sphere
-//! is [radius]. The scene's allowed collision matrix is not used: self-collision follows the
+//! dimensions are full side lengths; a cylinder is `[height, radius]` about local z; a sphere
+//! is `[radius]`. The scene's allowed collision matrix is not used: self-collision follows the
 //! SRDF, as VAMP's does. Request: `start_state.joint_state.{name, position}` and
 //! `goal_constraints[0].joint_constraints[{joint_name, position}]`. Cost: O(file size).
 
