@@ -174,6 +174,9 @@ impl PyRobot {
     }
 }
 
+/// What [`mbm_load`] returns: the environment, the start and the goal.
+type MbmProblem<'py> = (PyEnvironment, Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+
 /// Reads a MotionBenchMaker problem for `robot`: the obstacles of `scene` (PlanningScene
 /// YAML), and the start and goal of `request` (MotionPlanRequest YAML) in the group's joint
 /// order. The request's start state sets the robot's joints outside the group (fingers).
@@ -183,7 +186,7 @@ pub(crate) fn mbm_load<'py>(
     scene: PathBuf,
     request: PathBuf,
     mut robot: PyRefMut<'py, PyRobot>,
-) -> PyResult<(PyEnvironment, Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+) -> PyResult<MbmProblem<'py>> {
     let env = mbm::load_scene(&scene).map_err(value_err)?;
     let req = mbm::load_request(&request, &mut robot.robot).map_err(value_err)?;
     if req.start.is_empty() {
