@@ -4,8 +4,10 @@
 //! here (separating axes), penetrates nothing, while discrete validation (measured) does
 //! return some penetrating paths; (2) on random motions near the obstacles, the certified
 //! validator never accepts a motion the oracle rejects, and accepts motions that stay well
-//! clear; (3) on the SE(3) mesh scene, certified paths pass a fine discrete re-check (every
-//! 1e-4 of each component's extent, exact mesh intersection tests). Cost: a few seconds in
+//! clear; (3) on the other shipped geometric scenes (SE(2), SE(3) with boxes and meshes,
+//! Dubins, Reeds–Shepp), every planner's certified paths pass a fine discrete re-check (every
+//! 1e-4 of each component's extent, exact intersection tests), and whatever the certified
+//! validator accepts there, the fine re-check accepts. Cost: a few seconds in
 //! release. The long version: `CFREE_CERT_SEEDS=100 CFREE_CERT_MOTIONS=100000 cargo test
 //! --release -p cfree --test certified` (seeds per planner and scene; random motions per
 //! scene).
@@ -192,29 +194,45 @@ fn certified_validation_accepts_motions_that_stay_clear() {
     }
 }
 
+/// The other shipped geometric scenes (SE(2) bug trap, SE(3) boxes and meshes, the car
+/// spaces): every planner's certified paths pass a fine discrete re-check (every 1e-4 of each
+/// component's extent, the scene's exact intersection tests).
 #[test]
-fn certified_mesh_paths_pass_a_fine_discrete_recheck() {
-    let s = scene("mesh_ring");
-    let fine = MotionValidator::new(s.space.clone(), 1e-4).unwrap();
-    let mut solved = 0;
-    for seed in 0..env_count("CFREE_CERT_SEEDS", 2) {
-        let o = PlanOptions { seed, simplify: true, time_limit: 30.0, ..s.planner.clone() };
-        assert_eq!(o.validation, Validation::Certified, "the mesh scene certifies by default");
-        let r = s.plan(&o).unwrap();
-        if !r.solved {
-            continue;
+fn certified_paths_of_every_planner_pass_a_fine_recheck_on_every_scene() {
+    for name in ["bug_trap", "rigid_3d", "mesh_ring", "dubins_parking", "reeds_shepp_parallel"] {
+        let s = scene(name);
+        let fine = MotionValidator::new(s.space.clone(), 1e-4).unwrap();
+        let mut solved = 0;
+        for planner in PlannerKind::ALL {
+            for seed in 0..env_count("CFREE_CERT_SEEDS", 1) {
+                let star = matches!(planner, PlannerKind::RrtStar | PlannerKind::PrmStar);
+                let o = PlanOptions {
+                    planner,
+                    seed,
+                    simplify: true,
+                    time_limit: 5.0,
+                    max_iterations: if star { 1500 } else { 100_000 },
+                    ..s.planner.clone()
+                };
+                assert_eq!(o.validation, Validation::Certified, "{name} certifies by default");
+                let r = s.plan(&o).unwrap();
+                if !r.solved {
+                    continue;
+                }
+                solved += 1;
+                for w in r.states().windows(2) {
+                    assert!(
+                        fine.check_known(w[0], w[1], Known::Both, &mut |q: &[f64]| s.is_valid(q)),
+                        "{name}, {planner}, seed {seed}: a certified motion {:?} → {:?} fails the fine re-check",
+                        w[0],
+                        w[1]
+                    );
+                }
+            }
         }
-        solved += 1;
-        for w in r.states().windows(2) {
-            assert!(
-                fine.check_known(w[0], w[1], Known::Both, &mut |q: &[f64]| s.is_valid(q)),
-                "seed {seed}: a certified motion {:?} → {:?} fails the fine re-check",
-                w[0],
-                w[1]
-            );
-        }
+        eprintln!("{name}: {solved} certified paths re-checked");
+        assert!(solved >= 3, "{name}: only {solved} solved");
     }
-    assert!(solved >= 1, "mesh_ring: nothing solved");
 }
 
 /// Every shipped geometric scene: random motions from free states near obstacles (clearance
