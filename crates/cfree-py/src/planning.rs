@@ -380,6 +380,20 @@ impl PyPlanResult {
 /// while a scene's own checker plans; Ctrl-C stops planning (signals are polled between
 /// iterations, at most every 20 ms)
 /// and raises KeyboardInterrupt, as does an exception raised by `is_valid` (re-raised).
+///
+/// Defaults (a scene's `[planner]` table overrides them): planner "rrtconnect" (OMPL's names
+/// work too: "RRTConnect", "RRTstar", "PRM*", "LazyPRM"); time_limit 10 s; max_iterations
+/// 200000; range 0 = 0.2 × the space's extent (its largest distance); goal_bias 0.05 (0.5
+/// for EST, as OMPL); resolution 0.01 = a fraction of each component's extent, as OMPL's
+/// longest valid segment fraction (a motion gets the largest count over the components);
+/// k 0 = 10 roadmap neighbours (PRM); simplify True. The SE(2)/SE(3) distance is
+/// √(w_t·|Δp|² + w_r·θ²), weights (1, 0.25) unless the space says otherwise; OMPL's SE(2) is
+/// `Compound([(RealVector(lo, hi), 1), (SO2(), 0.5)], p=1)` (a weighted sum). A start or goal outside the
+/// bounds (angles outside [−π, π]) is an error, as OMPL's "invalid start". `goal_tolerance`
+/// > 0 makes the goal a region (every planner stops inside it). `batch=True` pays off when
+/// motions are long (many states each): on short ones its per-call array costs more than it
+/// saves. `result.stats` keys: solved, time, iterations, vertices, edges, checks,
+/// nn_queries, length, raw_length, planner, nn, validation.
 #[pyfunction]
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,

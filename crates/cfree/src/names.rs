@@ -16,7 +16,10 @@
 //!
 //! gives `EngineKind::ALL`, `EngineKind::NAMES` (the canonical names, in order),
 //! `name()`, `Display`, `serde::Serialize` (as the name) and a `FromStr` whose error is
-//! [`crate::Error::UnknownName`] with `what` = `"rng"` and the names as `expected`.
+//! [`crate::Error::UnknownName`] with `what` = `"rng"` and the names as `expected`. Names
+//! are matched as OMPL users write them too ([`normalize`]): case does not matter, `-`, `_`
+//! and spaces are ignored, `*` reads "star" and `+` reads "p" (`RRTConnect`, `RRT*`,
+//! `LazyPRM`, `xoshiro256++`), and OMPL's `geometric_` / `control_` prefixes are dropped.
 
 macro_rules! named_choice {
     (
@@ -55,9 +58,18 @@ macro_rules! named_choice {
             type Err = $crate::Error;
 
             fn from_str(s: &str) -> $crate::Result<Self> {
-                match s {
-                    $( $name $(| $alias)* => Ok($T::$V), )+
-                    _ => Err($crate::Error::UnknownName {
+                let key = $crate::names::normalize(s);
+                let pick = |k: &str| match k {
+                    $( $name $(| $alias)* => Some($T::$V), )+
+                    _ => None,
+                };
+                // OMPL's Planner Arena names: `geometric_RRTConnect`, `control_RRT`.
+                let found = pick(&key).or_else(|| {
+                    ["geometric", "control"].iter().find_map(|p| key.strip_prefix(p).and_then(pick))
+                });
+                match found {
+                    Some(v) => Ok(v),
+                    None => Err($crate::Error::UnknownName {
                         what: $what.into(),
                         name: s.into(),
                         expected: Self::NAMES.join(", "),
@@ -72,4 +84,19 @@ macro_rules! named_choice {
             }
         }
     };
+}
+
+/// A name as the choices are spelt: ASCII lowercase, without `-`, `_` and spaces, `*` as
+/// "star" and `+` as "p" (so `RRT*` is `rrtstar`, `xoshiro256++` is `xoshiro256pp`).
+pub(crate) fn normalize(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 4);
+    for c in s.trim().chars() {
+        match c {
+            '-' | '_' | ' ' => {}
+            '*' => out.push_str("star"),
+            '+' => out.push('p'),
+            c => out.push(c.to_ascii_lowercase()),
+        }
+    }
+    out
 }

@@ -568,3 +568,31 @@ fn stopped_certified_plans_return_their_paths() {
         assert_eq!(r.validation, Validation::Certified, "{planner}");
     }
 }
+
+/// Names as OMPL users write them (issue #28: `RRTstar` was refused).
+#[test]
+fn choices_parse_as_ompl_spells_them() {
+    use crate::sample::{EngineKind, SamplerKind};
+    for (name, kind) in [
+        ("RRTConnect", PlannerKind::RrtConnect),
+        ("rrt-connect", PlannerKind::RrtConnect),
+        ("RRT_Connect", PlannerKind::RrtConnect),
+        ("RRTstar", PlannerKind::RrtStar),
+        ("RRT*", PlannerKind::RrtStar),
+        ("PRM*", PlannerKind::PrmStar),
+        ("LazyPRM", PlannerKind::LazyPrm),
+        ("geometric_PRMstar", PlannerKind::PrmStar),
+        (" EST ", PlannerKind::Est),
+    ] {
+        assert_eq!(name.parse::<PlannerKind>().unwrap(), kind, "{name}");
+    }
+    assert_eq!("xoshiro256++".parse::<EngineKind>().unwrap(), EngineKind::Xoshiro256pp);
+    assert_eq!("MT19937".parse::<EngineKind>().unwrap(), EngineKind::Mt19937);
+    assert_eq!("Halton".parse::<SamplerKind>().unwrap(), SamplerKind::Halton);
+    assert_eq!("Certified".parse::<Validation>().unwrap(), Validation::Certified);
+    // Unknown names still name what was asked and what is known.
+    let e = "RRTx".parse::<PlannerKind>().unwrap_err().to_string();
+    assert!(e.contains("RRTx") && e.contains("rrtconnect"), "{e}");
+    assert!("geometric_".parse::<PlannerKind>().is_err());
+    assert!("".parse::<PlannerKind>().is_err());
+}
