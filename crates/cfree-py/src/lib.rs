@@ -23,6 +23,7 @@
 use pyo3::prelude::*;
 
 mod bench_hooks;
+mod car_paths;
 mod collide;
 mod convert;
 mod interrupt;
@@ -48,13 +49,13 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sampling::register(m)?;
     nn::register(m)?;
     bench_hooks::register(m)?;
-    m.add_class::<planning::PyDubins>()?;
-    m.add_class::<planning::PyReedsShepp>()?;
-    m.add_class::<planning::PyCarPath>()?;
+    m.add_class::<car_paths::PyDubins>()?;
+    m.add_class::<car_paths::PyReedsShepp>()?;
+    m.add_class::<car_paths::PyCarPath>()?;
     m.add_class::<planning::PyScene>()?;
     m.add_class::<planning::PyPlanResult>()?;
-    m.add_function(wrap_pyfunction!(planning::dubins, m)?)?;
-    m.add_function(wrap_pyfunction!(planning::reeds_shepp, m)?)?;
+    m.add_function(wrap_pyfunction!(car_paths::dubins, m)?)?;
+    m.add_function(wrap_pyfunction!(car_paths::reeds_shepp, m)?)?;
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
     m.add_function(wrap_pyfunction!(planning::view_html, m)?)?;
     m.add_class::<kino::PySystem>()?;
