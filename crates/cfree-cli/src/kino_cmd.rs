@@ -35,12 +35,7 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
 
 /// Returns whether the plan solved the scene (main.rs turns `false` into exit status 1).
 pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
-    crate::render::check_outputs(&[
-        ("--json", a.json.as_deref()),
-        ("--svg", a.svg.as_deref()),
-        ("--png", a.png.as_deref()),
-        ("--html", a.html.as_deref()),
-    ])?;
+    a.check_outputs()?;
     let o = options(scene, a)?;
     let problem = scene.kino_problem().expect("a kinodynamic scene");
     let k = scene.kino.as_ref().expect("a kinodynamic scene");

@@ -72,6 +72,19 @@ pub struct PlanArgs {
     pub html: Option<String>,
 }
 
+impl PlanArgs {
+    /// Checks every output file (`--json`, `--svg`, `--png`, `--html`) before planning, so a
+    /// path that cannot be written fails at once, not after the run.
+    pub fn check_outputs(&self) -> Result<(), CliError> {
+        crate::render::check_outputs(&[
+            ("--json", self.json.as_deref()),
+            ("--svg", self.svg.as_deref()),
+            ("--png", self.png.as_deref()),
+            ("--html", self.html.as_deref()),
+        ])
+    }
+}
+
 /// The options after the scene's defaults and the flags (names parsed here).
 pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
     let mut o = scene.planner.clone();
@@ -98,12 +111,7 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
 /// Plans on a geometric scene (main.rs sends a kinodynamic one to `kino_cmd::run`).
 /// Returns whether the plan solved the scene (main.rs turns `false` into exit status 1).
 pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
-    crate::render::check_outputs(&[
-        ("--json", a.json.as_deref()),
-        ("--svg", a.svg.as_deref()),
-        ("--png", a.png.as_deref()),
-        ("--html", a.html.as_deref()),
-    ])?;
+    a.check_outputs()?;
     let o = options(scene, a)?;
     let r = scene.plan(&o)?;
     println!("{}", summary(scene, &o, &r));
