@@ -7,7 +7,6 @@
 //! the value; nothing panics on user input.
 
 mod bench_cmd;
-mod bench_db;
 mod demo_cmd;
 mod kino_cmd;
 mod plan_cmd;
@@ -39,7 +38,7 @@ enum Command {
     #[command(allow_negative_numbers = true)]
     Sample(sample_cmd::SampleArgs),
     /// Run a benchmark config (problems × planner configs × seeds) into a Planner Arena
-    /// SQLite database; runs already recorded are skipped.
+    /// SQLite database; runs already recorded are skipped. `cfree bench report DB` draws one.
     Bench(bench_cmd::BenchArgs),
 }
 

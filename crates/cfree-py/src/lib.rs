@@ -13,6 +13,7 @@
 //! | `sampling.rs` | quasi-random sequences, `Rng`, point-set quality |
 //! | `nn.rs` | `Linear`, `KDTree`, `GNAT` (over a space or a Python metric) |
 //! | `bench_hooks.rs` | the private `_bench` submodule: Rust-side timings of nn queries |
+//! | `bench.rs` | `BenchConfig`, `bench_record`: the benchmark runner under `cfree.bench.run` |
 //! | `collide.rs`, `planar.rs` | 3D and planar shapes, poses, pair queries, `World` |
 //! | `planning.rs` | car paths, scenes, `plan`, the viewer page |
 //! | `kino.rs` | `cfree.kino`: systems, simulators, control-based planning |
@@ -22,6 +23,7 @@
 
 use pyo3::prelude::*;
 
+mod bench;
 mod bench_hooks;
 mod car_paths;
 mod collide;
@@ -49,6 +51,8 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sampling::register(m)?;
     nn::register(m)?;
     bench_hooks::register(m)?;
+    m.add_class::<bench::PyBenchConfig>()?;
+    m.add_function(wrap_pyfunction!(bench::bench_record, m)?)?;
     m.add_class::<car_paths::PyDubins>()?;
     m.add_class::<car_paths::PyReedsShepp>()?;
     m.add_class::<car_paths::PyCarPath>()?;

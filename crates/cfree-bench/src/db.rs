@@ -21,7 +21,7 @@
 //! file with it). Cost: one `INSERT` and one `UPDATE` in a transaction per run, tens of
 //! microseconds; nothing during planning.
 
-use crate::CliError;
+use crate::BenchError;
 use rusqlite::types::Value;
 use rusqlite::{params, Connection, OptionalExtension};
 use std::collections::HashSet;
@@ -169,8 +169,8 @@ pub struct Db {
     path: String,
 }
 
-fn db_err(path: &str, e: rusqlite::Error) -> CliError {
-    CliError(format!("--db '{path}': {e}"))
+fn db_err(path: &str, e: rusqlite::Error) -> BenchError {
+    BenchError(format!("--db '{path}': {e}"))
 }
 
 const SCHEMA: &str = "
@@ -197,7 +197,7 @@ impl Db {
     /// Opens (or creates) the database at `path` and brings its schema up to what cfree
     /// writes: the five tables, the missing columns, the `status` enum and the unique index
     /// on (experimentid, plannerid, seed) that makes a resumed benchmark skip recorded runs.
-    pub fn open(path: &str) -> Result<Db, CliError> {
+    pub fn open(path: &str) -> Result<Db, BenchError> {
         let conn = Connection::open(path).map_err(|e| db_err(path, e))?;
         let db = Db { conn, path: path.to_string() };
         db.migrate().map_err(|e| db_err(path, e))?;
@@ -245,9 +245,9 @@ impl Db {
     }
 
     /// The id of the experiment of `e.benchmark` and `e.name`, inserted if new; an existing
-    /// one gets `e`'s run count, version and setup (its date and total time stay). An
+    /// one gets `e`'s run count, version, setup and cpuinfo (the last run's worker count; its date and total time stay). An
     /// existing one recorded under other limits is an error: its runs would not compare.
-    pub fn experiment(&self, e: &Experiment) -> Result<i64, CliError> {
+    pub fn experiment(&self, e: &Experiment) -> Result<i64, BenchError> {
         let f = || -> rusqlite::Result<Option<(i64, f64, f64)>> {
             self.conn
                 .query_row(
@@ -259,7 +259,7 @@ impl Db {
         };
         if let Some((id, time, memory)) = f().map_err(|err| db_err(&self.path, err))? {
             if time != e.timelimit || memory != e.memorylimit {
-                return Err(CliError(format!(
+                return Err(BenchError(format!(
                     "--db '{}': benchmark '{}' recorded problem '{}' with time_limit {time} and memory_limit {memory} \
                      (the config says {} and {}): rename the benchmark or write another database",
                     self.path, e.benchmark, e.name, e.timelimit, e.memorylimit
@@ -267,8 +267,8 @@ impl Db {
             }
             self.conn
                 .execute(
-                    "UPDATE experiments SET runcount = ?2, version = ?3, setup = ?4 WHERE id = ?1",
-                    params![id, e.runcount, e.version, e.setup],
+                    "UPDATE experiments SET runcount = ?2, version = ?3, setup = ?4, cpuinfo = ?5 WHERE id = ?1",
+                    params![id, e.runcount, e.version, e.setup, e.cpuinfo],
                 )
                 .map_err(|err| db_err(&self.path, err))?;
             return Ok(id);
@@ -297,7 +297,7 @@ impl Db {
     }
 
     /// The id of the planner config (`name`, `settings`), inserted if new.
-    pub fn planner_config(&self, name: &str, settings: &str) -> Result<i64, CliError> {
+    pub fn planner_config(&self, name: &str, settings: &str) -> Result<i64, BenchError> {
         let f = || -> rusqlite::Result<i64> {
             let id: Option<i64> = self
                 .conn
@@ -320,7 +320,7 @@ impl Db {
     }
 
     /// The seeds already recorded for (experiment, planner config).
-    pub fn recorded_seeds(&self, experiment: i64, planner: i64) -> Result<HashSet<i64>, CliError> {
+    pub fn recorded_seeds(&self, experiment: i64, planner: i64) -> Result<HashSet<i64>, BenchError> {
         let f = || -> rusqlite::Result<HashSet<i64>> {
             let mut st = self.conn.prepare(
                 "SELECT seed FROM runs WHERE experimentid = ?1 AND plannerid = ?2 AND seed IS NOT NULL",
@@ -341,7 +341,7 @@ impl Db {
         planner: i64,
         run: &RunRow,
         elapsed: f64,
-    ) -> Result<bool, CliError> {
+    ) -> Result<bool, BenchError> {
         let names: Vec<&str> = RUN_COLUMNS.iter().map(|(n, _)| *n).collect();
         let sql = format!(
             "INSERT OR IGNORE INTO runs (experimentid, plannerid, {}) VALUES (?1, ?2, {})",
@@ -368,7 +368,7 @@ impl Db {
 
     /// (runs, solved, median time in seconds) of (experiment, planner config), every run
     /// recorded so far counted.
-    pub fn summary(&self, experiment: i64, planner: i64) -> Result<(usize, usize, Option<f64>), CliError> {
+    pub fn summary(&self, experiment: i64, planner: i64) -> Result<(usize, usize, Option<f64>), BenchError> {
         let f = || -> rusqlite::Result<(usize, usize, Option<f64>)> {
             let mut st = self
                 .conn
@@ -399,7 +399,7 @@ impl Db {
     /// script gives the same experiment, planner names and runs; the settings become one
     /// `key = value` line each. Names with spaces have them replaced by `_` (OMPL reads the
     /// experiment name as one word).
-    pub fn ompl_log(&self, experiment: i64) -> Result<String, CliError> {
+    pub fn ompl_log(&self, experiment: i64) -> Result<String, BenchError> {
         self.ompl_log_inner(experiment).map_err(|e| db_err(&self.path, e))
     }
 
