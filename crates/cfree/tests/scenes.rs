@@ -94,3 +94,33 @@ fn solve_kinodynamic(scene: &Scene) {
         }
     }
 }
+
+/// RRT-Connect with a quasi-random sequence: each tree draws from its own stream. Dealt out
+/// alternately, the base-2 first coordinate of Halton and Sobol sent every sample of one tree
+/// to one half of the maze: for 3 of seeds 0–3 with Halton neither tree ever grew (2 vertices
+/// after 200,000 iterations), found by the RNG study (bench/studies/).
+#[test]
+fn rrt_connect_with_a_sequence_grows_both_trees() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/maze.toml");
+    let scene = Scene::load(path).unwrap();
+    for sampler in ["halton", "sobol"] {
+        for deterministic in [false, true] {
+            for seed in 0..6 {
+                let opts = PlanOptions {
+                    seed,
+                    sampler: sampler.parse().unwrap(),
+                    deterministic,
+                    validation: "discrete".parse().unwrap(),
+                    max_iterations: 100_000,
+                    time_limit: 30.0,
+                    ..scene.planner.clone()
+                };
+                let r = scene.plan(&opts).unwrap();
+                assert!(r.solved, "{sampler} (plain: {deterministic}), seed {seed}: not solved in {} iterations, {} vertices", r.iterations, r.vertices);
+                if deterministic {
+                    break; // the plain sequence does not depend on the seed
+                }
+            }
+        }
+    }
+}

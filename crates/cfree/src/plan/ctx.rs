@@ -5,13 +5,43 @@
 use super::{PlanOptions, Problem};
 use crate::local::{steer, CertifiedValidator, Clearance, Known, MotionValidator};
 use crate::nn::AnyNearestNeighbors;
-use crate::sample::{AnyEngine, AnySource, Engine, SourceOptions, SpaceSampler};
+use crate::sample::{AnyEngine, AnySource, Engine, SamplerKind, SourceOptions, SpaceSampler};
 use crate::space::Space;
 use crate::{Error, Result};
 use std::time::Instant;
 
 /// A seed for the planner's own engine, decorrelated from the sampler's.
 const CHOICE_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// A seed for the second tree's stream of a sequence ([`Ctx::sample_for`]).
+const STREAM_SEED_MIX: u64 = 0xD1B5_4A32_D192_ED03;
+
+/// Stream `stream` of the configured point source for the `query`-th query (sequences
+/// continue from `drawn`), as a set of `n` points where the source needs its size
+/// (Hammersley). Stream 0 is the planner's sampler; stream 1 is the second tree's of a
+/// bidirectional planner ([`Ctx::split_streams`]), scrambled by another seed.
+fn stream_source(
+    opts: &PlanOptions,
+    dim: usize,
+    query: u64,
+    drawn: u64,
+    stream: u64,
+    n: u64,
+) -> Result<AnySource> {
+    let seed = if stream == 0 { opts.seed } else { opts.seed ^ STREAM_SEED_MIX.wrapping_mul(stream) };
+    AnySource::from_kinds(
+        opts.sampler,
+        opts.rng,
+        dim,
+        SourceOptions {
+            seed: seed.wrapping_add(query.wrapping_mul(CHOICE_SEED_MIX)),
+            n,
+            start: drawn,
+            scramble: !opts.deterministic,
+            scramble_seed: Some(seed),
+        },
+    )
+}
 
 /// A batch checker for the states of a motion, row after row: one bool per row.
 pub(crate) type BatchCheck<'o> = Box<dyn FnMut(&[f64], &mut [bool]) + 'o>;
@@ -20,6 +50,11 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub space: S,
     pub opts: &'o PlanOptions,
     pub sampler: SpaceSampler<S, AnySource>,
+    /// The second tree's own stream of a quasi-random sequence ([`Ctx::sample_for`]); `None`
+    /// for an engine, whose independent draws both trees share.
+    second: Option<SpaceSampler<S, AnySource>>,
+    /// The query's index (see [`Ctx::resume`]), for [`Ctx::split_streams`].
+    query: u64,
     pub rng: AnyEngine,
     pub validator: MotionValidator<S>,
     is_valid: V,
@@ -119,18 +154,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         }
         let mut validator = MotionValidator::new(space.clone(), opts.resolution)?;
         validator.cap_step(opts.max_step);
-        let source = AnySource::from_kinds(
-            opts.sampler,
-            opts.rng,
-            space.unit_dim(),
-            SourceOptions {
-                seed: opts.seed.wrapping_add(query.wrapping_mul(CHOICE_SEED_MIX)),
-                n: opts.max_iterations as u64,
-                start: drawn,
-                scramble: !opts.deterministic,
-                scramble_seed: Some(opts.seed),
-            },
-        )?;
+        let source = stream_source(opts, space.unit_dim(), query, drawn, 0, opts.max_iterations as u64)?;
         let sampler = SpaceSampler::new(space.clone(), source)?;
         let rng = AnyEngine::from_kind(opts.rng, (opts.seed ^ CHOICE_SEED_MIX).wrapping_add(query));
         if !is_valid(&problem.start) {
@@ -157,6 +181,8 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             space,
             opts,
             sampler,
+            second: None,
+            query,
             rng,
             validator,
             is_valid,
@@ -222,6 +248,38 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
     pub fn sample(&mut self, out: &mut [f64]) {
         self.drawn += 1;
         self.sampler.sample(out);
+    }
+
+    /// Gives the second tree of a bidirectional planner its own stream of a quasi-random
+    /// sequence, for [`Ctx::sample_for`]: dealt out alternately, a sequence's points are not
+    /// uniform for either tree (the base-2 first coordinate of Halton and Sobol alternates
+    /// between the halves [0, ½) and [½, 1), so each tree would sample one half only).
+    /// The second stream is scrambled by another seed (plain: the same points); a Hammersley
+    /// set, whose size must be known, has half the iteration limit in each stream, so that
+    /// each sweeps its first coordinate across the whole space. An engine's independent
+    /// draws need no split: both trees share them as they come.
+    pub fn split_streams(&mut self) -> Result<()> {
+        if self.opts.sampler == SamplerKind::Random || self.second.is_some() {
+            return Ok(());
+        }
+        let (dim, n) = (self.space.unit_dim(), (self.opts.max_iterations as u64).div_ceil(2));
+        let first = stream_source(self.opts, dim, self.query, self.drawn, 0, n)?;
+        let second = stream_source(self.opts, dim, self.query, self.drawn, 1, n)?;
+        self.sampler = SpaceSampler::new(self.space.clone(), first)?;
+        self.second = Some(SpaceSampler::new(self.space.clone(), second)?);
+        Ok(())
+    }
+
+    /// A sample for tree `tree` (0 or 1) of a bidirectional planner: from the tree's own
+    /// stream once [`Ctx::split_streams`] made them, else [`Ctx::sample`].
+    pub fn sample_for(&mut self, tree: usize, out: &mut [f64]) {
+        match (&mut self.second, tree) {
+            (Some(s), 1) => {
+                self.drawn += 1;
+                s.sample(out);
+            }
+            _ => self.sample(out),
+        }
     }
 
     /// A uniform number in [0, 1) from the planner's engine.

@@ -2,7 +2,8 @@
 //! turns — one extends one step (at most `range`) towards a sample, the other then greedily
 //! connects towards the new state until it reaches it or is trapped. Motions of the goal
 //! tree are validated in the direction the path will travel them (child → parent), which
-//! matters for asymmetric spaces (Dubins). Cost per iteration: one sample, two nearest
+//! matters for asymmetric spaces (Dubins). With a quasi-random sequence each tree samples
+//! from its own stream ([`super::ctx::Ctx::sample_for`]). Cost per iteration: one sample, two nearest
 //! queries (the connect phase reuses the node it just added, which is provably the nearest)
 //! and one motion check per extension step. With a goal tolerance > 0 the search also ends
 //! when the start tree adds a node within the tolerance of the goal (a goal region, as
@@ -73,6 +74,7 @@ impl Planner for RrtConnect {
             ));
         }
         let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, Tree::new(ctx.new_nn(), &problem.goal)?];
+        ctx.split_streams()?;
         let d = ctx.space.dim();
         // Scratch states, reused every iteration.
         let (mut q_rand, mut buf, mut from, mut q_new) =
@@ -86,7 +88,7 @@ impl Planner for RrtConnect {
         while found.is_none() && ctx.room_for(trees[0].len() + trees[1].len()) && ctx.next_iteration() {
             let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
             it += 1;
-            ctx.sample(&mut q_rand);
+            ctx.sample_for(a, &mut q_rand);
             let (x, y) = trees.split_at_mut(1);
             let (ta, tb) = if a == 0 { (&mut x[0], &mut y[0]) } else { (&mut y[0], &mut x[0]) };
             let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, &mut from, None)? {

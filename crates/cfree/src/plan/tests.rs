@@ -179,9 +179,10 @@ fn every_sampler_and_engine_drives_every_planner() {
     let space = RealVector::unit_cube(2).unwrap();
     let problem = Problem::new(space.clone(), &[0.1, 0.5], &[0.9, 0.5]);
     // The plain sequences solve every pairing. Scrambled ones are randomised per seed, and
-    // a few pairings fail for some seeds (Halton's base-2 parity against RRT-Connect's
-    // alternating trees, Hammersley's x sweep from a random start for RRT* in 1,500
-    // iterations): they must plan, give valid paths, and solve nearly all pairings.
+    // a few pairings fail for some seeds (Hammersley's x sweep from a random start for RRT*
+    // in 1,500 iterations): they must plan, give valid paths, and solve nearly all pairings.
+    // (RRT-Connect's trees draw from streams of their own, so Halton's base-2 parity no
+    // longer sends each tree's samples to one half: tests/scenes.rs.)
     let (mut scrambled, mut scrambled_solved) = (0, 0);
     for deterministic in [true, false] {
         for sampler in crate::sample::SAMPLER_NAMES {
