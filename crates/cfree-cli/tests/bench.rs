@@ -456,3 +456,26 @@ fn bench_log_writes_one_ompl_log_per_problem() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[path = "../../cfree/tests/support/collada.rs"]
+mod collada;
+
+#[test]
+fn bench_runs_omplapp_cfg_problems() {
+    let d = dir("cfg");
+    let (p2, p3) = (collada::write_problem_2d(&d), collada::write_problem_3d(&d));
+    let config = format!(
+        "name = \"omplapp\"\nseeds = [1, 2]\ntime_limit = 10.0\n[[problems]]\npath = \"{}\"\n\
+         [[problems]]\npath = \"{}\"\n[[planners]]\nplanner = \"rrtconnect\"\n",
+        p2.display(),
+        p3.display()
+    );
+    std::fs::write(d.join("omplapp.toml"), config).unwrap();
+    let db = d.join("out.db");
+    bench(d.join("omplapp.toml").to_str().unwrap(), &db);
+    let c = Connection::open(&db).unwrap();
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs"), 4);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs WHERE solved = 1"), 4);
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM experiments"), 2);
+    std::fs::remove_dir_all(&d).ok();
+}

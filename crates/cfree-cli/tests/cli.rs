@@ -541,3 +541,29 @@ fn an_unsolved_plan_still_writes_its_page() {
     assert_eq!(f32s(&v["bodies"][0]["poses"]).len(), 7);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[path = "../../cfree/tests/support/collada.rs"]
+mod collada;
+
+#[test]
+fn plan_takes_an_omplapp_cfg_and_names_a_bad_key_in_one_line() {
+    let d = collada::temp_dir("cli");
+    for (cfg, space) in [(collada::write_problem_3d(&d), "SE(3)"), (collada::write_problem_2d(&d), "SE(2)")] {
+        let json = d.join("plan.json");
+        let (code, out, err) =
+            cfree(&["plan", cfg.to_str().unwrap(), "--seed", "2", "--json", json.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("solved in") && !out.contains("NOT"), "{out}");
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!((v["solved"].as_bool(), v["space"].as_str()), (Some(true), Some(space)));
+        assert!(v["path"].as_array().is_some_and(|p| p.len() >= 2));
+    }
+    let bad = std::fs::read_to_string(d.join("problem2d.cfg"))
+        .unwrap()
+        .replace("[problem]\n", "[problem]\ncontrol = kinematic_car\n");
+    std::fs::write(d.join("car.cfg"), bad).unwrap();
+    let (code, _, err) = cfree(&["plan", d.join("car.cfg").to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("car.cfg") && err.contains("problem.control") && err.lines().count() == 1, "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -17,9 +17,11 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// A planning scene loaded from a TOML file (see scenes/README.md): `name`, `space`,
-/// `start`, `goal`, `goal_tolerance`, `planner` (the file's defaults as a dict),
-/// `is_valid(q)` for one configuration or an (n, d) array, `footprints()` for drawing.
+/// A planning scene loaded from a TOML file (see scenes/README.md) or an OMPL.app problem
+/// (`.cfg`, COLLADA/STL/OBJ meshes): `name`, `space`, `start`, `goal`, `goal_tolerance`,
+/// `planner` (the file's defaults as a dict), `omplapp` (what a `.cfg` said beyond the scene,
+/// else None), `is_valid(q)` for one configuration or an (n, d) array, `footprints()` for
+/// drawing.
 #[pyclass(name = "Scene", module = "cfree")]
 pub struct PyScene {
     pub inner: Scene,
@@ -71,6 +73,28 @@ impl PyScene {
     #[getter]
     fn planner<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         options_dict(py, &self.inner.planner)
+    }
+
+    /// An OMPL.app problem's extras as a dict (robot, world, robot_center, planners,
+    /// planner_params, unused, time_limit, mem_limit, run_count, sampler, objective,
+    /// objective_threshold); None for a TOML scene.
+    #[getter]
+    fn omplapp<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(o) = &self.inner.omplapp else { return Ok(None) };
+        let d = PyDict::new(py);
+        d.set_item("robot", o.robot.display().to_string())?;
+        d.set_item("world", o.world.display().to_string())?;
+        d.set_item("robot_center", o.robot_center.to_vec())?;
+        d.set_item("planners", o.planners.clone())?;
+        d.set_item("planner_params", o.planner_params.clone())?;
+        d.set_item("unused", o.unused.clone())?;
+        d.set_item("time_limit", o.time_limit)?;
+        d.set_item("mem_limit", o.mem_limit)?;
+        d.set_item("run_count", o.run_count)?;
+        d.set_item("sampler", o.sampler.clone())?;
+        d.set_item("objective", o.objective.clone())?;
+        d.set_item("objective_threshold", o.objective_threshold)?;
+        Ok(Some(d))
     }
 
     /// Whether one configuration (→ bool) or each row of an (n, d) array (→ bool array) is

@@ -1,6 +1,6 @@
 //! Fuzzing on stable Rust, as an ordinary integration test (issue #22): the scene parser on
-//! mutated shipped scenes (`scenes/*.toml`), the STL (ASCII and binary) and OBJ readers on
-//! mutated meshes, and `plan()` with arbitrary options on the narrow passage. Each input must
+//! mutated shipped scenes (`scenes/*.toml`), the STL (ASCII and binary), OBJ and COLLADA
+//! readers on mutated meshes, the OMPL.app `.cfg` reader on mutated problems, and `plan()` with arbitrary options on the narrow passage. Each input must
 //! give a value (`Ok` or an `Err` with a message), never a panic; a solved plan's path must
 //! start at the start, end at the goal and consist of valid states.
 //!
@@ -8,6 +8,9 @@
 //! long run, `CFREE_FUZZ_SECS=600 cargo test --release -p cfree --test fuzz -- --nocapture`),
 //! with a seed from `CFREE_FUZZ_SEED` (default 0) so a failure can be replayed. A failing
 //! input is printed (as a string or bytes) before the test fails.
+
+#[path = "support/collada.rs"]
+mod collada;
 
 use cfree::collide::TriMesh;
 use cfree::nn::NnKind;
@@ -379,4 +382,56 @@ fn plan_takes_arbitrary_options_and_solved_paths_hold() {
     });
     eprintln!("fuzz plan: {solved} of {n} solved; overran: {}", overran.is_some());
     assert!(n >= 8, "{solved} of {n} solved");
+}
+
+#[test]
+fn collada_and_cfg_readers_take_mutated_files_without_panicking() {
+    // COLLADA documents of every primitive kind, with transforms and instanced nodes.
+    let docs: Vec<String> = vec![
+        collada::boxes_z_up_cm(&[([0.0; 3], [1.0; 3]), ([2.0; 3], [3.0; 3]), ([4.0; 3], [5.0; 3])]),
+        collada::document(
+            0.5,
+            "X_UP",
+            &collada::box_geometry("a", [0.0; 3], [1.0; 3], "polygons"),
+            "<node><rotate>1 0 0 30</rotate><instance_node url=\"#n\"/></node>",
+            "<node id=\"n\"><matrix>1 0 0 1 0 1 0 0 0 0 1 0 0 0 0 1</matrix><instance_geometry url=\"#a\"/></node>",
+        ),
+    ];
+    let mut errors = 0u64;
+    let n = fuzz(
+        "dae",
+        |rng| {
+            let text = rng.pick(&docs).clone();
+            mutate_text(rng, &text)
+        },
+        |text| match cfree::io::dae::parse(text, "fuzz.dae", build) {
+            Ok(m) => assert!(!m.triangles().is_empty()),
+            Err(e) => {
+                errors += 1;
+                assert!(e.to_string().contains("fuzz.dae"), "{e}");
+            }
+        },
+    );
+    // `.cfg` problems: mutated text over real meshes (loads a small mesh pair each time).
+    let dir = collada::temp_dir("fuzz");
+    let cfgs: Vec<String> = [collada::write_problem_2d(&dir), collada::write_problem_3d(&dir)]
+        .iter()
+        .map(|p| std::fs::read_to_string(p).expect("written"))
+        .collect();
+    let origin = dir.join("fuzz.cfg").display().to_string();
+    let m = fuzz(
+        "cfg",
+        |rng| {
+            let text = rng.pick(&cfgs).clone();
+            mutate_text(rng, &text)
+        },
+        |text| match Scene::parse_omplapp(text, &origin, "fuzz") {
+            Ok(scene) => {
+                let _ = scene.is_valid(&scene.start);
+            }
+            Err(e) => assert!(e.to_string().contains("fuzz.cfg"), "{e}"),
+        },
+    );
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(n >= 8 && m >= 8 && errors > 0, "mutations reach the error paths ({errors} of {n})");
 }

@@ -1,9 +1,10 @@
-//! File formats of geometry: reading meshes from STL ([`stl`]) and OBJ ([`obj`]) files
-//! (URDF meshes and COLLADA are to come here too). A reader knows the format, not the mesh
+//! File formats of geometry: reading meshes from STL ([`stl`]), OBJ ([`obj`]) and COLLADA
+//! ([`dae`]) files. A reader knows the format, not the mesh
 //! type: it hands the vertices (`[f64; 3]`) and triangles (indices into them) to a
 //! constructor such as [`crate::collide::TriMesh::new`], and reports errors, the
 //! constructor's included, against the file and line. Cost: O(file size), one read.
 
+pub mod dae;
 pub mod obj;
 pub mod stl;
 
@@ -32,7 +33,7 @@ pub fn read_limited(path: &std::path::Path, limit: u64, what: &str) -> Result<Ve
     Ok(bytes)
 }
 
-/// Reads an STL (binary or ASCII) or OBJ file, chosen by its extension, into what `build`
+/// Reads an STL (binary or ASCII), OBJ or COLLADA (`.dae`) file, chosen by its extension, into what `build`
 /// makes of its vertices and triangles.
 pub fn load_mesh<T>(
     path: impl AsRef<std::path::Path>,
@@ -46,6 +47,9 @@ pub fn load_mesh<T>(
         Some("obj") => {
             obj::parse(std::str::from_utf8(&bytes).map_err(|e| file_err(&origin, 1, e))?, &origin, build)
         }
-        _ => Err(Error::invalid("mesh file", &origin, "expected a .stl or .obj file")),
+        Some("dae") => {
+            dae::parse(std::str::from_utf8(&bytes).map_err(|e| file_err(&origin, 1, e))?, &origin, build)
+        }
+        _ => Err(Error::invalid("mesh file", &origin, "expected a .stl, .obj or .dae file")),
     }
 }

@@ -296,6 +296,7 @@ impl Scene {
             extent,
             kino,
             planar,
+            omplapp: None,
         };
         for (what, v) in [("query.start", &scene.start), ("query.goal", &scene.goal)] {
             let region = what == "query.goal" && goal_tolerance > 0.0;
@@ -328,7 +329,7 @@ fn positive_weights(origin: &str, w: &[f64; 2]) -> Result<()> {
 /// With weights c_t, c_r a metric step d moves a point at most d/√c_t + r·d/√c_r (SE(2),
 /// SE(3)); R^n under any of its norms at most √n·d; a car path of length d at most
 /// d·(1 + r/ρ). 0 (no cap) where there is nothing to bound by.
-fn discrete_step_cap(space: &AnySpace, world: &World, robot: &Robot, placement: Placement) -> f64 {
+pub(super) fn discrete_step_cap(space: &AnySpace, world: &World, robot: &Robot, placement: Placement) -> f64 {
     let planar = !matches!(placement, Placement::Spatial | Placement::Point(3));
     let size = |b: crate::collide::Aabb| {
         let e = b.hi - b.lo;

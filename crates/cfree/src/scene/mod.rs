@@ -48,19 +48,23 @@
 //! | `kino.rs` | `[system]`: the kinodynamic model and its planner defaults |
 //! | `footprint.rs` | outlines from above, for drawing |
 //! | `view.rs` | the interactive 3D viewer page (one HTML file: three.js, the scene, the path, the tree) |
+//! | `omplapp.rs` | [`Scene::parse_omplapp`]: OMPL.app problem files (`.cfg`, COLLADA meshes) → a [`Scene`] |
 //!
-//! Formats to come (arm scenes, MotionBenchMaker YAML, OMPL.app `.cfg`) join as siblings
-//! that build the same [`Scene`].
+//! [`Scene::load`] picks the format by extension: `.cfg` is OMPL.app's, anything else TOML.
+//! Formats to come (arm scenes, MotionBenchMaker YAML) join as siblings that build the same
+//! [`Scene`].
 
 mod build;
 mod footprint;
 mod kino;
+mod omplapp;
 mod schema;
 mod shapes;
 mod view;
 
 pub use footprint::footprint;
 pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
+pub use omplapp::{axis_angle, OmplApp, OMPL_PLANNERS, OMPL_SAMPLERS};
 pub use view::{view_html, view_json, TreeLines, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
 
 use crate::collide::{planar, Pose, Robot, World};
@@ -113,6 +117,9 @@ pub struct Scene {
     /// every shape is symmetric about z = 0 ([`planar::section`]): validity checks then run
     /// on the planar kernels, with the same answers.
     pub planar: Option<(planar::World, planar::Robot)>,
+    /// What an OMPL.app `.cfg` gave beyond the scene (its meshes, planners, benchmark
+    /// settings); `None` for a TOML scene.
+    pub omplapp: Option<OmplApp>,
 }
 
 fn bad(origin: &str, field: &str, value: impl std::fmt::Display, why: &str) -> Error {
@@ -130,7 +137,8 @@ fn fixed<const N: usize>(origin: &str, field: &str, v: &[f64]) -> Result<[f64; N
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 impl Scene {
-    /// Loads a scene file (at most [`MAX_SCENE_BYTES`]).
+    /// Loads a scene file (at most [`MAX_SCENE_BYTES`]): an OMPL.app problem when its
+    /// extension is `.cfg` ([`Scene::parse_omplapp`]), else a TOML scene ([`Scene::parse`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
         let path = path.as_ref();
         let origin = path.display().to_string();
@@ -138,7 +146,12 @@ impl Scene {
         let text = String::from_utf8(bytes)
             .map_err(|e| Error::invalid("scene file", &origin, format!("is not UTF-8 text: {e}")))?;
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        Scene::parse(&text, &origin, &stem)
+        let cfg = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("cfg"));
+        if cfg {
+            Scene::parse_omplapp(&text, &origin, &stem)
+        } else {
+            Scene::parse(&text, &origin, &stem)
+        }
     }
     /// The robot's pose for configuration `q`.
     pub fn pose(&self, q: &[f64]) -> Result<Pose> {
