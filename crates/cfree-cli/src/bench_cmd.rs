@@ -93,12 +93,12 @@ struct FileConfig {
     planners: Vec<FilePlanner>,
 }
 
-/// What a problem is; a new kind (an arm, an OMPL.app problem) is a new variant here and an
+/// What a problem is; a new kind (an arm) is a new variant here and an
 /// arm in [`load_problem`].
 #[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum ProblemKind {
-    /// A scene file ([`Scene::load`]).
+    /// A scene file ([`Scene::load`]: TOML, or an OMPL.app problem `.cfg`, by extension).
     #[default]
     Scene,
 }

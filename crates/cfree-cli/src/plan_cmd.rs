@@ -1,5 +1,5 @@
-//! `cfree plan SCENE`: loads a TOML scene, runs a planner, prints a one-line summary and
-//! writes the result as JSON (statistics, path, tree or roadmap) and as a picture (the
+//! `cfree plan SCENE`: loads a scene (TOML, or an OMPL.app `.cfg`), runs a planner, prints a
+//! one-line summary and writes the result as JSON (statistics, path, tree or roadmap) and as a picture (the
 //! scene from above, the tree or roadmap, the path and the robot along it).
 
 use crate::render::{robot_outline, scene_background, write_pictures, Color, Drawing, Style};
@@ -12,7 +12,7 @@ use clap::Args;
 /// Options of `cfree plan` (each overrides the scene file's `[planner]` defaults).
 #[derive(Args, Debug, Clone, Default)]
 pub struct PlanArgs {
-    /// The scene file (TOML; see scenes/README.md).
+    /// The scene file: TOML (see scenes/README.md), or an OMPL.app problem (.cfg).
     pub scene: String,
     /// rrt, rrtconnect, est, prm, lazyprm, rrtstar or prmstar.
     #[arg(long)]
