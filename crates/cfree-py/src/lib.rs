@@ -15,6 +15,7 @@
 //! | `bench_hooks.rs` | the private `_bench` submodule: Rust-side timings of nn queries |
 //! | `collide.rs`, `planar.rs` | 3D and planar shapes, poses, pair queries, `World` |
 //! | `planning.rs` | car paths, scenes, `plan`, the viewer page |
+//! | `path.rs` | `Path`: OMPL's path measures and simplification |
 //! | `kino.rs` | `cfree.kino`: systems, simulators, control-based planning |
 //! | `robot.rs` | `Robot.from_urdf`, batched `fk` and `is_valid`, `Environment`, `cfree.mbm.load` |
 
@@ -29,6 +30,7 @@ mod convert;
 mod interrupt;
 mod kino;
 mod nn;
+mod path;
 mod planar;
 mod planning;
 mod robot;
@@ -49,6 +51,7 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sampling::register(m)?;
     nn::register(m)?;
     bench_hooks::register(m)?;
+    path::register(m)?;
     m.add_class::<car_paths::PyDubins>()?;
     m.add_class::<car_paths::PyReedsShepp>()?;
     m.add_class::<car_paths::PyCarPath>()?;

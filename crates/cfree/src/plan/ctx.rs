@@ -229,11 +229,6 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         self.rng.next_unit()
     }
 
-    /// A uniform index in 0..n (n ≥ 1).
-    pub fn index(&mut self, n: usize) -> usize {
-        ((self.unit() * n as f64) as usize).min(n - 1)
-    }
-
     /// Whether the state is valid (counted).
     pub fn valid(&mut self, q: &[f64]) -> bool {
         self.state_checks += 1;

@@ -31,12 +31,14 @@ mod ctx;
 pub(crate) mod est;
 mod finish;
 mod graph;
+pub mod path;
 mod prm;
 mod rrt;
 mod rrt_connect;
 mod rrt_star;
 mod simplify;
 
+pub use path::{CertifiedPathValidator, DiscretePathValidator, Path, PathValidator};
 pub use prm::Roadmap;
 pub use simplify::{interpolate_path, path_length};
 
@@ -199,7 +201,9 @@ pub struct PlanOptions {
     pub k: usize,
     /// Connection radius for PRM and Lazy PRM instead of k nearest (0 = use k).
     pub radius: f64,
-    /// Shorten the path by shortcutting.
+    /// Shorten the path as OMPL's `simplifySolution` does ([`Path::simplify_max`]: reduce
+    /// vertices, collapse close vertices, partial shortcuts, B-spline smoothing, repeated
+    /// while it helps), every change validated as the planner's motions are.
     pub simplify: bool,
     /// Re-interpolate the returned path at the validation resolution.
     pub interpolate: bool,
