@@ -27,6 +27,7 @@ Every configuration argument takes one configuration (shape (dim,)) or the rows 
 
 from ._cfree import (  # noqa: F401
     CarPath,
+    Path,
     Dubins,
     PlanResult,
     ReedsShepp,
@@ -80,6 +81,7 @@ from ._cfree import (  # noqa: F401
 )
 
 __all__ = [
+    "Path",
     "Space",
     "RealVector",
     "SO2",

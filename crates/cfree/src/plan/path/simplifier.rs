@@ -21,10 +21,10 @@ pub const DEFAULT_SNAP_TO_VERTEX: f64 = 0.005;
 
 /// Rounds of [`Path::simplify`]'s sequence at most (OMPL runs one; later rounds run only
 /// while a round still shortens the path by [`SIMPLIFY_MIN_GAIN`]).
-pub const SIMPLIFY_MAX_ROUNDS: usize = 4;
+pub const SIMPLIFY_MAX_ROUNDS: usize = 8;
 
 /// The relative gain below which [`Path::simplify`] stops repeating its sequence.
-pub const SIMPLIFY_MIN_GAIN: f64 = 1e-3;
+pub const SIMPLIFY_MIN_GAIN: f64 = 1e-4;
 
 /// A uniform integer in lo..=hi.
 fn uniform_int(rng: &mut impl Engine, lo: i64, hi: i64) -> i64 {
