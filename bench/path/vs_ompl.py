@@ -84,8 +84,8 @@ def main():
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--scenes", default="maze,narrow_passage,bug_trap,rigid_3d,mesh_ring")
     a = ap.parse_args()
-    print("| scene | raw | cfree simplify=True | cfree Path.simplify_max | OMPL simplifyMax | cfree / OMPL | (OMPL metric) raw, cfree, OMPL | cfree ms | OMPL ms | OMPL paths valid under certified re-check |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| scene | raw | cfree simplify=True | cfree Path.simplify_max | OMPL simplifyMax | cfree / OMPL | same, seeds where OMPL's path certifies | (OMPL metric) raw, cfree, OMPL | cfree ms | OMPL ms | OMPL paths valid under certified re-check |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in a.scenes.split(","):
         file = ROOT / "scenes" / f"{name}.toml"
         scene = cfree.Scene.load(str(file))
@@ -118,8 +118,10 @@ def main():
             ))
         m = lambda k: statistics.median(r[k] for r in rows)
         ratio = statistics.median(r["plan"] / r["ompl"] for r in rows)
+        fair = [r["plan"] / r["ompl"] for r in rows if r["ok"]]
+        fair = f"{statistics.median(fair):.3f}" if fair else "-"
         print(f"| {name} ({len(rows)} seeds) | {m('raw'):.4f} | {m('plan'):.4f} | {m('path'):.4f} | {m('ompl'):.4f} | "
-              f"{ratio:.3f} | {m('raw_o'):.4f}, {m('plan_o'):.4f}, {m('ompl_o'):.4f} | {1e3 * m('t_c'):.1f} | "
+              f"{ratio:.3f} | {fair} | {m('raw_o'):.4f}, {m('plan_o'):.4f}, {m('ompl_o'):.4f} | {1e3 * m('t_c'):.1f} | "
               f"{1e3 * m('t_o'):.1f} | {sum(r['ok'] for r in rows)}/{len(rows)} |", flush=True)
 
 

@@ -358,8 +358,9 @@ impl<S: Space> Path<S> {
     /// OMPL's `simplify`: reduce vertices, collapse close vertices, reduce vertices again
     /// (up to 5 times while it helps), shortcut (up to 5 times while it helps), then a
     /// B-spline smoothing (3 passes, changes above 1% of the length); each step once at
-    /// least, the repeats only before `deadline` (`None`: no deadline). Unlike OMPL's, the
-    /// whole sequence runs again (up to [`SIMPLIFY_MAX_ROUNDS`] rounds, before the
+    /// least, the repeats only before `deadline` (`None`: no deadline). Beyond OMPL's: two
+    /// more shortcut passes (4n steps each, ranges 0.1 and 0.5 of the length) and a reduce
+    /// close each round, and the whole sequence runs again (up to [`SIMPLIFY_MAX_ROUNDS`] rounds, before the
     /// deadline) while a round still shortens the path by [`SIMPLIFY_MIN_GAIN`]. Returns
     /// whether the path got shorter.
     pub fn simplify(
@@ -398,6 +399,15 @@ impl<S: Space> Path<S> {
             if round == 0 || time_left() {
                 let min_change = self.length() / 100.0;
                 self.smooth_bspline(v, 3, min_change);
+            }
+            // Beyond OMPL: short-range shortcuts tighten the corners the spline left, long
+            // ones the detours; then drop the states they made redundant.
+            if round == 0 || time_left() {
+                for range in [0.1, 0.5] {
+                    let n = self.len();
+                    self.shortcut(v, rng, 4 * n, 0, range, DEFAULT_SNAP_TO_VERTEX);
+                }
+                self.reduce_vertices(v, rng, 0, 0, DEFAULT_RANGE_RATIO);
             }
             if before - self.length() <= SIMPLIFY_MIN_GAIN * before {
                 break;
