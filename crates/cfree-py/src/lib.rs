@@ -16,6 +16,7 @@
 //! | `bench.rs` | `BenchConfig`, `bench_record`: the benchmark runner under `cfree.bench.run` |
 //! | `collide.rs`, `planar.rs` | 3D and planar shapes, poses, pair queries, `World` |
 //! | `planning.rs` | car paths, scenes, `plan`, the viewer page |
+//! | `path.rs` | `Path`: OMPL's path measures and simplification |
 //! | `kino.rs` | `cfree.kino`: systems, simulators, control-based planning |
 //! | `robot.rs` | `Robot.from_urdf`, batched `fk` and `is_valid`, `Environment`, `cfree.mbm.load` |
 
@@ -31,6 +32,7 @@ mod convert;
 mod interrupt;
 mod kino;
 mod nn;
+mod path;
 mod planar;
 mod planning;
 mod robot;
@@ -53,6 +55,7 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     bench_hooks::register(m)?;
     m.add_class::<bench::PyBenchConfig>()?;
     m.add_function(wrap_pyfunction!(bench::bench_record, m)?)?;
+    path::register(m)?;
     m.add_class::<car_paths::PyDubins>()?;
     m.add_class::<car_paths::PyReedsShepp>()?;
     m.add_class::<car_paths::PyCarPath>()?;
