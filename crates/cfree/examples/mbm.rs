@@ -4,8 +4,13 @@
 //!
 //! ```sh
 //! cargo run --release -p cfree --example mbm -- --robot panda [--data ../shared/data/robots]
-//!     [--planner rrtconnect] [--seed 0] [--simplify] [--csv out.csv] [--limit N]
+//!     [--planner rrtconnect] [--seed 0] [--simplify] [--csv out.csv] [--limit N] [--exact]
 //! ```
+//!
+//! States and motions are checked by [`LaneChecker`] (FK and sphere tests over 8 states of a
+//! motion at once, f32 lanes confirmed in f64: the same answers as [`Checker`]), motions
+//! through [`plan_chunked`] in chunks of [`LANES`] states; `--exact` plans with the scalar
+//! f64 [`Checker`] one state at a time instead (the same paths, for comparison).
 //!
 //! The problems are read from `<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a
 //! temporary folder. Settings follow VAMP 0.6.4's defaults (`vamp.constants`): motions checked
@@ -17,8 +22,10 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
 
-use cfree::plan::{plan, PlanOptions, PlannerKind, Problem};
-use cfree::robot::{mbm, Checker, Robot};
+use std::cell::RefCell;
+
+use cfree::plan::{plan, plan_chunked, PlanOptions, PlannerKind, Problem};
+use cfree::robot::{mbm, Checker, LaneChecker, Robot, LANES};
 use cfree::space::{Metric, Space};
 
 const SETS: [&str; 7] =
@@ -33,6 +40,7 @@ struct Args {
     csv: Option<PathBuf>,
     limit: usize,
     sets: Vec<String>,
+    exact: bool,
 }
 
 fn args() -> Result<Args, String> {
@@ -45,6 +53,7 @@ fn args() -> Result<Args, String> {
         csv: None,
         limit: usize::MAX,
         sets: SETS.iter().map(|s| s.to_string()).collect(),
+        exact: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -55,6 +64,7 @@ fn args() -> Result<Args, String> {
             "--planner" => a.planner = val()?.parse().map_err(|e: cfree::Error| e.to_string())?,
             "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--simplify" => a.simplify = true,
+            "--exact" => a.exact = true,
             "--csv" => a.csv = Some(PathBuf::from(val()?)),
             "--limit" => a.limit = val()?.parse().map_err(|e| format!("--limit: {e}"))?,
             "--sets" => a.sets = val()?.split(',').map(str::to_string).collect(),
@@ -72,17 +82,19 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[i]
 }
 
-/// Whether every state along the path, every `step` (L2), is valid.
-fn recheck(space: &impl Space, path: &[f64], d: usize, step: f64, checker: &mut Checker) -> usize {
+/// How many motions of the path collide at some state every `step` (L2).
+fn recheck(space: &impl Space, path: &[f64], d: usize, step: f64, checker: &mut LaneChecker) -> usize {
     let mut bad = 0;
+    let mut states = Vec::new();
     let mut q = vec![0.0; d];
     for w in path.chunks_exact(d).collect::<Vec<_>>().windows(2) {
         let n = (space.distance(w[0], w[1]) / step).ceil().max(1.0) as usize;
-        let ok = (0..=n).all(|i| {
+        states.clear();
+        for i in 0..=n {
             space.interpolate(w[0], w[1], i as f64 / n as f64, &mut q);
-            checker.is_valid(&q)
-        });
-        bad += usize::from(!ok);
+            states.extend_from_slice(&q);
+        }
+        bad += usize::from(!checker.all_valid(&states));
     }
     bad
 }
@@ -130,6 +142,7 @@ fn main() {
         String::from("set,index,valid,solved,time_s,iterations,checks,waypoints,length,bad_motions\n");
     let (mut times, mut total, mut valid, mut solved, mut bad_paths) = (Vec::new(), 0, 0, 0, 0);
     let mut load_time = 0.0;
+    let (mut lane_batches, mut confirmed) = (0u64, 0u64);
     let t_all = Instant::now();
     for set in &a.sets {
         for i in 1..=100usize.min(a.limit) {
@@ -148,7 +161,7 @@ fn main() {
             };
             total += 1;
             let space = robot.group.space().expect("joint limits make a space");
-            let mut checker = Checker::new(&robot, &env);
+            let mut checker = LaneChecker::new(&robot, &env);
             let ok = checker.is_valid(&req.start) && checker.is_valid(&req.goal);
             if !ok {
                 csv.push_str(&format!("{set},{i},0,0,,,,,,\n"));
@@ -166,10 +179,24 @@ fn main() {
             };
             let problem = Problem::new(space.clone(), &req.start, &req.goal);
             let t = Instant::now();
-            let res = {
+            let mut counts = (0, 0);
+            let res = if a.exact {
                 let mut c = Checker::new(&robot, &env);
                 plan(&problem, |q: &[f64]| c.is_valid(q), &opts)
+            } else {
+                let c = RefCell::new(LaneChecker::new(&robot, &env));
+                let res = plan_chunked(
+                    &problem,
+                    |q: &[f64]| c.borrow_mut().is_valid(q),
+                    |s: &[f64], o: &mut [bool]| c.borrow_mut().motion_rows(s, o),
+                    LANES,
+                    &opts,
+                );
+                counts = c.borrow().counts();
+                res
             };
+            lane_batches += counts.0;
+            confirmed += counts.1;
             let dt = t.elapsed().as_secs_f64();
             match res {
                 Ok(r) if r.solved => {
@@ -197,9 +224,10 @@ fn main() {
     times.sort_by(f64::total_cmp);
     let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
     println!(
-        "cfree {} {} (sphere model, seed {}{}): valid {valid} / solved {solved} / total {total}",
+        "cfree {} {} (sphere model, {}, seed {}{}): valid {valid} / solved {solved} / total {total}",
         a.robot,
         a.planner.name(),
+        if a.exact { "f64 scalar checks" } else { "f32x8 lane checks" },
         a.seed,
         if a.simplify { ", simplified" } else { "" }
     );
@@ -215,6 +243,9 @@ fn main() {
         load_time,
         t_all.elapsed().as_secs_f64()
     );
+    if !a.exact {
+        println!("lane batches {lane_batches}, states confirmed in f64 {confirmed}");
+    }
     if let Some(p) = a.csv {
         if let Err(e) = std::fs::write(&p, csv) {
             eprintln!("mbm: cannot write {}: {e}", p.display());

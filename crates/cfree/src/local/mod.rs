@@ -169,6 +169,8 @@ pub struct MotionValidator<S> {
     /// Whether a cap below fraction · extent is set (then ⌈distance / step⌉ also bounds the
     /// count from below).
     capped: bool,
+    /// Rows per batch call ([`MotionValidator::set_batch_chunk`]); 0: 1, 1, 2, 4, ….
+    chunk: usize,
     checks: Cell<u64>,
 }
 
@@ -188,7 +190,14 @@ impl<S: Space> MotionValidator<S> {
             ));
         }
         let step = fraction * space.max_extent();
-        Ok(MotionValidator { space, per_fraction: 1.0 / fraction, step, capped: false, checks: Cell::new(0) })
+        Ok(MotionValidator {
+            space,
+            per_fraction: 1.0 / fraction,
+            step,
+            capped: false,
+            chunk: 0,
+            checks: Cell::new(0),
+        })
     }
 
     /// Caps the gap between checked states at `max` (metric units; ignored unless > 0):
@@ -199,6 +208,14 @@ impl<S: Space> MotionValidator<S> {
             self.step = max;
             self.capped = true;
         }
+    }
+
+    /// Batch calls of a fixed `rows` rows (the states in the same order, b first, generated
+    /// chunk by chunk): for a checker with that many SIMD lanes, whose cost per call does not
+    /// depend on how many of them are filled. 0 restores the doubling chunks of
+    /// [`MotionValidator::check_batch`].
+    pub fn set_batch_chunk(&mut self, rows: usize) {
+        self.chunk = rows;
     }
 
     /// The space.
@@ -292,6 +309,9 @@ impl<S: Space> MotionValidator<S> {
         known: Known,
         batch: &mut dyn FnMut(&[f64], &mut [bool]),
     ) -> bool {
+        if self.chunk > 0 {
+            return self.check_fixed_chunks(a, b, known, batch);
+        }
         let n = self.segments(a, b);
         let d = a.len();
         let mut states = Vec::with_capacity(n * d);
@@ -320,6 +340,54 @@ impl<S: Space> MotionValidator<S> {
             start = end;
         }
         true
+    }
+
+    /// [`MotionValidator::check_batch_known`] in calls of `self.chunk` rows, each chunk's
+    /// states interpolated just before its call (a motion failing in its first chunk
+    /// interpolates no more); on the machine stack for up to 8 × 16 numbers.
+    fn check_fixed_chunks(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        known: Known,
+        batch: &mut dyn FnMut(&[f64], &mut [bool]),
+    ) -> bool {
+        let n = self.segments(a, b);
+        let (d, k) = (a.len(), self.chunk);
+        let (mut small, mut heap) = ([0.0f64; 128], Vec::new());
+        let (mut small_out, mut heap_out) = ([false; 8], Vec::new());
+        let (states, out): (&mut [f64], &mut [bool]) = if k * d <= 128 && k <= 8 {
+            (&mut small[..k * d], &mut small_out[..k])
+        } else {
+            heap.resize(k * d, 0.0);
+            heap_out.resize(k, false);
+            (&mut heap, &mut heap_out)
+        };
+        let mut rows = 0;
+        if let Some(end) = known.first(a, b) {
+            states[..d].copy_from_slice(end);
+            rows = 1;
+        }
+        let mut ring = EMPTY_RING;
+        let mut order = BisectionOrder::new(n, &mut ring);
+        loop {
+            let mid = order.next();
+            if let Some(mid) = mid {
+                self.space.interpolate(a, b, mid as f64 / n as f64, &mut states[rows * d..(rows + 1) * d]);
+                rows += 1;
+            }
+            if rows > 0 && (rows == k || mid.is_none()) {
+                self.checks.set(self.checks.get() + rows as u64);
+                batch(&states[..rows * d], &mut out[..rows]);
+                if !out[..rows].iter().all(|&v| v) {
+                    return false;
+                }
+                rows = 0;
+            }
+            if mid.is_none() {
+                return true;
+            }
+        }
     }
 
     /// Walks from a to b; returns `(true, 1.0)` when the whole motion is valid, else

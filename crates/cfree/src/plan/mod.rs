@@ -354,6 +354,27 @@ where
     run(ctx, problem)
 }
 
+/// [`plan_batched`] with every batch call given `rows` states (the last of a motion fewer):
+/// for a checker of `rows` SIMD lanes, whose cost does not depend on how many are filled
+/// (the arm checker, [`crate::robot::LaneChecker`]). The same decisions as [`plan`].
+pub fn plan_chunked<'o, S, V, B>(
+    problem: &Problem<S>,
+    is_valid: V,
+    batch: B,
+    rows: usize,
+    opts: &'o PlanOptions,
+) -> Result<PlanResult>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+    B: FnMut(&[f64], &mut [bool]) + 'o,
+{
+    let mut ctx = Ctx::new(problem, is_valid, opts)?;
+    ctx.batch = Some(Box::new(batch));
+    ctx.validator.set_batch_chunk(rows);
+    run(ctx, problem)
+}
+
 /// [`plan`] with a clearance query, so that [`Validation::Certified`] (when the options ask
 /// for it) proves every motion free: `clearance` gives a lower bound on the robot's distance
 /// to the obstacles and a bound on how far its points move ([`Clearance`]). With

@@ -203,6 +203,11 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// Whether a link that never moves meets an obstacle (then no state is valid).
+    pub(crate) fn always_invalid(&self) -> bool {
+        self.always_invalid
+    }
+
     /// States checked so far.
     pub fn checks(&self) -> u64 {
         self.checks

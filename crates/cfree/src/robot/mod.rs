@@ -11,6 +11,7 @@
 //! | `spheres.rs` | [`SphereModel`]: spheres per link, bounding spheres, self-collision pairs | O(spheres²), once |
 //! | `env.rs` | [`Environment`]: boxes, exact cylinders, spheres; exact sphere tests | O(obstacles) per sphere |
 //! | `check.rs` | [`Robot`], [`Checker`]: state validity with early exit and bounding-sphere culling | FK + O(spheres × obstacles) worst case |
+//! | `lanes.rs` | [`LaneChecker`]: FK and sphere checks fused over 8 configurations in f32 lanes (AVX2 chosen at run time), f64-confirmed: the same answers as [`Checker`] | one FK and the culled tests per 8 states |
 //! | `mbm.rs` | MotionBenchMaker scene and request YAML | O(file) |
 //!
 //! Forward kinematics follows the URDF: T_child = T_parent · T_origin(xyz, rpy) · M(q), with
@@ -23,6 +24,7 @@ mod check;
 mod env;
 mod fk;
 mod group;
+mod lanes;
 pub mod mbm;
 mod model;
 pub mod pose;
@@ -33,10 +35,13 @@ pub use check::{Checker, Robot};
 pub use env::{Environment, Obstacle, Shape};
 pub use fk::POSE_LEN;
 pub use group::Group;
+pub use lanes::{LaneChecker, LANES};
 pub use model::{Collision, Geometry, Joint, JointKind, Link, Model};
 pub use pose::Iso;
 pub use spheres::SphereModel;
 pub use srdf::{GroupMember, Srdf};
 
+#[cfg(test)]
+mod lanes_tests;
 #[cfg(test)]
 mod tests;

@@ -1,7 +1,7 @@
 use super::*;
 use std::path::PathBuf;
 
-fn data() -> Option<PathBuf> {
+pub(super) fn data() -> Option<PathBuf> {
     // `../shared` beside the repository (CI's layout), or beside a folder above it (a
     // worktree's).
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -23,11 +23,11 @@ use rand_core::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
 use std::path::Path;
 
-fn uniform(rng: &mut Pcg64) -> f64 {
+pub(super) fn uniform(rng: &mut Pcg64) -> f64 {
     (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
-const CHAIN: &str = r#"<robot name="chain">
+pub(super) const CHAIN: &str = r#"<robot name="chain">
   <link name="base"/>
   <link name="a"><collision><origin xyz="0 0 0.5"/><geometry><sphere radius="0.1"/></geometry></collision></link>
   <link name="b"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
@@ -41,7 +41,7 @@ const CHAIN: &str = r#"<robot name="chain">
   <joint name="j5" type="fixed"><parent link="c"/><child link="e"/><origin xyz="0 0 0.3"/></joint>
 </robot>"#;
 
-fn chain() -> Model {
+pub(super) fn chain() -> Model {
     Model::from_urdf_str(CHAIN, Path::new("chain.urdf")).expect("the chain loads")
 }
 
@@ -214,7 +214,7 @@ fn robot_srdf_groups_of_the_three_robots() {
     assert!(e.contains("no_such_group") && e.contains("panda_arm"), "{e}");
 }
 
-fn load(d: &Path, r: &str, g: &str) -> Robot {
+pub(super) fn load(d: &Path, r: &str, g: &str) -> Robot {
     Robot::from_urdf(
         d.join(format!("{r}/{r}.urdf")),
         Some(&d.join(format!("{r}/{r}.srdf"))),
@@ -280,7 +280,7 @@ fn brute(robot: &Robot, env: &Environment, poses: &[f64], dr: f64) -> bool {
 }
 
 /// Random boxes, cylinders and spheres within reach of the arm.
-fn random_env(rng: &mut Pcg64, n: usize) -> Environment {
+pub(super) fn random_env(rng: &mut Pcg64, n: usize) -> Environment {
     let mut env = Environment::default();
     for k in 0..n {
         let t = [1.6 * uniform(rng) - 0.8, 1.6 * uniform(rng) - 0.8, 1.4 * uniform(rng)];
@@ -353,8 +353,11 @@ fn robot_checker_rejects_bad_configurations() {
 }
 
 /// Unpacks `<robot>/problems.tar.bz2` into a fresh temporary folder with `tar`.
-fn unpack(d: &Path, robot: &str) -> Option<PathBuf> {
-    let tmp = std::env::temp_dir().join(format!("cfree-test-mbm-{robot}-{}", std::process::id()));
+pub(super) fn unpack(d: &Path, robot: &str) -> Option<PathBuf> {
+    // One folder per call: tests running at once each remove their own.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = std::env::temp_dir().join(format!("cfree-test-mbm-{robot}-{}-{k}", std::process::id()));
     std::fs::create_dir_all(&tmp).ok()?;
     let ok = std::process::Command::new("tar")
         .arg("xjf")
@@ -370,7 +373,7 @@ fn unpack(d: &Path, robot: &str) -> Option<PathBuf> {
     Some(tmp.join("problems"))
 }
 
-const SETS: [&str; 7] =
+pub(super) const SETS: [&str; 7] =
     ["table_pick", "table_under_pick", "box", "bookshelf_small", "bookshelf_tall", "bookshelf_thin", "cage"];
 
 #[test]
