@@ -5,7 +5,11 @@
 //! ```sh
 //! cargo run --release -p cfree --example mbm -- --robot panda [--data ../shared/data/robots]
 //!     [--planner rrtconnect] [--seed 0] [--simplify] [--csv out.csv] [--limit N] [--exact]
+//!     [--state-cost]
 //! ```
+//!
+//! `--state-cost` also times, on each set's first problem, 80,000 random states checked
+//! by [`Checker`] one at a time and by [`LaneChecker`] 8 at a time, and prints ns per state.
 //!
 //! States and motions are checked by [`LaneChecker`] (FK and sphere tests over 8 states of a
 //! motion at once, f32 lanes confirmed in f64: the same answers as [`Checker`]), motions
@@ -41,6 +45,7 @@ struct Args {
     limit: usize,
     sets: Vec<String>,
     exact: bool,
+    state_cost: bool,
 }
 
 fn args() -> Result<Args, String> {
@@ -54,6 +59,7 @@ fn args() -> Result<Args, String> {
         limit: usize::MAX,
         sets: SETS.iter().map(|s| s.to_string()).collect(),
         exact: false,
+        state_cost: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -65,6 +71,7 @@ fn args() -> Result<Args, String> {
             "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--simplify" => a.simplify = true,
             "--exact" => a.exact = true,
+            "--state-cost" => a.state_cost = true,
             "--csv" => a.csv = Some(PathBuf::from(val()?)),
             "--limit" => a.limit = val()?.parse().map_err(|e| format!("--limit: {e}"))?,
             "--sets" => a.sets = val()?.split(',').map(str::to_string).collect(),
@@ -97,6 +104,55 @@ fn recheck(space: &impl Space, path: &[f64], d: usize, step: f64, checker: &mut 
         bad += usize::from(!checker.all_valid(&states));
     }
     bad
+}
+
+/// The least time per state over chunks of 1,000 states (the least is the one the other
+/// processes of a loaded machine did not interrupt).
+fn least_per_state(qs: &[f64], d: usize, mut check: impl FnMut(&[f64]) -> usize) -> (f64, usize) {
+    let (mut best, mut valid) = (f64::INFINITY, 0);
+    for c in qs.chunks(1000 * d) {
+        let t = Instant::now();
+        valid += check(c);
+        best = best.min(t.elapsed().as_secs_f64() / (c.len() / d) as f64);
+    }
+    (best * 1e9, valid)
+}
+
+/// Prints ns per state (the least over chunks of 1,000) for the f64 checker and the lanes,
+/// on random states and on free states only.
+fn state_cost(robot: &Robot, env: &cfree::robot::Environment, set: &str) {
+    let d = robot.group.dim();
+    let mut x = 0x9E37_79B9_7F4A_7C15u64;
+    let mut qs = Vec::with_capacity(80_000 * d);
+    for _ in 0..80_000 {
+        for k in 0..d {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+            let (lo, hi) = (robot.group.lower[k].max(-3.2), robot.group.upper[k].min(3.2));
+            qs.push(lo + u * (hi - lo));
+        }
+    }
+    let mut exact = Checker::new(robot, env);
+    let mut lanes = LaneChecker::new(robot, env);
+    let mut out = vec![false; 1000];
+    let (te, valid) = least_per_state(&qs, d, |c| c.chunks_exact(d).filter(|q| exact.is_valid(q)).count());
+    let (tl, valid_l) = least_per_state(&qs, d, |c| {
+        let o = &mut out[..c.len() / d];
+        lanes.check_rows(c, o);
+        o.iter().filter(|&&v| v).count()
+    });
+    let free: Vec<f64> =
+        qs.chunks_exact(d).filter(|q| exact.is_valid(q)).flat_map(|q| q.iter().copied()).collect();
+    let (tfe, _) = least_per_state(&free, d, |c| c.chunks_exact(d).filter(|q| exact.is_valid(q)).count());
+    // 8 at a time, as a motion's states (no early exit: every test runs).
+    let (tf, _) = least_per_state(&free, d, |c| c.chunks(8 * d).filter(|c| lanes.all_valid(c)).count());
+    println!(
+        "state cost {set}: random states f64 {te:.0} ns, lanes {tl:.0} ns; free states f64 {tfe:.0} ns, lanes {tf:.0} ns ({valid} valid of 80000, same answers {}, avx2 {})",
+        valid == valid_l,
+        lanes.uses_avx2()
+    );
 }
 
 fn main() {
@@ -168,6 +224,9 @@ fn main() {
                 continue;
             }
             valid += 1;
+            if a.state_cost && i == 1 {
+                state_cost(&robot, &env, set);
+            }
             let opts = PlanOptions {
                 planner: a.planner,
                 seed: a.seed,

@@ -372,11 +372,8 @@ impl<S: Space> MotionValidator<S> {
         let mut order = BisectionOrder::new(n, &mut ring);
         loop {
             let mid = order.next();
-            if let Some(mid) = mid {
-                self.space.interpolate(a, b, mid as f64 / n as f64, &mut states[rows * d..(rows + 1) * d]);
-                rows += 1;
-            }
-            if rows > 0 && (rows == k || mid.is_none()) {
+            // A full chunk (or the last one) goes out before the next state is written.
+            if rows == k || (mid.is_none() && rows > 0) {
                 self.checks.set(self.checks.get() + rows as u64);
                 batch(&states[..rows * d], &mut out[..rows]);
                 if !out[..rows].iter().all(|&v| v) {
@@ -384,9 +381,9 @@ impl<S: Space> MotionValidator<S> {
                 }
                 rows = 0;
             }
-            if mid.is_none() {
-                return true;
-            }
+            let Some(mid) = mid else { return true };
+            self.space.interpolate(a, b, mid as f64 / n as f64, &mut states[rows * d..(rows + 1) * d]);
+            rows += 1;
         }
     }
 

@@ -135,6 +135,48 @@ fn known_endpoints_are_never_asked_about_and_the_other_is_asked_first() {
 }
 
 #[test]
+fn fixed_batch_chunks_give_the_same_states_and_verdicts() {
+    // A motion of 40 segments: b then 39 interior states, in calls of at most `chunk` rows.
+    let r = RealVector::new(&[0.0], &[1.0], 2.0).unwrap();
+    let mut v = MotionValidator::new(r, 1.0 / 40.0).unwrap();
+    let mut want = vec![];
+    assert!(v.check_known(&[0.0], &[1.0], Known::Start, &mut |q: &[f64]| {
+        want.push(q[0]);
+        true
+    }));
+    for chunk in [1, 3, 8, 64] {
+        v.set_batch_chunk(chunk);
+        let (mut rows, mut sizes) = (vec![], vec![]);
+        assert!(v.check_batch_known(&[0.0], &[1.0], Known::Start, &mut |s: &[f64], out: &mut [bool]| {
+            rows.extend_from_slice(s);
+            sizes.push(s.len());
+            out.fill(true);
+        }));
+        assert_eq!(rows, want, "chunk {chunk}");
+        assert!(sizes.iter().all(|&n| n <= chunk) && sizes.iter().rev().skip(1).all(|&n| n == chunk));
+        for bad in [1.0, want[5], want[30]] {
+            let mut calls = 0;
+            let ok = v.check_batch_known(&[0.0], &[1.0], Known::Start, &mut |s: &[f64], out: &mut [bool]| {
+                calls += 1;
+                for (o, q) in out.iter_mut().zip(s) {
+                    *o = *q != bad;
+                }
+            });
+            assert!(!ok, "chunk {chunk}, {bad}");
+            let at = want.iter().position(|&x| x == bad).unwrap();
+            assert_eq!(calls, at / chunk + 1, "chunk {chunk}: stops after the chunk with the collision");
+        }
+    }
+    v.set_batch_chunk(0);
+    let mut sizes = vec![];
+    v.check_batch_known(&[0.0], &[1.0], Known::Start, &mut |s: &[f64], out: &mut [bool]| {
+        sizes.push(s.len());
+        out.fill(true);
+    });
+    assert_eq!(sizes[..4], [1, 1, 2, 4], "0: the doubling chunks again");
+}
+
+#[test]
 fn last_valid_reports_the_state_before_the_first_collision() {
     let r = RealVector::new(&[0.0, 0.0], &[1.0, 1.0], 2.0).unwrap();
     let v = MotionValidator::new(r, 0.01).unwrap();

@@ -79,12 +79,11 @@ enum Sh {
     Sphere(f32),
 }
 
-/// An obstacle in f32: rotation rows, translation, bounding radius, shape.
+/// An obstacle in f32: rotation rows, translation, shape.
 #[derive(Debug, Clone)]
 struct Obs {
     r: [f32; 9],
     t: [f32; 3],
-    bound: f32,
     shape: Sh,
 }
 
@@ -244,7 +243,7 @@ impl<'a> LaneChecker<'a> {
                     }
                     Shape::Sphere { radius } => Sh::Sphere(radius as f32),
                 };
-                Obs { r, t: [p[9] as f32, p[10] as f32, p[11] as f32], bound: o.bound as f32, shape }
+                Obs { r, t: [p[9] as f32, p[10] as f32, p[11] as f32], shape }
             })
             .collect();
         scale += obs_scale;
@@ -708,11 +707,15 @@ fn transform(t: &[F; POSE_LEN], c: [f32; 3]) -> [F; 3] {
     w
 }
 
+/// Per lane, 1 where a test hit and 0 elsewhere: OR-ed over many tests in vector registers,
+/// turned into a bit mask once ([`mask`]).
+type Hits = [u32; LANES];
+
 #[inline(always)]
-fn mask(b: &[bool; LANES]) -> Mask {
+fn mask(b: &Hits) -> Mask {
     let mut m = 0;
     for (i, &x) in b.iter().enumerate() {
-        m |= (x as Mask) << i;
+        m |= x << i;
     }
     m
 }
@@ -727,77 +730,116 @@ fn sq_or_never(lo: f32) -> f32 {
     }
 }
 
-/// Lanes where the sphere (c, r) meets the obstacle (touching counts), and lanes where the
-/// sphere (c, r0 − δ) does (sure collisions: `r0` the sphere's own radius; −1 for none).
 #[inline(always)]
-fn hits(o: &Obs, c: &[F; 3], r: f32, r0: f32, delta: f32) -> (Mask, Mask) {
-    let mut d = [ZERO; 3];
-    let mut near = [false; LANES];
-    let rb = r + o.bound;
+fn sub_s(a: &F, b: f32) -> F {
+    let mut o = ZERO;
     for l in 0..LANES {
-        d[0][l] = c[0][l] - o.t[0];
-        d[1][l] = c[1][l] - o.t[1];
-        d[2][l] = c[2][l] - o.t[2];
-        near[l] = d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l] <= rb * rb;
+        o[l] = a[l] - b;
     }
-    if mask(&near) == 0 {
-        return (0, 0);
-    }
-    let mut hit = [false; LANES];
-    let mut sure = [false; LANES];
-    let lo2 = sq_or_never(r0 - delta);
-    match o.shape {
-        Sh::Sphere(radius) => {
-            let s = r + radius;
-            let s_lo2 = if r0 >= 0.0 { sq_or_never(r0 + radius - delta) } else { -1.0 };
-            for l in 0..LANES {
-                let g = d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l];
-                hit[l] = g <= s * s;
-                sure[l] = g <= s_lo2;
-            }
-        }
-        Sh::Box(h) => {
-            for l in 0..LANES {
-                let mut g = 0.0f32;
-                for a in 0..3 {
-                    // p_a = (Rᵀ d)_a = column a of R dotted with d.
-                    let p = o.r[a] * d[0][l] + o.r[3 + a] * d[1][l] + o.r[6 + a] * d[2][l];
-                    let e = (p.abs() - h[a]).max(0.0);
-                    g += e * e;
-                }
-                hit[l] = g <= r * r;
-                sure[l] = g <= lo2;
-            }
-        }
-        Sh::Cylinder(radius, half) => {
-            for l in 0..LANES {
-                let px = o.r[0] * d[0][l] + o.r[3] * d[1][l] + o.r[6] * d[2][l];
-                let py = o.r[1] * d[0][l] + o.r[4] * d[1][l] + o.r[7] * d[2][l];
-                let pz = o.r[2] * d[0][l] + o.r[5] * d[1][l] + o.r[8] * d[2][l];
-                let er = ((px * px + py * py).sqrt() - radius).max(0.0);
-                let ez = (pz.abs() - half).max(0.0);
-                let g = er * er + ez * ez;
-                hit[l] = g <= r * r;
-                sure[l] = g <= lo2;
-            }
-        }
-    }
-    (mask(&hit), mask(&sure))
+    o
 }
 
-/// Lanes where the two spheres meet (radii summing to `rr`), and lanes where their square
-/// distance is ≤ `lo2` (sure collisions).
 #[inline(always)]
-fn sphere_pair(a: &[F; 3], b: &[F; 3], rr: f32, lo2: f32) -> (Mask, Mask) {
-    let mut hit = [false; LANES];
-    let mut sure = [false; LANES];
+fn sub(a: &F, b: &F) -> F {
+    let mut o = ZERO;
     for l in 0..LANES {
-        let (x, y, z) = (a[0][l] - b[0][l], a[1][l] - b[1][l], a[2][l] - b[2][l]);
-        let g = x * x + y * y + z * z;
-        hit[l] = g <= rr * rr;
-        sure[l] = g <= lo2;
+        o[l] = a[l] - b[l];
     }
-    (mask(&hit), mask(&sure))
+    o
+}
+
+/// x·a + y·b + z·c per lane (a dot product of lanes with constants).
+#[inline(always)]
+fn dot_s(x: &F, y: &F, z: &F, a: f32, b: f32, c: f32) -> F {
+    let mut o = ZERO;
+    for l in 0..LANES {
+        o[l] = x[l] * a + y[l] * b + z[l] * c;
+    }
+    o
+}
+
+/// x² + y² + z² per lane.
+#[inline(always)]
+fn norm2(x: &F, y: &F, z: &F) -> F {
+    let mut o = ZERO;
+    for l in 0..LANES {
+        o[l] = x[l] * x[l] + y[l] * y[l] + z[l] * z[l];
+    }
+    o
+}
+
+/// max(|p| − h, 0) per lane.
+#[inline(always)]
+fn excess(p: &F, h: f32) -> F {
+    let mut o = ZERO;
+    for l in 0..LANES {
+        o[l] = (p[l].abs() - h).max(0.0);
+    }
+    o
+}
+
+/// acc |= (g ≤ t) per lane.
+#[inline(always)]
+fn or_le(acc: &mut Hits, g: &F, t: f32) {
+    for l in 0..LANES {
+        acc[l] |= (g[l] <= t) as u32;
+    }
+}
+
+/// OR into `acc` the lanes where the sphere (c, r) meets the obstacle (touching counts):
+/// with `sphere_r2` = (r + R)² for a sphere obstacle of radius R, and `r2` = r² for boxes
+/// and cylinders. Branch-free: no bounding test first. Written as whole-lane operations so
+/// that each is one vector instruction.
+#[inline(always)]
+fn hits_into(acc: &mut Hits, o: &Obs, c: &[F; 3], sphere_r2: f32, r2: f32) {
+    let (x, y, z) = (sub_s(&c[0], o.t[0]), sub_s(&c[1], o.t[1]), sub_s(&c[2], o.t[2]));
+    match o.shape {
+        Sh::Sphere(_) => or_le(acc, &norm2(&x, &y, &z), sphere_r2),
+        Sh::Box(h) => {
+            // p = Rᵀ d: column a of R dotted with d.
+            let ex = excess(&dot_s(&x, &y, &z, o.r[0], o.r[3], o.r[6]), h[0]);
+            let ey = excess(&dot_s(&x, &y, &z, o.r[1], o.r[4], o.r[7]), h[1]);
+            let ez = excess(&dot_s(&x, &y, &z, o.r[2], o.r[5], o.r[8]), h[2]);
+            or_le(acc, &norm2(&ex, &ey, &ez), r2);
+        }
+        Sh::Cylinder(radius, half) => {
+            let px = dot_s(&x, &y, &z, o.r[0], o.r[3], o.r[6]);
+            let py = dot_s(&x, &y, &z, o.r[1], o.r[4], o.r[7]);
+            let pz = dot_s(&x, &y, &z, o.r[2], o.r[5], o.r[8]);
+            let mut er = ZERO;
+            for l in 0..LANES {
+                er[l] = ((px[l] * px[l] + py[l] * py[l]).sqrt() - radius).max(0.0);
+            }
+            let ez = excess(&pz, half);
+            let mut g = ZERO;
+            for l in 0..LANES {
+                g[l] = er[l] * er[l] + ez[l] * ez[l];
+            }
+            or_le(acc, &g, r2);
+        }
+    }
+}
+
+/// [`hits_into`] for the sphere of radius `r` (inflated) or, when `sure`, of radius
+/// `r0 − δ` (r0 the sphere's own radius; no lane when that is ≤ 0).
+#[inline(always)]
+fn sphere_vs_obstacle(acc: &mut Hits, o: &Obs, c: &[F; 3], r: f32, r0: f32, delta: f32, sure: bool) {
+    let radius = match o.shape {
+        Sh::Sphere(radius) => radius,
+        _ => 0.0,
+    };
+    if sure {
+        hits_into(acc, o, c, sq_or_never(r0 + radius - delta), sq_or_never(r0 - delta));
+    } else {
+        hits_into(acc, o, c, (r + radius) * (r + radius), r * r);
+    }
+}
+
+/// OR into `acc` the lanes where the square distance of a and b is ≤ `rr2`.
+#[inline(always)]
+fn pair_into(acc: &mut Hits, a: &[F; 3], b: &[F; 3], rr2: f32) {
+    let (x, y, z) = (sub(&a[0], &b[0]), sub(&a[1], &b[1]), sub(&a[2], &b[2]));
+    or_le(acc, &norm2(&x, &y, &z), rr2);
 }
 
 impl Scene<'_> {
@@ -829,49 +871,84 @@ fn flag_body(s: &mut Scene, active: Mask) -> (Mask, Mask) {
         let l = *l;
         let bw = s.link_bound(l);
         let br = s.bounds[l].1;
+        // One branch per link: its bounding sphere against all its obstacles at once (a
+        // branch per obstacle was mispredicted often enough to cost more than the tests).
+        let mut any = [0; LANES];
+        for &k in near {
+            sphere_vs_obstacle(&mut any, &s.obstacles[k], &bw, br, -1.0, delta, false);
+        }
+        if mask(&any) & active == 0 {
+            continue;
+        }
         for &k in near {
             let o = &s.obstacles[k];
-            if hits(o, &bw, br, -1.0, delta).0 & active == 0 {
+            let mut b = [0; LANES];
+            sphere_vs_obstacle(&mut b, o, &bw, br, -1.0, delta, false);
+            if mask(&b) & active == 0 {
                 continue;
             }
             s.link_spheres(l);
-            let (mut h, mut sure) = (0, 0);
+            let mut h = [0; LANES];
             for i in s.ranges[l].clone() {
-                let (a, b) = hits(o, &s.world[i], s.radii[i], s.radii0[i], delta);
-                h |= a;
-                sure |= b;
+                sphere_vs_obstacle(&mut h, o, &s.world[i], s.radii[i], s.radii0[i], delta, false);
             }
-            if h & active != 0 {
-                return (h & active, sure & active);
+            let h = mask(&h) & active;
+            if h != 0 {
+                // Rare (once per state in collision or near contact): the sure collisions.
+                let mut sure = [0; LANES];
+                for i in s.ranges[l].clone() {
+                    sphere_vs_obstacle(&mut sure, o, &s.world[i], s.radii[i], s.radii0[i], delta, true);
+                }
+                return (h, mask(&sure) & h);
             }
         }
     }
     let pairs = s.self_pairs;
+    // The pairs' bounding spheres all at once first: most free states have no pair near.
+    let mut any = [0; LANES];
     for &(a, b) in pairs {
         let (ra, rb) = (s.bounds[a].1, s.bounds[b].1);
         let (ba, bb) = (s.link_bound(a), s.link_bound(b));
-        if sphere_pair(&ba, &bb, ra + rb, -1.0).0 & active == 0 {
+        pair_into(&mut any, &ba, &bb, (ra + rb) * (ra + rb));
+    }
+    if mask(&any) & active == 0 {
+        return (0, 0);
+    }
+    for &(a, b) in pairs {
+        let (ra, rb) = (s.bounds[a].1, s.bounds[b].1);
+        let (ba, bb) = (s.link_bound(a), s.link_bound(b));
+        let mut near = [0; LANES];
+        pair_into(&mut near, &ba, &bb, (ra + rb) * (ra + rb));
+        if mask(&near) & active == 0 {
             continue;
         }
         s.link_spheres(a);
         s.link_spheres(b);
-        let (mut h, mut sure) = (0, 0);
+        let mut h = [0; LANES];
         for i in s.ranges[a].clone() {
             let wi = s.world[i];
             let ri = s.radii[i];
-            if sphere_pair(&wi, &bb, ri + rb, -1.0).0 & active == 0 {
+            let mut ni = [0; LANES];
+            pair_into(&mut ni, &wi, &bb, (ri + rb) * (ri + rb));
+            if mask(&ni) & active == 0 {
                 continue;
             }
             for k in s.ranges[b].clone() {
-                // Each centre is within δ of its f64 value: the distance within 2δ.
-                let lo2 = sq_or_never(s.radii0[i] + s.radii0[k] - 2.0 * delta);
-                let (x, y) = sphere_pair(&wi, &s.world[k], ri + s.radii[k], lo2);
-                h |= x;
-                sure |= y;
+                let rr = ri + s.radii[k];
+                pair_into(&mut h, &wi, &s.world[k], rr * rr);
             }
         }
-        if h & active != 0 {
-            return (h & active, sure & active);
+        let h = mask(&h) & active;
+        if h != 0 {
+            // Each centre is within δ of its f64 value: the distance within 2δ.
+            let mut sure = [0; LANES];
+            for i in s.ranges[a].clone() {
+                for k in s.ranges[b].clone() {
+                    let lo2 = sq_or_never(s.radii0[i] + s.radii0[k] - 2.0 * delta);
+                    pair_into(&mut sure, &s.world[i], &s.world[k], lo2);
+                }
+            }
+            return (h, mask(&sure) & h);
         }
     }
     (0, 0)
