@@ -168,6 +168,10 @@ pub fn scene_from_str(text: &str, source: &Path) -> Result<Environment> {
     Ok(env)
 }
 
+/// How far past a joint limit (radians or metres) a request's value is taken as the limit
+/// itself: the rounding of limits written with 5 or 6 digits.
+pub const LIMIT_SLACK: f64 = 1e-5;
+
 /// A planning query read from a MotionPlanRequest: start and goal as group configurations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Request {
@@ -188,7 +192,8 @@ pub struct Request {
 /// Errors (naming the file and joint): a goal constraint on a joint the robot lacks, a group
 /// joint missing from the start or the goal, a non-finite value, names and positions of
 /// different lengths. Start-state joints the robot lacks are listed in
-/// [`Request::unknown_joints`], not an error.
+/// [`Request::unknown_joints`], not an error. Group values past a limit by at most
+/// [`LIMIT_SLACK`] are set to the limit.
 pub fn load_request(path: impl AsRef<Path>, robot: &mut Robot) -> Result<Request> {
     let path = path.as_ref();
     request_from_str(&read(path)?, path, robot)
@@ -247,6 +252,19 @@ pub fn request_from_str(text: &str, source: &Path, robot: &mut Robot) -> Result<
     }
     if let Some(i) = goal.iter().position(|v| v.is_nan()) {
         return Err(yaml_error(source, format!("goal_constraints lack group joint '{}'", g.joint_names[i])));
+    }
+    // Values past a limit by rounding only (MotionBenchMaker's Fetch goals put roll joints at
+    // π = 3.14159265… where the URDF's limit is 3.14159) come back within the limits; any
+    // other value outside them is left for the planner to refuse, naming it.
+    for q in [&mut start, &mut goal] {
+        for (i, x) in q.iter_mut().enumerate() {
+            let (lo, hi) = (g.lower[i], g.upper[i]);
+            if *x > hi && *x <= hi + LIMIT_SLACK {
+                *x = hi;
+            } else if *x < lo && *x >= lo - LIMIT_SLACK {
+                *x = lo;
+            }
+        }
     }
     Ok(Request { start, goal, group_name: req.group_name, unknown_joints })
 }

@@ -443,6 +443,14 @@ fn robot_request_errors_name_the_joint() {
     assert_eq!(ok.start, [0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0]);
     assert_eq!(ok.goal, [0.5, 0.5, 0.5, -1.0, 0.5, 1.0, 0.5]);
     assert_eq!(ok.unknown_joints, ["wheel"]);
+    // A goal past a limit by rounding is the limit; farther, it is kept (the planner refuses it).
+    let hi = robot.group.upper[0];
+    let past = goal.replace("panda_joint1, position: 0.5", &format!("panda_joint1, position: {}", hi + 3e-6));
+    let near = mbm::request_from_str(&format!("{start}{past}"), Path::new("r.yaml"), &mut robot).unwrap();
+    assert_eq!(near.goal[0], hi);
+    let far = goal.replace("panda_joint1, position: 0.5", &format!("panda_joint1, position: {}", hi + 0.1));
+    let far = mbm::request_from_str(&format!("{start}{far}"), Path::new("r.yaml"), &mut robot).unwrap();
+    assert_eq!(far.goal[0], hi + 0.1);
     let req = "start_state:\n  joint_state:\n    name: [panda_joint1]\n    position: [0]\ngoal_constraints:\n  - joint_constraints:\n      - {joint_name: panda_joint1, position: 0}\n";
     let e = mbm::request_from_str(req, Path::new("r.yaml"), &mut robot).unwrap_err().to_string();
     assert!(e.contains("panda_joint2"), "{e}");
