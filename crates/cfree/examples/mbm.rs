@@ -4,8 +4,17 @@
 //!
 //! ```sh
 //! cargo run --release -p cfree --example mbm -- --robot panda [--data ../shared/data/robots]
-//!     [--planner rrtconnect] [--seed 0] [--simplify] [--csv out.csv] [--limit N]
+//!     [--planner rrtconnect] [--seed 0] [--simplify] [--csv out.csv] [--limit N] [--exact]
+//!     [--state-cost]
 //! ```
+//!
+//! `--state-cost` also times, on each set's first problem, 80,000 random states checked
+//! by [`Checker`] one at a time and by [`LaneChecker`] 8 at a time, and prints ns per state.
+//!
+//! States and motions are checked by [`LaneChecker`] (FK and sphere tests over 8 states of a
+//! motion at once, f32 lanes confirmed in f64: the same answers as [`Checker`]), motions
+//! through [`plan_chunked`] in chunks of [`LANES`] states; `--exact` plans with the scalar
+//! f64 [`Checker`] one state at a time instead (the same paths, for comparison).
 //!
 //! The problems are read from `<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a
 //! temporary folder. Settings follow VAMP 0.6.4's defaults (`vamp.constants`): motions checked
@@ -17,8 +26,10 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
 
-use cfree::plan::{plan, PlanOptions, PlannerKind, Problem};
-use cfree::robot::{mbm, Checker, Robot};
+use std::cell::RefCell;
+
+use cfree::plan::{plan, plan_chunked, PlanOptions, PlannerKind, Problem};
+use cfree::robot::{mbm, Checker, LaneChecker, Robot, LANES};
 use cfree::space::{Metric, Space};
 
 const SETS: [&str; 7] =
@@ -33,6 +44,8 @@ struct Args {
     csv: Option<PathBuf>,
     limit: usize,
     sets: Vec<String>,
+    exact: bool,
+    state_cost: bool,
 }
 
 fn args() -> Result<Args, String> {
@@ -45,6 +58,8 @@ fn args() -> Result<Args, String> {
         csv: None,
         limit: usize::MAX,
         sets: SETS.iter().map(|s| s.to_string()).collect(),
+        exact: false,
+        state_cost: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -55,6 +70,8 @@ fn args() -> Result<Args, String> {
             "--planner" => a.planner = val()?.parse().map_err(|e: cfree::Error| e.to_string())?,
             "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--simplify" => a.simplify = true,
+            "--exact" => a.exact = true,
+            "--state-cost" => a.state_cost = true,
             "--csv" => a.csv = Some(PathBuf::from(val()?)),
             "--limit" => a.limit = val()?.parse().map_err(|e| format!("--limit: {e}"))?,
             "--sets" => a.sets = val()?.split(',').map(str::to_string).collect(),
@@ -72,19 +89,70 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[i]
 }
 
-/// Whether every state along the path, every `step` (L2), is valid.
-fn recheck(space: &impl Space, path: &[f64], d: usize, step: f64, checker: &mut Checker) -> usize {
+/// How many motions of the path collide at some state every `step` (L2).
+fn recheck(space: &impl Space, path: &[f64], d: usize, step: f64, checker: &mut LaneChecker) -> usize {
     let mut bad = 0;
+    let mut states = Vec::new();
     let mut q = vec![0.0; d];
     for w in path.chunks_exact(d).collect::<Vec<_>>().windows(2) {
         let n = (space.distance(w[0], w[1]) / step).ceil().max(1.0) as usize;
-        let ok = (0..=n).all(|i| {
+        states.clear();
+        for i in 0..=n {
             space.interpolate(w[0], w[1], i as f64 / n as f64, &mut q);
-            checker.is_valid(&q)
-        });
-        bad += usize::from(!ok);
+            states.extend_from_slice(&q);
+        }
+        bad += usize::from(!checker.all_valid(&states));
     }
     bad
+}
+
+/// The least time per state over chunks of 1,000 states (the least is the one the other
+/// processes of a loaded machine did not interrupt).
+fn least_per_state(qs: &[f64], d: usize, mut check: impl FnMut(&[f64]) -> usize) -> (f64, usize) {
+    let (mut best, mut valid) = (f64::INFINITY, 0);
+    for c in qs.chunks(1000 * d) {
+        let t = Instant::now();
+        valid += check(c);
+        best = best.min(t.elapsed().as_secs_f64() / (c.len() / d) as f64);
+    }
+    (best * 1e9, valid)
+}
+
+/// Prints ns per state (the least over chunks of 1,000) for the f64 checker and the lanes,
+/// on random states and on free states only.
+fn state_cost(robot: &Robot, env: &cfree::robot::Environment, set: &str) {
+    let d = robot.group.dim();
+    let mut x = 0x9E37_79B9_7F4A_7C15u64;
+    let mut qs = Vec::with_capacity(80_000 * d);
+    for _ in 0..80_000 {
+        for k in 0..d {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+            let (lo, hi) = (robot.group.lower[k].max(-3.2), robot.group.upper[k].min(3.2));
+            qs.push(lo + u * (hi - lo));
+        }
+    }
+    let mut exact = Checker::new(robot, env);
+    let mut lanes = LaneChecker::new(robot, env);
+    let mut out = vec![false; 1000];
+    let (te, valid) = least_per_state(&qs, d, |c| c.chunks_exact(d).filter(|q| exact.is_valid(q)).count());
+    let (tl, valid_l) = least_per_state(&qs, d, |c| {
+        let o = &mut out[..c.len() / d];
+        lanes.check_rows(c, o);
+        o.iter().filter(|&&v| v).count()
+    });
+    let free: Vec<f64> =
+        qs.chunks_exact(d).filter(|q| exact.is_valid(q)).flat_map(|q| q.iter().copied()).collect();
+    let (tfe, _) = least_per_state(&free, d, |c| c.chunks_exact(d).filter(|q| exact.is_valid(q)).count());
+    // 8 at a time, as a motion's states (no early exit: every test runs).
+    let (tf, _) = least_per_state(&free, d, |c| c.chunks(8 * d).filter(|c| lanes.all_valid(c)).count());
+    println!(
+        "state cost {set}: random states f64 {te:.0} ns, lanes {tl:.0} ns; free states f64 {tfe:.0} ns, lanes {tf:.0} ns ({valid} valid of 80000, same answers {}, avx2 {})",
+        valid == valid_l,
+        lanes.uses_avx2()
+    );
 }
 
 fn main() {
@@ -130,6 +198,7 @@ fn main() {
         String::from("set,index,valid,solved,time_s,iterations,checks,waypoints,length,bad_motions\n");
     let (mut times, mut total, mut valid, mut solved, mut bad_paths) = (Vec::new(), 0, 0, 0, 0);
     let mut load_time = 0.0;
+    let (mut lane_batches, mut confirmed) = (0u64, 0u64);
     let t_all = Instant::now();
     for set in &a.sets {
         for i in 1..=100usize.min(a.limit) {
@@ -148,13 +217,16 @@ fn main() {
             };
             total += 1;
             let space = robot.group.space().expect("joint limits make a space");
-            let mut checker = Checker::new(&robot, &env);
+            let mut checker = LaneChecker::new(&robot, &env);
             let ok = checker.is_valid(&req.start) && checker.is_valid(&req.goal);
             if !ok {
                 csv.push_str(&format!("{set},{i},0,0,,,,,,\n"));
                 continue;
             }
             valid += 1;
+            if a.state_cost && i == 1 {
+                state_cost(&robot, &env, set);
+            }
             let opts = PlanOptions {
                 planner: a.planner,
                 seed: a.seed,
@@ -166,10 +238,24 @@ fn main() {
             };
             let problem = Problem::new(space.clone(), &req.start, &req.goal);
             let t = Instant::now();
-            let res = {
+            let mut counts = (0, 0);
+            let res = if a.exact {
                 let mut c = Checker::new(&robot, &env);
                 plan(&problem, |q: &[f64]| c.is_valid(q), &opts)
+            } else {
+                let c = RefCell::new(LaneChecker::new(&robot, &env));
+                let res = plan_chunked(
+                    &problem,
+                    |q: &[f64]| c.borrow_mut().is_valid(q),
+                    |s: &[f64], o: &mut [bool]| c.borrow_mut().motion_rows(s, o),
+                    LANES,
+                    &opts,
+                );
+                counts = c.borrow().counts();
+                res
             };
+            lane_batches += counts.0;
+            confirmed += counts.1;
             let dt = t.elapsed().as_secs_f64();
             match res {
                 Ok(r) if r.solved => {
@@ -197,9 +283,10 @@ fn main() {
     times.sort_by(f64::total_cmp);
     let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
     println!(
-        "cfree {} {} (sphere model, seed {}{}): valid {valid} / solved {solved} / total {total}",
+        "cfree {} {} (sphere model, {}, seed {}{}): valid {valid} / solved {solved} / total {total}",
         a.robot,
         a.planner.name(),
+        if a.exact { "f64 scalar checks" } else { "f32x8 lane checks" },
         a.seed,
         if a.simplify { ", simplified" } else { "" }
     );
@@ -215,6 +302,9 @@ fn main() {
         load_time,
         t_all.elapsed().as_secs_f64()
     );
+    if !a.exact {
+        println!("lane batches {lane_batches}, states confirmed in f64 {confirmed}");
+    }
     if let Some(p) = a.csv {
         if let Err(e) = std::fs::write(&p, csv) {
             eprintln!("mbm: cannot write {}: {e}", p.display());
