@@ -30,8 +30,12 @@ for cfg in "$@"; do
   "$BIN" "$cfg" "$TIME" "$SEEDS" 2>/dev/null | grep '^seed' > "$TMP/ompl.txt" || true
   : > "$TMP/cfree.txt"
   for ((s = 1; s <= SEEDS; s++)); do
-    if "$CFREE" plan "$cfg" --seed "$s" --time-limit "$TIME" --no-simplify \
-      ${VALIDATION:+--validation "$VALIDATION"} --json "$TMP/p.json" > /dev/null 2> "$TMP/err.txt"; then
+    rc=0
+    rm -f "$TMP/p.json"
+    "$CFREE" plan "$cfg" --seed "$s" --time-limit "$TIME" --no-simplify \
+      ${VALIDATION:+--validation "$VALIDATION"} --json "$TMP/p.json" > /dev/null 2> "$TMP/err.txt" || rc=$?
+    # Exit 1: no solution within the limit (the JSON says so); 2: bad input.
+    if [ "$rc" -le 1 ] && [ -f "$TMP/p.json" ]; then
       python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(int(d['solved']), 1000*d['time_s'])" "$TMP/p.json" >> "$TMP/cfree.txt"
     else
       echo "cfree failed on $cfg: $(cat "$TMP/err.txt")" >&2

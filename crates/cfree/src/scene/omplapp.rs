@@ -30,10 +30,24 @@
 //!   listed in [`OmplApp::unused`]; OMPL's valid-state samplers (`obstacle_based`, …) are
 //!   kept in [`OmplApp::sampler`]: RRT-Connect does not use one in either library.
 //!
-//! The defaults a `.cfg` scene plans with are a TOML scene's: metric weights c_t = 1,
-//! c_r = 0.25 (OMPL's own SE(3) metric, its SO(3) half-angle distance at weight 1), range 20%
-//! of the space's extent and a validation resolution of 1% of it (OMPL's defaults),
-//! certified motion validation; so a `.cfg` asks the same of both libraries.
+//! The defaults a `.cfg` scene plans with (measured in `bench/results/omplapp-2026-12-18.md`):
+//! RRT-Connect; range 20% and discrete validation resolution 1% of the space's extent
+//! (OMPL's); **discrete** motion validation, as OMPL.app's (certified, proven-free paths cost
+//! 5–15× more on mesh scenes: `--validation certified`); and metric weights c_t = 1,
+//! c_r = [`ROTATION_WEIGHT_SCALE`] · r², r the robot's radius about its reference point, where
+//! OMPL (and a TOML scene) take c_r = 0.25 (one radian as half a unit of length). A turn by
+//! θ moves no robot point more than r·θ, so with c_r ∝ r² (here (r/2)²: a turn counts as the
+//! motion of a point halfway out) the metric measures the robot's motion in the scene's own
+//! units, whatever they are: range, resolution and nearest neighbours then mean the same in
+//! a file in millimetres as in metres, and the step cap that keeps discrete validation from
+//! stepping over thin obstacles (#22: half the smallest part's size over the most a metric
+//! unit can move a robot point, 1 + r/√c_r = 3) stays near the 1% resolution instead of
+//! 30–60× below it, as it falls with c_r = 0.25 in OMPL.app's scenes a few hundred units
+//! wide. Measured (RRT-Connect, discrete): c_r = r² is fastest on Easy, BugTrap, Maze,
+//! RandomPolygons and Home but solves Twistycool 1/8; (r/2)² solves it 7/8 and still beats
+//! OMPL + FCL on every other problem; 0.25 is 2–6× slower than (r/2)² and solves Twistycool
+//! 2/5. The same `.cfg` asks both libraries the same validity question (equal on 4,000
+//! poses a problem against FCL); only the metric differs.
 //!
 //! INI as Boost's `parse_config_file` reads it: `[section]` headers, `key = value` (spaces
 //! around both trimmed, an empty value allowed), `#` to the end of a line a comment (`;`
@@ -356,7 +370,16 @@ impl Scene {
             }
         }
         let sp = |e: Error| bad(origin, "problem.volume", format!("{lo:?} .. {hi:?}"), &e.to_string());
-        let (wt, wr) = (crate::space::DEFAULT_TRANSLATION_WEIGHT, crate::space::DEFAULT_ROTATION_WEIGHT);
+        // The metric in the scene's own units: a turn by θ moves no robot point more than
+        // r·θ, so c_r = ROTATION_WEIGHT_SCALE · r² makes the metric a bound on how far the
+        // robot moves (module docs).
+        let r = robot.radius();
+        let wt = 1.0;
+        let wr = if r > 0.0 && r.is_finite() {
+            ROTATION_WEIGHT_SCALE * r * r
+        } else {
+            crate::space::DEFAULT_ROTATION_WEIGHT
+        };
         let space = if is3 {
             if keys.has("problem.statespace") {
                 return Err(bad(
@@ -404,7 +427,8 @@ impl Scene {
             space.check(v).map_err(|e| bad(origin, what, format!("{v:?}"), &e.to_string()))?;
         }
         // Planner defaults.
-        let mut planner = PlanOptions { validation: Validation::Certified, ..PlanOptions::default() };
+        // OMPL.app's discrete motion validation (certified costs 5–15× on mesh scenes).
+        let mut planner = PlanOptions { validation: Validation::Discrete, ..PlanOptions::default() };
         let time_limit = keys.num("benchmark.time_limit")?;
         if let Some(t) = time_limit {
             if t <= 0.0 {
@@ -534,6 +558,10 @@ impl Scene {
         Ok(scene)
     }
 }
+
+/// The rotation weight of a `.cfg` scene's metric is this times the squared robot radius
+/// (see the module docs).
+pub const ROTATION_WEIGHT_SCALE: f64 = 0.25;
 
 /// OMPL's valid-state samplers, as a `.cfg` names them (`problem.sampler`).
 pub const OMPL_SAMPLERS: [&str; 5] =
