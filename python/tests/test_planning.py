@@ -115,7 +115,9 @@ def test_every_planner_on_a_python_problem_with_a_callable():
                        seed=1, max_iterations=2000 if planner.endswith("star") else 100_000)
         assert r.solved, planner
         assert all(free(q) for q in r.path)
-        assert r.length >= 2 * math.sqrt(0.13) + 0.2 - 1e-3  # discrete validation may graze a corner
+        # Discrete validation checks states 0.01·√2 apart, so a segment may cut each of the two
+        # corners by a chord that long: (√2 − 1)·0.0142 ≈ 0.006 shorter per corner at most.
+        assert r.length >= 2 * math.sqrt(0.13) + 0.2 - 0.012
     assert len(calls) > 100
 
 
