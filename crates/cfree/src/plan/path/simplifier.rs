@@ -360,9 +360,9 @@ impl<S: Space> Path<S> {
     /// B-spline smoothing (3 passes, changes above 1% of the length); each step once at
     /// least, the repeats only before `deadline` (`None`: no deadline). Beyond OMPL's: two
     /// more shortcut passes (4n steps each, ranges 0.1 and 0.5 of the length) and a reduce
-    /// close each round, and the whole sequence runs again (up to [`SIMPLIFY_MAX_ROUNDS`] rounds, before the
-    /// deadline) while a round still shortens the path by [`SIMPLIFY_MIN_GAIN`]. Returns
-    /// whether the path got shorter.
+    /// close each round, and the whole sequence runs again (up to `SIMPLIFY_MAX_ROUNDS`, 8,
+    /// rounds, before the deadline) while a round still shortens the path by
+    /// `SIMPLIFY_MIN_GAIN`, 1e-4 of its length. Returns whether the path got shorter.
     pub fn simplify(
         &mut self,
         v: &mut impl PathValidator,
