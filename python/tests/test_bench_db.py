@@ -2,8 +2,8 @@
 
 The database comes from the `cfree` binary (CFREE_BIN, else the release build in
 CARGO_TARGET_DIR or target/); without one these tests are skipped. Planner Arena's own loader
-(`pip install plannerarena`: polars, shiny, plotnine, pyarrow; not in requirements-test.txt
-for its size) is used where it is installed.
+(`plannerarena`, in requirements-test.txt) opens the database; where it is not installed
+that test is skipped.
 """
 
 import os
