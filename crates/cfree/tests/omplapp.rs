@@ -251,11 +251,11 @@ fn a_3d_cfg_plans_end_to_end_with_the_robot_centred_as_omplapp_does() {
     assert_eq!(scene.planner.time_limit, 10.0);
     assert_eq!(scene.planner.planner, PlannerKind::RrtConnect);
     let AnySpace::Se3(se3) = &scene.space else { panic!("{:?}", scene.space) };
-    // The defaults: the metric in the robot's size, OMPL.app's discrete validation.
+    // The defaults: the metric in the robot's size, certified validation (proven-free paths).
     let r = scene.robot_radius();
     assert!((r - 0.75f64.sqrt()).abs() < 1e-9, "the cube's half diagonal: {r}");
     assert_eq!(se3.weights(), (1.0, cfree::scene::ROTATION_WEIGHT_SCALE * r * r));
-    assert_eq!(scene.planner.validation, cfree::plan::Validation::Discrete);
+    assert_eq!(scene.planner.validation, cfree::plan::Validation::Certified);
     // The goal: a quarter turn about z, OMPL's axis–angle.
     let h = std::f64::consts::FRAC_1_SQRT_2;
     assert!(

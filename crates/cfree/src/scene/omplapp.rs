@@ -32,8 +32,10 @@
 //!
 //! The defaults a `.cfg` scene plans with (measured in `bench/results/omplapp-2026-12-18.md`):
 //! RRT-Connect; range 20% and discrete validation resolution 1% of the space's extent
-//! (OMPL's); **discrete** motion validation, as OMPL.app's (certified, proven-free paths cost
-//! 5–15× more on mesh scenes: `--validation certified`); and metric weights c_t = 1,
+//! (OMPL's); **certified** motion validation, as every cfree scene that has a clearance query
+//! (returned paths are proven free; it costs 5–15× OMPL.app's discrete checks on these mesh
+//! scenes, which `--validation discrete` selects for a like-for-like comparison); and metric
+//! weights c_t = 1,
 //! c_r = [`ROTATION_WEIGHT_SCALE`] · r², r the robot's radius about its reference point, where
 //! OMPL (and a TOML scene) take c_r = 0.25 (one radian as half a unit of length). A turn by
 //! θ moves no robot point more than r·θ, so with c_r ∝ r² (here (r/2)²: a turn counts as the
@@ -427,8 +429,9 @@ impl Scene {
             space.check(v).map_err(|e| bad(origin, what, format!("{v:?}"), &e.to_string()))?;
         }
         // Planner defaults.
-        // OMPL.app's discrete motion validation (certified costs 5–15× on mesh scenes).
-        let mut planner = PlanOptions { validation: Validation::Discrete, ..PlanOptions::default() };
+        // Certified, as every scene with a clearance query: a returned path never passes
+        // through an obstacle (OMPL.app's discrete checks: `validation = discrete`).
+        let mut planner = PlanOptions { validation: Validation::Certified, ..PlanOptions::default() };
         let time_limit = keys.num("benchmark.time_limit")?;
         if let Some(t) = time_limit {
             if t <= 0.0 {
