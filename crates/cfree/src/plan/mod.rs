@@ -353,14 +353,13 @@ where
     V: FnMut(&[f64]) -> bool,
     B: FnMut(&[f64], &mut [bool]) + 'o,
 {
-    let mut ctx = Ctx::new(problem, is_valid, opts)?;
-    ctx.batch = Some(Box::new(batch));
-    run(ctx, problem)
+    plan_chunked(problem, is_valid, batch, 0, opts)
 }
 
 /// [`plan_batched`] with every batch call given `rows` states (the last of a motion fewer):
 /// for a checker of `rows` SIMD lanes, whose cost does not depend on how many are filled
-/// (the arm checker, [`crate::robot::LaneChecker`]). The same decisions as [`plan`].
+/// (the arm checker, [`crate::robot::LaneChecker`]); `rows = 0` is [`plan_batched`]'s
+/// chunks, doubling from one state. The same decisions as [`plan`].
 pub fn plan_chunked<'o, S, V, B>(
     problem: &Problem<S>,
     is_valid: V,
