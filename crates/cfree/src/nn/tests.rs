@@ -181,6 +181,10 @@ fn compare_all(
     d: usize,
 ) {
     assert_eq!(s.len(), reference.len(), "{name}: len");
+    // Queries that return every point (k past the size, an unbounded radius) are asked of
+    // the small sets only: on the larger ones they cost 90% of the time and test nothing
+    // the small sets do not (the larger sets are there for deep trees and their rebuilds).
+    let whole = reference.len() <= 1000;
     for q in queries.chunks_exact(d) {
         let want = reference.nearest(q).unwrap();
         let got = s.nearest(q).unwrap();
@@ -189,7 +193,8 @@ fn compare_all(
             want.map(|n| (n.id, n.distance.to_bits())),
             "{name}: nearest"
         );
-        for k in [1, 3, 10, reference.len() + 3] {
+        let ks: &[usize] = if whole { &[1, 3, 10, reference.len() + 3] } else { &[1, 3, 10, 40] };
+        for &k in ks {
             assert_same(
                 name,
                 &format!("k_nearest({k})"),
@@ -198,7 +203,7 @@ fn compare_all(
             );
         }
         let knn = reference.k_nearest(q, 5).unwrap();
-        let mut radii = vec![0.0, 1e9];
+        let mut radii = if whole { vec![0.0, 1e9] } else { vec![0.0] };
         if let Some(n) = knn.last() {
             radii.push(n.distance);
         }

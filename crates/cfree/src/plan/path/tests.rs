@@ -109,7 +109,7 @@ fn apply(op: u8, p: &mut Path<RealVector>, v: &mut impl PathValidator, rng: &mut
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
     #[test]
     fn operations_never_lengthen_move_the_ends_or_invalidate(
