@@ -11,7 +11,7 @@
 //! | `spheres.rs` | [`SphereModel`]: spheres per link, bounding spheres, self-collision pairs | O(spheres²), once |
 //! | `env.rs` | [`Environment`]: boxes, exact cylinders, spheres; exact sphere tests | O(obstacles) per sphere |
 //! | `check.rs` | [`Robot`], [`Checker`]: state validity with early exit and bounding-sphere culling | FK + O(spheres × obstacles) worst case |
-//! | `lanes.rs` | [`LaneChecker`]: FK and sphere checks fused over 8 configurations in f32 lanes (AVX2 chosen at run time), f64-confirmed: the same answers as [`Checker`] | one FK and the culled tests per 8 states |
+//! | `lanes/` | [`LaneChecker`]: FK and sphere checks fused over 8 configurations in f32 lanes (AVX2 chosen at run time), f64-confirmed: the same answers as [`Checker`] | one FK and the culled tests per 8 states |
 //! | `mbm.rs` | MotionBenchMaker scene and request YAML | O(file) |
 //!
 //! Forward kinematics follows the URDF: T_child = T_parent · T_origin(xyz, rpy) · M(q), with
@@ -41,7 +41,5 @@ pub use pose::Iso;
 pub use spheres::SphereModel;
 pub use srdf::{GroupMember, Srdf};
 
-#[cfg(test)]
-mod lanes_tests;
 #[cfg(test)]
 mod tests;

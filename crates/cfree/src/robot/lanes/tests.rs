@@ -4,8 +4,9 @@
 //! baseline builds compute bit-identical sphere centres and flags, the f32 error stays well
 //! inside the margin, and planning through it returns the same paths. A few seconds in all.
 
-use super::tests::{chain, data, load, random_env, uniform, unpack, CHAIN};
 use super::*;
+use crate::robot::tests::{chain, data, load, random_env, uniform, unpack, CHAIN};
+use crate::robot::*;
 use rand_core::SeedableRng;
 use rand_pcg::Pcg64;
 use std::path::Path;
