@@ -215,3 +215,37 @@ def test_radius_flat_form_matches_the_lists(cls):
     assert len(e[0]) == 0 and list(e[2]) == [0, 0]
     with pytest.raises(ValueError, match="r"):
         tree.radius(qs, float("nan"), flat=True)
+
+
+@pytest.mark.parametrize("cls", [cfree.KDTree, cfree.GNAT, cfree.Linear])
+def test_large_batches_on_every_core_answer_as_one_query_at_a_time(cls):
+    """Batches of 512 rows or more run on several threads; the answers are the single
+    queries', in order, and a bad row gives the first bad row's error."""
+    rng = np.random.default_rng(5)
+    space = cfree.SE2([0, 0], [1, 1])
+    tree = cls(space)
+    tree.add(space.sample(3000, seed=3))
+    qs = space.sample(1500, seed=4)
+    d1, i1 = tree.nearest(qs)
+    dk, ik = tree.knn(qs, 4)
+    rd, ri = tree.radius(qs, 0.05)
+    fd, fi, off = tree.radius(qs, 0.05, flat=True)
+    for j in rng.choice(len(qs), 120, replace=False):
+        d, i = tree.nearest(qs[j])
+        assert (d1[j], i1[j]) == (d, i)
+        kd, ki = tree.knn(qs[j], 4)
+        assert np.array_equal(dk[j], kd) and np.array_equal(ik[j], ki)
+        sd, si = tree.radius(qs[j], 0.05)
+        assert np.array_equal(rd[j], sd) and np.array_equal(ri[j], si)
+        assert np.array_equal(fd[off[j]:off[j + 1]], sd) and np.array_equal(fi[off[j]:off[j + 1]], si)
+    assert off[-1] == len(fi) == sum(len(r) for r in ri)
+    bad = qs.copy()
+    bad[700, 2] = np.nan
+    bad[1400, 0] = np.inf
+    with pytest.raises(ValueError) as first:
+        tree.nearest(bad)
+    with pytest.raises(ValueError) as alone:
+        tree.nearest(bad[700])
+    assert str(alone.value).split(": ", 1)[1] in str(first.value)
+    with pytest.raises(ValueError):
+        tree.radius(bad, 0.05, flat=True)

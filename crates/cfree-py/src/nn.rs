@@ -2,6 +2,9 @@
 //! class holding the structure behind a trait object, over a cfree space or a Python callable
 //! metric (`Linear`, `GNAT`: one Python call per distance). Batch queries release the GIL; a
 //! single query on a contiguous float64 vector is read in place (no copy, no borrow tracking).
+//! Over a cfree space, batches of at least [`PAR_MIN_ROWS`] rows are answered on every core
+//! (rayon's pool: `RAYON_NUM_THREADS` sets its size), in order, so the answers — errors
+//! included — are the sequential loop's; a Python metric answers one row at a time.
 
 use crate::convert::{array1, array2, as_array, points, value_err, vector, Points};
 use crate::spaces::PySpace;
@@ -11,7 +14,32 @@ use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethod
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
+use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
+
+/// The smallest batch answered in parallel: below it the threads' start-up costs more than
+/// the queries (a kd-tree query is 1–10 µs).
+const PAR_MIN_ROWS: usize = 512;
+
+/// Rows handed to one thread at a time.
+const PAR_BLOCK_ROWS: usize = 128;
+
+/// `f` of every row of `data` (stride `d`), in order: in parallel when `par` and the batch is
+/// large, else one after the other. On an error the sequential loop runs again up to it, so
+/// the error reported is the first row's, as without threads.
+fn map_rows<T: Send>(
+    par: bool,
+    data: &[f64],
+    d: usize,
+    f: impl Fn(&[f64]) -> cfree::Result<T> + Sync,
+) -> cfree::Result<Vec<T>> {
+    let d = d.max(1);
+    if !par || data.len() / d < PAR_MIN_ROWS {
+        return data.chunks_exact(d).map(&f).collect();
+    }
+    let out: cfree::Result<Vec<T>> = data.par_chunks_exact(d).with_min_len(PAR_BLOCK_ROWS).map(&f).collect();
+    out.or_else(|_| data.chunks_exact(d).map(&f).collect())
+}
 
 fn ids_of(obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
     if let Ok(i) = obj.extract::<i64>() {
@@ -101,6 +129,12 @@ pub(crate) struct PyNearestNeighbors {
 }
 
 impl PyNearestNeighbors {
+    /// Whether batches may be answered on several threads: over a cfree space (a Python
+    /// metric needs the interpreter for every distance).
+    fn parallel(&self) -> bool {
+        self.metric_error.is_none()
+    }
+
     /// Raises the Python metric's exception, if one was raised during the call.
     pub(crate) fn raise_metric_error(&self) -> PyResult<()> {
         match &self.metric_error {
@@ -179,10 +213,12 @@ impl PyNearestNeighbors {
         let data = &p.data;
         // Answers written straight into the two output columns (one pass, no
         // intermediate Vec of neighbours).
+        let par = self.parallel();
         let res = py.allow_threads(|| {
+            let found = map_rows(par, data, d, |q| inner.nearest(q))?;
             let (mut dists, mut ids) = (Vec::with_capacity(p.rows), Vec::with_capacity(p.rows));
-            for q in data.chunks_exact(d) {
-                let Some(n) = inner.nearest(q)? else { return Ok(None) };
+            for n in found {
+                let Some(n) = n else { return Ok(None) };
                 dists.push(n.distance);
                 ids.push(n.id as i64);
             }
@@ -203,8 +239,9 @@ impl PyNearestNeighbors {
         let p = points_of(&a, d)?;
         let inner = &self.inner;
         let data = &p.data;
+        let par = self.parallel();
         let res: Result<Vec<Vec<Neighbor>>, cfree::Error> =
-            py.allow_threads(|| data.chunks_exact(d).map(|q| inner.k_nearest(q, k)).collect());
+            py.allow_threads(|| map_rows(par, data, d, |q| inner.k_nearest(q, k)));
         let res = res.map_err(|e| PyValueError::new_err(format!("q/k: {e}")))?;
         self.raise_metric_error()?;
         if p.single {
@@ -242,15 +279,35 @@ impl PyNearestNeighbors {
         let p = points_of(&a, d)?;
         let inner = &self.inner;
         let data = &p.data;
+        let par = self.parallel();
         if flat {
-            // One buffer for every row's answer (no allocation per query).
+            // One buffer per block of rows (no allocation per query), joined in order.
             let res = py.allow_threads(|| {
+                let block = |rows: &[f64]| {
+                    let mut all = Vec::new();
+                    let mut ends = Vec::with_capacity(rows.len() / d.max(1));
+                    for q in rows.chunks_exact(d.max(1)) {
+                        inner.within_radius_into(q, r, &mut all)?;
+                        ends.push(all.len());
+                    }
+                    Ok::<_, cfree::Error>((all, ends))
+                };
+                let step = d.max(1);
+                let blocks: Vec<(Vec<Neighbor>, Vec<usize>)> = if par && data.len() / step >= PAR_MIN_ROWS {
+                    let out: cfree::Result<Vec<_>> =
+                        data.par_chunks(step * PAR_BLOCK_ROWS).map(block).collect();
+                    // On an error, the sequential loop finds the first row's.
+                    out.or_else(|_| block(data).map(|b| vec![b]))?
+                } else {
+                    vec![block(data)?]
+                };
                 let mut all = Vec::new();
-                let mut offsets = Vec::with_capacity(data.len() / d.max(1) + 1);
+                let mut offsets = Vec::with_capacity(data.len() / step + 1);
                 offsets.push(0i64);
-                for q in data.chunks_exact(d) {
-                    inner.within_radius_into(q, r, &mut all)?;
-                    offsets.push(all.len() as i64);
+                for (part, ends) in blocks {
+                    let base = all.len();
+                    offsets.extend(ends.iter().map(|&e| (base + e) as i64));
+                    all.extend(part);
                 }
                 Ok::<_, cfree::Error>((all, offsets))
             });
@@ -264,7 +321,7 @@ impl PyNearestNeighbors {
                 .unbind());
         }
         let res: Result<Vec<Vec<Neighbor>>, cfree::Error> =
-            py.allow_threads(|| data.chunks_exact(d).map(|q| inner.within_radius(q, r)).collect());
+            py.allow_threads(|| map_rows(par, data, d, |q| inner.within_radius(q, r)));
         let res = res.map_err(|e| PyValueError::new_err(format!("q/r: {e}")))?;
         self.raise_metric_error()?;
         let mut ds = vec![];
