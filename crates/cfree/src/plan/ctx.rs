@@ -370,6 +370,42 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         ok
     }
 
+    /// Walks the motion a → b (a known valid) state by state at the validation resolution,
+    /// as OMPL's `checkMotion(a, b, lastValid)`: `(true, 1.0)` when every state is valid, else
+    /// `(false, t)` with `last` the last valid state, at fraction t (0: a itself). The states
+    /// are checked one by one (counted; the clock polled as in [`Ctx::motion`]), never
+    /// certified: a caller keeping `last` validates a → `last` with [`Ctx::motion_known`].
+    pub fn last_valid(&mut self, a: &[f64], b: &[f64], last: &mut [f64]) -> (bool, f64) {
+        if self.stopped {
+            last.copy_from_slice(a);
+            return (false, 0.0);
+        }
+        let (deadline, poll_deadline) = (self.deadline, self.poll_deadline);
+        let mut late = false;
+        let (is_valid, n) = (&mut self.is_valid, &mut self.motion_states);
+        let out = self.validator.last_valid(
+            a,
+            b,
+            &mut |q| {
+                *n = n.wrapping_add(1);
+                if poll_deadline
+                    && n.is_multiple_of(MOTION_POLL_CHECKS)
+                    && deadline.is_some_and(|d| Instant::now() >= d)
+                {
+                    late = true;
+                    return false;
+                }
+                is_valid(q)
+            },
+            last,
+        );
+        if late {
+            self.stopped = true;
+            return (false, 0.0);
+        }
+        out
+    }
+
     /// The state at most `range` from `from` towards `to`.
     pub fn steer(&self, from: &[f64], to: &[f64], out: &mut [f64]) {
         steer(&self.space, from, to, self.range, out);

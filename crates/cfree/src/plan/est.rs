@@ -83,7 +83,7 @@ impl Fenwick {
 /// OMPL's `sampleUniformNear` where the space is made of R^n blocks and angles: each
 /// coordinate uniform within ±range of the centre (then bounds are enforced). False for
 /// other spaces (quaternions, opaque metrics), which take a random direction instead.
-fn box_near<S, V>(ctx: &mut Ctx<'_, S, V>, topo: &Topology, c: &[f64], out: &mut [f64]) -> bool
+pub(crate) fn box_near<S, V>(ctx: &mut Ctx<'_, S, V>, topo: &Topology, c: &[f64], out: &mut [f64]) -> bool
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,

@@ -16,6 +16,8 @@
 //! | `lazyprm` | Lazy PRM (Bohlin & Kavraki 2000): edges checked only on candidate paths | first solution |
 //! | `rrtstar` | RRT* (Karaman & Frazzoli 2011), k-nearest rewiring | time / iteration limit |
 //! | `prmstar` | PRM*, k = e(1 + 1/d) log n | time / iteration limit |
+//! | `kpiece` | KPIECE1 (Şucan & Kavraki 2009): a grid on a projection, exterior cells first (OMPL's default) | first solution |
+//! | `bitrrt` | BiTRRT (Devaurs et al. 2013): two trees, transition test and frontier control | first solution |
 //!
 //! Every random choice (samples, goal bias, node selection, shortcuts) flows from engines
 //! seeded by [`PlanOptions::seed`]: the same seed gives the same path bit for bit on the
@@ -31,6 +33,8 @@ mod ctx;
 pub(crate) mod est;
 mod finish;
 mod graph;
+mod kpiece;
+mod bitrrt;
 pub mod path;
 mod prm;
 mod rrt;
@@ -65,12 +69,12 @@ pub(crate) trait Planner {
 /// The planner registry: one line per planner (variant = name => the type implementing
 /// [`Planner`]) gives [`PlannerKind`], its names and the dispatch in [`run`].
 macro_rules! planners {
-    ($( $(#[$m:meta])* $V:ident = $name:literal => $P:ty ),+ $(,)?) => {
+    ($( $(#[$m:meta])* $V:ident = $name:literal $(| $alias:literal)* => $P:ty ),+ $(,)?) => {
         named_choice! {
             /// Which planner: the typed choice behind [`PLANNER_NAMES`] (parsed with
             /// `FromStr`, error `planner`).
             pub enum PlannerKind("planner") {
-                $( $(#[$m])* $V = $name ),+
+                $( $(#[$m])* $V = $name $(| $alias)* ),+
             }
         }
 
@@ -110,6 +114,10 @@ planners! {
     RrtStar = "rrtstar" => rrt_star::RrtStar,
     /// PRM*
     PrmStar = "prmstar" => prm::PrmStar,
+    /// KPIECE1
+    Kpiece = "kpiece" | "kpiece1" => kpiece::Kpiece,
+    /// BiTRRT
+    BiTrrt = "bitrrt" => bitrrt::BiTrrt,
 }
 
 named_choice! {
@@ -126,7 +134,7 @@ named_choice! {
 }
 
 /// The names accepted for [`PlanOptions::planner`] (those of [`PlannerKind`]).
-pub const PLANNER_NAMES: [&str; 7] = PlannerKind::NAMES;
+pub const PLANNER_NAMES: [&str; 9] = PlannerKind::NAMES;
 
 /// A planning query: a space, a start and a goal region (the ball of radius
 /// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state).

@@ -1,0 +1,555 @@
+//! KPIECE1 (Şucan & Kavraki 2009), in the form of OMPL's geometric `KPIECE1`, OMPL's default
+//! planner for geometric problems. A grid is laid over a low-dimensional projection of the
+//! state ([`Projection`]: 20 cells across each projected coordinate's bounds, as OMPL's
+//! default projections). A cell with all its 2k axis neighbours present is *interior*, else
+//! *exterior*; each iteration picks the most important exterior cell with probability
+//! max(0.9, the exterior fraction) ([`BORDER_FRACTION`]), else the most important interior
+//! one (importance = score / ((neighbours + 1) · coverage · selections)), a motion in it
+//! (half-normal over the cell's motions, favouring recent ones), and a state near it (each
+//! coordinate within ±`range`; the goal itself with probability `goal_bias`, 0.05). The
+//! motion is walked at the validation resolution; when it collides, the valid part is kept
+//! if it is more than [`MIN_VALID_PATH_FRACTION`] of it (0.2), and a failed expansion
+//! multiplies the cell's score by [`FAILED_EXPANSION_SCORE_FACTOR`] (0.5). A new cell's score
+//! is (1 + ln iteration) / (1 + its distance to the goal). Stops at the first state in the
+//! goal region.
+//!
+//! Cost per iteration: one heap top, one near sample, one motion walk (plus, for a partial
+//! motion, a re-validation of the kept part by the configured validator: certified motions
+//! stay certified), one hash lookup and O(log cells) heap updates; no nearest-neighbour
+//! queries at all (`nn` is not used). Memory: the motions and one entry per cell.
+
+use super::ctx::Ctx;
+use super::est::box_near;
+use super::{Outcome, Planner, PlannerData, Problem};
+use crate::local::Known;
+use crate::space::{Space, Topology};
+use crate::Result;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Cells across each projected coordinate's bounds (OMPL's `PROJECTION_DIMENSION_SPLITS`).
+pub const PROJECTION_SPLITS: f64 = 20.0;
+/// Least fraction of exterior-cell selections (OMPL's `border_fraction`).
+pub const BORDER_FRACTION: f64 = 0.9;
+/// Score factor of a cell whose expansion failed (OMPL's `failed_expansion_score_factor`).
+pub const FAILED_EXPANSION_SCORE_FACTOR: f64 = 0.5;
+/// Valid fraction of a colliding motion above which its valid part is kept (OMPL's
+/// `min_valid_path_fraction`).
+pub const MIN_VALID_PATH_FRACTION: f64 = 0.2;
+/// Most projected coordinates (max(2, ⌈ln d⌉) reaches 5 only beyond 54 dimensions).
+const MAX_PROJECTION: usize = 4;
+
+/// A grid cell's integer coordinates, unused axes 0.
+pub(crate) type Key = [i64; MAX_PROJECTION];
+
+/// The default projection, as OMPL's: the position of SE(2) / SE(3) (the leading block of
+/// 2 or 3 real coordinates), all coordinates of R¹–R³, the first max(2, ⌈ln d⌉) of R^d
+/// for d > 3 (OMPL projects those randomly; the leading coordinates are cfree's choice,
+/// deterministic and, for arms, the joints that move the robot most), else the first two
+/// real or angle coordinates (the first two coordinates of an opaque space: x, y of the car
+/// spaces). Each projected coordinate's bounds (from the space's unit map) are split in
+/// [`PROJECTION_SPLITS`] cells.
+#[derive(Debug, Clone)]
+pub(crate) struct Projection {
+    idx: Vec<usize>,
+    lo: Vec<f64>,
+    inv_size: Vec<f64>,
+}
+
+impl Projection {
+    pub fn new<S: Space>(space: &S) -> Self {
+        let topo = space.topology();
+        let mut cands = vec![];
+        flat_coordinates(&topo, 0, &mut cands);
+        let lead = match &topo {
+            Topology::Real { len, .. } => *len,
+            Topology::Product { parts, .. } => match parts.first() {
+                Some((Topology::Real { len, .. }, _)) => *len,
+                _ => 0,
+            },
+            _ => 0,
+        };
+        let idx: Vec<usize> = if (2..=3).contains(&lead) {
+            (0..lead).collect()
+        } else if lead > 3 {
+            let k = ((lead as f64).ln().ceil() as usize).clamp(2, MAX_PROJECTION);
+            (0..k).collect()
+        } else if !cands.is_empty() {
+            cands.into_iter().take(2).collect()
+        } else {
+            (0..space.dim().min(2)).collect()
+        };
+        let (mut a, mut b) = (vec![0.0; space.dim()], vec![0.0; space.dim()]);
+        space.map_unit(&vec![0.0; space.unit_dim()], &mut a);
+        space.map_unit(&vec![1.0; space.unit_dim()], &mut b);
+        let mut lo = vec![];
+        let mut inv_size = vec![];
+        for &i in &idx {
+            let (l, h) = (a[i].min(b[i]), a[i].max(b[i]));
+            let width = if h - l > 0.0 && (h - l).is_finite() { h - l } else { 2.0 };
+            lo.push(if l.is_finite() { l } else { 0.0 });
+            inv_size.push(PROJECTION_SPLITS / width);
+        }
+        Projection { idx, lo, inv_size }
+    }
+
+    /// Projected coordinates.
+    pub fn dim(&self) -> usize {
+        self.idx.len()
+    }
+
+    /// The cell of `q`.
+    pub fn key(&self, q: &[f64]) -> Key {
+        let mut k = [0i64; MAX_PROJECTION];
+        for (j, &i) in self.idx.iter().enumerate() {
+            let c = ((q[i] - self.lo[j]) * self.inv_size[j]).floor();
+            k[j] = if c.is_finite() { c.clamp(-1e15, 1e15) as i64 } else { 0 };
+        }
+        k
+    }
+}
+
+/// Indices of the real and angle coordinates of `t` (starting at `at`), in order.
+fn flat_coordinates(t: &Topology, at: usize, out: &mut Vec<usize>) -> usize {
+    match t {
+        Topology::Real { len, .. } => {
+            out.extend(at..at + len);
+            at + len
+        }
+        Topology::Angle => {
+            out.push(at);
+            at + 1
+        }
+        Topology::Product { parts, .. } => parts.iter().fold(at, |a, (p, _)| flat_coordinates(p, a, out)),
+        other => at + other.len(),
+    }
+}
+
+/// A multiplicative hash of a cell key (FxHash's constant): keys are small integers.
+#[derive(Default)]
+pub(crate) struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+}
+
+/// One grid cell (OMPL's `CellData` and its grid bookkeeping).
+#[derive(Debug)]
+pub(crate) struct Cell {
+    /// Motion ids, in the order they were added.
+    pub motions: Vec<usize>,
+    coverage: f64,
+    selections: f64,
+    pub score: f64,
+    iteration: f64,
+    importance: f64,
+    neighbors: usize,
+    border: bool,
+    /// Position in its heap (exterior if `border`, else interior).
+    pos: usize,
+}
+
+/// A max-heap of cell ids by importance; positions live in the cells.
+#[derive(Debug, Default)]
+struct Heap(Vec<usize>);
+
+impl Heap {
+    fn less(cells: &[Cell], a: usize, b: usize) -> bool {
+        cells[a].importance < cells[b].importance
+    }
+
+    fn swap(&mut self, cells: &mut [Cell], i: usize, j: usize) {
+        self.0.swap(i, j);
+        cells[self.0[i]].pos = i;
+        cells[self.0[j]].pos = j;
+    }
+
+    fn up(&mut self, cells: &mut [Cell], mut i: usize) {
+        while i > 0 {
+            let p = (i - 1) / 2;
+            if !Self::less(cells, self.0[p], self.0[i]) {
+                break;
+            }
+            self.swap(cells, i, p);
+            i = p;
+        }
+    }
+
+    fn down(&mut self, cells: &mut [Cell], mut i: usize) {
+        loop {
+            let (l, r) = (2 * i + 1, 2 * i + 2);
+            let mut m = i;
+            if l < self.0.len() && Self::less(cells, self.0[m], self.0[l]) {
+                m = l;
+            }
+            if r < self.0.len() && Self::less(cells, self.0[m], self.0[r]) {
+                m = r;
+            }
+            if m == i {
+                break;
+            }
+            self.swap(cells, i, m);
+            i = m;
+        }
+    }
+
+    fn push(&mut self, cells: &mut [Cell], id: usize) {
+        cells[id].pos = self.0.len();
+        self.0.push(id);
+        self.up(cells, self.0.len() - 1);
+    }
+
+    fn update(&mut self, cells: &mut [Cell], id: usize) {
+        let i = cells[id].pos;
+        self.up(cells, i);
+        self.down(cells, cells[id].pos);
+    }
+
+    fn remove(&mut self, cells: &mut [Cell], id: usize) {
+        let i = cells[id].pos;
+        let last = self.0.len() - 1;
+        self.swap(cells, i, last);
+        self.0.pop();
+        if i < self.0.len() {
+            self.update(cells, self.0[i]);
+        }
+    }
+
+    fn top(&self) -> Option<usize> {
+        self.0.first().copied()
+    }
+}
+
+/// OMPL's `Discretization` over `GridB`: cells by key, an exterior and an interior heap.
+pub(crate) struct Grid {
+    pub cells: Vec<Cell>,
+    map: HashMap<Key, usize, BuildHasherDefault<KeyHasher>>,
+    exterior: Heap,
+    interior: Heap,
+    dim: usize,
+    /// Motions in the grid.
+    pub motions: usize,
+}
+
+impl Grid {
+    pub fn new(dim: usize) -> Self {
+        Grid {
+            cells: vec![],
+            map: HashMap::default(),
+            exterior: Heap::default(),
+            interior: Heap::default(),
+            dim,
+            motions: 0,
+        }
+    }
+
+    fn importance(c: &Cell) -> f64 {
+        c.score / ((c.neighbors + 1) as f64 * c.coverage * c.selections)
+    }
+
+    /// Recomputes the cell's importance and its place in its heap.
+    pub fn update(&mut self, id: usize) {
+        self.cells[id].importance = Self::importance(&self.cells[id]);
+        if self.cells[id].border {
+            self.exterior.update(&mut self.cells, id);
+        } else {
+            self.interior.update(&mut self.cells, id);
+        }
+    }
+
+    /// Adds motion `motion` at `key`; `dist` is its distance to the goal (a new cell's score
+    /// is (1 + ln iteration) / (1 + dist)). Returns the cell.
+    pub fn add_motion(&mut self, key: Key, motion: usize, iteration: f64, dist: f64) -> usize {
+        self.motions += 1;
+        if let Some(&id) = self.map.get(&key) {
+            self.cells[id].motions.push(motion);
+            self.cells[id].coverage += 1.0;
+            self.update(id);
+            return id;
+        }
+        let limit = 2 * self.dim;
+        let id = self.cells.len();
+        let mut neighbors = 0;
+        for axis in 0..self.dim {
+            for step in [-1i64, 1] {
+                let mut k = key;
+                k[axis] = k[axis].saturating_add(step);
+                let Some(&n) = self.map.get(&k) else { continue };
+                neighbors += 1;
+                let c = &mut self.cells[n];
+                c.neighbors += 1;
+                let was_border = c.border;
+                if c.border && c.neighbors >= limit {
+                    c.border = false;
+                }
+                c.importance = Self::importance(c);
+                if was_border && !self.cells[n].border {
+                    self.exterior.remove(&mut self.cells, n);
+                    self.interior.push(&mut self.cells, n);
+                } else if self.cells[n].border {
+                    self.exterior.update(&mut self.cells, n);
+                } else {
+                    self.interior.update(&mut self.cells, n);
+                }
+            }
+        }
+        let mut cell = Cell {
+            motions: vec![motion],
+            coverage: 1.0,
+            selections: 1.0,
+            score: (1.0 + iteration.ln()) / (1.0 + dist),
+            iteration,
+            importance: 0.0,
+            neighbors,
+            border: neighbors < limit,
+            pos: 0,
+        };
+        cell.importance = Self::importance(&cell);
+        let border = cell.border;
+        self.cells.push(cell);
+        self.map.insert(key, id);
+        if border {
+            self.exterior.push(&mut self.cells, id);
+        } else {
+            self.interior.push(&mut self.cells, id);
+        }
+        id
+    }
+
+    /// The cell to expand: the top exterior cell with probability max(`border`, exterior
+    /// fraction) (`u` uniform in [0, 1)), else the top interior one; its selections counted.
+    /// A vanishing score (repeated failures) lifts every cell's score by 1 + ln(its
+    /// iteration), as OMPL does.
+    pub fn select(&mut self, u: f64, border: f64) -> usize {
+        let frac = self.exterior.0.len() as f64 / self.cells.len() as f64;
+        let pick = if u < border.max(frac) {
+            self.exterior.top().or(self.interior.top())
+        } else {
+            self.interior.top().or(self.exterior.top())
+        };
+        let id = pick.expect("the grid holds the start");
+        if self.cells[id].score < f64::EPSILON {
+            for c in &mut self.cells {
+                c.score += 1.0 + c.iteration.ln();
+                c.importance = Self::importance(c);
+            }
+            for h in [&mut self.exterior, &mut self.interior] {
+                for i in (0..h.0.len()).rev() {
+                    h.down(&mut self.cells, i);
+                }
+            }
+        }
+        self.cells[id].selections += 1.0;
+        id
+    }
+
+    /// The cell at `key`, if any.
+    #[cfg(test)]
+    pub fn cell_at(&self, key: &Key) -> Option<usize> {
+        self.map.get(key).copied()
+    }
+
+    /// Cells on the border of the explored region.
+    #[cfg(test)]
+    pub fn exterior_count(&self) -> usize {
+        self.exterior.0.len()
+    }
+}
+
+/// A standard normal from two uniforms of the planner's engine (Box–Muller).
+fn gaussian<S: Space + Clone, V: FnMut(&[f64]) -> bool>(ctx: &mut Ctx<'_, S, V>) -> f64 {
+    let u1 = 1.0 - ctx.unit();
+    let u2 = ctx.unit();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// OMPL's `halfNormalInt(0, n − 1)`: an index in [0, n) drawn from a half-normal peaked at
+/// n − 1 (σ = n / 3), so that recent motions of a cell are expanded most.
+pub(crate) fn half_normal_index<S: Space + Clone, V: FnMut(&[f64]) -> bool>(
+    ctx: &mut Ctx<'_, S, V>,
+    n: usize,
+) -> usize {
+    let mean = n as f64;
+    let mut v = mean + gaussian(ctx) * mean / 3.0;
+    if v > mean {
+        v = 2.0 * mean - v;
+    }
+    let r = v.clamp(0.0, mean);
+    (r as usize).min(n - 1)
+}
+
+/// OMPL's `sampleUniformNear(c, range)` into `out`: each coordinate within ±range of `c`,
+/// then bounds enforced; for spaces with quaternions or opaque metrics, a direction from the
+/// sampler and a distance up to `range`, uniform in volume (as EST).
+pub(crate) fn sample_near<S, V>(ctx: &mut Ctx<'_, S, V>, topo: &Topology, c: &[f64], out: &mut [f64])
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    if box_near(ctx, topo, c, out) {
+        ctx.space.enforce_bounds(out);
+        return;
+    }
+    let mut dir = vec![0.0; c.len()];
+    ctx.sample(&mut dir);
+    let dist = ctx.space.distance(c, &dir);
+    let want = ctx.range * ctx.unit().powf(1.0 / c.len() as f64);
+    if dist > want && dist > 0.0 {
+        ctx.space.interpolate(c, &dir, want / dist, out);
+    } else {
+        out.copy_from_slice(&dir);
+    }
+}
+
+/// How much of the motion `from` → `to` to keep: `Some(true)` all of it, `Some(false)` its
+/// valid part (written to `last`, more than [`MIN_VALID_PATH_FRACTION`] of it, validated by the
+/// configured validator), `None` nothing. Certified validation certifies the whole motion
+/// first and only then looks for a valid part.
+pub(crate) fn keep_motion<S, V>(ctx: &mut Ctx<'_, S, V>, from: &[f64], to: &[f64], last: &mut [f64]) -> Option<bool>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let t = if ctx.cert.is_some() {
+        if ctx.motion(from, to) {
+            return Some(true);
+        }
+        if ctx.out_of_time() {
+            return None;
+        }
+        ctx.last_valid(from, to, last).1
+    } else {
+        let (ok, t) = ctx.last_valid(from, to, last);
+        if ok {
+            return Some(true);
+        }
+        t
+    };
+    (t > MIN_VALID_PATH_FRACTION && ctx.motion_known(from, last, Known::Both)).then_some(false)
+}
+
+/// KPIECE1: the [`Planner`] registered as `kpiece`.
+pub(crate) struct Kpiece;
+
+impl Planner for Kpiece {
+    fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
+    where
+        S: Space + Clone,
+        V: FnMut(&[f64]) -> bool,
+    {
+        let d = ctx.space.dim();
+        let proj = Projection::new(&ctx.space);
+        let topo = ctx.space.topology();
+        let mut grid = Grid::new(proj.dim());
+        let mut states: Vec<f64> = problem.start.clone();
+        let mut parent = vec![0usize];
+        grid.add_motion(proj.key(&problem.start), 0, 1.0, 1.0);
+        let mut found = problem.in_goal(&problem.start).then_some(0);
+        let (mut x, mut last, mut from) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+        while found.is_none() && ctx.room_for(parent.len()) && ctx.next_iteration() {
+            let iteration = ctx.iterations as f64 + 1.0;
+            let u = ctx.unit();
+            let cell = grid.select(u, BORDER_FRACTION);
+            let n = grid.cells[cell].motions.len();
+            let existing = grid.cells[cell].motions[half_normal_index(ctx, n)];
+            from.copy_from_slice(&states[existing * d..(existing + 1) * d]);
+            if ctx.unit() < ctx.goal_bias {
+                x.copy_from_slice(&problem.goal);
+            } else {
+                sample_near(ctx, &topo, &from, &mut x);
+            }
+            let kept = match keep_motion(ctx, &from, &x, &mut last) {
+                Some(true) => &x,
+                Some(false) => &last,
+                None => {
+                    grid.cells[cell].score *= FAILED_EXPANSION_SCORE_FACTOR;
+                    grid.update(cell);
+                    continue;
+                }
+            };
+            let id = parent.len();
+            states.extend_from_slice(kept);
+            parent.push(existing);
+            let dist = ctx.space.distance(kept, &problem.goal);
+            grid.add_motion(proj.key(kept), id, iteration, dist);
+            if problem.in_goal(kept) {
+                found = Some(id);
+            }
+            grid.update(cell);
+        }
+        let mut data = PlannerData { vertices: states, edges: vec![] };
+        data.edges.extend((1..parent.len()).map(|i| [parent[i], i]));
+        let path = found.map(|mut id| {
+            let mut p = vec![data.vertices[id * d..(id + 1) * d].to_vec()];
+            while id != 0 {
+                id = parent[id];
+                p.push(data.vertices[id * d..(id + 1) * d].to_vec());
+            }
+            p.reverse();
+            p
+        });
+        Ok(Outcome { path, data, nn: "none" })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::{RealVector, Se2};
+
+    #[test]
+    fn projections_follow_ompl_defaults() {
+        let se2 = Se2::new(&[-1.0, -2.0], &[1.0, 2.0]).unwrap();
+        let p = Projection::new(&se2);
+        assert_eq!(p.idx, vec![0, 1]);
+        // 20 cells across each bound: x cells 0.1 wide, y cells 0.2 wide.
+        assert_eq!(p.key(&[-1.0, -2.0, 0.0])[..2], [0, 0]);
+        assert_eq!(p.key(&[0.05, 1.99, 3.0])[..2], [10, 19]);
+        let r7 = RealVector::unit_cube(7).unwrap();
+        assert_eq!(Projection::new(&r7).idx, vec![0, 1]);
+        let r3 = RealVector::unit_cube(3).unwrap();
+        assert_eq!(Projection::new(&r3).idx, vec![0, 1, 2]);
+        let r30 = RealVector::unit_cube(30).unwrap();
+        assert_eq!(Projection::new(&r30).idx.len(), 4);
+    }
+
+    #[test]
+    fn grid_tracks_interior_cells_and_importance() {
+        let mut g = Grid::new(2);
+        // A plus shape: the centre gets all four neighbours and becomes interior.
+        let centre = g.add_motion([0, 0, 0, 0], 0, 1.0, 1.0);
+        for (i, k) in [[1, 0, 0, 0], [-1, 0, 0, 0], [0, 1, 0, 0], [0, -1, 0, 0]].into_iter().enumerate() {
+            g.add_motion(k, i + 1, 2.0, 0.0);
+        }
+        assert!(!g.cells[centre].border);
+        assert_eq!((g.exterior_count(), g.interior.0.len()), (4, 1));
+        assert_eq!(g.cell_at(&[0, 0, 0, 0]), Some(centre));
+        // With border fraction 1 the exterior is always chosen; 0: the interior (u ≥ 0.8 =
+        // the exterior fraction).
+        let ext = g.select(0.5, 1.0);
+        assert!(g.cells[ext].border);
+        assert_eq!(g.select(0.9, 0.0), centre);
+        // Importance orders the exterior heap: a failed cell sinks below the others.
+        let top = g.exterior.top().unwrap();
+        g.cells[top].score *= 1e-3;
+        g.update(top);
+        assert_ne!(g.exterior.top(), Some(top));
+        assert!(g.exterior.0.iter().all(|&c| g.cells[c].border));
+    }
+}
