@@ -14,7 +14,8 @@ use clap::Args;
 pub struct PlanArgs {
     /// The scene file: TOML (see scenes/README.md), or an OMPL.app problem (.cfg).
     pub scene: String,
-    /// rrt, rrtconnect, est, prm, lazyprm, rrtstar or prmstar.
+    /// rrt, rrtconnect, est, prm, lazyprm, rrtstar, prmstar, kpiece or bitrrt (OMPL's names too:
+    /// RRTConnect, RRTstar, KPIECE1, BiTRRT).
     #[arg(long)]
     pub planner: Option<String>,
     /// random, halton, hammersley or sobol.
@@ -38,10 +39,10 @@ pub struct PlanArgs {
     /// Iteration limit.
     #[arg(long)]
     pub max_iterations: Option<usize>,
-    /// Extension step (0: 20% of the space's extent).
+    /// Extension step (0: 20% of the space's extent; BiTRRT 3.5%, OMPL's for cost planners).
     #[arg(long, allow_negative_numbers = true)]
     pub range: Option<f64>,
-    /// Probability of steering towards the goal (default: the planner's, 0.05; EST 0.5).
+    /// Probability of steering towards the goal (default: the planner's, 0.05; EST 0.5; BiTRRT takes none).
     #[arg(long, allow_negative_numbers = true)]
     pub goal_bias: Option<f64>,
     /// Validation resolution, a fraction of the space's extent.

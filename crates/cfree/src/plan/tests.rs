@@ -86,7 +86,7 @@ fn every_first_solution_planner_solves_the_narrow_passage() {
 fn every_kept_vertex_is_valid() {
     let scene = narrow_passage();
     let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
-    for planner in ["rrtconnect", "rrt", "est", "prm", "lazyprm", "rrtstar", "prmstar"] {
+    for planner in ["rrtconnect", "rrt", "est", "prm", "lazyprm", "rrtstar", "prmstar", "kpiece", "bitrrt"] {
         let mut o = PlanOptions { max_iterations: 3_000, ..opts(planner, 3) };
         o.time_limit = 60.0;
         let r = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
@@ -398,7 +398,7 @@ fn a_batch_checker_takes_the_same_decisions() {
     // state of a motion (no early exit), and is called once per motion.
     let scene = narrow_passage();
     let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
-    for planner in ["rrtconnect", "rrt", "prm", "lazyprm", "rrtstar"] {
+    for planner in ["rrtconnect", "rrt", "prm", "lazyprm", "rrtstar", "kpiece", "bitrrt"] {
         let o = PlanOptions { simplify: true, max_iterations: 4000, ..opts(planner, 3) };
         let one = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
         let mut calls = 0u64;
