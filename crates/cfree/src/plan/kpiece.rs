@@ -421,7 +421,12 @@ where
 /// valid part (written to `last`, more than [`MIN_VALID_PATH_FRACTION`] of it, validated by the
 /// configured validator), `None` nothing. Certified validation certifies the whole motion
 /// first and only then looks for a valid part.
-pub(crate) fn keep_motion<S, V>(ctx: &mut Ctx<'_, S, V>, from: &[f64], to: &[f64], last: &mut [f64]) -> Option<bool>
+pub(crate) fn keep_motion<S, V>(
+    ctx: &mut Ctx<'_, S, V>,
+    from: &[f64],
+    to: &[f64],
+    last: &mut [f64],
+) -> Option<bool>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,

@@ -29,12 +29,12 @@
 //! shared `Ctx`, its default goal bias), registered by one line in `planners!` below,
 //! which gives its [`PlannerKind`] variant, its name and its dispatch.
 
+mod bitrrt;
 mod ctx;
 pub(crate) mod est;
 mod finish;
 mod graph;
 mod kpiece;
-mod bitrrt;
 pub mod path;
 mod prm;
 mod rrt;
