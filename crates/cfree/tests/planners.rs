@@ -1,4 +1,4 @@
-//! The planners added for issue #28 (KPIECE1, BiTRRT) on the shipped geometric scenes: each
+//! The planners added for issue #28 (KPIECE1, BiTRRT, LBKPIECE1) on the shipped geometric scenes: each
 //! solves the narrow passage, the maze and the bug trap within a time box, under the scene's
 //! validation (certified) and under OMPL's discrete one; every returned motion passes a fine
 //! independent re-check; the same seed gives the same path; OMPL's spellings parse. Each
@@ -8,7 +8,7 @@ use cfree::local::{Known, MotionValidator};
 use cfree::plan::{PlanOptions, PlannerKind, Validation};
 use cfree::scene::Scene;
 
-const NEW: [PlannerKind; 2] = [PlannerKind::Kpiece, PlannerKind::BiTrrt];
+const NEW: [PlannerKind; 3] = [PlannerKind::Kpiece, PlannerKind::BiTrrt, PlannerKind::LbKpiece];
 
 fn scene(name: &str) -> Scene {
     Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/").to_string() + name + ".toml").unwrap()
@@ -78,7 +78,7 @@ fn new_planners_give_the_same_path_for_the_same_seed() {
         assert!(a.path != b.path, "{planner}: seed 12 gave seed 11's path");
         // The planner data is a tree: one parent per vertex but the roots.
         let n = a.data.vertices.len() / a.dim;
-        let roots = if planner == PlannerKind::BiTrrt { 2 } else { 1 };
+        let roots = if planner == PlannerKind::Kpiece { 1 } else { 2 };
         assert_eq!(a.data.edges.len() + roots, n, "{planner}");
     }
 }
@@ -91,17 +91,27 @@ fn ompl_spellings_parse() {
         ("geometric_KPIECE1", PlannerKind::Kpiece),
         ("BiTRRT", PlannerKind::BiTrrt),
         ("bi-trrt", PlannerKind::BiTrrt),
+        ("LBKPIECE1", PlannerKind::LbKpiece),
+        ("lbkpiece", PlannerKind::LbKpiece),
     ] {
         assert_eq!(name.parse::<PlannerKind>().unwrap(), kind, "{name}");
     }
 }
 
 #[test]
-fn bitrrt_refuses_a_goal_bias_by_name() {
+fn bidirectional_planners_take_a_goal_bias() {
     let s = scene("narrow_passage");
-    let o = PlanOptions { planner: PlannerKind::BiTrrt, goal_bias: Some(0.05), ..s.planner.clone() };
-    let e = s.plan(&o).unwrap_err().to_string();
-    assert!(e.contains("goal bias") && e.contains("BiTRRT"), "{e}");
-    let o = PlanOptions { goal_bias: Some(0.0), time_limit: 10.0, ..o };
-    assert!(s.plan(&o).unwrap().solved);
+    for planner in [PlannerKind::BiTrrt, PlannerKind::LbKpiece] {
+        for bias in [0.0, 0.3] {
+            let o = PlanOptions {
+                planner,
+                goal_bias: Some(bias),
+                time_limit: 10.0,
+                max_iterations: 2_000_000,
+                ..s.planner.clone()
+            };
+            let r = s.plan(&o).unwrap();
+            assert!(r.solved, "{planner} with goal bias {bias}");
+        }
+    }
 }

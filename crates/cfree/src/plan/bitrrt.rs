@@ -11,8 +11,9 @@
 //! drops) and the **minimum expansion control** (a step no longer than the frontier threshold,
 //! 1% of the extent, is a refinement, refused once refinements exceed
 //! [`FRONTIER_NODE_RATIO`] of the frontier steps). The default range is OMPL's for cost
-//! planners: 0.175 × 0.2 × the extent. No goal bias (a tree grows from the goal): a
-//! `goal_bias` above 0 is refused. With a goal tolerance > 0 the search also ends when the
+//! planners: 0.175 × 0.2 × the extent. Goal bias 0 by default (OMPL's BiTRRT has none: a tree
+//! grows from the goal); a `goal_bias` > 0 makes the start tree extend towards the goal state
+//! with that probability. With a goal tolerance > 0 the search also ends when the
 //! start tree adds a node in the goal region. With a quasi-random sequence each tree draws
 //! from its own stream ([`super::ctx::Ctx::sample_for`]).
 //!
@@ -113,7 +114,7 @@ where
 pub(crate) struct BiTrrt;
 
 impl Planner for BiTrrt {
-    /// Unused: BiTRRT grows a tree from the goal instead.
+    /// None, as OMPL's: a tree grows from the goal instead.
     const GOAL_BIAS: f64 = 0.0;
 
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
@@ -121,13 +122,6 @@ impl Planner for BiTrrt {
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        if let Some(b) = ctx.opts.goal_bias.filter(|&b| b > 0.0) {
-            return Err(Error::invalid(
-                "goal bias",
-                b,
-                "BiTRRT takes no goal bias: it grows a tree from the goal (leave it unset or 0)",
-            ));
-        }
         if !ctx.valid(&problem.goal) {
             return Err(Error::invalid(
                 "goal",
@@ -160,7 +154,11 @@ impl Planner for BiTrrt {
         while found.is_none() && ctx.room_for(trees[0].len() + trees[1].len()) && ctx.next_iteration() {
             let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
             it += 1;
-            ctx.sample_for(a, &mut q_rand);
+            if a == 0 && ctx.goal_bias > 0.0 && ctx.unit() < ctx.goal_bias {
+                q_rand.copy_from_slice(&problem.goal);
+            } else {
+                ctx.sample_for(a, &mut q_rand);
+            }
             let (x, y) = trees.split_at_mut(1);
             let (ta, tb) = if a == 0 { (&mut x[0], &mut y[0]) } else { (&mut y[0], &mut x[0]) };
             ctx.nn_queries += 1;

@@ -337,7 +337,7 @@ impl Grid {
     /// A vanishing score (repeated failures) lifts every cell's score by 1 + ln(its
     /// iteration), as OMPL does.
     pub fn select(&mut self, u: f64, border: f64) -> usize {
-        let frac = self.exterior.0.len() as f64 / self.cells.len() as f64;
+        let frac = self.exterior.0.len() as f64 / self.map.len() as f64;
         let pick = if u < border.max(frac) {
             self.exterior.top().or(self.interior.top())
         } else {
@@ -359,8 +359,46 @@ impl Grid {
         id
     }
 
+    /// Removes motion `motion` from the cell at `key` (OMPL's `removeMotion`); an emptied cell
+    /// leaves the grid, and its neighbours, one neighbour fewer, may return to the exterior.
+    pub fn remove_motion(&mut self, key: Key, motion: usize) {
+        let Some(&id) = self.map.get(&key) else { return };
+        if let Some(i) = self.cells[id].motions.iter().position(|&m| m == motion) {
+            self.cells[id].motions.remove(i);
+            self.motions -= 1;
+        }
+        if !self.cells[id].motions.is_empty() {
+            return;
+        }
+        self.map.remove(&key);
+        if self.cells[id].border {
+            self.exterior.remove(&mut self.cells, id);
+        } else {
+            self.interior.remove(&mut self.cells, id);
+        }
+        let limit = 2 * self.dim;
+        for axis in 0..self.dim {
+            for step in [-1i64, 1] {
+                let mut k = key;
+                k[axis] = k[axis].saturating_add(step);
+                let Some(&n) = self.map.get(&k) else { continue };
+                let c = &mut self.cells[n];
+                c.neighbors -= 1;
+                c.importance = Self::importance(c);
+                if !c.border && c.neighbors < limit {
+                    c.border = true;
+                    self.interior.remove(&mut self.cells, n);
+                    self.exterior.push(&mut self.cells, n);
+                } else if c.border {
+                    self.exterior.update(&mut self.cells, n);
+                } else {
+                    self.interior.update(&mut self.cells, n);
+                }
+            }
+        }
+    }
+
     /// The cell at `key`, if any.
-    #[cfg(test)]
     pub fn cell_at(&self, key: &Key) -> Option<usize> {
         self.map.get(key).copied()
     }
@@ -418,7 +456,7 @@ where
 }
 
 /// How much of the motion `from` → `to` to keep: `Some(true)` all of it, `Some(false)` its
-/// valid part (written to `last`, more than [`MIN_VALID_PATH_FRACTION`] of it, validated by the
+/// valid part (written to `last`, more than `min_fraction` of it, validated by the
 /// configured validator), `None` nothing. Certified validation certifies the whole motion
 /// first and only then looks for a valid part.
 pub(crate) fn keep_motion<S, V>(
@@ -426,6 +464,7 @@ pub(crate) fn keep_motion<S, V>(
     from: &[f64],
     to: &[f64],
     last: &mut [f64],
+    min_fraction: f64,
 ) -> Option<bool>
 where
     S: Space + Clone,
@@ -446,7 +485,7 @@ where
         }
         t
     };
-    (t > MIN_VALID_PATH_FRACTION && ctx.motion_known(from, last, Known::Both)).then_some(false)
+    (t > min_fraction && ctx.motion_known(from, last, Known::Both)).then_some(false)
 }
 
 /// KPIECE1: the [`Planner`] registered as `kpiece`.
@@ -479,7 +518,7 @@ impl Planner for Kpiece {
             } else {
                 sample_near(ctx, &topo, &from, &mut x);
             }
-            let kept = match keep_motion(ctx, &from, &x, &mut last) {
+            let kept = match keep_motion(ctx, &from, &x, &mut last, MIN_VALID_PATH_FRACTION) {
                 Some(true) => &x,
                 Some(false) => &last,
                 None => {
@@ -556,5 +595,10 @@ mod tests {
         g.update(top);
         assert_ne!(g.exterior.top(), Some(top));
         assert!(g.exterior.0.iter().all(|&c| g.cells[c].border));
+        // Removing a neighbour's only motion empties its cell: the centre is exterior again.
+        g.remove_motion([1, 0, 0, 0], 1);
+        assert_eq!(g.cell_at(&[1, 0, 0, 0]), None);
+        assert!(g.cells[centre].border && g.motions == 4);
+        assert_eq!((g.exterior_count(), g.interior.0.len()), (4, 0));
     }
 }

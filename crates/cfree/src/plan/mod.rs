@@ -18,6 +18,7 @@
 //! | `prmstar` | PRM*, k = e(1 + 1/d) log n | time / iteration limit |
 //! | `kpiece` | KPIECE1 (Şucan & Kavraki 2009): a grid on a projection, exterior cells first (OMPL's default) | first solution |
 //! | `bitrrt` | BiTRRT (Devaurs et al. 2013): two trees, transition test and frontier control | first solution |
+//! | `lbkpiece` | LBKPIECE1: two KPIECE grids, motions validated lazily on connection | first solution |
 //!
 //! Every random choice (samples, goal bias, node selection, shortcuts) flows from engines
 //! seeded by [`PlanOptions::seed`]: the same seed gives the same path bit for bit on the
@@ -35,6 +36,7 @@ pub(crate) mod est;
 mod finish;
 mod graph;
 mod kpiece;
+mod lbkpiece;
 pub mod path;
 mod prm;
 mod rrt;
@@ -118,6 +120,8 @@ planners! {
     Kpiece = "kpiece" | "kpiece1" => kpiece::Kpiece,
     /// BiTRRT
     BiTrrt = "bitrrt" => bitrrt::BiTrrt,
+    /// LBKPIECE1
+    LbKpiece = "lbkpiece" | "lbkpiece1" => lbkpiece::LbKpiece,
 }
 
 named_choice! {
@@ -134,7 +138,7 @@ named_choice! {
 }
 
 /// The names accepted for [`PlanOptions::planner`] (those of [`PlannerKind`]).
-pub const PLANNER_NAMES: [&str; 9] = PlannerKind::NAMES;
+pub const PLANNER_NAMES: [&str; 10] = PlannerKind::NAMES;
 
 /// A planning query: a space, a start and a goal region (the ball of radius
 /// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state).
