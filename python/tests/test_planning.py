@@ -111,7 +111,7 @@ def test_every_planner_on_a_python_problem_with_a_callable():
         return not (0.4 <= q[0] <= 0.6 and 0.3 <= q[1] <= 0.7)
 
     for planner in ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar",
-                    "kpiece", "KPIECE1", "bitrrt"]:
+                    "kpiece", "KPIECE1", "bitrrt", "lbkpiece"]:
         r = cfree.plan(space=space, start=[0.1, 0.5], goal=[0.9, 0.5], is_valid=free, planner=planner,
                        seed=1, max_iterations=2000 if planner.endswith("star") else 100_000)
         assert r.solved, planner

@@ -14,8 +14,8 @@ use clap::Args;
 pub struct PlanArgs {
     /// The scene file: TOML (see scenes/README.md), or an OMPL.app problem (.cfg).
     pub scene: String,
-    /// rrt, rrtconnect, est, prm, lazyprm, rrtstar, prmstar, kpiece or bitrrt (OMPL's names too:
-    /// RRTConnect, RRTstar, KPIECE1, BiTRRT).
+    /// rrt, rrtconnect, est, prm, lazyprm, rrtstar, prmstar, kpiece, bitrrt or lbkpiece (OMPL's
+    /// names too: RRTConnect, RRTstar, KPIECE1, BiTRRT, LBKPIECE1).
     #[arg(long)]
     pub planner: Option<String>,
     /// random, halton, hammersley or sobol.
@@ -42,7 +42,7 @@ pub struct PlanArgs {
     /// Extension step (0: 20% of the space's extent; BiTRRT 3.5%, OMPL's for cost planners).
     #[arg(long, allow_negative_numbers = true)]
     pub range: Option<f64>,
-    /// Probability of steering towards the goal (default: the planner's, 0.05; EST 0.5; BiTRRT takes none).
+    /// Probability of steering towards the goal (default: the planner's, 0.05; EST 0.5; BiTRRT and LBKPIECE1 0).
     #[arg(long, allow_negative_numbers = true)]
     pub goal_bias: Option<f64>,
     /// Validation resolution, a fraction of the space's extent.

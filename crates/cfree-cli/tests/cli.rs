@@ -102,7 +102,7 @@ fn plan_prints_a_summary_and_writes_json_svg_png() {
     let dir = std::env::temp_dir().join(format!("cfree-plan-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (json, svg, png) = (dir.join("r.json"), dir.join("r.svg"), dir.join("r.png"));
-    for planner in ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar", "kpiece", "bitrrt"] {
+    for planner in ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar", "kpiece", "bitrrt", "lbkpiece"] {
         let (code, out, err) = cfree(&[
             "plan",
             &scene("maze"),
@@ -116,6 +116,8 @@ fn plan_prints_a_summary_and_writes_json_svg_png() {
             match planner {
                 "rrtstar" => "30000",
                 "prmstar" => "3000",
+                // Lazy: cheap iterations, many of them.
+                "lbkpiece" => "2000000",
                 _ => "200000",
             },
             "--seed",

@@ -272,9 +272,10 @@ impl PyPlanResult {
 /// and raises KeyboardInterrupt, as does an exception raised by `is_valid` (re-raised).
 ///
 /// Planners: "rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar", "kpiece"
-/// (KPIECE1, OMPL's default) and "bitrrt" (BiTRRT: no goal_bias, range 0 = 3.5% of the extent).
+/// (KPIECE1, OMPL's default), "bitrrt" (BiTRRT: goal_bias 0, range 0 = 3.5% of the extent) and
+/// "lbkpiece" (LBKPIECE1, lazy: goal_bias 0).
 /// Defaults (a scene's `[planner]` table overrides them): planner "rrtconnect" (OMPL's names
-/// work too: "RRTConnect", "RRTstar", "PRM*", "LazyPRM", "KPIECE1", "BiTRRT"); time_limit 10 s; max_iterations
+/// work too: "RRTConnect", "RRTstar", "PRM*", "LazyPRM", "KPIECE1", "BiTRRT", "LBKPIECE1"); time_limit 10 s; max_iterations
 /// 200000; range 0 = 0.2 × the space's extent (its largest distance); goal_bias 0.05 (0.5
 /// for EST, as OMPL); resolution 0.01 = a fraction of each component's extent, as OMPL's
 /// longest valid segment fraction (a motion gets the largest count over the components);
