@@ -1,6 +1,6 @@
 // OMPL 1.5.2 (Debian libompl-dev) planners on the lecture's narrow-passage scene, the
 // baseline for cfree's `narrow_passage` example (argv[1]: rrtconnect, rrt, est, prm,
-// lazyprm, rrtstar, prmstar, kpiece, bitrrt; argv[2]: time limit in seconds, default 10 — the optimal
+// lazyprm, rrtstar, prmstar, kpiece, bitrrt, lbkpiece; argv[2]: time limit in seconds, default 10 — the optimal
 // planners use all of it): SE(2) in [0, 1]^2, square robot of side 0.1,
 // wall x in [0.45, 0.55] with a gap of 0.11 centred at y = 0.8, robot kept inside the unit
 // square, validation resolution 1% of the extent, SEEDS (20) seeds. The validity checker is an exact
@@ -11,6 +11,7 @@
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
 #include <ompl/geometric/planners/prm/PRM.h>
@@ -62,6 +63,7 @@ static ob::PlannerPtr make(const std::string &name, const ob::SpaceInformationPt
   if (name == "prmstar") return std::make_shared<og::PRMstar>(si);
   if (name == "kpiece") return std::make_shared<og::KPIECE1>(si);
   if (name == "bitrrt") return std::make_shared<og::BiTRRT>(si);
+  if (name == "lbkpiece") return std::make_shared<og::LBKPIECE1>(si);
   return std::make_shared<og::RRTConnect>(si);
 }
 

@@ -1,4 +1,4 @@
-"""cfree's KPIECE1 and BiTRRT against OMPL 2.0.1's (Python bindings) on the shipped SE(2)
+"""cfree's KPIECE1, BiTRRT and LBKPIECE1 against OMPL 2.0.1's (Python bindings) on the shipped SE(2)
 scenes (the maze, the narrow passage), N seeds each, first solutions, no simplification.
 
 Both sides plan in OMPL's SE(2) (cfree: `Compound([(RealVector(lo, hi), 1), (SO2(), 0.5)],
@@ -12,7 +12,7 @@ seconds around one solve (OMPL: `getLastPlanComputationTime`), medians over the 
 (unsolved runs count at the time limit); success = exact solutions within the limit.
 
     pip install ompl==2.0.1 && python bench/planners/vs_ompl.py [--seeds N] [--time-limit S]
-        [--scenes maze,narrow_passage] [--planners kpiece,bitrrt,rrtconnect]
+        [--scenes maze,narrow_passage] [--planners kpiece,bitrrt,lbkpiece,rrtconnect]
 """
 import argparse
 import pathlib
@@ -30,7 +30,8 @@ ou.setLogLevel(ou.LOG_NONE)
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 # OMPL 2.0.1's Python bindings have no BiTRRT (og.BiTRRT is missing): its OMPL column is
 # empty here; bench/plan/run.sh kpiece bitrrt compares both with OMPL 1.5.2's C++ instead.
-OMPL = {"kpiece": og.KPIECE1, "bitrrt": getattr(og, "BiTRRT", None), "rrtconnect": og.RRTConnect}
+OMPL = {"kpiece": og.KPIECE1, "bitrrt": getattr(og, "BiTRRT", None), "lbkpiece": og.LBKPIECE1,
+        "rrtconnect": og.RRTConnect}
 
 
 def ompl_run(scene, toml, planner, seed, limit):
