@@ -102,7 +102,9 @@ fn plan_prints_a_summary_and_writes_json_svg_png() {
     let dir = std::env::temp_dir().join(format!("cfree-plan-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (json, svg, png) = (dir.join("r.json"), dir.join("r.svg"), dir.join("r.png"));
-    for planner in ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar", "kpiece", "bitrrt", "lbkpiece"] {
+    for planner in
+        ["rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar", "kpiece", "bitrrt", "lbkpiece"]
+    {
         let (code, out, err) = cfree(&[
             "plan",
             &scene("maze"),
