@@ -343,7 +343,7 @@ class Path:
 def plan(
     scene: Scene | None = None,
     planner: str | None = None,
-    sampler: str | None = None,
+    sampler: str | Callable[[], npt.ArrayLike] | None = None,
     rng: str | None = None,
     nn: str | None = None,
     seed: int | None = None,
@@ -352,7 +352,7 @@ def plan(
     *,
     space: Space | None = None,
     start: Sequence[float] | None = None,
-    goal: Sequence[float] | None = None,
+    goal: npt.ArrayLike | Callable[[FloatArray], bool] | None = None,
     is_valid: Callable[[FloatArray], bool] | Callable[[FloatArray], npt.ArrayLike] | None = None,
     goal_tolerance: float | None = None,
     max_iterations: int | None = None,
@@ -367,7 +367,18 @@ def plan(
     validation: str | None = None,
     clearance: Callable[[FloatArray], float] | None = None,
     robot_radius: float | None = None,
-) -> PlanResult: ...
+    goal_distance: Callable[[FloatArray], float] | None = None,
+    goal_sampler: Callable[[], npt.ArrayLike] | None = None,
+    valid_sampler: str | None = None,
+) -> PlanResult:
+    """Plans on a Scene or on space/start/goal/is_valid.
+
+    goal: a state, an (n, d) array or list of states (any reached ends the search), or a
+    callable goal(q) -> bool (a goal region; goal_distance(q) -> float and
+    goal_sampler() -> state optional; rrtconnect needs goal_sampler). sampler: a name or a
+    callable () -> state. valid_sampler: "uniform", "obstacle", "gaussian" or "bridge".
+    """
+    ...
 
 class Environment:
     """Obstacles for a Robot: boxes, exact cylinders, spheres (from cfree.mbm.load)."""

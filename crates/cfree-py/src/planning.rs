@@ -8,7 +8,8 @@ use super::{array2, as_array, points, space_of, value_err, PySpace};
 use crate::convert::{strict_bool, strict_bools};
 use cfree::local::Clearance;
 use cfree::plan::{
-    plan as run_plan, plan_batched, plan_with_clearance, PlanOptions, PlanResult, Problem, Validation,
+    plan as run_plan, plan_batched, plan_with_clearance, GoalPredicate, GoalRegion, PlanOptions, PlanResult,
+    Problem, StateSampler, Validation,
 };
 use cfree::scene::Scene;
 use cfree::space::{AnySpace, Metric, Space};
@@ -179,6 +180,9 @@ fn options_dict<'py>(py: Python<'py>, o: &PlanOptions) -> PyResult<Bound<'py, Py
 #[pyclass(name = "PlanResult", module = "cfree")]
 pub struct PyPlanResult {
     r: PlanResult,
+    /// With `goal_distance=`: the least distance to the goal over the planner's vertices
+    /// (OMPL's approximate-solution distance), in `stats["goal_distance"]`.
+    goal_distance: Option<f64>,
 }
 
 #[pymethods]
@@ -230,6 +234,9 @@ impl PyPlanResult {
         d.set_item("planner", self.r.planner)?;
         d.set_item("nn", self.r.nn)?;
         d.set_item("validation", self.r.validation.name())?;
+        if let Some(g) = self.goal_distance {
+            d.set_item("goal_distance", g)?;
+        }
         Ok(d)
     }
 
@@ -283,19 +290,34 @@ impl PyPlanResult {
 /// > 0 makes the goal a region (every planner stops inside it). `batch=True` pays off when
 /// motions are long (many states each): on short ones its per-call array costs more than it
 /// saves. `result.stats` keys: solved, time, iterations, vertices, edges, checks,
-/// nn_queries, length, raw_length, planner, nn, validation.
+/// nn_queries, length, raw_length, planner, nn, validation (and goal_distance with
+/// `goal_distance=`).
+///
+/// Goals and samplers of one's own (OMPL's Goal classes and valid-state samplers): `goal`
+/// is a state, an (n, d) array or list of states (any reached ends the search; those in
+/// collision are skipped), or a callable `goal(q) -> bool` (a goal region; with
+/// `goal_distance(q) -> float`, reported as stats["goal_distance"], the least over the
+/// planner's vertices; with `goal_sampler() -> state` the region can be sampled: goal bias,
+/// and the roots of rrtconnect and prm's goal milestones — rrtconnect refuses a region
+/// without one). `sampler` is a name or a callable `sampler() -> state` drawn instead of
+/// the built-in source (checked: shape, finite, in the bounds). `valid_sampler`: "uniform",
+/// "obstacle", "gaussian" or "bridge" (OMPL's valid-state samplers, std dev 0.1 of the
+/// space's extent, 100 attempts) for PRM's milestones and the RRT family's samples. An
+/// exception raised in any callable is re-raised; a wrong answer is a TypeError or
+/// ValueError naming the argument.
 #[pyfunction]
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
     goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
     k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None,
-    clearance = None, robot_radius = None))]
+    clearance = None, robot_radius = None, goal_distance = None, goal_sampler = None,
+    valid_sampler = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
     scene: Option<PyRef<'_, PyScene>>,
     planner: Option<String>,
-    sampler: Option<String>,
+    sampler: Option<Bound<'_, PyAny>>,
     rng: Option<String>,
     nn: Option<String>,
     seed: Option<u64>,
@@ -303,7 +325,7 @@ pub fn plan(
     simplify: Option<bool>,
     space: Option<PyRef<'_, PySpace>>,
     start: Option<Vec<f64>>,
-    goal: Option<Vec<f64>>,
+    goal: Option<Bound<'_, PyAny>>,
     is_valid: Option<PyObject>,
     goal_tolerance: Option<f64>,
     max_iterations: Option<usize>,
@@ -318,6 +340,9 @@ pub fn plan(
     validation: Option<String>,
     clearance: Option<PyObject>,
     robot_radius: Option<f64>,
+    goal_distance: Option<PyObject>,
+    goal_sampler: Option<PyObject>,
+    valid_sampler: Option<String>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
         Some(s) => s.inner.planner.clone(),
@@ -333,7 +358,39 @@ pub fn plan(
     macro_rules! parse {
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v.parse().map_err(value_err)?; } )* };
     }
-    parse!(planner, sampler, rng, nn);
+    parse!(planner, rng, nn);
+    if let Some(v) = valid_sampler {
+        o.valid_sampler = Some(v.parse().map_err(value_err)?);
+    }
+    let hooks = Hooks::default();
+    let mut user_sampler = None;
+    if let Some(s) = &sampler {
+        if s.is_callable() {
+            user_sampler = Some(s.clone().unbind());
+        } else {
+            let name: String = s.extract().map_err(|_| {
+                PyTypeError::new_err(
+                    "sampler: a name ('random', 'halton', 'hammersley', 'sobol') or a callable () -> state",
+                )
+            })?;
+            o.sampler = name.parse().map_err(value_err)?;
+        }
+    }
+    let the_space = plan_space(&scene, &space);
+    if let (Some(f), Some(sp)) = (user_sampler, &the_space) {
+        o.state_sampler = Some(hooks.state_sampler(f, sp.clone()));
+    }
+    let goal = match (goal, &the_space) {
+        (Some(g), Some(sp)) => {
+            Some(goal_arg(&g, sp, goal_distance.as_ref().map(|f| f.clone_ref(py)), goal_sampler, &hooks)?)
+        }
+        (None, _) if goal_sampler.is_some() || goal_distance.is_some() => {
+            return Err(PyValueError::new_err(
+                "goal_distance / goal_sampler: give them with a callable goal=",
+            ))
+        }
+        _ => None,
+    };
     // A boolean is_valid cannot be certified: discrete unless a clearance callable comes
     // with it, or certified was asked for (an error then, from cfree::plan, naming
     // `validation`).
@@ -359,20 +416,23 @@ pub fn plan(
         o.goal_bias = goal_bias;
     }
     o.interpolate = interpolate;
-    let interrupt = super::Interrupt::default();
+    let interrupt = hooks.interrupt.clone();
     o.stop = Some(interrupt.hook());
+    let mut problem_seen = None;
     let r = match (&scene, space) {
         (Some(s), None) => {
             let mut problem = s.inner.problem();
             if let Some(v) = start {
                 problem.start = v;
             }
-            if let Some(v) = goal {
+            if let Some((v, region)) = goal {
                 problem.goal = v;
+                problem.goal_region = region;
             }
             if let Some(t) = goal_tolerance {
                 problem.goal_tolerance = t;
             }
+            problem_seen = Some(problem.clone());
             match is_valid {
                 None => {
                     let sc = &s.inner;
@@ -380,29 +440,210 @@ pub fn plan(
                         plan_with_clearance(&problem, |q| sc.is_valid(q), sc.clearance_query(), &o)
                     });
                     interrupt.raise()?;
-                    r.map_err(value_err)?
+                    r.map_err(value_err)
                 }
-                Some(f) => with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt)?,
+                Some(f) => with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt),
             }
         }
         (None, Some(space)) => {
             let start = start.ok_or_else(|| PyValueError::new_err("start: required with space="))?;
-            let goal = goal.ok_or_else(|| PyValueError::new_err("goal: required with space="))?;
+            let (goal, goal_region) =
+                goal.ok_or_else(|| PyValueError::new_err("goal: required with space="))?;
             let f = is_valid.ok_or_else(|| PyValueError::new_err("is_valid: required with space="))?;
             let problem = Problem {
                 space: space.inner.clone(),
                 start,
                 goal,
                 goal_tolerance: goal_tolerance.unwrap_or(0.0),
+                goal_region,
             };
-            with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt)?
+            problem_seen = Some(problem.clone());
+            with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt)
         }
         (Some(_), Some(_)) => return Err(PyValueError::new_err("space: give a scene or a space, not both")),
         (None, None) => {
             return Err(PyTypeError::new_err("plan: needs a Scene, or space=, start=, goal=, is_valid="))
         }
     };
-    Ok(PyPlanResult { r })
+    // An exception in a goal or sampler callable is what went wrong first.
+    hooks.raise()?;
+    let r = r?;
+    let mut goal_dist = None;
+    if let (Some(p), Some(_)) = (&problem_seen, &goal_distance) {
+        let d = r.dim.max(1);
+        goal_dist = r.data.vertices.chunks_exact(d).filter_map(|q| p.goal_distance(q)).reduce(f64::min);
+        hooks.raise()?;
+    }
+    Ok(PyPlanResult { r, goal_distance: goal_dist })
+}
+
+/// The errors of the goal and sampler callables: the first is kept and the planner stopped
+/// (they may run with the GIL released around the planner, so they take it themselves).
+#[derive(Clone, Default)]
+struct Hooks {
+    err: std::sync::Arc<std::sync::Mutex<Option<PyErr>>>,
+    interrupt: super::Interrupt,
+}
+
+impl Hooks {
+    fn fail(&self, e: PyErr) {
+        self.err.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+        self.interrupt.fail();
+    }
+
+    fn failed(&self) -> bool {
+        self.err.lock().unwrap_or_else(|p| p.into_inner()).is_some()
+    }
+
+    fn raise(&self) -> PyResult<()> {
+        match self.err.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// `sampler() -> state` as the planner's state sampler; a bad answer is kept as the
+    /// error and the state left as it was.
+    fn state_sampler(&self, f: PyObject, space: AnySpace) -> StateSampler {
+        let me = self.clone();
+        StateSampler::new(move |out| {
+            if me.failed() {
+                return;
+            }
+            Python::with_gil(|py| match f.bind(py).call0().and_then(|v| read_state(&v, &space, "sampler")) {
+                Ok(q) => out.copy_from_slice(&q),
+                Err(e) => me.fail(e),
+            })
+        })
+    }
+}
+
+/// A callable's answer as a state of `space`: d finite floats in the bounds, else a
+/// TypeError / ValueError naming `name`.
+fn read_state(v: &Bound<'_, PyAny>, space: &AnySpace, name: &str) -> PyResult<Vec<f64>> {
+    let d = space.dim();
+    if v.is_none() {
+        return Err(PyTypeError::new_err(format!("{name}: must return a state ({d} floats), got None")));
+    }
+    let a = as_array(v, name)?;
+    let (data, shape) = crate::convert::flat(&a);
+    if shape != [d] {
+        return Err(PyValueError::new_err(format!("{name}: returned shape {shape:?}, expected ({d},)")));
+    }
+    let q = data.into_owned();
+    if q.iter().any(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!("{name}: returned {q:?}, which is not finite")));
+    }
+    if !space.satisfies_bounds(&q) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: returned {q:?}, outside the bounds of {}",
+            space.name()
+        )));
+    }
+    Ok(q)
+}
+
+/// `goal=` as the problem's goal state and goal region: a state, an (n, d) array or list of
+/// states, or a callable predicate (with its optional distance and sampler).
+fn goal_arg(
+    g: &Bound<'_, PyAny>,
+    space: &AnySpace,
+    distance: Option<PyObject>,
+    sampler: Option<PyObject>,
+    hooks: &Hooks,
+) -> PyResult<(Vec<f64>, GoalRegion)> {
+    if !g.is_callable() {
+        if distance.is_some() || sampler.is_some() {
+            return Err(PyValueError::new_err(
+                "goal_distance / goal_sampler: give them with a callable goal=",
+            ));
+        }
+        let a = as_array(g, "goal").map_err(|e| {
+            PyValueError::new_err(format!(
+                "goal: a state, a list of states of equal length, or a callable ({e})"
+            ))
+        })?;
+        let (data, shape) = crate::convert::flat(&a);
+        return match *shape {
+            [_] => Ok((data.into_owned(), GoalRegion::Ball)),
+            [n, d] if n > 0 => {
+                let states: Vec<Vec<f64>> = data.chunks_exact(d.max(1)).map(|c| c.to_vec()).collect();
+                Ok((states[0].clone(), GoalRegion::States(states)))
+            }
+            _ => Err(PyValueError::new_err(format!(
+                "goal: shape {shape:?}; expected a state (d,) or states (n, d), n ≥ 1"
+            ))),
+        };
+    }
+    for (what, f) in [("goal_distance", &distance), ("goal_sampler", &sampler)] {
+        if f.as_ref().is_some_and(|f| !f.bind(g.py()).is_callable()) {
+            return Err(PyTypeError::new_err(format!("{what}: must be callable")));
+        }
+    }
+    let (f, me) = (g.clone().unbind(), hooks.clone());
+    let mut region = GoalPredicate::new(move |q| {
+        if me.failed() {
+            return false;
+        }
+        Python::with_gil(|py| {
+            let answer =
+                f.bind(py).call1((numpy::PyArray1::from_slice(py, q),)).and_then(|v| strict_bool(&v, "goal"));
+            answer.unwrap_or_else(|e| {
+                me.fail(e);
+                false
+            })
+        })
+    });
+    if let Some(f) = distance {
+        let me = hooks.clone();
+        region = region.with_distance(move |q| {
+            if me.failed() {
+                return f64::INFINITY;
+            }
+            Python::with_gil(|py| {
+                let answer = f.bind(py).call1((numpy::PyArray1::from_slice(py, q),)).and_then(|v| {
+                    if v.is_instance_of::<pyo3::types::PyBool>() || v.is_none() {
+                        return Err(PyTypeError::new_err(format!(
+                            "goal_distance: must return a float, got {}",
+                            v.repr().map(|r| r.to_string()).unwrap_or_default()
+                        )));
+                    }
+                    let d: f64 = v
+                        .extract()
+                        .map_err(|_| PyTypeError::new_err("goal_distance: must return a float"))?;
+                    if d.is_nan() {
+                        return Err(PyValueError::new_err(format!("goal_distance: returned nan at {q:?}")));
+                    }
+                    Ok(d)
+                });
+                answer.unwrap_or_else(|e| {
+                    me.fail(e);
+                    f64::INFINITY
+                })
+            })
+        });
+    }
+    if let Some(f) = sampler {
+        let (me, space) = (hooks.clone(), space.clone());
+        region = region.with_sampler(move |out| {
+            if me.failed() {
+                return false;
+            }
+            Python::with_gil(|py| {
+                match f.bind(py).call0().and_then(|v| read_state(&v, &space, "goal_sampler")) {
+                    Ok(q) => {
+                        out.copy_from_slice(&q);
+                        true
+                    }
+                    Err(e) => {
+                        me.fail(e);
+                        false
+                    }
+                }
+            })
+        });
+    }
+    Ok((vec![], GoalRegion::Predicate(region)))
 }
 
 fn with_callable(

@@ -2,10 +2,11 @@
 //! choices, the motion validator, counters and termination. (What happens to a found path
 //! is in `finish.rs`.) Cost: the checks it counts; one clock read every 16 iterations.
 
+use super::goal::GoalRegion;
 use super::{PlanOptions, Problem};
 use crate::local::{steer, CertifiedValidator, Clearance, Known, MotionValidator};
 use crate::nn::AnyNearestNeighbors;
-use crate::sample::{AnyEngine, AnySource, Engine, SamplerKind, SourceOptions, SpaceSampler};
+use crate::sample::{AnyEngine, AnySource, Engine, SamplerKind, SourceOptions, SpaceSampler, ValidSampler};
 use crate::space::Space;
 use crate::{Error, Result};
 use std::time::Instant;
@@ -81,6 +82,13 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     /// States checked in motions since the run began, for polling the clock every
     /// [`MOTION_POLL_CHECKS`] of them (across motions: no clock read per short motion).
     motion_states: u32,
+    /// The goal states known so far: the goal, the valid ones of several goal states, the
+    /// samples a predicate region's sampler gave ([`Ctx::new_goal_sample`]).
+    pub goal_states: Vec<Vec<f64>>,
+    /// Goal states drawn from a predicate region's sampler.
+    pub goal_samples: usize,
+    /// The valid-state sampler [`PlanOptions::valid_sampler`] asks for.
+    valid_sampler: Option<ValidSampler>,
 }
 
 /// Validity checks between two polls of the clock (and stop hook) inside one motion check.
@@ -105,7 +113,25 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         drawn: u64,
     ) -> Result<Self> {
         let space = problem.space.clone();
-        for (what, q) in [("start", &problem.start), ("goal", &problem.goal)] {
+        let goals: Vec<&Vec<f64>> = match &problem.goal_region {
+            GoalRegion::Ball => vec![&problem.goal],
+            GoalRegion::States(v) if v.is_empty() => {
+                return Err(Error::invalid("goal", "[]", "needs at least one goal state"));
+            }
+            GoalRegion::States(v) => v.iter().collect(),
+            GoalRegion::Predicate(_) => {
+                if problem.goal_tolerance != 0.0 {
+                    return Err(Error::invalid(
+                        "goal tolerance",
+                        problem.goal_tolerance,
+                        "must be 0 with a goal predicate (the predicate decides what is in the goal)",
+                    ));
+                }
+                vec![]
+            }
+        };
+        let ends = std::iter::once(("start", &problem.start)).chain(goals.iter().map(|g| ("goal", *g)));
+        for (what, q) in ends {
             space.check(q).map_err(|e| Error::invalid(what, format!("{q:?}"), e.to_string()))?;
             // OMPL reports "invalid start" for a state outside the bounds; planning from it
             // would return a path that leaves the space (issue #28).
@@ -164,13 +190,34 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
                 "the start state is in collision",
             ));
         }
-        if problem.goal_tolerance == 0.0 && !is_valid(&problem.goal) {
+        if matches!(problem.goal_region, GoalRegion::Ball)
+            && problem.goal_tolerance == 0.0
+            && !is_valid(&problem.goal)
+        {
             return Err(Error::invalid(
                 "goal",
                 format!("{:?}", problem.goal),
                 "the goal state is in collision",
             ));
         }
+        let mut state_checks = 2;
+        // Several exact goal states: those in collision are skipped (OMPL's `nextGoal` skips
+        // them too), all of them in collision is an error.
+        let goal_states: Vec<Vec<f64>> = match &problem.goal_region {
+            GoalRegion::States(v) if problem.goal_tolerance == 0.0 => {
+                state_checks = 1 + v.len() as u64;
+                let ok: Vec<Vec<f64>> = v.iter().filter(|g| is_valid(g)).cloned().collect();
+                if ok.is_empty() {
+                    return Err(Error::invalid("goal", format!("{v:?}"), "every goal state is in collision"));
+                }
+                ok
+            }
+            GoalRegion::States(v) => v.clone(),
+            GoalRegion::Ball => vec![problem.goal.clone()],
+            GoalRegion::Predicate(_) => vec![],
+        };
+        // OMPL: the goal bias needs a goal it can sample; otherwise it is off.
+        let goal_bias = if problem.goal_region.sampleable() { goal_bias } else { 0.0 };
         let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
         let deadline = if opts.time_limit.is_finite() {
             Some(Instant::now() + std::time::Duration::from_secs_f64(opts.time_limit.min(1e9)))
@@ -191,7 +238,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             range,
             goal_bias,
             nn_queries: 0,
-            state_checks: 2,
+            state_checks,
             iterations: 0,
             drawn: 0,
             started: Instant::now(),
@@ -200,6 +247,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             poll_deadline: true,
             vertex_limit_reached: false,
             motion_states: 0,
+            goal_states,
+            goal_samples: 0,
+            valid_sampler: opts.valid_sampler.map(|k| ValidSampler::new(k, &problem.space)),
         })
     }
 
@@ -244,10 +294,91 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         self.stopped || self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
-    /// One sample of the configured source.
+    /// One sample of the configured source (the user's sampler when the options give one).
     pub fn sample(&mut self, out: &mut [f64]) {
         self.drawn += 1;
-        self.sampler.sample(out);
+        match &self.opts.state_sampler {
+            Some(f) => (f.0)(out),
+            None => self.sampler.sample(out),
+        }
+    }
+
+    /// A valid state for tree `tree` (0 or 1; a roadmap's milestones: 0) into `out`, from the
+    /// valid-state sampler the options ask for (its uniform draws from the tree's stream);
+    /// without one, one sample checked once (PRM's milestones as they always were).
+    pub fn sample_valid(&mut self, tree: usize, out: &mut [f64]) -> bool {
+        if self.valid_sampler.is_none() {
+            self.sample_for(tree, out);
+            return self.valid(out);
+        }
+        self.draw_valid(tree, out)
+    }
+
+    /// A target for tree `tree` of the RRT family: a state of the valid-state sampler when
+    /// the options ask for one (a plain sample when it fails), else a plain sample.
+    pub fn sample_target(&mut self, tree: usize, out: &mut [f64]) {
+        if self.valid_sampler.is_none() || !self.draw_valid(tree, out) {
+            self.sample_for(tree, out);
+        }
+    }
+
+    fn draw_valid(&mut self, tree: usize, out: &mut [f64]) -> bool {
+        let Some(vs) = self.valid_sampler else { return false };
+        let Ctx { space, opts, sampler, second, drawn, rng, is_valid, state_checks, .. } = self;
+        let mut uniform = |q: &mut [f64]| {
+            *drawn += 1;
+            match (&opts.state_sampler, second.as_mut(), tree) {
+                (Some(f), _, _) => (f.0)(q),
+                (None, Some(s), 1) => s.sample(q),
+                _ => sampler.sample(q),
+            }
+        };
+        let mut valid = |q: &[f64]| {
+            *state_checks += 1;
+            is_valid(q)
+        };
+        vs.sample(&*space, &mut uniform, rng, &mut valid, out)
+    }
+
+    /// A goal state into `out` for the goal bias: one of the goal states known (chosen by
+    /// the planner's engine when there are several), or a new sample of a predicate
+    /// region's sampler; false when the goal cannot be sampled.
+    pub fn sample_goal(&mut self, problem: &Problem<S>, out: &mut [f64]) -> bool {
+        match &problem.goal_region {
+            GoalRegion::Predicate(p) => match &p.sampler {
+                Some(f) => f(out) && self.space.check(out).is_ok() && self.space.satisfies_bounds(out),
+                None => false,
+            },
+            _ => {
+                let n = self.goal_states.len();
+                let i = if n > 1 { ((self.unit() * n as f64) as usize).min(n - 1) } else { 0 };
+                match self.goal_states.get(i) {
+                    Some(g) => {
+                        out.copy_from_slice(g);
+                        true
+                    }
+                    None => false,
+                }
+            }
+        }
+    }
+
+    /// Draws a new goal state from a predicate region's sampler (OMPL's `nextGoal`): kept in
+    /// [`Ctx::goal_states`] and written into `out` when it is well formed, in the bounds, in
+    /// the goal and valid. False otherwise, and for goals without a sampler.
+    pub fn new_goal_sample(&mut self, problem: &Problem<S>, out: &mut [f64]) -> bool {
+        let GoalRegion::Predicate(p) = &problem.goal_region else { return false };
+        let Some(f) = &p.sampler else { return false };
+        self.goal_samples += 1;
+        let ok = f(out)
+            && self.space.check(out).is_ok()
+            && self.space.satisfies_bounds(out)
+            && problem.in_goal(out)
+            && self.valid(out);
+        if ok {
+            self.goal_states.push(out.to_vec());
+        }
+        ok
     }
 
     /// Gives the second tree of a bidirectional planner its own stream of a quasi-random

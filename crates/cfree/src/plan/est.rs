@@ -110,6 +110,7 @@ pub(crate) struct Est;
 impl Planner for Est {
     /// OMPL's EST default.
     const GOAL_BIAS: f64 = 0.5;
+    const GOAL_REGIONS: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
@@ -129,8 +130,7 @@ impl Planner for Est {
         while found.is_none() && ctx.room_for(tree.len()) && ctx.next_iteration() {
             let pick = weights.find(ctx.unit() * total);
             q_from.copy_from_slice(tree.point(pick));
-            let near = if ctx.unit() < ctx.goal_bias {
-                q_new.copy_from_slice(&problem.goal);
+            let near = if ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut q_new) {
                 ctx.nn_queries += 1;
                 tree.nn.within_radius_unsorted(&q_new, radius)?
             } else {

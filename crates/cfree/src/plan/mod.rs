@@ -23,6 +23,11 @@
 //! by the seed too (scrambled), unless [`PlanOptions::deterministic`] asks for the plain
 //! sequence. Costs are documented per planner.
 //!
+//! Goals ([`goal`]): one state ± tolerance, several goal states, or a predicate region with
+//! an optional distance and sampler ([`Problem::goal_region`]). Samples may come from a
+//! user's [`StateSampler`] and pass through one of OMPL's valid-state samplers
+//! ([`PlanOptions::valid_sampler`], [`crate::sample::valid`]).
+//!
 //! Each planner is one file: a unit type implementing `Planner` (its `solve` over the
 //! shared `Ctx`, its default goal bias), registered by one line in `planners!` below,
 //! which gives its [`PlannerKind`] variant, its name and its dispatch.
@@ -30,6 +35,7 @@
 mod ctx;
 pub(crate) mod est;
 mod finish;
+pub mod goal;
 mod graph;
 pub mod path;
 mod prm;
@@ -38,13 +44,14 @@ mod rrt_connect;
 mod rrt_star;
 mod simplify;
 
+pub use goal::{GoalPredicate, GoalRegion};
 pub use path::{CertifiedPathValidator, DiscretePathValidator, Path, PathValidator};
 pub use prm::Roadmap;
 pub use simplify::{interpolate_path, path_length};
 
 use crate::local::{CertifiedValidator, Clearance};
 use crate::nn::NnKind;
-use crate::sample::{EngineKind, SamplerKind};
+use crate::sample::{EngineKind, SamplerKind, ValidSamplerKind};
 use crate::space::Space;
 use crate::Result;
 use ctx::Ctx;
@@ -54,6 +61,10 @@ pub(crate) trait Planner {
     /// Probability of steering towards the goal when [`PlanOptions::goal_bias`] is `None`
     /// (OMPL's default for the planner; 0.05 unless the planner says otherwise).
     const GOAL_BIAS: f64 = 0.05;
+
+    /// Whether the planner takes a goal given by a predicate ([`GoalRegion::Predicate`]);
+    /// one that does not is refused such a goal by name (goal states are taken by all).
+    const GOAL_REGIONS: bool = false;
 
     /// Runs the planner until it solves `problem` or a limit stops it.
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
@@ -79,6 +90,13 @@ macro_rules! planners {
             pub fn default_goal_bias(self) -> f64 {
                 match self {
                     $( PlannerKind::$V => <$P as Planner>::GOAL_BIAS ),+
+                }
+            }
+
+            /// Whether the planner takes a goal region given by a predicate.
+            pub fn takes_goal_regions(self) -> bool {
+                match self {
+                    $( PlannerKind::$V => <$P as Planner>::GOAL_REGIONS ),+
                 }
             }
         }
@@ -129,7 +147,8 @@ named_choice! {
 pub const PLANNER_NAMES: [&str; 7] = PlannerKind::NAMES;
 
 /// A planning query: a space, a start and a goal region (the ball of radius
-/// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state).
+/// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state; or, by
+/// [`Problem::goal_region`], several goal states or a predicate, see [`goal`]).
 #[derive(Debug, Clone)]
 pub struct Problem<S> {
     /// The configuration space.
@@ -140,17 +159,72 @@ pub struct Problem<S> {
     pub goal: Vec<f64>,
     /// Radius d_goal of the goal region; 0 asks for the goal state itself.
     pub goal_tolerance: f64,
+    /// What the goal is: [`GoalRegion::Ball`] (the default: `goal` ± `goal_tolerance`),
+    /// several goal states, or a predicate region.
+    pub goal_region: GoalRegion,
 }
 
 impl<S: Space> Problem<S> {
     /// A query from `start` to exactly `goal`.
     pub fn new(space: S, start: &[f64], goal: &[f64]) -> Self {
-        Problem { space, start: start.to_vec(), goal: goal.to_vec(), goal_tolerance: 0.0 }
+        Problem {
+            space,
+            start: start.to_vec(),
+            goal: goal.to_vec(),
+            goal_tolerance: 0.0,
+            goal_region: GoalRegion::Ball,
+        }
+    }
+
+    /// A query from `start` to any of `goals` (OMPL's `GoalStates`); `problem.goal` is the
+    /// first. An empty list is an error naming `goal` when planning.
+    pub fn with_goal_states(space: S, start: &[f64], goals: &[Vec<f64>]) -> Self {
+        let first = goals.first().cloned().unwrap_or_default();
+        Problem {
+            space,
+            start: start.to_vec(),
+            goal: first,
+            goal_tolerance: 0.0,
+            goal_region: GoalRegion::States(goals.to_vec()),
+        }
+    }
+
+    /// A query from `start` to the region `region` (OMPL's `GoalRegion`, or
+    /// `GoalSampleableRegion` with a sampler); `problem.goal` is empty.
+    pub fn with_goal_predicate(space: S, start: &[f64], region: GoalPredicate) -> Self {
+        Problem {
+            space,
+            start: start.to_vec(),
+            goal: vec![],
+            goal_tolerance: 0.0,
+            goal_region: GoalRegion::Predicate(region),
+        }
     }
 
     /// Whether `q` lies in the goal region.
     pub fn in_goal(&self, q: &[f64]) -> bool {
-        q == self.goal.as_slice() || self.space.distance(q, &self.goal) <= self.goal_tolerance
+        match &self.goal_region {
+            GoalRegion::Ball => {
+                q == self.goal.as_slice() || self.space.distance(q, &self.goal) <= self.goal_tolerance
+            }
+            GoalRegion::States(goals) => {
+                goals.iter().any(|g| q == g.as_slice() || self.space.distance(q, g) <= self.goal_tolerance)
+            }
+            GoalRegion::Predicate(p) => (p.satisfied)(q),
+        }
+    }
+
+    /// The distance from `q` to the goal (OMPL's `distanceGoal`): to the goal state, the
+    /// least to the goal states, or the predicate region's own distance (`None` when it has
+    /// none).
+    pub fn goal_distance(&self, q: &[f64]) -> Option<f64> {
+        match &self.goal_region {
+            GoalRegion::Ball => Some(self.space.distance(q, &self.goal)),
+            GoalRegion::States(goals) => {
+                goals.iter().map(|g| self.space.distance(q, g)).min_by(f64::total_cmp)
+            }
+            GoalRegion::Predicate(p) => p.distance.as_ref().map(|d| d(q)),
+        }
     }
 }
 
@@ -210,6 +284,34 @@ pub struct PlanOptions {
     /// Asked between iterations (every [`STOP_POLL_ITERATIONS`]) whether to stop now; planning
     /// then ends as if the time limit had passed (the Python binding stops on Ctrl-C this way).
     pub stop: Option<StopHook>,
+    /// A valid-state sampler (OMPL's: `uniform`, `obstacle`, `gaussian`, `bridge`; see
+    /// [`crate::sample::valid`]) for the planners' samples: PRM's milestones and the RRT
+    /// family's targets; `None`: the planner's own (one state of [`PlanOptions::sampler`],
+    /// checked by PRM).
+    pub valid_sampler: Option<ValidSamplerKind>,
+    /// A user's state sampler, drawn instead of [`PlanOptions::sampler`] (its randomness is
+    /// its own; a valid-state sampler draws its uniform states from it).
+    pub state_sampler: Option<StateSampler>,
+}
+
+/// The function behind a [`StateSampler`].
+pub type StateSamplerFn = std::sync::Arc<dyn Fn(&mut [f64]) + Send + Sync>;
+
+/// A user's state sampler: writes one state of the space into its argument.
+#[derive(Clone)]
+pub struct StateSampler(pub StateSamplerFn);
+
+impl StateSampler {
+    /// A sampler around `f`.
+    pub fn new(f: impl Fn(&mut [f64]) + Send + Sync + 'static) -> Self {
+        StateSampler(std::sync::Arc::new(f))
+    }
+}
+
+impl std::fmt::Debug for StateSampler {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("StateSampler")
+    }
 }
 
 /// Iterations between two calls of a [`StopHook`].
@@ -260,6 +362,8 @@ impl Default for PlanOptions {
             simplify: false,
             interpolate: false,
             stop: None,
+            valid_sampler: None,
+            state_sampler: None,
         }
     }
 }
@@ -410,6 +514,13 @@ where
             "validation",
             "certified",
             "needs a clearance query (plan_with_clearance, or a scene); a boolean checker can only be validated discretely",
+        ));
+    }
+    if matches!(problem.goal_region, GoalRegion::Predicate(_)) && !ctx.opts.planner.takes_goal_regions() {
+        return Err(crate::Error::invalid(
+            "goal",
+            ctx.opts.planner.name(),
+            "this planner does not take a goal region given by a predicate (give goal states)",
         ));
     }
     let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;

@@ -13,11 +13,17 @@
 //!   (one state check each, unlike OMPL's `LazyPRM`): in a narrow passage thousands of
 //!   unchecked milestones inside the wall would otherwise cost one A* search each.
 //!
+//! Goals: every exact goal state is a milestone; a goal region's sampler gives a first goal
+//! milestone before the search and one more each iteration up to its `max_samples` (OMPL's
+//! PRM draws goal samples as it grows, up to `maxSampleCount`); milestones in the goal region
+//! are goals. Milestones come from the valid-state sampler when the options name one.
+//!
 //! The roadmap is kept: [`Roadmap::solve`] answers further queries on the same world by
 //! adding their start and goal and growing it only as much as needed.
 //! Cost per milestone: one validity check (not Lazy), one k-nearest query, ≤ k motion checks.
 
 use super::ctx::Ctx;
+use super::goal::{GoalRegion, FIRST_GOAL_TRIES};
 use super::graph::{Components, Graph};
 use super::{finish, Outcome, PlanOptions, PlanResult, Planner, PlannerData, PlannerKind, Problem};
 use crate::local::Known;
@@ -229,11 +235,23 @@ impl<S: Space + Clone> Roadmap<S> {
     ) -> Result<Outcome> {
         let s = self.add_milestone(ctx, &problem.start)?;
         let mut goals: Vec<usize> = (0..self.len()).filter(|&v| problem.in_goal(self.point(v))).collect();
-        if problem.goal_tolerance == 0.0 && !goals.iter().any(|&g| self.point(g) == problem.goal.as_slice()) {
-            goals.push(self.add_milestone(ctx, &problem.goal)?);
+        let exact = problem.goal_tolerance == 0.0 && !matches!(problem.goal_region, GoalRegion::Predicate(_));
+        if exact {
+            for g in ctx.goal_states.clone() {
+                if !goals.iter().any(|&v| self.point(v) == g.as_slice()) {
+                    goals.push(self.add_milestone(ctx, &g)?);
+                }
+            }
         }
         let d = self.space.dim();
         let mut q = vec![0.0; d];
+        let max_goal_samples = match &problem.goal_region {
+            GoalRegion::Predicate(p) if p.sampler.is_some() => p.max_samples.max(1),
+            _ => 0,
+        };
+        if max_goal_samples > 0 && (0..FIRST_GOAL_TRIES).any(|_| ctx.new_goal_sample(problem, &mut q)) {
+            goals.push(self.add_milestone(ctx, &q)?);
+        }
         let mut next_lazy_search = 0usize;
         let mut path = None;
         loop {
@@ -255,8 +273,10 @@ impl<S: Space + Clone> Roadmap<S> {
             if !ctx.room_for(self.len()) || !ctx.next_iteration() {
                 break;
             }
-            ctx.sample(&mut q);
-            if !ctx.valid(&q) {
+            if ctx.goal_samples < max_goal_samples && ctx.new_goal_sample(problem, &mut q) {
+                goals.push(self.add_milestone(ctx, &q)?);
+            }
+            if !ctx.sample_valid(0, &mut q) {
                 continue;
             }
             let id = self.add_milestone(ctx, &q)?;
@@ -280,8 +300,10 @@ impl<S: Space + Clone> Roadmap<S> {
 
     fn shortest(&self, problem: &Problem<S>, s: usize, goals: &[usize]) -> Option<Vec<usize>> {
         let h = |v: usize| {
-            if problem.goal_tolerance == 0.0 && self.space.is_symmetric() {
-                self.space.distance(self.point(v), &problem.goal)
+            let exact =
+                problem.goal_tolerance == 0.0 && !matches!(problem.goal_region, GoalRegion::Predicate(_));
+            if exact && self.space.is_symmetric() {
+                problem.goal_distance(self.point(v)).unwrap_or(0.0)
             } else {
                 0.0
             }
@@ -341,6 +363,7 @@ macro_rules! roadmap_planner {
         pub(crate) struct $P;
 
         impl Planner for $P {
+            const GOAL_REGIONS: bool = true;
             fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
             where
                 S: Space + Clone,

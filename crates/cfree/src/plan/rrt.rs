@@ -27,6 +27,13 @@ impl<S: Space + Clone> Tree<S> {
         Ok(t)
     }
 
+    /// Adds another root (a forest: the goal tree of several goal states).
+    pub fn add_root(&mut self, q: &[f64]) -> Result<usize> {
+        let id = self.nn.add(q)?;
+        self.parent.push(id);
+        Ok(id)
+    }
+
     pub fn add(&mut self, q: &[f64], parent: usize) -> Result<usize> {
         let id = self.nn.add(q)?;
         debug_assert_eq!(id, self.parent.len());
@@ -73,7 +80,8 @@ impl<S: Space + Clone> Tree<S> {
     }
 }
 
-/// One RRT step: the goal (with probability `goal_bias`) or a sample into `q_rand`, the
+/// One RRT step: a goal state (with probability `goal_bias`, when the goal can be sampled)
+/// or a sample (of the valid-state sampler, when the options name one) into `q_rand`, the
 /// nearest node, a step of at most `range` towards it into `q_new`; the nearest node's id
 /// when the motion is valid. Shared by RRT and RRT*.
 pub(crate) fn grow_step<S, V>(
@@ -87,10 +95,8 @@ where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    if ctx.unit() < ctx.goal_bias {
-        q_rand.copy_from_slice(&problem.goal);
-    } else {
-        ctx.sample(q_rand);
+    if !(ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, q_rand)) {
+        ctx.sample_target(0, q_rand);
     }
     ctx.nn_queries += 1;
     let near = tree.nearest(q_rand)?;
@@ -103,6 +109,7 @@ where
 pub(crate) struct Rrt;
 
 impl Planner for Rrt {
+    const GOAL_REGIONS: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,

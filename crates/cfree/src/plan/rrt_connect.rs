@@ -7,9 +7,13 @@
 //! queries (the connect phase reuses the node it just added, which is provably the nearest)
 //! and one motion check per extension step. With a goal tolerance > 0 the search also ends
 //! when the start tree adds a node within the tolerance of the goal (a goal region, as
-//! RRT and EST treat it), not only when the trees meet.
+//! RRT and EST treat it), not only when the trees meet. Several goal states root the goal
+//! tree at each (valid) one; a goal region is sampled for roots, a first one before the
+//! search and a new one whenever the goal tree has grown past twice the goal samples drawn
+//! (OMPL's `RRTConnect`); a region without a sampler is refused (OMPL refuses it too).
 
 use super::ctx::Ctx;
+use super::goal::{GoalRegion, FIRST_GOAL_TRIES};
 use super::rrt::Tree;
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
@@ -61,34 +65,39 @@ where
 pub(crate) struct RrtConnect;
 
 impl Planner for RrtConnect {
+    const GOAL_REGIONS: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        if !ctx.valid(&problem.goal) {
-            return Err(Error::invalid(
-                "goal",
-                format!("{:?}", problem.goal),
-                "RRT-Connect roots a tree at the goal state, which is in collision",
-            ));
-        }
-        let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, Tree::new(ctx.new_nn(), &problem.goal)?];
-        ctx.split_streams()?;
         let d = ctx.space.dim();
+        let goal_tree = goal_tree(ctx, problem)?;
+        let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, goal_tree];
+        ctx.split_streams()?;
+        let sampled_goal = matches!(&problem.goal_region, GoalRegion::Predicate(_));
+        let mut q_goal = vec![0.0; d];
         // Scratch states, reused every iteration.
         let (mut q_rand, mut buf, mut from, mut q_new) =
             (vec![0.0; d], vec![0.0; d], vec![0.0; d], vec![0.0; d]);
         let mut found = None;
-        if problem.start == problem.goal {
+        if matches!(problem.goal_region, GoalRegion::Ball) && problem.start == problem.goal {
             found = Some(vec![problem.start.clone(), problem.goal.clone()]);
+        } else if !matches!(problem.goal_region, GoalRegion::Ball) && problem.in_goal(&problem.start) {
+            found = Some(vec![problem.start.clone()]);
         }
-        let region = problem.goal_tolerance > 0.0;
+        let region = problem.goal_tolerance > 0.0 || sampled_goal;
         let mut it = 0usize;
         while found.is_none() && ctx.room_for(trees[0].len() + trees[1].len()) && ctx.next_iteration() {
+            if sampled_goal
+                && ctx.goal_samples < trees[1].len() / 2
+                && ctx.new_goal_sample(problem, &mut q_goal)
+            {
+                trees[1].add_root(&q_goal)?;
+            }
             let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
             it += 1;
-            ctx.sample_for(a, &mut q_rand);
+            ctx.sample_target(a, &mut q_rand);
             let (x, y) = trees.split_at_mut(1);
             let (ta, tb) = if a == 0 { (&mut x[0], &mut y[0]) } else { (&mut y[0], &mut x[0]) };
             let new_id = match extend(ctx, ta, a == 1, &q_rand, &mut buf, &mut from, None)? {
@@ -136,5 +145,65 @@ impl Planner for RrtConnect {
         trees[0].append_to(&mut data);
         trees[1].append_to(&mut data);
         Ok(Outcome { path: found, data, nn: trees[0].nn.name() })
+    }
+}
+
+/// The goal tree: rooted at the goal state, at every valid goal state, or at a first sample
+/// of a goal region; errors (named `goal`) when there is no valid root.
+fn goal_tree<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Tree<S>>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    match &problem.goal_region {
+        GoalRegion::Ball => {
+            if !ctx.valid(&problem.goal) {
+                return Err(Error::invalid(
+                    "goal",
+                    format!("{:?}", problem.goal),
+                    "RRT-Connect roots a tree at the goal state, which is in collision",
+                ));
+            }
+            Tree::new(ctx.new_nn(), &problem.goal)
+        }
+        GoalRegion::States(all) => {
+            // Exact goal states were checked already; with a tolerance each root is checked here.
+            let mut roots = vec![];
+            for g in ctx.goal_states.clone() {
+                if problem.goal_tolerance == 0.0 || ctx.valid(&g) {
+                    roots.push(g);
+                }
+            }
+            let Some((first, rest)) = roots.split_first() else {
+                return Err(Error::invalid(
+                    "goal",
+                    format!("{all:?}"),
+                    "RRT-Connect roots a tree at the goal states, which are all in collision",
+                ));
+            };
+            let mut t = Tree::new(ctx.new_nn(), first)?;
+            for g in rest {
+                t.add_root(g)?;
+            }
+            Ok(t)
+        }
+        GoalRegion::Predicate(p) => {
+            if p.sampler.is_none() {
+                return Err(Error::invalid(
+                    "goal",
+                    "a goal region without a sampler",
+                    "RRT-Connect roots a tree at goal states: give the region a sampler (goal_sampler), or use rrt, est, rrtstar or prm",
+                ));
+            }
+            let mut q = vec![0.0; ctx.space.dim()];
+            if !(0..FIRST_GOAL_TRIES).any(|_| ctx.new_goal_sample(problem, &mut q)) {
+                return Err(Error::invalid(
+                    "goal",
+                    "goal sampler",
+                    format!("gave no valid goal state (in the bounds, in the goal, collision-free) in {FIRST_GOAL_TRIES} tries"),
+                ));
+            }
+            Tree::new(ctx.new_nn(), &q)
+        }
     }
 }

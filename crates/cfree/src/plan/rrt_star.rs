@@ -18,6 +18,7 @@ use crate::Result;
 pub(crate) struct RrtStar;
 
 impl Planner for RrtStar {
+    const GOAL_REGIONS: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,

@@ -16,6 +16,8 @@
 //! [`SpaceSampler`] maps any source into any [`crate::space::Space`] through
 //! [`crate::space::Space::map_unit`]; [`AnySource`] picks source and engine by kind ([`SamplerKind`], [`EngineKind`], parsed
 //! from their names at the edges).
+//! [`valid`] holds OMPL's valid-state samplers (uniform, obstacle-based, Gaussian, bridge
+//! test) over any source and checker.
 //! [`quality`] measures the result: dispersion (largest empty ball) and L2-star discrepancy.
 
 pub mod engine;
@@ -35,6 +37,7 @@ pub mod quality;
 mod sampler;
 mod sobol;
 mod uniform;
+pub mod valid;
 
 pub use engine::{AnyEngine, Engine, EngineKind, Lcg, MinStd, Mt19937, Pcg64, Xoshiro256pp, ENGINE_NAMES};
 pub use halton::{radical_inverse, Halton, Hammersley, MAX_HALTON_DIM};
@@ -60,6 +63,7 @@ pub use quality::{discrepancy_l2_star, dispersion, voronoi_edges_2d, Dispersion}
 pub use sampler::{AnySource, PointSource, SamplerKind, SourceOptions, SpaceSampler, SAMPLER_NAMES};
 pub use sobol::{Sobol, MAX_SOBOL_DIM};
 pub use uniform::sample_uniform;
+pub use valid::{ValidSampler, ValidSamplerKind, VALID_SAMPLER_NAMES};
 
 #[cfg(test)]
 mod tests;

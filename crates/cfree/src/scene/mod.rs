@@ -267,6 +267,7 @@ impl Scene {
             start: self.start.clone(),
             goal: self.goal.clone(),
             goal_tolerance: self.goal_tolerance,
+            goal_region: Default::default(),
         }
     }
 }
