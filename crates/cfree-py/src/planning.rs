@@ -418,7 +418,7 @@ pub fn plan(
     o.interpolate = interpolate;
     let interrupt = hooks.interrupt.clone();
     o.stop = Some(interrupt.hook());
-    let mut problem_seen = None;
+    let problem_seen;
     let r = match (&scene, space) {
         (Some(s), None) => {
             let mut problem = s.inner.problem();

@@ -34,7 +34,8 @@ fn without_time(mut r: PlanResult) -> PlanResult {
 fn a_list_of_one_goal_state_is_the_plain_goal() {
     let scene = narrow_passage();
     let plain = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
-    let listed = Problem::with_goal_states(scene.space.clone(), &scene.start, &[scene.goal.clone()]);
+    let listed =
+        Problem::with_goal_states(scene.space.clone(), &scene.start, std::slice::from_ref(&scene.goal));
     assert!(matches!(listed.goal_region, GoalRegion::States(_)) && listed.goal == plain.goal);
     for planner in PLANNER_NAMES {
         let o = PlanOptions { simplify: true, ..opts(planner, 5) };
