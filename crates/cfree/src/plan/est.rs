@@ -116,6 +116,13 @@ impl Planner for Est {
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
+        if ctx.opts.state_sampler.is_some() {
+            return Err(crate::Error::invalid(
+                "sampler",
+                "a user state sampler",
+                "est draws its states near tree nodes (OMPL's sampleUniformNear), not from a state sampler",
+            ));
+        }
         let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
         let mut neighbours = vec![0usize];
         let mut weights = Fenwick::default();

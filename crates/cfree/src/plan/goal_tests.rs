@@ -277,6 +277,12 @@ fn bad_goals_are_named() {
     });
     let e = err(&Problem::with_goal_predicate(space.clone(), &[0.1, 0.1], never), &opts("rrtconnect", 0));
     assert!(e.contains("goal sampler") && e.contains("100 tries"), "{e}");
+    // EST draws its own states: a valid-state sampler or a user sampler is refused by name.
+    let plain = Problem::new(space.clone(), &[0.1, 0.1], &[0.9, 0.9]);
+    let vs = PlanOptions { valid_sampler: Some(ValidSamplerKind::BridgeTest), ..opts("est", 0) };
+    assert!(err(&plain, &vs).contains("valid sampler"), "{}", err(&plain, &vs));
+    let us = PlanOptions { state_sampler: Some(StateSampler::new(|out| out.fill(0.5))), ..opts("est", 0) };
+    assert!(err(&plain, &us).contains("sampler"), "{}", err(&plain, &us));
     // Without a sampler RRT still solves it, goal bias off.
     let r = plan(&region, free, &o).unwrap();
     assert!(r.solved && r.path[r.path.len() - 2] > 0.9);

@@ -66,6 +66,10 @@ pub(crate) trait Planner {
     /// one that does not is refused such a goal by name (goal states are taken by all).
     const GOAL_REGIONS: bool = false;
 
+    /// Whether the planner draws its samples through [`PlanOptions::valid_sampler`]; one
+    /// that does not is refused a valid-state sampler by name.
+    const VALID_SAMPLER: bool = false;
+
     /// Runs the planner until it solves `problem` or a limit stops it.
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
@@ -90,6 +94,13 @@ macro_rules! planners {
             pub fn default_goal_bias(self) -> f64 {
                 match self {
                     $( PlannerKind::$V => <$P as Planner>::GOAL_BIAS ),+
+                }
+            }
+
+            /// Whether the planner takes a valid-state sampler ([`PlanOptions::valid_sampler`]).
+            pub fn takes_valid_sampler(self) -> bool {
+                match self {
+                    $( PlannerKind::$V => <$P as Planner>::VALID_SAMPLER ),+
                 }
             }
 
@@ -521,6 +532,16 @@ where
             "goal",
             ctx.opts.planner.name(),
             "this planner does not take a goal region given by a predicate (give goal states)",
+        ));
+    }
+    if let (Some(v), false) = (ctx.opts.valid_sampler, ctx.opts.planner.takes_valid_sampler()) {
+        return Err(crate::Error::invalid(
+            "valid sampler",
+            v.name(),
+            format!(
+                "{} draws its own states (use rrt, rrtconnect, rrtstar or the prm family)",
+                ctx.opts.planner.name()
+            ),
         ));
     }
     let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;

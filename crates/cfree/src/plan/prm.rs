@@ -364,6 +364,7 @@ macro_rules! roadmap_planner {
 
         impl Planner for $P {
             const GOAL_REGIONS: bool = true;
+            const VALID_SAMPLER: bool = true;
             fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
             where
                 S: Space + Clone,

@@ -110,6 +110,7 @@ pub(crate) struct Rrt;
 
 impl Planner for Rrt {
     const GOAL_REGIONS: bool = true;
+    const VALID_SAMPLER: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,

@@ -66,6 +66,7 @@ pub(crate) struct RrtConnect;
 
 impl Planner for RrtConnect {
     const GOAL_REGIONS: bool = true;
+    const VALID_SAMPLER: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,

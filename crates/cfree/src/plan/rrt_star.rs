@@ -19,6 +19,7 @@ pub(crate) struct RrtStar;
 
 impl Planner for RrtStar {
     const GOAL_REGIONS: bool = true;
+    const VALID_SAMPLER: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
