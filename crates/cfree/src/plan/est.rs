@@ -110,11 +110,19 @@ pub(crate) struct Est;
 impl Planner for Est {
     /// OMPL's EST default.
     const GOAL_BIAS: f64 = 0.5;
+    const GOAL_REGIONS: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
+        if ctx.opts.state_sampler.is_some() {
+            return Err(crate::Error::invalid(
+                "sampler",
+                "a user state sampler",
+                "est draws its states near tree nodes (OMPL's sampleUniformNear), not from a state sampler",
+            ));
+        }
         let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
         let mut neighbours = vec![0usize];
         let mut weights = Fenwick::default();
@@ -129,8 +137,7 @@ impl Planner for Est {
         while found.is_none() && ctx.room_for(tree.len()) && ctx.next_iteration() {
             let pick = weights.find(ctx.unit() * total);
             q_from.copy_from_slice(tree.point(pick));
-            let near = if ctx.unit() < ctx.goal_bias {
-                q_new.copy_from_slice(&problem.goal);
+            let near = if ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut q_new) {
                 ctx.nn_queries += 1;
                 tree.nn.within_radius_unsorted(&q_new, radius)?
             } else {
