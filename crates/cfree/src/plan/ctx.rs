@@ -63,6 +63,11 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     /// The certified validator and its clearance query: when set, every motion check is
     /// certified (see [`super::plan_with_clearance`]).
     pub cert: Option<(CertifiedValidator<S>, Box<dyn Clearance + 'o>)>,
+    /// A clearance query for the objective when validation is discrete (with certified
+    /// validation the objective uses `cert`'s).
+    pub objective_clearance: Option<Box<dyn Clearance + 'o>>,
+    /// The best cost over time (see [`super::PlanResult::best_costs`]).
+    pub best_costs: Vec<(f64, usize, f64)>,
     pub range: f64,
     pub goal_bias: f64,
     pub nn_queries: u64,
@@ -188,6 +193,8 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             is_valid,
             batch: None,
             cert: None,
+            objective_clearance: None,
+            best_costs: vec![],
             range,
             goal_bias,
             nn_queries: 0,
@@ -377,6 +384,81 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
 
     pub fn checks(&self) -> u64 {
         self.state_checks + self.validator.checks() + self.cert.as_ref().map_or(0, |(v, _)| v.queries())
+    }
+
+    /// Checks the objective and the threshold before planning: the objective's numbers,
+    /// a clearance query where the objective needs one, a finite threshold.
+    pub fn check_objective(&self) -> Result<()> {
+        let o = &self.opts.objective;
+        o.validate()?;
+        if o.needs_clearance() && self.cert.is_none() && self.objective_clearance.is_none() {
+            return Err(Error::invalid(
+                "objective",
+                o.name(),
+                "needs a clearance query (plan_with_clearance, or a scene; Python: clearance=)",
+            ));
+        }
+        if let Some(t) = self.opts.cost_threshold {
+            if t.is_nan() {
+                return Err(Error::invalid("cost threshold", t, "must be a number"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The internal cost of the motion a → b under the objective
+    /// ([`super::objective::Objective`]: smaller is better).
+    pub fn motion_cost(&mut self, a: &[f64], b: &[f64]) -> f64 {
+        let o = &self.opts.objective;
+        if o.is_length() {
+            return self.space.distance(a, b);
+        }
+        self.with_env(|o, env| o.motion(env, a, b))
+    }
+
+    /// The internal cost of a path under the objective.
+    pub fn path_cost(&mut self, path: &[Vec<f64>]) -> f64 {
+        self.with_env(|o, env| o.path(env, path))
+    }
+
+    fn with_env<T>(
+        &mut self,
+        f: impl FnOnce(&super::Objective, &mut super::objective::CostEnv<'_, S>) -> T,
+    ) -> T {
+        let o = &self.opts.objective;
+        let source: Option<&mut (dyn Clearance + 'o)> = match (&mut self.cert, &mut self.objective_clearance)
+        {
+            (Some((_, c)), _) => Some(c.as_mut()),
+            (None, Some(c)) => Some(c.as_mut()),
+            (None, None) => None,
+        };
+        match source {
+            Some(c) => {
+                let mut clr = |q: &[f64]| c.clearance(q, f64::INFINITY);
+                let mut env = super::objective::CostEnv {
+                    space: &self.space,
+                    resolution: self.opts.resolution,
+                    clearance: Some(&mut clr),
+                };
+                f(o, &mut env)
+            }
+            None => {
+                let mut env = super::objective::CostEnv {
+                    space: &self.space,
+                    resolution: self.opts.resolution,
+                    clearance: None,
+                };
+                f(o, &mut env)
+            }
+        }
+    }
+
+    /// Records a new best solution of internal cost `cost` (time, iterations, OMPL's value);
+    /// true when it meets the cost threshold (the planner stops then).
+    pub fn improved(&mut self, cost: f64) -> bool {
+        let o = &self.opts.objective;
+        self.best_costs.push((self.elapsed(), self.iterations, o.value(cost)));
+        o.satisfies(cost, self.opts.cost_threshold)
     }
 
     /// Seconds since the context was made.

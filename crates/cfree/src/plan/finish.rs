@@ -36,11 +36,25 @@ where
             super::Validation::Discrete
         },
         data: out.data,
+        cost: ctx.opts.objective.value(ctx.opts.objective.infinite()),
+        raw_cost: ctx.opts.objective.value(ctx.opts.objective.infinite()),
+        threshold_met: false,
+        best_costs: vec![],
     };
     if let Some(mut path) = out.path {
         result.raw_length = simplify::path_length(&ctx.space, &path);
+        let raw_cost = ctx.path_cost(&path);
+        if ctx.best_costs.is_empty() {
+            // A first-solution planner: its one solution, found about now.
+            ctx.improved(raw_cost);
+        }
         if ctx.opts.simplify && path.len() > 2 {
-            path = simplify::shortcut(&mut ctx, path);
+            let shorter = simplify::shortcut(&mut ctx, path.clone());
+            // Shortcutting shortens; under another objective it is kept only when the cost
+            // does not get worse.
+            if ctx.opts.objective.is_length() || ctx.path_cost(&shorter) <= raw_cost {
+                path = shorter;
+            }
         }
         if ctx.opts.interpolate {
             path = simplify::interpolate_path(&ctx.space, &path, ctx.validator.step());
@@ -59,8 +73,16 @@ where
         }
         result.solved = true;
         result.length = simplify::path_length(&ctx.space, &path);
+        let o = &ctx.opts.objective;
+        result.raw_cost = o.value(raw_cost);
+        let cost = if o.is_length() { result.length } else { ctx.path_cost(&path) };
+        let o = &ctx.opts.objective;
+        result.threshold_met =
+            o.satisfies(raw_cost, ctx.opts.cost_threshold) || o.satisfies(cost, ctx.opts.cost_threshold);
+        result.cost = ctx.opts.objective.value(cost);
         result.path = path.concat();
     }
+    result.best_costs = std::mem::take(&mut ctx.best_costs);
     result.checks = ctx.checks();
     result.time = ctx.elapsed();
     Ok(result)

@@ -103,13 +103,28 @@ impl Graph {
         is_goal: impl Fn(usize) -> bool,
         h: impl Fn(usize) -> f64,
     ) -> Option<Vec<usize>> {
+        self.astar_with(s, is_goal, h, |_, _, w| w, |a, b| a + b, 0.0)
+    }
+
+    /// A* with edge costs `edge(u, v, length)` combined along a path by `combine` from
+    /// `identity` (`+` and 0 for a sum; `max` and −∞ for a bottleneck cost, which Dijkstra's
+    /// order also solves exactly), and `h` an admissible estimate combined the same way.
+    pub fn astar_with(
+        &self,
+        s: usize,
+        is_goal: impl Fn(usize) -> bool,
+        h: impl Fn(usize) -> f64,
+        mut edge: impl FnMut(usize, usize, f64) -> f64,
+        combine: impl Fn(f64, f64) -> f64,
+        identity: f64,
+    ) -> Option<Vec<usize>> {
         let n = self.adj.len();
         let mut g = vec![f64::INFINITY; n];
         let mut prev = vec![usize::MAX; n];
         let mut closed = vec![false; n];
         let mut heap = BinaryHeap::new();
-        g[s] = 0.0;
-        heap.push(Entry(h(s), s));
+        g[s] = identity;
+        heap.push(Entry(combine(identity, h(s)), s));
         while let Some(Entry(_, u)) = heap.pop() {
             if closed[u] {
                 continue;
@@ -126,11 +141,11 @@ impl Graph {
             }
             closed[u] = true;
             for &(v, w) in &self.adj[u] {
-                let ng = g[u] + w;
+                let ng = combine(g[u], edge(u, v, w));
                 if ng < g[v] {
                     g[v] = ng;
                     prev[v] = u;
-                    heap.push(Entry(ng + h(v), v));
+                    heap.push(Entry(combine(ng, h(v)), v));
                 }
             }
         }

@@ -16,6 +16,16 @@
 //! | `lazyprm` | Lazy PRM (Bohlin & Kavraki 2000): edges checked only on candidate paths | first solution |
 //! | `rrtstar` | RRT* (Karaman & Frazzoli 2011), k-nearest rewiring | time / iteration limit |
 //! | `prmstar` | PRM*, k = e(1 + 1/d) log n | time / iteration limit |
+//! | `informedrrtstar` | Informed RRT* (Gammell et al. 2014): RRT* sampling the informed set | time / iteration limit |
+//!
+//! The optimising planners (`rrtstar`, `prmstar`, `informedrrtstar`) minimise
+//! [`PlanOptions::objective`] ([`Objective`]: path length by default, clearance, max-min
+//! clearance, mechanical work, a state-cost integral, weighted sums; OMPL's definitions) and
+//! stop early at the first solution whose cost meets [`PlanOptions::cost_threshold`] (none by
+//! default: they run to the limit). The others return their first path, as OMPL's
+//! non-optimising planners do whatever the objective: its cost under the objective is
+//! reported ([`PlanResult::cost`]) with whether it meets the threshold
+//! ([`PlanResult::threshold_met`]).
 //!
 //! Every random choice (samples, goal bias, node selection, shortcuts) flows from engines
 //! seeded by [`PlanOptions::seed`]: the same seed gives the same path bit for bit on the
@@ -31,6 +41,8 @@ mod ctx;
 pub(crate) mod est;
 mod finish;
 mod graph;
+mod informed_rrt_star;
+pub mod objective;
 pub mod path;
 mod prm;
 mod rrt;
@@ -38,6 +50,7 @@ mod rrt_connect;
 mod rrt_star;
 mod simplify;
 
+pub use objective::{path_cost, Objective, StateCost};
 pub use path::{CertifiedPathValidator, DiscretePathValidator, Path, PathValidator};
 pub use prm::Roadmap;
 pub use simplify::{interpolate_path, path_length};
@@ -110,6 +123,8 @@ planners! {
     RrtStar = "rrtstar" => rrt_star::RrtStar,
     /// PRM*
     PrmStar = "prmstar" => prm::PrmStar,
+    /// Informed RRT*
+    InformedRrtStar = "informedrrtstar" => informed_rrt_star::InformedRrtStar,
 }
 
 named_choice! {
@@ -126,7 +141,7 @@ named_choice! {
 }
 
 /// The names accepted for [`PlanOptions::planner`] (those of [`PlannerKind`]).
-pub const PLANNER_NAMES: [&str; 7] = PlannerKind::NAMES;
+pub const PLANNER_NAMES: [&str; PlannerKind::NAMES.len()] = PlannerKind::NAMES;
 
 /// A planning query: a space, a start and a goal region (the ball of radius
 /// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state).
@@ -210,6 +225,14 @@ pub struct PlanOptions {
     /// Asked between iterations (every [`STOP_POLL_ITERATIONS`]) whether to stop now; planning
     /// then ends as if the time limit had passed (the Python binding stops on Ctrl-C this way).
     pub stop: Option<StopHook>,
+    /// What the optimising planners minimise and results report as `cost` (default: path
+    /// length). The clearance objectives need a clearance query ([`plan_with_clearance`],
+    /// a scene's).
+    pub objective: Objective,
+    /// Stop an optimising planner at the first solution whose cost (OMPL's value of the
+    /// objective) is ≤ this (≥ for `maxminclearance`); `None` = run to the limit (OMPL's
+    /// default threshold for path length, 0, is never met either).
+    pub cost_threshold: Option<f64>,
 }
 
 /// Iterations between two calls of a [`StopHook`].
@@ -260,6 +283,8 @@ impl Default for PlanOptions {
             simplify: false,
             interpolate: false,
             stop: None,
+            objective: Objective::PathLength,
+            cost_threshold: None,
         }
     }
 }
@@ -308,6 +333,17 @@ pub struct PlanResult {
     pub validation: Validation,
     /// The tree or roadmap.
     pub data: PlannerData,
+    /// The returned path's cost under [`PlanOptions::objective`] (OMPL's value; +∞ when not
+    /// solved, −∞ for `maxminclearance`).
+    pub cost: f64,
+    /// The path's cost as the planner found it, before simplification.
+    pub raw_cost: f64,
+    /// Whether the found path's cost meets [`PlanOptions::cost_threshold`] (false when none).
+    pub threshold_met: bool,
+    /// The best cost over time: `(seconds, iterations, cost)` each time the planner's best
+    /// solution improved (OMPL's "best cost" progress property); a first-solution planner
+    /// records its one solution.
+    pub best_costs: Vec<(f64, usize, f64)>,
 }
 
 impl PlanResult {
@@ -396,6 +432,8 @@ where
     let mut ctx = Ctx::new(problem, is_valid, opts)?;
     if opts.validation == Validation::Certified {
         ctx.cert = Some((CertifiedValidator::new(problem.space.clone()), Box::new(clearance)));
+    } else if opts.objective.needs_clearance() {
+        ctx.objective_clearance = Some(Box::new(clearance));
     }
     run(ctx, problem)
 }
@@ -412,9 +450,12 @@ where
             "needs a clearance query (plan_with_clearance, or a scene); a boolean checker can only be validated discretely",
         ));
     }
+    ctx.check_objective()?;
     let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;
     finish::finish(ctx, problem, outcome)
 }
 
+#[cfg(test)]
+mod objective_tests;
 #[cfg(test)]
 mod tests;

@@ -16,6 +16,14 @@
 //! The roadmap is kept: [`Roadmap::solve`] answers further queries on the same world by
 //! adding their start and goal and growing it only as much as needed.
 //! Cost per milestone: one validity check (not Lazy), one k-nearest query, ≤ k motion checks.
+//!
+//! PRM* searches for the cheapest path under [`super::PlanOptions::objective`] (edge costs
+//! computed on demand and cached for the query; path length uses the stored edge lengths),
+//! each time the roadmap has grown by half since the last search once start and goal
+//! share a component (total search cost within a constant of the last search's), records
+//! every improvement, and stops when the best cost meets
+//! [`super::PlanOptions::cost_threshold`]. PRM and Lazy PRM stop at their first path
+//! (shortest in length), whatever the objective.
 
 use super::ctx::Ctx;
 use super::graph::{Components, Graph};
@@ -69,6 +77,8 @@ pub struct Roadmap<S: Space + Clone> {
     unchecked: HashSet<(usize, usize)>,
     queries: u64,
     drawn: u64,
+    /// PRM*'s edge costs under a non-length objective, for the current query.
+    edge_costs: std::collections::HashMap<(usize, usize), f64>,
 }
 
 impl<S: Space + Clone> Roadmap<S> {
@@ -88,6 +98,7 @@ impl<S: Space + Clone> Roadmap<S> {
             unchecked: HashSet::new(),
             queries: 0,
             drawn: 0,
+            edge_costs: Default::default(),
         }
     }
 
@@ -154,9 +165,15 @@ impl<S: Space + Clone> Roadmap<S> {
         let mut o = opts.clone();
         o.planner = self.flavour.kind();
         let mut ctx = Ctx::resume(problem, is_valid, &o, self.queries, self.drawn)?;
-        if let (true, Some(c)) = (certified, clearance) {
-            ctx.cert = Some((crate::local::CertifiedValidator::new(problem.space.clone()), c));
+        match (certified, clearance) {
+            (true, Some(c)) => {
+                ctx.cert = Some((crate::local::CertifiedValidator::new(problem.space.clone()), c))
+            }
+            (false, Some(c)) if opts.objective.needs_clearance() => ctx.objective_clearance = Some(c),
+            _ => {}
         }
+        ctx.check_objective()?;
+        self.edge_costs.clear();
         self.queries += 1;
         let out = self.query(&mut ctx, problem);
         self.drawn += ctx.drawn;
@@ -235,10 +252,26 @@ impl<S: Space + Clone> Roadmap<S> {
         let d = self.space.dim();
         let mut q = vec![0.0; d];
         let mut next_lazy_search = 0usize;
+        let mut next_star_search = 0usize;
+        let mut best_cost = f64::INFINITY;
         let mut path = None;
         loop {
             let connected = goals.iter().any(|&g| self.comps.same(s, g));
             match self.flavour {
+                Flavour::Star if connected && self.len() >= next_star_search => {
+                    next_star_search = self.len() + self.len() / 2 + 1;
+                    if let Some(p) = self.cheapest(ctx, problem, s, &goals) {
+                        let pts: Vec<Vec<f64>> = p.iter().map(|&v| self.point(v).to_vec()).collect();
+                        let c = ctx.path_cost(&pts);
+                        if c < best_cost {
+                            best_cost = c;
+                            path = Some(p);
+                            if ctx.improved(c) {
+                                break;
+                            }
+                        }
+                    }
+                }
                 Flavour::Prm if connected => {
                     path = self.shortest(problem, s, &goals);
                     break;
@@ -264,8 +297,16 @@ impl<S: Space + Clone> Roadmap<S> {
                 goals.push(id);
             }
         }
-        if self.flavour == Flavour::Star {
-            path = self.shortest(problem, s, &goals);
+        if self.flavour == Flavour::Star && !ctx.opts.objective.satisfies(best_cost, ctx.opts.cost_threshold)
+        {
+            if let Some(p) = self.cheapest(ctx, problem, s, &goals) {
+                let pts: Vec<Vec<f64>> = p.iter().map(|&v| self.point(v).to_vec()).collect();
+                let c = ctx.path_cost(&pts);
+                if c < best_cost {
+                    ctx.improved(c);
+                }
+                path = Some(p);
+            }
         }
         Ok(Outcome {
             path: path.map(|p| p.into_iter().map(|v| self.point(v).to_vec()).collect()),
@@ -287,6 +328,34 @@ impl<S: Space + Clone> Roadmap<S> {
             }
         };
         self.graph.astar(s, |v| goals.contains(&v), h)
+    }
+
+    /// The cheapest path under the objective (PRM*): [`Roadmap::shortest`] for path
+    /// length, else A* over the objective's edge costs (cached) and heuristic.
+    fn cheapest<V: FnMut(&[f64]) -> bool>(
+        &mut self,
+        ctx: &mut Ctx<'_, S, V>,
+        problem: &Problem<S>,
+        s: usize,
+        goals: &[usize],
+    ) -> Option<Vec<usize>> {
+        let obj = ctx.opts.objective.clone();
+        if obj.is_length() {
+            return self.shortest(problem, s, goals);
+        }
+        let (graph, nn, cache, space) = (&self.graph, &self.nn, &mut self.edge_costs, &self.space);
+        let point = |v: usize| nn.point(v).expect("milestones are kept");
+        let h = |v: usize| {
+            if problem.goal_tolerance == 0.0 && space.is_symmetric() {
+                obj.heuristic(space, point(v), &problem.goal)
+            } else {
+                obj.identity()
+            }
+        };
+        let edge = |u: usize, v: usize, _w: f64| {
+            *cache.entry(key(u, v)).or_insert_with(|| ctx.motion_cost(point(u), point(v)))
+        };
+        graph.astar_with(s, |v| goals.contains(&v), h, edge, |a, b| obj.combine(a, b), obj.identity())
     }
 
     fn lazy_search<V: FnMut(&[f64]) -> bool>(

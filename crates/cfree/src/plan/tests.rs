@@ -129,6 +129,7 @@ fn same_seed_same_path_bit_for_bit_for_every_planner() {
         let run = |o: &PlanOptions| {
             let mut r = plan(&problem, |q| scene.is_valid(q), o).unwrap();
             r.time = 0.0;
+            r.best_costs.iter_mut().for_each(|c| c.0 = 0.0);
             r
         };
         let a = run(&o);
