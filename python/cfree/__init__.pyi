@@ -294,6 +294,10 @@ class PlanResult:
     def planner_data(self) -> dict[str, npt.NDArray[Any]]: ...
     @property
     def validation(self) -> str: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def best_costs(self) -> list[tuple[float, int, float]]: ...
 
 class Path:
     """A geometric path with OMPL's PathGeometric measures and PathSimplifier operations.
@@ -367,6 +371,12 @@ def plan(
     validation: str | None = None,
     clearance: Callable[[FloatArray], float] | None = None,
     robot_radius: float | None = None,
+    objective: str
+    | Callable[[FloatArray], float]
+    | Sequence[tuple[str | Callable[[FloatArray], float], float]]
+    | None = None,
+    cost_threshold: float | None = None,
+    state_cost: Callable[[FloatArray], float] | None = None,
 ) -> PlanResult: ...
 
 class Environment:

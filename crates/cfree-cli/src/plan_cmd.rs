@@ -51,6 +51,13 @@ pub struct PlanArgs {
     /// default for scenes with a clearance query) or discrete (OMPL's: states at the resolution).
     #[arg(long)]
     pub validation: Option<String>,
+    /// What RRT*, Informed RRT* and PRM* minimise: length (default), clearance,
+    /// maxminclearance or work (OMPL's objectives); the others report their first path's cost.
+    #[arg(long)]
+    pub objective: Option<String>,
+    /// Stop an optimising planner at the first path whose cost is ≤ this (≥ for maxminclearance).
+    #[arg(long, allow_negative_numbers = true)]
+    pub cost_threshold: Option<f64>,
     /// Keep the path as found (no shortcutting).
     #[arg(long)]
     pub no_simplify: bool,
@@ -97,8 +104,11 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
     macro_rules! parse {
         ($($f:ident),*) => { $( if let Some(v) = &a.$f { o.$f = v.parse()?; } )* };
     }
-    parse!(planner, sampler, rng, nn, validation);
+    parse!(planner, sampler, rng, nn, validation, objective);
     set!(seed, time_limit, max_iterations, range, resolution);
+    if a.cost_threshold.is_some() {
+        o.cost_threshold = a.cost_threshold;
+    }
     if a.goal_bias.is_some() {
         o.goal_bias = a.goal_bias;
     }
@@ -139,9 +149,15 @@ fn summary_short(o: &PlanOptions, r: &PlanResult) -> String {
 
 pub fn summary(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> String {
     let head = format!("{}: {}", scene.name, summary_short(o, r));
+    let cost = if o.objective.is_length() && o.cost_threshold.is_none() {
+        String::new()
+    } else {
+        let met = if r.threshold_met { ", threshold met" } else { "" };
+        format!(", {} cost {:.4}{met}", o.objective.name(), r.cost)
+    };
     if r.solved {
         format!(
-            "{head}: solved in {:.2} ms — length {:.4} (raw {:.4}), {} states, {} iterations, {} vertices, {} checks, {} nn queries",
+            "{head}: solved in {:.2} ms — length {:.4} (raw {:.4}){cost}, {} states, {} iterations, {} vertices, {} checks, {} nn queries",
             r.time * 1e3,
             r.length,
             r.raw_length,
@@ -185,6 +201,11 @@ pub fn to_json(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> serde_json::Va
         "nn_queries": r.nn_queries,
         "length": if r.solved { serde_json::json!(r.length) } else { serde_json::Value::Null },
         "raw_length": if r.solved { serde_json::json!(r.raw_length) } else { serde_json::Value::Null },
+        "objective": o.objective.name(),
+        "cost": if r.solved { serde_json::json!(r.cost) } else { serde_json::Value::Null },
+        "cost_threshold": o.cost_threshold,
+        "threshold_met": r.threshold_met,
+        "best_costs": r.best_costs,
         "path": r.states(),
         "planner_data": { "vertices": verts, "edges": r.data.edges },
     })

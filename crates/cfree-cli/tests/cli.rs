@@ -567,3 +567,39 @@ fn plan_takes_an_omplapp_cfg_and_names_a_bad_key_in_one_line() {
     assert!(err.contains("car.cfg") && err.contains("problem.control") && err.lines().count() == 1, "{err}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn plan_takes_an_objective_and_a_cost_threshold() {
+    // RRT* on the maze with a threshold any path meets: it stops at its first solution,
+    // long before the iteration limit, and the JSON reports the cost and its history.
+    let dir = std::env::temp_dir().join(format!("cfree-cli-obj-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("r.json");
+    let (code, out, err) = cfree(&[
+        "plan",
+        &scene("maze"),
+        "--planner",
+        "RRTstar",
+        "--objective",
+        "clearance",
+        "--cost-threshold",
+        "1e12",
+        "--max-iterations",
+        "200000",
+        "--time-limit",
+        "60",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("clearance cost") && out.contains("threshold met"), "{out}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["objective"], "clearance");
+    assert_eq!(v["threshold_met"], true);
+    assert!(v["iterations"].as_u64().unwrap() < 200_000);
+    assert_eq!(v["best_costs"].as_array().unwrap().len(), 1);
+    assert!(v["cost"].as_f64().unwrap() > 0.0);
+    let (code, _, err) = cfree(&["plan", &scene("maze"), "--objective", "speed"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("objective") && err.contains("speed"), "{err}");
+}

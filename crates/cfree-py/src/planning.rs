@@ -8,7 +8,8 @@ use super::{array2, as_array, points, space_of, value_err, PySpace};
 use crate::convert::{strict_bool, strict_bools};
 use cfree::local::Clearance;
 use cfree::plan::{
-    plan as run_plan, plan_batched, plan_with_clearance, PlanOptions, PlanResult, Problem, Validation,
+    plan as run_plan, plan_batched, plan_with_clearance, Objective, PlanOptions, PlanResult, Problem,
+    StateCost, Validation,
 };
 use cfree::scene::Scene;
 use cfree::space::{AnySpace, Metric, Space};
@@ -170,6 +171,8 @@ fn options_dict<'py>(py: Python<'py>, o: &PlanOptions) -> PyResult<Bound<'py, Py
     d.set_item("resolution", o.resolution)?;
     d.set_item("simplify", o.simplify)?;
     d.set_item("validation", o.validation.name())?;
+    d.set_item("objective", o.objective.name())?;
+    d.set_item("cost_threshold", o.cost_threshold)?;
     Ok(d)
 }
 
@@ -230,7 +233,25 @@ impl PyPlanResult {
         d.set_item("planner", self.r.planner)?;
         d.set_item("nn", self.r.nn)?;
         d.set_item("validation", self.r.validation.name())?;
+        d.set_item("cost", self.r.cost)?;
+        d.set_item("raw_cost", self.r.raw_cost)?;
+        d.set_item("threshold_met", self.r.threshold_met)?;
+        d.set_item("best_costs", self.r.best_costs.clone())?;
         Ok(d)
+    }
+
+    /// The path's cost under the plan's objective (OMPL's value: length, the clearance
+    /// integral, the least clearance, …; inf when not solved).
+    #[getter]
+    fn cost(&self) -> f64 {
+        self.r.cost
+    }
+
+    /// The best cost over time: a list of (seconds, iterations, cost), one entry each time
+    /// the planner's best solution improved (OMPL's "best cost" progress property).
+    #[getter]
+    fn best_costs(&self) -> Vec<(f64, usize, f64)> {
+        self.r.best_costs.clone()
     }
 
     #[getter]
@@ -283,13 +304,28 @@ impl PyPlanResult {
 /// > 0 makes the goal a region (every planner stops inside it). `batch=True` pays off when
 /// motions are long (many states each): on short ones its per-call array costs more than it
 /// saves. `result.stats` keys: solved, time, iterations, vertices, edges, checks,
-/// nn_queries, length, raw_length, planner, nn, validation.
+/// nn_queries, length, raw_length, planner, nn, validation, cost, raw_cost, threshold_met,
+/// best_costs.
+///
+/// Objectives (OMPL's definitions, so costs compare): `objective` is "length" (default),
+/// "clearance" (the integral of 1/(clearance + ε), OMPL's PathClearanceOptimizationObjective
+/// of the OptimalPlanning demo), "maxminclearance" (maximise the least clearance; larger is
+/// better), "work" (OMPL's MechanicalWorkOptimizationObjective: rises of `state_cost` as a
+/// potential plus 1e-5 × length), "statecost" (the integral of `state_cost(q) -> float`), a
+/// callable (the same as "statecost" with it), or a list of (objective, weight) pairs: their
+/// weighted sum (OMPL's MultiOptimizationObjective), e.g. [("length", 1.0), ("clearance",
+/// 0.1)]. The clearance objectives need a clearance: a scene's, or `clearance=` (with
+/// `validation="discrete"` it serves the objective only). `cost_threshold`: an optimising
+/// planner (rrtstar, informedrrtstar, prmstar) stops at the first solution whose cost is ≤ it
+/// (≥ for maxminclearance); without one it runs to the time or iteration limit. The other
+/// planners return their first path whatever the objective (as OMPL's do) and report its
+/// cost and `threshold_met`.
 #[pyfunction]
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
     goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
     k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None,
-    clearance = None, robot_radius = None))]
+    clearance = None, robot_radius = None, objective = None, cost_threshold = None, state_cost = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -318,6 +354,9 @@ pub fn plan(
     validation: Option<String>,
     clearance: Option<PyObject>,
     robot_radius: Option<f64>,
+    objective: Option<PyObject>,
+    cost_threshold: Option<f64>,
+    state_cost: Option<PyObject>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
         Some(s) => s.inner.planner.clone(),
@@ -361,6 +400,21 @@ pub fn plan(
     o.interpolate = interpolate;
     let interrupt = super::Interrupt::default();
     o.stop = Some(interrupt.hook());
+    let cost_error: CostError = Default::default();
+    let state_cost = match state_cost {
+        Some(f) => Some(py_state_cost(py, f, "state_cost", &cost_error, &interrupt)?),
+        None => None,
+    };
+    if let Some(obj) = objective {
+        o.objective = objective_of(py, obj.bind(py), &state_cost, &cost_error, &interrupt)?;
+    } else if state_cost.is_some() {
+        return Err(PyValueError::new_err(
+            "state_cost: give it with objective=\"statecost\" or \"work\" (or pass the callable as objective=)",
+        ));
+    }
+    if let Some(t) = cost_threshold {
+        o.cost_threshold = Some(t);
+    }
     let r = match (&scene, space) {
         (Some(s), None) => {
             let mut problem = s.inner.problem();
@@ -402,7 +456,101 @@ pub fn plan(
             return Err(PyTypeError::new_err("plan: needs a Scene, or space=, start=, goal=, is_valid="))
         }
     };
+    if let Some(e) = cost_error.lock().unwrap_or_else(|p| p.into_inner()).take() {
+        return Err(e);
+    }
     Ok(PyPlanResult { r })
+}
+
+/// The first exception a Python state cost raised during a plan.
+type CostError = std::sync::Arc<std::sync::Mutex<Option<PyErr>>>;
+
+/// A Python `f(q) -> float` as a [`StateCost`]: called with the GIL (taken again when the
+/// plan released it); an exception or a non-float answer stops the plan and is raised after
+/// it (the state then costs +inf).
+fn py_state_cost(
+    py: Python<'_>,
+    f: PyObject,
+    what: &'static str,
+    error: &CostError,
+    interrupt: &super::Interrupt,
+) -> PyResult<StateCost> {
+    if !f.bind(py).is_callable() {
+        return Err(PyTypeError::new_err(format!("{what}: must be callable (q: numpy array) -> float")));
+    }
+    let (error, interrupt) = (error.clone(), interrupt.clone());
+    Ok(StateCost::new(move |q| {
+        Python::with_gil(|py| {
+            let fail = |e: PyErr| {
+                error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                interrupt.fail();
+                f64::INFINITY
+            };
+            if error.lock().unwrap_or_else(|p| p.into_inner()).is_some() {
+                return f64::INFINITY;
+            }
+            let arr = numpy::PyArray1::from_slice(py, q);
+            match f.bind(py).call1((arr,)).and_then(|v| {
+                if v.is_instance_of::<pyo3::types::PyBool>() {
+                    return Err(PyTypeError::new_err(format!("{what}: must return a float, not a bool")));
+                }
+                v.extract::<f64>().map_err(|_| PyTypeError::new_err(format!("{what}: must return a float")))
+            }) {
+                Ok(c) if !c.is_nan() => c,
+                Ok(_) => fail(PyValueError::new_err(format!("{what}: returned nan at {q:?}"))),
+                Err(e) => fail(e),
+            }
+        })
+    }))
+}
+
+/// An objective from Python: a name, a callable (a state-cost integral), or a list of
+/// (objective, weight) pairs (a weighted sum).
+fn objective_of(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    state_cost: &Option<StateCost>,
+    error: &CostError,
+    interrupt: &super::Interrupt,
+) -> PyResult<Objective> {
+    if let Ok(name) = obj.extract::<String>() {
+        let key: String = name.to_lowercase().chars().filter(|c| c.is_alphanumeric()).collect();
+        return match (key.as_str(), state_cost) {
+            ("statecost" | "statecostintegral", Some(c)) => Ok(Objective::StateCost(c.clone())),
+            ("statecost" | "statecostintegral", None) => Err(PyValueError::new_err(
+                "objective: \"statecost\" needs state_cost= (a callable q -> float)",
+            )),
+            ("work" | "mechanicalwork", Some(c)) => Ok(Objective::MechanicalWork {
+                potential: Some(c.clone()),
+                length_weight: cfree::plan::objective::WORK_LENGTH_WEIGHT,
+            }),
+            _ => name.parse::<Objective>().map_err(value_err),
+        };
+    }
+    if obj.is_callable() {
+        return Ok(Objective::StateCost(py_state_cost(
+            py,
+            obj.clone().unbind(),
+            "objective",
+            error,
+            interrupt,
+        )?));
+    }
+    if let Ok(list) = obj.extract::<Vec<Bound<'_, PyAny>>>() {
+        let mut parts = vec![];
+        for item in list {
+            let (o, w): (Bound<'_, PyAny>, f64) = item.extract().map_err(|_| {
+                PyTypeError::new_err("objective: a weighted sum is a list of (objective, weight) pairs")
+            })?;
+            parts.push((objective_of(py, &o, state_cost, error, interrupt)?, w));
+        }
+        return Ok(Objective::Weighted(parts));
+    }
+    Err(PyTypeError::new_err(format!(
+        "objective: a name ({}), a callable state cost, or a list of (objective, weight) pairs; got {}",
+        cfree::plan::objective::OBJECTIVE_NAMES.join(", "),
+        obj.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+    )))
 }
 
 fn with_callable(

@@ -200,3 +200,41 @@ fn informed_rrt_star_samples_inside_the_spheroid_and_converges() {
         assert!(f <= first + 2.0 * range, "{q:?}: {f} > {first}");
     }
 }
+
+#[test]
+fn a_scene_file_names_the_objective_and_the_threshold() {
+    let dir = std::env::temp_dir().join(format!("cfree-objective-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = r#"
+name = "disc"
+[space]
+type = "rn"
+lower = [0.0, 0.0]
+upper = [1.0, 1.0]
+[[obstacles]]
+shape = "circle"
+position = [0.5, 0.5]
+radius = 0.2
+[query]
+start = [0.1, 0.5]
+goal = [0.9, 0.5]
+[planner]
+name = "rrtstar"
+max_iterations = 20000
+"#;
+    let path = dir.join("disc.toml");
+    std::fs::write(&path, format!("{base}objective = \"MaximizeMinClearance\"\ncost_threshold = 0.05\n"))
+        .unwrap();
+    let scene = crate::scene::Scene::load(&path).unwrap();
+    assert_eq!(scene.planner.objective.name(), "maxminclearance");
+    let r = scene.plan(&scene.planner).unwrap();
+    assert!(
+        r.solved && r.threshold_met && r.cost >= 0.05 && r.iterations < 20_000,
+        "{} {}",
+        r.cost,
+        r.iterations
+    );
+    std::fs::write(&path, format!("{base}objective = \"speed\"\n")).unwrap();
+    let e = crate::scene::Scene::load(&path).unwrap_err().to_string();
+    assert!(e.contains("planner.objective") && e.contains("speed"), "{e}");
+}

@@ -260,6 +260,11 @@ impl Scene {
         if fp.goal_bias.is_some() {
             planner.goal_bias = fp.goal_bias;
         }
+        if let Some(v) = &fp.objective {
+            planner.objective =
+                v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
+        }
+        planner.cost_threshold = fp.cost_threshold;
         let robot = Robot { parts };
         // Certified validation is possible wherever the scene has a clearance query (every
         // rigid or point scene); `[planner] validation` picks.
