@@ -120,3 +120,19 @@ def test_costs_equal_ompl_on_the_same_paths():
             st[0], st[1] = float(q[0]), float(q[1])
             p.append(st)
         assert r.cost == pytest.approx(p.cost(obj).value(), rel=1e-12)
+
+
+def test_omplapp_cfg_objective_and_threshold(tmp_path):
+    from test_omplapp import write_window_problem
+
+    cfg = write_window_problem(tmp_path)
+    text = cfg.read_text().replace(
+        "[benchmark]\n", "objective = max_min_clearance\nobjective.threshold = 0.0\n[benchmark]\n")
+    cfg.write_text(text)
+    scene = cfree.Scene.load(cfg)
+    assert scene.planner["objective"] == "maxminclearance" and scene.planner["cost_threshold"] == 0.0
+    r = cfree.plan(scene, planner="rrtstar", seed=1, max_iterations=50_000)
+    assert r.solved and r.stats["threshold_met"] and r.cost >= 0.0
+    cfg.write_text(text.replace("max_min_clearance", "smoothness"))
+    with pytest.raises(ValueError, match="problem.objective"):
+        cfree.Scene.load(cfg)

@@ -249,6 +249,7 @@ fn ompl_name(p: PlannerKind) -> String {
         "lazyprm" => "LazyPRM".into(),
         "rrtstar" => "RRTstar".into(),
         "prmstar" => "PRMstar".into(),
+        "informedrrtstar" => "InformedRRTstar".into(),
         other => other.into(),
     }
 }

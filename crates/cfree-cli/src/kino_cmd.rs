@@ -29,6 +29,11 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
             "--resolution, --no-simplify and --interpolate apply to geometric scenes; a kinodynamic plan is validated at every step and kept as simulated".into(),
         ));
     }
+    if a.objective.is_some() || a.cost_threshold.is_some() {
+        return Err(CliError(
+            "--objective and --cost-threshold apply to geometric scenes; the kinodynamic planners (rrt, est) return their first trajectory".into(),
+        ));
+    }
     o.record = a.svg.is_some() || a.png.is_some() || a.json.is_some() || a.html.is_some();
     Ok(o)
 }

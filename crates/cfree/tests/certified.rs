@@ -92,7 +92,7 @@ fn penetrations(s: &Scene, validation: Validation, seeds: u64) -> (usize, usize)
     let (mut solved, mut bad) = (0, 0);
     for planner in PlannerKind::ALL {
         for seed in 0..seeds {
-            let star = matches!(planner, PlannerKind::RrtStar | PlannerKind::PrmStar);
+            let star = planner.optimizes();
             let o = PlanOptions {
                 planner,
                 seed,
@@ -205,7 +205,7 @@ fn certified_paths_of_every_planner_pass_a_fine_recheck_on_every_scene() {
         let mut solved = 0;
         for planner in PlannerKind::ALL {
             for seed in 0..env_count("CFREE_CERT_SEEDS", 1) {
-                let star = matches!(planner, PlannerKind::RrtStar | PlannerKind::PrmStar);
+                let star = planner.optimizes();
                 let o = PlanOptions {
                     planner,
                     seed,

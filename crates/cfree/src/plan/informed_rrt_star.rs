@@ -34,6 +34,8 @@ const ATTEMPTS: usize = 100;
 pub(crate) struct InformedRrtStar;
 
 impl Planner for InformedRrtStar {
+    const OPTIMIZES: bool = true;
+
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,

@@ -68,6 +68,9 @@ pub(crate) trait Planner {
     /// (OMPL's default for the planner; 0.05 unless the planner says otherwise).
     const GOAL_BIAS: f64 = 0.05;
 
+    /// Whether the planner optimises the objective ([`PlannerKind::optimizes`]).
+    const OPTIMIZES: bool = false;
+
     /// Runs the planner until it solves `problem` or a limit stops it.
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
@@ -88,6 +91,14 @@ macro_rules! planners {
         }
 
         impl PlannerKind {
+            /// Whether the planner optimises [`PlanOptions::objective`] (runs to the limit or
+            /// the cost threshold) rather than stopping at its first solution.
+            pub fn optimizes(self) -> bool {
+                match self {
+                    $( PlannerKind::$V => <$P as Planner>::OPTIMIZES ),+
+                }
+            }
+
             /// The goal bias the planner takes when the options give none.
             pub fn default_goal_bias(self) -> f64 {
                 match self {

@@ -238,3 +238,9 @@ max_iterations = 20000
     let e = crate::scene::Scene::load(&path).unwrap_err().to_string();
     assert!(e.contains("planner.objective") && e.contains("speed"), "{e}");
 }
+
+#[test]
+fn the_optimising_planners_are_named() {
+    let opt: Vec<&str> = PlannerKind::ALL.iter().filter(|p| p.optimizes()).map(|p| p.name()).collect();
+    assert_eq!(opt, ["rrtstar", "prmstar", "informedrrtstar"]);
+}

@@ -410,6 +410,8 @@ macro_rules! roadmap_planner {
         pub(crate) struct $P;
 
         impl Planner for $P {
+            const OPTIMIZES: bool = $flavour as u8 == Flavour::Star as u8;
+
             fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
             where
                 S: Space + Clone,

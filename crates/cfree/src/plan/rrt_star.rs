@@ -26,6 +26,8 @@ use crate::Result;
 pub(crate) struct RrtStar;
 
 impl Planner for RrtStar {
+    const OPTIMIZES: bool = true;
+
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,

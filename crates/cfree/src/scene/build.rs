@@ -106,6 +106,15 @@ impl Scene {
                         "kinodynamic planners validate every step",
                     ));
                 }
+                if file.planner.as_ref().is_some_and(|p| p.objective.is_some() || p.cost_threshold.is_some())
+                {
+                    return Err(bad(
+                        origin,
+                        "planner",
+                        "objective/cost_threshold",
+                        "the kinodynamic planners (rrt, est) return their first trajectory",
+                    ));
+                }
                 let (model, space) = kino_model(origin, fs, &sp.kind, &sp.lower, &sp.upper)?;
                 if !matches!(model, KinoModel::Ode { .. }) && !file.obstacles.is_empty() {
                     return Err(bad(

@@ -23,8 +23,10 @@
 //!   planners' parameters are kept in [`OmplApp::planner_params`]); `problem.threshold` is the
 //!   goal tolerance; `problem.statespace = dubins | reedsshepp` with `turningradius` a car
 //!   space.
+//! - `problem.objective` (`length`, `max_min_clearance`, `mechanical_work`) and
+//!   `problem.objective.threshold` become the plan's objective and cost threshold.
 //! - Refused, each an error naming the key: `control` (kinodynamic problems), objectives
-//!   other than `length`, sampler names neither OMPL nor cfree has, `[planner]
+//!   cfree does not know, sampler names neither OMPL nor cfree has, `[planner]
 //!   x.problem.*` contexts, RRT-Connect parameters cfree lacks, `solution_length`, unknown
 //!   keys. Planner names neither library knows are skipped (OMPL.app skips them too) and
 //!   listed in [`OmplApp::unused`]; OMPL's valid-state samplers (`obstacle_based`, …) are
@@ -92,7 +94,7 @@ pub struct OmplApp {
     /// `obstacle_based`, `max_clearance`, `bridge_test`), which OMPL's PRM-style planners
     /// use and cfree does not have; a cfree sampler name is applied to [`Scene::planner`].
     pub sampler: Option<String>,
-    /// `problem.objective` (only `length` is accepted).
+    /// `problem.objective` (also the plan's [`crate::plan::PlanOptions::objective`]).
     pub objective: Option<String>,
     /// `problem.objective.threshold`: the cost OMPL's optimizing planners stop at.
     pub objective_threshold: Option<f64>,
@@ -474,11 +476,13 @@ impl Scene {
         }
         let objective = keys.str("problem.objective").map(str::to_string);
         if let Some(o) = &objective {
-            if !o.starts_with("length") {
-                return Err(bad(origin, "problem.objective", o, "only length (path length) is supported"));
-            }
+            // OMPL.app's names: length, max_min_clearance, mechanical_work (read without case
+            // or `_`, as every cfree name).
+            planner.objective =
+                o.parse().map_err(|e: crate::Error| bad(origin, "problem.objective", o, &e.to_string()))?;
         }
         let objective_threshold = keys.num("problem.objective.threshold")?;
+        planner.cost_threshold = objective_threshold;
         let goal_tolerance = keys.num("problem.threshold")?.unwrap_or(0.0);
         if goal_tolerance < 0.0 {
             return Err(bad(origin, "problem.threshold", goal_tolerance, "must be ≥ 0"));
