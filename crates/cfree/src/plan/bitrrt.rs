@@ -25,7 +25,7 @@ use super::rrt::Tree;
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::space::Space;
-use crate::{Error, Result};
+use crate::Result;
 
 /// Initial temperature of the transition test (OMPL's `init_temperature`).
 pub const INIT_TEMPERATURE: f64 = 100.0;
@@ -122,13 +122,8 @@ impl Planner for BiTrrt {
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        if !ctx.valid(&problem.goal) {
-            return Err(Error::invalid(
-                "goal",
-                format!("{:?}", problem.goal),
-                "BiTRRT roots a tree at the goal state, which is in collision",
-            ));
-        }
+        // Rooted at the goal state, or at every valid one of several (RRT-Connect's rule).
+        let goal_tree = super::rrt_connect::goal_tree(ctx, problem)?;
         if ctx.opts.range <= 0.0 {
             ctx.range *= COST_RANGE_FACTOR;
         }
@@ -140,7 +135,7 @@ impl Planner for BiTrrt {
             threshold: FRONTIER_THRESHOLD_FRACTION * extent,
         };
         let connection_range = CONNECTION_STEPS * ctx.validator.step();
-        let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, Tree::new(ctx.new_nn(), &problem.goal)?];
+        let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, goal_tree];
         ctx.split_streams()?;
         let d = ctx.space.dim();
         let (mut q_rand, mut buf, mut from, mut q_new) =
@@ -154,8 +149,11 @@ impl Planner for BiTrrt {
         while found.is_none() && ctx.room_for(trees[0].len() + trees[1].len()) && ctx.next_iteration() {
             let (a, b) = if it.is_multiple_of(2) { (0, 1) } else { (1, 0) };
             it += 1;
-            if a == 0 && ctx.goal_bias > 0.0 && ctx.unit() < ctx.goal_bias {
-                q_rand.copy_from_slice(&problem.goal);
+            if a == 0
+                && ctx.goal_bias > 0.0
+                && ctx.unit() < ctx.goal_bias
+                && ctx.sample_goal(problem, &mut q_rand)
+            {
             } else {
                 ctx.sample_for(a, &mut q_rand);
             }

@@ -22,11 +22,18 @@ fn opts(planner: &str, seed: u64) -> PlanOptions {
     if planner.ends_with("star") {
         o.max_iterations = 2000;
     }
+    if planner == "lbkpiece" {
+        // Lazy: many cheap iterations (the narrow passage takes ~10⁶).
+        o.max_iterations = 2_000_000;
+    }
     o
 }
 
 fn without_time(mut r: PlanResult) -> PlanResult {
     r.time = 0.0;
+    for b in &mut r.best_costs {
+        b.0 = 0.0;
+    }
     r
 }
 
@@ -71,6 +78,13 @@ fn a_predicate_ball_behaves_as_goal_tolerance() {
     let mut tol = Problem::new(space.clone(), &start, &goal);
     tol.goal_tolerance = t;
     for planner in PLANNER_NAMES {
+        let kind: PlannerKind = planner.parse().unwrap();
+        if !kind.takes_goal_regions() {
+            // Refused by name (see bad_goals_are_named).
+            let region = Problem::with_goal_predicate(space.clone(), &start, ball(&space, &goal, t, true));
+            assert!(plan(&region, wall, &opts(planner, 0)).is_err(), "{planner}");
+            continue;
+        }
         for sampler in [true, false] {
             if planner == "rrtconnect" && !sampler {
                 continue; // refused: see bad_goals_are_named

@@ -492,6 +492,7 @@ where
 pub(crate) struct Kpiece;
 
 impl Planner for Kpiece {
+    const GOAL_REGIONS: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
@@ -513,9 +514,9 @@ impl Planner for Kpiece {
             let n = grid.cells[cell].motions.len();
             let existing = grid.cells[cell].motions[half_normal_index(ctx, n)];
             from.copy_from_slice(&states[existing * d..(existing + 1) * d]);
-            if ctx.unit() < ctx.goal_bias {
-                x.copy_from_slice(&problem.goal);
-            } else {
+            // A goal state (the goal's samples) with probability goal_bias, when the goal can
+            // be sampled; else a state near the chosen motion's.
+            if !(ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut x)) {
                 sample_near(ctx, &topo, &from, &mut x);
             }
             let kept = match keep_motion(ctx, &from, &x, &mut last, MIN_VALID_PATH_FRACTION) {
@@ -530,7 +531,7 @@ impl Planner for Kpiece {
             let id = parent.len();
             states.extend_from_slice(kept);
             parent.push(existing);
-            let dist = ctx.space.distance(kept, &problem.goal);
+            let dist = problem.goal_distance(kept).unwrap_or(1.0);
             grid.add_motion(proj.key(kept), id, iteration, dist);
             if problem.in_goal(kept) {
                 found = Some(id);

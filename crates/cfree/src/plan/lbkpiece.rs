@@ -143,11 +143,18 @@ impl Planner for LbKpiece {
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        if !ctx.valid(&problem.goal) {
+        // The goal tree's roots: the goal state, or every valid one of several.
+        let mut roots = vec![];
+        for g in ctx.goal_states.clone() {
+            if ctx.valid(&g) {
+                roots.push(g);
+            }
+        }
+        if roots.is_empty() {
             return Err(Error::invalid(
                 "goal",
                 format!("{:?}", problem.goal),
-                "LBKPIECE1 roots a tree at the goal state, which is in collision",
+                "LBKPIECE1 roots a tree at the goal state(s), which are in collision",
             ));
         }
         let d = ctx.space.dim();
@@ -164,7 +171,9 @@ impl Planner for LbKpiece {
             symmetric: ctx.space.is_symmetric(),
         };
         lz.add(&problem.start, None, 0, true);
-        lz.add(&problem.goal, None, 1, true);
+        for g in &roots {
+            lz.add(g, None, 1, true);
+        }
         let mut found = None;
         if problem.start == problem.goal {
             found = Some(vec![problem.start.clone(), problem.goal.clone()]);
@@ -180,8 +189,8 @@ impl Planner for LbKpiece {
             let n = lz.grids[t].cells[cell].motions.len();
             let existing = lz.grids[t].cells[cell].motions[half_normal_index(ctx, n)];
             from.copy_from_slice(lz.state(existing));
-            if t == 0 && ctx.goal_bias > 0.0 && ctx.unit() < ctx.goal_bias {
-                x.copy_from_slice(&problem.goal);
+            if t == 0 && ctx.goal_bias > 0.0 && ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut x)
+            {
             } else {
                 sample_near(ctx, &topo, &from, &mut x);
             }

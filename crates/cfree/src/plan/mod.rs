@@ -19,6 +19,16 @@
 //! | `kpiece` | KPIECE1 (Şucan & Kavraki 2009): a grid on a projection, exterior cells first (OMPL's default) | first solution |
 //! | `bitrrt` | BiTRRT (Devaurs et al. 2013): two trees, transition test and frontier control | first solution |
 //! | `lbkpiece` | LBKPIECE1: two KPIECE grids, motions validated lazily on connection | first solution |
+//! | `informedrrtstar` | Informed RRT* (Gammell et al. 2014): RRT* sampling the informed set | time / iteration limit |
+//!
+//! The optimising planners (`rrtstar`, `prmstar`, `informedrrtstar`) minimise
+//! [`PlanOptions::objective`] ([`Objective`]: path length by default, clearance, max-min
+//! clearance, mechanical work, a state-cost integral, weighted sums; OMPL's definitions) and
+//! stop early at the first solution whose cost meets [`PlanOptions::cost_threshold`] (none by
+//! default: they run to the limit). The others return their first path, as OMPL's
+//! non-optimising planners do whatever the objective: its cost under the objective is
+//! reported ([`PlanResult::cost`]) with whether it meets the threshold
+//! ([`PlanResult::threshold_met`]).
 //!
 //! Every random choice (samples, goal bias, node selection, shortcuts) flows from engines
 //! seeded by [`PlanOptions::seed`]: the same seed gives the same path bit for bit on the
@@ -41,8 +51,10 @@ pub(crate) mod est;
 mod finish;
 pub mod goal;
 mod graph;
+mod informed_rrt_star;
 mod kpiece;
 mod lbkpiece;
+pub mod objective;
 pub mod path;
 mod prm;
 mod rrt;
@@ -51,6 +63,7 @@ mod rrt_star;
 mod simplify;
 
 pub use goal::{GoalPredicate, GoalRegion};
+pub use objective::{path_cost, Objective, StateCost};
 pub use path::{CertifiedPathValidator, DiscretePathValidator, Path, PathValidator};
 pub use prm::Roadmap;
 pub use simplify::{interpolate_path, path_length};
@@ -76,6 +89,9 @@ pub(crate) trait Planner {
     /// that does not is refused a valid-state sampler by name.
     const VALID_SAMPLER: bool = false;
 
+    /// Whether the planner optimises the objective ([`PlannerKind::optimizes`]).
+    const OPTIMIZES: bool = false;
+
     /// Runs the planner until it solves `problem` or a limit stops it.
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
@@ -96,6 +112,14 @@ macro_rules! planners {
         }
 
         impl PlannerKind {
+            /// Whether the planner optimises [`PlanOptions::objective`] (runs to the limit or
+            /// the cost threshold) rather than stopping at its first solution.
+            pub fn optimizes(self) -> bool {
+                match self {
+                    $( PlannerKind::$V => <$P as Planner>::OPTIMIZES ),+
+                }
+            }
+
             /// The goal bias the planner takes when the options give none.
             pub fn default_goal_bias(self) -> f64 {
                 match self {
@@ -151,6 +175,8 @@ planners! {
     BiTrrt = "bitrrt" => bitrrt::BiTrrt,
     /// LBKPIECE1
     LbKpiece = "lbkpiece" | "lbkpiece1" => lbkpiece::LbKpiece,
+    /// Informed RRT*
+    InformedRrtStar = "informedrrtstar" => informed_rrt_star::InformedRrtStar,
 }
 
 named_choice! {
@@ -167,7 +193,7 @@ named_choice! {
 }
 
 /// The names accepted for [`PlanOptions::planner`] (those of [`PlannerKind`]).
-pub const PLANNER_NAMES: [&str; 10] = PlannerKind::NAMES;
+pub const PLANNER_NAMES: [&str; PlannerKind::NAMES.len()] = PlannerKind::NAMES;
 
 /// A planning query: a space, a start and a goal region (the ball of radius
 /// `goal_tolerance` around `goal`, in the space's metric; 0 = exactly the goal state; or, by
@@ -315,6 +341,14 @@ pub struct PlanOptions {
     /// A user's state sampler, drawn instead of [`PlanOptions::sampler`] (its randomness is
     /// its own; a valid-state sampler draws its uniform states from it).
     pub state_sampler: Option<StateSampler>,
+    /// What the optimising planners minimise and results report as `cost` (default: path
+    /// length). The clearance objectives need a clearance query ([`plan_with_clearance`],
+    /// a scene's).
+    pub objective: Objective,
+    /// Stop an optimising planner at the first solution whose cost (OMPL's value of the
+    /// objective) is ≤ this (≥ for `maxminclearance`); `None` = run to the limit (OMPL's
+    /// default threshold for path length, 0, is never met either).
+    pub cost_threshold: Option<f64>,
 }
 
 /// The function behind a [`StateSampler`].
@@ -387,6 +421,8 @@ impl Default for PlanOptions {
             stop: None,
             valid_sampler: None,
             state_sampler: None,
+            objective: Objective::PathLength,
+            cost_threshold: None,
         }
     }
 }
@@ -435,6 +471,17 @@ pub struct PlanResult {
     pub validation: Validation,
     /// The tree or roadmap.
     pub data: PlannerData,
+    /// The returned path's cost under [`PlanOptions::objective`] (OMPL's value; +∞ when not
+    /// solved, −∞ for `maxminclearance`).
+    pub cost: f64,
+    /// The path's cost as the planner found it, before simplification.
+    pub raw_cost: f64,
+    /// Whether the found path's cost meets [`PlanOptions::cost_threshold`] (false when none).
+    pub threshold_met: bool,
+    /// The best cost over time: `(seconds, iterations, cost)` each time the planner's best
+    /// solution improved (OMPL's "best cost" progress property); a first-solution planner
+    /// records its one solution.
+    pub best_costs: Vec<(f64, usize, f64)>,
 }
 
 impl PlanResult {
@@ -523,6 +570,8 @@ where
     let mut ctx = Ctx::new(problem, is_valid, opts)?;
     if opts.validation == Validation::Certified {
         ctx.cert = Some((CertifiedValidator::new(problem.space.clone()), Box::new(clearance)));
+    } else if opts.objective.needs_clearance() {
+        ctx.objective_clearance = Some(Box::new(clearance));
     }
     run(ctx, problem)
 }
@@ -556,9 +605,12 @@ where
             ),
         ));
     }
+    ctx.check_objective()?;
     let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;
     finish::finish(ctx, problem, outcome)
 }
 
+#[cfg(test)]
+mod objective_tests;
 #[cfg(test)]
 mod tests;

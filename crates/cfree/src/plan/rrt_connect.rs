@@ -151,7 +151,7 @@ impl Planner for RrtConnect {
 
 /// The goal tree: rooted at the goal state, at every valid goal state, or at a first sample
 /// of a goal region; errors (named `goal`) when there is no valid root.
-fn goal_tree<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Tree<S>>
+pub(crate) fn goal_tree<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Tree<S>>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,

@@ -106,6 +106,15 @@ impl Scene {
                         "kinodynamic planners validate every step",
                     ));
                 }
+                if file.planner.as_ref().is_some_and(|p| p.objective.is_some() || p.cost_threshold.is_some())
+                {
+                    return Err(bad(
+                        origin,
+                        "planner",
+                        "objective/cost_threshold",
+                        "the kinodynamic planners (rrt, est) return their first trajectory",
+                    ));
+                }
                 let (model, space) = kino_model(origin, fs, &sp.kind, &sp.lower, &sp.upper)?;
                 if !matches!(model, KinoModel::Ode { .. }) && !file.obstacles.is_empty() {
                     return Err(bad(
@@ -260,6 +269,11 @@ impl Scene {
         if fp.goal_bias.is_some() {
             planner.goal_bias = fp.goal_bias;
         }
+        if let Some(v) = &fp.objective {
+            planner.objective =
+                v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
+        }
+        planner.cost_threshold = fp.cost_threshold;
         let robot = Robot { parts };
         // Certified validation is possible wherever the scene has a clearance query (every
         // rigid or point scene); `[planner] validation` picks.
