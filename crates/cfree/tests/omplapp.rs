@@ -349,7 +349,7 @@ fn unsupported_keys_control_problems_and_missing_meshes_are_errors_naming_them()
         ),
         (good.replace("[benchmark]\n", "[benchmark]\nwarp = 9\n"), &["benchmark.warp", "not supported"]),
         (
-            good.replace("[problem]\n", "[problem]\nobjective = max_min_clearance\n"),
+            good.replace("[problem]\n", "[problem]\nobjective = smoothness\n"),
             &["problem.objective", "length"],
         ),
         (

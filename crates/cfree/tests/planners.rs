@@ -69,6 +69,9 @@ fn new_planners_give_the_same_path_for_the_same_seed() {
         let run = |o: &PlanOptions| {
             let mut r = s.plan(o).unwrap();
             r.time = 0.0;
+            for b in &mut r.best_costs {
+                b.0 = 0.0;
+            }
             r
         };
         let a = run(&o);

@@ -118,6 +118,10 @@ proptest! {
     ) {
         let discs = world(world_seed, 8);
         let Some(raw) = raw_path(&discs, plan_seed) else { return Ok(()) };
+        // The raw path is planned with discrete checks: under certified validation only a
+        // path whose segments all miss the discs can be held to the exact oracle (an
+        // operation keeps the segments it does not replace).
+        prop_assume!(!cert || exactly_free(&discs, &raw));
         let mut p = raw.clone();
         let mut rng = AnyEngine::from_kind(EngineKind::Pcg64, plan_seed);
         let (first, last) = (raw.state(0).to_vec(), raw.state(raw.len() - 1).to_vec());
