@@ -77,6 +77,9 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub drawn: u64,
     started: Instant,
     deadline: Option<Instant>,
+    /// The end of the whole time limit: the planner's `deadline`, or later by the share an
+    /// optimising planner leaves to simplification ([`SIMPLIFY_TIME_SHARE`]).
+    limit_deadline: Option<Instant>,
     /// Set once the stop hook asked to stop, or a motion check ran past the deadline.
     stopped: bool,
     /// Whether motion checks poll the deadline (off for the final re-check of a found path,
@@ -95,6 +98,11 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     /// The valid-state sampler [`PlanOptions::valid_sampler`] asks for.
     valid_sampler: Option<ValidSampler>,
 }
+
+/// The share of a finite time limit an optimising planner (one that runs to its deadline)
+/// leaves to [`PlanOptions::simplify`], so that planning and simplifying together hold the
+/// limit. First-solution planners leave the simplifier whatever time they did not use.
+pub(crate) const SIMPLIFY_TIME_SHARE: f64 = 0.1;
 
 /// Validity checks between two polls of the clock (and stop hook) inside one motion check.
 const MOTION_POLL_CHECKS: u32 = 1024;
@@ -224,11 +232,11 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         // OMPL: the goal bias needs a goal it can sample; otherwise it is off.
         let goal_bias = if problem.goal_region.sampleable() { goal_bias } else { 0.0 };
         let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
-        let deadline = if opts.time_limit.is_finite() {
-            Some(Instant::now() + std::time::Duration::from_secs_f64(opts.time_limit.min(1e9)))
-        } else {
-            None
-        };
+        let now = Instant::now();
+        let secs = |t: f64| std::time::Duration::from_secs_f64(t.min(1e9));
+        let limit_deadline = opts.time_limit.is_finite().then(|| now + secs(opts.time_limit));
+        let planner_share = if opts.simplify && opts.planner.optimizes() { 1.0 - SIMPLIFY_TIME_SHARE } else { 1.0 };
+        let deadline = opts.time_limit.is_finite().then(|| now + secs(opts.time_limit * planner_share));
         Ok(Ctx {
             space,
             opts,
@@ -250,6 +258,7 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             drawn: 0,
             started: Instant::now(),
             deadline,
+            limit_deadline,
             stopped: false,
             poll_deadline: true,
             vertex_limit_reached: false,
@@ -294,6 +303,22 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             return false;
         }
         true
+    }
+
+    /// Hands the rest of the time limit to post-processing (simplification): the deadline
+    /// becomes the end of the whole limit and a stop the planner's own deadline caused is
+    /// lifted. The deadline, or `Err(())` when nothing is left: the limit has passed or the
+    /// stop hook asks to stop.
+    pub(crate) fn begin_post_processing(&mut self) -> std::result::Result<Option<Instant>, ()> {
+        if self.opts.stop.as_ref().is_some_and(|h| h.stop()) {
+            return Err(());
+        }
+        if self.limit_deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(());
+        }
+        self.deadline = self.limit_deadline;
+        self.stopped = false;
+        Ok(self.deadline)
     }
 
     /// Whether the time limit has passed (or the stop hook asked to stop).

@@ -326,7 +326,10 @@ pub struct PlanOptions {
     pub radius: f64,
     /// Shorten the path as OMPL's `simplifySolution` does ([`Path::simplify_max`]: reduce
     /// vertices, collapse close vertices, partial shortcuts, B-spline smoothing, repeated
-    /// while it helps), every change validated as the planner's motions are.
+    /// while it helps), every change validated as the planner's motions are. It runs in the
+    /// time the planner left of `time_limit` (an optimising planner leaves 10% of it), so
+    /// the limit holds; a late path is simplified less, never made invalid. The final
+    /// re-check of the returned path runs after it, to completion.
     pub simplify: bool,
     /// Re-interpolate the returned path at the validation resolution.
     pub interpolate: bool,

@@ -50,17 +50,19 @@ impl<S: Space + Clone, V: FnMut(&[f64]) -> bool> PathValidator for CtxValidator<
     }
 }
 
-/// Shortens a valid path as [`Path::simplify_max`] does; the result starts and ends at the
-/// same states and is never longer. Runs to completion whatever the planner's deadline
-/// (as OMPL's `simplifySolution` runs after `solve`), with the planner's validation.
+/// Shortens a valid path as [`Path::simplify`] does, with the planner's validation, in the
+/// time the planner left of its limit: the time limit holds with `simplify` on. Every step
+/// runs once at least, but a motion checked past the deadline counts as invalid (its
+/// shortcut is not taken), so a late path is simplified less, never made invalid. The
+/// result starts and ends at the same states and is never longer. Without a time limit
+/// this is [`Path::simplify_max`] (OMPL's `simplifySolution`).
 pub(crate) fn shortcut<S: Space + Clone, V: FnMut(&[f64]) -> bool>(
     ctx: &mut Ctx<'_, S, V>,
     path: Vec<Vec<f64>>,
 ) -> Vec<Vec<f64>> {
+    let Ok(deadline) = ctx.begin_post_processing() else { return path };
     let Ok(mut p) = Path::from_states(ctx.space.clone(), &path) else { return path };
     let mut rng = AnyEngine::from_kind(ctx.opts.rng, ctx.opts.seed ^ SIMPLIFY_SEED_MIX);
-    let poll = std::mem::replace(&mut ctx.poll_deadline, false);
-    p.simplify_max(&mut CtxValidator { ctx: &mut *ctx }, &mut rng);
-    ctx.poll_deadline = poll;
+    p.simplify(&mut CtxValidator { ctx: &mut *ctx }, &mut rng, deadline);
     p.to_states()
 }

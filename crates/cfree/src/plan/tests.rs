@@ -423,6 +423,44 @@ fn a_batch_checker_takes_the_same_decisions() {
     }
 }
 
+/// `simplify` runs inside the time limit (issue #28): with a checker slow enough that
+/// simplifying the path would take seconds, an optimising planner (which leaves
+/// `SIMPLIFY_TIME_SHARE` of the limit to the simplifier) and a first-solution one both
+/// return within the limit plus a loaded machine's allowance, with a valid path no longer
+/// than the raw one.
+#[test]
+fn simplification_holds_the_time_limit() {
+    const LOADED_ALLOWANCE: f64 = 1.0;
+    let space = RealVector::unit_cube(2).unwrap();
+    let problem = Problem::new(space, &[0.05, 0.05], &[0.95, 0.95]);
+    let slow_free = |q: &[f64]| {
+        // ~2 µs a check: a 1e-4 resolution makes each long motion ~10^4 checks.
+        let mut x = q[0];
+        for _ in 0..400 {
+            x = std::hint::black_box(x.mul_add(1.000_000_1, 1e-12));
+        }
+        x.is_finite() && !(q[0] > 0.45 && q[0] < 0.55 && q[1] > 0.3 && q[1] < 0.7)
+    };
+    for planner in ["rrtstar", "rrtconnect"] {
+        let limit = 0.5;
+        let o = PlanOptions {
+            planner: planner.parse().unwrap(),
+            time_limit: limit,
+            max_iterations: usize::MAX,
+            resolution: 1e-4,
+            simplify: true,
+            seed: 3,
+            ..Default::default()
+        };
+        let t = std::time::Instant::now();
+        let r = plan(&problem, slow_free, &o).unwrap();
+        let elapsed = t.elapsed().as_secs_f64();
+        assert!(elapsed <= limit + LOADED_ALLOWANCE, "{planner}: {elapsed} s for a {limit} s limit");
+        assert!(r.solved, "{planner}: an easy problem in {limit} s");
+        assert!(r.length <= r.raw_length + 1e-12, "{planner}: {} > {}", r.length, r.raw_length);
+    }
+}
+
 /// Time limits are honoured inside long inner loops (issue #22): every planner, under
 /// parameters that make one motion check or one connect take far longer than the limit,
 /// returns within the limit plus 0.1 s (plus an allowance for a loaded machine), measured
