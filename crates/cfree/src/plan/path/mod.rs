@@ -13,11 +13,15 @@
 //!   between random points anywhere along the path, within a range of each other),
 //!   [`Path::collapse_close_vertices`], [`Path::smooth_bspline`], and [`Path::simplify`] /
 //!   [`Path::simplify_max`], OMPL's `simplify` sequence repeated while it still shortens;
+//! - OMPL's newer operations: [`Path::rope_shortcut`] (RRT-Rope's deterministic shortening)
+//!   and [`Path::perturb`] (random local moves kept when they lower an additive motion cost:
+//!   for objectives other than length);
 //! - [`Path::check`] and [`Path::check_and_repair`] (OMPL's: an invalid interior state is
 //!   replaced by a valid one sampled near it).
 //!
 //! Contracts: an operation never makes a path longer (each one compares the length before
-//! and after and keeps the old path when the new one is not shorter) and never makes it
+//! and after and keeps the old path when the new one is not shorter; `perturb` under a cost
+//! other than length: never costlier) and never makes it
 //! invalid (every motion it introduces is checked by the validator, every new state too);
 //! the first and last states never change. Every random choice comes from the engine passed
 //! in: same seed, same path. Costs: reduce_vertices and shortcut O(n) motion checks for n
@@ -28,12 +32,15 @@
 //! |---|---|
 //! | `validator.rs` | [`PathValidator`]: the discrete and certified validators for paths |
 //! | `simplifier.rs` | the simplification operations |
+//! | `rope.rs` | [`Path::rope_shortcut`], [`Path::perturb`] |
 //! | `repair.rs` | [`Path::check`], [`Path::check_and_repair`] |
 
 mod repair;
+mod rope;
 mod simplifier;
 mod validator;
 
+pub use rope::{DEFAULT_ROPE_DELTA_FRACTION, DEFAULT_ROPE_EQUIVALENCE};
 pub use validator::{CertifiedPathValidator, DiscretePathValidator, PathValidator};
 
 use crate::space::Space;

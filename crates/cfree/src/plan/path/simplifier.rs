@@ -33,12 +33,12 @@ fn uniform_int(rng: &mut impl Engine, lo: i64, hi: i64) -> i64 {
 }
 
 impl<S: Space> Path<S> {
-    fn rows(&self) -> Vec<Vec<f64>> {
+    pub(super) fn rows(&self) -> Vec<Vec<f64>> {
         self.to_states()
     }
 
     /// Replaces the states by `rows` when that is shorter than `before`; whether it did.
-    fn keep_if_shorter(&mut self, rows: Vec<Vec<f64>>, before: f64) -> bool {
+    pub(super) fn keep_if_shorter(&mut self, rows: Vec<Vec<f64>>, before: f64) -> bool {
         let flat = rows.concat();
         if length_of(&self.space, &flat, self.dim) < before {
             self.states = flat;

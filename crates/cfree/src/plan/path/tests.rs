@@ -86,7 +86,7 @@ fn discrete(discs: &Discs) -> DiscretePathValidator<RealVector, impl FnMut(&[f64
 
 /// Each operation, by number, on `p`.
 fn apply(op: u8, p: &mut Path<RealVector>, v: &mut impl PathValidator, rng: &mut AnyEngine) {
-    match op % 6 {
+    match op % 8 {
         0 => {
             p.reduce_vertices(v, rng, 0, 0, 0.33);
         }
@@ -102,8 +102,15 @@ fn apply(op: u8, p: &mut Path<RealVector>, v: &mut impl PathValidator, rng: &mut
         4 => {
             p.simplify(v, rng, None);
         }
-        _ => {
+        5 => {
             p.check_and_repair(v, rng, 50);
+        }
+        6 => {
+            p.rope_shortcut(v, 0.02, DEFAULT_ROPE_EQUIVALENCE);
+        }
+        _ => {
+            let space = unit_square();
+            p.perturb(v, rng, &mut |a: &[f64], b: &[f64]| space.distance(a, b), 0.05, 0, 0, 0.005);
         }
     }
 }
@@ -113,7 +120,7 @@ proptest! {
 
     #[test]
     fn operations_never_lengthen_move_the_ends_or_invalidate(
-        world_seed in 0u64..1000, plan_seed in 0u64..1000, ops in prop::collection::vec(0u8..6, 1..5),
+        world_seed in 0u64..1000, plan_seed in 0u64..1000, ops in prop::collection::vec(0u8..8, 1..5),
         cert in any::<bool>(),
     ) {
         let discs = world(world_seed, 8);
@@ -300,4 +307,66 @@ fn se2_paths_simplify_under_the_scenes_certified_validation() {
             assert!(fine.check_known(p.state(i - 1), p.state(i), Known::Start, &mut |q| scene.is_valid(q)));
         }
     }
+}
+
+#[test]
+fn rope_shortcut_straightens_a_detour_in_free_space_and_is_deterministic() {
+    let space = unit_square();
+    let states = vec![0.1, 0.1, 0.1, 0.9, 0.5, 0.9, 0.9, 0.9, 0.9, 0.1];
+    let mut v = DiscretePathValidator::new(space.clone(), 0.01, |_: &[f64]| true).unwrap();
+    let mut a = Path::new(space.clone(), states.clone()).unwrap();
+    assert!(a.rope_shortcut(&mut v, 0.05, DEFAULT_ROPE_EQUIVALENCE));
+    assert!((a.length() - 0.8).abs() < 1e-9, "{}", a.length());
+    assert_eq!((a.state(0), a.state(a.len() - 1)), (&[0.1, 0.1][..], &[0.9, 0.1][..]));
+    let mut b = Path::new(space.clone(), states).unwrap();
+    b.rope_shortcut(&mut v, 0.05, DEFAULT_ROPE_EQUIVALENCE);
+    assert_eq!(a.flat(), b.flat());
+    // Around a wall at x = 0.5 (y < 0.7) it hugs the wall's top corner: within delta of
+    // the shortest path (0.1,0.1) → (0.5,0.7) → (0.9,0.1).
+    let wall = |q: &[f64]| !(q[0] > 0.48 && q[0] < 0.52 && q[1] < 0.7);
+    let mut v = DiscretePathValidator::new(space.clone(), 0.002, wall).unwrap();
+    let mut c = Path::new(space, vec![0.1, 0.1, 0.1, 0.9, 0.9, 0.9, 0.9, 0.1]).unwrap();
+    assert!(c.rope_shortcut(&mut v, 0.01, DEFAULT_ROPE_EQUIVALENCE));
+    let best = 2.0 * (0.4f64.hypot(0.6));
+    assert!(c.length() >= best - 0.05 && c.length() < best + 0.05, "{} vs {best}", c.length());
+    assert!(c.check(&mut v));
+    // Bad deltas do nothing.
+    assert!(!c.rope_shortcut(&mut v, 0.0, 0.1) && !c.rope_shortcut(&mut v, f64::NAN, 0.1));
+}
+
+#[test]
+fn perturb_lowers_a_state_cost_the_metric_cannot_see() {
+    // The straight path runs along a costly band (y ≈ 0.5); perturbing moves it off the
+    // band, lowering the cost integral (Simpson's rule per motion) while the path stays valid.
+    let space = unit_square();
+    let peak = |q: &[f64]| 1.0 + 1000.0 * (-(q[1] - 0.5).powi(2) / 0.0005).exp();
+    let mut cost = |a: &[f64], b: &[f64]| {
+        let m = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+        space.distance(a, b) * (peak(a) + 4.0 * peak(&m) + peak(b)) / 6.0
+    };
+    let discs: Discs = vec![([0.2, 0.8], 0.1)];
+    let mut v = discrete(&discs);
+    let mut p = Path::new(unit_square(), vec![0.1, 0.5, 0.9, 0.5]).unwrap();
+    p.interpolate(20);
+    let total = |p: &Path<RealVector>, c: &mut dyn FnMut(&[f64], &[f64]) -> f64| {
+        (1..p.len()).map(|i| c(p.state(i - 1), p.state(i))).sum::<f64>()
+    };
+    let before = total(&p, &mut cost);
+    let mut rng = AnyEngine::from_kind(EngineKind::Pcg64, 5);
+    let mut any = false;
+    for _ in 0..20 {
+        any |= p.perturb(&mut v, &mut rng, &mut cost, 0.05, 200, 0, 0.005);
+    }
+    let after = total(&p, &mut cost);
+    assert!(any && after < 0.9 * before, "{before} -> {after}");
+    assert!(p.check(&mut v));
+    assert_eq!((p.state(0), p.state(p.len() - 1)), (&[0.1, 0.5][..], &[0.9, 0.5][..]));
+    // The same seed gives the same path.
+    let mut q = Path::new(unit_square(), vec![0.1, 0.5, 0.9, 0.5]).unwrap();
+    q.interpolate(20);
+    let mut rng = AnyEngine::from_kind(EngineKind::Pcg64, 5);
+    for _ in 0..20 {
+        q.perturb(&mut v, &mut rng, &mut cost, 0.05, 200, 0, 0.005);
+    }
+    assert_eq!(p.flat(), q.flat());
 }
