@@ -343,6 +343,21 @@ class Path:
     def simplify(self, time: float | None = None) -> bool: ...
     def simplify_max(self) -> bool: ...
     def check_and_repair(self, attempts: int = 100) -> tuple[bool, bool]: ...
+    def rope_shortcut(self, delta: float | None = None, equivalence_tolerance: float = 0.1) -> bool:
+        """OMPL's ropeShortcutPath (RRT-Rope), deterministic; delta None: 0.01 of the extent."""
+        ...
+    def perturb(
+        self,
+        step_size: float | None = None,
+        *,
+        state_cost: Callable[[FloatArray], float] | None = None,
+        max_steps: int = 0,
+        max_empty_steps: int = 0,
+        snap_to_vertex: float = 0.005,
+    ) -> bool:
+        """OMPL's perturbPath: random local moves kept when cheaper (length, or the
+        state_cost integral); step_size None: 0.05 of the extent."""
+        ...
 
 def plan(
     scene: Scene | None = None,

@@ -30,7 +30,8 @@ def test_operations_on_planned_paths_never_lengthen_or_invalidate(name):
     for seed in range(3):
         r = cfree.plan(sc, seed=seed, simplify=False)
         assert r.solved
-        for op in ["reduce_vertices", "shortcut", "collapse_close_vertices", "smooth_bspline", "simplify_max"]:
+        for op in ["reduce_vertices", "shortcut", "collapse_close_vertices", "smooth_bspline", "simplify_max",
+                   "rope_shortcut", "perturb"]:
             p = cfree.Path(r.path, sc, seed=seed)
             before = p.length()
             getattr(p, op)()
@@ -198,3 +199,58 @@ def test_callable_errors_are_raised_and_the_path_restored():
     q = cfree.Path(states, space=space, is_valid=lambda q: "yes")
     with pytest.raises(TypeError, match="is_valid"):
         q.shortcut()
+
+
+def test_rope_shortcut_is_deterministic_and_straightens():
+    space = cfree.RealVector([0, 0], [1, 1])
+    states = [[0.1, 0.1], [0.1, 0.9], [0.5, 0.9], [0.9, 0.9], [0.9, 0.1]]
+    a = cfree.Path(states, space=space, is_valid=lambda q: True, seed=1)
+    b = cfree.Path(states, space=space, is_valid=lambda q: True, seed=2)
+    assert a.rope_shortcut(delta=0.05) and b.rope_shortcut(delta=0.05)
+    np.testing.assert_array_equal(a.states, b.states)  # no random choices
+    assert a.length() == pytest.approx(0.8, abs=1e-9)
+    # Against OMPL's simplifier on the maze: rope then shortcuts is no worse than shortcuts.
+    sc = scene("maze")
+    r = cfree.plan(sc, seed=1, simplify=False)
+    p = cfree.Path(r.path, sc)
+    assert p.rope_shortcut()
+    assert p.length() < 0.9 * r.length and p.check() and fine_valid(sc, p.states)
+    with pytest.raises(ValueError, match="delta"):
+        p.rope_shortcut(delta=0.0)
+    with pytest.raises(ValueError, match="equivalence_tolerance"):
+        p.rope_shortcut(equivalence_tolerance=float("nan"))
+
+
+def test_perturb_lowers_a_state_cost_and_raises_its_errors():
+    space = cfree.RealVector([0, 0], [1, 1])
+
+    def band(q):
+        return 1.0 + 1000.0 * math.exp(-((q[1] - 0.5) ** 2) / 0.0005)
+
+    def integral(states):
+        total = 0.0
+        for a, b in zip(states[:-1], states[1:]):
+            ts = np.linspace(0.0, 1.0, 41)
+            c = [band(a + t * (b - a)) for t in ts]
+            total += np.linalg.norm(b - a) * sum((c[i] + c[i + 1]) / 2 * (ts[i + 1] - ts[i]) for i in range(40))
+        return total
+
+    p = cfree.Path([[0.1, 0.5], [0.9, 0.5]], space=space, is_valid=lambda q: True, seed=3)
+    p.interpolate(20)
+    before = integral(p.states)
+    changed = False
+    for _ in range(10):
+        changed |= p.perturb(step_size=0.05, state_cost=band, max_steps=200)
+    assert changed and p.check()
+    np.testing.assert_array_equal(p.states[0], [0.1, 0.5])
+    np.testing.assert_array_equal(p.states[-1], [0.9, 0.5])
+    assert integral(p.states) < 0.5 * before
+    assert p.length() > 0.8  # off the straight line: longer, cheaper
+    with pytest.raises(ValueError, match="step_size"):
+        p.perturb(step_size=-1.0)
+    states = p.states.copy()
+    with pytest.raises(RuntimeError, match="cost broke"):
+        p.perturb(state_cost=lambda q: (_ for _ in ()).throw(RuntimeError("cost broke")))
+    np.testing.assert_array_equal(p.states, states)
+    with pytest.raises(ValueError, match="state_cost"):
+        p.perturb(state_cost=lambda q: float("nan"))

@@ -8,7 +8,10 @@ use super::{array2, as_array, points, value_err, PySpace};
 use crate::convert::strict_bool;
 use crate::planning::PyScene;
 use cfree::local::Known;
-use cfree::plan::{CertifiedPathValidator, DiscretePathValidator, Path, PathValidator, Validation};
+use cfree::plan::{
+    motion_cost, CertifiedPathValidator, DiscretePathValidator, Objective, Path, PathValidator, StateCost,
+    Validation, DEFAULT_ROPE_DELTA_FRACTION, DEFAULT_ROPE_EQUIVALENCE,
+};
 use cfree::sample::{AnyEngine, EngineKind};
 use cfree::space::{AnySpace, Metric, Space};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -394,6 +397,97 @@ impl PyPath {
         with_validator!(self, py, |p, v, rng| p.simplify_max(&mut v, rng))
     }
 
+    /// OMPL's ropeShortcutPath (RRT-Rope): subdivides the path at `delta` (None: 0.01 of
+    /// the space's extent) and joins each state to the farthest one a valid motion reaches,
+    /// deterministically, until the path is straight within `equivalence_tolerance` × delta.
+    /// Every new piece is validated as it stands. Returns whether the path got shorter.
+    #[pyo3(signature = (delta = None, equivalence_tolerance = DEFAULT_ROPE_EQUIVALENCE))]
+    fn rope_shortcut(&mut self, py: Python<'_>, delta: Option<f64>, equivalence_tolerance: f64) -> PyResult<bool> {
+        let extent = self.inner.space().max_extent();
+        let delta = delta.unwrap_or(DEFAULT_ROPE_DELTA_FRACTION * extent);
+        if !(delta > 0.0 && delta.is_finite()) {
+            return Err(PyValueError::new_err(format!("delta: {delta} must be finite and > 0")));
+        }
+        if delta < 1e-9 * extent {
+            return Err(PyValueError::new_err(format!(
+                "delta: {delta} is below 1e-9 of the space's extent {extent} (too many states)"
+            )));
+        }
+        if !(equivalence_tolerance >= 0.0 && equivalence_tolerance.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "equivalence_tolerance: {equivalence_tolerance} must be finite and ≥ 0"
+            )));
+        }
+        with_validator!(self, py, |p, v, _rng| p.rope_shortcut(&mut v, delta, equivalence_tolerance))
+    }
+
+    /// OMPL's perturbPath: moves random points of the path (mostly on its costliest
+    /// segments) `step_size` (None: 0.05 of the space's extent) towards random states,
+    /// keeping each move whose motions are valid and cheaper. The cost is the length, or
+    /// with `state_cost(q) -> float` OMPL's state-cost integral (trapezoids at the path's
+    /// resolution): the objective shortcutting cannot improve. Returns whether the path
+    /// changed; its cost never rises (its length may, under a state cost).
+    #[pyo3(signature = (step_size = None, *, state_cost = None, max_steps = 0, max_empty_steps = 0,
+        snap_to_vertex = 0.005))]
+    fn perturb(
+        &mut self,
+        py: Python<'_>,
+        step_size: Option<f64>,
+        state_cost: Option<PyObject>,
+        max_steps: usize,
+        max_empty_steps: usize,
+        snap_to_vertex: f64,
+    ) -> PyResult<bool> {
+        let space = self.inner.space().clone();
+        let step = step_size.unwrap_or(0.05 * space.max_extent());
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(PyValueError::new_err(format!("step_size: {step} must be finite and > 0")));
+        }
+        ratio("snap_to_vertex", snap_to_vertex)?;
+        let before = self.inner.clone();
+        let resolution = self.resolution;
+        let objective = match &state_cost {
+            None => Objective::PathLength,
+            Some(f) => {
+                let f = f.clone_ref(py);
+                let err = std::sync::Arc::new(std::sync::Mutex::new(None::<PyErr>));
+                let sink = err.clone();
+                let o = Objective::StateCost(StateCost::new(move |q: &[f64]| {
+                    Python::with_gil(|py| {
+                        if sink.lock().map(|e| e.is_some()).unwrap_or(true) {
+                            return 0.0;
+                        }
+                        let arr = numpy::PyArray1::from_slice(py, q);
+                        match f.bind(py).call1((arr,)).and_then(|v| v.extract::<f64>()) {
+                            Ok(c) if c.is_finite() => c,
+                            Ok(c) => {
+                                let e = PyValueError::new_err(format!("state_cost: returned {c}, not a finite number"));
+                                if let Ok(mut slot) = sink.lock() {
+                                    *slot = Some(e);
+                                }
+                                0.0
+                            }
+                            Err(e) => {
+                                if let Ok(mut slot) = sink.lock() {
+                                    *slot = Some(e);
+                                }
+                                0.0
+                            }
+                        }
+                    })
+                }));
+                let out = self.perturb_with(py, &o, step, max_steps, max_empty_steps, snap_to_vertex, resolution);
+                let raised = err.lock().ok().and_then(|mut e| e.take());
+                if let Some(e) = raised {
+                    self.inner = before;
+                    return Err(e);
+                }
+                return out;
+            }
+        };
+        self.perturb_with(py, &objective, step, max_steps, max_empty_steps, snap_to_vertex, resolution)
+    }
+
     /// OMPL's checkAndRepair: invalid interior states are replaced by valid ones sampled
     /// near them (up to `attempts` samples each). Returns (was valid, is valid now).
     #[pyo3(signature = (attempts = 100))]
@@ -420,6 +514,28 @@ impl PyPath {
             self.inner.space().name(),
             self.inner.length()
         )
+    }
+}
+
+impl PyPath {
+    /// [`Path::perturb`] with `objective`'s motion cost (at `resolution`, as the path's
+    /// discrete checks).
+    #[allow(clippy::too_many_arguments)]
+    fn perturb_with(
+        &mut self,
+        py: Python<'_>,
+        objective: &Objective,
+        step: f64,
+        max_steps: usize,
+        max_empty_steps: usize,
+        snap: f64,
+        resolution: f64,
+    ) -> PyResult<bool> {
+        let space = self.inner.space().clone();
+        let mut cost = |a: &[f64], b: &[f64]| {
+            motion_cost(objective, &space, resolution, None, a, b).expect("length and state costs are additive")
+        };
+        with_validator!(self, py, |p, v, rng| p.perturb(&mut v, rng, &mut cost, step, max_steps, max_empty_steps, snap))
     }
 }
 

@@ -63,8 +63,11 @@ mod rrt_star;
 mod simplify;
 
 pub use goal::{GoalPredicate, GoalRegion};
-pub use objective::{path_cost, Objective, StateCost};
-pub use path::{CertifiedPathValidator, DiscretePathValidator, Path, PathValidator};
+pub use objective::{motion_cost, path_cost, Objective, StateCost};
+pub use path::{
+    CertifiedPathValidator, DiscretePathValidator, Path, PathValidator, DEFAULT_ROPE_DELTA_FRACTION,
+    DEFAULT_ROPE_EQUIVALENCE,
+};
 pub use prm::Roadmap;
 pub use simplify::{interpolate_path, path_length};
 

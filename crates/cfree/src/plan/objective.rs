@@ -347,6 +347,25 @@ pub fn path_cost<'a, S: Space>(
     objective.value(objective.path(&mut env, path))
 }
 
+/// The cost of the motion a → b under an additive `objective` (length, clearance, state
+/// cost, mechanical work, their weighted sums), OMPL's value, with `clearance` and
+/// `resolution` as for [`path_cost`]: what [`super::Path::perturb`] compares. `None` for
+/// max-min clearance, whose path cost is not a sum of motion costs.
+pub fn motion_cost<'a, S: Space>(
+    objective: &Objective,
+    space: &'a S,
+    resolution: f64,
+    clearance: Option<ClearanceFn<'a>>,
+    a: &[f64],
+    b: &[f64],
+) -> Option<f64> {
+    if !objective.is_additive() {
+        return None;
+    }
+    let mut env = CostEnv { space, resolution, clearance };
+    Some(objective.value(objective.motion(&mut env, a, b)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

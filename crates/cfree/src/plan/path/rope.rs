@@ -35,7 +35,7 @@ const PERTURB_FOCUS: f64 = 20.0;
 /// are at most `delta` apart: ⌊d / delta⌋ of them, as OMPL's.
 fn fill<S: Space>(space: &S, a: &[f64], b: &[f64], delta: f64) -> Vec<Vec<f64>> {
     let d = space.distance(a, b);
-    if !(d > delta) {
+    if d.is_nan() || d <= delta {
         return vec![];
     }
     let k = ((d / delta).floor() as usize).min(1 << 20);
@@ -258,7 +258,7 @@ impl<S: Space> Path<S> {
             rng.fill_units(&mut unit);
             self.space.map_unit(&unit, &mut sample);
             let d = self.space.distance(&s_new, &sample);
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 continue;
             }
             let picked = s_new.clone();
@@ -272,7 +272,7 @@ impl<S: Space> Path<S> {
             }
             along += motion_cost(prev, &s_after);
             let new_cost = motion_cost(&s_before, &s_new) + motion_cost(&s_new, &s_after);
-            if !(new_cost < along) {
+            if new_cost.is_nan() || new_cost >= along {
                 continue;
             }
             let ok = (index_b >= 0 || v.state(&s_before))
