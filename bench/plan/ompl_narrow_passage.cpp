@@ -1,6 +1,6 @@
 // OMPL 1.5.2 (Debian libompl-dev) planners on the lecture's narrow-passage scene, the
 // baseline for cfree's `narrow_passage` example (argv[1]: rrtconnect, rrt, est, prm,
-// lazyprm, rrtstar, prmstar, kpiece, bitrrt, lbkpiece; argv[2]: time limit in seconds, default 10 — the optimal
+// lazyprm, rrtstar, prmstar, kpiece, bitrrt, lbkpiece, fmt, bitstar, informedrrtstar; argv[2]: time limit in seconds, default 10 — the optimal
 // planners use all of it): SE(2) in [0, 1]^2, square robot of side 0.1,
 // wall x in [0.45, 0.55] with a gap of 0.11 centred at y = 0.8, robot kept inside the unit
 // square, validation resolution 1% of the extent, SEEDS (20) seeds. The validity checker is an exact
@@ -19,6 +19,9 @@
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/fmt/FMT.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -64,6 +67,9 @@ static ob::PlannerPtr make(const std::string &name, const ob::SpaceInformationPt
   if (name == "kpiece") return std::make_shared<og::KPIECE1>(si);
   if (name == "bitrrt") return std::make_shared<og::BiTRRT>(si);
   if (name == "lbkpiece") return std::make_shared<og::LBKPIECE1>(si);
+  if (name == "fmt") return std::make_shared<og::FMT>(si);
+  if (name == "bitstar") return std::make_shared<og::BITstar>(si);
+  if (name == "informedrrtstar") return std::make_shared<og::InformedRRTstar>(si);
   return std::make_shared<og::RRTConnect>(si);
 }
 

@@ -19,7 +19,7 @@ fn narrow_passage() -> crate::scene::Scene {
 
 fn opts(planner: &str, seed: u64) -> PlanOptions {
     let mut o = PlanOptions { planner: planner.parse().unwrap(), seed, ..Default::default() };
-    if planner.ends_with("star") {
+    if planner.ends_with("star") || o.planner.optimizes() {
         o.max_iterations = 2000;
     }
     if planner == "lbkpiece" {
@@ -48,7 +48,7 @@ fn a_list_of_one_goal_state_is_the_plain_goal() {
         let o = PlanOptions { simplify: true, ..opts(planner, 5) };
         let a = plan(&plain, |q| scene.is_valid(q), &o).unwrap();
         let b = plan(&listed, |q| scene.is_valid(q), &o).unwrap();
-        assert!(a.solved || planner.ends_with("star"), "{planner}");
+        assert!(a.solved || o.planner.optimizes(), "{planner}");
         assert_eq!((a.solved, &a.path, a.iterations), (b.solved, &b.path, b.iterations), "{planner}");
     }
 }
@@ -86,7 +86,7 @@ fn a_predicate_ball_behaves_as_goal_tolerance() {
             continue;
         }
         for sampler in [true, false] {
-            if planner == "rrtconnect" && !sampler {
+            if (planner == "rrtconnect" || planner == "aorrtc") && !sampler {
                 continue; // refused: see bad_goals_are_named
             }
             let region = Problem::with_goal_predicate(space.clone(), &start, ball(&space, &goal, t, sampler));

@@ -83,8 +83,8 @@ impl Planner for InformedRrtStar {
     }
 }
 
-/// The prolate hyperspheroid of start and goal in R^n.
-struct Spheroid {
+/// The prolate hyperspheroid of start and goal in R^n (shared with AORRTC).
+pub(crate) struct Spheroid {
     centre: Vec<f64>,
     /// Unit start → goal direction.
     axis: Vec<f64>,
@@ -94,7 +94,7 @@ struct Spheroid {
 }
 
 impl Spheroid {
-    fn new<S: Space>(space: &S, start: &[f64], goal: &[f64]) -> Self {
+    pub(crate) fn new<S: Space>(space: &S, start: &[f64], goal: &[f64]) -> Self {
         let d = start.len();
         let (mut lower, mut upper) = (vec![0.0; d], vec![0.0; d]);
         space.map_unit(&vec![0.0; d], &mut lower);
@@ -114,7 +114,7 @@ impl Spheroid {
     /// A uniform sample of the spheroid of transverse diameter `c` within the bounds into
     /// `q`; false when it is larger than the box (sample the box instead) or every try fell
     /// outside the bounds.
-    fn sample<S, V>(&self, ctx: &mut Ctx<'_, S, V>, c: f64, q: &mut [f64], x: &mut [f64]) -> bool
+    pub(crate) fn sample<S, V>(&self, ctx: &mut Ctx<'_, S, V>, c: f64, q: &mut [f64], x: &mut [f64]) -> bool
     where
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,

@@ -20,6 +20,9 @@
 //! | `bitrrt` | BiTRRT (Devaurs et al. 2013): two trees, transition test and frontier control | first solution |
 //! | `lbkpiece` | LBKPIECE1: two KPIECE grids, motions validated lazily on connection | first solution |
 //! | `informedrrtstar` | Informed RRT* (Gammell et al. 2014): RRT* sampling the informed set | time / iteration limit |
+//! | `fmt` | FMT* (Janson et al. 2015): one batch of samples, lazy dynamic programming | first solution (the cost threshold: more batches) |
+//! | `bitstar` | BIT* (Gammell et al. 2015): batches of informed samples, edge queue ordered by heuristic | time / iteration limit |
+//! | `aorrtc` | AORRTC (Wilson et al. 2025): RRT-Connect, then cost-bounded informed RRT-Connect searches | time / iteration limit |
 //!
 //! The optimising planners (`rrtstar`, `prmstar`, `informedrrtstar`) minimise
 //! [`PlanOptions::objective`] ([`Objective`]: path length by default, clearance, max-min
@@ -45,10 +48,13 @@
 //! shared `Ctx`, its default goal bias), registered by one line in `planners!` below,
 //! which gives its [`PlannerKind`] variant, its name and its dispatch.
 
+mod aorrtc;
+mod bit_star;
 mod bitrrt;
 mod ctx;
 pub(crate) mod est;
 mod finish;
+mod fmt;
 pub mod goal;
 mod graph;
 mod informed_rrt_star;
@@ -91,6 +97,10 @@ pub(crate) trait Planner {
 
     /// Whether the planner optimises the objective ([`PlannerKind::optimizes`]).
     const OPTIMIZES: bool = false;
+
+    /// Whether the planner draws its samples in batches of [`PlanOptions::samples`]; one
+    /// that does not is refused that option by name.
+    const BATCH: bool = false;
 
     /// Runs the planner until it solves `problem` or a limit stops it.
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
@@ -140,6 +150,13 @@ macro_rules! planners {
                     $( PlannerKind::$V => <$P as Planner>::GOAL_REGIONS ),+
                 }
             }
+
+            /// Whether the planner samples in batches ([`PlanOptions::samples`]).
+            pub fn takes_samples(self) -> bool {
+                match self {
+                    $( PlannerKind::$V => <$P as Planner>::BATCH ),+
+                }
+            }
         }
 
         fn solve<S, V>(kind: PlannerKind, ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
@@ -177,6 +194,12 @@ planners! {
     LbKpiece = "lbkpiece" | "lbkpiece1" => lbkpiece::LbKpiece,
     /// Informed RRT*
     InformedRrtStar = "informedrrtstar" => informed_rrt_star::InformedRrtStar,
+    /// FMT*
+    Fmt = "fmt" | "fmtstar" => fmt::Fmt,
+    /// BIT*
+    BitStar = "bitstar" => bit_star::BitStar,
+    /// AORRTC
+    Aorrtc = "aorrtc" => aorrtc::Aorrtc,
 }
 
 named_choice! {
@@ -349,6 +372,10 @@ pub struct PlanOptions {
     /// objective) is ≤ this (≥ for `maxminclearance`); `None` = run to the limit (OMPL's
     /// default threshold for path length, 0, is never met either).
     pub cost_threshold: Option<f64>,
+    /// Samples per batch of the batch planners (FMT*: its batch, OMPL's `num_samples`, 1000;
+    /// BIT*: per batch, OMPL's `samples_per_batch`, 100); 0 = the planner's default. Other
+    /// planners refuse a value > 0 by name.
+    pub samples: usize,
 }
 
 /// The function behind a [`StateSampler`].
@@ -423,6 +450,7 @@ impl Default for PlanOptions {
             state_sampler: None,
             objective: Objective::PathLength,
             cost_threshold: None,
+            samples: 0,
         }
     }
 }
@@ -605,6 +633,13 @@ where
             ),
         ));
     }
+    if ctx.opts.samples > 0 && !ctx.opts.planner.takes_samples() {
+        return Err(crate::Error::invalid(
+            "samples",
+            ctx.opts.samples,
+            format!("{} does not sample in batches (use fmt or bitstar)", ctx.opts.planner.name()),
+        ));
+    }
     ctx.check_objective()?;
     let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;
     finish::finish(ctx, problem, outcome)
@@ -612,5 +647,7 @@ where
 
 #[cfg(test)]
 mod objective_tests;
+#[cfg(test)]
+mod optimal_tests;
 #[cfg(test)]
 mod tests;

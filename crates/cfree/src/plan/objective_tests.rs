@@ -242,5 +242,5 @@ max_iterations = 20000
 #[test]
 fn the_optimising_planners_are_named() {
     let opt: Vec<&str> = PlannerKind::ALL.iter().filter(|p| p.optimizes()).map(|p| p.name()).collect();
-    assert_eq!(opt, ["rrtstar", "prmstar", "informedrrtstar"]);
+    assert_eq!(opt, ["rrtstar", "prmstar", "informedrrtstar", "fmt", "bitstar", "aorrtc"]);
 }

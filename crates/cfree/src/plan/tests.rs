@@ -13,6 +13,11 @@ fn narrow_passage() -> crate::scene::Scene {
         .unwrap()
 }
 
+/// Whether the planner runs to its limit (an optimising planner: fewer iterations in tests).
+fn optimizing(planner: &str) -> bool {
+    planner.parse::<PlannerKind>().is_ok_and(|k| k.optimizes())
+}
+
 fn opts(planner: &str, seed: u64) -> PlanOptions {
     PlanOptions { planner: planner.parse().unwrap(), seed, ..Default::default() }
 }
@@ -123,7 +128,7 @@ fn same_seed_same_path_bit_for_bit_for_every_planner() {
     let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
     for planner in PLANNER_NAMES {
         let mut o = PlanOptions { simplify: true, ..opts(planner, 7) };
-        if planner.ends_with("star") || planner == "est" {
+        if planner.ends_with("star") || planner == "est" || o.planner.optimizes() {
             o.max_iterations = 3000;
         }
         let run = |o: &PlanOptions| {
@@ -193,7 +198,7 @@ fn every_sampler_and_engine_drives_every_planner() {
                         sampler: sampler.parse().unwrap(),
                         rng: rng.parse().unwrap(),
                         deterministic,
-                        max_iterations: if planner.ends_with("star") { 1500 } else { 20_000 },
+                        max_iterations: if optimizing(planner) { 1500 } else { 20_000 },
                         ..opts(planner, 1)
                     };
                     let r = plan(&problem, square_obstacle, &o).unwrap();
@@ -505,7 +510,7 @@ fn every_planner_honours_a_goal_region() {
     problem.goal_tolerance = 0.25;
     for planner in PLANNER_NAMES {
         for seed in 0..3 {
-            let star = planner.ends_with("star");
+            let star = optimizing(planner);
             let o = PlanOptions { max_iterations: if star { 2000 } else { 50_000 }, ..opts(planner, seed) };
             let r = plan(&problem, wall, &o).unwrap();
             assert!(r.solved, "{planner} seed {seed}");
