@@ -375,8 +375,7 @@ impl<S: Space + Clone> Bit<S> {
                 return Ok(false);
             }
             // Expand while the best vertex is no worse than the best edge.
-            loop {
-                let (Some(v), e) = (self.vq.peek(), self.eq.peek()) else { break };
+            while let (Some(v), e) = (self.vq.peek(), self.eq.peek()) {
                 if e.is_some_and(|e| e.0 < v.0) {
                     break;
                 }
