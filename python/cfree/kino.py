@@ -1,5 +1,6 @@
 """Kinodynamic planning: systems ẋ = f(x, u), integrators, simulators that restart from saved
-states, control-based RRT and EST.
+states, control-based RRT and EST, and SST (Stable Sparse RRT: anytime, asymptotically
+near-optimal in the trajectory's duration or length).
 
 Systems: Unicycle, Car, SecondOrderCar, DoubleIntegrator, Pendulum (each → System, with
 ``state_space``, ``control_lower``/``control_upper``, ``derivative(x, u)`` and
@@ -19,8 +20,13 @@ apply u, simulate Δt, read x)::
     state() -> sequence       # the state the planner measures (len = space.dim)
 
 plan(simulator, start, goal, goal_tolerance, ...) → KinoResult with ``states``, ``controls``,
-``durations``, ``trajectory``, ``stats``, ``tree``; replay(simulator, result) runs the
-controls again from the saved start.
+``durations``, ``trajectory``, ``cost``, ``best_costs``, ``stats``, ``tree``;
+replay(simulator, result) runs the controls again from the saved start.
+
+``planner="sst"`` keeps improving until ``time_limit`` / ``max_iterations`` or until the cost
+(``objective="duration"``, the default, or ``"length"``, OMPL's path length over the tree's
+states) is ≤ ``cost_threshold``; ``selection_radius`` (default 0.2) and ``pruning_radius``
+(0.1) are OMPL's δ_BN and δ_s. RRT and EST return their first trajectory.
 """
 
 from ._cfree import (  # noqa: F401
@@ -41,12 +47,14 @@ from ._cfree import second_order_car as SecondOrderCar  # noqa: F401
 from ._cfree import unicycle as Unicycle  # noqa: F401
 
 INTEGRATORS = ("euler", "midpoint", "rk4")
-PLANNERS = ("rrt", "est")
+PLANNERS = ("rrt", "est", "sst")
+OBJECTIVES = ("duration", "length")
 
 __all__ = [
     "Car",
     "DoubleIntegrator",
     "INTEGRATORS",
+    "OBJECTIVES",
     "KinoResult",
     "OdeSimulator",
     "PLANNERS",

@@ -11,6 +11,7 @@ FloatArray = npt.NDArray[np.float64]
 
 INTEGRATORS: tuple[str, ...]
 PLANNERS: tuple[str, ...]
+OBJECTIVES: tuple[str, ...]
 
 class System:
     """ẋ = f(x, u): a state space, a control box and the derivative."""
@@ -117,6 +118,14 @@ class KinoResult:
     @property
     def duration(self) -> float: ...
     @property
+    def cost(self) -> float:
+        """The trajectory's cost under the objective (inf when not solved)."""
+    @property
+    def threshold_met(self) -> bool: ...
+    @property
+    def best_costs(self) -> list[tuple[float, int, float]]:
+        """(seconds, iterations, cost) each time the best solution improved."""
+    @property
     def time(self) -> float: ...
     @property
     def planner(self) -> str: ...
@@ -152,5 +161,11 @@ def plan(
     restore: bool = True,
     record: bool = True,
     range: float = 0.0,
-) -> KinoResult: ...
+    objective: str = "duration",
+    cost_threshold: float | None = None,
+    selection_radius: float | None = None,
+    pruning_radius: float | None = None,
+) -> KinoResult:
+    """Plan with "rrt", "est" or "sst" (anytime: improves `objective` until the limit or
+    `cost_threshold`; selection_radius 0.2 and pruning_radius 0.1 by default, OMPL's)."""
 def replay(simulator: OdeSimulator | RapierSim | RapierSim3D | SimulatorProtocol, result: KinoResult) -> FloatArray: ...

@@ -216,3 +216,66 @@ def test_ctrl_c_stops_a_kinodynamic_plan():
                   is_valid=lambda x: x[0] < 5.0, time_limit=60.0, max_iterations=10**9)
     timer.join()
     assert time.perf_counter() - t0 < 20.0
+
+
+def sst_plan(sim=None, **kw):
+    sim = sim or kino.OdeSimulator(car(), [1.0, 1.0, 0.0])
+    opts = dict(goal_coords=[0, 1], is_valid=free, planner="sst", seed=2, controls=1,
+                max_iterations=8000, time_limit=60.0)
+    opts.update(kw)
+    return kino.plan(sim, [1.0, 1.0, 0.0], [9.0, 9.0, 0.0], 0.5, **opts)
+
+
+def test_sst_solves_the_car_improves_its_cost_and_repropagates():
+    sim = kino.OdeSimulator(car(), [1.0, 1.0, 0.0])
+    r = sst_plan(sim)
+    assert r.solved and r.planner == "sst" and "sst" in kino.PLANNERS
+    assert r.cost == pytest.approx(r.duration) and r.best_costs[-1][2] == r.cost
+    costs = [c for (_, _, c) in r.best_costs]
+    assert all(b < a for a, b in zip(costs, costs[1:])), costs
+    # Re-propagate the controls from the start, checking every step.
+    check = kino.OdeSimulator(car(), [1.0, 1.0, 0.0])
+    for u, d in zip(r.controls, r.durations):
+        check.apply(u)
+        for _ in range(round(d / 0.1)):
+            check.step(0.1)
+            assert free(check.state())
+    assert np.hypot(check.state()[0] - 9.0, check.state()[1] - 9.0) <= 0.5
+    assert np.array_equal(kino.replay(sim, r), r.states[1:])
+    # Same seed, same answer; more iterations, no worse.
+    again = sst_plan()
+    assert np.array_equal(again.states, r.states)
+    assert [c[1:] for c in again.best_costs] == [c[1:] for c in r.best_costs]
+    longer = sst_plan(max_iterations=16000)
+    assert longer.cost <= r.cost
+    # The length objective: the summed state distances.
+    space = car().state_space
+    r = sst_plan(objective="length")
+    assert r.cost == pytest.approx(sum(space.distance(a, b) for a, b in zip(r.states, r.states[1:])))
+
+
+def test_sst_stops_at_the_threshold_and_the_time_limit():
+    r = sst_plan(cost_threshold=1e9, max_iterations=50000)
+    assert r.solved and r.threshold_met and len(r.best_costs) == 1
+    r = sst_plan(time_limit=0.2, max_iterations=10**9)
+    assert r.time < 0.2 + 2.0
+
+
+def test_sst_options_are_validated_by_name():
+    with pytest.raises(ValueError, match="selection radius.*-1"):
+        sst_plan(selection_radius=-1.0)
+    with pytest.raises(ValueError, match="pruning radius.*nan|pruning radius.*NaN"):
+        sst_plan(pruning_radius=float("nan"))
+    with pytest.raises(ValueError, match="selection radius.*sst option|selection radius.*SST option"):
+        sst_plan(planner="rrt", selection_radius=0.3)
+    with pytest.raises(ValueError, match="restore"):
+        sst_plan(restore=False)
+    with pytest.raises(ValueError, match="contact tolerance"):
+        sst_plan(contact_tolerance=1e-3)
+    with pytest.raises(ValueError, match="range"):
+        sst_plan(range=1.0)
+    with pytest.raises(ValueError, match="objective.*clearance"):
+        sst_plan(objective="clearance")
+    coarse = sst_plan(pruning_radius=0.5, selection_radius=1.0, max_iterations=4000)
+    fine = sst_plan(max_iterations=4000)
+    assert coarse.stats["vertices"] < fine.stats["vertices"]

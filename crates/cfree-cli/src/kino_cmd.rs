@@ -1,12 +1,12 @@
-//! `cfree plan` on a kinodynamic scene (one with a `[system]` table): control-based RRT or
-//! EST through the scene's integrator or Rapier world, a one-line summary, the result as
+//! `cfree plan` on a kinodynamic scene (one with a `[system]` table): control-based RRT,
+//! EST or SST through the scene's integrator or Rapier world, a one-line summary, the result as
 //! JSON (statistics, states, controls and durations, the dense trajectory) and a picture
 //! with the tree's trajectories (not straight edges) and the solution.
 
 use crate::plan_cmd::PlanArgs;
 use crate::render::{robot_outline, scene_background, write_pictures, Color, Drawing, Style};
 use crate::CliError;
-use cfree::kino::{plan, KinoOptions, KinoResult, OdeSimulator, System};
+use cfree::kino::{plan, KinoObjective, KinoOptions, KinoPlannerKind, KinoResult, OdeSimulator, System};
 use cfree::scene::{KinoModel, Scene};
 
 /// The kinodynamic options after the scene's defaults and the flags.
@@ -29,10 +29,15 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
             "--resolution, --no-simplify and --interpolate apply to geometric scenes; a kinodynamic plan is validated at every step and kept as simulated".into(),
         ));
     }
-    if a.objective.is_some() || a.cost_threshold.is_some() {
-        return Err(CliError(
-            "--objective and --cost-threshold apply to geometric scenes; the kinodynamic planners (rrt, est) return their first trajectory".into(),
-        ));
+    parse!(objective);
+    if a.cost_threshold.is_some() {
+        o.cost_threshold = a.cost_threshold;
+    }
+    if a.selection_radius.is_some() {
+        o.selection_radius = a.selection_radius;
+    }
+    if a.pruning_radius.is_some() {
+        o.pruning_radius = a.pruning_radius;
     }
     o.record = a.svg.is_some() || a.png.is_some() || a.json.is_some() || a.html.is_some();
     Ok(o)
@@ -71,8 +76,19 @@ fn summary<T>(scene: &Scene, o: &KinoOptions, r: &KinoResult<T>, label: &str) ->
         r.iterations, r.vertices, r.propagations, r.sim_steps
     );
     if r.solved {
+        let cost = if o.objective == KinoObjective::Duration {
+            String::new()
+        } else {
+            format!(", {} cost {:.4}", o.objective, r.cost)
+        };
+        let met = if r.threshold_met { ", threshold met" } else { "" };
+        let anytime = if o.planner == KinoPlannerKind::Sst {
+            format!(", {} improvements", r.best_costs.len())
+        } else {
+            String::new()
+        };
         format!(
-            "{head}: solved in {:.2} ms — {} edges, duration {:.2} s, {stats}",
+            "{head}: solved in {:.2} ms — {} edges, duration {:.2} s{cost}{met}{anytime}, {stats}",
             r.time * 1e3,
             r.edges.len(),
             r.duration
@@ -112,6 +128,10 @@ fn report<T>(
             "checks": r.checks,
             "step_s": o.step,
             "duration_s": r.duration,
+            "objective": o.objective.name(),
+            "cost": if r.cost.is_finite() { serde_json::json!(r.cost) } else { serde_json::Value::Null },
+            "threshold_met": r.threshold_met,
+            "best_costs": r.best_costs.iter().map(|c| serde_json::json!({"time_s": c.0, "iterations": c.1, "cost": c.2})).collect::<Vec<_>>(),
             "states": r.states,
             "controls": r.edges.iter().map(|e| e.control.clone()).collect::<Vec<_>>(),
             "durations_s": r.edges.iter().map(|e| e.duration(o.step)).collect::<Vec<_>>(),

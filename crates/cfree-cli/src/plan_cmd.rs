@@ -59,6 +59,12 @@ pub struct PlanArgs {
     /// Stop an optimising planner at the first path whose cost is ≤ this (≥ for maxminclearance).
     #[arg(long, allow_negative_numbers = true)]
     pub cost_threshold: Option<f64>,
+    /// Kinodynamic SST's selection radius δ_BN (default 0.2, OMPL's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub selection_radius: Option<f64>,
+    /// Kinodynamic SST's pruning radius δ_s (default 0.1, OMPL's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub pruning_radius: Option<f64>,
     /// Keep the path as found (no shortcutting).
     #[arg(long)]
     pub no_simplify: bool,
@@ -112,6 +118,11 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
     }
     if a.goal_bias.is_some() {
         o.goal_bias = a.goal_bias;
+    }
+    if a.selection_radius.is_some() || a.pruning_radius.is_some() {
+        return Err(CliError(
+            "--selection-radius and --pruning-radius are options of the kinodynamic sst (a scene with a [system] table)".into(),
+        ));
     }
     o.deterministic |= a.deterministic;
     o.simplify = !a.no_simplify;

@@ -224,6 +224,50 @@ fn kinodynamic_scenes_plan_write_json_and_draw_trajectories() {
 }
 
 #[test]
+fn kinodynamic_sst_plans_from_flags_and_scene_files_and_refuses_bad_radii() {
+    let dir = std::env::temp_dir().join(format!("cfree-sst-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("sst.json");
+    let (code, out, err) = cfree(&[
+        "plan",
+        &scene("car_slalom"),
+        "--planner",
+        "sst",
+        "--time-limit",
+        "60",
+        "--max-iterations",
+        "6000",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("control sst") && out.contains("improvements") && !out.contains("NOT"), "{out}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let costs = v["best_costs"].as_array().unwrap();
+    assert!(!costs.is_empty());
+    assert_eq!(v["objective"], "duration");
+    assert_eq!(costs.last().unwrap()["cost"], v["cost"]);
+    // A scene file names sst, its radii, an objective and a threshold any path meets.
+    let text = std::fs::read_to_string(scene("car_slalom")).unwrap().replace("name = \"rrt\"", "name = \"sst\"\nobjective = \"length\"\ncost_threshold = 1e9\npruning_radius = 0.2\nselection_radius = 0.4");
+    let file = dir.join("sst.toml");
+    std::fs::write(&file, text).unwrap();
+    let (code, out, err) = cfree(&["plan", file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("control sst") && out.contains("length cost") && out.contains("threshold met"),
+        "{out}"
+    );
+    // Bad radii name the flag's field and value; geometric scenes refuse SST's radii.
+    let (code, _, err) =
+        cfree(&["plan", &scene("car_slalom"), "--planner", "sst", "--selection-radius", "-1"]);
+    assert!(code == 2 && err.contains("selection radius") && err.contains("-1"), "{err}");
+    let (code, _, err) = cfree(&["plan", &scene("car_slalom"), "--pruning-radius", "0.2"]);
+    assert!(code == 2 && err.contains("pruning radius"), "{err}");
+    let (code, _, err) = cfree(&["plan", &scene("maze"), "--selection-radius", "0.2"]);
+    assert!(code == 2 && err.contains("--selection-radius"), "{err}");
+}
+
+#[test]
 fn plan_and_demo_errors_are_one_line_with_exit_2() {
     let cases: Vec<(Vec<String>, &str)> = vec![
         (vec!["plan".into(), "no/such.toml".into()], "no/such.toml"),

@@ -1,6 +1,7 @@
 //! Python bindings of `cfree::kino`: systems, integrators, the ODE and Rapier simulators,
 //! any Python object that implements the simulator protocol (`save`, `restore`, `apply`,
-//! `step`, `state`), control-based RRT / EST and replay. Planning holds the GIL when a
+//! `step`, `state`), control-based RRT / EST, SST (anytime, with the best cost over time) and
+//! replay. Planning holds the GIL when a
 //! Python simulator or validity callable is involved; their exceptions are re-raised after
 //! the planner stops.
 
@@ -406,6 +407,9 @@ pub(crate) struct PyKinoResult {
     edges: Vec<Edge>,
     trajectory: Vec<Vec<f64>>,
     duration: f64,
+    cost: f64,
+    threshold_met: bool,
+    best_costs: Vec<(f64, usize, f64)>,
     time: f64,
     step: f64,
     stats: Vec<(&'static str, f64)>,
@@ -450,6 +454,21 @@ impl PyKinoResult {
     #[getter]
     fn duration(&self) -> f64 {
         self.duration
+    }
+    /// The trajectory's cost under the objective (inf when not solved).
+    #[getter]
+    fn cost(&self) -> f64 {
+        self.cost
+    }
+    /// Whether the cost meets `cost_threshold` (False when none was given).
+    #[getter]
+    fn threshold_met(&self) -> bool {
+        self.threshold_met
+    }
+    /// `(seconds, iterations, cost)` each time the best solution improved.
+    #[getter]
+    fn best_costs(&self) -> Vec<(f64, usize, f64)> {
+        self.best_costs.clone()
     }
     #[getter]
     fn time(&self) -> f64 {
@@ -504,6 +523,9 @@ fn convert<T>(r: KinoResult<T>, step: f64, start: impl FnOnce(T) -> Start) -> Py
         edges: r.edges,
         trajectory: r.trajectory,
         duration: r.duration,
+        cost: r.cost,
+        threshold_met: r.threshold_met,
+        best_costs: r.best_costs,
         time: r.time,
         step,
         start: start(r.start_saved),
@@ -515,6 +537,8 @@ fn convert<T>(r: KinoResult<T>, step: f64, start: impl FnOnce(T) -> Start) -> Py
 /// `control_bounds=(lower, upper)` are required) from its current state `start` to the
 /// states within `goal_tolerance` of `goal` (over `goal_coords` only when given).
 /// `is_valid(x) -> bool` judges every stepped state (the space's bounds are checked too).
+/// `planner="sst"` improves the trajectory's `objective` ("duration" or "length") until the
+/// limit or `cost_threshold`, with `selection_radius` (0.2) and `pruning_radius` (0.1).
 /// Ctrl-C stops planning (signals polled between iterations, at most every 20 ms) and raises
 /// KeyboardInterrupt.
 #[pyfunction(name = "kino_plan")]
@@ -522,7 +546,8 @@ fn convert<T>(r: KinoResult<T>, step: f64, start: impl FnOnce(T) -> Start) -> Py
     is_valid = None, goal_coords = None, planner = "rrt", sampler = "random", rng = "pcg64",
     control_sampler = "random", nn = "kdtree", seed = 1, time_limit = 10.0, max_iterations = 100_000,
     goal_bias = None, controls = 4, step = 0.1, min_steps = 1, max_steps = 10, contact_tolerance = None,
-    restore = true, record = true, range = 0.0))]
+    restore = true, record = true, range = 0.0, objective = "duration", cost_threshold = None,
+    selection_radius = None, pruning_radius = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plan(
     py: Python<'_>,
@@ -551,6 +576,10 @@ pub(crate) fn plan(
     restore: bool,
     record: bool,
     range: f64,
+    objective: &str,
+    cost_threshold: Option<f64>,
+    selection_radius: Option<f64>,
+    pruning_radius: Option<f64>,
 ) -> PyResult<PyKinoResult> {
     if let Some(eps) = contact_tolerance {
         if !(eps > 0.0 && eps.is_finite()) {
@@ -579,6 +608,10 @@ pub(crate) fn plan(
         restore,
         record,
         range,
+        objective: objective.parse().map_err(value_err)?,
+        cost_threshold,
+        selection_radius,
+        pruning_radius,
         ..Default::default()
     };
     let problem_in = |s: AnySpace| {

@@ -11,7 +11,9 @@
 //!   class behind the same interface.
 //! - [`propagate`]: hold a control while every step is valid; optionally locate the first
 //!   contact t_c by bisection to a tolerance ε.
-//! - [`plan`]: control-based RRT and EST; [`replay`] reproduces a solution from its edges.
+//! - [`plan`]: control-based RRT and EST, and SST (Stable Sparse RRT: anytime,
+//!   asymptotically near-optimal in the trajectory's [`KinoObjective`]); [`replay`]
+//!   reproduces a solution from its edges.
 //!
 //! Conventions: states are flat `f64` vectors laid out as the system's state space; a
 //! control is held constant over an edge; times are seconds. A state that is not finite, is
@@ -27,12 +29,14 @@ mod rapier;
 #[cfg(feature = "physics")]
 mod rapier3d;
 mod simulator;
+mod sst;
 mod system;
 
 pub use control::ControlSpace;
 pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};
 pub use planner::{
-    plan, replay, KinoOptions, KinoPlannerKind, KinoProblem, KinoResult, KinoTree, KINO_PLANNER_NAMES,
+    replay, KinoObjective, KinoOptions, KinoPlannerKind, KinoProblem, KinoResult, KinoTree,
+    KINO_PLANNER_NAMES,
 };
 pub use propagate::{
     advance, check_contact_tolerance, propagate, Edge, PropagateOptions, Propagated, DEADLINE_POLL_STEPS,
@@ -42,7 +46,32 @@ pub use rapier::{Actuation, BodyContact, ContactKind, RapierSaved, RapierSim};
 #[cfg(feature = "physics")]
 pub use rapier3d::{Rapier3Saved, Rapier3Sim};
 pub use simulator::{OdeSimulator, Simulator};
+pub use sst::{DEFAULT_PRUNING_RADIUS, DEFAULT_SELECTION_RADIUS};
 pub use system::{AnySystem, DoubleIntegrator, KinematicCar, Pendulum, SecondOrderCar, System, Unicycle};
 
+/// Plans from `problem.start` to the goal region with simulator `sim`, which must be in (or
+/// restore to) the start state; `is_valid` judges each stepped state (the space's bounds are
+/// checked too). Control-based RRT and EST return their first trajectory, SST improves it
+/// until the limit or [`KinoOptions::cost_threshold`] ([`KinoOptions::planner`] picks).
+pub fn plan<S, Sim, V>(
+    problem: &KinoProblem<S>,
+    sim: &mut Sim,
+    is_valid: V,
+    opts: &KinoOptions,
+) -> crate::Result<KinoResult<Sim::Saved>>
+where
+    S: crate::space::Space + Clone,
+    Sim: Simulator + ?Sized,
+    V: FnMut(&[f64]) -> bool,
+{
+    planner::check_query(problem, sim, opts)?;
+    match opts.planner {
+        KinoPlannerKind::Sst => sst::plan(problem, sim, is_valid, opts),
+        KinoPlannerKind::Rrt | KinoPlannerKind::Est => planner::plan_tree(problem, sim, is_valid, opts),
+    }
+}
+
+#[cfg(test)]
+mod sst_tests;
 #[cfg(test)]
 mod tests;

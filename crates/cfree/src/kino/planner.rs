@@ -1,4 +1,5 @@
-//! Kinodynamic planners over a [`Simulator`]: control-based RRT and EST.
+//! Kinodynamic planners over a [`Simulator`]: control-based RRT and EST here, SST (Stable
+//! Sparse RRT, asymptotically near-optimal) in `sst.rs`; [`super::plan`] dispatches.
 //!
 //! **RRT** (LaValle & Kuffner 2001): sample a state (the goal with probability goal bias),
 //! find the nearest node, restore its saved simulator state, try `controls` random controls
@@ -13,6 +14,11 @@
 //! planner restored each node's saved state (`restore = true`, the default). Cost per
 //! iteration: one nearest-neighbour query and `controls` propagations (each up to
 //! max_steps simulator steps and validity checks).
+//!
+//! Every result reports its trajectory's cost under [`KinoOptions::objective`] (its duration
+//! by default) and the best cost over time ([`KinoResult::best_costs`]); RRT and EST return
+//! their first trajectory, SST improves it until the time or iteration limit, or until the
+//! cost meets [`KinoOptions::cost_threshold`].
 
 use super::propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
 use super::Simulator;
@@ -33,11 +39,34 @@ named_choice! {
         Rrt = "rrt",
         /// Control-based EST.
         Est = "est",
+        /// Stable Sparse RRT (Li, Littlefield & Bekris 2016), OMPL's `ompl::control::SST`.
+        Sst = "sst",
     }
 }
 
 /// The names accepted for [`KinoOptions::planner`] (those of [`KinoPlannerKind`]).
-pub const KINO_PLANNER_NAMES: [&str; 2] = KinoPlannerKind::NAMES;
+pub const KINO_PLANNER_NAMES: [&str; 3] = KinoPlannerKind::NAMES;
+
+named_choice! {
+    /// What a kinodynamic trajectory costs (parsed with `FromStr`, error `kinodynamic objective`).
+    pub enum KinoObjective("kinodynamic objective") {
+        /// Its duration in seconds: the sum of the edges' durations.
+        Duration = "duration" | "time",
+        /// The summed distances between consecutive tree states in the space's metric
+        /// (OMPL's `PathLengthOptimizationObjective` on a control planner's states).
+        Length = "length" | "pathlength",
+    }
+}
+
+impl KinoObjective {
+    /// The cost of an edge from `a` to `b` that took `duration` seconds.
+    pub fn edge_cost<S: Space>(self, space: &S, a: &[f64], b: &[f64], duration: f64) -> f64 {
+        match self {
+            KinoObjective::Duration => duration,
+            KinoObjective::Length => space.distance(a, b),
+        }
+    }
+}
 
 const CONTROL_SEED_MIX: u64 = 0xD1B5_4A32_D192_ED03;
 const CHOICE_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -133,6 +162,17 @@ pub struct KinoOptions {
     pub cell: f64,
     /// Asked every [`crate::plan::STOP_POLL_ITERATIONS`] iterations whether to stop now.
     pub stop: Option<crate::plan::StopHook>,
+    /// What a trajectory costs ([`KinoResult::cost`], what SST minimises).
+    pub objective: KinoObjective,
+    /// Stop SST at the first trajectory whose cost is ≤ this; `None` = run to the limit. RRT
+    /// and EST return their first trajectory and report whether it meets it.
+    pub cost_threshold: Option<f64>,
+    /// SST's selection radius δ_BN: expand the cheapest active node within it of the sample;
+    /// `None` = 0.2 (OMPL's default). Refused by RRT and EST.
+    pub selection_radius: Option<f64>,
+    /// SST's pruning radius δ_s: one active node per witness ball of this radius; `None` =
+    /// 0.1 (OMPL's default). Refused by RRT and EST.
+    pub pruning_radius: Option<f64>,
 }
 
 impl Default for KinoOptions {
@@ -158,6 +198,10 @@ impl Default for KinoOptions {
             projection: vec![],
             cell: 0.0,
             stop: None,
+            objective: KinoObjective::Duration,
+            cost_threshold: None,
+            selection_radius: None,
+            pruning_radius: None,
         }
     }
 }
@@ -179,6 +223,13 @@ pub struct KinoResult<T> {
     pub trajectory: Vec<Vec<f64>>,
     /// Total duration of the solution in seconds.
     pub duration: f64,
+    /// The solution's cost under [`KinoOptions::objective`] (+∞ when not solved).
+    pub cost: f64,
+    /// Whether the cost meets [`KinoOptions::cost_threshold`] (false when none).
+    pub threshold_met: bool,
+    /// The best cost over time: `(seconds, iterations, cost)` each time the best solution
+    /// improved (one entry for RRT and EST, which stop at their first).
+    pub best_costs: Vec<(f64, usize, f64)>,
     /// Seconds spent.
     pub time: f64,
     /// Iterations run.
@@ -281,7 +332,91 @@ fn check_options(opts: &KinoOptions) -> Result<()> {
             return Err(Error::invalid("goal bias", g, "must be a probability in [0, 1]"));
         }
     }
+    if let Some(t) = opts.cost_threshold {
+        if t.is_nan() {
+            return Err(Error::invalid("cost threshold", t, "must be a number"));
+        }
+    }
+    if opts.planner != KinoPlannerKind::Sst {
+        for (what, v) in
+            [("selection radius", opts.selection_radius), ("pruning radius", opts.pruning_radius)]
+        {
+            if let Some(v) = v {
+                return Err(Error::invalid(
+                    what,
+                    v,
+                    format!("is an SST option; {} does not take it", opts.planner),
+                ));
+            }
+        }
+    }
     Ok(())
+}
+
+/// The checks every planner makes before planning: the options, the simulator's dimension
+/// and state (the start), the start, goal, goal coordinates and tolerance.
+pub(super) fn check_query<S: Space, Sim: Simulator + ?Sized>(
+    problem: &KinoProblem<S>,
+    sim: &Sim,
+    opts: &KinoOptions,
+) -> Result<()> {
+    check_options(opts)?;
+    let space = &problem.space;
+    let dim = space.dim();
+    if sim.state_dim() != dim {
+        return Err(Error::invalid(
+            "simulator state",
+            sim.state_dim(),
+            format!("the state space {} has {dim} coordinates", space.name()),
+        ));
+    }
+    for (what, q) in [("start", &problem.start), ("goal", &problem.goal)] {
+        space.check(q).map_err(|e| Error::invalid(what, format!("{q:?}"), e.to_string()))?;
+    }
+    if let Some(&i) = problem.goal_coords.iter().find(|&&i| i >= dim) {
+        return Err(Error::invalid("goal coords", i, format!("the state has {dim} coordinates")));
+    }
+    if !(problem.goal_tolerance > 0.0 && problem.goal_tolerance.is_finite()) {
+        return Err(Error::invalid("goal tolerance", problem.goal_tolerance, "must be finite and > 0"));
+    }
+    let mut here = vec![0.0; dim];
+    sim.read_state(&mut here);
+    if here.iter().zip(&problem.start).any(|(a, b)| (a - b).abs() > 1e-9 * (1.0 + b.abs())) {
+        return Err(Error::invalid(
+            "simulator state",
+            format!("{here:?}"),
+            format!("must be the start state {:?}", problem.start),
+        ));
+    }
+    Ok(())
+}
+
+/// The state sampler, the control source and the engine of the other random choices, each
+/// seeded from [`KinoOptions::seed`] (the same streams for every planner).
+pub(super) fn sources<S: Space + Clone>(
+    space: &S,
+    m: usize,
+    opts: &KinoOptions,
+) -> Result<(SpaceSampler<S, AnySource>, AnySource, AnyEngine)> {
+    let source_opts = |mix: u64| SourceOptions {
+        seed: opts.seed ^ mix,
+        n: opts.max_iterations as u64,
+        start: 0,
+        scramble: false,
+        scramble_seed: None,
+    };
+    let sampler = SpaceSampler::new(
+        space.clone(),
+        AnySource::from_kinds(opts.sampler, opts.rng, space.unit_dim(), source_opts(0))?,
+    )?;
+    let control_source =
+        AnySource::from_kinds(opts.control_sampler, opts.rng, m, source_opts(CONTROL_SEED_MIX))?;
+    if let Some(d) = control_source.dim() {
+        if d != m {
+            return Err(Error::invalid("control sampler dimension", d, format!("the controls have {m}")));
+        }
+    }
+    Ok((sampler, control_source, AnyEngine::from_kind(opts.rng, opts.seed ^ CHOICE_SEED_MIX)))
 }
 
 /// Whether a space is made of R^n blocks and angles only (a box near a state is sampleable
@@ -344,10 +479,8 @@ struct Node<T> {
     trajectory: Vec<f64>,
 }
 
-/// Plans from `problem.start` to the goal region with simulator `sim`, which must be in (or
-/// restore to) the start state; `is_valid` judges each stepped state (the space's bounds are
-/// checked too).
-pub fn plan<S, Sim, V>(
+/// Control-based RRT or EST ([`super::plan`] checked the query with [`check_query`]).
+pub(super) fn plan_tree<S, Sim, V>(
     problem: &KinoProblem<S>,
     sim: &mut Sim,
     mut is_valid: V,
@@ -358,25 +491,8 @@ where
     Sim: Simulator + ?Sized,
     V: FnMut(&[f64]) -> bool,
 {
-    check_options(opts)?;
     let space = problem.space.clone();
     let dim = space.dim();
-    if sim.state_dim() != dim {
-        return Err(Error::invalid(
-            "simulator state",
-            sim.state_dim(),
-            format!("the state space {} has {dim} coordinates", space.name()),
-        ));
-    }
-    for (what, q) in [("start", &problem.start), ("goal", &problem.goal)] {
-        space.check(q).map_err(|e| Error::invalid(what, format!("{q:?}"), e.to_string()))?;
-    }
-    if let Some(&i) = problem.goal_coords.iter().find(|&&i| i >= dim) {
-        return Err(Error::invalid("goal coords", i, format!("the state has {dim} coordinates")));
-    }
-    if !(problem.goal_tolerance > 0.0 && problem.goal_tolerance.is_finite()) {
-        return Err(Error::invalid("goal tolerance", problem.goal_tolerance, "must be finite and > 0"));
-    }
     let started = Instant::now();
     let deadline = started + std::time::Duration::from_secs_f64(opts.time_limit.min(1e9));
     let mut checks = 0u64;
@@ -384,39 +500,12 @@ where
         checks += 1;
         space.satisfies_bounds(x) && is_valid(x)
     };
-    let mut here = vec![0.0; dim];
-    sim.read_state(&mut here);
-    if here.iter().zip(&problem.start).any(|(a, b)| (a - b).abs() > 1e-9 * (1.0 + b.abs())) {
-        return Err(Error::invalid(
-            "simulator state",
-            format!("{here:?}"),
-            format!("must be the start state {:?}", problem.start),
-        ));
-    }
     if !valid(&problem.start) {
         return Err(Error::invalid("start", format!("{:?}", problem.start), "is not a valid state"));
     }
-    let source_opts = |mix: u64| SourceOptions {
-        seed: opts.seed ^ mix,
-        n: opts.max_iterations as u64,
-        start: 0,
-        scramble: false,
-        scramble_seed: None,
-    };
-    let mut sampler = SpaceSampler::new(
-        space.clone(),
-        AnySource::from_kinds(opts.sampler, opts.rng, space.unit_dim(), source_opts(0))?,
-    )?;
     let m = sim.control_space().dim();
     let controls = sim.control_space().clone();
-    let mut control_source =
-        AnySource::from_kinds(opts.control_sampler, opts.rng, m, source_opts(CONTROL_SEED_MIX))?;
-    if let Some(d) = control_source.dim() {
-        if d != m {
-            return Err(Error::invalid("control sampler dimension", d, format!("the controls have {m}")));
-        }
-    }
-    let mut rng = AnyEngine::from_kind(opts.rng, opts.seed ^ CHOICE_SEED_MIX);
+    let (mut sampler, mut control_source, mut rng) = sources(&space, m, opts)?;
     let mut nn = AnyNearestNeighbors::from_kind(opts.nn, space.clone());
     let est = opts.planner == KinoPlannerKind::Est;
     let goal_bias = opts.goal_bias.unwrap_or(0.05);
@@ -546,6 +635,17 @@ where
         trajectory.extend(nodes[i].trajectory.chunks(dim).map(|c| c.to_vec()));
     }
     let duration = edges.iter().map(|e| e.duration(opts.step)).sum();
+    let solved = best.0 <= problem.goal_tolerance;
+    let cost = if solved {
+        path_states
+            .windows(2)
+            .zip(&edges)
+            .map(|(w, e)| opts.objective.edge_cost(&space, &w[0], &w[1], e.duration(opts.step)))
+            .sum()
+    } else {
+        f64::INFINITY
+    };
+    let time = started.elapsed().as_secs_f64();
     let tree = KinoTree {
         parents: nodes.iter().map(|n| n.parent).collect(),
         edges: nodes.iter().map(|n| n.edge.clone()).collect(),
@@ -554,14 +654,17 @@ where
         dim,
     };
     Ok(KinoResult {
-        solved: best.0 <= problem.goal_tolerance,
+        solved,
         goal_distance: best.0,
         states: path_states,
         edges,
         start_saved,
         trajectory,
         duration,
-        time: started.elapsed().as_secs_f64(),
+        cost,
+        threshold_met: solved && opts.cost_threshold.is_some_and(|t| cost <= t),
+        best_costs: if solved { vec![(time, iterations, cost)] } else { vec![] },
+        time,
         iterations,
         vertices: nodes.len(),
         propagations,

@@ -106,15 +106,6 @@ impl Scene {
                         "kinodynamic planners validate every step",
                     ));
                 }
-                if file.planner.as_ref().is_some_and(|p| p.objective.is_some() || p.cost_threshold.is_some())
-                {
-                    return Err(bad(
-                        origin,
-                        "planner",
-                        "objective/cost_threshold",
-                        "the kinodynamic planners (rrt, est) return their first trajectory",
-                    ));
-                }
                 let (model, space) = kino_model(origin, fs, &sp.kind, &sp.lower, &sp.upper)?;
                 if !matches!(model, KinoModel::Ode { .. }) && !file.obstacles.is_empty() {
                     return Err(bad(
@@ -234,9 +225,16 @@ impl Scene {
                 o.goal_bias = fp.goal_bias;
                 if let Some(name) = &fp.name {
                     o.planner = name.parse().map_err(|_| {
-                        bad(origin, "planner.name", name, "a kinodynamic scene takes rrt or est")
+                        bad(origin, "planner.name", name, "a kinodynamic scene takes rrt, est or sst")
                     })?;
                 }
+                if let Some(v) = &fp.objective {
+                    o.objective =
+                        v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
+                }
+                o.cost_threshold = fp.cost_threshold;
+                o.selection_radius = fp.selection_radius;
+                o.pruning_radius = fp.pruning_radius;
                 let names = fp.names(origin)?;
                 o.sampler = names.sampler.unwrap_or(o.sampler);
                 o.rng = names.rng.unwrap_or(o.rng);
@@ -252,13 +250,28 @@ impl Scene {
         }
         let mut planner = PlanOptions::default();
         let fp = file.planner.unwrap_or_default();
+        if kino.is_none() {
+            for (field, v) in [
+                ("planner.selection_radius", fp.selection_radius),
+                ("planner.pruning_radius", fp.pruning_radius),
+            ] {
+                if let Some(v) = v {
+                    return Err(bad(
+                        origin,
+                        field,
+                        v,
+                        "is an option of the kinodynamic SST (a scene with a [system] table)",
+                    ));
+                }
+            }
+        }
         macro_rules! take {
             ($($f:ident => $g:ident),*) => { $( if let Some(v) = fp.$f { planner.$g = v.into(); } )* };
         }
         take!(seed => seed, time_limit => time_limit, max_iterations => max_iterations, range => range,
               resolution => resolution, k => k, radius => radius, simplify => simplify,
               deterministic => deterministic);
-        if let Some(name) = &fp.name {
+        if let Some(name) = fp.name.as_ref().filter(|_| kino.is_none()) {
             planner.planner =
                 name.parse().map_err(|e: Error| bad(origin, "planner.name", name, &e.to_string()))?;
         }
@@ -269,7 +282,7 @@ impl Scene {
         if fp.goal_bias.is_some() {
             planner.goal_bias = fp.goal_bias;
         }
-        if let Some(v) = &fp.objective {
+        if let Some(v) = fp.objective.as_ref().filter(|_| kino.is_none()) {
             planner.objective =
                 v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
         }

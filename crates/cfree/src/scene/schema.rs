@@ -103,6 +103,8 @@ pub(super) struct FilePlanner {
     pub(super) validation: Option<String>,
     pub(super) objective: Option<String>,
     pub(super) cost_threshold: Option<f64>,
+    pub(super) selection_radius: Option<f64>,
+    pub(super) pruning_radius: Option<f64>,
 }
 
 /// The choices a `[planner]` table names, parsed (each error names the file and the field).
