@@ -3,7 +3,9 @@
 //! of first contact t_c inside the failing step is located by bisection (restore the step's
 //! start, simulate τ, test), so the edge ends within ε of the contact. Cost: n steps and n
 //! checks; on a collision k more steps (re-simulation to the last valid step), or with ε,
-//! one save per step and log2(Δt / ε) bisection steps.
+//! one save per step and log2(Δt / ε) bisection steps. A simulator whose saves are cheap
+//! ([`Simulator::cheap_save`], an ODE's) is saved before every step instead, and a collision
+//! restores the last valid step (no re-simulation).
 
 use super::Simulator;
 use crate::{Error, Result};
@@ -135,12 +137,20 @@ where
         x.iter().all(|v| v.is_finite()) && is_valid(x)
     };
     let mut held = steps;
+    // The state before the current step, kept when saving is cheap or bisection needs it.
+    let keep_prev = opts.contact_tolerance.is_some() || sim.cheap_save();
+    let mut prev: Option<Sim::Saved> = None;
     for k in 0..steps {
         if k > 0 && k.is_multiple_of(DEADLINE_POLL_STEPS) && late() {
             held = k;
             break;
         }
-        let prev = opts.contact_tolerance.map(|_| sim.save());
+        if keep_prev {
+            match prev.as_mut() {
+                Some(p) => sim.save_into(p),
+                None => prev = Some(sim.save()),
+            }
+        }
         sim_steps += 1;
         if ok(sim, &mut x, dt) {
             if opts.record {
@@ -179,6 +189,9 @@ where
                 }
             }
             contact = k as f64 * dt + hi;
+        } else if let Some(prev) = prev.as_ref() {
+            // The last valid step, saved before the failing one.
+            sim.restore(prev)?;
         } else {
             // Re-simulate to the last valid step.
             match (from, start_saved.as_ref()) {

@@ -34,6 +34,19 @@ pub trait Simulator {
 
     /// Writes the robot's state (what the planner measures distances on).
     fn read_state(&self, out: &mut [f64]);
+
+    /// Saves into `into`, reusing its storage where the saved state allows (the default saves
+    /// anew).
+    fn save_into(&self, into: &mut Self::Saved) {
+        *into = self.save();
+    }
+
+    /// Whether saving costs about as little as reading the state (an ODE's state vector, not
+    /// a physics world): [`super::propagate`] then saves before every step, and restores the
+    /// last valid step on a collision instead of simulating the edge again.
+    fn cheap_save(&self) -> bool {
+        false
+    }
 }
 
 /// A [`System`] integrated at a fixed step `h`: `step(dt)` takes ⌈dt / h⌉ equal sub-steps.
@@ -106,6 +119,15 @@ impl<S: System> Simulator for OdeSimulator<S> {
 
     fn save(&self) -> Vec<f64> {
         self.x.clone()
+    }
+
+    fn save_into(&self, into: &mut Vec<f64>) {
+        into.clear();
+        into.extend_from_slice(&self.x);
+    }
+
+    fn cheap_save(&self) -> bool {
+        true
     }
 
     fn restore(&mut self, saved: &Vec<f64>) -> Result<()> {
