@@ -199,3 +199,47 @@ fn sst_plans_with_several_controls_towards_an_unreachable_goal() {
     assert_eq!(r.states.len(), r.edges.len() + 1);
     assert!((problem.goal_distance(r.states.last().unwrap()) - r.goal_distance).abs() < 1e-12);
 }
+
+/// An ODE simulator that claims its saves are dear: propagation re-simulates blocked edges.
+struct Dear(OdeSimulator<KinematicCar>);
+
+impl Simulator for Dear {
+    type Saved = Vec<f64>;
+    fn state_dim(&self) -> usize {
+        self.0.state_dim()
+    }
+    fn control_space(&self) -> &ControlSpace {
+        self.0.control_space()
+    }
+    fn save(&self) -> Vec<f64> {
+        self.0.save()
+    }
+    fn restore(&mut self, saved: &Vec<f64>) -> crate::Result<()> {
+        self.0.restore(saved)
+    }
+    fn apply(&mut self, u: &[f64]) -> crate::Result<()> {
+        self.0.apply(u)
+    }
+    fn step(&mut self, dt: f64) -> crate::Result<()> {
+        self.0.step(dt)
+    }
+    fn read_state(&self, out: &mut [f64]) {
+        self.0.read_state(out)
+    }
+}
+
+#[test]
+fn restoring_the_last_valid_step_gives_the_states_re_simulation_gives() {
+    let (sys, problem, free) = bench_car();
+    for planner in [KinoPlannerKind::Rrt, KinoPlannerKind::Est, KinoPlannerKind::Sst] {
+        let opts = KinoOptions { planner, ..sst(4, 3_000) };
+        let mut cheap = OdeSimulator::new(sys.clone(), Integrator::Rk4, 0.02, &problem.start).unwrap();
+        let mut dear = Dear(OdeSimulator::new(sys.clone(), Integrator::Rk4, 0.02, &problem.start).unwrap());
+        let a = plan(&problem, &mut cheap, free, &opts).unwrap();
+        let b = plan(&problem, &mut dear, free, &opts).unwrap();
+        assert_eq!(a.tree.states, b.tree.states, "{planner}");
+        assert_eq!(a.states, b.states, "{planner}");
+        assert_eq!(a.propagations, b.propagations, "{planner}");
+        assert!(a.sim_steps < b.sim_steps, "{planner}: {} vs {} steps", a.sim_steps, b.sim_steps);
+    }
+}
