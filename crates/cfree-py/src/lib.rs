@@ -16,6 +16,7 @@
 //! | `bench.rs` | `BenchConfig`, `bench_record`: the benchmark runner under `cfree.bench.run` |
 //! | `collide.rs`, `planar.rs` | 3D and planar shapes, poses, pair queries, `World` |
 //! | `planning.rs` | car paths, scenes, `plan`, the viewer page |
+//! | `goals.rs`, `objective.rs` | `plan`'s goal and sampler hooks; its objectives |
 //! | `path.rs` | `Path`: OMPL's path measures and simplification |
 //! | `kino.rs` | `cfree.kino`: systems, simulators, control-based planning |
 //! | `robot.rs` | `Robot.from_urdf`, batched `fk` and `is_valid`, `Environment`, `cfree.mbm.load` |
@@ -29,9 +30,11 @@ mod bench_hooks;
 mod car_paths;
 mod collide;
 mod convert;
+mod goals;
 mod interrupt;
 mod kino;
 mod nn;
+mod objective;
 mod path;
 mod planar;
 mod planning;

@@ -6,10 +6,11 @@
 
 use super::{array2, as_array, points, space_of, value_err, PySpace};
 use crate::convert::{strict_bool, strict_bools};
+use crate::goals::{goal_arg, sampler_arg, Hooks};
+use crate::objective::objective_arg;
 use cfree::local::Clearance;
 use cfree::plan::{
-    plan as run_plan, plan_batched, plan_with_clearance, GoalPredicate, GoalRegion, Objective, PlanOptions,
-    PlanResult, Problem, StateCost, StateSampler, Validation,
+    plan as run_plan, plan_batched, plan_with_clearance, PlanOptions, PlanResult, Problem, Validation,
 };
 use cfree::scene::Scene;
 use cfree::space::{AnySpace, Metric, Space};
@@ -399,23 +400,8 @@ pub fn plan(
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v.parse().map_err(value_err)?; } )* };
     }
     parse!(planner, rng, nn);
-    if let Some(v) = valid_sampler {
-        o.valid_sampler = Some(v.parse().map_err(value_err)?);
-    }
     let hooks = Hooks::default();
-    let mut user_sampler = None;
-    if let Some(s) = &sampler {
-        if s.is_callable() {
-            user_sampler = Some(s.clone().unbind());
-        } else {
-            let name: String = s.extract().map_err(|_| {
-                PyTypeError::new_err(
-                    "sampler: a name ('random', 'halton', 'hammersley', 'sobol') or a callable () -> state",
-                )
-            })?;
-            o.sampler = name.parse().map_err(value_err)?;
-        }
-    }
+    let user_sampler = sampler_arg(&mut o, &sampler, valid_sampler)?;
     let the_space = plan_space(&scene, &space);
     if let (Some(f), Some(sp)) = (user_sampler, &the_space) {
         o.state_sampler = Some(hooks.state_sampler(f, sp.clone()));
@@ -459,21 +445,7 @@ pub fn plan(
     let interrupt = hooks.interrupt.clone();
     o.stop = Some(interrupt.hook());
     let problem_seen;
-    let cost_error: CostError = Default::default();
-    let state_cost = match state_cost {
-        Some(f) => Some(py_state_cost(py, f, "state_cost", &cost_error, &interrupt)?),
-        None => None,
-    };
-    if let Some(obj) = objective {
-        o.objective = objective_of(py, obj.bind(py), &state_cost, &cost_error, &interrupt)?;
-    } else if state_cost.is_some() {
-        return Err(PyValueError::new_err(
-            "state_cost: give it with objective=\"statecost\" or \"work\" (or pass the callable as objective=)",
-        ));
-    }
-    if let Some(t) = cost_threshold {
-        o.cost_threshold = Some(t);
-    }
+    let cost_error = objective_arg(py, &mut o, objective, state_cost, cost_threshold, &interrupt)?;
     let r = match (&scene, space) {
         (Some(s), None) => {
             let mut problem = s.inner.problem();
@@ -533,266 +505,6 @@ pub fn plan(
         hooks.raise()?;
     }
     Ok(PyPlanResult { r, goal_distance: goal_dist })
-}
-
-/// The errors of the goal and sampler callables: the first is kept and the planner stopped
-/// (they may run with the GIL released around the planner, so they take it themselves).
-#[derive(Clone, Default)]
-struct Hooks {
-    err: std::sync::Arc<std::sync::Mutex<Option<PyErr>>>,
-    interrupt: super::Interrupt,
-}
-
-impl Hooks {
-    fn fail(&self, e: PyErr) {
-        self.err.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-        self.interrupt.fail();
-    }
-
-    fn failed(&self) -> bool {
-        self.err.lock().unwrap_or_else(|p| p.into_inner()).is_some()
-    }
-
-    fn raise(&self) -> PyResult<()> {
-        match self.err.lock().unwrap_or_else(|p| p.into_inner()).take() {
-            Some(e) => Err(e),
-            None => Ok(()),
-        }
-    }
-
-    /// `sampler() -> state` as the planner's state sampler; a bad answer is kept as the
-    /// error and the state left as it was.
-    fn state_sampler(&self, f: PyObject, space: AnySpace) -> StateSampler {
-        let me = self.clone();
-        StateSampler::new(move |out| {
-            if me.failed() {
-                return;
-            }
-            Python::with_gil(|py| match f.bind(py).call0().and_then(|v| read_state(&v, &space, "sampler")) {
-                Ok(q) => out.copy_from_slice(&q),
-                Err(e) => me.fail(e),
-            })
-        })
-    }
-}
-
-/// A callable's answer as a state of `space`: d finite floats in the bounds, else a
-/// TypeError / ValueError naming `name`.
-fn read_state(v: &Bound<'_, PyAny>, space: &AnySpace, name: &str) -> PyResult<Vec<f64>> {
-    let d = space.dim();
-    if v.is_none() {
-        return Err(PyTypeError::new_err(format!("{name}: must return a state ({d} floats), got None")));
-    }
-    let a = as_array(v, name)?;
-    let (data, shape) = crate::convert::flat(&a);
-    if shape != [d] {
-        return Err(PyValueError::new_err(format!("{name}: returned shape {shape:?}, expected ({d},)")));
-    }
-    let q = data.into_owned();
-    if q.iter().any(|x| !x.is_finite()) {
-        return Err(PyValueError::new_err(format!("{name}: returned {q:?}, which is not finite")));
-    }
-    if !space.satisfies_bounds(&q) {
-        return Err(PyValueError::new_err(format!(
-            "{name}: returned {q:?}, outside the bounds of {}",
-            space.name()
-        )));
-    }
-    Ok(q)
-}
-
-/// `goal=` as the problem's goal state and goal region: a state, an (n, d) array or list of
-/// states, or a callable predicate (with its optional distance and sampler).
-fn goal_arg(
-    g: &Bound<'_, PyAny>,
-    space: &AnySpace,
-    distance: Option<PyObject>,
-    sampler: Option<PyObject>,
-    hooks: &Hooks,
-) -> PyResult<(Vec<f64>, GoalRegion)> {
-    if !g.is_callable() {
-        if distance.is_some() || sampler.is_some() {
-            return Err(PyValueError::new_err(
-                "goal_distance / goal_sampler: give them with a callable goal=",
-            ));
-        }
-        let a = as_array(g, "goal").map_err(|e| {
-            PyValueError::new_err(format!(
-                "goal: a state, a list of states of equal length, or a callable ({e})"
-            ))
-        })?;
-        let (data, shape) = crate::convert::flat(&a);
-        return match *shape {
-            [_] => Ok((data.into_owned(), GoalRegion::Ball)),
-            [n, d] if n > 0 => {
-                let states: Vec<Vec<f64>> = data.chunks_exact(d.max(1)).map(|c| c.to_vec()).collect();
-                Ok((states[0].clone(), GoalRegion::States(states)))
-            }
-            _ => Err(PyValueError::new_err(format!(
-                "goal: shape {shape:?}; expected a state (d,) or states (n, d), n ≥ 1"
-            ))),
-        };
-    }
-    for (what, f) in [("goal_distance", &distance), ("goal_sampler", &sampler)] {
-        if f.as_ref().is_some_and(|f| !f.bind(g.py()).is_callable()) {
-            return Err(PyTypeError::new_err(format!("{what}: must be callable")));
-        }
-    }
-    let (f, me) = (g.clone().unbind(), hooks.clone());
-    let mut region = GoalPredicate::new(move |q| {
-        if me.failed() {
-            return false;
-        }
-        Python::with_gil(|py| {
-            let answer =
-                f.bind(py).call1((numpy::PyArray1::from_slice(py, q),)).and_then(|v| strict_bool(&v, "goal"));
-            answer.unwrap_or_else(|e| {
-                me.fail(e);
-                false
-            })
-        })
-    });
-    if let Some(f) = distance {
-        let me = hooks.clone();
-        region = region.with_distance(move |q| {
-            if me.failed() {
-                return f64::INFINITY;
-            }
-            Python::with_gil(|py| {
-                let answer = f.bind(py).call1((numpy::PyArray1::from_slice(py, q),)).and_then(|v| {
-                    if v.is_instance_of::<pyo3::types::PyBool>() || v.is_none() {
-                        return Err(PyTypeError::new_err(format!(
-                            "goal_distance: must return a float, got {}",
-                            v.repr().map(|r| r.to_string()).unwrap_or_default()
-                        )));
-                    }
-                    let d: f64 = v
-                        .extract()
-                        .map_err(|_| PyTypeError::new_err("goal_distance: must return a float"))?;
-                    if d.is_nan() {
-                        return Err(PyValueError::new_err(format!("goal_distance: returned nan at {q:?}")));
-                    }
-                    Ok(d)
-                });
-                answer.unwrap_or_else(|e| {
-                    me.fail(e);
-                    f64::INFINITY
-                })
-            })
-        });
-    }
-    if let Some(f) = sampler {
-        let (me, space) = (hooks.clone(), space.clone());
-        region = region.with_sampler(move |out| {
-            if me.failed() {
-                return false;
-            }
-            Python::with_gil(|py| {
-                match f.bind(py).call0().and_then(|v| read_state(&v, &space, "goal_sampler")) {
-                    Ok(q) => {
-                        out.copy_from_slice(&q);
-                        true
-                    }
-                    Err(e) => {
-                        me.fail(e);
-                        false
-                    }
-                }
-            })
-        });
-    }
-    Ok((vec![], GoalRegion::Predicate(region)))
-}
-
-/// The first exception a Python state cost raised during a plan.
-type CostError = std::sync::Arc<std::sync::Mutex<Option<PyErr>>>;
-
-/// A Python `f(q) -> float` as a [`StateCost`]: called with the GIL (taken again when the
-/// plan released it); an exception or a non-float answer stops the plan and is raised after
-/// it (the state then costs +inf).
-fn py_state_cost(
-    py: Python<'_>,
-    f: PyObject,
-    what: &'static str,
-    error: &CostError,
-    interrupt: &super::Interrupt,
-) -> PyResult<StateCost> {
-    if !f.bind(py).is_callable() {
-        return Err(PyTypeError::new_err(format!("{what}: must be callable (q: numpy array) -> float")));
-    }
-    let (error, interrupt) = (error.clone(), interrupt.clone());
-    Ok(StateCost::new(move |q| {
-        Python::with_gil(|py| {
-            let fail = |e: PyErr| {
-                error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-                interrupt.fail();
-                f64::INFINITY
-            };
-            if error.lock().unwrap_or_else(|p| p.into_inner()).is_some() {
-                return f64::INFINITY;
-            }
-            let arr = numpy::PyArray1::from_slice(py, q);
-            match f.bind(py).call1((arr,)).and_then(|v| {
-                if v.is_instance_of::<pyo3::types::PyBool>() {
-                    return Err(PyTypeError::new_err(format!("{what}: must return a float, not a bool")));
-                }
-                v.extract::<f64>().map_err(|_| PyTypeError::new_err(format!("{what}: must return a float")))
-            }) {
-                Ok(c) if !c.is_nan() => c,
-                Ok(_) => fail(PyValueError::new_err(format!("{what}: returned nan at {q:?}"))),
-                Err(e) => fail(e),
-            }
-        })
-    }))
-}
-
-/// An objective from Python: a name, a callable (a state-cost integral), or a list of
-/// (objective, weight) pairs (a weighted sum).
-fn objective_of(
-    py: Python<'_>,
-    obj: &Bound<'_, PyAny>,
-    state_cost: &Option<StateCost>,
-    error: &CostError,
-    interrupt: &super::Interrupt,
-) -> PyResult<Objective> {
-    if let Ok(name) = obj.extract::<String>() {
-        let key: String = name.to_lowercase().chars().filter(|c| c.is_alphanumeric()).collect();
-        return match (key.as_str(), state_cost) {
-            ("statecost" | "statecostintegral", Some(c)) => Ok(Objective::StateCost(c.clone())),
-            ("statecost" | "statecostintegral", None) => Err(PyValueError::new_err(
-                "objective: \"statecost\" needs state_cost= (a callable q -> float)",
-            )),
-            ("work" | "mechanicalwork", Some(c)) => Ok(Objective::MechanicalWork {
-                potential: Some(c.clone()),
-                length_weight: cfree::plan::objective::WORK_LENGTH_WEIGHT,
-            }),
-            _ => name.parse::<Objective>().map_err(value_err),
-        };
-    }
-    if obj.is_callable() {
-        return Ok(Objective::StateCost(py_state_cost(
-            py,
-            obj.clone().unbind(),
-            "objective",
-            error,
-            interrupt,
-        )?));
-    }
-    if let Ok(list) = obj.extract::<Vec<Bound<'_, PyAny>>>() {
-        let mut parts = vec![];
-        for item in list {
-            let (o, w): (Bound<'_, PyAny>, f64) = item.extract().map_err(|_| {
-                PyTypeError::new_err("objective: a weighted sum is a list of (objective, weight) pairs")
-            })?;
-            parts.push((objective_of(py, &o, state_cost, error, interrupt)?, w));
-        }
-        return Ok(Objective::Weighted(parts));
-    }
-    Err(PyTypeError::new_err(format!(
-        "objective: a name ({}), a callable state cost, or a list of (objective, weight) pairs; got {}",
-        cfree::plan::objective::OBJECTIVE_NAMES.join(", "),
-        obj.get_type().name().map(|n| n.to_string()).unwrap_or_default()
-    )))
 }
 
 fn with_callable(
