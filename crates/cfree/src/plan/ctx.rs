@@ -94,6 +94,12 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub goal_samples: usize,
     /// The valid-state sampler [`PlanOptions::valid_sampler`] asks for.
     valid_sampler: Option<ValidSampler>,
+    /// A retained search to continue ([`super::Session`]): a resuming planner takes it.
+    pub warm: Option<super::session::Warm<S>>,
+    /// Whether a resuming planner leaves its search in [`Ctx::retained`].
+    pub retain: bool,
+    /// The search a resuming planner leaves when [`Ctx::retain`] asks.
+    pub retained: Option<super::session::Warm<S>>,
 }
 
 /// Validity checks between two polls of the clock (and stop hook) inside one motion check.
@@ -257,6 +263,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             goal_states,
             goal_samples: 0,
             valid_sampler: opts.valid_sampler.map(|k| ValidSampler::new(k, &problem.space)),
+            warm: None,
+            retain: false,
+            retained: None,
         })
     }
 
@@ -626,6 +635,20 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         let o = &self.opts.objective;
         self.best_costs.push((self.elapsed(), self.iterations, o.value(cost)));
         o.satisfies(cost, self.opts.cost_threshold)
+    }
+
+    /// [`Ctx::improved`] for a solution whose path `path` gives (called only when the options
+    /// have an intermediate-solution callback, [`PlanOptions::on_solution`]); true also when
+    /// the callback asks to stop (the planner stops as at the threshold).
+    pub fn improved_with(&mut self, cost: f64, path: impl FnOnce() -> Vec<Vec<f64>>) -> bool {
+        let met = self.improved(cost);
+        if let Some(hook) = self.opts.on_solution.clone() {
+            if !(hook.0)(&path(), self.opts.objective.value(cost)) {
+                self.stopped = true;
+                return true;
+            }
+        }
+        met
     }
 
     /// Seconds since the context was made.

@@ -111,6 +111,7 @@ impl Planner for Est {
     /// OMPL's EST default.
     const GOAL_BIAS: f64 = 0.5;
     const GOAL_REGIONS: bool = true;
+    const RESUMES: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
@@ -123,16 +124,26 @@ impl Planner for Est {
                 "est draws its states near tree nodes (OMPL's sampleUniformNear), not from a state sampler",
             ));
         }
-        let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
-        let mut neighbours = vec![0usize];
+        let (mut tree, mut neighbours) = match ctx.take_trees(1) {
+            Some(w) => {
+                let counts = w.aux.into_iter().next().unwrap_or_default();
+                (
+                    w.trees.into_iter().next().expect("one tree"),
+                    counts.into_iter().map(|c| c as usize).collect(),
+                )
+            }
+            None => (Tree::new(ctx.new_nn(), &problem.start)?, vec![0usize]),
+        };
         let mut weights = Fenwick::default();
-        weights.push(1.0);
+        for &n in &neighbours {
+            weights.push(1.0 / (1.0 + n as f64));
+        }
         let radius = ctx.range / 3.0;
         let d = ctx.space.dim();
         let (mut q_rand, mut q_new, mut q_from) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
         let dim = d as f64;
         let mut found = problem.in_goal(&problem.start).then_some(0);
-        let mut total = 1.0;
+        let mut total = weights.total();
         let topo = ctx.space.topology();
         while found.is_none() && ctx.room_for(tree.len()) && ctx.next_iteration() {
             let pick = weights.find(ctx.unit() * total);
@@ -196,7 +207,9 @@ impl Planner for Est {
         }
         let mut data = PlannerData::default();
         tree.append_to(&mut data);
-        Ok(Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
+        let out = Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() };
+        ctx.keep_trees(vec![tree], vec![neighbours.iter().map(|&n| n as f64).collect()], 0);
+        Ok(out)
     }
 }
 

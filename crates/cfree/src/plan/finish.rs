@@ -46,7 +46,7 @@ where
         let raw_cost = ctx.path_cost(&path);
         if ctx.best_costs.is_empty() {
             // A first-solution planner: its one solution, found about now.
-            ctx.improved(raw_cost);
+            ctx.improved_with(raw_cost, || path.clone());
         }
         if ctx.opts.simplify && path.len() > 2 {
             let shorter = simplify::shortcut(&mut ctx, path.clone());

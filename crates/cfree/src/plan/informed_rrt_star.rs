@@ -35,6 +35,7 @@ pub(crate) struct InformedRrtStar;
 
 impl Planner for InformedRrtStar {
     const OPTIMIZES: bool = true;
+    const RESUMES: bool = true;
 
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where

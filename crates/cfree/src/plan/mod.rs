@@ -60,12 +60,14 @@ mod prm;
 mod rrt;
 mod rrt_connect;
 mod rrt_star;
+pub mod session;
 mod simplify;
 
 pub use goal::{GoalPredicate, GoalRegion};
 pub use objective::{path_cost, Objective, StateCost};
 pub use path::{CertifiedPathValidator, DiscretePathValidator, Path, PathValidator};
 pub use prm::Roadmap;
+pub use session::{Search, Session};
 pub use simplify::{interpolate_path, path_length};
 
 use crate::local::{CertifiedValidator, Clearance};
@@ -91,6 +93,11 @@ pub(crate) trait Planner {
 
     /// Whether the planner optimises the objective ([`PlannerKind::optimizes`]).
     const OPTIMIZES: bool = false;
+
+    /// Whether the planner continues a retained search ([`Session`]: it takes `Ctx::warm`
+    /// and leaves its search in `Ctx::retained` when `Ctx::retain` asks); one that does not
+    /// is refused by name when asked to continue.
+    const RESUMES: bool = false;
 
     /// Runs the planner until it solves `problem` or a limit stops it.
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
@@ -138,6 +145,13 @@ macro_rules! planners {
             pub fn takes_goal_regions(self) -> bool {
                 match self {
                     $( PlannerKind::$V => <$P as Planner>::GOAL_REGIONS ),+
+                }
+            }
+
+            /// Whether the planner can continue a retained search ([`Session::solve`] again).
+            pub fn resumes(self) -> bool {
+                match self {
+                    $( PlannerKind::$V => <$P as Planner>::RESUMES ),+
                 }
             }
         }
@@ -349,6 +363,31 @@ pub struct PlanOptions {
     /// objective) is ≤ this (≥ for `maxminclearance`); `None` = run to the limit (OMPL's
     /// default threshold for path length, 0, is never met either).
     pub cost_threshold: Option<f64>,
+    /// Called with the path (its states as the planner holds them, before simplification)
+    /// and its cost (OMPL's value of the objective) each time an optimising planner improves
+    /// its best solution, and once when a first-solution planner finds its path (OMPL's
+    /// intermediate-solution callback); returning false stops the planner as a time limit does.
+    pub on_solution: Option<SolutionHook>,
+}
+
+/// The function behind a [`SolutionHook`]: (path, cost) → whether to go on.
+pub type SolutionFn = std::sync::Arc<dyn Fn(&[Vec<f64>], f64) -> bool + Send + Sync>;
+
+/// An intermediate-solution callback ([`PlanOptions::on_solution`]).
+#[derive(Clone)]
+pub struct SolutionHook(pub SolutionFn);
+
+impl SolutionHook {
+    /// A hook around `f`.
+    pub fn new(f: impl Fn(&[Vec<f64>], f64) -> bool + Send + Sync + 'static) -> Self {
+        SolutionHook(std::sync::Arc::new(f))
+    }
+}
+
+impl std::fmt::Debug for SolutionHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SolutionHook")
+    }
 }
 
 /// The function behind a [`StateSampler`].
@@ -423,6 +462,7 @@ impl Default for PlanOptions {
             state_sampler: None,
             objective: Objective::PathLength,
             cost_threshold: None,
+            on_solution: None,
         }
     }
 }
@@ -576,7 +616,37 @@ where
     run(ctx, problem)
 }
 
-fn run<S, V>(mut ctx: Ctx<'_, S, V>, problem: &Problem<S>) -> Result<PlanResult>
+fn run<S, V>(ctx: Ctx<'_, S, V>, problem: &Problem<S>) -> Result<PlanResult>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    run_keep(ctx, problem).0
+}
+
+/// [`run`], handing back the planner's retained search (the warm start it was given when it
+/// failed before taking it) and the samples drawn, for [`Session`].
+pub(crate) fn run_keep<S, V>(mut ctx: Ctx<'_, S, V>, problem: &Problem<S>) -> (Result<PlanResult>, Kept<S>)
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let checked = check_run(&ctx, problem);
+    if let Err(e) = checked {
+        return (Err(e), Kept { search: ctx.warm.take(), drawn: ctx.drawn });
+    }
+    let outcome = solve(ctx.opts.planner, &mut ctx, problem);
+    let kept = Kept { search: ctx.retained.take().or_else(|| ctx.warm.take()), drawn: ctx.drawn };
+    (outcome.and_then(|o| finish::finish(ctx, problem, o)), kept)
+}
+
+/// What [`run_keep`] hands back besides the result.
+pub(crate) struct Kept<S: Space + Clone> {
+    pub search: Option<session::Warm<S>>,
+    pub drawn: u64,
+}
+
+fn check_run<S, V>(ctx: &Ctx<'_, S, V>, problem: &Problem<S>) -> Result<()>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
@@ -605,9 +675,7 @@ where
             ),
         ));
     }
-    ctx.check_objective()?;
-    let outcome = solve(ctx.opts.planner, &mut ctx, problem)?;
-    finish::finish(ctx, problem, outcome)
+    ctx.check_objective()
 }
 
 #[cfg(test)]

@@ -250,7 +250,11 @@ impl<S: Space + Clone> Roadmap<S> {
         ctx: &mut Ctx<'_, S, V>,
         problem: &Problem<S>,
     ) -> Result<Outcome> {
-        let s = self.add_milestone(ctx, &problem.start)?;
+        // A start already in the roadmap (the same query continued) is not added twice.
+        let s = match self.milestone_at(&problem.start)? {
+            Some(v) => v,
+            None => self.add_milestone(ctx, &problem.start)?,
+        };
         let mut goals: Vec<usize> = (0..self.len()).filter(|&v| problem.in_goal(self.point(v))).collect();
         let exact = problem.goal_tolerance == 0.0 && !matches!(problem.goal_region, GoalRegion::Predicate(_));
         if exact {
@@ -284,7 +288,7 @@ impl<S: Space + Clone> Roadmap<S> {
                         if c < best_cost {
                             best_cost = c;
                             path = Some(p);
-                            if ctx.improved(c) {
+                            if ctx.improved_with(c, || pts.clone()) {
                                 break;
                             }
                         }
@@ -333,6 +337,11 @@ impl<S: Space + Clone> Roadmap<S> {
             data: self.data(),
             nn: self.nn.name(),
         })
+    }
+
+    /// The milestone exactly at `q`, if any.
+    fn milestone_at(&self, q: &[f64]) -> Result<Option<usize>> {
+        Ok(self.nn.nearest(q)?.filter(|nb| self.point(nb.id) == q).map(|nb| nb.id))
     }
 
     fn point(&self, v: usize) -> &[f64] {
@@ -421,8 +430,16 @@ where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    let mut rm = Roadmap::with_flavour(problem.space.clone(), flavour, ctx.opts.nn);
-    rm.query(ctx, problem)
+    let mut rm = match ctx.warm.take() {
+        Some(super::session::Warm::Roadmap(rm)) if rm.flavour == flavour => *rm,
+        _ => Roadmap::with_flavour(problem.space.clone(), flavour, ctx.opts.nn),
+    };
+    rm.edge_costs.clear();
+    let out = rm.query(ctx, problem);
+    if ctx.retain {
+        ctx.retained = Some(super::session::Warm::Roadmap(Box::new(rm)));
+    }
+    out
 }
 
 /// One [`Planner`] per flavour of the roadmap, registered as `prm`, `lazyprm` and `prmstar`.
@@ -434,6 +451,7 @@ macro_rules! roadmap_planner {
         impl Planner for $P {
             const GOAL_REGIONS: bool = true;
             const VALID_SAMPLER: bool = true;
+            const RESUMES: bool = true;
 
             const OPTIMIZES: bool = $flavour as u8 == Flavour::Star as u8;
 

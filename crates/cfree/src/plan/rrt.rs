@@ -111,12 +111,16 @@ pub(crate) struct Rrt;
 impl Planner for Rrt {
     const GOAL_REGIONS: bool = true;
     const VALID_SAMPLER: bool = true;
+    const RESUMES: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
+        let mut tree = match ctx.take_trees(1) {
+            Some(w) => w.trees.into_iter().next().expect("one tree"),
+            None => Tree::new(ctx.new_nn(), &problem.start)?,
+        };
         let d = ctx.space.dim();
         let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
         let mut found = None;
@@ -132,6 +136,8 @@ impl Planner for Rrt {
         }
         let mut data = PlannerData::default();
         tree.append_to(&mut data);
-        Ok(Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
+        let out = Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() };
+        ctx.keep_trees(vec![tree], vec![], 0);
+        Ok(out)
     }
 }

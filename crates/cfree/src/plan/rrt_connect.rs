@@ -67,14 +67,23 @@ pub(crate) struct RrtConnect;
 impl Planner for RrtConnect {
     const GOAL_REGIONS: bool = true;
     const VALID_SAMPLER: bool = true;
+    const RESUMES: bool = true;
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
         let d = ctx.space.dim();
-        let goal_tree = goal_tree(ctx, problem)?;
-        let mut trees = [Tree::new(ctx.new_nn(), &problem.start)?, goal_tree];
+        let (mut trees, mut it) = match ctx.take_trees(2) {
+            Some(w) => {
+                let mut t = w.trees.into_iter();
+                ([t.next().expect("two trees"), t.next().expect("two trees")], w.turn)
+            }
+            None => {
+                let goal_tree = goal_tree(ctx, problem)?;
+                ([Tree::new(ctx.new_nn(), &problem.start)?, goal_tree], 0)
+            }
+        };
         ctx.split_streams()?;
         let sampled_goal = matches!(&problem.goal_region, GoalRegion::Predicate(_));
         let mut q_goal = vec![0.0; d];
@@ -88,7 +97,6 @@ impl Planner for RrtConnect {
             found = Some(vec![problem.start.clone()]);
         }
         let region = problem.goal_tolerance > 0.0 || sampled_goal;
-        let mut it = 0usize;
         while found.is_none() && ctx.room_for(trees[0].len() + trees[1].len()) && ctx.next_iteration() {
             if sampled_goal
                 && ctx.goal_samples < trees[1].len() / 2
@@ -145,7 +153,9 @@ impl Planner for RrtConnect {
         let mut data = PlannerData::default();
         trees[0].append_to(&mut data);
         trees[1].append_to(&mut data);
-        Ok(Outcome { path: found, data, nn: trees[0].nn.name() })
+        let nn = trees[0].nn.name();
+        ctx.keep_trees(Vec::from(trees), vec![], it);
+        Ok(Outcome { path: found, data, nn })
     }
 }
 

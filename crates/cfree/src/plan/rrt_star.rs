@@ -29,6 +29,7 @@ impl Planner for RrtStar {
     const GOAL_REGIONS: bool = true;
     const VALID_SAMPLER: bool = true;
     const OPTIMIZES: bool = true;
+    const RESUMES: bool = true;
 
     fn solve<S, V>(ctx: &mut Ctx<'_, S, V>, problem: &Problem<S>) -> Result<Outcome>
     where
@@ -57,21 +58,73 @@ where
     V: FnMut(&[f64]) -> bool,
 {
     let obj = ctx.opts.objective.clone();
-    let (additive, length) = (obj.is_additive(), obj.is_length());
-    let reuse_reverse = !length && ctx.space.is_symmetric();
-    let mut tree = Tree::new(ctx.new_nn(), &problem.start)?;
-    let mut cost = vec![obj.identity()];
+    if let Some(w) = ctx.take_trees(1) {
+        return resume_star(ctx, problem, sample, w);
+    }
+    let tree = Tree::new(ctx.new_nn(), &problem.start)?;
     // The cost of the motion from each node's parent (for max-combined objectives, whose
     // subtree costs are recomputed rather than shifted).
-    let mut edge = vec![obj.identity()];
-    let mut children: Vec<Vec<usize>> = vec![vec![]];
-    let mut goals: Vec<usize> = vec![];
-    let mut best_cost = obj.infinite();
-    if problem.in_goal(&problem.start) {
+    let (cost, edge) = (vec![obj.identity()], vec![obj.identity()]);
+    let children: Vec<Vec<usize>> = vec![vec![]];
+    grow_star(ctx, problem, sample, StarTree { tree, cost, edge, children, goals: vec![] }, true)
+}
+
+/// An RRT* tree: the nodes, their costs from the start, the costs of the motions from their
+/// parents, their children, the nodes in the goal region.
+struct StarTree<S: Space + Clone> {
+    tree: Tree<S>,
+    cost: Vec<f64>,
+    edge: Vec<f64>,
+    children: Vec<Vec<usize>>,
+    goals: Vec<usize>,
+}
+
+/// Continues a retained RRT* tree (its costs and motion costs kept; children and goal nodes
+/// recomputed).
+fn resume_star<S, V>(
+    ctx: &mut Ctx<'_, S, V>,
+    problem: &Problem<S>,
+    sample: &mut StarSampler<'_, S, V>,
+    w: super::session::WarmTrees<S>,
+) -> Result<Outcome>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let tree = w.trees.into_iter().next().expect("one tree");
+    let mut aux = w.aux.into_iter();
+    let (cost, edge) = (aux.next().unwrap_or_default(), aux.next().unwrap_or_default());
+    let mut children = vec![vec![]; tree.len()];
+    for (id, &p) in tree.parent.iter().enumerate() {
+        if p != id {
+            children[p].push(id);
+        }
+    }
+    let goals = (0..tree.len()).filter(|&id| problem.in_goal(tree.point(id))).collect();
+    grow_star(ctx, problem, sample, StarTree { tree, cost, edge, children, goals }, false)
+}
+
+fn grow_star<S, V>(
+    ctx: &mut Ctx<'_, S, V>,
+    problem: &Problem<S>,
+    sample: &mut StarSampler<'_, S, V>,
+    star: StarTree<S>,
+    fresh: bool,
+) -> Result<Outcome>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let obj = ctx.opts.objective.clone();
+    let (additive, length) = (obj.is_additive(), obj.is_length());
+    let reuse_reverse = !length && ctx.space.is_symmetric();
+    let StarTree { mut tree, mut cost, mut edge, mut children, mut goals } = star;
+    let mut best_cost = goals.iter().map(|&g| cost[g]).fold(obj.infinite(), f64::min);
+    if fresh && problem.in_goal(&problem.start) {
         goals.push(0);
         best_cost = cost[0];
-        if ctx.improved(best_cost) {
-            return finish_star(&tree, &cost, &goals);
+        if ctx.improved_with(best_cost, || vec![problem.start.clone()]) {
+            return finish_star(ctx, tree, cost, edge, &goals);
         }
     }
     let d = ctx.space.dim();
@@ -163,18 +216,35 @@ where
             let now = goals.iter().map(|&g| cost[g]).fold(obj.infinite(), f64::min);
             if now < best_cost {
                 best_cost = now;
-                if ctx.improved(best_cost) {
+                let best_path = || match goals.iter().find(|&&g| cost[g] == now) {
+                    Some(&g) => tree.path_from_root(g),
+                    None => vec![],
+                };
+                if ctx.improved_with(best_cost, best_path) {
                     break;
                 }
             }
         }
     }
-    finish_star(&tree, &cost, &goals)
+    finish_star(ctx, tree, cost, edge, &goals)
 }
 
-fn finish_star<S: Space + Clone>(tree: &Tree<S>, cost: &[f64], goals: &[usize]) -> Result<Outcome> {
+/// The best path into the goal region; the tree kept for a [`super::Session`] when asked.
+fn finish_star<S, V>(
+    ctx: &mut Ctx<'_, S, V>,
+    tree: Tree<S>,
+    cost: Vec<f64>,
+    edge: Vec<f64>,
+    goals: &[usize],
+) -> Result<Outcome>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
     let best = goals.iter().copied().min_by(|&a, &b| cost[a].total_cmp(&cost[b]).then(a.cmp(&b)));
     let mut data = PlannerData::default();
     tree.append_to(&mut data);
-    Ok(Outcome { path: best.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() })
+    let out = Outcome { path: best.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() };
+    ctx.keep_trees(vec![tree], vec![cost, edge], 0);
+    Ok(out)
 }
