@@ -30,6 +30,7 @@ from ._cfree import (  # noqa: F401
     Path,
     Dubins,
     PlanResult,
+    Planner,
     ReedsShepp,
     Scene,
     dubins,
@@ -130,6 +131,7 @@ __all__ = [
     "Scene",
     "plan",
     "PlanResult",
+    "Planner",
     "Robot",
     "Environment",
 ]

@@ -380,6 +380,7 @@ def plan(
     | None = None,
     cost_threshold: float | None = None,
     state_cost: Callable[[FloatArray], float] | None = None,
+    on_solution: Callable[[FloatArray, float], object] | None = None,
 ) -> PlanResult:
     """Plans on a Scene or on space/start/goal/is_valid.
 
@@ -389,6 +390,51 @@ def plan(
     callable () -> state. valid_sampler: "uniform", "obstacle", "gaussian" or "bridge".
     """
     ...
+
+class Planner:
+    """A planner object (OMPL's SimpleSetup/Planner): set up once, solve again to continue.
+
+    Options are cfree.plan's. solve() continues the search held (rrt, rrtconnect, est,
+    rrtstar, informedrrtstar, prm, lazyprm, prmstar; another planner's second solve without
+    clear() raises ValueError naming it); clear() drops it (the next solve equals a fresh
+    planner's); clear_query() keeps a prm-family roadmap for a new set_start_goal().
+    """
+    def __init__(
+        self,
+        space: Space | None = None,
+        is_valid: Callable[[FloatArray], bool] | None = None,
+        planner: str | None = None,
+        *,
+        scene: Scene | None = None,
+        start: Sequence[float] | None = None,
+        goal: npt.ArrayLike | Callable[[FloatArray], bool] | None = None,
+        **options: Any,
+    ) -> None: ...
+    def set_start_goal(
+        self,
+        start: Sequence[float],
+        goal: npt.ArrayLike | Callable[[FloatArray], bool],
+        goal_tolerance: float | None = None,
+    ) -> None: ...
+    def solve(self, time_limit: float | None = None) -> PlanResult: ...
+    def clear(self) -> None: ...
+    def clear_query(self) -> None: ...
+    def planner_data(self) -> dict[str, npt.NDArray[Any]]:
+        """vertices (m, d) float64 and edges (k, 2) int64 of the tree(s) or roadmap held."""
+        ...
+    @property
+    def progress(self) -> dict[str, Any]:
+        """iterations, solves, time, vertices, "best cost" (since the last clear())."""
+        ...
+    @property
+    def best_costs(self) -> list[tuple[float, int, float]]:
+        """(seconds, iterations, cost) each time the query's best solution improved."""
+        ...
+    @property
+    def stats(self) -> dict[str, Any]: ...
+    def settings(self) -> dict[str, Any]:
+        """Every setting with its value, defaults filled in."""
+        ...
 
 class Environment:
     """Obstacles for a Robot: boxes, exact cylinders, spheres (from cfree.mbm.load)."""

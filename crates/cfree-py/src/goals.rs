@@ -19,12 +19,12 @@ pub(crate) struct Hooks {
 }
 
 impl Hooks {
-    fn fail(&self, e: PyErr) {
+    pub(crate) fn fail(&self, e: PyErr) {
         self.err.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
         self.interrupt.fail();
     }
 
-    fn failed(&self) -> bool {
+    pub(crate) fn failed(&self) -> bool {
         self.err.lock().unwrap_or_else(|p| p.into_inner()).is_some()
     }
 

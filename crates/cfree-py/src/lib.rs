@@ -18,6 +18,7 @@
 //! | `planning.rs` | car paths, scenes, `plan`, the viewer page |
 //! | `goals.rs`, `objective.rs` | `plan`'s goal and sampler hooks; its objectives |
 //! | `path.rs` | `Path`: OMPL's path measures and simplification |
+//! | `planner_obj.rs` | `Planner`: a planner object keeping its search across solves |
 //! | `kino.rs` | `cfree.kino`: systems, simulators, control-based planning |
 //! | `robot.rs` | `Robot.from_urdf`, batched `fk` and `is_valid`, `Environment`, `cfree.mbm.load` |
 
@@ -37,6 +38,7 @@ mod nn;
 mod objective;
 mod path;
 mod planar;
+mod planner_obj;
 mod planning;
 mod robot;
 mod sampling;
@@ -59,6 +61,7 @@ fn _cfree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<bench::PyBenchConfig>()?;
     m.add_function(wrap_pyfunction!(bench::bench_record, m)?)?;
     path::register(m)?;
+    planner_obj::register(m)?;
     m.add_class::<car_paths::PyDubins>()?;
     m.add_class::<car_paths::PyReedsShepp>()?;
     m.add_class::<car_paths::PyCarPath>()?;

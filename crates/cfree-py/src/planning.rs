@@ -343,13 +343,20 @@ impl PyPlanResult {
 /// (≥ for maxminclearance); without one it runs to the time or iteration limit. The other
 /// planners return their first path whatever the objective (as OMPL's do) and report its
 /// cost and `threshold_met`.
+///
+/// `on_solution(path, cost)`: called with the path ((n, d) array, before simplification) and
+/// its cost each time an optimising planner improves its best solution, and once when a
+/// first-solution planner finds its path (OMPL's intermediate-solution callback); an
+/// exception raised in it stops the planner and is raised. `cfree.Planner` keeps a search
+/// across solves.
 #[pyfunction]
 #[pyo3(signature = (scene = None, planner = None, sampler = None, rng = None, nn = None, seed = None,
     time_limit = None, simplify = None, *, space = None, start = None, goal = None, is_valid = None,
     goal_tolerance = None, max_iterations = None, range = None, goal_bias = None, resolution = None,
     k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None,
     clearance = None, robot_radius = None, goal_distance = None, goal_sampler = None,
-    valid_sampler = None, objective = None, cost_threshold = None, state_cost = None))]
+    valid_sampler = None, objective = None, cost_threshold = None, state_cost = None,
+    on_solution = None, _search = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -384,6 +391,8 @@ pub fn plan(
     objective: Option<PyObject>,
     cost_threshold: Option<f64>,
     state_cost: Option<PyObject>,
+    on_solution: Option<PyObject>,
+    _search: Option<Bound<'_, crate::planner_obj::PyPlanner>>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
         Some(s) => s.inner.planner.clone(),
@@ -444,6 +453,20 @@ pub fn plan(
     o.interpolate = interpolate;
     let interrupt = hooks.interrupt.clone();
     o.stop = Some(interrupt.hook());
+    if let Some(f) = on_solution {
+        o.on_solution = Some(crate::planner_obj::solution_hook(f, &hooks)?);
+    }
+    // A `cfree.Planner`'s solve: its retained search is continued.
+    let mut held = match &_search {
+        Some(p) => Some(p.try_borrow_mut().map_err(|_| {
+            PyValueError::new_err("Planner: already solving (solve() called from its own callback)")
+        })?),
+        None => None,
+    };
+    if let Some(p) = held.as_mut() {
+        p.options = Some(o.clone());
+    }
+    let mut search = held.as_mut().map(|p| &mut p.search);
     let problem_seen;
     let cost_error = objective_arg(py, &mut o, objective, state_cost, cost_threshold, &interrupt)?;
     let r = match (&scene, space) {
@@ -463,13 +486,16 @@ pub fn plan(
             match is_valid {
                 None => {
                     let sc = &s.inner;
-                    let r = py.allow_threads(|| {
-                        plan_with_clearance(&problem, |q| sc.is_valid(q), sc.clearance_query(), &o)
+                    let r = py.allow_threads(|| match search.as_mut() {
+                        Some(s) => {
+                            s.plan_with_clearance(&problem, |q| sc.is_valid(q), sc.clearance_query(), &o)
+                        }
+                        None => plan_with_clearance(&problem, |q| sc.is_valid(q), sc.clearance_query(), &o),
                     });
                     interrupt.raise()?;
                     r.map_err(value_err)
                 }
-                Some(f) => with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt),
+                Some(f) => with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt, search),
             }
         }
         (None, Some(space)) => {
@@ -485,7 +511,7 @@ pub fn plan(
                 goal_region,
             };
             problem_seen = Some(problem.clone());
-            with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt)
+            with_callable(py, &problem, f, &o, batch, user_clearance, &interrupt, search)
         }
         (Some(_), Some(_)) => return Err(PyValueError::new_err("space: give a scene or a space, not both")),
         (None, None) => {
@@ -507,6 +533,7 @@ pub fn plan(
     Ok(PyPlanResult { r, goal_distance: goal_dist })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn with_callable(
     py: Python<'_>,
     problem: &Problem<AnySpace>,
@@ -515,6 +542,7 @@ fn with_callable(
     batch: Option<bool>,
     clearance: Option<UserClearance<'_, '_>>,
     interrupt: &super::Interrupt,
+    search: Option<&mut cfree::plan::Search<AnySpace>>,
 ) -> PyResult<PlanResult> {
     let f = f.bind(py);
     if !f.is_callable() {
@@ -580,14 +608,20 @@ fn with_callable(
                 }
             }
         };
-        plan_with_clearance(problem, check, c, o)
+        match search {
+            Some(s) => s.plan_with_clearance(problem, check, c, o),
+            None => plan_with_clearance(problem, check, c, o),
+        }
     } else if batch {
         let single = |q: &[f64]| {
             let mut out = [false];
             call_rows(q, &mut out);
             out[0]
         };
-        plan_batched(problem, single, call_rows, o)
+        match search {
+            Some(s) => s.plan_batched(problem, single, call_rows, o),
+            None => plan_batched(problem, single, call_rows, o),
+        }
     } else {
         let arg = StateArg::new(py, d);
         let check = |q: &[f64]| -> bool {
@@ -602,7 +636,10 @@ fn with_callable(
                 }
             }
         };
-        run_plan(problem, check, o)
+        match search {
+            Some(s) => s.plan(problem, check, o),
+            None => run_plan(problem, check, o),
+        }
     };
     if let Some(e) = error.into_inner() {
         return Err(e);
