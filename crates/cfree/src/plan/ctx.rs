@@ -95,11 +95,11 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     /// The valid-state sampler [`PlanOptions::valid_sampler`] asks for.
     valid_sampler: Option<ValidSampler>,
     /// A retained search to continue ([`super::Session`]): a resuming planner takes it.
-    pub warm: Option<super::session::Warm<S>>,
+    pub warm: Option<super::warm::Warm<S>>,
     /// Whether a resuming planner leaves its search in [`Ctx::retained`].
     pub retain: bool,
     /// The search a resuming planner leaves when [`Ctx::retain`] asks.
-    pub retained: Option<super::session::Warm<S>>,
+    pub retained: Option<super::warm::Warm<S>>,
 }
 
 /// Validity checks between two polls of the clock (and stop hook) inside one motion check.
@@ -649,6 +649,27 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             }
         }
         met
+    }
+
+    /// The retained trees to continue (`(nodes, parents)` each), when there are `n` of them.
+    pub(crate) fn take_trees(&mut self, n: usize) -> Option<super::warm::WarmTrees<S>> {
+        match self.warm.take() {
+            Some(super::warm::Warm::Trees(w)) if w.trees.len() == n => Some(w),
+            _ => None,
+        }
+    }
+
+    /// Leaves trees (`(nodes, parents)` each) for a [`super::Session`], when
+    /// [`Ctx::retain`] asks.
+    pub(crate) fn keep_trees(
+        &mut self,
+        trees: Vec<(AnyNearestNeighbors<S>, Vec<usize>)>,
+        aux: Vec<Vec<f64>>,
+        turn: usize,
+    ) {
+        if self.retain {
+            self.retained = Some(super::warm::Warm::Trees(super::warm::WarmTrees { trees, aux, turn }));
+        }
     }
 
     /// Seconds since the context was made.

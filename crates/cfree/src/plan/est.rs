@@ -128,7 +128,7 @@ impl Planner for Est {
             Some(w) => {
                 let counts = w.aux.into_iter().next().unwrap_or_default();
                 (
-                    w.trees.into_iter().next().expect("one tree"),
+                    Tree::from_parts(w.trees.into_iter().next().expect("one tree")),
                     counts.into_iter().map(|c| c as usize).collect(),
                 )
             }
@@ -208,7 +208,7 @@ impl Planner for Est {
         let mut data = PlannerData::default();
         tree.append_to(&mut data);
         let out = Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() };
-        ctx.keep_trees(vec![tree], vec![neighbours.iter().map(|&n| n as f64).collect()], 0);
+        ctx.keep_trees(vec![tree.into_parts()], vec![neighbours.iter().map(|&n| n as f64).collect()], 0);
         Ok(out)
     }
 }

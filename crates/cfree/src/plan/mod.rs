@@ -62,6 +62,7 @@ mod rrt_connect;
 mod rrt_star;
 pub mod session;
 mod simplify;
+mod warm;
 
 pub use goal::{GoalPredicate, GoalRegion};
 pub use objective::{path_cost, Objective, StateCost};
@@ -642,7 +643,7 @@ where
 
 /// What [`run_keep`] hands back besides the result.
 pub(crate) struct Kept<S: Space + Clone> {
-    pub search: Option<session::Warm<S>>,
+    pub search: Option<warm::Warm<S>>,
     pub drawn: u64,
 }
 

@@ -33,6 +33,7 @@
 use super::ctx::Ctx;
 use super::goal::{GoalRegion, FIRST_GOAL_TRIES};
 use super::graph::{Components, Graph};
+use super::warm::{Warm, WarmRoadmap};
 use super::{finish, Outcome, PlanOptions, PlanResult, Planner, PlannerData, PlannerKind, Problem};
 use crate::local::Known;
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors, NnKind};
@@ -431,13 +432,21 @@ where
     V: FnMut(&[f64]) -> bool,
 {
     let mut rm = match ctx.warm.take() {
-        Some(super::session::Warm::Roadmap(rm)) if rm.flavour == flavour => *rm,
+        Some(Warm::Roadmap(w)) if w.kind == flavour.kind() => Roadmap {
+            nn: w.nn,
+            graph: w.graph,
+            comps: w.comps,
+            unchecked: w.unchecked,
+            ..Roadmap::with_flavour(problem.space.clone(), flavour, ctx.opts.nn)
+        },
         _ => Roadmap::with_flavour(problem.space.clone(), flavour, ctx.opts.nn),
     };
     rm.edge_costs.clear();
     let out = rm.query(ctx, problem);
     if ctx.retain {
-        ctx.retained = Some(super::session::Warm::Roadmap(Box::new(rm)));
+        let Roadmap { nn, graph, comps, unchecked, .. } = rm;
+        let kind = flavour.kind();
+        ctx.retained = Some(Warm::Roadmap(Box::new(WarmRoadmap { kind, nn, graph, comps, unchecked })));
     }
     out
 }

@@ -27,6 +27,16 @@ impl<S: Space + Clone> Tree<S> {
         Ok(t)
     }
 
+    /// A tree from its nodes and parents (a retained search).
+    pub fn from_parts((nn, parent): (AnyNearestNeighbors<S>, Vec<usize>)) -> Self {
+        Tree { nn, parent }
+    }
+
+    /// The nodes and parents (to retain the search).
+    pub fn into_parts(self) -> (AnyNearestNeighbors<S>, Vec<usize>) {
+        (self.nn, self.parent)
+    }
+
     /// Adds another root (a forest: the goal tree of several goal states).
     pub fn add_root(&mut self, q: &[f64]) -> Result<usize> {
         let id = self.nn.add(q)?;
@@ -118,7 +128,7 @@ impl Planner for Rrt {
         V: FnMut(&[f64]) -> bool,
     {
         let mut tree = match ctx.take_trees(1) {
-            Some(w) => w.trees.into_iter().next().expect("one tree"),
+            Some(w) => Tree::from_parts(w.trees.into_iter().next().expect("one tree")),
             None => Tree::new(ctx.new_nn(), &problem.start)?,
         };
         let d = ctx.space.dim();
@@ -137,7 +147,7 @@ impl Planner for Rrt {
         let mut data = PlannerData::default();
         tree.append_to(&mut data);
         let out = Outcome { path: found.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() };
-        ctx.keep_trees(vec![tree], vec![], 0);
+        ctx.keep_trees(vec![tree.into_parts()], vec![], 0);
         Ok(out)
     }
 }

@@ -76,7 +76,7 @@ impl Planner for RrtConnect {
         let d = ctx.space.dim();
         let (mut trees, mut it) = match ctx.take_trees(2) {
             Some(w) => {
-                let mut t = w.trees.into_iter();
+                let mut t = w.trees.into_iter().map(Tree::from_parts);
                 ([t.next().expect("two trees"), t.next().expect("two trees")], w.turn)
             }
             None => {
@@ -154,7 +154,7 @@ impl Planner for RrtConnect {
         trees[0].append_to(&mut data);
         trees[1].append_to(&mut data);
         let nn = trees[0].nn.name();
-        ctx.keep_trees(Vec::from(trees), vec![], it);
+        ctx.keep_trees(trees.into_iter().map(Tree::into_parts).collect(), vec![], it);
         Ok(Outcome { path: found, data, nn })
     }
 }

@@ -85,13 +85,13 @@ fn resume_star<S, V>(
     ctx: &mut Ctx<'_, S, V>,
     problem: &Problem<S>,
     sample: &mut StarSampler<'_, S, V>,
-    w: super::session::WarmTrees<S>,
+    w: super::warm::WarmTrees<S>,
 ) -> Result<Outcome>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    let tree = w.trees.into_iter().next().expect("one tree");
+    let tree = Tree::from_parts(w.trees.into_iter().next().expect("one tree"));
     let mut aux = w.aux.into_iter();
     let (cost, edge) = (aux.next().unwrap_or_default(), aux.next().unwrap_or_default());
     let mut children = vec![vec![]; tree.len()];
@@ -245,6 +245,6 @@ where
     let mut data = PlannerData::default();
     tree.append_to(&mut data);
     let out = Outcome { path: best.map(|id| tree.path_from_root(id)), data, nn: tree.nn.name() };
-    ctx.keep_trees(vec![tree], vec![cost, edge], 0);
+    ctx.keep_trees(vec![tree.into_parts()], vec![cost, edge], 0);
     Ok(out)
 }

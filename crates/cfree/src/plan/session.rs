@@ -23,44 +23,11 @@
 //! except the planner data handed out in each [`PlanResult`].
 
 use super::ctx::Ctx;
-use super::prm::Roadmap;
-use super::rrt::Tree;
+use super::warm::Warm;
 use super::{PlanOptions, PlanResult, PlannerData, PlannerKind, Problem, Validation};
 use crate::local::{CertifiedValidator, Clearance};
 use crate::space::Space;
 use crate::{Error, Result};
-
-/// A tree planner's retained search: its trees, per-node numbers it keeps (RRT*'s costs,
-/// EST's neighbour counts), whose turn it is (RRT-Connect).
-pub(crate) struct WarmTrees<S: Space + Clone> {
-    pub trees: Vec<Tree<S>>,
-    pub aux: Vec<Vec<f64>>,
-    pub turn: usize,
-}
-
-/// A planner's retained search, handed to it through `Ctx::warm` and back through
-/// `Ctx::retained`.
-pub(crate) enum Warm<S: Space + Clone> {
-    Trees(WarmTrees<S>),
-    Roadmap(Box<Roadmap<S>>),
-}
-
-impl<S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'_, S, V> {
-    /// The retained trees to continue, when there are `n` of them.
-    pub(crate) fn take_trees(&mut self, n: usize) -> Option<WarmTrees<S>> {
-        match self.warm.take() {
-            Some(Warm::Trees(w)) if w.trees.len() == n => Some(w),
-            _ => None,
-        }
-    }
-
-    /// Leaves the trees for a [`Session`] (dropped unless `Ctx::retain` asks).
-    pub(crate) fn keep_trees(&mut self, trees: Vec<Tree<S>>, aux: Vec<Vec<f64>>, turn: usize) {
-        if self.retain {
-            self.retained = Some(Warm::Trees(WarmTrees { trees, aux, turn }));
-        }
-    }
-}
 
 /// The planners that continue a search, for error messages.
 const RESUMING: &str = "rrt, rrtconnect, est, rrtstar, informedrrtstar, prm, lazyprm, prmstar";
