@@ -97,6 +97,12 @@ pub(crate) struct Ctx<'o, S: Space + Clone, V> {
     pub goal_samples: usize,
     /// The valid-state sampler [`PlanOptions::valid_sampler`] asks for.
     valid_sampler: Option<ValidSampler>,
+    /// A retained search to continue ([`super::Session`]): a resuming planner takes it.
+    pub warm: Option<super::warm::Warm<S>>,
+    /// Whether a resuming planner leaves its search in [`Ctx::retained`].
+    pub retain: bool,
+    /// The search a resuming planner leaves when [`Ctx::retain`] asks.
+    pub retained: Option<super::warm::Warm<S>>,
 }
 
 /// The share of a finite time limit an optimising planner (one that runs to its deadline)
@@ -266,6 +272,9 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
             goal_states,
             goal_samples: 0,
             valid_sampler: opts.valid_sampler.map(|k| ValidSampler::new(k, &problem.space)),
+            warm: None,
+            retain: false,
+            retained: None,
         })
     }
 
@@ -651,6 +660,41 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         let o = &self.opts.objective;
         self.best_costs.push((self.elapsed(), self.iterations, o.value(cost)));
         o.satisfies(cost, self.opts.cost_threshold)
+    }
+
+    /// [`Ctx::improved`] for a solution whose path `path` gives (called only when the options
+    /// have an intermediate-solution callback, [`PlanOptions::on_solution`]); true also when
+    /// the callback asks to stop (the planner stops as at the threshold).
+    pub fn improved_with(&mut self, cost: f64, path: impl FnOnce() -> Vec<Vec<f64>>) -> bool {
+        let met = self.improved(cost);
+        if let Some(hook) = self.opts.on_solution.clone() {
+            if !(hook.0)(&path(), self.opts.objective.value(cost)) {
+                self.stopped = true;
+                return true;
+            }
+        }
+        met
+    }
+
+    /// The retained trees to continue (`(nodes, parents)` each), when there are `n` of them.
+    pub(crate) fn take_trees(&mut self, n: usize) -> Option<super::warm::WarmTrees<S>> {
+        match self.warm.take() {
+            Some(super::warm::Warm::Trees(w)) if w.trees.len() == n => Some(w),
+            _ => None,
+        }
+    }
+
+    /// Leaves trees (`(nodes, parents)` each) for a [`super::Session`], when
+    /// [`Ctx::retain`] asks.
+    pub(crate) fn keep_trees(
+        &mut self,
+        trees: Vec<(AnyNearestNeighbors<S>, Vec<usize>)>,
+        aux: Vec<Vec<f64>>,
+        turn: usize,
+    ) {
+        if self.retain {
+            self.retained = Some(super::warm::Warm::Trees(super::warm::WarmTrees { trees, aux, turn }));
+        }
     }
 
     /// Seconds since the context was made.
