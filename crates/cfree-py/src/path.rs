@@ -402,7 +402,12 @@ impl PyPath {
     /// deterministically, until the path is straight within `equivalence_tolerance` × delta.
     /// Every new piece is validated as it stands. Returns whether the path got shorter.
     #[pyo3(signature = (delta = None, equivalence_tolerance = DEFAULT_ROPE_EQUIVALENCE))]
-    fn rope_shortcut(&mut self, py: Python<'_>, delta: Option<f64>, equivalence_tolerance: f64) -> PyResult<bool> {
+    fn rope_shortcut(
+        &mut self,
+        py: Python<'_>,
+        delta: Option<f64>,
+        equivalence_tolerance: f64,
+    ) -> PyResult<bool> {
         let extent = self.inner.space().max_extent();
         let delta = delta.unwrap_or(DEFAULT_ROPE_DELTA_FRACTION * extent);
         if !(delta > 0.0 && delta.is_finite()) {
@@ -461,7 +466,9 @@ impl PyPath {
                         match f.bind(py).call1((arr,)).and_then(|v| v.extract::<f64>()) {
                             Ok(c) if c.is_finite() => c,
                             Ok(c) => {
-                                let e = PyValueError::new_err(format!("state_cost: returned {c}, not a finite number"));
+                                let e = PyValueError::new_err(format!(
+                                    "state_cost: returned {c}, not a finite number"
+                                ));
                                 if let Ok(mut slot) = sink.lock() {
                                     *slot = Some(e);
                                 }
@@ -476,7 +483,8 @@ impl PyPath {
                         }
                     })
                 }));
-                let out = self.perturb_with(py, &o, step, max_steps, max_empty_steps, snap_to_vertex, resolution);
+                let out =
+                    self.perturb_with(py, &o, step, max_steps, max_empty_steps, snap_to_vertex, resolution);
                 let raised = err.lock().ok().and_then(|mut e| e.take());
                 if let Some(e) = raised {
                     self.inner = before;
@@ -533,9 +541,18 @@ impl PyPath {
     ) -> PyResult<bool> {
         let space = self.inner.space().clone();
         let mut cost = |a: &[f64], b: &[f64]| {
-            motion_cost(objective, &space, resolution, None, a, b).expect("length and state costs are additive")
+            motion_cost(objective, &space, resolution, None, a, b)
+                .expect("length and state costs are additive")
         };
-        with_validator!(self, py, |p, v, rng| p.perturb(&mut v, rng, &mut cost, step, max_steps, max_empty_steps, snap))
+        with_validator!(self, py, |p, v, rng| p.perturb(
+            &mut v,
+            rng,
+            &mut cost,
+            step,
+            max_steps,
+            max_empty_steps,
+            snap
+        ))
     }
 }
 

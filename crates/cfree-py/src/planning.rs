@@ -301,7 +301,9 @@ impl PyPlanResult {
 ///
 /// Planners: "rrt", "rrtconnect", "est", "prm", "lazyprm", "rrtstar", "prmstar", "kpiece"
 /// (KPIECE1, OMPL's default), "bitrrt" (BiTRRT: goal_bias 0, range 0 = 3.5% of the extent) and
-/// "lbkpiece" (LBKPIECE1, lazy: goal_bias 0).
+/// "lbkpiece" (LBKPIECE1, lazy: goal_bias 0), "informedrrtstar", "fmt" (FMT*: a batch of
+/// 1000 samples, its first path), "bitstar" (BIT*: batches of 100, anytime) and "aorrtc"
+/// (VAMP's asymptotically optimal RRT-Connect, anytime).
 /// Defaults (a scene's `[planner]` table overrides them): planner "rrtconnect" (OMPL's names
 /// work too: "RRTConnect", "RRTstar", "PRM*", "LazyPRM", "KPIECE1", "BiTRRT", "LBKPIECE1"); time_limit 10 s; max_iterations
 /// 200000; range 0 = 0.2 × the space's extent (its largest distance); goal_bias 0.05 (0.5
@@ -339,7 +341,8 @@ impl PyPlanResult {
 /// weighted sum (OMPL's MultiOptimizationObjective), e.g. [("length", 1.0), ("clearance",
 /// 0.1)]. The clearance objectives need a clearance: a scene's, or `clearance=` (with
 /// `validation="discrete"` it serves the objective only). `cost_threshold`: an optimising
-/// planner (rrtstar, informedrrtstar, prmstar) stops at the first solution whose cost is ≤ it
+/// planner (rrtstar, informedrrtstar, prmstar, bitstar, aorrtc; fmt adds batches until it)
+/// stops at the first solution whose cost is ≤ it
 /// (≥ for maxminclearance); without one it runs to the time or iteration limit. The other
 /// planners return their first path whatever the objective (as OMPL's do) and report its
 /// cost and `threshold_met`.

@@ -241,7 +241,8 @@ impl<'o, S: Space + Clone, V: FnMut(&[f64]) -> bool> Ctx<'o, S, V> {
         let now = Instant::now();
         let secs = |t: f64| std::time::Duration::from_secs_f64(t.min(1e9));
         let limit_deadline = opts.time_limit.is_finite().then(|| now + secs(opts.time_limit));
-        let planner_share = if opts.simplify && opts.planner.optimizes() { 1.0 - SIMPLIFY_TIME_SHARE } else { 1.0 };
+        let planner_share =
+            if opts.simplify && opts.planner.optimizes() { 1.0 - SIMPLIFY_TIME_SHARE } else { 1.0 };
         let deadline = opts.time_limit.is_finite().then(|| now + secs(opts.time_limit * planner_share));
         Ok(Ctx {
             space,

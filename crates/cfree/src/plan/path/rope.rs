@@ -99,7 +99,12 @@ impl<S: Space> Path<S> {
     /// subdivisions make is validated as it stands (a segment of the path whose pieces do
     /// not all pass stays whole; a shortcut whose pieces do not is not taken), so the result
     /// passes `v` segment by segment.
-    pub fn rope_shortcut(&mut self, v: &mut impl PathValidator, delta: f64, equivalence_tolerance: f64) -> bool {
+    pub fn rope_shortcut(
+        &mut self,
+        v: &mut impl PathValidator,
+        delta: f64,
+        equivalence_tolerance: f64,
+    ) -> bool {
         if self.len() < 3 || !(delta > 0.0 && delta.is_finite()) {
             return false;
         }
@@ -197,7 +202,8 @@ impl<S: Space> Path<S> {
         };
         let before = total_cost(&rows, motion_cost);
         let (mut sample, mut unit) = (vec![0.0; self.dim], vec![0.0; self.space.unit_dim()]);
-        let (mut s_before, mut s_after, mut s_new) = (vec![0.0; self.dim], vec![0.0; self.dim], vec![0.0; self.dim]);
+        let (mut s_before, mut s_after, mut s_new) =
+            (vec![0.0; self.dim], vec![0.0; self.dim], vec![0.0; self.dim]);
         let mut changed = false;
         let mut nochange = 0;
         for _ in 0..max_steps {
