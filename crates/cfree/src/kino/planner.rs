@@ -117,7 +117,7 @@ impl<S: Space> KinoProblem<S> {
     }
 }
 
-/// Options of [`plan`].
+/// Options of [`super::plan`].
 #[derive(Debug, Clone)]
 pub struct KinoOptions {
     /// `rrt` or `est`.
@@ -206,7 +206,7 @@ impl Default for KinoOptions {
     }
 }
 
-/// What [`plan`] reports.
+/// What [`super::plan`] reports.
 #[derive(Debug, Clone)]
 pub struct KinoResult<T> {
     /// Whether a node reached the goal region.
