@@ -206,7 +206,12 @@ def test_ctrl_c_stops_a_kinodynamic_plan():
     import threading
     import time
 
+    import signal
+
     sim = kino.OdeSimulator(car(), [1.0, 1.0, 0.0])
+    # Python's own SIGINT handler: `interrupt_main` does nothing under one another library
+    # left installed.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     t0 = time.perf_counter()
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()

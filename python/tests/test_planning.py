@@ -253,10 +253,14 @@ def test_states_the_checker_keeps_are_never_overwritten():
 
 
 def _interrupt_after(seconds):
-    """Simulates Ctrl-C: raises SIGINT's KeyboardInterrupt in the main thread after a delay."""
+    """Simulates Ctrl-C: raises SIGINT's KeyboardInterrupt in the main thread after a delay.
+    Python's own SIGINT handler is put back first: `interrupt_main` does nothing under a
+    handler another library (a worker pool, a cluster client) left installed."""
     import _thread
+    import signal
     import threading
 
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     t = threading.Timer(seconds, _thread.interrupt_main)
     t.start()
     return t
