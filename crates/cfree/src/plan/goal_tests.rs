@@ -125,7 +125,10 @@ fn several_goal_states_reach_the_reachable_one() {
     assert!(problem.in_goal(&[0.8, 0.8]) && !problem.in_goal(&[0.8, 0.7]));
     for planner in PLANNER_NAMES {
         for seed in 0..2 {
-            let o = PlanOptions { max_iterations: 20_000, simplify: true, ..opts(planner, seed) };
+            let base = opts(planner, seed);
+            // Optimising planners run to their iteration limit: opts() keeps theirs small.
+            let max_iterations = if base.planner.optimizes() { base.max_iterations } else { 20_000 };
+            let o = PlanOptions { max_iterations, simplify: true, ..base };
             let r = plan(&problem, valid, &o).unwrap();
             assert!(r.solved, "{planner} seed {seed}");
             assert_eq!(&r.path[r.path.len() - 2..], &[0.2, 0.8], "{planner} seed {seed}");
@@ -135,7 +138,9 @@ fn several_goal_states_reach_the_reachable_one() {
     let mut tol = problem.clone();
     tol.goal_tolerance = 0.05;
     for planner in PLANNER_NAMES {
-        let o = PlanOptions { max_iterations: 20_000, ..opts(planner, 3) };
+        let base = opts(planner, 3);
+        let max_iterations = if base.planner.optimizes() { base.max_iterations } else { 20_000 };
+        let o = PlanOptions { max_iterations, ..base };
         let r = plan(&tol, valid, &o).unwrap();
         let end = &r.path[r.path.len() - 2..];
         assert!(r.solved && space.distance(end, &[0.2, 0.8]) <= 0.05 + 1e-12, "{planner}: {end:?}");
