@@ -1,5 +1,9 @@
-"""cfree's KPIECE1, BiTRRT and LBKPIECE1 against OMPL 2.0.1's (Python bindings) on the shipped SE(2)
-scenes (the maze, the narrow passage), N seeds each, first solutions, no simplification.
+"""cfree's KPIECE1, BiTRRT, LBKPIECE1, FMT*, BIT* and AORRTC against OMPL 2.0.1's (Python
+bindings) on the shipped SE(2) scenes (the maze, the narrow passage), N seeds each, first
+solutions, no simplification. The anytime planners (BIT*, AORRTC) stop at their first
+solution on both sides: a cost threshold no path misses (OMPL: `setCostThreshold(inf)`,
+cfree: `cost_threshold=1e300`); FMT* runs its first batch of 1000 samples and adds batches
+until it has a path on both sides (OMPL's extended FMT*, on by default).
 
 Both sides plan in OMPL's SE(2) (cfree: `Compound([(RealVector(lo, hi), 1), (SO2(), 0.5)],
 p=1)`, the same weighted-sum metric and extent, so the default ranges agree) with the *same*
@@ -12,7 +16,7 @@ seconds around one solve (OMPL: `getLastPlanComputationTime`), medians over the 
 (unsolved runs count at the time limit); success = exact solutions within the limit.
 
     pip install ompl==2.0.1 && python bench/planners/vs_ompl.py [--seeds N] [--time-limit S]
-        [--scenes maze,narrow_passage] [--planners kpiece,bitrrt,lbkpiece,rrtconnect]
+        [--scenes maze,narrow_passage] [--planners kpiece,bitrrt,lbkpiece,rrtconnect,fmt,bitstar,aorrtc]
 """
 import argparse
 import pathlib
@@ -31,7 +35,11 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 # OMPL 2.0.1's Python bindings have no BiTRRT (og.BiTRRT is missing): its OMPL column is
 # empty here; bench/plan/run.sh kpiece bitrrt compares both with OMPL 1.5.2's C++ instead.
 OMPL = {"kpiece": og.KPIECE1, "bitrrt": getattr(og, "BiTRRT", None), "lbkpiece": og.LBKPIECE1,
-        "rrtconnect": og.RRTConnect}
+        "rrtconnect": og.RRTConnect, "fmt": og.FMT, "bitstar": og.BITstar,
+        "aorrtc": getattr(og, "AORRTC", None)}
+# Planners that optimise until a limit: stopped at their first solution on both sides.
+ANYTIME = {"bitstar", "aorrtc"}
+FIRST = 1e300
 
 
 def ompl_run(scene, toml, planner, seed, limit):
@@ -56,7 +64,10 @@ def ompl_run(scene, toml, planner, seed, limit):
         s.setY(q[1])
         s.setYaw(q[2])
     ss.setStartAndGoalStates(st, gl)
-    ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    obj = ob.PathLengthOptimizationObjective(si)
+    if planner in ANYTIME:
+        obj.setCostThreshold(ob.Cost(FIRST))
+    ss.setOptimizationObjective(obj)
     ou.RNG.setSeed(seed + 1)
     ss.setPlanner(OMPL[planner](si))
     ss.setup()
@@ -68,10 +79,11 @@ def ompl_run(scene, toml, planner, seed, limit):
 
 
 def cfree_run(scene, toml, planner, seed, limit, native):
+    extra = {"cost_threshold": FIRST} if planner in ANYTIME else {}
     if native:
         t0 = time.perf_counter()
         r = cfree.plan(scene, planner=planner, seed=seed, time_limit=limit, simplify=False,
-                       validation="discrete")
+                       validation="discrete", **extra)
     else:
         lo, hi = toml["space"]["lower"], toml["space"]["upper"]
         space = cfree.Compound([(cfree.RealVector(lo, hi), 1.0), (cfree.SO2(), 0.5)], p=1.0)
@@ -79,7 +91,8 @@ def cfree_run(scene, toml, planner, seed, limit, native):
         t0 = time.perf_counter()
         r = cfree.plan(space=space, start=scene.start, goal=scene.goal,
                        is_valid=lambda q: bool(is_valid(q)), planner=planner, seed=seed,
-                       time_limit=limit, simplify=False, resolution=float(scene.planner["resolution"]))
+                       time_limit=limit, simplify=False, resolution=float(scene.planner["resolution"]),
+                       **extra)
     wall = time.perf_counter() - t0
     return r.solved, (wall if r.solved else limit)
 
