@@ -2,7 +2,8 @@
 2.0.1's Python bindings running the same demo, on the *same* Python validity function, the
 same time limits and several seeds; medians and OMPL / cfree ratios.
 
-- point2d (demos/Point2DPlanning.py): the port's generated maze, RRT-Connect, ten solves
+- point2d (demos/Point2DPlanning.py): the port's generated maze, RRT-Connect (and
+  LBKPIECE1, what OMPL's SimpleSetup picks for this demo), ten solves
   per run (OMPL: planner.clear() + solve() ten times; cfree: ten cfree.plan with seeds
   seed·10 + i), then the best path simplified (simplifySolution, simplifyMax,
   smoothBSpline on both sides). Reported: time per solve, time of the ten solves, length
@@ -22,10 +23,14 @@ work running): read the ratios, not the absolute times.
 """
 
 import argparse
+import contextlib
+import io
 import pathlib
 import statistics
 import sys
 import time
+
+import numpy as np
 
 from ompl import base as ob
 from ompl import geometric as og
@@ -53,7 +58,7 @@ def ratio(a, b):
 
 # ---------------------------------------------------------------- point2d
 
-def ompl_point2d(image, start, goal, seed, solves, limit):
+def ompl_side_point2d(image, start, goal, seed, solves, limit, planner):
     env = ompl_point2d.Plane2DEnvironment(image)  # the port's validity function, reused
     h, w = image.shape[:2]
     space = ob.RealVectorStateSpace()
@@ -63,7 +68,7 @@ def ompl_point2d(image, start, goal, seed, solves, limit):
     ss.setStateValidityChecker(env.is_valid)
     space.setup()
     ss.getSpaceInformation().setStateValidityCheckingResolution(1.0 / space.getMaximumExtent())
-    ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
+    ss.setPlanner({"rrtconnect": og.RRTConnect, "lbkpiece": og.LBKPIECE1}[planner](ss.getSpaceInformation()))
     s, g = space.allocState(), space.allocState()
     s[0], s[1], g[0], g[1] = start[0], start[1], goal[0], goal[1]
     ss.setStartAndGoalStates(s, g)
@@ -88,14 +93,14 @@ def ompl_point2d(image, start, goal, seed, solves, limit):
             "solutions": ss.getProblemDefinition().getSolutionCount()}
 
 
-def cfree_point2d(image, start, goal, seed, solves, limit):
+def cfree_side_point2d(image, start, goal, seed, solves, limit, planner):
     env = ompl_point2d.Plane2DEnvironment(image)
     times, best = [], None
     t_all = time.perf_counter()
     for i in range(solves):
         t0 = time.perf_counter()
         r = cfree.plan(space=env.space, start=start, goal=goal, is_valid=env.is_valid,
-                       planner="rrtconnect", seed=seed * solves + i, time_limit=limit,
+                       planner=planner, seed=seed * solves + i, time_limit=limit,
                        resolution=env.resolution, simplify=False)
         times.append(time.perf_counter() - t0)
         if r.solved and (best is None or r.length < best.length):
@@ -114,21 +119,23 @@ def cfree_point2d(image, start, goal, seed, solves, limit):
 
 def bench_point2d(a):
     image, start, goal = ompl_point2d.make_maze()
-    rows = {"ompl": [], "cfree": []}
-    for seed in range(a.seeds):
-        rows["ompl"].append(ompl_point2d(image, start, goal, seed, 10, a.time))
-        rows["cfree"].append(cfree_point2d(image, start, goal, seed, 10, a.time))
-    print(f"\n### Point2DPlanning (maze {image.shape[1]}×{image.shape[0]} px, RRT-Connect, ten solves, "
-          f"{a.seeds} seeds)\n")
-    print("| measure | OMPL | cfree | OMPL / cfree |")
-    print("|---|---|---|---|")
-    for key, label in [("solve", "time per solve, s"), ("ten", "time of the ten solves, s"),
-                       ("raw", "best raw path length, px"), ("simplified", "length after simplification, px")]:
-        o = med(r[key] if r else None for r in rows["ompl"])
-        c = med(r[key] if r else None for r in rows["cfree"])
-        print(f"| {label} | {o:.4g} | {c:.4g} | {ratio(o, c)} |")
-    solved = {k: sum(r is not None for r in v) for k, v in rows.items()}
-    print(f"| runs with a solution | {solved['ompl']}/{a.seeds} | {solved['cfree']}/{a.seeds} | |")
+    for planner in a.point2d_planners.split(","):
+        rows = {"ompl": [], "cfree": []}
+        for seed in range(a.seeds):
+            rows["ompl"].append(ompl_side_point2d(image, start, goal, seed, 10, a.time, planner))
+            rows["cfree"].append(cfree_side_point2d(image, start, goal, seed, 10, a.time, planner))
+        print(f"\n### Point2DPlanning (maze {image.shape[1]}×{image.shape[0]} px, {planner}, ten solves, "
+              f"{a.seeds} seeds)\n")
+        print("| measure | OMPL | cfree | OMPL / cfree |")
+        print("|---|---|---|---|")
+        for key, label in [("solve", "time per solve, s"), ("ten", "time of the ten solves, s"),
+                           ("raw", "best raw path length, px"),
+                           ("simplified", "length after simplification, px")]:
+            o = med(r[key] if r else None for r in rows["ompl"])
+            c = med(r[key] if r else None for r in rows["cfree"])
+            print(f"| {label} | {o:.4g} | {c:.4g} | {ratio(o, c)} |")
+        solved = {k: sum(r is not None for r in v) for k, v in rows.items()}
+        print(f"| runs with a solution | {solved['ompl']}/{a.seeds} | {solved['cfree']}/{a.seeds} | |", flush=True)
 
 
 # ---------------------------------------------------------------- rigid
@@ -261,35 +268,50 @@ def ompl_optimal_run(planner, objective, seed, limit):
     if not solved or not pdef.hasExactSolution():
         return None
     path = pdef.getSolutionPath()
-    return {"time": t, "length": path.length(), "cost": path.cost(obj).value()}
+    states = [(path.getState(i)[0], path.getState(i)[1]) for i in range(path.getStateCount())]
+    return {"time": t, "length": path.length(), "cost": path.cost(obj).value(),
+            "demo_cost": demo_cost(states, objective)}
 
 
-def ompl_cost_of(states, objective):
-    """OMPL's objective evaluated on a cfree path (the same path, measured by OMPL)."""
-    space, si, vc, obj = ompl_setup(objective)
-    path = og.PathGeometric(si)
-    for q in states:
-        s = space.allocState()
-        s[0], s[1] = float(q[0]), float(q[1])
-        path.append(s)
-    return path.cost(obj).value()
+def demo_cost(states, objective):
+    """The demo's objective on a path, as OMPL's C++ evaluates it: length, or the
+    StateCostIntegralObjective(si, True) of 1 / (clearance + min float) (each motion cut
+    into ceil(d / (0.01 · max extent)) pieces, trapezoids), or 5 · length + that. OMPL
+    2.0.1's Python bindings never call a Python `stateCost` override (a StateCostIntegral
+    objective made in Python costs 1 per unit length: OMPL's planner optimises length under
+    PathClearance), so both sides' paths are measured here, the same way."""
+    checker = ompl_optimal.ValidityChecker()
+    pts = [np.asarray([float(q[0]), float(q[1])]) for q in states]
+    length = sum(float(np.linalg.norm(b - a)) for a, b in zip(pts[:-1], pts[1:]))
+    if objective in ("PathLength", "ThresholdPathLength"):
+        return length
+    cost = lambda q: 1.0 / (checker.clearance(q) + sys.float_info.min)  # noqa: E731
+    step = 0.01 * np.sqrt(2.0)
+    integral = 0.0
+    for a, b in zip(pts[:-1], pts[1:]):
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
+        sub = [a + (j / n) * (b - a) for j in range(n)] + [b]
+        integral += sum(0.5 * (cost(p) + cost(q)) * float(np.linalg.norm(q - p)) for p, q in zip(sub[:-1], sub[1:]))
+    return integral if objective == "PathClearance" else 5.0 * length + integral
 
 
 def cfree_optimal_run(planner, objective, seed, limit):
-    t0 = time.perf_counter()
-    r = ompl_optimal.plan(limit, planner, objective, seed=seed)
-    t = time.perf_counter() - t0
+    with contextlib.redirect_stdout(io.StringIO()):  # the demo's own line
+        t0 = time.perf_counter()
+        r = ompl_optimal.plan(limit, planner, objective, seed=seed)
+        t = time.perf_counter() - t0
     if r is None or not r.solved:
         return None
-    return {"time": t, "length": r.length, "cost": r.cost, "ompl_cost": ompl_cost_of(r.path, objective)}
+    return {"time": t, "length": r.length, "cost": r.cost, "demo_cost": demo_cost(r.path, objective)}
 
 
 def bench_optimal(a):
-    print(f"\n### OptimalPlanning (run time {a.time} s, {a.seeds} seeds; cost = the objective's value; "
-          "'cfree by OMPL' = OMPL's objective on cfree's path)\n")
-    print("| objective | planner | OMPL time s | cfree time s | OMPL cost | cfree cost | cfree by OMPL | "
-          "OMPL / cfree cost | solved OMPL / cfree |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print(f"\n### OptimalPlanning (run time {a.time} s, {a.seeds} seeds; 'demo cost' = the demo's "
+          "objective on each side's path, measured the same way; 'OMPL says' = OMPL's own "
+          "path.cost(obj), 'cfree says' = result.cost)\n")
+    print("| objective | planner | OMPL time s | cfree time s | OMPL demo cost | cfree demo cost | "
+          "OMPL / cfree demo cost | OMPL says | cfree says | solved OMPL / cfree |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for objective in a.objectives.split(","):
         for planner in a.planners.split(","):
             if OMPL_PLANNERS.get(planner) is None:
@@ -299,12 +321,12 @@ def bench_optimal(a):
             for seed in range(a.seeds):
                 o.append(ompl_optimal_run(planner, objective, seed, a.time))
                 c.append(cfree_optimal_run(planner, objective, seed, a.time))
-            m = {k: med(r[k] if r else None for r in o) for k in ("time", "cost")}
-            n = {k: med(r[k] if r else None for r in c) for k in ("time", "cost", "ompl_cost")}
+            m = {k: med(r[k] if r else None for r in o) for k in ("time", "cost", "demo_cost")}
+            n = {k: med(r[k] if r else None for r in c) for k in ("time", "cost", "demo_cost")}
             so, sc = sum(r is not None for r in o), sum(r is not None for r in c)
-            print(f"| {objective} | {planner} | {m['time']:.4f} | {n['time']:.4f} | {m['cost']:.4f} | "
-                  f"{n['cost']:.4f} | {n['ompl_cost']:.4f} | {ratio(m['cost'], n['cost'])} | "
-                  f"{so}/{a.seeds} / {sc}/{a.seeds} |", flush=True)
+            print(f"| {objective} | {planner} | {m['time']:.4f} | {n['time']:.4f} | {m['demo_cost']:.4f} | "
+                  f"{n['demo_cost']:.4f} | {ratio(m['demo_cost'], n['demo_cost'])} | {m['cost']:.4f} | "
+                  f"{n['cost']:.4f} | {so}/{a.seeds} / {sc}/{a.seeds} |", flush=True)
 
 
 def main():
@@ -312,6 +334,8 @@ def main():
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--time", type=float, default=1.0)
     ap.add_argument("--demos", default="point2d,rigid,optimal")
+    ap.add_argument("--point2d-planners", default="rrtconnect,lbkpiece",
+                    help="RRT-Connect (the issue's figures) and LBKPIECE1 (OMPL's default here)")
     ap.add_argument("--planners", default="RRTstar,InformedRRTstar,BITstar,FMTstar,AORRTC")
     ap.add_argument("--objectives", default="PathLength,ThresholdPathLength,PathClearance,"
                     "WeightedLengthAndClearanceCombo")

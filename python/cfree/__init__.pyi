@@ -35,12 +35,18 @@ class SO3(Space):
     def __init__(self) -> None: ...
 
 class SE2(Space):
+    """Planar poses [x, y, θ]; ρ = √(w_t·|Δp|² + w_r·Δθ²), default weights (1, 0.25). OMPL's
+    SE2StateSpace (|Δp| + 0.5·|Δθ|) is Compound([(RealVector(lo, hi), 1), (SO2(), 0.5)], p=1)."""
     def __init__(self, lower: Sequence[float], upper: Sequence[float], weights: Sequence[float] = (1.0, 0.25)) -> None: ...
 
 class SE3(Space):
+    """Spatial poses [x, y, z, qx, qy, qz, qw]; ρ = √(w_t·|Δp|² + w_r·angle²), default (1, 0.25).
+    OMPL's SE3StateSpace (|Δp| + acos|q₁·q₂|) is Compound([(RealVector(lo, hi), 1), (SO3(), 0.5)], p=1)."""
     def __init__(self, lower: Sequence[float], upper: Sequence[float], weights: Sequence[float] = (1.0, 0.25)) -> None: ...
 
 class Compound(Space):
+    """The weighted product of spaces: ρ = (Σ w_i·ρ_i^p)^(1/p), parts given as (space, w_i);
+    p=1 is OMPL's CompoundStateSpace (a weighted sum)."""
     def __init__(self, parts: Sequence[tuple[Space, float]], p: float = 2.0) -> None: ...
 
 class Rng:
@@ -289,7 +295,11 @@ class PlanResult:
     @property
     def time(self) -> float: ...
     @property
-    def stats(self) -> dict[str, object]: ...
+    def stats(self) -> dict[str, object]:
+        """Keys: solved, time, iterations, vertices, edges, checks, nn_queries, length,
+        raw_length, planner, nn, validation, cost, raw_cost, threshold_met, best_costs (and
+        goal_distance with goal_distance=)."""
+        ...
     @property
     def planner_data(self) -> dict[str, npt.NDArray[Any]]: ...
     @property
@@ -403,6 +413,12 @@ def plan(
     callable goal(q) -> bool (a goal region; goal_distance(q) -> float and
     goal_sampler() -> state optional; rrtconnect needs goal_sampler). sampler: a name or a
     callable () -> state. valid_sampler: "uniform", "obstacle", "gaussian" or "bridge".
+
+    Defaults (a scene's [planner] table overrides them): planner "rrtconnect" (OMPL's names
+    work too), time_limit 10 s, max_iterations 200000, range 0 = 0.2 × the space's extent,
+    goal_bias 0.05 (EST 0.5), resolution 0.01 = a fraction of each component's extent (OMPL's
+    longest valid segment fraction), k 0 = 10 neighbours, seed 0, simplify True. OMPL users:
+    docs/coming-from-ompl.md.
     """
     ...
 

@@ -26,7 +26,7 @@ import numpy as np
 import cfree
 
 
-def make_maze(cells_x=15, cells_y=10, cell=16, seed=1):
+def make_maze(cells_x=12, cells_y=8, cell=16, seed=1):
     """A perfect maze (randomised depth-first search) as an (H, W, 3) uint8 image: white
     corridors `cell` pixels wide, black walls `cell` pixels thick. Returns (image, start,
     goal): the centres of the top-left and the bottom-right cells as (x, y) pixels."""

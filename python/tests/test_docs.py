@@ -67,6 +67,32 @@ def test_every_keyword_on_the_page_is_taken():
     assert {"resolution", "range", "goal_sampler", "cost_threshold", "on_solution"} <= keywords()
 
 
+def test_ompls_se2_and_se3_distances_are_the_pages_compounds():
+    """The page's spelling of OMPL's SE(2) and SE(3) metrics gives OMPL's distances."""
+    ob = pytest.importorskip("ompl.base")
+    for n in (2, 3):
+        space = ob.SE2StateSpace() if n == 2 else ob.SE3StateSpace()
+        bounds = ob.RealVectorBounds(n)
+        bounds.setLow(-1)
+        bounds.setHigh(1)
+        space.setBounds(bounds)
+        rot = cfree.SO2() if n == 2 else cfree.SO3()
+        ours = cfree.Compound([(cfree.RealVector([-1.0] * n, [1.0] * n), 1.0), (rot, 0.5)], p=1)
+        pairs = ours.sample(40, seed=n)
+        for qa, qb in zip(pairs[0::2], pairs[1::2]):
+            a, b = space.allocState(), space.allocState()
+            for s, q in ((a, qa), (b, qb)):
+                if n == 2:
+                    s.setX(q[0])
+                    s.setY(q[1])
+                    s.setYaw(q[2])
+                else:
+                    s.setXYZ(*q[:3])
+                    r = s.rotation()
+                    r.x, r.y, r.z, r.w = q[3:]
+            assert ours.distance(qa, qb) == pytest.approx(space.distance(a, b), rel=1e-12, abs=1e-12)
+
+
 def test_stats_keys_are_the_pages():
     listed = re.search(r"### `stats`\n\n(.*?)\n\n", TEXT, flags=re.S).group(1)
     keys = set(re.findall(r"`(\w+)`", listed)) - {"stats", "goal_distance"}
