@@ -110,7 +110,7 @@ def cfree_side_point2d(image, start, goal, seed, solves, limit, planner):
         return None
     p = cfree.Path(best.path, space=env.space, is_valid=env.is_valid, resolution=env.resolution,
                    seed=seed)
-    p.simplify()
+    p.simplify_max()  # simplifySolution()
     p.simplify_max()
     p.smooth_bspline()
     return {"solve": statistics.median(times), "ten": total, "raw": best.length,
@@ -175,7 +175,7 @@ def cfree_rigid(space, start, goal, seed, limit):
     if not r.solved:
         return None
     p = cfree.Path(r.path, space=space, is_valid=check, seed=seed)
-    p.simplify()
+    p.simplify_max()  # simplifySolution()
     return {"time": t, "length": p.length()}
 
 

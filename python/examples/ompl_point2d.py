@@ -2,8 +2,8 @@
 
 OMPL's demo loads a PPM floor plan, plans in R^2 over the image's pixels (a state is valid
 when its pixel is white), solves ten times (clearing the planner each time: every solution
-is kept), simplifies the best one (``simplifySolution``, then ``simplifyMax`` and
-``smoothBSpline``), draws it in red and saves the image. This port makes its own maze (a
+is kept), simplifies the best one (``simplifySolution``, which is ``simplifyMax``, then
+``simplifyMax`` and ``smoothBSpline``), draws it in red and saves the image. This port makes its own maze (a
 seeded depth-first maze, no data file) and does the same with cfree's names:
 
     OMPL                                           cfree
@@ -11,7 +11,7 @@ seeded depth-first maze, no data file) and does the same with cfree's names:
     setStateValidityChecker(isStateValid)          is_valid=env.is_valid
     setStateValidityCheckingResolution(1/extent)   resolution=1 / space.max_extent
     planner.clear(); ss.solve()  (x10)             cfree.plan(..., seed=i)  (x10)
-    simplifySolution / simplifyMax / smoothBSpline Path.simplify / simplify_max / smooth_bspline
+    simplifySolution() / simplifyMax / smoothBSpline  Path.simplify_max / simplify_max / smooth_bspline
     PathGeometric.interpolate()                    Path.interpolate()
 
     python python/examples/ompl_point2d.py [--solves 10] [--time 1.0] [--planner rrtconnect]
@@ -103,7 +103,7 @@ class Plane2DEnvironment:
         path = cfree.Path(best.path, space=self.space, is_valid=self.is_valid,
                           resolution=self.resolution, seed=seed)
         self.raw_length = path.length()
-        path.simplify()        # ss.simplifySolution()
+        path.simplify_max()    # ss.simplifySolution(): simplifyMax when given no duration
         path.simplify_max()    # ps.simplifyMax(p)
         path.smooth_bspline()  # ps.smoothBSpline(p)
         self.path = path

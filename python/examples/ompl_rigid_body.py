@@ -63,7 +63,7 @@ def plan_with_simple_setup(kind="se2", time_limit=1.0, seed=0, cfree_metric=Fals
                    time_limit=time_limit, seed=seed, simplify=False)
     if r.solved:
         path = cfree.Path(r.path, space=space, is_valid=is_state_valid, seed=seed)
-        path.simplify()  # ss.simplifySolution()
+        path.simplify_max()  # ss.simplifySolution(): simplifyMax when given no duration
         print_path(path.states, 2 if kind == "se2" else 3)
         return r, path
     return r, None
