@@ -47,9 +47,24 @@ import ompl_rigid_body  # noqa: E402
 ou.setLogLevel(ou.LOG_NONE)
 
 
+class Counter:
+    """A validity function that counts its calls (the same wrapper on both sides)."""
+
+    def __init__(self, f):
+        self.f, self.n = f, 0
+
+    def __call__(self, q):
+        self.n += 1
+        return self.f(q)
+
+
 def med(xs):
     xs = [x for x in xs if x is not None]
     return statistics.median(xs) if xs else float("nan")
+
+
+def num(v):
+    return f"{v:,.0f}" if v >= 1000 else f"{v:.4g}"
 
 
 def ratio(a, b):
@@ -65,7 +80,8 @@ def ompl_side_point2d(image, start, goal, seed, solves, limit, planner):
     space.addDimension(0.0, float(w))
     space.addDimension(0.0, float(h))
     ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(env.is_valid)
+    count = Counter(env.is_valid)
+    ss.setStateValidityChecker(count)
     space.setup()
     ss.getSpaceInformation().setStateValidityCheckingResolution(1.0 / space.getMaximumExtent())
     ss.setPlanner({"rrtconnect": og.RRTConnect, "lbkpiece": og.LBKPIECE1}[planner](ss.getSpaceInformation()))
@@ -81,6 +97,7 @@ def ompl_side_point2d(image, start, goal, seed, solves, limit, planner):
         ss.solve(limit)
         times.append(time.perf_counter() - t0)
     total = time.perf_counter() - t_all
+    checks = count.n / solves
     if not ss.haveSolutionPath():
         return None
     raw = ss.getSolutionPath().length()
@@ -90,22 +107,25 @@ def ompl_side_point2d(image, start, goal, seed, solves, limit, planner):
     ps.simplifyMax(p)
     ps.smoothBSpline(p)
     return {"solve": statistics.median(times), "ten": total, "raw": raw, "simplified": p.length(),
+            "checks": checks,
             "solutions": ss.getProblemDefinition().getSolutionCount()}
 
 
 def cfree_side_point2d(image, start, goal, seed, solves, limit, planner):
     env = ompl_point2d.Plane2DEnvironment(image)
     times, best = [], None
+    count = Counter(env.is_valid)
     t_all = time.perf_counter()
     for i in range(solves):
         t0 = time.perf_counter()
-        r = cfree.plan(space=env.space, start=start, goal=goal, is_valid=env.is_valid,
+        r = cfree.plan(space=env.space, start=start, goal=goal, is_valid=count,
                        planner=planner, seed=seed * solves + i, time_limit=limit,
                        resolution=env.resolution, simplify=False)
         times.append(time.perf_counter() - t0)
         if r.solved and (best is None or r.length < best.length):
             best = r
     total = time.perf_counter() - t_all
+    checks = count.n / solves
     if best is None:
         return None
     p = cfree.Path(best.path, space=env.space, is_valid=env.is_valid, resolution=env.resolution,
@@ -113,7 +133,7 @@ def cfree_side_point2d(image, start, goal, seed, solves, limit, planner):
     p.simplify_max()  # simplifySolution()
     p.simplify_max()
     p.smooth_bspline()
-    return {"solve": statistics.median(times), "ten": total, "raw": best.length,
+    return {"solve": statistics.median(times), "ten": total, "raw": best.length, "checks": checks,
             "simplified": p.length(), "solutions": solves}
 
 
@@ -129,11 +149,12 @@ def bench_point2d(a):
         print("| measure | OMPL | cfree | OMPL / cfree |")
         print("|---|---|---|---|")
         for key, label in [("solve", "time per solve, s"), ("ten", "time of the ten solves, s"),
+                           ("checks", "validity checks per solve (mean of the ten)"),
                            ("raw", "best raw path length, px"),
                            ("simplified", "length after simplification, px")]:
             o = med(r[key] if r else None for r in rows["ompl"])
             c = med(r[key] if r else None for r in rows["cfree"])
-            print(f"| {label} | {o:.4g} | {c:.4g} | {ratio(o, c)} |")
+            print(f"| {label} | {num(o)} | {num(c)} | {ratio(o, c)} |")
         solved = {k: sum(r is not None for r in v) for k, v in rows.items()}
         print(f"| runs with a solution | {solved['ompl']}/{a.seeds} | {solved['cfree']}/{a.seeds} | |", flush=True)
 
@@ -192,7 +213,7 @@ def bench_rigid(a):
     for key, label in [("time", "time of one solve, s"), ("length", "length after simplifySolution")]:
         o = med(r[key] if r else None for r in rows["ompl"])
         c = med(r[key] if r else None for r in rows["cfree"])
-        print(f"| {label} | {o:.4g} | {c:.4g} | {ratio(o, c)} |")
+        print(f"| {label} | {num(o)} | {num(c)} | {ratio(o, c)} |")
 
 
 # ---------------------------------------------------------------- optimal

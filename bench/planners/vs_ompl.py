@@ -1,8 +1,9 @@
 """cfree's KPIECE1, BiTRRT, LBKPIECE1, FMT*, BIT* and AORRTC against OMPL 2.0.1's (Python
 bindings) on the shipped SE(2) scenes (the maze, the narrow passage), N seeds each, first
 solutions, no simplification. The anytime planners (BIT*, AORRTC) stop at their first
-solution on both sides: a cost threshold no path misses (OMPL: `setCostThreshold(inf)`,
-cfree: `cost_threshold=1e300`); FMT* runs its first batch of 1000 samples and adds batches
+solution on both sides: a cost threshold no path misses (OMPL: `setCostThreshold(1e300)`
+and an `exactSolnPlannerTerminationCondition`, which OMPL's AORRTC needs; cfree:
+`cost_threshold=1e300`); FMT* runs its first batch of 1000 samples and adds batches
 until it has a path on both sides (OMPL's extended FMT*, on by default).
 
 Both sides plan in OMPL's SE(2) (cfree: `Compound([(RealVector(lo, hi), 1), (SO2(), 0.5)],
@@ -71,8 +72,14 @@ def ompl_run(scene, toml, planner, seed, limit):
     ou.RNG.setSeed(seed + 1)
     ss.setPlanner(OMPL[planner](si))
     ss.setup()
+    stop = limit
+    if planner in ANYTIME:
+        # OMPL 2.0.1's AORRTC runs to the time limit whatever the cost threshold: stop both
+        # anytime planners at their first exact solution by the termination condition.
+        stop = ob.plannerOrTerminationCondition(ob.timedPlannerTerminationCondition(limit),
+                                                ob.exactSolnPlannerTerminationCondition(ss.getProblemDefinition()))
     t0 = time.perf_counter()
-    ss.solve(limit)
+    ss.solve(stop)
     wall = time.perf_counter() - t0
     ok = bool(ss.haveExactSolutionPath())
     return ok, (wall if ok else limit)
