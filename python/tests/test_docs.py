@@ -177,7 +177,7 @@ def test_rigid_body_demo(space, capsys):
     (simple, path), hard = demo.main(["--space", space, "--time", "2", "--seed", "3"])
     text = capsys.readouterr().out
     assert simple.solved and hard.solved and "Found solution:" in text
-    assert "planner: RRTConnect" in text
+    assert "planner: rrtconnect" in text.lower()  # settings() as OMPL's printSettings
     assert path.length() <= simple.raw_length + 1e-12
     for states in (path.states, hard.path):
         assert (states[:, 0] < 0.6).all()  # the half-plane x < 0.6 is convex: segments stay in it
