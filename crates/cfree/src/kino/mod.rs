@@ -28,6 +28,7 @@ mod propagate;
 mod rapier;
 #[cfg(feature = "physics")]
 mod rapier3d;
+mod run;
 mod simulator;
 mod sst;
 mod system;

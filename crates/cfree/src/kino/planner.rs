@@ -20,7 +20,8 @@
 //! their first trajectory, SST improves it until the time or iteration limit, or until the
 //! cost meets [`KinoOptions::cost_threshold`].
 
-use super::propagate::{advance, propagate, Edge, PropagateOptions, Propagated};
+use super::propagate::{advance, Edge};
+use super::run::Run;
 use super::Simulator;
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors, NnKind};
 use crate::plan::est::Fenwick;
@@ -30,7 +31,6 @@ use crate::sample::{
 use crate::space::{Space, Topology};
 use crate::{Error, Result};
 use std::collections::HashMap;
-use std::time::Instant;
 
 named_choice! {
     /// Which kinodynamic planner (parsed with `FromStr`, error `kinodynamic planner`).
@@ -483,7 +483,7 @@ struct Node<T> {
 pub(super) fn plan_tree<S, Sim, V>(
     problem: &KinoProblem<S>,
     sim: &mut Sim,
-    mut is_valid: V,
+    is_valid: V,
     opts: &KinoOptions,
 ) -> Result<KinoResult<Sim::Saved>>
 where
@@ -491,33 +491,15 @@ where
     Sim: Simulator + ?Sized,
     V: FnMut(&[f64]) -> bool,
 {
+    let mut run = Run::begin(problem, sim, is_valid, opts, opts.contact_tolerance)?;
     let space = problem.space.clone();
-    let dim = space.dim();
-    let started = Instant::now();
-    let deadline = started + std::time::Duration::from_secs_f64(opts.time_limit.min(1e9));
-    let mut checks = 0u64;
-    let mut valid = |x: &[f64]| {
-        checks += 1;
-        space.satisfies_bounds(x) && is_valid(x)
-    };
-    if !valid(&problem.start) {
-        return Err(Error::invalid("start", format!("{:?}", problem.start), "is not a valid state"));
-    }
-    let m = sim.control_space().dim();
-    let controls = sim.control_space().clone();
-    let (mut sampler, mut control_source, mut rng) = sources(&space, m, opts)?;
+    let dim = run.dim;
     let mut nn = AnyNearestNeighbors::from_kind(opts.nn, space.clone());
     let est = opts.planner == KinoPlannerKind::Est;
     let goal_bias = opts.goal_bias.unwrap_or(0.05);
     let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
     let mut grid = est.then(|| Grid::new(&opts.projection, opts.cell, &space)).transpose()?;
     let plain_box = plain(&space.topology());
-    let popts = PropagateOptions {
-        dt: opts.step,
-        contact_tolerance: opts.contact_tolerance,
-        record: opts.record,
-        deadline: Some(deadline),
-    };
 
     let start_saved = sim.save();
     let mut nodes =
@@ -529,45 +511,28 @@ where
     }
 
     let mut best = (problem.goal_distance(&problem.start), 0usize);
-    // A goal-biased target: the goal, or with goal coordinates a sample with them set.
-    let aim_at_goal = |sampler: &mut SpaceSampler<S, AnySource>, target: &mut [f64]| {
-        if problem.goal_coords.is_empty() {
-            target.copy_from_slice(&problem.goal);
-        } else {
-            sampler.sample(target);
-            for &i in &problem.goal_coords {
-                target[i] = problem.goal[i];
-            }
-        }
-    };
-    let (mut propagations, mut sim_steps, mut iterations) = (0u64, 0u64, 0usize);
+    let mut iterations = 0usize;
     let mut target = vec![0.0; dim];
-    let mut u = vec![0.0; m];
     while best.0 > problem.goal_tolerance && iterations < opts.max_iterations {
-        if iterations % 16 == 0 && Instant::now() >= deadline {
-            break;
-        }
-        if iterations.is_multiple_of(crate::plan::STOP_POLL_ITERATIONS)
-            && opts.stop.as_ref().is_some_and(|h| h.stop())
-        {
+        if run.should_stop(iterations, opts) {
             break;
         }
         iterations += 1;
         // The node to expand and the state to aim for.
         let near = if let Some(g) = grid.as_ref() {
-            let i = g.pick(&mut rng);
-            if rng.next_unit() < goal_bias {
-                aim_at_goal(&mut sampler, &mut target);
+            let i = g.pick(&mut run.rng);
+            if run.rng.next_unit() < goal_bias {
+                run.aim_at_goal(problem, &mut target);
             } else {
                 let from = &states[i * dim..(i + 1) * dim];
                 if plain_box {
                     // OMPL's sampleUniformNear: each coordinate within ±range.
                     for (t, x) in target.iter_mut().zip(from) {
-                        *t = x + range * (2.0 * rng.next_unit() - 1.0);
+                        *t = x + range * (2.0 * run.rng.next_unit() - 1.0);
                     }
                     space.enforce_bounds(&mut target);
                 } else {
-                    sampler.sample(&mut target);
+                    run.sampler.sample(&mut target);
                     let d = space.distance(from, &target);
                     if d > range {
                         let mut t = vec![0.0; dim];
@@ -578,33 +543,13 @@ where
             }
             i
         } else {
-            if rng.next_unit() < goal_bias {
-                aim_at_goal(&mut sampler, &mut target);
-            } else {
-                sampler.sample(&mut target);
-            }
+            run.target(problem, goal_bias, &mut target);
             nn.nearest(&target)?.map(|n| n.id).unwrap_or(0)
         };
-        let mut chosen: Option<(f64, Propagated<Sim::Saved>)> = None;
-        for _ in 0..opts.controls {
-            controls.sample(&mut control_source, &mut u);
-            let span = opts.max_steps - opts.min_steps + 1;
-            let steps = opts.min_steps + ((rng.next_unit() * span as f64) as usize).min(span - 1);
-            let from = opts.restore.then_some(&nodes[near].saved);
-            propagations += 1;
-            let p = match propagate(sim, from, &u, steps, &popts, &mut valid) {
-                Ok(p) => p,
-                Err(_) => continue, // a simulator that fails to restore or step: edge rejected
-            };
-            sim_steps += p.sim_steps;
-            if p.edge.steps < opts.min_steps && p.edge.tail == 0.0 {
-                continue;
-            }
-            let d = space.distance(&p.end, &target);
-            if chosen.as_ref().is_none_or(|(bd, _)| d < *bd) {
-                chosen = Some((d, p));
-            }
-        }
+        let from = opts.restore.then_some(&nodes[near].saved);
+        let chosen = run.best_control(sim, from, &target, opts, |p, _| {
+            p.edge.steps >= opts.min_steps || p.edge.tail != 0.0
+        });
         let Some((_, p)) = chosen else { continue };
         let id = nodes.len();
         if !est {
@@ -645,7 +590,7 @@ where
     } else {
         f64::INFINITY
     };
-    let time = started.elapsed().as_secs_f64();
+    let time = run.started.elapsed().as_secs_f64();
     let tree = KinoTree {
         parents: nodes.iter().map(|n| n.parent).collect(),
         edges: nodes.iter().map(|n| n.edge.clone()).collect(),
@@ -667,9 +612,9 @@ where
         time,
         iterations,
         vertices: nodes.len(),
-        propagations,
-        sim_steps,
-        checks,
+        propagations: run.propagations,
+        sim_steps: run.sim_steps,
+        checks: run.checks,
         tree,
         planner: opts.planner.name(),
         nn: nn.name(),

@@ -26,16 +26,13 @@
 //! Memory: the surviving nodes' states and saved simulator states (pruned nodes free
 //! theirs) and one point per witness.
 
-use super::planner::{
-    sources, KinoObjective, KinoOptions, KinoPlannerKind, KinoProblem, KinoResult, KinoTree,
-};
-use super::propagate::{propagate, Edge, PropagateOptions, Propagated};
+use super::planner::{KinoObjective, KinoOptions, KinoPlannerKind, KinoProblem, KinoResult, KinoTree};
+use super::propagate::Edge;
+use super::run::Run;
 use super::Simulator;
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
-use crate::sample::Engine;
 use crate::space::Space;
 use crate::{Error, Result};
-use std::time::Instant;
 
 /// OMPL's default selection radius δ_BN.
 pub const DEFAULT_SELECTION_RADIUS: f64 = 0.2;
@@ -130,7 +127,7 @@ fn check_sst_options(opts: &KinoOptions) -> Result<(f64, f64)> {
 pub(super) fn plan<S, Sim, V>(
     problem: &KinoProblem<S>,
     sim: &mut Sim,
-    mut is_valid: V,
+    is_valid: V,
     opts: &KinoOptions,
 ) -> Result<KinoResult<Sim::Saved>>
 where
@@ -140,29 +137,11 @@ where
 {
     debug_assert_eq!(opts.planner, KinoPlannerKind::Sst);
     let (selection_radius, pruning_radius) = check_sst_options(opts)?;
+    let mut run = Run::begin(problem, sim, is_valid, opts, None)?;
     let space = problem.space.clone();
-    let dim = space.dim();
-    let started = Instant::now();
-    let deadline = started + std::time::Duration::from_secs_f64(opts.time_limit.min(1e9));
-    let mut checks = 0u64;
-    let mut valid = |x: &[f64]| {
-        checks += 1;
-        space.satisfies_bounds(x) && is_valid(x)
-    };
-    if !valid(&problem.start) {
-        return Err(Error::invalid("start", format!("{:?}", problem.start), "is not a valid state"));
-    }
-    let m = sim.control_space().dim();
-    let controls = sim.control_space().clone();
-    let (mut sampler, mut control_source, mut rng) = sources(&space, m, opts)?;
+    let dim = run.dim;
     let goal_bias = opts.goal_bias.unwrap_or(0.05);
     let objective: KinoObjective = opts.objective;
-    let popts = PropagateOptions {
-        dt: opts.step,
-        contact_tolerance: None,
-        record: opts.record,
-        deadline: Some(deadline),
-    };
 
     // The active nodes (what selection sees) and the witnesses, each with its representative.
     let mut active = AnyNearestNeighbors::from_kind(opts.nn, space.clone());
@@ -188,43 +167,21 @@ where
     }];
     let mut states = problem.start.clone();
 
-    let aim_at_goal = |sampler: &mut crate::sample::SpaceSampler<S, crate::sample::AnySource>,
-                       target: &mut [f64]| {
-        if problem.goal_coords.is_empty() {
-            target.copy_from_slice(&problem.goal);
-        } else {
-            sampler.sample(target);
-            for &i in &problem.goal_coords {
-                target[i] = problem.goal[i];
-            }
-        }
-    };
-
     let mut solution: Option<Chain> = None;
     let mut best_costs: Vec<(f64, usize, f64)> = vec![];
     // The node nearest the goal while nothing reached it, and its path if it was pruned.
     let mut approx = (problem.goal_distance(&problem.start), 0usize);
     let mut approx_frozen: Option<Chain> = None;
-    let (mut propagations, mut sim_steps, mut iterations) = (0u64, 0u64, 0usize);
+    let mut iterations = 0usize;
     let mut threshold_met = false;
     let mut target = vec![0.0; dim];
-    let mut u = vec![0.0; m];
     let mut near_buf = vec![];
     while iterations < opts.max_iterations && !threshold_met {
-        if iterations % 16 == 0 && Instant::now() >= deadline {
-            break;
-        }
-        if iterations.is_multiple_of(crate::plan::STOP_POLL_ITERATIONS)
-            && opts.stop.as_ref().is_some_and(|h| h.stop())
-        {
+        if run.should_stop(iterations, opts) {
             break;
         }
         iterations += 1;
-        if rng.next_unit() < goal_bias {
-            aim_at_goal(&mut sampler, &mut target);
-        } else {
-            sampler.sample(&mut target);
-        }
+        run.target(problem, goal_bias, &mut target);
         // Best-first selection: the cheapest active node within δ_BN, else the nearest.
         near_buf.clear();
         active.within_radius_into(&target, selection_radius, &mut near_buf)?;
@@ -242,27 +199,12 @@ where
                 None => break, // unreachable: the root is never inactive
             },
         };
-        let mut chosen: Option<(f64, usize, Propagated<Sim::Saved>)> = None;
-        for _ in 0..opts.controls {
-            controls.sample(&mut control_source, &mut u);
-            let span = opts.max_steps - opts.min_steps + 1;
-            let steps = opts.min_steps + ((rng.next_unit() * span as f64) as usize).min(span - 1);
-            propagations += 1;
-            let from = nodes[near].saved.as_ref();
-            let p = match propagate(sim, from, &u, steps, &popts, &mut valid) {
-                Ok(p) => p,
-                Err(_) => continue, // a simulator that fails to restore or step: edge rejected
-            };
-            sim_steps += p.sim_steps;
-            if p.edge.steps < steps {
-                continue; // blocked (or cut by the deadline): SST keeps whole propagations only
-            }
-            let d = space.distance(&p.end, &target);
-            if chosen.as_ref().is_none_or(|(bd, _, _)| d < *bd) {
-                chosen = Some((d, steps, p));
-            }
-        }
-        let Some((_, _, p)) = chosen else { continue };
+        // SST keeps whole propagations only (not blocked, not cut by the deadline).
+        let from = nodes[near].saved.as_ref();
+        let Some((_, p)) = run.best_control(sim, from, &target, opts, |p, steps| p.edge.steps >= steps)
+        else {
+            continue;
+        };
         let from_state = &states[near * dim..(near + 1) * dim];
         let cost =
             nodes[near].cost + objective.edge_cost(&space, from_state, &p.end, p.edge.duration(opts.step));
@@ -301,7 +243,7 @@ where
         if dg <= problem.goal_tolerance {
             if solution.as_ref().is_none_or(|s| cost < s.cost) {
                 solution = Some(chain(&nodes, &states, dim, id, problem));
-                best_costs.push((started.elapsed().as_secs_f64(), iterations, cost));
+                best_costs.push((run.started.elapsed().as_secs_f64(), iterations, cost));
                 threshold_met = opts.cost_threshold.is_some_and(|t| cost <= t);
             }
         } else if solution.is_none() && dg < approx.0 {
@@ -367,12 +309,12 @@ where
         cost: if solved { path.cost } else { f64::INFINITY },
         threshold_met,
         best_costs,
-        time: started.elapsed().as_secs_f64(),
+        time: run.started.elapsed().as_secs_f64(),
         iterations,
         vertices: kept,
-        propagations,
-        sim_steps,
-        checks,
+        propagations: run.propagations,
+        sim_steps: run.sim_steps,
+        checks: run.checks,
         tree,
         planner: KinoPlannerKind::Sst.name(),
         nn: active.name(),

@@ -38,7 +38,7 @@ use super::{simplify, Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::nn::NearestNeighbors;
 use crate::space::{Norm, Space, Topology};
-use crate::{Error, Result};
+use crate::Result;
 
 /// Informed samples tried per iteration before it is skipped.
 const ATTEMPTS: usize = 100;
@@ -62,14 +62,7 @@ impl Planner for Aorrtc {
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        let obj = ctx.opts.objective.clone();
-        if !obj.is_additive() {
-            return Err(Error::invalid(
-                "objective",
-                obj.name(),
-                "aorrtc bounds path costs that add up along the path (use rrtstar or informedrrtstar for maxminclearance)",
-            ));
-        }
+        ctx.opts.objective.require_additive("aorrtc", "rrtstar or informedrrtstar")?;
         let first = RrtConnect::solve(ctx, problem)?;
         let Some(path) = first.path.clone() else { return Ok(first) };
         let (mut path, mut best) = shorten(ctx, path);

@@ -36,7 +36,7 @@ use super::{Objective, Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
 use crate::space::{Norm, Space, Topology};
-use crate::{Error, Result};
+use crate::Result;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -58,14 +58,7 @@ impl Planner for BitStar {
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        let obj = ctx.opts.objective.clone();
-        if !obj.is_additive() {
-            return Err(Error::invalid(
-                "objective",
-                obj.name(),
-                "bitstar's heuristics bound costs that add up along the path (use rrtstar for maxminclearance)",
-            ));
-        }
+        ctx.opts.objective.require_additive("bitstar", "rrtstar")?;
         let mut goals = vec![];
         for g in ctx.goal_states.clone() {
             if problem.goal_tolerance == 0.0 || ctx.valid(&g) {

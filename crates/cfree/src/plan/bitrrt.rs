@@ -22,6 +22,7 @@
 
 use super::ctx::Ctx;
 use super::rrt::Tree;
+use super::rrt_connect::{connect, Step};
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::space::Space;
@@ -41,12 +42,6 @@ pub const CONNECTION_STEPS: f64 = 10.0;
 /// The temperature's growth after a failed transition test: e^0.1 (OMPL's
 /// `temp_change_factor` 0.1).
 const TEMP_CHANGE: f64 = 1.105_170_918_075_647_7;
-
-enum Grow {
-    Failed,
-    Advanced(usize),
-    Reached(usize),
-}
 
 /// The transition test and expansion control's state.
 struct Trrt {
@@ -93,7 +88,7 @@ fn extend<S, V>(
     target: &[f64],
     buf: &mut [f64],
     from: &mut [f64],
-) -> Result<Grow>
+) -> Result<Step>
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
@@ -104,10 +99,10 @@ where
     let d = ctx.space.distance(from, buf);
     let ok = if reversed { ctx.motion_known(buf, from, Known::End) } else { ctx.motion(from, buf) };
     if !(ok && trrt.transition(d) && trrt.expansion(d)) {
-        return Ok(Grow::Failed);
+        return Ok(Step::Trapped);
     }
     let id = tree.add(buf, near)?;
-    Ok(if reach { Grow::Reached(id) } else { Grow::Advanced(id) })
+    Ok(if reach { Step::Reached(id) } else { Step::Advanced(id) })
 }
 
 /// BiTRRT: the [`Planner`] registered as `bitrrt`.
@@ -162,8 +157,8 @@ impl Planner for BiTrrt {
             ctx.nn_queries += 1;
             let near = ta.nearest(&q_rand)?;
             let new_id = match extend(ctx, &mut trrt, ta, a == 1, near, &q_rand, &mut buf, &mut from)? {
-                Grow::Failed => continue,
-                Grow::Advanced(id) | Grow::Reached(id) => id,
+                Step::Trapped => continue,
+                Step::Advanced(id) | Step::Reached(id) => id,
             };
             if region && a == 0 && problem.in_goal(ta.point(new_id)) {
                 found = Some(ta.path_from_root(new_id));
@@ -176,35 +171,13 @@ impl Planner for BiTrrt {
             if ctx.space.distance(tb.point(near), &q_new) > connection_range {
                 continue;
             }
-            let mut steps = 0u32;
-            loop {
-                steps = steps.wrapping_add(1);
-                if (steps.is_multiple_of(64) && ctx.out_of_time()) || !ctx.room_for(ta.len() + tb.len()) {
-                    break;
+            found = connect(ctx, problem, ta, tb, a, new_id, region, |ctx, tb| {
+                let s = extend(ctx, &mut trrt, tb, b == 1, near, &q_new, &mut buf, &mut from)?;
+                if let Step::Advanced(id) = s {
+                    near = id;
                 }
-                match extend(ctx, &mut trrt, tb, b == 1, near, &q_new, &mut buf, &mut from)? {
-                    Grow::Failed => break,
-                    Grow::Advanced(id) => {
-                        near = id;
-                        if region && b == 0 && problem.in_goal(tb.point(id)) {
-                            found = Some(tb.path_from_root(id));
-                            break;
-                        }
-                    }
-                    Grow::Reached(id_b) => {
-                        // root_a … q_new, then q_new's twin's ancestors … root_b.
-                        let mut pa = ta.path_from_root(new_id);
-                        let mut pb = tb.path_from_root(tb.parent[id_b]);
-                        pb.reverse();
-                        pa.extend(pb);
-                        if a == 1 {
-                            pa.reverse();
-                        }
-                        found = Some(pa);
-                        break;
-                    }
-                }
-            }
+                Ok(s)
+            })?;
         }
         let mut data = PlannerData::default();
         trees[0].append_to(&mut data);

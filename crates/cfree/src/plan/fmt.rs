@@ -29,12 +29,12 @@
 
 use super::ctx::Ctx;
 use super::goal::{GoalRegion, FIRST_GOAL_TRIES};
+use super::graph::Entry;
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::nn::{AnyNearestNeighbors, NearestNeighbors};
 use crate::space::Space;
 use crate::Result;
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// OMPL's default batch (`num_samples`).
@@ -83,6 +83,8 @@ impl Planner for Fmt {
                 break;
             }
             target = g.len() + batch;
+            // The new batch joins the old samples' neighbourhoods (and k grows with n).
+            g.forget_neighbourhoods();
         }
         Ok(g.outcome(&search, best.map(|b| b.1)))
     }
@@ -154,6 +156,11 @@ impl<S: Space + Clone> Samples<S> {
         Ok(true)
     }
 
+    /// Drops every cached neighbourhood: after a new batch they are computed again.
+    fn forget_neighbourhoods(&mut self) {
+        self.nbrs.iter_mut().for_each(|n| *n = None);
+    }
+
     /// The neighbours of `id` (computed once, OMPL's k or the options' k or radius).
     fn neighbours<V: FnMut(&[f64]) -> bool>(
         &mut self,
@@ -200,24 +207,6 @@ enum Mark {
     Unvisited,
     Open,
     Closed,
-}
-
-/// A heap entry: min on cost, ties by id (deterministic).
-#[derive(PartialEq)]
-struct Entry(f64, usize);
-
-impl Eq for Entry {}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
-impl Ord for Entry {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then_with(|| o.1.cmp(&self.1))
-    }
 }
 
 /// One FMT* search over the samples.
@@ -364,5 +353,33 @@ mod tests {
     #[test]
     fn fmt_meets_the_common_contract() {
         common_contract("fmt");
+    }
+
+    /// With a threshold the later batches improve the path (they once never joined the
+    /// first batch's cached neighbourhoods, so the cost stayed at the first path's).
+    #[test]
+    fn later_batches_improve_the_path_to_the_threshold() {
+        use super::super::{plan, PlanOptions, PlannerKind, Problem};
+        use crate::space::RealVector;
+        let problem = Problem::new(RealVector::unit_cube(2).unwrap(), &[0.1, 0.5], &[0.9, 0.5]);
+        let threshold = 1.03 * box_optimum();
+        let o = PlanOptions {
+            planner: PlannerKind::Fmt,
+            samples: 100,
+            seed: 3,
+            cost_threshold: Some(threshold),
+            max_iterations: 50_000,
+            time_limit: 30.0,
+            ..Default::default()
+        };
+        let r = plan(&problem, square_obstacle, &o).unwrap();
+        assert!(
+            r.threshold_met && r.raw_cost <= threshold,
+            "{} > {threshold}: {:?}",
+            r.raw_cost,
+            r.best_costs
+        );
+        assert!(r.best_costs.len() >= 2, "{:?}", r.best_costs);
+        assert!(r.best_costs.windows(2).all(|w| w[1].2 < w[0].2), "{:?}", r.best_costs);
     }
 }

@@ -50,8 +50,10 @@ pub(crate) struct Graph {
     pub adj: Vec<Vec<(usize, f64)>>,
 }
 
+/// A min-heap entry for [`BinaryHeap`] (a max-heap): the least key first, ties by the smaller
+/// id (deterministic). A* here and FMT*'s open set use it.
 #[derive(PartialEq)]
-struct Entry(f64, usize);
+pub(crate) struct Entry(pub f64, pub usize);
 
 impl Eq for Entry {}
 
@@ -62,7 +64,6 @@ impl PartialOrd for Entry {
 }
 
 impl Ord for Entry {
-    // Min-heap on f, ties by vertex id (deterministic).
     fn cmp(&self, o: &Self) -> Ordering {
         o.0.total_cmp(&self.0).then_with(|| o.1.cmp(&self.1))
     }

@@ -120,6 +120,62 @@ pub(crate) trait Planner {
         V: FnMut(&[f64]) -> bool;
 }
 
+/// A planner's [`Planner`] consts, read through [`PlannerKind`].
+struct Traits {
+    optimizes: bool,
+    goal_bias: f64,
+    valid_sampler: bool,
+    goal_regions: bool,
+    batch: bool,
+    resumes: bool,
+}
+
+impl Traits {
+    fn of<P: Planner>() -> Self {
+        Traits {
+            optimizes: P::OPTIMIZES,
+            goal_bias: P::GOAL_BIAS,
+            valid_sampler: P::VALID_SAMPLER,
+            goal_regions: P::GOAL_REGIONS,
+            batch: P::BATCH,
+            resumes: P::RESUMES,
+        }
+    }
+}
+
+impl PlannerKind {
+    /// Whether the planner optimises [`PlanOptions::objective`] (runs to the limit or the
+    /// cost threshold) rather than stopping at its first solution.
+    pub fn optimizes(self) -> bool {
+        self.traits().optimizes
+    }
+
+    /// The goal bias the planner takes when the options give none.
+    pub fn default_goal_bias(self) -> f64 {
+        self.traits().goal_bias
+    }
+
+    /// Whether the planner takes a valid-state sampler ([`PlanOptions::valid_sampler`]).
+    pub fn takes_valid_sampler(self) -> bool {
+        self.traits().valid_sampler
+    }
+
+    /// Whether the planner takes a goal region given by a predicate.
+    pub fn takes_goal_regions(self) -> bool {
+        self.traits().goal_regions
+    }
+
+    /// Whether the planner samples in batches ([`PlanOptions::samples`]).
+    pub fn takes_samples(self) -> bool {
+        self.traits().batch
+    }
+
+    /// Whether the planner can continue a retained search ([`Session::solve`] again).
+    pub fn resumes(self) -> bool {
+        self.traits().resumes
+    }
+}
+
 /// The planner registry: one line per planner (variant = name => the type implementing
 /// [`Planner`]) gives [`PlannerKind`], its names and the dispatch in [`run`].
 macro_rules! planners {
@@ -133,46 +189,10 @@ macro_rules! planners {
         }
 
         impl PlannerKind {
-            /// Whether the planner optimises [`PlanOptions::objective`] (runs to the limit or
-            /// the cost threshold) rather than stopping at its first solution.
-            pub fn optimizes(self) -> bool {
+            /// The planner's [`Planner`] consts.
+            fn traits(self) -> Traits {
                 match self {
-                    $( PlannerKind::$V => <$P as Planner>::OPTIMIZES ),+
-                }
-            }
-
-            /// The goal bias the planner takes when the options give none.
-            pub fn default_goal_bias(self) -> f64 {
-                match self {
-                    $( PlannerKind::$V => <$P as Planner>::GOAL_BIAS ),+
-                }
-            }
-
-            /// Whether the planner takes a valid-state sampler ([`PlanOptions::valid_sampler`]).
-            pub fn takes_valid_sampler(self) -> bool {
-                match self {
-                    $( PlannerKind::$V => <$P as Planner>::VALID_SAMPLER ),+
-                }
-            }
-
-            /// Whether the planner takes a goal region given by a predicate.
-            pub fn takes_goal_regions(self) -> bool {
-                match self {
-                    $( PlannerKind::$V => <$P as Planner>::GOAL_REGIONS ),+
-                }
-            }
-
-            /// Whether the planner samples in batches ([`PlanOptions::samples`]).
-            pub fn takes_samples(self) -> bool {
-                match self {
-                    $( PlannerKind::$V => <$P as Planner>::BATCH ),+
-                }
-            }
-
-            /// Whether the planner can continue a retained search ([`Session::solve`] again).
-            pub fn resumes(self) -> bool {
-                match self {
-                    $( PlannerKind::$V => <$P as Planner>::RESUMES ),+
+                    $( PlannerKind::$V => Traits::of::<$P>() ),+
                 }
             }
         }

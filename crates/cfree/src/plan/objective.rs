@@ -178,6 +178,21 @@ impl Objective {
         !matches!(self, Objective::MaxMinClearance)
     }
 
+    /// `Ok` when [`Objective::is_additive`]; else an error naming the objective, that
+    /// `planner` needs costs that add up along the path, and the planners to use `instead`.
+    pub fn require_additive(&self, planner: &str, instead: &str) -> crate::Result<()> {
+        if self.is_additive() {
+            return Ok(());
+        }
+        Err(crate::Error::invalid(
+            "objective",
+            self.name(),
+            format!(
+                "{planner} bounds path costs that add up along the path (use {instead} for maxminclearance)"
+            ),
+        ))
+    }
+
     /// Checks the objective's numbers: weights finite and ≥ 0, a non-empty sum, and no
     /// `maxminclearance` inside a sum (its costs do not add up: OMPL would add them anyway).
     pub fn validate(&self) -> Result<()> {

@@ -20,10 +20,63 @@ use crate::local::Known;
 use crate::space::Space;
 use crate::{Error, Result};
 
-enum Step {
+/// What one step of a tree towards a target did.
+pub(super) enum Step {
+    /// The motion was invalid (or refused): nothing was added.
     Trapped,
+    /// A node was added short of the target.
     Advanced(usize),
+    /// A node was added at the target.
     Reached(usize),
+}
+
+/// The connect phase of the bidirectional planners (RRT-Connect, BiTRRT): `tb` takes steps
+/// (`step`, which adds them) towards `ta`'s new node `new_id` until it reaches it, is
+/// trapped, the deadline passes (polled every 64 steps: a connect can take millions of
+/// steps with a tiny range) or the vertex limit is hit. Returns the path, start to goal:
+/// root_a … new node, then the twin's ancestors … root_b (reversed when `a` is the goal
+/// tree, `a == 1`); or, with a goal region (`region`) and `tb` the start tree, the path to
+/// the first of its nodes in the goal.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn connect<S, V>(
+    ctx: &mut Ctx<'_, S, V>,
+    problem: &Problem<S>,
+    ta: &Tree<S>,
+    tb: &mut Tree<S>,
+    a: usize,
+    new_id: usize,
+    region: bool,
+    mut step: impl FnMut(&mut Ctx<'_, S, V>, &mut Tree<S>) -> Result<Step>,
+) -> Result<Option<Vec<Vec<f64>>>>
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    let mut steps = 0u32;
+    loop {
+        steps = steps.wrapping_add(1);
+        if (steps.is_multiple_of(64) && ctx.out_of_time()) || !ctx.room_for(ta.len() + tb.len()) {
+            return Ok(None);
+        }
+        match step(ctx, tb)? {
+            Step::Trapped => return Ok(None),
+            Step::Advanced(id) => {
+                if region && a == 1 && problem.in_goal(tb.point(id)) {
+                    return Ok(Some(tb.path_from_root(id)));
+                }
+            }
+            Step::Reached(id_b) => {
+                let mut pa = ta.path_from_root(new_id);
+                let mut pb = tb.path_from_root(tb.parent[id_b]);
+                pb.reverse();
+                pa.extend(pb);
+                if a == 1 {
+                    pa.reverse();
+                }
+                return Ok(Some(pa));
+            }
+        }
+    }
 }
 
 /// One step of at most `range` from the tree node nearest `target`. `known_nearest` skips the
@@ -119,36 +172,13 @@ impl Planner for RrtConnect {
             }
             q_new.copy_from_slice(ta.point(new_id));
             let mut last = None;
-            let mut steps = 0u32;
-            loop {
-                // A connect can take millions of steps (a tiny range): the deadline is polled.
-                steps = steps.wrapping_add(1);
-                if (steps.is_multiple_of(64) && ctx.out_of_time()) || !ctx.room_for(ta.len() + tb.len()) {
-                    break;
+            found = connect(ctx, problem, ta, tb, a, new_id, region, |ctx, tb| {
+                let s = extend(ctx, tb, b == 1, &q_new, &mut buf, &mut from, last)?;
+                if let Step::Advanced(id) = s {
+                    last = Some(id);
                 }
-                match extend(ctx, tb, b == 1, &q_new, &mut buf, &mut from, last)? {
-                    Step::Trapped => break,
-                    Step::Advanced(id) => {
-                        last = Some(id);
-                        if region && b == 0 && problem.in_goal(tb.point(id)) {
-                            found = Some(tb.path_from_root(id));
-                            break;
-                        }
-                    }
-                    Step::Reached(id_b) => {
-                        // root_a … q_new, then q_new's twin's ancestors … root_b.
-                        let mut pa = ta.path_from_root(new_id);
-                        let mut pb = tb.path_from_root(tb.parent[id_b]);
-                        pb.reverse();
-                        pa.extend(pb);
-                        if a == 1 {
-                            pa.reverse();
-                        }
-                        found = Some(pa);
-                        break;
-                    }
-                }
-            }
+                Ok(s)
+            })?;
         }
         let mut data = PlannerData::default();
         trees[0].append_to(&mut data);
