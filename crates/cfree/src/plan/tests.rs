@@ -447,7 +447,8 @@ fn simplification_holds_the_time_limit() {
         x.is_finite() && !(q[0] > 0.45 && q[0] < 0.55 && q[1] > 0.3 && q[1] < 0.7)
     };
     for planner in ["rrtstar", "rrtconnect"] {
-        let limit = 0.5;
+        // Long enough that a machine loaded 4× still solves this easy problem (0.5 s did not).
+        let limit = 1.5;
         let o = PlanOptions {
             planner: planner.parse().unwrap(),
             time_limit: limit,
