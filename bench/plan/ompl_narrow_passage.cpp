@@ -39,7 +39,31 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 struct Box { double x0, y0, x1, y1; };
-static const Box walls[] = {{0.45, 0.0, 0.55, 0.745}, {0.45, 0.855, 0.55, 1.0}};
+// The narrow passage's walls; BOXES="x0,y0,x1,y1;..." (with HALF, START, GOAL: "x,y,yaw")
+// replaces them with another SE(2) scene's boxes in the unit square (bench/plan/scene_env.py
+// writes them from a scene file).
+static std::vector<Box> walls = {{0.45, 0.0, 0.55, 0.745}, {0.45, 0.855, 0.55, 1.0}};
+static double half_side = 0.05;
+static double start_q[3] = {0.1, 0.5, 0.0}, goal_q[3] = {0.9, 0.5, 0.0};
+
+static void read_scene() {
+  if (const char *b = std::getenv("BOXES")) {
+    walls.clear();
+    std::string s(b);
+    std::size_t at = 0;
+    while (at < s.size()) {
+      std::size_t end = s.find(';', at);
+      if (end == std::string::npos) end = s.size();
+      Box x;
+      if (std::sscanf(s.substr(at, end - at).c_str(), "%lf,%lf,%lf,%lf", &x.x0, &x.y0, &x.x1, &x.y1) == 4)
+        walls.push_back(x);
+      at = end + 1;
+    }
+  }
+  if (const char *h = std::getenv("HALF")) half_side = std::atof(h);
+  if (const char *q = std::getenv("START")) std::sscanf(q, "%lf,%lf,%lf", &start_q[0], &start_q[1], &start_q[2]);
+  if (const char *q = std::getenv("GOAL")) std::sscanf(q, "%lf,%lf,%lf", &goal_q[0], &goal_q[1], &goal_q[2]);
+}
 
 // Square of half side h at (x, y) rotated by t against an axis-aligned box: SAT on 4 axes.
 static bool square_hits_box(double x, double y, double t, double h, const Box &b) {
@@ -75,6 +99,7 @@ static ob::PlannerPtr make(const std::string &name, const ob::SpaceInformationPt
 
 int main(int argc, char **argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  read_scene();
   std::string name = argc > 1 ? argv[1] : "rrtconnect";
   double limit = argc > 2 ? std::atof(argv[2]) : 10.0;
   int reps = argc > 3 ? std::max(1, std::atoi(argv[3])) : 1;  // each seed's fastest of `reps` runs
@@ -109,7 +134,7 @@ int main(int argc, char **argv) {
     og::SimpleSetup ss(space);
     ss.setStateValidityChecker([](const ob::State *st) {
       auto *s = st->as<ob::SE2StateSpace::StateType>();
-      double x = s->getX(), y = s->getY(), t = s->getYaw(), h = 0.05;
+      double x = s->getX(), y = s->getY(), t = s->getYaw(), h = half_side;
       double e = h * (std::fabs(std::cos(t)) + std::fabs(std::sin(t)));
       if (x - e < 0 || x + e > 1 || y - e < 0 || y + e > 1) return false;  // inside the square
       for (auto &b : walls)
@@ -118,10 +143,10 @@ int main(int argc, char **argv) {
     });
     ss.getSpaceInformation()->setStateValidityCheckingResolution(0.01);
     ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
-    start->setXY(0.1, 0.5);
-    start->setYaw(0.0);
-    goal->setXY(0.9, 0.5);
-    goal->setYaw(0.0);
+    start->setXY(start_q[0], start_q[1]);
+    start->setYaw(start_q[2]);
+    goal->setXY(goal_q[0], goal_q[1]);
+    goal->setYaw(goal_q[2]);
     ss.setStartAndGoalStates(start, goal);
     if (name == "bitrrt")  // cfree's BiTRRT is OMPL's under the path-length objective
       ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation()));
@@ -163,8 +188,8 @@ int main(int argc, char **argv) {
   std::sort(ms.begin(), ms.end());
   std::sort(verts.begin(), verts.end());
   std::sort(lens.begin(), lens.end());
-  std::printf("OMPL 1.5.2 %s, narrow passage, %u seeds: median %.2f ms, %.0f vertices, length %.3f (%d/%u solved)\n",
-              name.c_str(), seeds, ms[seeds / 2], verts[seeds / 2], lens.empty() ? 0.0 : lens[lens.size() / 2],
+  std::printf("OMPL 1.5.2 %s, %s, %u seeds: median %.2f ms, %.0f vertices, length %.3f (%d/%u solved)\n",
+              name.c_str(), std::getenv("BOXES") ? "scene" : "narrow passage", seeds, ms[seeds / 2], verts[seeds / 2], lens.empty() ? 0.0 : lens[lens.size() / 2],
               solved, seeds);
   return 0;
 }

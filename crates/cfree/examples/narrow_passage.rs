@@ -11,8 +11,11 @@ use cfree::scene::Scene;
 use cfree::space::AnySpace;
 
 fn main() {
-    let scene =
-        Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/narrow_passage.toml")).unwrap();
+    // SCENE=FILE: another SE(2) scene (default the shipped narrow passage).
+    let scene = Scene::load(std::env::var("SCENE").unwrap_or_else(|_| {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/narrow_passage.toml").to_string()
+    }))
+    .unwrap();
     let AnySpace::Se2(space) = scene.space.clone() else { panic!("the narrow passage is an SE(2) scene") };
     let problem = Problem::new(space, &scene.start, &scene.goal);
     let planner = std::env::args().nth(1).unwrap_or_else(|| "rrtconnect".into());
@@ -47,6 +50,8 @@ fn main() {
             // SIMPLIFY=1: shortcut the path (the timed plan includes it).
             simplify: std::env::var("SIMPLIFY").is_ok_and(|v| v == "1"),
             max_iterations: usize::MAX,
+            // RANGE=x: the planners' range (default 0: 0.2 of the space's extent).
+            range: std::env::var("RANGE").ok().and_then(|s| s.parse().ok()).unwrap_or(0.0),
             ..Default::default()
         };
         let mut best = f64::INFINITY;
@@ -88,7 +93,8 @@ fn main() {
         v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
     };
     println!(
-        "cfree {planner}, narrow passage, {seeds} seeds: median {:.2} ms, {:.0} vertices, {:.0} checks, {:.0} iterations, {:.0} nearest queries, length {:.3} ({solved}/{seeds} solved)",
+        "cfree {planner}, {}, {seeds} seeds: median {:.2} ms, {:.0} vertices, {:.0} checks, {:.0} iterations, {:.0} nearest queries, length {:.3} ({solved}/{seeds} solved)",
+        scene.name,
         med(&mut ms),
         med(&mut verts),
         med(&mut checks),

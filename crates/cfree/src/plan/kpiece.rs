@@ -6,29 +6,27 @@
 //! max(0.9, the exterior fraction) ([`BORDER_FRACTION`]), else the most important interior
 //! one (importance = score / ((neighbours + 1) · coverage · selections)), a motion in it
 //! (half-normal over the cell's motions, favouring recent ones), and a state near it (each
-//! coordinate within ±`range`; the goal itself with probability `goal_bias`, 0.05). The
+//! coordinate within ±`range` times its part's share of the metric, inside the bounds:
+//! [`NearBox`]; the goal itself with probability `goal_bias`, 0.05). The
 //! motion is walked at the validation resolution; when it collides, the valid part is kept
 //! if it is more than [`MIN_VALID_PATH_FRACTION`] of it (0.2), and a failed expansion
 //! multiplies the cell's score by [`FAILED_EXPANSION_SCORE_FACTOR`] (0.5). A new cell's score
 //! is (1 + ln iteration) / (1 + its distance to the goal). Stops at the first state in the
 //! goal region.
 //!
-//! Cost per iteration: one heap top, one near sample, one motion walk (plus, for a partial
-//! motion, a re-validation of the kept part by the configured validator: certified motions
-//! stay certified), one hash lookup and O(log cells) heap updates; no nearest-neighbour
-//! queries at all (`nn` is not used). Memory: the motions and one entry per cell.
+//! Cost per iteration: one heap top, one near sample ([`NearBox`]: OMPL's compound
+//! `sampleUniformNear`), one motion walk (a partial motion's kept part is validated again only
+//! where the walk does not validate it: [`keep_motion`]'s rule), one hash lookup and
+//! O(log cells) heap updates; no nearest-neighbour queries at all (`nn` is not used).
+//! Memory: the motions and one entry per cell. The grid is in `kpiece_grid`.
 
 use super::ctx::Ctx;
-use super::est::box_near;
+use super::kpiece_grid::{Grid, Projection};
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::space::{Space, Topology};
 use crate::Result;
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
-/// Cells across each projected coordinate's bounds (OMPL's `PROJECTION_DIMENSION_SPLITS`).
-pub const PROJECTION_SPLITS: f64 = 20.0;
 /// Least fraction of exterior-cell selections (OMPL's `border_fraction`).
 pub const BORDER_FRACTION: f64 = 0.9;
 /// Score factor of a cell whose expansion failed (OMPL's `failed_expansion_score_factor`).
@@ -36,379 +34,6 @@ pub const FAILED_EXPANSION_SCORE_FACTOR: f64 = 0.5;
 /// Valid fraction of a colliding motion above which its valid part is kept (OMPL's
 /// `min_valid_path_fraction`).
 pub const MIN_VALID_PATH_FRACTION: f64 = 0.2;
-/// Most projected coordinates (max(2, ⌈ln d⌉) reaches 5 only beyond 54 dimensions).
-const MAX_PROJECTION: usize = 4;
-
-/// A grid cell's integer coordinates, unused axes 0.
-pub(crate) type Key = [i64; MAX_PROJECTION];
-
-/// The default projection, as OMPL's: the position of SE(2) / SE(3) (the leading block of
-/// 2 or 3 real coordinates), all coordinates of R¹–R³, the first max(2, ⌈ln d⌉) of R^d
-/// for d > 3 (OMPL projects those randomly; the leading coordinates are cfree's choice,
-/// deterministic and, for arms, the joints that move the robot most), else the first two
-/// real or angle coordinates (the first two coordinates of an opaque space: x, y of the car
-/// spaces). Each projected coordinate's bounds (from the space's unit map) are split in
-/// [`PROJECTION_SPLITS`] cells.
-#[derive(Debug, Clone)]
-pub(crate) struct Projection {
-    idx: Vec<usize>,
-    lo: Vec<f64>,
-    inv_size: Vec<f64>,
-}
-
-impl Projection {
-    pub fn new<S: Space>(space: &S) -> Self {
-        let topo = space.topology();
-        let mut cands = vec![];
-        flat_coordinates(&topo, 0, &mut cands);
-        let lead = match &topo {
-            Topology::Real { len, .. } => *len,
-            Topology::Product { parts, .. } => match parts.first() {
-                Some((Topology::Real { len, .. }, _)) => *len,
-                _ => 0,
-            },
-            _ => 0,
-        };
-        let idx: Vec<usize> = if (2..=3).contains(&lead) {
-            (0..lead).collect()
-        } else if lead > 3 {
-            let k = ((lead as f64).ln().ceil() as usize).clamp(2, MAX_PROJECTION);
-            (0..k).collect()
-        } else if !cands.is_empty() {
-            cands.into_iter().take(2).collect()
-        } else {
-            (0..space.dim().min(2)).collect()
-        };
-        let (mut a, mut b) = (vec![0.0; space.dim()], vec![0.0; space.dim()]);
-        space.map_unit(&vec![0.0; space.unit_dim()], &mut a);
-        space.map_unit(&vec![1.0; space.unit_dim()], &mut b);
-        let mut lo = vec![];
-        let mut inv_size = vec![];
-        for &i in &idx {
-            let (l, h) = (a[i].min(b[i]), a[i].max(b[i]));
-            let width = if h - l > 0.0 && (h - l).is_finite() { h - l } else { 2.0 };
-            lo.push(if l.is_finite() { l } else { 0.0 });
-            inv_size.push(PROJECTION_SPLITS / width);
-        }
-        Projection { idx, lo, inv_size }
-    }
-
-    /// Projected coordinates.
-    pub fn dim(&self) -> usize {
-        self.idx.len()
-    }
-
-    /// The cell of `q`.
-    pub fn key(&self, q: &[f64]) -> Key {
-        let mut k = [0i64; MAX_PROJECTION];
-        for (j, &i) in self.idx.iter().enumerate() {
-            let c = ((q[i] - self.lo[j]) * self.inv_size[j]).floor();
-            k[j] = if c.is_finite() { c.clamp(-1e15, 1e15) as i64 } else { 0 };
-        }
-        k
-    }
-}
-
-/// Indices of the real and angle coordinates of `t` (starting at `at`), in order.
-fn flat_coordinates(t: &Topology, at: usize, out: &mut Vec<usize>) -> usize {
-    match t {
-        Topology::Real { len, .. } => {
-            out.extend(at..at + len);
-            at + len
-        }
-        Topology::Angle => {
-            out.push(at);
-            at + 1
-        }
-        Topology::Product { parts, .. } => parts.iter().fold(at, |a, (p, _)| flat_coordinates(p, a, out)),
-        other => at + other.len(),
-    }
-}
-
-/// A multiplicative hash of a cell key (FxHash's constant): keys are small integers.
-#[derive(Default)]
-pub(crate) struct KeyHasher(u64);
-
-impl Hasher for KeyHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
-        }
-    }
-    fn write_u64(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_i64(&mut self, x: i64) {
-        self.write_u64(x as u64);
-    }
-    fn write_usize(&mut self, x: usize) {
-        self.write_u64(x as u64);
-    }
-}
-
-/// One grid cell (OMPL's `CellData` and its grid bookkeeping).
-#[derive(Debug)]
-pub(crate) struct Cell {
-    /// Motion ids, in the order they were added.
-    pub motions: Vec<usize>,
-    coverage: f64,
-    selections: f64,
-    pub score: f64,
-    iteration: f64,
-    importance: f64,
-    neighbors: usize,
-    border: bool,
-    /// Position in its heap (exterior if `border`, else interior).
-    pos: usize,
-}
-
-/// A max-heap of cell ids by importance; positions live in the cells.
-#[derive(Debug, Default)]
-struct Heap(Vec<usize>);
-
-impl Heap {
-    fn less(cells: &[Cell], a: usize, b: usize) -> bool {
-        cells[a].importance < cells[b].importance
-    }
-
-    fn swap(&mut self, cells: &mut [Cell], i: usize, j: usize) {
-        self.0.swap(i, j);
-        cells[self.0[i]].pos = i;
-        cells[self.0[j]].pos = j;
-    }
-
-    fn up(&mut self, cells: &mut [Cell], mut i: usize) {
-        while i > 0 {
-            let p = (i - 1) / 2;
-            if !Self::less(cells, self.0[p], self.0[i]) {
-                break;
-            }
-            self.swap(cells, i, p);
-            i = p;
-        }
-    }
-
-    fn down(&mut self, cells: &mut [Cell], mut i: usize) {
-        loop {
-            let (l, r) = (2 * i + 1, 2 * i + 2);
-            let mut m = i;
-            if l < self.0.len() && Self::less(cells, self.0[m], self.0[l]) {
-                m = l;
-            }
-            if r < self.0.len() && Self::less(cells, self.0[m], self.0[r]) {
-                m = r;
-            }
-            if m == i {
-                break;
-            }
-            self.swap(cells, i, m);
-            i = m;
-        }
-    }
-
-    fn push(&mut self, cells: &mut [Cell], id: usize) {
-        cells[id].pos = self.0.len();
-        self.0.push(id);
-        self.up(cells, self.0.len() - 1);
-    }
-
-    fn update(&mut self, cells: &mut [Cell], id: usize) {
-        let i = cells[id].pos;
-        self.up(cells, i);
-        self.down(cells, cells[id].pos);
-    }
-
-    fn remove(&mut self, cells: &mut [Cell], id: usize) {
-        let i = cells[id].pos;
-        let last = self.0.len() - 1;
-        self.swap(cells, i, last);
-        self.0.pop();
-        if i < self.0.len() {
-            self.update(cells, self.0[i]);
-        }
-    }
-
-    fn top(&self) -> Option<usize> {
-        self.0.first().copied()
-    }
-}
-
-/// OMPL's `Discretization` over `GridB`: cells by key, an exterior and an interior heap.
-pub(crate) struct Grid {
-    pub cells: Vec<Cell>,
-    map: HashMap<Key, usize, BuildHasherDefault<KeyHasher>>,
-    exterior: Heap,
-    interior: Heap,
-    dim: usize,
-    /// Motions in the grid.
-    pub motions: usize,
-}
-
-impl Grid {
-    pub fn new(dim: usize) -> Self {
-        Grid {
-            cells: vec![],
-            map: HashMap::default(),
-            exterior: Heap::default(),
-            interior: Heap::default(),
-            dim,
-            motions: 0,
-        }
-    }
-
-    fn importance(c: &Cell) -> f64 {
-        c.score / ((c.neighbors + 1) as f64 * c.coverage * c.selections)
-    }
-
-    /// Recomputes the cell's importance and its place in its heap.
-    pub fn update(&mut self, id: usize) {
-        self.cells[id].importance = Self::importance(&self.cells[id]);
-        if self.cells[id].border {
-            self.exterior.update(&mut self.cells, id);
-        } else {
-            self.interior.update(&mut self.cells, id);
-        }
-    }
-
-    /// Adds motion `motion` at `key`; `dist` is its distance to the goal (a new cell's score
-    /// is (1 + ln iteration) / (1 + dist)). Returns the cell.
-    pub fn add_motion(&mut self, key: Key, motion: usize, iteration: f64, dist: f64) -> usize {
-        self.motions += 1;
-        if let Some(&id) = self.map.get(&key) {
-            self.cells[id].motions.push(motion);
-            self.cells[id].coverage += 1.0;
-            self.update(id);
-            return id;
-        }
-        let limit = 2 * self.dim;
-        let id = self.cells.len();
-        let mut neighbors = 0;
-        for axis in 0..self.dim {
-            for step in [-1i64, 1] {
-                let mut k = key;
-                k[axis] = k[axis].saturating_add(step);
-                let Some(&n) = self.map.get(&k) else { continue };
-                neighbors += 1;
-                let c = &mut self.cells[n];
-                c.neighbors += 1;
-                let was_border = c.border;
-                if c.border && c.neighbors >= limit {
-                    c.border = false;
-                }
-                c.importance = Self::importance(c);
-                if was_border && !self.cells[n].border {
-                    self.exterior.remove(&mut self.cells, n);
-                    self.interior.push(&mut self.cells, n);
-                } else if self.cells[n].border {
-                    self.exterior.update(&mut self.cells, n);
-                } else {
-                    self.interior.update(&mut self.cells, n);
-                }
-            }
-        }
-        let mut cell = Cell {
-            motions: vec![motion],
-            coverage: 1.0,
-            selections: 1.0,
-            score: (1.0 + iteration.ln()) / (1.0 + dist),
-            iteration,
-            importance: 0.0,
-            neighbors,
-            border: neighbors < limit,
-            pos: 0,
-        };
-        cell.importance = Self::importance(&cell);
-        let border = cell.border;
-        self.cells.push(cell);
-        self.map.insert(key, id);
-        if border {
-            self.exterior.push(&mut self.cells, id);
-        } else {
-            self.interior.push(&mut self.cells, id);
-        }
-        id
-    }
-
-    /// The cell to expand: the top exterior cell with probability max(`border`, exterior
-    /// fraction) (`u` uniform in [0, 1)), else the top interior one; its selections counted.
-    /// A vanishing score (repeated failures) lifts every cell's score by 1 + ln(its
-    /// iteration), as OMPL does.
-    pub fn select(&mut self, u: f64, border: f64) -> usize {
-        let frac = self.exterior.0.len() as f64 / self.map.len() as f64;
-        let pick = if u < border.max(frac) {
-            self.exterior.top().or(self.interior.top())
-        } else {
-            self.interior.top().or(self.exterior.top())
-        };
-        let id = pick.expect("the grid holds the start");
-        if self.cells[id].score < f64::EPSILON {
-            for c in &mut self.cells {
-                c.score += 1.0 + c.iteration.ln();
-                c.importance = Self::importance(c);
-            }
-            for h in [&mut self.exterior, &mut self.interior] {
-                for i in (0..h.0.len()).rev() {
-                    h.down(&mut self.cells, i);
-                }
-            }
-        }
-        self.cells[id].selections += 1.0;
-        id
-    }
-
-    /// Removes motion `motion` from the cell at `key` (OMPL's `removeMotion`); an emptied cell
-    /// leaves the grid, and its neighbours, one neighbour fewer, may return to the exterior.
-    pub fn remove_motion(&mut self, key: Key, motion: usize) {
-        let Some(&id) = self.map.get(&key) else { return };
-        if let Some(i) = self.cells[id].motions.iter().position(|&m| m == motion) {
-            self.cells[id].motions.remove(i);
-            self.motions -= 1;
-        }
-        if !self.cells[id].motions.is_empty() {
-            return;
-        }
-        self.map.remove(&key);
-        if self.cells[id].border {
-            self.exterior.remove(&mut self.cells, id);
-        } else {
-            self.interior.remove(&mut self.cells, id);
-        }
-        let limit = 2 * self.dim;
-        for axis in 0..self.dim {
-            for step in [-1i64, 1] {
-                let mut k = key;
-                k[axis] = k[axis].saturating_add(step);
-                let Some(&n) = self.map.get(&k) else { continue };
-                let c = &mut self.cells[n];
-                c.neighbors -= 1;
-                c.importance = Self::importance(c);
-                if !c.border && c.neighbors < limit {
-                    c.border = true;
-                    self.interior.remove(&mut self.cells, n);
-                    self.exterior.push(&mut self.cells, n);
-                } else if c.border {
-                    self.exterior.update(&mut self.cells, n);
-                } else {
-                    self.interior.update(&mut self.cells, n);
-                }
-            }
-        }
-    }
-
-    /// The cell at `key`, if any.
-    pub fn cell_at(&self, key: &Key) -> Option<usize> {
-        self.map.get(key).copied()
-    }
-
-    /// Cells on the border of the explored region.
-    #[cfg(test)]
-    pub fn exterior_count(&self) -> usize {
-        self.exterior.0.len()
-    }
-}
 
 /// A standard normal from two uniforms of the planner's engine (Box–Muller).
 fn gaussian<S: Space + Clone, V: FnMut(&[f64]) -> bool>(ctx: &mut Ctx<'_, S, V>) -> f64 {
@@ -432,15 +57,93 @@ pub(crate) fn half_normal_index<S: Space + Clone, V: FnMut(&[f64]) -> bool>(
     (r as usize).min(n - 1)
 }
 
-/// OMPL's `sampleUniformNear(c, range)` into `out`: each coordinate within ±range of `c`,
-/// then bounds enforced; for spaces with quaternions or opaque metrics, a direction from the
-/// sampler and a distance up to `range`, uniform in volume (as EST).
-pub(crate) fn sample_near<S, V>(ctx: &mut Ctx<'_, S, V>, topo: &Topology, c: &[f64], out: &mut [f64])
+/// OMPL's `sampleUniformNear(c, range)` box over a space of real vectors, angles and their
+/// products: coordinate i is drawn uniformly from [c_i − h_i, c_i + h_i] ∩ its bounds, with
+/// h_i = range · share_i. OMPL's compound sampler gives part i the distance
+/// `range · w_i / Σ w_j` (its metric weights); cfree's product (Σ c_i ρ_i^p)^{1/p} weighs part
+/// i's distance by c_i^{1/p} (1 for p = ∞: the max ignores weights), so part i's share is
+/// c_i^{1/p} / Σ_j c_j^{1/p}, nested products multiplying their shares. Default SE(2)
+/// (c = 1, 0.25, p = 2) and OMPL's SE(2) (1 and 0.5, p = 1) both give 2/3 to the position and
+/// 1/3 to the angle; a lone real vector or angle gets 1. A part of weight 0 keeps its parent's
+/// share. Real coordinates are drawn inside their bounds, as OMPL's `RealVectorStateSampler`
+/// does — never drawn past a bound and clamped onto it, which put a third of the samples of a
+/// state near a wall exactly on the bound, an invalid state the lazy LBKPIECE1 then grew its
+/// tree from — and angles wrap. Cost: one uniform number per coordinate.
+#[derive(Debug, Clone)]
+pub(crate) struct NearBox {
+    share: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl NearBox {
+    /// The box of `space`, `None` when its topology has a part without one (a quaternion, an
+    /// opaque metric).
+    pub fn new<S: Space>(space: &S) -> Option<Self> {
+        fn walk(t: &Topology, share: f64, out: &mut Vec<(f64, bool)>) -> bool {
+            match t {
+                Topology::Real { len, .. } => {
+                    out.extend(std::iter::repeat_n((share, false), *len));
+                    true
+                }
+                Topology::Angle => {
+                    out.push((share, true));
+                    true
+                }
+                Topology::Product { parts, p } => {
+                    let lin = |c: f64| if p.is_finite() { c.max(0.0).powf(1.0 / p) } else { 1.0 };
+                    let sum: f64 = parts.iter().map(|(_, c)| lin(*c)).sum();
+                    parts.iter().all(|(part, c)| {
+                        let l = lin(*c);
+                        let s = if l > 0.0 && sum.is_finite() { share * l / sum } else { share };
+                        walk(part, s, out)
+                    })
+                }
+                _ => false,
+            }
+        }
+        let mut coords = vec![];
+        if !walk(&space.topology(), 1.0, &mut coords) || coords.len() != space.dim() {
+            return None;
+        }
+        let (mut a, mut b) = (vec![0.0; space.dim()], vec![0.0; space.dim()]);
+        space.map_unit(&vec![0.0; space.unit_dim()], &mut a);
+        space.map_unit(&vec![1.0; space.unit_dim()], &mut b);
+        let mut near = NearBox { share: vec![], lo: vec![], hi: vec![] };
+        for (i, &(share, angle)) in coords.iter().enumerate() {
+            near.share.push(share);
+            let (l, h) = (a[i].min(b[i]), a[i].max(b[i]));
+            let bounded = !angle && l <= h;
+            near.lo.push(if bounded { l } else { f64::NEG_INFINITY });
+            near.hi.push(if bounded { h } else { f64::INFINITY });
+        }
+        Some(near)
+    }
+
+    /// A state near `c` into `out`, `unit` giving uniform numbers in [0, 1) (one a
+    /// coordinate); the caller enforces the space's bounds (angles wrap).
+    pub fn sample(&self, range: f64, mut unit: impl FnMut() -> f64, c: &[f64], out: &mut [f64]) {
+        for (i, (o, &x)) in out.iter_mut().zip(c).enumerate() {
+            let h = range * self.share[i];
+            let (a, b) = ((x - h).max(self.lo[i]), (x + h).min(self.hi[i]));
+            // A centre outside its bounds (not a state of the space) gives an empty interval:
+            // the bound nearest it.
+            *o = if a <= b { a + (b - a) * unit() } else { x.clamp(self.lo[i], self.hi[i]) };
+        }
+    }
+}
+
+/// OMPL's `sampleUniformNear(c, range)` into `out`: the [`NearBox`] where the space has one,
+/// then bounds enforced; else (quaternions, opaque metrics) a direction from the sampler and a
+/// distance up to `range`, uniform in volume (as EST).
+pub(crate) fn sample_near<S, V>(ctx: &mut Ctx<'_, S, V>, near: Option<&NearBox>, c: &[f64], out: &mut [f64])
 where
     S: Space + Clone,
     V: FnMut(&[f64]) -> bool,
 {
-    if box_near(ctx, topo, c, out) {
+    if let Some(near) = near {
+        let range = ctx.range;
+        near.sample(range, || ctx.unit(), c, out);
         ctx.space.enforce_bounds(out);
         return;
     }
@@ -456,15 +159,31 @@ where
 }
 
 /// How much of the motion `from` → `to` to keep: `Some(true)` all of it, `Some(false)` its
-/// valid part (written to `last`, more than `min_fraction` of it, validated by the
-/// configured validator), `None` nothing. Certified validation certifies the whole motion
-/// first and only then looks for a valid part.
+/// valid part (written to `last`, more than `min_fraction` of it), `None` nothing.
+///
+/// The valid part is `Ctx::last_valid`'s walk from `from`: states j/n of the way, n the
+/// motion's segment count at the validation resolution, all valid up to `last` at k/n.
+/// Whether that walk validates the motion `from` → `last` (the rule, `prefix_walked`):
+/// - **discrete validation, a space whose topology has no opaque part** (real vectors,
+///   angles, quaternions and their products): interpolation is the library's geodesic and the
+///   extent fraction scales linearly along it, so `from` → `last` is the walked prefix and
+///   its own segment count is ⌈k·x/n⌉ = k (x ∈ (n − 1, n] the motion's fractional count): the
+///   motion validator — and the final re-check of a path — would test the very states the
+///   walk tested (up to rounding). `last` is kept without a second walk, as OMPL does; the
+///   second walk was up to half of KPIECE1's checks.
+/// - **an opaque space** (car spaces, user spaces): its interpolation `from` → `last` need
+///   not follow the walked curve, so the kept part is validated again by the configured
+///   validator.
+/// - **certified validation**: the whole motion is certified first; a partial one is
+///   certified again from `from` to `last` (the walk only checked states), so a kept motion
+///   stays certified.
 pub(crate) fn keep_motion<S, V>(
     ctx: &mut Ctx<'_, S, V>,
     from: &[f64],
     to: &[f64],
     last: &mut [f64],
     min_fraction: f64,
+    prefix_walked: bool,
 ) -> Option<bool>
 where
     S: Space + Clone,
@@ -483,9 +202,22 @@ where
         if ok {
             return Some(true);
         }
+        if prefix_walked {
+            return (t > min_fraction).then_some(false);
+        }
         t
     };
     (t > min_fraction && ctx.motion_known(from, last, Known::Both)).then_some(false)
+}
+
+/// Whether [`keep_motion`] may keep a walked prefix unchecked (its rule): discrete
+/// validation over a space with no opaque part.
+pub(crate) fn prefix_walked<S, V>(ctx: &Ctx<'_, S, V>, topo: &Topology) -> bool
+where
+    S: Space + Clone,
+    V: FnMut(&[f64]) -> bool,
+{
+    ctx.cert.is_none() && !topo.has_opaque()
 }
 
 /// KPIECE1: the [`Planner`] registered as `kpiece`.
@@ -501,6 +233,8 @@ impl Planner for Kpiece {
         let d = ctx.space.dim();
         let proj = Projection::new(&ctx.space);
         let topo = ctx.space.topology();
+        let near = NearBox::new(&ctx.space);
+        let walked = prefix_walked(ctx, &topo);
         let mut grid = Grid::new(proj.dim());
         let mut states: Vec<f64> = problem.start.clone();
         let mut parent = vec![0usize];
@@ -517,9 +251,9 @@ impl Planner for Kpiece {
             // A goal state (the goal's samples) with probability goal_bias, when the goal can
             // be sampled; else a state near the chosen motion's.
             if !(ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut x)) {
-                sample_near(ctx, &topo, &from, &mut x);
+                sample_near(ctx, near.as_ref(), &from, &mut x);
             }
-            let kept = match keep_motion(ctx, &from, &x, &mut last, MIN_VALID_PATH_FRACTION) {
+            let kept = match keep_motion(ctx, &from, &x, &mut last, MIN_VALID_PATH_FRACTION, walked) {
                 Some(true) => &x,
                 Some(false) => &last,
                 None => {
@@ -556,50 +290,107 @@ impl Planner for Kpiece {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::space::{RealVector, Se2};
+    use crate::local::MotionValidator;
+    use crate::plan::{plan, PlanOptions};
+    use crate::space::{Compound, Metric, RealVector, Se2, So2};
 
+    /// OMPL's compound shares: SE(2)'s position 2/3 and angle 1/3 of the range, both for
+    /// cfree's default SE(2) metric and for OMPL's (p = 1, weights 1 and 0.5); a real vector
+    /// all of it.
     #[test]
-    fn projections_follow_ompl_defaults() {
-        let se2 = Se2::new(&[-1.0, -2.0], &[1.0, 2.0]).unwrap();
-        let p = Projection::new(&se2);
-        assert_eq!(p.idx, vec![0, 1]);
-        // 20 cells across each bound: x cells 0.1 wide, y cells 0.2 wide.
-        assert_eq!(p.key(&[-1.0, -2.0, 0.0])[..2], [0, 0]);
-        assert_eq!(p.key(&[0.05, 1.99, 3.0])[..2], [10, 19]);
-        let r7 = RealVector::unit_cube(7).unwrap();
-        assert_eq!(Projection::new(&r7).idx, vec![0, 1]);
-        let r3 = RealVector::unit_cube(3).unwrap();
-        assert_eq!(Projection::new(&r3).idx, vec![0, 1, 2]);
-        let r30 = RealVector::unit_cube(30).unwrap();
-        assert_eq!(Projection::new(&r30).idx.len(), 4);
+    fn near_box_shares_follow_the_metric_weights() {
+        let se2 = NearBox::new(&Se2::new(&[-1.0, -2.0], &[1.0, 2.0]).unwrap()).unwrap();
+        let ompl = Compound::new(
+            vec![
+                (Box::new(RealVector::new(&[-1.0, -2.0], &[1.0, 2.0], 2.0).unwrap()), 1.0),
+                (Box::new(So2), 0.5),
+            ],
+            1.0,
+        )
+        .unwrap();
+        let ompl = NearBox::new(&ompl).unwrap();
+        for b in [&se2, &ompl] {
+            for (s, want) in b.share.iter().zip([2.0 / 3.0, 2.0 / 3.0, 1.0 / 3.0]) {
+                assert!((s - want).abs() < 1e-12, "{:?}", b.share);
+            }
+            assert_eq!((b.lo[..2].to_vec(), b.hi[..2].to_vec()), (vec![-1.0, -2.0], vec![1.0, 2.0]));
+            assert!(b.lo[2] == f64::NEG_INFINITY && b.hi[2] == f64::INFINITY, "angles wrap");
+        }
+        assert_eq!(NearBox::new(&RealVector::unit_cube(3).unwrap()).unwrap().share, vec![1.0; 3]);
     }
 
+    /// Near samples are uniform over the box ∩ the bounds, never clamped onto a bound: from a
+    /// centre by a wall, none lands on the bound and their mean is the clipped interval's
+    /// middle (clamping put ~a third of them on the bound, invalid states the lazy planner grew
+    /// from).
     #[test]
-    fn grid_tracks_interior_cells_and_importance() {
-        let mut g = Grid::new(2);
-        // A plus shape: the centre gets all four neighbours and becomes interior.
-        let centre = g.add_motion([0, 0, 0, 0], 0, 1.0, 1.0);
-        for (i, k) in [[1, 0, 0, 0], [-1, 0, 0, 0], [0, 1, 0, 0], [0, -1, 0, 0]].into_iter().enumerate() {
-            g.add_motion(k, i + 1, 2.0, 0.0);
+    fn near_samples_stay_inside_the_bounds_uniformly() {
+        let b = NearBox::new(&Se2::new(&[0.0, 0.0], &[1.0, 1.0]).unwrap()).unwrap();
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut unit = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let range = 0.45;
+        let (h, ht) = (range * 2.0 / 3.0, range / 3.0);
+        let mut out = [0.0; 3];
+        for _ in 0..200 {
+            let c = [unit(), unit(), 6.0 * unit() - 3.0];
+            let (lo, hi) = ((c[0] - h).max(0.0), (c[0] + h).min(1.0));
+            let mut mean = 0.0;
+            for _ in 0..50 {
+                b.sample(range, &mut unit, &c, &mut out);
+                assert!(
+                    out[0] >= lo
+                        && out[0] <= hi
+                        && out[1] >= (c[1] - h).max(0.0)
+                        && out[1] <= (c[1] + h).min(1.0)
+                );
+                assert!(
+                    out[0] != 0.0 && out[0] != 1.0 && out[1] != 0.0 && out[1] != 1.0,
+                    "{out:?} on a bound"
+                );
+                assert!((out[2] - c[2]).abs() <= ht, "angle step {} > {ht}", (out[2] - c[2]).abs());
+                mean += out[0] / 50.0;
+            }
+            // 50 uniform draws: the mean's standard deviation is width / √600 ≤ 0.025.
+            assert!((mean - (lo + hi) / 2.0).abs() < 0.1, "mean {mean} of [{lo}, {hi}]");
         }
-        assert!(!g.cells[centre].border);
-        assert_eq!((g.exterior_count(), g.interior.0.len()), (4, 1));
-        assert_eq!(g.cell_at(&[0, 0, 0, 0]), Some(centre));
-        // With border fraction 1 the exterior is always chosen; 0: the interior (u ≥ 0.8 =
-        // the exterior fraction).
-        let ext = g.select(0.5, 1.0);
-        assert!(g.cells[ext].border);
-        assert_eq!(g.select(0.9, 0.0), centre);
-        // Importance orders the exterior heap: a failed cell sinks below the others.
-        let top = g.exterior.top().unwrap();
-        g.cells[top].score *= 1e-3;
-        g.update(top);
-        assert_ne!(g.exterior.top(), Some(top));
-        assert!(g.exterior.0.iter().all(|&c| g.cells[c].border));
-        // Removing a neighbour's only motion empties its cell: the centre is exterior again.
-        g.remove_motion([1, 0, 0, 0], 1);
-        assert_eq!(g.cell_at(&[1, 0, 0, 0]), None);
-        assert!(g.cells[centre].border && g.motions == 4);
-        assert_eq!((g.exterior_count(), g.interior.0.len()), (4, 0));
+    }
+
+    /// Under discrete validation a colliding motion's walked prefix is kept unchecked
+    /// ([`keep_motion`]'s rule): every tree edge still passes an independent motion validator
+    /// at the same resolution, the final re-check's oracle (its states are the walked ones).
+    #[test]
+    fn kept_prefixes_pass_an_independent_discrete_check() {
+        let scene = crate::scene::Scene::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/narrow_passage.toml"
+        ))
+        .unwrap();
+        let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
+        let validator = MotionValidator::new(scene.space.clone(), PlanOptions::default().resolution).unwrap();
+        let d = scene.space.dim();
+        for seed in 0..2 {
+            let o = PlanOptions {
+                planner: "kpiece".parse().unwrap(),
+                seed,
+                max_iterations: 2_000,
+                ..Default::default()
+            };
+            let r = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
+            let v: Vec<&[f64]> = r.data.vertices.chunks_exact(d).collect();
+            assert!(r.data.edges.len() > 500);
+            for &[a, b] in &r.data.edges {
+                assert!(
+                    validator.check_known(v[a], v[b], Known::Both, &mut |q| scene.is_valid(q)),
+                    "seed {seed}: edge {:?} → {:?} collides",
+                    v[a],
+                    v[b]
+                );
+            }
+        }
     }
 }

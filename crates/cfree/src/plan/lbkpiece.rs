@@ -1,8 +1,9 @@
 //! LBKPIECE1, lazy bidirectional KPIECE (Şucan & Kavraki 2009), in the form of OMPL's
-//! geometric `LBKPIECE1`: two KPIECE grids ([`super::kpiece::Grid`], the same projection,
+//! geometric `LBKPIECE1`: two KPIECE grids ([`super::kpiece_grid::Grid`], the same projection,
 //! exterior-cell preference and half-normal motion choice), rooted at the start and the goal,
-//! take turns. The tree picks a motion and adds a state near it (each coordinate within
-//! ±`range`) **without checking it**; when the new state's cell holds motions of the other
+//! take turns. The tree picks a motion and adds a state near it (KPIECE1's
+//! [`super::kpiece::NearBox`]: OMPL's compound `sampleUniformNear`, inside the bounds)
+//! **without checking it**; when the new state's cell holds motions of the other
 //! tree, one of them (uniformly) is joined to it and both trees' paths to the junction are
 //! validated lazily, from the root: a motion found invalid is removed with its subtree, and
 //! its valid part is put back when it is more than [`MIN_VALID_PATH_FRACTION`] (0.5) of it.
@@ -19,7 +20,8 @@
 //! nearest-neighbour queries.
 
 use super::ctx::Ctx;
-use super::kpiece::{half_normal_index, keep_motion, sample_near, Grid, Key, Projection, BORDER_FRACTION};
+use super::kpiece::{half_normal_index, keep_motion, prefix_walked, sample_near, NearBox, BORDER_FRACTION};
+use super::kpiece_grid::{Grid, Key, Projection};
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::space::Space;
@@ -47,6 +49,10 @@ struct Lazy<'p> {
     iterations: [f64; 2],
     live: usize,
     symmetric: bool,
+    walked: bool,
+    chain_buf: Vec<usize>,
+    from: Vec<f64>,
+    to: Vec<f64>,
 }
 
 impl Lazy<'_> {
@@ -100,17 +106,31 @@ impl Lazy<'_> {
         S: Space + Clone,
         V: FnMut(&[f64]) -> bool,
     {
-        for x in self.chain(m) {
+        // The chain root first, in a buffer kept across calls (a chain and two state copies
+        // were allocated per motion on every connection attempt).
+        let mut chain = std::mem::take(&mut self.chain_buf);
+        chain.clear();
+        let mut at = Some(m);
+        while let Some(x) = at {
+            chain.push(x);
+            at = self.motions[x].parent;
+        }
+        let (mut from, mut to) = (std::mem::take(&mut self.from), std::mem::take(&mut self.to));
+        let mut ok = true;
+        for &x in chain.iter().rev() {
             if self.motions[x].valid {
                 continue;
             }
             let Some(p) = self.motions[x].parent else { continue };
-            let (from, to) = (self.state(p).to_vec(), self.state(x).to_vec());
+            from.clear();
+            from.extend_from_slice(self.state(p));
+            to.clear();
+            to.extend_from_slice(self.state(x));
             let tree = self.motions[x].tree;
             let kept = if tree == 1 && !self.symmetric {
                 ctx.motion_known(&to, &from, Known::End).then_some(true)
             } else {
-                keep_motion(ctx, &from, &to, last, MIN_VALID_PATH_FRACTION)
+                keep_motion(ctx, &from, &to, last, MIN_VALID_PATH_FRACTION, self.walked)
             };
             if kept == Some(true) {
                 self.motions[x].valid = true;
@@ -118,12 +138,13 @@ impl Lazy<'_> {
             }
             self.remove(x);
             if kept == Some(false) {
-                let q = last.to_vec();
-                self.add(&q, Some(p), tree, true);
+                self.add(last, Some(p), tree, true);
             }
-            return false;
+            ok = false;
+            break;
         }
-        true
+        (self.chain_buf, self.from, self.to) = (chain, from, to);
+        ok
     }
 
     fn states_of(&self, chain: &[usize]) -> Vec<Vec<f64>> {
@@ -160,6 +181,8 @@ impl Planner for LbKpiece {
         let d = ctx.space.dim();
         let proj = Projection::new(&ctx.space);
         let topo = ctx.space.topology();
+        let near = NearBox::new(&ctx.space);
+        let walked = prefix_walked(ctx, &topo);
         let mut lz = Lazy {
             d,
             states: vec![],
@@ -169,6 +192,10 @@ impl Planner for LbKpiece {
             iterations: [1.0, 1.0],
             live: 0,
             symmetric: ctx.space.is_symmetric(),
+            walked,
+            chain_buf: vec![],
+            from: vec![],
+            to: vec![],
         };
         lz.add(&problem.start, None, 0, true);
         for g in &roots {
@@ -192,7 +219,7 @@ impl Planner for LbKpiece {
             if t == 0 && ctx.goal_bias > 0.0 && ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut x)
             {
             } else {
-                sample_near(ctx, &topo, &from, &mut x);
+                sample_near(ctx, near.as_ref(), &from, &mut x);
             }
             let m = lz.add(&x, Some(existing), t, false);
             if region && t == 0 && problem.in_goal(&x) && lz.path_valid(ctx, m, &mut last) {

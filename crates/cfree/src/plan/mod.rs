@@ -59,6 +59,7 @@ pub mod goal;
 mod graph;
 mod informed_rrt_star;
 mod kpiece;
+mod kpiece_grid;
 mod lbkpiece;
 pub mod objective;
 pub mod path;

@@ -405,7 +405,11 @@ fn a_batch_checker_takes_the_same_decisions() {
     let scene = narrow_passage();
     let problem = Problem::new(scene.space.clone(), &scene.start, &scene.goal);
     for planner in ["rrtconnect", "rrt", "prm", "lazyprm", "rrtstar", "kpiece", "bitrrt"] {
-        let o = PlanOptions { simplify: true, max_iterations: 4000, ..opts(planner, 3) };
+        // KPIECE1 walks its motions state by state (OMPL's `checkMotion` with a last valid
+        // state) and keeps a walked prefix unchecked, so only the final re-check of a path
+        // batches: it runs until it solves.
+        let cap = if planner == "kpiece" { 200_000 } else { 4000 };
+        let o = PlanOptions { simplify: true, max_iterations: cap, ..opts(planner, 3) };
         let one = plan(&problem, |q| scene.is_valid(q), &o).unwrap();
         let mut calls = 0u64;
         let batched = plan_batched(
