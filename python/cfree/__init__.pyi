@@ -1,7 +1,7 @@
 """Type stubs for cfree (the compiled module cfree._cfree)."""
 
 import os
-from typing import Any, Callable, Sequence, overload
+from typing import Any, Callable, Protocol, Sequence, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -24,6 +24,22 @@ class Space:
     def sample(self, n: int, sampler: str = "random", rng: str = "pcg64", seed: int = 0) -> FloatArray: ...
     def enforce_bounds(self, q: ArrayLike) -> FloatArray: ...
     def satisfies_bounds(self, q: ArrayLike) -> bool: ...
+
+class _UserSpace(Protocol):
+    """A space of one's own (`space=` of plan and Planner): any object with these, no cfree
+    base class (cfree.Space() raises TypeError). Optional: bounds ((lower, upper)),
+    max_extent (default distance(lower, upper): right for boxes only), unit_dim (default
+    dim), enforce_bounds(q) -> state (or None after changing q in place),
+    satisfies_bounds(q) -> bool, extent_fraction(a, b) -> float (default
+    distance / max_extent), symmetric (default True), name."""
+
+    dim: int
+    def distance(self, a: FloatArray, b: FloatArray) -> float: ...
+    def interpolate(self, a: FloatArray, b: FloatArray, t: float) -> npt.ArrayLike: ...
+    def sample(self, u: FloatArray) -> npt.ArrayLike:
+        """Maps u (unit_dim numbers uniform in [0, 1), from cfree's seeded engine or
+        quasi-random sequence) to a state, uniform for the space's measure."""
+        ...
 
 class RealVector(Space):
     def __init__(self, lower: Sequence[float], upper: Sequence[float], p: float = 2.0) -> None: ...
@@ -265,6 +281,10 @@ class Scene:
     @property
     def goal(self) -> list[float]: ...
     @property
+    def goals(self) -> list[list[float]]:
+        """Every goal state (one, or the file's `goals = [[..], [..]]`)."""
+        ...
+    @property
     def goal_tolerance(self) -> float: ...
     @property
     def extent(self) -> tuple[tuple[float, float], tuple[float, float]]: ...
@@ -369,7 +389,7 @@ def plan(
     time_limit: float | None = None,
     simplify: bool | None = None,
     *,
-    space: Space | None = None,
+    space: Space | _UserSpace | None = None,
     start: Sequence[float] | None = None,
     goal: npt.ArrayLike | Callable[[FloatArray], bool] | None = None,
     is_valid: Callable[[FloatArray], bool] | Callable[[FloatArray], npt.ArrayLike] | None = None,
@@ -396,6 +416,7 @@ def plan(
     cost_threshold: float | None = None,
     state_cost: Callable[[FloatArray], float] | None = None,
     on_solution: Callable[[FloatArray, float], object] | None = None,
+    samples: int | None = None,
 ) -> PlanResult:
     """Plans on a Scene or on space/start/goal/is_valid.
 
@@ -403,6 +424,9 @@ def plan(
     callable goal(q) -> bool (a goal region; goal_distance(q) -> float and
     goal_sampler() -> state optional; rrtconnect needs goal_sampler). sampler: a name or a
     callable () -> state. valid_sampler: "uniform", "obstacle", "gaussian" or "bridge".
+    space: a cfree.Space or an object of one's own (_UserSpace: dim, distance, interpolate,
+    sample(u) mapping cfree's uniform numbers, so the same seed gives the same path).
+    samples: the batch size of fmt (1000) and bitstar (100); other planners refuse it.
     """
     ...
 
@@ -416,7 +440,7 @@ class Planner:
     """
     def __init__(
         self,
-        space: Space | None = None,
+        space: Space | _UserSpace | None = None,
         is_valid: Callable[[FloatArray], bool] | None = None,
         planner: str | None = None,
         *,

@@ -29,6 +29,11 @@ fn options(scene: &Scene, a: &PlanArgs) -> Result<KinoOptions, CliError> {
             "--resolution, --no-simplify and --interpolate apply to geometric scenes; a kinodynamic plan is validated at every step and kept as simulated".into(),
         ));
     }
+    if a.valid_sampler.is_some() || a.samples.is_some() {
+        return Err(CliError(
+            "--valid-sampler and --samples apply to geometric scenes; the kinodynamic planners sample controls".into(),
+        ));
+    }
     parse!(objective);
     if a.cost_threshold.is_some() {
         o.cost_threshold = a.cost_threshold;

@@ -59,6 +59,15 @@ pub struct PlanArgs {
     /// Stop an optimising planner at the first path whose cost is ≤ this (≥ for maxminclearance).
     #[arg(long, allow_negative_numbers = true)]
     pub cost_threshold: Option<f64>,
+    /// OMPL's valid-state samplers for PRM's milestones and the RRT family's samples:
+    /// uniform, obstacle, gaussian or bridge (narrow passages). Several goal states come
+    /// from the scene: `goals = [[..], [..]]` under `[query]`.
+    #[arg(long)]
+    pub valid_sampler: Option<String>,
+    /// Samples per batch of fmt (default 1000) and bitstar (default 100); other planners
+    /// refuse it.
+    #[arg(long)]
+    pub samples: Option<usize>,
     /// Kinodynamic SST's selection radius δ_BN (default 0.2, OMPL's).
     #[arg(long, allow_negative_numbers = true)]
     pub selection_radius: Option<f64>,
@@ -112,7 +121,10 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
         ($($f:ident),*) => { $( if let Some(v) = &a.$f { o.$f = v.parse()?; } )* };
     }
     parse!(planner, sampler, rng, nn, validation, objective);
-    set!(seed, time_limit, max_iterations, range, resolution);
+    set!(seed, time_limit, max_iterations, range, resolution, samples);
+    if let Some(v) = &a.valid_sampler {
+        o.valid_sampler = Some(v.parse()?);
+    }
     if a.cost_threshold.is_some() {
         o.cost_threshold = a.cost_threshold;
     }
@@ -217,6 +229,9 @@ pub fn to_json(scene: &Scene, o: &PlanOptions, r: &PlanResult) -> serde_json::Va
         "cost": if r.solved { serde_json::json!(r.cost) } else { serde_json::Value::Null },
         "cost_threshold": o.cost_threshold,
         "threshold_met": r.threshold_met,
+        "valid_sampler": o.valid_sampler.map(|v| v.name()),
+        "samples": o.samples,
+        "goals": if scene.goal_states.is_empty() { vec![scene.goal.clone()] } else { scene.goal_states.clone() },
         "best_costs": r.best_costs,
         "path": r.states(),
         "planner_data": { "vertices": verts, "edges": r.data.edges },

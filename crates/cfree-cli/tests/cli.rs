@@ -651,3 +651,69 @@ fn plan_takes_an_objective_and_a_cost_threshold() {
     assert_eq!(code, 2);
     assert!(err.contains("objective") && err.contains("speed"), "{err}");
 }
+
+#[test]
+fn plan_takes_goal_states_a_valid_sampler_and_samples() {
+    let dir = std::env::temp_dir().join(format!("cfree-cli-goals-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let maze = std::fs::read_to_string(scene("maze")).unwrap();
+    assert!(maze.contains("goal = [0.9, 0.9, 0.0]"));
+    let two = dir.join("two.toml");
+    std::fs::write(
+        &two,
+        maze.replace("goal = [0.9, 0.9, 0.0]", "goals = [[0.9, 0.9, 0.0], [0.3, 0.9, 0.0]]"),
+    )
+    .unwrap();
+    let json = dir.join("r.json");
+    let read =
+        || -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap() };
+    let (code, _, err) =
+        cfree(&["plan", two.to_str().unwrap(), "--seed", "1", "--json", json.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let v = read();
+    assert_eq!(v["goals"].as_array().unwrap().len(), 2);
+    let end = v["path"].as_array().unwrap().last().unwrap().clone();
+    assert!(v["goals"].as_array().unwrap().contains(&end), "{end}");
+    let (code, _, err) = cfree(&[
+        "plan",
+        two.to_str().unwrap(),
+        "--planner",
+        "prm",
+        "--valid-sampler",
+        "gaussian",
+        "--seed",
+        "2",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(read()["valid_sampler"], "gaussian");
+    let (code, _, err) = cfree(&[
+        "plan",
+        &scene("narrow_passage"),
+        "--planner",
+        "fmt",
+        "--samples",
+        "400",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(code == 0 || code == 1, "{err}");
+    assert_eq!(read()["samples"], 400);
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["--valid-sampler", "magic"], &["valid sampler", "magic"]),
+        (&["--planner", "est", "--valid-sampler", "gaussian"], &["valid sampler", "est"]),
+        (&["--samples", "5"], &["samples", "rrtconnect"]),
+    ];
+    for (flags, needles) in cases {
+        let mut args = vec!["plan", two.to_str().unwrap()];
+        args.extend_from_slice(flags);
+        let (code, _, err) = cfree(&args);
+        assert_eq!(code, 2, "{flags:?}: {err}");
+        assert!(
+            err.trim_end().lines().count() == 1 && needles.iter().all(|n| err.contains(n)),
+            "{flags:?}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -15,7 +15,9 @@
 //! | `bench_hooks.rs` | the private `_bench` submodule: Rust-side timings of nn queries |
 //! | `bench.rs` | `BenchConfig`, `bench_record`: the benchmark runner under `cfree.bench.run` |
 //! | `collide.rs`, `planar.rs` | 3D and planar shapes, poses, pair queries, `World` |
-//! | `planning.rs` | car paths, scenes, `plan`, the viewer page |
+//! | `planning/` | `plan` and its arguments, `Scene`, `PlanResult`, Python checkers, the viewer page |
+//! | `user_space.rs` | a Python class as a state space (`space=` of `plan`) |
+//! | `car_paths.rs` | Dubins and Reeds–Shepp paths |
 //! | `goals.rs`, `objective.rs` | `plan`'s goal and sampler hooks; its objectives |
 //! | `path.rs` | `Path`: OMPL's path measures and simplification |
 //! | `planner_obj.rs` | `Planner`: a planner object keeping its search across solves |
@@ -43,6 +45,7 @@ mod planning;
 mod robot;
 mod sampling;
 mod spaces;
+mod user_space;
 
 // The names planning.rs and kino.rs take from the crate root.
 use convert::{array2, as_array, points, value_err};

@@ -9,6 +9,7 @@
 //! per solve; `on_solution` costs one Python call per improved solution.
 
 use crate::goals::Hooks;
+use crate::user_space::UserSpace;
 use cfree::plan::{PlanOptions, PlannerKind, Search, SolutionHook};
 use cfree::space::AnySpace;
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -31,6 +32,9 @@ pub struct PyPlanner {
     pub(crate) search: Search<AnySpace>,
     /// The options the last solve ran with (defaults filled in).
     pub(crate) options: Option<PlanOptions>,
+    /// The user space made from `space=` (a Python object, not a cfree.Space), kept so that
+    /// the retained search and every solve share its error slot.
+    user_space: Option<(PyObject, AnySpace, UserSpace)>,
 }
 
 /// Options only `cfree.plan`'s own problem description takes, not listed by `settings()`
@@ -83,7 +87,7 @@ impl PyPlanner {
         if let Some(t) = kw.get_item("time_limit")? {
             check_time(t.extract()?)?;
         }
-        Ok(PyPlanner { kwargs: kw.unbind(), search: Search::new(), options: None })
+        Ok(PyPlanner { kwargs: kw.unbind(), search: Search::new(), options: None, user_space: None })
     }
 
     /// A new query: start and goal (a state, states, or a callable region, as `cfree.plan`
@@ -212,6 +216,7 @@ impl PyPlanner {
         d.set_item("resolution", base.resolution)?;
         d.set_item("k", base.k)?;
         d.set_item("radius", base.radius)?;
+        d.set_item("samples", base.samples)?;
         d.set_item("simplify", base.simplify)?;
         d.set_item("interpolate", base.interpolate)?;
         d.set_item("validation", base.validation.name())?;
@@ -246,6 +251,19 @@ impl PyPlanner {
             self.search.solves(),
             self.search.vertices()
         ))
+    }
+}
+
+impl PyPlanner {
+    /// The user space made before from `obj`, if it is the same object.
+    pub(crate) fn user_space_for(&self, obj: &Bound<'_, PyAny>) -> Option<(AnySpace, UserSpace)> {
+        let (o, s, u) = self.user_space.as_ref()?;
+        o.bind(obj.py()).is(obj).then(|| (s.clone(), u.clone()))
+    }
+
+    /// Keeps the user space made from `obj`.
+    pub(crate) fn keep_user_space(&mut self, obj: &Bound<'_, PyAny>, s: &AnySpace, u: &UserSpace) {
+        self.user_space = Some((obj.clone().unbind(), s.clone(), u.clone()));
     }
 }
 

@@ -23,6 +23,19 @@ pub(crate) struct PySpace {
 
 #[pymethods]
 impl PySpace {
+    /// Refused: spaces are made by their constructors; a space of one's own is a plain class
+    /// (see `user_space.rs`), and a subclass of `Space` would plan in no space at all.
+    #[new]
+    #[pyo3(signature = (*_args, **_kwargs))]
+    fn new(
+        _args: &Bound<'_, pyo3::types::PyTuple>,
+        _kwargs: Option<&Bound<'_, pyo3::types::PyDict>>,
+    ) -> PyResult<Self> {
+        Err(pyo3::exceptions::PyTypeError::new_err(
+            "cfree.Space: made by RealVector, SO2, SO3, SE2, SE3 or Compound; a space of one's own is a plain class (no cfree base class) with dim, distance(a, b), interpolate(a, b, t) and sample(u), passed as space= (see help(cfree.plan))",
+        ))
+    }
+
     /// Number of coordinates of a configuration.
     #[getter]
     fn dim(&self) -> usize {

@@ -183,7 +183,19 @@ impl Scene {
             }
             _ => q.start.clone(),
         };
-        for (what, v) in [("query.start", &start), ("query.goal", &q.goal)] {
+        let goals = q.goal_states(origin)?;
+        let several = goals.len() > 1;
+        let goal_field = |i: usize| {
+            let f = if q.goals.is_some() { "query.goals" } else { "query.goal" };
+            if several || q.goals.is_some() {
+                format!("{f}[{i}]")
+            } else {
+                f.to_string()
+            }
+        };
+        let fields: Vec<String> =
+            std::iter::once("query.start".to_string()).chain((0..goals.len()).map(goal_field)).collect();
+        for (what, v) in fields.iter().zip(std::iter::once(&start).chain(&goals)) {
             space.check(v).map_err(|e| bad(origin, what, format!("{v:?}"), &e.to_string()))?;
             if !space.satisfies_bounds(v) {
                 return Err(bad(origin, what, format!("{v:?}"), "lies outside the space's bounds"));
@@ -195,6 +207,14 @@ impl Scene {
         }
         let mut kino = kino;
         if let Some(k) = kino.as_mut() {
+            if several {
+                return Err(bad(
+                    origin,
+                    "query.goals",
+                    goals.len(),
+                    "a kinodynamic scene takes one goal state",
+                ));
+            }
             let dim = space.dim();
             if let Some(c) = &q.goal_coords {
                 if let Some(&i) = c.iter().find(|&&i| i >= dim) {
@@ -287,6 +307,25 @@ impl Scene {
                 v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
         }
         planner.cost_threshold = fp.cost_threshold;
+        if let Some(v) = &fp.valid_sampler {
+            planner.valid_sampler =
+                Some(v.parse().map_err(|e: Error| bad(origin, "planner.valid_sampler", v, &e.to_string()))?);
+            if !planner.planner.takes_valid_sampler() {
+                let why = format!(
+                    "{} draws its own states (use rrt, rrtconnect, rrtstar or the prm family)",
+                    planner.planner.name()
+                );
+                return Err(bad(origin, "planner.valid_sampler", v, &why));
+            }
+        }
+        if let Some(n) = fp.samples {
+            if !planner.planner.takes_samples() {
+                let why =
+                    format!("{} does not sample in batches (use fmt or bitstar)", planner.planner.name());
+                return Err(bad(origin, "planner.samples", n, &why));
+            }
+            planner.samples = n;
+        }
         let robot = Robot { parts };
         // Certified validation is possible wherever the scene has a clearance query (every
         // rigid or point scene); `[planner] validation` picks.
@@ -317,7 +356,8 @@ impl Scene {
             world,
             robot,
             start,
-            goal: q.goal.clone(),
+            goal: goals[0].clone(),
+            goal_states: if several { goals.clone() } else { vec![] },
             goal_tolerance,
             planner,
             extent,
@@ -325,8 +365,8 @@ impl Scene {
             planar,
             omplapp: None,
         };
-        for (what, v) in [("query.start", &scene.start), ("query.goal", &scene.goal)] {
-            let region = what == "query.goal" && goal_tolerance > 0.0;
+        for (what, v) in fields.iter().zip(std::iter::once(&scene.start).chain(&goals)) {
+            let region = what.starts_with("query.goal") && goal_tolerance > 0.0;
             if !region && !scene.is_valid(v) {
                 return Err(bad(origin, what, format!("{v:?}"), "is in collision"));
             }

@@ -28,10 +28,14 @@
 //! start = [0.1, 0.5, 0.0]
 //! goal = [0.9, 0.5, 0.0]
 //! goal_tolerance = 0.0         # optional
+//! # or several goal states, any reached ends the search:
+//! # goals = [[0.9, 0.5, 0.0], [0.9, 0.1, 0.0]]   (or the same list under goal)
 //!
 //! [planner]                    # optional defaults, overridden by the command line
 //! name = "rrtconnect"
 //! resolution = 0.01
+//! # valid_sampler = "obstacle"  # uniform | obstacle | gaussian | bridge (OMPL's valid-state samplers)
+//! # samples = 1000              # fmt / bitstar: samples per batch
 //! ```
 //!
 //! Conventions: planar scenes live in the z = 0 plane — a 2D robot pose `[x, y, θ]` is the
@@ -103,8 +107,11 @@ pub struct Scene {
     pub robot: Robot,
     /// Start configuration.
     pub start: Vec<f64>,
-    /// Goal configuration.
+    /// Goal configuration (the first of [`Scene::goal_states`] when there are several).
     pub goal: Vec<f64>,
+    /// Every goal state when the file gives several (`goals = [[..], [..]]`: any reached
+    /// ends the search, OMPL's `GoalStates`); empty for one goal.
+    pub goal_states: Vec<Vec<f64>>,
     /// Goal region radius.
     pub goal_tolerance: f64,
     /// Planner defaults from the file (the command line overrides them).
@@ -267,7 +274,11 @@ impl Scene {
             start: self.start.clone(),
             goal: self.goal.clone(),
             goal_tolerance: self.goal_tolerance,
-            goal_region: Default::default(),
+            goal_region: if self.goal_states.is_empty() {
+                Default::default()
+            } else {
+                crate::plan::GoalRegion::States(self.goal_states.clone())
+            },
         }
     }
 }

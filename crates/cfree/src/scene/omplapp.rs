@@ -536,6 +536,7 @@ impl Scene {
             robot,
             start,
             goal,
+            goal_states: vec![],
             goal_tolerance,
             planner,
             extent,

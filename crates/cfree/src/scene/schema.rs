@@ -78,7 +78,10 @@ pub(super) struct FileShape {
 #[serde(deny_unknown_fields)]
 pub(super) struct FileQuery {
     pub(super) start: Vec<f64>,
-    pub(super) goal: Vec<f64>,
+    /// One goal state, or a list of goal states (any reached ends the search).
+    pub(super) goal: Option<toml::Value>,
+    /// Several goal states (the same as a list under `goal`).
+    pub(super) goals: Option<toml::Value>,
     pub(super) goal_tolerance: Option<f64>,
     pub(super) goal_coords: Option<Vec<usize>>,
 }
@@ -105,6 +108,52 @@ pub(super) struct FilePlanner {
     pub(super) cost_threshold: Option<f64>,
     pub(super) selection_radius: Option<f64>,
     pub(super) pruning_radius: Option<f64>,
+    pub(super) valid_sampler: Option<String>,
+    pub(super) samples: Option<usize>,
+}
+
+impl FileQuery {
+    /// The goal states `goal` or `goals` gives (at least one), each error naming the field.
+    pub(super) fn goal_states(&self, origin: &str) -> Result<Vec<Vec<f64>>> {
+        let (field, v) = match (&self.goal, &self.goals) {
+            (Some(_), Some(_)) => {
+                return Err(bad(
+                    origin,
+                    "query.goals",
+                    "given with query.goal",
+                    "give goal or goals, not both",
+                ))
+            }
+            (Some(v), None) => ("query.goal", v),
+            (None, Some(v)) => ("query.goals", v),
+            (None, None) => {
+                return Err(bad(
+                    origin,
+                    "query.goal",
+                    "missing",
+                    "give goal = [..] (a state) or goals = [[..], [..]] (several goal states)",
+                ))
+            }
+        };
+        let number = |x: &toml::Value| match x {
+            toml::Value::Float(f) => Some(*f),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        };
+        let state = |v: &toml::Value| -> Option<Vec<f64>> { v.as_array()?.iter().map(number).collect() };
+        let why = "a state [x, ..] or a list of states [[x, ..], [x, ..]] of numbers";
+        let list = v.as_array().ok_or_else(|| bad(origin, field, v, why))?;
+        if field == "query.goal" && list.iter().all(|x| number(x).is_some()) {
+            return Ok(vec![list.iter().filter_map(number).collect()]);
+        }
+        if list.is_empty() {
+            return Err(bad(origin, field, v, "needs at least one goal state"));
+        }
+        list.iter()
+            .enumerate()
+            .map(|(i, s)| state(s).ok_or_else(|| bad(origin, &format!("{field}[{i}]"), s, why)))
+            .collect()
+    }
 }
 
 /// The choices a `[planner]` table names, parsed (each error names the file and the field).

@@ -289,3 +289,54 @@ fn planar_sections_answer_as_the_3d_shapes_do() {
         assert_eq!(built.is_valid(&q), built.is_valid_3d(&q), "{q:?}");
     }
 }
+
+#[test]
+fn several_goal_states_and_the_sampler_settings_load_and_plan() {
+    use crate::sample::ValidSamplerKind;
+    let two = OK.replace("goal = [0.9, 0.9]", "goals = [[0.9, 0.9], [0.1, 0.9]]");
+    let s = Scene::parse(&two, "two.toml", "two").unwrap();
+    assert_eq!((s.goal.clone(), s.goal_states.len()), (vec![0.9, 0.9], 2));
+    // The same list under `goal`, integers as numbers.
+    let listed = OK.replace("goal = [0.9, 0.9]", "goal = [[0.9, 0.9], [0.1, 0.9]]");
+    assert_eq!(Scene::parse(&listed, "l.toml", "l").unwrap().goal_states, s.goal_states);
+    let one = Scene::parse(&OK.replace("goal = [0.9, 0.9]", "goal = [1, 1]"), "i.toml", "i").unwrap();
+    assert_eq!((one.goal.clone(), one.goal_states.len()), (vec![1.0, 1.0], 0));
+    let o = PlanOptions { seed: 1, ..s.planner.clone() };
+    let r = s.plan(&o).unwrap();
+    let end = r.states().last().unwrap().to_vec();
+    assert!(r.solved && s.goal_states.contains(&end), "{end:?}");
+    // Valid-state samplers and batch sizes from [planner].
+    let vs = format!("{two}\n[planner]\nname = \"prm\"\nvalid_sampler = \"bridge\"\n");
+    let s = Scene::parse(&vs, "vs.toml", "vs").unwrap();
+    assert_eq!(s.planner.valid_sampler, Some(ValidSamplerKind::BridgeTest));
+    assert!(s.plan(&PlanOptions { seed: 2, ..s.planner.clone() }).unwrap().solved);
+    let fmt = format!("{OK}\n[planner]\nname = \"fmt\"\nsamples = 300\n");
+    let s = Scene::parse(&fmt, "fmt.toml", "fmt").unwrap();
+    assert_eq!(s.planner.samples, 300);
+    assert!(s.plan(&s.planner).unwrap().solved);
+    let cases: Vec<(String, &[&str])> = vec![
+        (two.replace("[query]", "[query]\ngoal = [0.9, 0.9]"), &["query.goals", "not both"]),
+        (OK.replace("goal = [0.9, 0.9]", ""), &["query.goal", "missing"]),
+        (
+            OK.replace("goal = [0.9, 0.9]", "goals = [[0.9, 0.9], [0.5, 0.5]]"),
+            &["query.goals[1]", "collision"],
+        ),
+        (OK.replace("goal = [0.9, 0.9]", "goals = [[0.9, 0.9], [0.9]]"), &["query.goals[1]", "length"]),
+        (OK.replace("goal = [0.9, 0.9]", "goals = [[0.9, 0.9], [0.9, 3.0]]"), &["query.goals[1]", "bounds"]),
+        (OK.replace("goal = [0.9, 0.9]", "goals = []"), &["query.goals", "at least one"]),
+        (OK.replace("goal = [0.9, 0.9]", "goal = [[0.9, 0.9], \"x\"]"), &["query.goal[1]", "\"x\""]),
+        (OK.replace("goal = [0.9, 0.9]", "goal = \"far\""), &["query.goal", "far"]),
+        (format!("{OK}\n[planner]\nvalid_sampler = \"magic\"\n"), &["planner.valid_sampler", "magic"]),
+        (
+            format!("{OK}\n[planner]\nname = \"est\"\nvalid_sampler = \"gaussian\"\n"),
+            &["planner.valid_sampler", "est"],
+        ),
+        (format!("{OK}\n[planner]\nsamples = 10\n"), &["planner.samples", "rrtconnect"]),
+    ];
+    for (text, needles) in cases {
+        let e = err(&text);
+        for n in needles {
+            assert!(e.contains(n), "'{n}' not in: {e}");
+        }
+    }
+}

@@ -1,6 +1,11 @@
 //! [`AnySpace`]: every cfree space behind one enum, for spaces chosen at run time (scene
 //! files, the command line, Python) without a virtual call per distance: each method is one
-//! `match` whose arms inline the concrete space's code.
+//! `match` whose arms inline the concrete space's code. A space defined outside the crate (a
+//! Python class, through the bindings) joins as [`AnySpace::Custom`]: one virtual call per
+//! method, and an opaque topology unless it says more, so the kd-tree scans one leaf (exact,
+//! as the linear scan; GNAT prunes by the triangle inequality), informed planners reject
+//! samples by the metric's heuristic and KPIECE projects on the first two coordinates, as for
+//! the car spaces.
 
 use super::{Compound, Metric, RealVector, Se2, Se3, So2, So3, Space, Topology};
 use crate::Result;
@@ -24,6 +29,9 @@ pub enum AnySpace {
     Dubins(super::DubinsSpace),
     /// Reeds–Shepp car poses.
     ReedsShepp(super::ReedsSheppSpace),
+    /// A space defined outside cfree (the Python bindings' user spaces): it must satisfy
+    /// [`Space`]'s contract (a metric, constant-speed geodesics, `map_unit` uniform).
+    Custom(Box<dyn Space>),
 }
 
 macro_rules! each {
@@ -37,6 +45,7 @@ macro_rules! each {
             AnySpace::Compound($s) => $e,
             AnySpace::Dubins($s) => $e,
             AnySpace::ReedsShepp($s) => $e,
+            AnySpace::Custom($s) => $e,
         }
     };
 }

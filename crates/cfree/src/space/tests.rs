@@ -285,3 +285,65 @@ fn car_radii_outside_their_range_are_errors_and_the_boundaries_hold() {
         .contains("radius"));
     DubinsSpace::new(1e-7, &[0.0, 0.0], &[10.0, 10.0]).unwrap();
 }
+
+/// A space from outside the crate ([`AnySpace::Custom`]) plans as the space it wraps: every
+/// method delegates, so the same seed gives the same path (and the opaque-topology fallbacks
+/// of a space that says nothing about its coordinates still plan).
+#[test]
+fn a_custom_space_plans_as_the_space_it_wraps() {
+    use crate::plan::{plan, PlanOptions, Problem};
+    #[derive(Debug, Clone)]
+    struct Opaque(RealVector);
+    impl Metric for Opaque {
+        fn dim(&self) -> usize {
+            self.0.dim()
+        }
+        fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+            self.0.distance(a, b)
+        }
+    }
+    impl Space for Opaque {
+        fn unit_dim(&self) -> usize {
+            2
+        }
+        fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+            self.0.interpolate(a, b, t, out)
+        }
+        fn map_unit(&self, u: &[f64], out: &mut [f64]) {
+            self.0.map_unit(u, out)
+        }
+        fn enforce_bounds(&self, q: &mut [f64]) {
+            self.0.enforce_bounds(q)
+        }
+        fn satisfies_bounds(&self, q: &[f64]) -> bool {
+            self.0.satisfies_bounds(q)
+        }
+        fn max_extent(&self) -> f64 {
+            self.0.max_extent()
+        }
+        fn name(&self) -> String {
+            "opaque".into()
+        }
+        fn boxed_clone(&self) -> Box<dyn Space> {
+            Box::new(self.clone())
+        }
+    }
+    let rv = RealVector::new(&[0.0, 0.0], &[1.0, 1.0], 2.0).unwrap();
+    let wall = |q: &[f64]| !(q[0] > 0.45 && q[0] < 0.55 && q[1] < 0.8);
+    let run = |space: AnySpace, planner: &str| {
+        let o = PlanOptions {
+            seed: 3,
+            planner: planner.parse().unwrap(),
+            max_iterations: 3000,
+            ..Default::default()
+        };
+        plan(&Problem::new(space, &[0.1, 0.1], &[0.9, 0.1]), wall, &o).unwrap()
+    };
+    for planner in ["rrtconnect", "prm", "informedrrtstar", "kpiece"] {
+        let a = run(AnySpace::Real(rv.clone()), planner);
+        let b = run(AnySpace::Custom(Box::new(rv.clone())), planner);
+        assert!(a.solved && a.path == b.path, "{planner}");
+        let c = run(AnySpace::Custom(Box::new(Opaque(rv.clone()))), planner);
+        assert!(c.solved && c.path.chunks(2).all(wall), "{planner}");
+    }
+}
