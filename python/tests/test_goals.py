@@ -144,3 +144,23 @@ def test_bad_goals_and_samplers_are_named():
         cfree.plan(**base, goal=[0.5, 0.5], sampler=boom)
     with pytest.raises(TypeError, match="sampler"):
         cfree.plan(**base, goal=[0.5, 0.5], sampler=3)
+
+
+def test_samples_and_a_scenes_goal_states_and_valid_sampler_from_python(tmp_path):
+    scene = cfree.Scene.load(SCENES / "narrow_passage.toml")
+    with pytest.raises(ValueError, match="samples.*rrtconnect"):
+        cfree.plan(scene, samples=100)
+    r = cfree.plan(scene, planner="fmt", samples=300, seed=1, time_limit=5)
+    assert r.stats["vertices"] <= 302  # one batch of 300, the start and the goal
+    p = cfree.Planner(planner="fmt", scene=scene, samples=300, seed=1)
+    assert p.settings()["samples"] == 300
+    text = (SCENES / "maze.toml").read_text()
+    assert "goal = [0.9, 0.9, 0.0]" in text
+    text = text.replace("goal = [0.9, 0.9, 0.0]", "goals = [[0.9, 0.9, 0.0], [0.3, 0.9, 0.0]]")
+    path = tmp_path / "two.toml"
+    path.write_text(text.replace("[planner]", '[planner]\nvalid_sampler = "obstacle"'))
+    two = cfree.Scene.load(path)
+    assert two.goals == [[0.9, 0.9, 0.0], [0.3, 0.9, 0.0]] and two.goal == [0.9, 0.9, 0.0]
+    assert two.planner["valid_sampler"] == "obstacle"
+    r = cfree.plan(two, seed=2)
+    assert r.solved and list(r.path[-1]) in two.goals

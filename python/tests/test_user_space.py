@@ -215,11 +215,13 @@ def test_what_is_not_a_space_is_named():
     with pytest.raises(TypeError, match="plain class"):
         Sub()
 
-    class Unbounded(Plane):
-        bounds = None
-
+    unbounded = Plane()
+    unbounded.bounds = None
     with pytest.raises(ValueError, match="max_extent"):
-        cfree.plan(space=Unbounded(), **R2)
+        cfree.plan(space=unbounded, **R2)
+    unbounded.max_extent = float("nan")
+    with pytest.raises(ValueError, match="max_extent"):
+        cfree.plan(space=unbounded, **R2)
     bad_dim = Plane()
     bad_dim.dim = 0
     with pytest.raises(ValueError, match="space.dim"):

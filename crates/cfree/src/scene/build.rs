@@ -307,6 +307,21 @@ impl Scene {
                 v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
         }
         planner.cost_threshold = fp.cost_threshold;
+        if kino.is_some() {
+            for (field, given) in [
+                ("planner.valid_sampler", fp.valid_sampler.is_some()),
+                ("planner.samples", fp.samples.is_some()),
+            ] {
+                if given {
+                    return Err(bad(
+                        origin,
+                        field,
+                        "given",
+                        "a kinodynamic scene's planners sample controls, not states",
+                    ));
+                }
+            }
+        }
         if let Some(v) = &fp.valid_sampler {
             planner.valid_sampler =
                 Some(v.parse().map_err(|e: Error| bad(origin, "planner.valid_sampler", v, &e.to_string()))?);

@@ -332,6 +332,14 @@ fn several_goal_states_and_the_sampler_settings_load_and_plan() {
             &["planner.valid_sampler", "est"],
         ),
         (format!("{OK}\n[planner]\nsamples = 10\n"), &["planner.samples", "rrtconnect"]),
+        (
+            CAR.replacen("name = \"rrt\"", "name = \"rrt\"\nvalid_sampler = \"bridge\"", 1),
+            &["planner.valid_sampler", "controls"],
+        ),
+        (
+            CAR.replacen("goal = [9.0, 9.0, 0.0]", "goals = [[9.0, 9.0, 0.0], [9.0, 8.0, 0.0]]", 1),
+            &["query.goals", "one goal"],
+        ),
     ];
     for (text, needles) in cases {
         let e = err(&text);
