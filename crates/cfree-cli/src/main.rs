@@ -25,6 +25,8 @@ struct Cli {
 }
 
 #[derive(Subcommand, Debug)]
+// Parsed once per run: the size of the largest variant (plan's flags) does not matter.
+#[allow(clippy::large_enum_variant)]
 enum Command {
     /// The lecture's experiment: RRT-Connect on the narrow-passage scene with several
     /// sampler/engine pairs; prints a table and draws a tree and path.
