@@ -28,7 +28,7 @@ use crate::plan::est::Fenwick;
 use crate::sample::{
     AnyEngine, AnySource, Engine, EngineKind, PointSource, SamplerKind, SourceOptions, SpaceSampler,
 };
-use crate::space::{Space, Topology};
+use crate::space::Space;
 use crate::{Error, Result};
 use std::collections::HashMap;
 
@@ -419,16 +419,6 @@ pub(super) fn sources<S: Space + Clone>(
     Ok((sampler, control_source, AnyEngine::from_kind(opts.rng, opts.seed ^ CHOICE_SEED_MIX)))
 }
 
-/// Whether a space is made of R^n blocks and angles only (a box near a state is sampleable
-/// coordinate-wise).
-fn plain(t: &Topology) -> bool {
-    match t {
-        Topology::Real { .. } | Topology::Angle => true,
-        Topology::Product { parts, .. } => parts.iter().all(|(p, _)| plain(p)),
-        _ => false,
-    }
-}
-
 /// EST's density grid: cells over projected coordinates, each weighted 1 / its node count.
 struct Grid {
     coords: Vec<usize>,
@@ -499,7 +489,7 @@ where
     let goal_bias = opts.goal_bias.unwrap_or(0.05);
     let range = if opts.range > 0.0 { opts.range } else { 0.2 * space.max_extent() };
     let mut grid = est.then(|| Grid::new(&opts.projection, opts.cell, &space)).transpose()?;
-    let plain_box = plain(&space.topology());
+    let near_box = crate::plan::near::NearBox::new(&space);
 
     let start_saved = sim.save();
     let mut nodes =
@@ -525,11 +515,10 @@ where
                 run.aim_at_goal(problem, &mut target);
             } else {
                 let from = &states[i * dim..(i + 1) * dim];
-                if plain_box {
-                    // OMPL's sampleUniformNear: each coordinate within ±range.
-                    for (t, x) in target.iter_mut().zip(from) {
-                        *t = x + range * (2.0 * run.rng.next_unit() - 1.0);
-                    }
+                if let Some(near) = near_box.as_ref() {
+                    // OMPL's sampleUniformNear: each coordinate within its share of ±range,
+                    // inside its bounds.
+                    near.sample(range, || run.rng.next_unit(), from, &mut target);
                     space.enforce_bounds(&mut target);
                 } else {
                     run.sampler.sample(&mut target);

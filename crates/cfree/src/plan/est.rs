@@ -13,10 +13,11 @@
 //! checks, one radius query, one motion check for the states that are kept.
 
 use super::ctx::Ctx;
+use super::near::{sample_near, NearBox};
 use super::rrt::Tree;
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::nn::NearestNeighbors;
-use crate::space::{Space, Topology};
+use crate::space::Space;
 use crate::Result;
 
 /// Tries for a valid state near the drawn node (OMPL's valid-state sampler's default).
@@ -80,30 +81,6 @@ impl Fenwick {
     }
 }
 
-/// OMPL's `sampleUniformNear` where the space is made of R^n blocks and angles: each
-/// coordinate uniform within ±range of the centre (then bounds are enforced). False for
-/// other spaces (quaternions, opaque metrics), which take a random direction instead.
-pub(crate) fn box_near<S, V>(ctx: &mut Ctx<'_, S, V>, topo: &Topology, c: &[f64], out: &mut [f64]) -> bool
-where
-    S: Space + Clone,
-    V: FnMut(&[f64]) -> bool,
-{
-    fn plain(t: &Topology) -> bool {
-        match t {
-            Topology::Real { .. } | Topology::Angle => true,
-            Topology::Product { parts, .. } => parts.iter().all(|(p, _)| plain(p)),
-            _ => false,
-        }
-    }
-    if !plain(topo) {
-        return false;
-    }
-    for (o, x) in out.iter_mut().zip(c) {
-        *o = x + ctx.range * (2.0 * ctx.unit() - 1.0);
-    }
-    true
-}
-
 /// EST: the [`Planner`] registered as `est`.
 pub(crate) struct Est;
 
@@ -140,11 +117,10 @@ impl Planner for Est {
         }
         let radius = ctx.range / 3.0;
         let d = ctx.space.dim();
-        let (mut q_rand, mut q_new, mut q_from) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
-        let dim = d as f64;
+        let (mut q_new, mut q_from) = (vec![0.0; d], vec![0.0; d]);
         let mut found = problem.in_goal(&problem.start).then_some(0);
         let mut total = weights.total();
-        let topo = ctx.space.topology();
+        let near = NearBox::new(&ctx.space);
         while found.is_none() && ctx.room_for(tree.len()) && ctx.next_iteration() {
             let pick = weights.find(ctx.unit() * total);
             q_from.copy_from_slice(tree.point(pick));
@@ -154,19 +130,7 @@ impl Planner for Est {
             } else {
                 let mut ok = false;
                 for _ in 0..NEAR_ATTEMPTS {
-                    if box_near(ctx, &topo, &q_from, &mut q_new) {
-                        ctx.space.enforce_bounds(&mut q_new);
-                    } else {
-                        // A direction from the sampler, a distance r·u^(1/d) (uniform in volume).
-                        ctx.sample(&mut q_rand);
-                        let dist = ctx.space.distance(&q_from, &q_rand);
-                        let want = ctx.range * ctx.unit().powf(1.0 / dim);
-                        if dist > want && dist > 0.0 {
-                            ctx.space.interpolate(&q_from, &q_rand, want / dist, &mut q_new);
-                        } else {
-                            q_new.copy_from_slice(&q_rand);
-                        }
-                    }
+                    sample_near(ctx, near.as_ref(), &q_from, &mut q_new);
                     if ctx.valid(&q_new) {
                         ok = true;
                         break;

@@ -20,8 +20,9 @@
 //! nearest-neighbour queries.
 
 use super::ctx::Ctx;
-use super::kpiece::{half_normal_index, keep_motion, prefix_walked, sample_near, NearBox, BORDER_FRACTION};
+use super::kpiece::{half_normal_index, keep_motion, prefix_walked, BORDER_FRACTION};
 use super::kpiece_grid::{Grid, Key, Projection};
+use super::near::{sample_near, NearBox};
 use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::space::Space;

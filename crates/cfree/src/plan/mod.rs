@@ -61,6 +61,7 @@ mod informed_rrt_star;
 mod kpiece;
 mod kpiece_grid;
 mod lbkpiece;
+pub(crate) mod near;
 pub mod objective;
 pub mod path;
 mod prm;

@@ -32,15 +32,25 @@ fn uniform_int(rng: &mut impl Engine, lo: i64, hi: i64) -> i64 {
     lo + ((rng.next_unit() * span) as i64).min(hi - lo)
 }
 
+/// The relative rounding slack of "not longer": a path of fewer states whose length is within
+/// this fraction of the old one counts as no longer (collinear states dropped).
+pub(crate) const LENGTH_SLACK: f64 = 1e-12;
+
 impl<S: Space> Path<S> {
     pub(super) fn rows(&self) -> Vec<Vec<f64>> {
         self.to_states()
     }
 
-    /// Replaces the states by `rows` when that is shorter than `before`; whether it did.
+    /// Replaces the states by `rows` when that is shorter than `before` (or as long, within
+    /// [`LENGTH_SLACK`], with fewer states); whether it did.
     pub(super) fn keep_if_shorter(&mut self, rows: Vec<Vec<f64>>, before: f64) -> bool {
+        // Fewer states at the same length (collinear states dropped) is a gain too; the slack
+        // of 1e-12 of the length absorbs the rounding of a sum of collinear pieces against the
+        // one distance that replaces them.
+        let fewer = rows.len() < self.len();
         let flat = rows.concat();
-        if length_of(&self.space, &flat, self.dim) < before {
+        let len = length_of(&self.space, &flat, self.dim);
+        if len < before || (fewer && len <= before + LENGTH_SLACK * before) {
             self.states = flat;
             true
         } else {

@@ -142,7 +142,9 @@ proptest! {
                 apply(op, &mut p, &mut discrete(&discs), &mut rng);
                 prop_assert!(p.check(&mut discrete(&discs)), "op {op} left an invalid motion");
             }
-            prop_assert!(p.length() <= before, "op {op}: {} > {before}", p.length());
+            // Not longer, up to the rounding of dropping collinear states.
+            let slack = before * super::simplifier::LENGTH_SLACK;
+            prop_assert!(p.length() <= before + slack, "op {op}: {} > {before}", p.length());
             prop_assert_eq!(p.state(0), &first[..]);
             prop_assert_eq!(p.state(p.len() - 1), &last[..]);
         }
@@ -161,7 +163,7 @@ proptest! {
         let a = run();
         let b = run();
         prop_assert_eq!(a.flat(), b.flat());
-        prop_assert!(a.length() <= raw.length());
+        prop_assert!(a.length() <= raw.length() * (1.0 + super::simplifier::LENGTH_SLACK));
     }
 
     #[test]
