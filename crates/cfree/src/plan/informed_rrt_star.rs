@@ -16,13 +16,17 @@
 //!   iteration (the iteration is then skipped). Objectives without a heuristic (the
 //!   clearance integrals, max-min clearance) reject nothing: then this is RRT*.
 //!
-//! OMPL's InformedRRTstar also prunes the tree of nodes that cannot improve the solution;
-//! this one does not (the tree keeps every node, as RRT*'s). Cost per iteration: RRT*'s,
-//! plus O(n) per direct sample (a few draws when the spheroid is cut by the bounds) or up
-//! to 100 heuristic evaluations when rejecting.
+//! As OMPL's InformedRRTstar (`setTreePruning(true)`, `setAdmissibleCostToCome(true)`), the
+//! tree is pruned of the nodes that cannot improve the solution whenever the best cost has
+//! improved by 5% since the last pruning (`rrt_star::prune`): with one goal state and an
+//! additive objective (the same rule as the informed set's; a resumed search prunes at its
+//! first improvement). New-state rejection stays off, as OMPL's InformedRRTstar sets it.
+//! Cost per iteration: RRT*'s, plus O(n) per direct sample (a few draws when the spheroid
+//! is cut by the bounds) or up to 100 heuristic evaluations when rejecting; each pruning
+//! one heuristic a node and a rebuild of the nearest-neighbour structure.
 
 use super::ctx::Ctx;
-use super::rrt_star::solve_star;
+use super::rrt_star::{solve_star, SolutionHeuristic};
 use super::{GoalRegion, Outcome, Planner, Problem};
 use crate::space::{Norm, Space, Topology};
 use crate::Result;
@@ -53,8 +57,23 @@ impl Planner for InformedRrtStar {
             .then(|| Spheroid::new(&ctx.space, &problem.start, &problem.goal));
         let tol = problem.goal_tolerance;
         let (start, goal) = (problem.start.clone(), problem.goal.clone());
+        let space = ctx.space.clone();
+        // h(start, x) combined with h(x, goal), the latter less the goal tolerance (a lower
+        // bound for paths ending anywhere in the goal ball; with a tolerance, only length's
+        // is known).
+        let h_obj = obj.clone();
+        let heuristic = move |q: &[f64]| {
+            let to_go = if h_obj.is_length() {
+                (space.distance(q, &goal) - tol).max(0.0)
+            } else if tol == 0.0 {
+                h_obj.heuristic(&space, q, &goal)
+            } else {
+                h_obj.identity()
+            };
+            h_obj.combine(h_obj.heuristic(&space, &start, q), to_go)
+        };
         let mut tmp = vec![0.0; d];
-        solve_star(ctx, problem, &mut |ctx, best, q| {
+        let sampler = &mut |ctx: &mut Ctx<'_, S, V>, best: f64, q: &mut [f64]| {
             if !best.is_finite() || !one_goal {
                 ctx.sample(q);
                 return true;
@@ -68,19 +87,16 @@ impl Planner for InformedRrtStar {
             }
             for _ in 0..ATTEMPTS {
                 ctx.sample(q);
-                let to_go = if obj.is_length() {
-                    (ctx.space.distance(q, &goal) - tol).max(0.0)
-                } else if tol == 0.0 {
-                    obj.heuristic(&ctx.space, q, &goal)
-                } else {
-                    obj.identity()
-                };
-                if obj.combine(obj.heuristic(&ctx.space, &start, q), to_go) < best {
+                if heuristic(q) < best {
                     return true;
                 }
             }
             false
-        })
+        };
+        // Pruning needs the informed set of one goal state, and an additive objective (the
+        // max-combined ones have no heuristic).
+        let prune = one_goal && obj.is_additive();
+        solve_star(ctx, problem, sampler, prune.then_some(&heuristic as &SolutionHeuristic<'_>))
     }
 }
 

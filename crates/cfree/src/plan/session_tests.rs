@@ -55,7 +55,8 @@ fn solving_again_continues_the_search() {
                 after -= 1;
             }
             let r = s.solve(gap, f64::INFINITY).unwrap();
-            assert!(r.vertices >= last, "{planner}: the search shrank");
+            // Informed RRT* prunes its tree (rrt_star/prune.rs): its search may shrink.
+            assert!(r.vertices >= last || planner == "informedrrtstar", "{planner}: the search shrank");
             last = r.vertices;
             solved |= r.solved;
             if r.solved {
