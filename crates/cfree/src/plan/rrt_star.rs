@@ -18,7 +18,7 @@ mod prune;
 
 use super::ctx::Ctx;
 use super::rrt::Tree;
-use super::{GoalRegion, Outcome, Planner, PlannerData, Problem};
+use super::{Outcome, Planner, PlannerData, Problem};
 use crate::local::Known;
 use crate::nn::NearestNeighbors;
 use crate::space::Space;
@@ -149,18 +149,13 @@ where
     let d = ctx.space.dim();
     let k_rrt = k_rrt(d);
     let range = ctx.range;
-    let predicate_goal = matches!(problem.goal_region, GoalRegion::Predicate(_));
     let (mut q_rand, mut q_new) = (vec![0.0; d], vec![0.0; d]);
     // Per neighbour: cost through it, id, motion cost, and whether its motion was found
     // valid (1) or invalid (−1) while choosing the parent (0: not checked).
     let mut cands: Vec<(f64, usize, f64, i8)> = Vec::new();
     while ctx.room_for(star.tree.len()) && ctx.next_iteration() {
-        // A goal state with the goal bias (when the goal can be sampled), else a sample. As
-        // OMPL's (`maxSampleCount`), goal states are drawn only while the tree holds fewer goal
-        // nodes than there are goal states (a region's sampler: always): another copy of a
-        // goal state already reached adds nothing.
-        let goal_room = predicate_goal || star.goals.len() < ctx.goal_states.len();
-        let goal = goal_room && ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut q_rand);
+        // A goal state with the goal bias (when the goal can be sampled), else a sample.
+        let goal = ctx.unit() < ctx.goal_bias && ctx.sample_goal(problem, &mut q_rand);
         if !goal && !sample(ctx, best_cost, &mut q_rand) {
             continue;
         }

@@ -119,7 +119,8 @@ fn prune_is_due_after_the_threshold_fraction() {
     assert!(prune::due(f64::INFINITY, 2.0));
     assert!(prune::due(2.0, 1.8));
     assert!(!prune::due(2.0, 1.95));
-    assert!(!prune::due(2.0, 2.0 * (1.0 - prune::PRUNE_THRESHOLD)));
+    assert!(!prune::due(2.0, 2.0 * (1.0 - 0.9 * prune::PRUNE_THRESHOLD)));
+    assert!(prune::due(2.0, 2.0 * (1.0 - 1.1 * prune::PRUNE_THRESHOLD)));
 }
 
 fn without_time(mut r: PlanResult) -> PlanResult {
