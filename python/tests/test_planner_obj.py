@@ -69,6 +69,13 @@ def test_same_seed_same_sequence_and_clear_is_fresh():
     a.clear()
     assert a.progress["solves"] == 0 and a.planner_data()["vertices"].shape[0] == 0
     assert run(a) == ra
+    # clear(seed=) is OMPL's clear-then-solve loop: another run, the one plan(seed=) gives.
+    a.clear(seed=9)
+    assert a.settings()["seed"] == 9
+    nine = cfree.plan(space=SPACE, start=[0.1, 0.1], goal=[0.9, 0.9], is_valid=gap, planner="rrtstar",
+                      seed=9, max_iterations=300)
+    again = a.solve().path.tolist()
+    assert again == nine.path.tolist() and again != ra[0][0]
 
 
 def test_prm_clear_query_keeps_the_roadmap():
@@ -127,6 +134,8 @@ def test_settings_list_defaults_and_repr():
                 "simplify", "objective", "cost_threshold", "nn", "sampler"]:
         assert key in s, key
     assert s["planner"] == "rrtstar" and s["seed"] == 5 and s["time_limit"] == 10.0
+    # OMPL's spelling is shown by cfree's name.
+    assert planner("RRTstar").settings()["planner"] == "rrtstar"
     assert s["goal_bias"] == 0.05 and s["objective"] == "length" and s["cost_threshold"] is None
     assert "rrtstar" in repr(p) and "seed=5" in repr(p)
     p.solve(time_limit=0.05)

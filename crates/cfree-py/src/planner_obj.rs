@@ -19,7 +19,8 @@ use pyo3::types::{PyDict, PyTuple};
 /// `Planner(space, is_valid, planner="rrtconnect", *, start=None, goal=None, scene=None,
 /// **options)`: the options are `cfree.plan`'s (seed, time_limit, range, objective,
 /// on_solution, ...). `solve(time_limit=None)` continues the search and returns
-/// `cfree.plan`'s result; `clear()` drops it (the next solve equals a fresh planner's);
+/// `cfree.plan`'s result; `clear(seed=None)` drops it (the next solve equals a fresh
+/// planner's; a seed given replaces the seed);
 /// `clear_query()` keeps a prm / lazyprm / prmstar roadmap for a new `set_start_goal`;
 /// `planner_data()`, `progress`, `best_costs` (cumulative `(seconds, iterations, cost)`),
 /// `stats`, `settings()`. Planners other than rrt, rrtconnect, est, rrtstar,
@@ -133,9 +134,16 @@ impl PyPlanner {
         Ok(plan.call((), Some(&kw))?.unbind())
     }
 
-    /// Drops the search: the next solve equals a fresh planner's first.
-    fn clear(&mut self) {
+    /// Drops the search: the next solve equals a fresh planner's first. `seed` replaces the
+    /// seed for the solves after it (OMPL's clear-then-solve loop gives a new run each time
+    /// because its generator goes on; here each run is reproducible from its seed).
+    #[pyo3(signature = (seed = None))]
+    fn clear(&mut self, py: Python<'_>, seed: Option<u64>) -> PyResult<()> {
+        if let Some(seed) = seed {
+            self.kwargs.bind(py).set_item("seed", seed)?;
+        }
         self.search.clear();
+        Ok(())
     }
 
     /// Ends the query, keeping a prm / lazyprm / prmstar roadmap (OMPL's `clearQuery`).
@@ -228,7 +236,8 @@ impl PyPlanner {
         d.set_item("resumes", base.planner.resumes())?;
         for (k, v) in kw.iter() {
             let key: String = k.extract()?;
-            if PROBLEM_KEYS.contains(&key.as_str()) {
+            // The planner is shown by cfree's name, whatever spelling was given.
+            if PROBLEM_KEYS.contains(&key.as_str()) || key == "planner" {
                 continue;
             }
             // A value given by name is shown as given unless the run resolved it.
