@@ -22,8 +22,9 @@ fn opts(planner: &str, seed: u64) -> PlanOptions {
     if planner.ends_with("star") || o.planner.optimizes() {
         o.max_iterations = 2000;
     }
-    if planner == "lbkpiece" {
-        // Lazy: many cheap iterations (the narrow passage takes ~10⁶).
+    if planner == "lbkpiece" || planner == "est" {
+        // Many cheap iterations: the narrow passage takes LBKPIECE1 (lazy) ~10⁶ and EST
+        // ~4·10⁵ (its near states within OMPL's share of the range, SE(2)'s angle a third).
         o.max_iterations = 2_000_000;
     }
     o
