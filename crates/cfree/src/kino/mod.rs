@@ -32,6 +32,7 @@ mod run;
 mod simulator;
 mod sst;
 mod system;
+mod tree;
 
 pub use control::ControlSpace;
 pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};
@@ -68,7 +69,7 @@ where
     planner::check_query(problem, sim, opts)?;
     match opts.planner {
         KinoPlannerKind::Sst => sst::plan(problem, sim, is_valid, opts),
-        KinoPlannerKind::Rrt | KinoPlannerKind::Est => planner::plan_tree(problem, sim, is_valid, opts),
+        KinoPlannerKind::Rrt | KinoPlannerKind::Est => tree::plan_tree(problem, sim, is_valid, opts),
     }
 }
 
