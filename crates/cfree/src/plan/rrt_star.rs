@@ -23,6 +23,7 @@ use crate::local::Known;
 use crate::nn::NearestNeighbors;
 use crate::space::Space;
 use crate::Result;
+use std::cmp::Ordering;
 
 /// RRT*: the [`Planner`] registered as `rrtstar`.
 pub(crate) struct RrtStar;
@@ -187,7 +188,7 @@ where
         // nearest node's, known valid, bounds the search).
         let mut best = (obj.combine(star.cost[near], near_edge), near, near_edge);
         for c in cands.iter_mut() {
-            if c.0 >= best.0 {
+            if c.0.partial_cmp(&best.0) != Some(Ordering::Less) {
                 break;
             }
             let from = tree.point(c.1).to_vec();
@@ -212,7 +213,9 @@ where
             }
             let dd = if reuse_reverse { m } else { ctx.motion_cost(&q_new, star.tree.point(id)) };
             let through = obj.combine(best.0, dd);
-            if through >= star.cost[id] || (symmetric && checked == -1) {
+            // Only when strictly cheaper, NaN never (a cost callable gone wrong): rewiring on a
+            // NaN could make a node its own ancestor, and the cost walk below loop forever.
+            if through.partial_cmp(&star.cost[id]) != Some(Ordering::Less) || (symmetric && checked == -1) {
                 continue;
             }
             if !ctx.motion_known(&q_new, star.tree.point(id), Known::Both) {
