@@ -141,6 +141,8 @@ impl PyPlanner {
     fn clear(&mut self, py: Python<'_>, seed: Option<u64>) -> PyResult<()> {
         if let Some(seed) = seed {
             self.kwargs.bind(py).set_item("seed", seed)?;
+            // settings() shows the last run's options until the next solve: not the old seed.
+            self.options = None;
         }
         self.search.clear();
         Ok(())
