@@ -29,6 +29,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 import cfree
+import ompl_se2
 
 ou.setLogLevel(ou.LOG_NONE)
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -87,31 +88,7 @@ def cfree_demo(planner, seed, limit, threshold):
 
 
 def ompl_scene(scene, toml, planner, seed, limit):
-    space = ob.SE2StateSpace()
-    b = ob.RealVectorBounds(2)
-    lo, hi = toml["space"]["lower"], toml["space"]["upper"]
-    for i in range(2):
-        b.setLow(i, float(lo[i]))
-        b.setHigh(i, float(hi[i]))
-    space.setBounds(b)
-    si = ob.SpaceInformation(space)
-    is_valid = scene.is_valid
-    si.setStateValidityChecker(lambda s: bool(is_valid([s.getX(), s.getY(), s.getYaw()])))
-    si.setStateValidityCheckingResolution(float(scene.planner["resolution"]))
-    si.setup()
-    ss = og.SimpleSetup(si)
-    st, gl = space.allocState(), space.allocState()
-    for s, q in ((st, scene.start), (gl, scene.goal)):
-        s.setX(q[0])
-        s.setY(q[1])
-        s.setYaw(q[2])
-    ss.setStartAndGoalStates(st, gl)
-    obj = ob.PathLengthOptimizationObjective(si)
-    obj.setCostThreshold(ob.Cost(0.0))
-    ss.setOptimizationObjective(obj)
-    ou.RNG.setSeed(seed + 1)
-    ss.setPlanner(OMPL[planner](si))
-    ss.setup()
+    ss = ompl_se2.setup(scene, toml, OMPL[planner], seed, 0.0)
     ss.solve(limit)
     ok = bool(ss.haveExactSolutionPath())
     return ss.getSolutionPath().length() if ok else math.inf

@@ -30,6 +30,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 import cfree
+import ompl_se2
 
 ou.setLogLevel(ou.LOG_NONE)
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -46,32 +47,7 @@ FIRST = 1e300
 def ompl_run(scene, toml, planner, seed, limit):
     if OMPL[planner] is None:
         return None
-    space = ob.SE2StateSpace()
-    b = ob.RealVectorBounds(2)
-    lo, hi = toml["space"]["lower"], toml["space"]["upper"]
-    for i in range(2):
-        b.setLow(i, float(lo[i]))
-        b.setHigh(i, float(hi[i]))
-    space.setBounds(b)
-    si = ob.SpaceInformation(space)
-    is_valid = scene.is_valid
-    si.setStateValidityChecker(lambda s: bool(is_valid([s.getX(), s.getY(), s.getYaw()])))
-    si.setStateValidityCheckingResolution(float(scene.planner["resolution"]))
-    si.setup()
-    ss = og.SimpleSetup(si)
-    st, gl = space.allocState(), space.allocState()
-    for s, q in ((st, scene.start), (gl, scene.goal)):
-        s.setX(q[0])
-        s.setY(q[1])
-        s.setYaw(q[2])
-    ss.setStartAndGoalStates(st, gl)
-    obj = ob.PathLengthOptimizationObjective(si)
-    if planner in ANYTIME:
-        obj.setCostThreshold(ob.Cost(FIRST))
-    ss.setOptimizationObjective(obj)
-    ou.RNG.setSeed(seed + 1)
-    ss.setPlanner(OMPL[planner](si))
-    ss.setup()
+    ss = ompl_se2.setup(scene, toml, OMPL[planner], seed, FIRST if planner in ANYTIME else None)
     stop = limit
     if planner in ANYTIME:
         # OMPL 2.0.1's AORRTC runs to the time limit whatever the cost threshold: stop both

@@ -358,6 +358,8 @@ def run(config: str, db: str, backend: str = "local", workers: Optional[int] = N
         raise ValueError(f"address: {address!r}: only the ray backend takes an address")
     config = str(Path(config).resolve())
     cfg = _config(config)
+    for note in cfg.notes:
+        print(f"note: {note}", file=sys.stderr)
     ray = None
     if backend == "local":
         if workers not in (None, 1):

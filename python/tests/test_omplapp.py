@@ -115,3 +115,20 @@ def test_bad_cfg_keys_and_missing_meshes_are_value_errors_naming_them(tmp_path):
         p.write_text(text)
         with pytest.raises(ValueError, match=want):
             cfree.Scene.load(p)
+
+
+def test_a_cfg_is_a_benchmark_for_cfree_bench_run(tmp_path, capsys):
+    """``cfree.bench.run("problem.cfg")`` runs it as ``ompl_benchmark`` does: ``run_count``
+    seeds for each ``[planner]`` instance, planners cfree lacks skipped with a note."""
+    from cfree import bench
+
+    cfg = write_window_problem(tmp_path)
+    text = cfg.read_text().replace("run_count = 5", "run_count = 2").replace("rrtconnect=", "rrtconnect=\nsbl=\nrrt=")
+    cfg.write_text(text)
+    db = tmp_path / "window.db"
+    stats = bench.run(str(cfg), str(db), progress=False)
+    assert (stats["ran"], stats["errors"]) == (4, 0)
+    assert "skipped planners cfree does not have: sbl" in capsys.readouterr().err
+    rows = bench.runs(str(db))
+    assert sorted({r["planner"] for r in rows}) == ["RRT", "RRTConnect"]
+    assert sorted(r["seed"] for r in rows) == [0, 0, 1, 1]

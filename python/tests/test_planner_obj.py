@@ -161,6 +161,11 @@ def test_bad_input_is_named():
         planner("nosuch")
     with pytest.raises(TypeError, match="on_solution"):
         planner(on_solution=3)
+    # A misspelt option is refused when the planner is made, as cfree.plan refuses it.
+    with pytest.raises(TypeError, match="'rnage'"):
+        planner(rnage=0.1)
+    with pytest.raises(TypeError, match="'rnage'"):
+        cfree.plan(space=SPACE, is_valid=gap, start=[0.1, 0.1], goal=[0.9, 0.9], rnage=0.1)
     with pytest.raises(ValueError, match="start"):
         cfree.Planner(SPACE, gap).solve()
     with pytest.raises(ValueError, match="start"):

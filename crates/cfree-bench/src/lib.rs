@@ -8,6 +8,10 @@
 //!
 //! # The config (TOML; `bench/configs/example.toml` shows every key)
 //!
+//! An OMPL.app problem file (`.cfg`) is a config too: its one problem, `[benchmark]
+//! run_count` seeds, `time_limit`, `mem_limit`, and one planner config per `[planner]`
+//! instance (the `omplapp` module: `src/omplapp.rs`).
+//!
 //! | key | meaning |
 //! |---|---|
 //! | `name` | the benchmark's name (required): the experiment property `benchmark`, and with the problem the key under which runs are recorded |
@@ -53,6 +57,7 @@
 //! one read of `/proc/self/status` every 2048 iterations.
 
 pub mod db;
+mod omplapp;
 
 use crate::db::{Db, Experiment, RunRow};
 use cfree::nn::NnKind;
@@ -237,6 +242,9 @@ pub struct Config {
     pub max_vertices: usize,
     pub problems: Vec<Problem>,
     pub planners: Vec<PlannerConfig>,
+    /// What the loader chose for the user (a `.cfg`'s defaulted keys, skipped planners):
+    /// lines a driver shows before it runs.
+    pub notes: Vec<String>,
 }
 
 /// OMPL's name of a planner (`geometric_` + this is what OMPL's benchmarks write).
@@ -286,7 +294,12 @@ fn name<T: std::str::FromStr<Err = cfree::Error>>(
 }
 
 /// Reads and checks a benchmark config; problems are loaded (paths relative to its folder).
+/// A file ending in `.cfg` is an OMPL.app problem run as OMPL.app's `ompl_benchmark` runs it
+/// (its `[benchmark]` and `[planner]` sections; the `omplapp` module's docs give the rules).
 pub fn load(file: &str) -> Result<Config, BenchError> {
+    if Path::new(file).extension().is_some_and(|e| e.eq_ignore_ascii_case("cfg")) {
+        return omplapp::load_cfg(file);
+    }
     let text =
         std::fs::read_to_string(file).map_err(|e| BenchError(format!("cannot read config '{file}': {e}")))?;
     let fc: FileConfig = toml::from_str(&text).map_err(|e| toml_error(file, &text, &e))?;
@@ -412,6 +425,7 @@ pub fn load(file: &str) -> Result<Config, BenchError> {
         max_vertices: fc.max_vertices.unwrap_or(0),
         problems,
         planners,
+        notes: vec![],
     })
 }
 

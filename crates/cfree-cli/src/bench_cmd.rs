@@ -24,7 +24,8 @@ use std::time::Instant;
 pub struct BenchArgs {
     #[command(subcommand)]
     pub command: Option<BenchCommand>,
-    /// The benchmark config (TOML; see bench/configs/example.toml).
+    /// The benchmark config (TOML; see bench/configs/example.toml), or an OMPL.app problem
+    /// `.cfg` run as `ompl_benchmark` runs it (its [benchmark] and [planner] sections).
     #[arg(required = true)]
     pub config: Option<String>,
     /// The SQLite database to write (created if missing; runs already in it are skipped).
@@ -123,6 +124,9 @@ fn report(r: &ReportArgs) -> Result<(), CliError> {
 /// Runs the benchmark; prints one line per (problem, planner config) and a total.
 fn run_config(config: &str, db_path: &str, log: Option<&str>) -> Result<(), CliError> {
     let bench = cfree_bench::load(config)?;
+    for n in &bench.notes {
+        eprintln!("note: {n}");
+    }
     if let Some(dir) = log {
         std::fs::create_dir_all(dir).map_err(|e| CliError(format!("--log: cannot create '{dir}': {e}")))?;
     }

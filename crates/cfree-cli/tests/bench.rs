@@ -479,3 +479,62 @@ fn bench_runs_omplapp_cfg_problems() {
     assert_eq!(count(&c, "SELECT COUNT(*) FROM experiments"), 2);
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A `.cfg` given to `cfree bench` directly is a whole benchmark, as `ompl_benchmark` runs
+/// it: `run_count` seeds, its limits, one planner config per `[planner]` instance (a second
+/// instance numbered, `name` and shared parameters taken, planners cfree lacks skipped with
+/// a note), and an unknown parameter is one line naming its key.
+#[test]
+fn bench_runs_a_cfg_as_ompl_benchmark_does() {
+    let d = dir("cfgbench");
+    let p2 = collada::write_problem_2d(&d);
+    let text = std::fs::read_to_string(&p2).unwrap();
+    let head = &text[..text.find("[benchmark]").unwrap()];
+    let cfg = format!(
+        "{head}[benchmark]\ntime_limit = 10\nrun_count = 2\n[planner]\nrrtconnect =\nsbl =\nrrtconnect =\n\
+         rrt.range = 3\nrrt.name = rrt_far\n"
+    );
+    let file = d.join("gap.cfg");
+    std::fs::write(&file, &cfg).unwrap();
+    let db = d.join("out.db");
+    let (code, out, err) = cfree(&["bench", file.to_str().unwrap(), "--db", db.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("skipped planners cfree does not have: sbl"), "{err}");
+    assert!(err.contains("benchmark.mem_limit not given") && !err.contains("run_count not given"), "{err}");
+    assert!(out.contains("gap2d: 6 runs"), "{out}");
+    let c = Connection::open(&db).unwrap();
+    let names: Vec<(String, String)> = {
+        let mut st = c.prepare("SELECT name, settings FROM plannerConfigs ORDER BY id").unwrap();
+        let v = st.query_map([], |r| Ok((r.get(0)?, r.get(1)?))).unwrap();
+        v.map(Result::unwrap).collect()
+    };
+    let just: Vec<&str> = names.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(just, ["geometric_RRTConnect", "geometric_RRTConnect 2", "geometric_rrt_far"]);
+    assert!(names[2].1.contains("planner=rrt;") && names[2].1.contains("range=3"), "{names:?}");
+    let (tl, ml, rc): (f64, f64, i64) = c
+        .query_row("SELECT timelimit, memorylimit, runcount FROM experiments", [], |r| {
+            Ok((r.get(0)?, r.get(1)?, r.get(2)?))
+        })
+        .unwrap();
+    assert_eq!((tl, ml, rc), (10.0, 4096.0, 2));
+    assert_eq!(count(&c, "SELECT COUNT(*) FROM runs WHERE solved = 1"), 6);
+    assert_eq!(count(&c, "SELECT COUNT(DISTINCT seed) FROM runs"), 2);
+    // A parameter cfree does not take, and a file whose planners cfree lacks.
+    for (to, want) in [
+        ("rrt.range = 3\nrrt.rewire_factor = 2\n", "planner.rrt.rewire_factor"),
+        ("rrt.range = x\n", "planner.rrt.range"),
+    ] {
+        std::fs::write(&file, cfg.replace("rrt.range = 3\n", to)).unwrap();
+        let (code, _, err) =
+            cfree(&["bench", file.to_str().unwrap(), "--db", d.join("bad.db").to_str().unwrap()]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(want) && err.contains("gap.cfg") && err.trim().lines().count() == 1, "{err}");
+    }
+    let only_sbl = cfg[..cfg.find("[planner]").unwrap()].to_string() + "[planner]\nsbl =\nstride =\n";
+    std::fs::write(&file, only_sbl).unwrap();
+    let (code, _, err) =
+        cfree(&["bench", file.to_str().unwrap(), "--db", d.join("bad.db").to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("lists no planner cfree has") && err.contains("sbl, stride"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}

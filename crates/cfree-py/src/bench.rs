@@ -49,6 +49,12 @@ impl PyBenchConfig {
         self.cfg.planners.iter().map(|p| p.name.clone()).collect()
     }
 
+    /// What the loader chose for the user (a `.cfg`'s defaulted keys, skipped planners).
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.cfg.notes.clone()
+    }
+
     /// The seeds, in order.
     #[getter]
     fn seeds(&self) -> Vec<u64> {

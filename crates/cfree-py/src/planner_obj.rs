@@ -42,6 +42,16 @@ pub struct PyPlanner {
 /// as planner settings.
 const PROBLEM_KEYS: [&str; 5] = ["space", "scene", "is_valid", "start", "goal"];
 
+/// The keyword names `cfree.plan` takes (from its signature), so that a misspelt option is
+/// refused when the planner is made, not at its first solve; `None` if the signature cannot
+/// be read (the solve then names the option).
+fn plan_keywords(py: Python<'_>) -> Option<Vec<String>> {
+    let plan = py.import("cfree._cfree").ok()?.getattr("plan").ok()?;
+    let sig = py.import("inspect").ok()?.call_method1("signature", (plan,)).ok()?;
+    let names = sig.getattr("parameters").ok()?.call_method0("keys").ok()?;
+    names.try_iter().ok()?.map(|n| n.ok()?.extract::<String>().ok()).collect()
+}
+
 #[pymethods]
 impl PyPlanner {
     #[new]
@@ -60,10 +70,14 @@ impl PyPlanner {
     ) -> PyResult<Self> {
         let kw = PyDict::new(py);
         if let Some(o) = options {
+            let known = plan_keywords(py);
             for (k, v) in o.iter() {
                 let key: String = k.extract()?;
-                if key.starts_with('_') {
-                    return Err(PyTypeError::new_err(format!("Planner: unexpected option {key}")));
+                let unknown = known.as_ref().is_some_and(|names| !names.contains(&key));
+                if key.starts_with('_') || unknown {
+                    return Err(PyTypeError::new_err(format!(
+                        "Planner() got an unexpected keyword argument '{key}' (the options are cfree.plan's)"
+                    )));
                 }
                 kw.set_item(k, v)?;
             }

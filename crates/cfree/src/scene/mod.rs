@@ -68,7 +68,9 @@ mod view;
 
 pub use footprint::footprint;
 pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
-pub use omplapp::{axis_angle, OmplApp, OMPL_PLANNERS, OMPL_SAMPLERS, ROTATION_WEIGHT_SCALE};
+pub use omplapp::{
+    axis_angle, OmplApp, PlannerInstance, OMPL_PLANNERS, OMPL_SAMPLERS, ROTATION_WEIGHT_SCALE,
+};
 pub use view::{view_html, view_json, TreeLines, ViewPath, MAX_FRAMES, MAX_TREE_SEGMENTS};
 
 use crate::collide::{planar, Pose, Robot, World};

@@ -81,6 +81,12 @@ pub struct OmplApp {
     /// planner the scene plans with (`range`, `goal_bias` of RRT-Connect) are applied to
     /// [`Scene::planner`], the others are kept here for a benchmark that runs that planner.
     pub planner_params: Vec<(String, String, String)>,
+    /// `[planner]` as OMPL.app's benchmark instantiates it: one entry per instance, in the
+    /// order listed, with its `name.param = value` entries. A planner listed twice is two
+    /// instances; a parameter goes to the last instance of its planner listed before it
+    /// (one is made if none is), as `BenchmarkOptions::readOptions` does. Names neither
+    /// library knows are left out, as in [`OmplApp::planners`].
+    pub planner_instances: Vec<PlannerInstance>,
     /// Keys read but not used: `[benchmark] output` and `save_paths` (where OMPL's
     /// benchmark writes its log and paths).
     pub unused: Vec<(String, String)>,
@@ -98,6 +104,15 @@ pub struct OmplApp {
     pub objective: Option<String>,
     /// `problem.objective.threshold`: the cost OMPL's optimizing planners stop at.
     pub objective_threshold: Option<f64>,
+}
+
+/// One planner instance of a `.cfg`'s `[planner]` section ([`OmplApp::planner_instances`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerInstance {
+    /// The planner's name as listed, lower case (OMPL.app's `KNOWN_PLANNERS` spelling).
+    pub planner: String,
+    /// Its `param = value` entries, in order (`name` included: OMPL sets the instance's name).
+    pub params: Vec<(String, String)>,
 }
 
 /// An INI file as `section.key → (value, line)`, and the `[planner]` entries in order (a
@@ -227,6 +242,7 @@ impl Scene {
         let keys = Keys { origin, map };
         // Every key is known, or refused by name.
         let (mut planners, mut params, mut unused) = (vec![], vec![], vec![]);
+        let mut instances: Vec<PlannerInstance> = vec![];
         let entries =
             keys.map.iter().map(|(k, (v, _))| (k, v)).chain(planner_entries.iter().map(|(k, v)| (k, v)));
         for (k, v) in entries {
@@ -268,8 +284,19 @@ impl Scene {
                                 "per-planner problem contexts are not supported (one problem a file)",
                             ))
                         }
-                        Some((p, param)) => params.push((p.to_string(), param.to_string(), v.clone())),
-                        None => planners.push(rest),
+                        Some((p, param)) => {
+                            let at = instances.iter().rposition(|i: &PlannerInstance| i.planner == p);
+                            let at = at.unwrap_or_else(|| {
+                                instances.push(PlannerInstance { planner: p.to_string(), params: vec![] });
+                                instances.len() - 1
+                            });
+                            instances[at].params.push((param.to_string(), v.clone()));
+                            params.push((p.to_string(), param.to_string(), v.clone()))
+                        }
+                        None => {
+                            instances.push(PlannerInstance { planner: rest.clone(), params: vec![] });
+                            planners.push(rest)
+                        }
                     }
                     true
                 }
@@ -494,6 +521,7 @@ impl Scene {
         unused.extend(planners.iter().filter(|p| !known(p)).map(|p| (format!("planner.{p}"), String::new())));
         planners.retain(known);
         params.retain(|(p, _, _)| known(p));
+        instances.retain(|i| known(&i.planner));
         // The parameters of the planner a scene plans with (RRT-Connect) that cfree shares
         // with OMPL; the others stay in `OmplApp::planner_params`.
         for (p, param, v) in &params {
@@ -548,6 +576,7 @@ impl Scene {
                 robot_center: center,
                 planners,
                 planner_params: params,
+                planner_instances: instances,
                 unused,
                 time_limit,
                 mem_limit,
