@@ -26,10 +26,12 @@
 //! shapes by [`section`] (exact for shapes symmetric about that plane).
 //!
 //! Cost: tens of nanoseconds for a pair of primitives (rectangle–rectangle: 4 axes);
-//! O(n m) in the vertex counts for convex polygons; a simple polygon visits its triangles
+//! O(n + m) in the vertex counts for the distance and contact of convex polygons (their
+//! Minkowski difference, `diff.rs`), O((n + m)²) for their detection by separating axes; a simple polygon visits its triangles
 //! whose boxes overlap the other shape's box.
 
 mod core;
+mod diff;
 mod polygon;
 mod pose;
 mod query;

@@ -3,7 +3,10 @@
 //! other convex pair runs on cores (`core.rs`); a simple polygon runs the pair query on each
 //! of its triangles whose box overlaps the other shape's box.
 
-use super::core::{cores_nearest, cores_overlap, cores_penetration, incident_point, interval, Core};
+use super::core::{
+    cores_nearest, cores_overlap, cores_penetration, incident_point, interval, Core, Penetration,
+};
+use super::diff::Diff;
 use super::{Aabb, Pose, Shape};
 use crate::Result;
 use glam::DVec2;
@@ -204,6 +207,30 @@ fn moved(v: &[DVec2], rel: &Pose) -> Option<([DVec2; 16], usize)> {
     Some((store, v.len()))
 }
 
+/// How two cores lie (margins ignored): overlapping (with their Minkowski difference when
+/// both are small polygons), or apart with (distance, nearest on A, nearest on B).
+enum Relation {
+    Overlap(Option<Diff>),
+    Apart(f64, DVec2, DVec2),
+}
+
+/// The relation of two cores: by their Minkowski difference when both are polygons
+/// (`diff.rs`, O(n + m)), else by separating axes and the vertex–edge scan (`core.rs`).
+fn relation(a: &Core, b: &Core) -> Relation {
+    match Diff::new(a, b) {
+        Some(d) if d.contains_origin() => Relation::Overlap(Some(d)),
+        Some(d) => {
+            let (x, qa, qb) = d.nearest(a, b);
+            Relation::Apart(x, qa, qb)
+        }
+        None if cores_overlap(a, b) => Relation::Overlap(None),
+        None => {
+            let (x, qa, qb) = cores_nearest(a, b);
+            Relation::Apart(x, qa, qb)
+        }
+    }
+}
+
 /// The nearest points of two cores with margins; distance 0 (and both points at the
 /// contact point) when they intersect.
 fn core_closest(a: &Core, b: &Core, scale: f64) -> ClosestPoints {
@@ -214,21 +241,19 @@ fn core_closest(a: &Core, b: &Core, scale: f64) -> ClosestPoints {
         feature_a: 0,
         feature_b: 0,
     };
-    if cores_overlap(a, b) {
-        return touching(core_contact(a, b, scale).expect("overlapping cores"));
-    }
-    let (d, qa, qb) = cores_nearest(a, b);
     let r = a.r + b.r;
-    if d <= r {
-        return touching(core_contact(a, b, scale).expect("within the margins"));
-    }
-    let n = (qb - qa) / d;
-    ClosestPoints {
-        distance: d - r,
-        point_a: qa + n * a.r,
-        point_b: qb - n * b.r,
-        feature_a: 0,
-        feature_b: 0,
+    match relation(a, b) {
+        Relation::Apart(d, qa, qb) if d > r => {
+            let n = (qb - qa) / d;
+            ClosestPoints {
+                distance: d - r,
+                point_a: qa + n * a.r,
+                point_b: qb - n * b.r,
+                feature_a: 0,
+                feature_b: 0,
+            }
+        }
+        _ => touching(core_contact(a, b, scale).expect("overlapping cores, or within the margins")),
     }
 }
 
@@ -244,23 +269,24 @@ fn core_contact(a: &Core, b: &Core, scale: f64) -> Option<Contact> {
         feature_a: 0,
         feature_b: 0,
     };
-    if cores_overlap(a, b) {
-        let pen = cores_penetration(a, b);
-        let (n, depth) = (pen.normal, pen.depth + r);
-        return Some(if pen.reference_b {
-            let pa = incident_point(a, b, n, tol) + n * a.r;
-            c(pa, pa - n * depth, n, depth)
-        } else {
-            let pb = incident_point(b, a, -n, tol) - n * b.r;
-            c(pb + n * depth, pb, n, depth)
-        });
+    match relation(a, b) {
+        Relation::Overlap(diff) => {
+            let pen: Penetration = diff.as_ref().map_or_else(|| cores_penetration(a, b), Diff::penetration);
+            let (n, depth) = (pen.normal, pen.depth + r);
+            Some(if pen.reference_b {
+                let pa = incident_point(a, b, n, tol) + n * a.r;
+                c(pa, pa - n * depth, n, depth)
+            } else {
+                let pb = incident_point(b, a, -n, tol) - n * b.r;
+                c(pb + n * depth, pb, n, depth)
+            })
+        }
+        Relation::Apart(d, _, _) if d > r => None,
+        Relation::Apart(d, qa, qb) => {
+            let n = if d > 0.0 { (qb - qa) / d } else { DVec2::X };
+            Some(c(qa + n * a.r, qb - n * b.r, n, r - d))
+        }
     }
-    let (d, qa, qb) = cores_nearest(a, b);
-    if d > r {
-        return None;
-    }
-    let n = if d > 0.0 { (qb - qa) / d } else { DVec2::X };
-    Some(c(qa + n * a.r, qb - n * b.r, n, r - d))
 }
 
 fn scale_of(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> f64 {
@@ -305,10 +331,9 @@ pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
         (Polygon(_), _) | (_, Polygon(_)) => closest_points(a, pa, b, pb)?.distance,
         _ => {
             let (ca, cb) = (a.core(pa).expect("convex"), b.core(pb).expect("convex"));
-            if cores_overlap(&ca, &cb) {
-                0.0
-            } else {
-                (cores_nearest(&ca, &cb).0 - ca.r - cb.r).max(0.0)
+            match relation(&ca, &cb) {
+                Relation::Overlap(_) => 0.0,
+                Relation::Apart(d, _, _) => (d - ca.r - cb.r).max(0.0),
             }
         }
     })
