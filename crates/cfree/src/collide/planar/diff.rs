@@ -21,18 +21,19 @@
 //!
 //! Cost: O(n + m) with no allocation (the difference is kept on the stack).
 
-use super::core::{perp, point_segment, Core, Penetration};
+use super::core::{perp, Core, Penetration};
 use glam::DVec2;
 
 /// The most vertices the difference holds (n + m); larger pairs use the scans.
 pub(crate) const MAX: usize = 32;
 
-/// A ⊕ (−B): its vertices, counter-clockwise, each with the vertices of A and B it is
-/// the difference of.
+/// A ⊕ (−B): its vertices, counter-clockwise (vertex `n` repeats vertex 0, so edge k is
+/// `v[k] → v[k + 1]` without a wrap), each with the vertices of A and B it is the
+/// difference of.
 pub(crate) struct Diff {
-    v: [DVec2; MAX],
-    ia: [u8; MAX],
-    ib: [u8; MAX],
+    v: [DVec2; MAX + 1],
+    ia: [u8; MAX + 1],
+    ib: [u8; MAX + 1],
     n: usize,
 }
 
@@ -50,6 +51,16 @@ fn lowest(p: &[DVec2], flip: bool) -> usize {
     best
 }
 
+/// `i + 1` modulo `n` (no division).
+#[inline(always)]
+fn next(i: usize, n: usize) -> usize {
+    if i + 1 == n {
+        0
+    } else {
+        i + 1
+    }
+}
+
 impl Diff {
     /// The difference of two polygon cores, or None when either is not a polygon (fewer
     /// than 3 vertices) or they have more than [`MAX`] vertices together.
@@ -60,88 +71,97 @@ impl Diff {
         if n < 3 || m < 3 || n + m > MAX {
             return None;
         }
-        let (sa, sb) = (lowest(pa, false), lowest(pb, true));
-        let mut d = Diff { v: [DVec2::ZERO; MAX], ia: [0; MAX], ib: [0; MAX], n: 0 };
+        let (mut ai, mut bj) = (lowest(pa, false), lowest(pb, true));
+        let mut d = Diff { v: [DVec2::ZERO; MAX + 1], ia: [0; MAX + 1], ib: [0; MAX + 1], n: 0 };
         let (mut i, mut j) = (0, 0);
         while i < n || j < m {
-            let (ai, bj) = ((sa + i) % n, (sb + j) % m);
             d.v[d.n] = pa[ai] - pb[bj];
             d.ia[d.n] = ai as u8;
             d.ib[d.n] = bj as u8;
             d.n += 1;
+            let (an, bn) = (next(ai, n), next(bj, m));
             // The next edge of A, and of −B (−b_{j+1} − (−b_j)).
-            let ea = pa[(ai + 1) % n] - pa[ai];
-            let eb = pb[bj] - pb[(bj + 1) % m];
-            let c = ea.perp_dot(eb);
-            let step_a = i < n && (j == m || c >= 0.0);
-            let step_b = j < m && (i == n || c <= 0.0);
+            let c = (pa[an] - pa[ai]).perp_dot(pb[bj] - pb[bn]);
+            let mut step_a = i < n && (j == m || c >= 0.0);
+            let mut step_b = j < m && (i == n || c <= 0.0);
             if !step_a && !step_b {
                 // Only a NaN gets here: advance both so the loop ends.
-                i += 1;
-                j += 1;
-                continue;
+                (step_a, step_b) = (true, true);
             }
-            i += step_a as usize;
-            j += step_b as usize;
+            if step_a {
+                i += 1;
+                ai = an;
+            }
+            if step_b {
+                j += 1;
+                bj = bn;
+            }
         }
+        d.v[d.n] = d.v[0];
+        d.ia[d.n] = d.ia[0];
+        d.ib[d.n] = d.ib[0];
         Some(d)
-    }
-
-    /// Edge k: from vertex k to vertex k + 1 (cyclically).
-    #[inline(always)]
-    fn edge(&self, k: usize) -> (DVec2, DVec2) {
-        (self.v[k], self.v[(k + 1) % self.n])
     }
 
     /// Whether the origin is in the difference (the polygons overlap; touching counts).
     #[inline]
     pub(crate) fn contains_origin(&self) -> bool {
-        (0..self.n).all(|k| {
-            let (s, e) = self.edge(k);
-            (e - s).perp_dot(-s) >= 0.0
-        })
+        (0..self.n).all(|k| (self.v[k + 1] - self.v[k]).perp_dot(-self.v[k]) >= 0.0)
     }
 
-    /// The nearest points of the two polygons, assumed disjoint: (distance, on A, on B),
-    /// as `cores_nearest` gives them.
-    pub(crate) fn nearest(&self, a: &Core, b: &Core) -> (f64, DVec2, DVec2) {
-        let (mut best, mut at, mut t) = (f64::INFINITY, 0, 0.0);
+    /// The nearest points of the two polygons, or None when they overlap (touching
+    /// counts): (distance, on A, on B), as `cores_nearest` gives them. One pass: an edge
+    /// is measured only when the origin is strictly outside its line (the nearest point
+    /// of a convex polygon to an outside point lies on such an edge).
+    pub(crate) fn nearest(&self, a: &Core, b: &Core) -> Option<(f64, DVec2, DVec2)> {
+        let (mut best, mut at, mut t) = (f64::INFINITY, usize::MAX, 0.0);
         for k in 0..self.n {
-            let (s, e) = self.edge(k);
-            let q = point_segment(DVec2::ZERO, s, e);
-            let d = q.length_squared();
+            let (s, e) = (self.v[k], self.v[k + 1]);
+            let se = e - s;
+            if se.perp_dot(-s) >= 0.0 {
+                continue;
+            }
+            let l2 = se.length_squared();
+            let tk = if l2 > 0.0 { ((-s).dot(se) / l2).clamp(0.0, 1.0) } else { 0.0 };
+            let d = (s + se * tk).length_squared();
             if d < best {
-                let l2 = (e - s).length_squared();
-                best = d;
-                at = k;
-                t = if l2 > 0.0 { ((q - s).dot(e - s) / l2).clamp(0.0, 1.0) } else { 0.0 };
+                (best, at, t) = (d, k, tk);
             }
         }
-        let k1 = (at + 1) % self.n;
+        if at == usize::MAX {
+            return None;
+        }
         let (pa, pb) = (a.pts(), b.pts());
-        let qa = pa[self.ia[at] as usize].lerp(pa[self.ia[k1] as usize], t);
-        let qb = pb[self.ib[at] as usize].lerp(pb[self.ib[k1] as usize], t);
-        (best.sqrt(), qa, qb)
+        let qa = pa[self.ia[at] as usize].lerp(pa[self.ia[at + 1] as usize], t);
+        let qb = pb[self.ib[at] as usize].lerp(pb[self.ib[at + 1] as usize], t);
+        Some((best.sqrt(), qa, qb))
     }
 
     /// The penetration of the two polygons, assumed overlapping: the edge whose line is
     /// nearest the origin, its outward normal (from A to B) and whether it is an edge of B.
     pub(crate) fn penetration(&self) -> Penetration {
         let mut best = Penetration { depth: f64::INFINITY, normal: DVec2::X, reference_b: false };
+        // depth_k = u_k · s, the origin's distance to edge k's line (u_k its outward unit
+        // normal); the winner's normal is made once.
+        let mut win = usize::MAX;
+        let mut win_depth = f64::INFINITY;
         for k in 0..self.n {
-            let (s, e) = self.edge(k);
+            let (s, e) = (self.v[k], self.v[k + 1]);
             let l = (e - s).length();
             if l <= 0.0 {
                 continue;
             }
-            let u = perp(e - s) / l;
-            let depth = u.dot(s);
-            if depth < best.depth {
-                let k1 = (k + 1) % self.n;
-                // An edge of B when A's vertex stays (parallel pairs count as A's).
-                let reference_b = self.ia[k] == self.ia[k1];
-                best = Penetration { depth: depth.max(0.0), normal: u, reference_b };
+            let depth = perp(e - s).dot(s) / l;
+            if depth < win_depth {
+                (win, win_depth) = (k, depth);
             }
+        }
+        if win != usize::MAX {
+            let (s, e) = (self.v[win], self.v[win + 1]);
+            let u = perp(e - s) / (e - s).length();
+            // An edge of B when A's vertex stays (parallel pairs count as A's).
+            let reference_b = self.ia[win] == self.ia[win + 1];
+            best = Penetration { depth: win_depth.max(0.0), normal: u, reference_b };
         }
         if !best.depth.is_finite() {
             best.depth = 0.0;
@@ -152,6 +172,7 @@ impl Diff {
 
 #[cfg(test)]
 mod tests {
+    use super::super::core::point_segment;
     use super::super::core::{cores_nearest, cores_overlap, cores_penetration};
     use super::super::{Pose, Shape};
     use super::*;
@@ -202,7 +223,7 @@ mod tests {
                 assert!(!cores_overlap(&a, &b2), "pair {i}: the normal does not separate");
             } else {
                 apart += 1;
-                let (x, pa, pb) = d.nearest(&a, &b);
+                let (x, pa, pb) = d.nearest(&a, &b).expect("apart");
                 assert!((x - dist).abs() <= 1e-12 * scale, "pair {i}: {x} vs {dist} ({qa} {qb})");
                 assert!((pa.distance(pb) - x).abs() <= 1e-12 * scale, "pair {i}: witnesses");
                 // The witnesses lie on the polygons (on an edge: within rounding of it).

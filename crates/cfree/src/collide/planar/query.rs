@@ -218,11 +218,10 @@ enum Relation {
 /// (`diff.rs`, O(n + m)), else by separating axes and the vertex–edge scan (`core.rs`).
 fn relation(a: &Core, b: &Core) -> Relation {
     match Diff::new(a, b) {
-        Some(d) if d.contains_origin() => Relation::Overlap(Some(d)),
-        Some(d) => {
-            let (x, qa, qb) = d.nearest(a, b);
-            Relation::Apart(x, qa, qb)
-        }
+        Some(d) => match d.nearest(a, b) {
+            Some((x, qa, qb)) => Relation::Apart(x, qa, qb),
+            None => Relation::Overlap(Some(d)),
+        },
         None if cores_overlap(a, b) => Relation::Overlap(None),
         None => {
             let (x, qa, qb) = cores_nearest(a, b);
