@@ -17,7 +17,8 @@ Planning: Scene.load(path); plan(scene, planner=..., ...) or plan(space=..., sta
 goal=..., is_valid=callable) → PlanResult. Drawing: cfree.plot (needs matplotlib).
 Robot arms: Robot.from_urdf(path, srdf=None, group=None, spheres=None) with batched fk(q)
 (n, links, 4, 4) and is_valid(q, world); cfree.mbm.load(scene, request, robot) → (world,
-start, goal) for MotionBenchMaker problems.
+start, goal) for MotionBenchMaker problems; plan(robot=..., world=..., start=..., goal=...)
+plans in the arm's joint space (Planner(robot=..., world=...) too).
 Kinodynamics: cfree.kino (systems, integrators, OdeSimulator, RapierSim, the simulator
 protocol, control-based RRT / EST, replay); cfree.mujoco.MujocoSimulator (needs mujoco).
 

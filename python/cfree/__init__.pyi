@@ -427,8 +427,17 @@ def plan(
     state_cost: Callable[[FloatArray], float] | None = None,
     on_solution: Callable[[FloatArray, float], object] | None = None,
     samples: int | None = None,
+    robot: Robot | None = None,
+    world: Environment | None = None,
 ) -> PlanResult:
-    """Plans on a Scene or on space/start/goal/is_valid.
+    """Plans on a Scene, on space/start/goal/is_valid, or for a robot arm on
+    robot/world/start/goal.
+
+    robot: a cfree.Robot; the plan runs in its planning group's joint space, every state
+    and motion checked by its sphere model (the 8-lane checker, Robot.is_valid's answers)
+    among world (a cfree.Environment from cfree.mbm.load; None: self-collision only); goal
+    one configuration or an (n, dof) array of several; motions also checked at most 1/32 rad
+    apart. Not with scene, space, is_valid or clearance.
 
     goal: a state, an (n, d) array or list of states (any reached ends the search), or a
     callable goal(q) -> bool (a goal region; goal_distance(q) -> float and
@@ -521,4 +530,8 @@ class Robot:
     def n_spheres(self) -> int: ...
     def set_held(self, name: str, value: float) -> None: ...
     def fk(self, q: ArrayLike) -> np.ndarray: ...
-    def is_valid(self, q: ArrayLike, world: Environment | None = None) -> bool | np.ndarray: ...
+    def is_valid(self, q: ArrayLike, world: Environment | None = None) -> bool | np.ndarray:
+        """Free of self-collision and of world? A bool for (dof,), a bool array for (n, dof);
+        a NaN or infinite value is not valid. Checked 8 rows at a time (the lane checker, the
+        f64 checker's answers), the GIL released for batches of 64 rows or more."""
+        ...

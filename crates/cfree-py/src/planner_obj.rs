@@ -40,7 +40,7 @@ pub struct PyPlanner {
 
 /// Options only `cfree.plan`'s own problem description takes, not listed by `settings()`
 /// as planner settings.
-const PROBLEM_KEYS: [&str; 5] = ["space", "scene", "is_valid", "start", "goal"];
+const PROBLEM_KEYS: [&str; 7] = ["space", "scene", "is_valid", "start", "goal", "robot", "world"];
 
 #[pymethods]
 impl PyPlanner {

@@ -1,7 +1,10 @@
 //! Robot arms: `Robot.from_urdf` (kinematic tree, planning group, sphere model), batched
 //! forward kinematics and validity, `Environment` (boxes, exact cylinders, spheres) and the
 //! MotionBenchMaker loader behind `cfree.mbm.load`. Configurations are the planning group's
-//! joints, one row (dim,) or an (n, dim) array; batches release the GIL.
+//! joints, one row (dim,) or an (n, dim) array; batches release the GIL. Validity runs on
+//! the fused lane checker ([`LaneChecker`], 8 configurations per batch, exactly the f64
+//! [`Checker`]'s answers): one checker built per call (O(links + spheres + obstacles)), then
+//! one FK and the culled sphere tests per 8 rows.
 
 use std::path::PathBuf;
 
@@ -9,7 +12,7 @@ use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use cfree::robot::{mbm, Checker, Environment, Robot, POSE_LEN};
+use cfree::robot::{mbm, Checker, Environment, LaneChecker, Robot, POSE_LEN};
 
 use crate::convert::{as_array, points, value_err, vector};
 
@@ -137,7 +140,9 @@ impl PyRobot {
 
     /// Whether each configuration is free of collisions with `world` (an `Environment`,
     /// default none) and between the robot's links: a bool for one configuration, a bool
-    /// array for n.
+    /// array for n (a configuration with a NaN or infinite value is not valid). Checked 8
+    /// rows at a time by the lane checker, with the GIL released from
+    /// [`RELEASE_GIL_ROWS`] rows.
     #[pyo3(signature = (q, world = None))]
     fn is_valid<'py>(
         &self,
@@ -150,17 +155,38 @@ impl PyRobot {
         let pts = points(&arr, d, "q")?;
         let empty = Environment::default();
         let env = world.as_ref().map(|w| &w.env).unwrap_or(&empty);
-        let (single, data) = (pts.single, pts.data.into_owned());
+        let (single, rows) = (pts.single, pts.rows);
         let robot = &self.robot;
-        let out: Vec<bool> = py.allow_threads(|| {
-            let mut c = Checker::new(robot, env);
-            data.chunks_exact(d).map(|x| c.is_valid(x)).collect()
-        });
+        let out = if rows >= RELEASE_GIL_ROWS {
+            let data = pts.data.into_owned();
+            py.allow_threads(|| check_rows(robot, env, &data, rows))
+        } else {
+            check_rows(robot, env, &pts.data, rows)
+        };
         if single {
             Ok(out[0].into_pyobject(py)?.to_owned().into_any().unbind())
         } else {
             Ok(vector(py, out).into_any().unbind())
         }
+    }
+
+    /// `is_valid` by the scalar f64 checker, one row at a time (the lane checker's oracle in
+    /// the tests; not part of the API).
+    #[pyo3(signature = (q, world = None))]
+    fn _is_valid_f64<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        world: Option<PyRef<'py, PyEnvironment>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<bool>>> {
+        let arr = as_array(q, "q")?;
+        let d = self.robot.group.dim();
+        let pts = points(&arr, d, "q")?;
+        let empty = Environment::default();
+        let env = world.as_ref().map(|w| &w.env).unwrap_or(&empty);
+        let mut c = Checker::new(&self.robot, env);
+        let out: Vec<bool> = (0..pts.rows).map(|i| c.is_valid(&pts.data[i * d..(i + 1) * d])).collect();
+        Ok(vector(py, out))
     }
 
     fn __repr__(&self) -> String {
@@ -172,6 +198,23 @@ impl PyRobot {
             self.robot.spheres.len()
         )
     }
+}
+
+/// From this many rows `Robot.is_valid` releases the GIL (after copying its input): below
+/// it the checks take less than the release costs.
+const RELEASE_GIL_ROWS: usize = 64;
+
+/// Validity of `rows` configurations (`data`, row after row) by the lane checker; a group
+/// without joints by the f64 checker (the lanes need at least one coordinate).
+fn check_rows(robot: &Robot, env: &Environment, data: &[f64], rows: usize) -> Vec<bool> {
+    let mut out = vec![false; rows];
+    if robot.group.dim() == 0 {
+        let mut c = Checker::new(robot, env);
+        out.iter_mut().for_each(|o| *o = c.is_valid(&[]));
+    } else {
+        LaneChecker::new(robot, env).check_rows(data, &mut out);
+    }
+    out
 }
 
 /// What [`mbm_load`] returns: the environment, the start and the goal.

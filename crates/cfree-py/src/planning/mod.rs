@@ -10,6 +10,7 @@
 //! | `scene.rs` | `Scene`, and the viewer page of a plan on it |
 //! | `result.rs` | `PlanResult` |
 //! | `checkers.rs` | Python `is_valid` (per state, batched) and `clearance` callables as the planner's checks |
+//! | `robot.rs` | `robot=`, `world=`: an arm's configuration space, checked by the lane checker |
 
 use crate::goals::{goal_arg, sampler_arg, Hooks};
 use crate::objective::objective_arg;
@@ -22,6 +23,7 @@ use pyo3::prelude::*;
 
 mod checkers;
 mod result;
+mod robot;
 mod scene;
 
 pub use result::PyPlanResult;
@@ -95,6 +97,18 @@ pub use scene::{view_html, PyScene};
 /// by the metric; KPIECE projects on the first two coordinates); one Python call per
 /// distance, interpolation and sample. `cfree.Planner` takes it too.
 ///
+/// Robot arms: `plan(robot=, world=, start=, goal=)` plans in the configuration space of a
+/// `cfree.Robot`'s planning group (joint limits; continuous joints wrap as SO(2); L2 in
+/// radians) among the obstacles of `world` (a `cfree.Environment` from `cfree.mbm.load`;
+/// None: self-collision only), every state and motion checked by the robot's sphere model
+/// (the fused 8-lane checker, the same answers as `Robot.is_valid`), the GIL released.
+/// `start` is a joint configuration, `goal` one or an (n, dof) array of several (any reached
+/// ends the search). The options keep their meaning; motions are also checked at most every
+/// 1/32 rad (VAMP's resolution) apart. A start or goal of the wrong length, not finite,
+/// outside the joint limits or in collision is a ValueError naming `start` or `goal`;
+/// `scene`, `space`, `is_valid` and `clearance` do not go with `robot`. `cfree.Planner(robot=,
+/// world=, start=, goal=)` keeps the search across solves.
+///
 /// `samples`: the batch size of the batch planners (fmt: its batch, 1000; bitstar: per
 /// batch, 100); the other planners refuse it by name.
 ///
@@ -125,7 +139,7 @@ pub use scene::{view_html, PyScene};
     k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None,
     clearance = None, robot_radius = None, goal_distance = None, goal_sampler = None,
     valid_sampler = None, objective = None, cost_threshold = None, state_cost = None,
-    on_solution = None, samples = None, _search = None))]
+    on_solution = None, samples = None, robot = None, world = None, _search = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -162,6 +176,8 @@ pub fn plan(
     state_cost: Option<PyObject>,
     on_solution: Option<PyObject>,
     samples: Option<usize>,
+    robot: Option<Bound<'_, PyAny>>,
+    world: Option<Bound<'_, PyAny>>,
     _search: Option<Bound<'_, crate::planner_obj::PyPlanner>>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
@@ -177,6 +193,18 @@ pub fn plan(
     }
     macro_rules! parse {
         ($($f:ident),*) => { $( if let Some(v) = $f { o.$f = v.parse().map_err(value_err)?; } )* };
+    }
+    let others = robot::Others {
+        scene: scene.is_some(),
+        space: space.is_some(),
+        is_valid: is_valid.is_some(),
+        clearance: clearance.is_some(),
+        robot_radius: robot_radius.is_some(),
+        batch: batch.is_some(),
+    };
+    let arm = robot::robot_args(robot, world, others)?;
+    if arm.is_some() {
+        robot::robot_options(&mut o);
     }
     parse!(planner, rng, nn);
     let hooks = Hooks::default();
@@ -204,7 +232,10 @@ pub fn plan(
     if let Some(u) = &user_space {
         u.attach(&hooks.interrupt);
     }
-    let the_space = plan_space(&scene, &given_space);
+    let the_space = match &arm {
+        Some(a) => Some(a.space.clone()),
+        None => plan_space(&scene, &given_space),
+    };
     if let (Some(f), Some(sp)) = (user_sampler, &the_space) {
         o.state_sampler = Some(hooks.state_sampler(f, sp.clone()));
     }
@@ -263,6 +294,21 @@ pub fn plan(
     let problem_seen;
     let cost_error = objective_arg(py, &mut o, objective, state_cost, cost_threshold, &interrupt)?;
     let r = match (&scene, given_space) {
+        _ if arm.is_some() => {
+            let a = arm.as_ref().expect("a robot");
+            let start = start.ok_or_else(|| PyValueError::new_err("start: required with robot="))?;
+            let (goal, goal_region) =
+                goal.ok_or_else(|| PyValueError::new_err("goal: required with robot="))?;
+            let problem = Problem {
+                space: a.space.clone(),
+                start,
+                goal,
+                goal_tolerance: goal_tolerance.unwrap_or(0.0),
+                goal_region,
+            };
+            problem_seen = Some(problem.clone());
+            robot::plan_robot(py, a, &problem, &o, search, &interrupt)
+        }
         (Some(s), None) => {
             let mut problem = s.inner.problem();
             if let Some(v) = start {

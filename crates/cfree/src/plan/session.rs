@@ -104,6 +104,26 @@ impl<S: Space + Clone> Search<S> {
         self.run(ctx, problem)
     }
 
+    /// [`super::plan_chunked`], continuing this search.
+    pub fn plan_chunked<'o, V, B>(
+        &mut self,
+        problem: &Problem<S>,
+        is_valid: V,
+        batch: B,
+        rows: usize,
+        opts: &'o PlanOptions,
+    ) -> Result<PlanResult>
+    where
+        V: FnMut(&[f64]) -> bool,
+        B: FnMut(&[f64], &mut [bool]) + 'o,
+    {
+        self.check(problem, opts)?;
+        let mut ctx = Ctx::resume(problem, is_valid, opts, self.solves, self.drawn)?;
+        ctx.batch = Some(Box::new(batch));
+        ctx.validator.set_batch_chunk(rows);
+        self.run(ctx, problem)
+    }
+
     /// [`super::plan_with_clearance`], continuing this search.
     pub fn plan_with_clearance<'o, V, C>(
         &mut self,

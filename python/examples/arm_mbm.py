@@ -1,0 +1,86 @@
+"""Plans a MotionBenchMaker problem for a robot arm (the Panda by default) from Python.
+
+Loads the robot from its URDF, SRDF and sphere model, reads one problem (a MoveIt
+PlanningScene YAML and a MotionPlanRequest YAML) with cfree.mbm.load, plans it with
+cfree.plan(robot=..., world=...), and re-checks the returned path with Robot.is_valid on
+states 1/256 rad apart. The data is ../shared/data/robots beside the repository (or
+--data); without it the example says so and exits.
+
+    python python/examples/arm_mbm.py [--robot panda|ur5|fetch] [--set box] [--index 1]
+        [--planner rrtconnect] [--seed 0] [--data PATH]
+"""
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import cfree
+
+GROUPS = {"panda": "panda_arm", "ur5": "manipulator", "fetch": "arm_with_torso"}
+RANGE = {"panda": 1.0, "ur5": 1.5, "fetch": 1.0}  # VAMP's RRT-Connect ranges
+
+
+def find_data():
+    for up in Path(__file__).resolve().parents:
+        d = up / "shared" / "data" / "robots"
+        if (d / "panda" / "panda.urdf").exists():
+            return d
+    return None
+
+
+def dense(path, step=1.0 / 256):
+    """The path's states at most `step` apart (L2), its waypoints included."""
+    out = [path[:1]]
+    for a, b in zip(path[:-1], path[1:]):
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
+        out.append(a + np.linspace(0, 1, n + 1)[1:, None] * (b - a))
+    return np.concatenate(out)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--robot", default="panda", choices=sorted(GROUPS))
+    ap.add_argument("--set", default="box")
+    ap.add_argument("--index", type=int, default=1)
+    ap.add_argument("--planner", default="rrtconnect")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--data", type=Path, default=None)
+    a = ap.parse_args(argv)
+    data = a.data or find_data()
+    if data is None or not (data / a.robot / "problems.tar.bz2").exists():
+        print("arm_mbm: no robot data (../shared/data/robots); give --data to run this example")
+        return 0
+    d = data / a.robot
+    robot = cfree.Robot.from_urdf(
+        d / f"{a.robot}.urdf", srdf=d / f"{a.robot}.srdf", group=GROUPS[a.robot], spheres=d / f"{a.robot}_spherized.urdf"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        names = [f"problems/{a.set}_{a.robot}/{k}{a.index:04d}.yaml" for k in ("scene", "request")]
+        subprocess.run(["tar", "xjf", str(d / "problems.tar.bz2"), "-C", tmp, *names], check=True)
+        folder = Path(tmp) / "problems" / f"{a.set}_{a.robot}"
+        world, start, goal = cfree.mbm.load(folder / names[0].rsplit("/", 1)[1], folder / names[1].rsplit("/", 1)[1], robot)
+    print(f"{robot!r}; {world!r}")
+    t = time.perf_counter()
+    r = cfree.plan(robot=robot, world=world, start=start, goal=goal, planner=a.planner, seed=a.seed, range=RANGE[a.robot])
+    dt = time.perf_counter() - t
+    if not r.solved:
+        print(f"not solved in {r.stats['time']:.3f} s ({r.stats['iterations']} iterations)")
+        return 1
+    states = dense(r.path)
+    free = bool(robot.is_valid(states, world).all())
+    print(
+        f"{a.planner}: solved in {dt * 1e3:.2f} ms from Python ({r.stats['iterations']} iterations, "
+        f"{r.stats['checks']} checks), {len(r.path)} waypoints, length {r.stats['length']:.3f} rad "
+        f"(raw {r.stats['raw_length']:.3f})"
+    )
+    print(f"re-checked at 1/256 rad: {len(states)} states, all free: {free}")
+    return 0 if free else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
