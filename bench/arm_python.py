@@ -4,7 +4,7 @@ problems with the same settings (RRT-Connect, seed, VAMP's range, 1e6 iterations
 checked every 1/32 rad, not simplified unless --simplify).
 
     python bench/arm_python.py --robot panda [--limit 20] [--sets box,cage] [--seed 0]
-        [--simplify] [--data ../shared/data/robots] [--mbm target/release/examples/mbm]
+        [--simplify] [--repeat 3] [--data ../shared/data/robots] [--mbm target/release/examples/mbm]
 
 Needs the example built (`cargo build --release -p cfree --example mbm`; default path
 $CARGO_TARGET_DIR/release/examples/mbm) and the cfree package built in the Python running
@@ -12,7 +12,9 @@ this. Python's time is the wall time of the `cfree.plan` call (argument conversi
 checker's construction, planning, the final re-check, the result object); Rust's is the
 example's (the checker's construction, planning, the final re-check). Both plan the same
 path (same options, same seed): the script counts the problems whose iterations and
-waypoint counts agree. Prints median, mean and p95 per robot and their ratio.
+waypoint counts agree. Each problem is planned `--repeat` times on each side (the example
+run that many times) and its least time kept: on a loaded machine the least is the run the
+other processes did not interrupt. Prints median, mean and p95 per robot and their ratio.
 """
 
 import argparse
@@ -51,6 +53,7 @@ def main():
     ap.add_argument("--sets", default=",".join(SETS))
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--simplify", action="store_true")
+    ap.add_argument("--repeat", type=int, default=3)
     target = os.environ.get("CARGO_TARGET_DIR", "target")
     ap.add_argument("--mbm", type=Path, default=Path(target) / "release" / "examples" / "mbm")
     a = ap.parse_args()
@@ -64,9 +67,16 @@ def main():
         out = Path(tmp) / "rust.csv"
         cmd = [str(a.mbm), "--robot", a.robot, "--data", str(a.data), "--seed", str(a.seed), "--limit", str(a.limit)]
         cmd += ["--sets", ",".join(sets), "--csv", str(out)] + (["--simplify"] if a.simplify else [])
-        print("rust:", " ".join(cmd), flush=True)
-        print(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip())
-        rust = {(r["set"], int(r["index"])): r for r in csv.DictReader(out.open())}
+        print("rust:", " ".join(cmd), f"(x{a.repeat})", flush=True)
+        rust = {}
+        for k in range(a.repeat):
+            text = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip()
+            if k == 0:
+                print(text)
+            for r in csv.DictReader(out.open()):
+                key = (r["set"], int(r["index"]))
+                if key not in rust or (r["time_s"] and float(r["time_s"]) < float(rust[key]["time_s"])):
+                    rust[key] = r
 
         # Python: the same problems.
         subprocess.run(["tar", "xjf", str(d / "problems.tar.bz2"), "-C", tmp], check=True)
@@ -82,18 +92,21 @@ def main():
                 if not (robot.is_valid(start, world) and robot.is_valid(goal, world)):
                     continue
                 total += 1
-                t = time.perf_counter()
-                r = cfree.plan(
-                    robot=robot, world=world, start=start, goal=goal, seed=a.seed, range=RANGE[a.robot],
-                    max_iterations=1_000_000, time_limit=60.0, simplify=a.simplify,
-                )  # fmt: skip
-                dt = time.perf_counter() - t
+                dt, core = float("inf"), float("inf")
+                for _ in range(a.repeat):
+                    t = time.perf_counter()
+                    r = cfree.plan(
+                        robot=robot, world=world, start=start, goal=goal, seed=a.seed, range=RANGE[a.robot],
+                        max_iterations=1_000_000, time_limit=60.0, simplify=a.simplify,
+                    )  # fmt: skip
+                    dt = min(dt, time.perf_counter() - t)
+                    core = min(core, r.stats["time"])
                 rr = rust.get((s, i))
                 if not r.solved or rr is None or rr["solved"] != "1":
                     continue
                 solved += 1
                 py_t.append(dt)
-                core_t.append(r.stats["time"])
+                core_t.append(core)
                 rs_t.append(float(rr["time_s"]))
                 same += int(rr["iterations"]) == r.stats["iterations"] and int(rr["waypoints"]) == len(r.path)
                 bad += not robot.is_valid(r.path, world).all()

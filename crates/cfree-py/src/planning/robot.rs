@@ -80,7 +80,8 @@ pub(super) fn robot_args<'py>(
                         type_name(&w)
                     ))
                 })?
-                .borrow(),
+                .try_borrow()
+                .map_err(|_| PyValueError::new_err("world: in use elsewhere"))?,
         ),
     };
     let given = [
@@ -96,7 +97,8 @@ pub(super) fn robot_args<'py>(
             "{name}: not with robot= (the robot's configuration space and its own collision checker are used)"
         )));
     }
-    let robot = robot.borrow();
+    let robot =
+        robot.try_borrow().map_err(|_| PyValueError::new_err("robot: being changed (in use elsewhere)"))?;
     let space = robot.robot.group.space().map_err(value_err)?;
     Ok(Some(RobotArgs { robot, world, space }))
 }
