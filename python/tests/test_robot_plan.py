@@ -7,6 +7,7 @@ cannot see); several goals; same seed, same path; cfree.Planner; named errors. R
 f64 checker on thousands of random configurations of the three robots, and on odd numpy
 layouts. Needs the robot data in ../shared/data/robots (skipped without it)."""
 
+import importlib.util
 import subprocess
 from pathlib import Path
 
@@ -233,3 +234,15 @@ def test_is_valid_reads_every_layout(problems):
         robot.is_valid(np.zeros(7, complex), world)
     with pytest.raises(TypeError):
         robot.is_valid(a, "world")
+
+
+def test_example_arm_mbm(capsys, tmp_path):
+    path = Path(__file__).resolve().parents[1] / "examples" / "arm_mbm.py"
+    spec = importlib.util.spec_from_file_location("arm_mbm", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.main(["--set", "bookshelf_tall", "--no-simplify"]) == 0
+    out = capsys.readouterr().out
+    assert "rrtconnect: solved" in out and "all free: True; at 1/256 rad: 0 of" in out
+    assert mod.main(["--data", str(tmp_path)]) == 0
+    assert "no robot data" in capsys.readouterr().out

@@ -141,8 +141,8 @@ impl PyRobot {
     /// Whether each configuration is free of collisions with `world` (an `Environment`,
     /// default none) and between the robot's links: a bool for one configuration, a bool
     /// array for n (a configuration with a NaN or infinite value is not valid). Checked 8
-    /// rows at a time by the lane checker, with the GIL released from
-    /// [`RELEASE_GIL_ROWS`] rows.
+    /// rows at a time by the lane checker (the f64 checker's answers), with the GIL
+    /// released from 64 rows (`RELEASE_GIL_ROWS`).
     #[pyo3(signature = (q, world = None))]
     fn is_valid<'py>(
         &self,
