@@ -138,6 +138,14 @@ def test_same_seed_same_path_and_planner_object(problems):
     p = cfree.Planner(planner="rrtconnect", seed=7, **kw)
     np.testing.assert_array_equal(p.solve().path, a.path)
     assert "robot" not in p.settings() and p.settings()["seed"] == 7
+    # A roadmap kept across solves: the second continues the first's.
+    prm = cfree.Planner(planner="prm", seed=3, **kw)
+    r1 = prm.solve()
+    n1 = prm.progress["vertices"]
+    r2 = prm.solve()
+    assert r1.solved and r2.solved and prm.progress["vertices"] >= n1 and prm.progress["solves"] == 2
+    for r in (r1, r2):
+        assert_free_path(robot, world, r, start, goal)
 
 
 def test_several_goals_skip_those_in_collision(problems):
