@@ -3,6 +3,9 @@
 //! baseline), with the f32 arithmetic they share and the `sin`/`cos` polynomial. No
 //! allocation; the cost is that of the module's doc (one FK and the culled tests a batch).
 
+#[cfg(target_arch = "x86_64")]
+use super::simd::Avx2;
+use super::simd::{Baseline, Isa};
 use super::{Mask, Motion, Obs, Op, Sh, Var, F, LANES, ZERO};
 use crate::robot::fk::POSE_LEN;
 
@@ -33,7 +36,12 @@ pub(super) unsafe fn fk_avx2(ops: &[Op], q: &[[f64; LANES]], poses: &mut [[F; PO
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn flag_avx2(s: &mut Scene, active: Mask) -> (Mask, Mask) {
-    flag_body(s, active)
+    flag_body::<Avx2>(s, active)
+}
+
+/// The baseline build's checks.
+pub(super) fn flag_baseline(s: &mut Scene, active: Mask) -> (Mask, Mask) {
+    flag_body::<Baseline>(s, active)
 }
 
 const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
@@ -176,19 +184,6 @@ pub(super) fn transform(t: &[F; POSE_LEN], c: [f32; 3]) -> [F; 3] {
     w
 }
 
-/// Per lane, 1 where a test hit and 0 elsewhere: OR-ed over many tests in vector registers,
-/// turned into a bit mask once ([`mask`]).
-type Hits = [u32; LANES];
-
-#[inline(always)]
-fn mask(b: &Hits) -> Mask {
-    let mut m = 0;
-    for (i, &x) in b.iter().enumerate() {
-        m |= x << i;
-    }
-    m
-}
-
 /// `lo²`, or −1 (no square distance is ≤ it) when `lo` ≤ 0.
 #[inline(always)]
 fn sq_or_never(lo: f32) -> f32 {
@@ -199,92 +194,55 @@ fn sq_or_never(lo: f32) -> f32 {
     }
 }
 
-#[inline(always)]
-fn sub_s(a: &F, b: f32) -> F {
-    let mut o = ZERO;
-    for l in 0..LANES {
-        o[l] = a[l] - b;
-    }
-    o
-}
-
-#[inline(always)]
-fn sub(a: &F, b: &F) -> F {
-    let mut o = ZERO;
-    for l in 0..LANES {
-        o[l] = a[l] - b[l];
-    }
-    o
-}
-
 /// x·a + y·b + z·c per lane (a dot product of lanes with constants).
 #[inline(always)]
-fn dot_s(x: &F, y: &F, z: &F, a: f32, b: f32, c: f32) -> F {
-    let mut o = ZERO;
-    for l in 0..LANES {
-        o[l] = x[l] * a + y[l] * b + z[l] * c;
-    }
-    o
+fn dot_s<I: Isa>(x: I::V, y: I::V, z: I::V, a: f32, b: f32, c: f32) -> I::V {
+    I::add(I::add(I::mul(x, I::splat(a)), I::mul(y, I::splat(b))), I::mul(z, I::splat(c)))
 }
 
 /// x² + y² + z² per lane.
 #[inline(always)]
-fn norm2(x: &F, y: &F, z: &F) -> F {
-    let mut o = ZERO;
-    for l in 0..LANES {
-        o[l] = x[l] * x[l] + y[l] * y[l] + z[l] * z[l];
-    }
-    o
+fn norm2<I: Isa>(x: I::V, y: I::V, z: I::V) -> I::V {
+    I::add(I::add(I::mul(x, x), I::mul(y, y)), I::mul(z, z))
 }
 
 /// max(|p| − h, 0) per lane.
 #[inline(always)]
-fn excess(p: &F, h: f32) -> F {
-    let mut o = ZERO;
-    for l in 0..LANES {
-        o[l] = (p[l].abs() - h).max(0.0);
-    }
-    o
+fn excess<I: Isa>(p: I::V, h: f32) -> I::V {
+    I::max0(I::sub(I::abs(p), I::splat(h)))
 }
 
 /// acc |= (g ≤ t) per lane.
 #[inline(always)]
-fn or_le(acc: &mut Hits, g: &F, t: f32) {
-    for l in 0..LANES {
-        acc[l] |= (g[l] <= t) as u32;
-    }
+fn or_le<I: Isa>(acc: &mut I::M, g: I::V, t: f32) {
+    *acc = I::or(*acc, I::le(g, I::splat(t)));
 }
 
 /// OR into `acc` the lanes where the sphere (c, r) meets the obstacle (touching counts):
 /// with `sphere_r2` = (r + R)² for a sphere obstacle of radius R, and `r2` = r² for boxes
-/// and cylinders. Branch-free: no bounding test first. Written as whole-lane operations so
-/// that each is one vector instruction.
+/// and cylinders. Branch-free: no bounding test first; one vector instruction per step.
 #[inline(always)]
-fn hits_into(acc: &mut Hits, o: &Obs, c: &[F; 3], sphere_r2: f32, r2: f32) {
-    let (x, y, z) = (sub_s(&c[0], o.t[0]), sub_s(&c[1], o.t[1]), sub_s(&c[2], o.t[2]));
+fn hits_into<I: Isa>(acc: &mut I::M, o: &Obs, c: &[F; 3], sphere_r2: f32, r2: f32) {
+    let x = I::sub(I::load(&c[0]), I::splat(o.t[0]));
+    let y = I::sub(I::load(&c[1]), I::splat(o.t[1]));
+    let z = I::sub(I::load(&c[2]), I::splat(o.t[2]));
     match o.shape {
-        Sh::Sphere(_) => or_le(acc, &norm2(&x, &y, &z), sphere_r2),
+        Sh::Sphere(_) => or_le::<I>(acc, norm2::<I>(x, y, z), sphere_r2),
         Sh::Box(h) => {
             // p = Rᵀ d: column a of R dotted with d.
-            let ex = excess(&dot_s(&x, &y, &z, o.r[0], o.r[3], o.r[6]), h[0]);
-            let ey = excess(&dot_s(&x, &y, &z, o.r[1], o.r[4], o.r[7]), h[1]);
-            let ez = excess(&dot_s(&x, &y, &z, o.r[2], o.r[5], o.r[8]), h[2]);
-            or_le(acc, &norm2(&ex, &ey, &ez), r2);
+            let ex = excess::<I>(dot_s::<I>(x, y, z, o.r[0], o.r[3], o.r[6]), h[0]);
+            let ey = excess::<I>(dot_s::<I>(x, y, z, o.r[1], o.r[4], o.r[7]), h[1]);
+            let ez = excess::<I>(dot_s::<I>(x, y, z, o.r[2], o.r[5], o.r[8]), h[2]);
+            or_le::<I>(acc, norm2::<I>(ex, ey, ez), r2);
         }
         Sh::Cylinder(radius, half) => {
-            let px = dot_s(&x, &y, &z, o.r[0], o.r[3], o.r[6]);
-            let py = dot_s(&x, &y, &z, o.r[1], o.r[4], o.r[7]);
-            let pz = dot_s(&x, &y, &z, o.r[2], o.r[5], o.r[8]);
-            let mut er = ZERO;
-            for l in 0..LANES {
-                er[l] = ((px[l] * px[l] + py[l] * py[l]).sqrt() - radius).max(0.0);
-            }
-            let ez = excess(&pz, half);
-            let mut g = ZERO;
-            for l in 0..LANES {
-                g[l] = er[l] * er[l] + ez[l] * ez[l];
-            }
-            or_le(acc, &g, r2);
+            let px = dot_s::<I>(x, y, z, o.r[0], o.r[3], o.r[6]);
+            let py = dot_s::<I>(x, y, z, o.r[1], o.r[4], o.r[7]);
+            let pz = dot_s::<I>(x, y, z, o.r[2], o.r[5], o.r[8]);
+            let rho = I::sqrt(I::add(I::mul(px, px), I::mul(py, py)));
+            let er = I::max0(I::sub(rho, I::splat(radius)));
+            let ez = excess::<I>(pz, half);
+            or_le::<I>(acc, I::add(I::mul(er, er), I::mul(ez, ez)), r2);
         }
     }
 }
@@ -292,132 +250,148 @@ fn hits_into(acc: &mut Hits, o: &Obs, c: &[F; 3], sphere_r2: f32, r2: f32) {
 /// [`hits_into`] for the sphere of radius `r` (inflated) or, when `sure`, of radius
 /// `r0 − δ` (r0 the sphere's own radius; no lane when that is ≤ 0).
 #[inline(always)]
-fn sphere_vs_obstacle(acc: &mut Hits, o: &Obs, c: &[F; 3], r: f32, r0: f32, delta: f32, sure: bool) {
+#[allow(clippy::too_many_arguments)]
+fn sphere_vs_obstacle<I: Isa>(acc: &mut I::M, o: &Obs, c: &[F; 3], r: f32, r0: f32, delta: f32, sure: bool) {
     let radius = match o.shape {
         Sh::Sphere(radius) => radius,
         _ => 0.0,
     };
     if sure {
-        hits_into(acc, o, c, sq_or_never(r0 + radius - delta), sq_or_never(r0 - delta));
+        hits_into::<I>(acc, o, c, sq_or_never(r0 + radius - delta), sq_or_never(r0 - delta));
     } else {
-        hits_into(acc, o, c, (r + radius) * (r + radius), r * r);
+        hits_into::<I>(acc, o, c, (r + radius) * (r + radius), r * r);
     }
 }
 
 /// OR into `acc` the lanes where the square distance of a and b is ≤ `rr2`.
 #[inline(always)]
-fn pair_into(acc: &mut Hits, a: &[F; 3], b: &[F; 3], rr2: f32) {
-    let (x, y, z) = (sub(&a[0], &b[0]), sub(&a[1], &b[1]), sub(&a[2], &b[2]));
-    or_le(acc, &norm2(&x, &y, &z), rr2);
+fn pair_into<I: Isa>(acc: &mut I::M, a: &[F; 3], b: &[F; 3], rr2: f32) {
+    let x = I::sub(I::load(&a[0]), I::load(&b[0]));
+    let y = I::sub(I::load(&a[1]), I::load(&b[1]));
+    let z = I::sub(I::load(&a[2]), I::load(&b[2]));
+    or_le::<I>(acc, norm2::<I>(x, y, z), rr2);
+}
+
+/// [`transform`] through `I`'s instructions (the same operations in the same order).
+#[inline(always)]
+fn transform_into<I: Isa>(t: &[F; POSE_LEN], c: [f32; 3], out: &mut [F; 3]) {
+    for r in 0..3 {
+        let xy = I::add(
+            I::mul(I::load(&t[3 * r]), I::splat(c[0])),
+            I::mul(I::load(&t[3 * r + 1]), I::splat(c[1])),
+        );
+        let xyz = I::add(xy, I::mul(I::load(&t[3 * r + 2]), I::splat(c[2])));
+        I::store(I::add(xyz, I::load(&t[9 + r])), &mut out[r]);
+    }
 }
 
 impl Scene<'_> {
     #[inline(always)]
-    fn link_bound(&mut self, l: usize) -> [F; 3] {
+    fn link_bound<I: Isa>(&mut self, l: usize) -> [F; 3] {
         if !self.bound_done[l] {
             self.bound_done[l] = true;
-            self.bworld[l] = transform(&self.poses[l], self.bounds[l].0);
+            transform_into::<I>(&self.poses[l], self.bounds[l].0, &mut self.bworld[l]);
         }
         self.bworld[l]
     }
 
     #[inline(always)]
-    fn link_spheres(&mut self, l: usize) {
+    fn link_spheres<I: Isa>(&mut self, l: usize) {
         if !self.sphere_done[l] {
             self.sphere_done[l] = true;
             for i in self.ranges[l].clone() {
-                self.world[i] = transform(&self.poses[l], self.centers[i]);
+                transform_into::<I>(&self.poses[l], self.centers[i], &mut self.world[i]);
             }
         }
     }
 }
 
 #[inline(always)]
-pub(super) fn flag_body(s: &mut Scene, active: Mask) -> (Mask, Mask) {
+fn flag_body<I: Isa>(s: &mut Scene, active: Mask) -> (Mask, Mask) {
     let plan = s.plan;
     let delta = s.delta;
     for (l, near) in plan {
         let l = *l;
-        let bw = s.link_bound(l);
+        let bw = s.link_bound::<I>(l);
         let br = s.bounds[l].1;
         // One branch per link: its bounding sphere against all its obstacles at once (a
         // branch per obstacle was mispredicted often enough to cost more than the tests).
-        let mut any = [0; LANES];
+        let mut any = I::none();
         for &k in near {
-            sphere_vs_obstacle(&mut any, &s.obstacles[k], &bw, br, -1.0, delta, false);
+            sphere_vs_obstacle::<I>(&mut any, &s.obstacles[k], &bw, br, -1.0, delta, false);
         }
-        if mask(&any) & active == 0 {
+        if I::bits(any) & active == 0 {
             continue;
         }
         for &k in near {
             let o = &s.obstacles[k];
-            let mut b = [0; LANES];
-            sphere_vs_obstacle(&mut b, o, &bw, br, -1.0, delta, false);
-            if mask(&b) & active == 0 {
+            let mut b = I::none();
+            sphere_vs_obstacle::<I>(&mut b, o, &bw, br, -1.0, delta, false);
+            if I::bits(b) & active == 0 {
                 continue;
             }
-            s.link_spheres(l);
-            let mut h = [0; LANES];
+            s.link_spheres::<I>(l);
+            let mut h = I::none();
             for i in s.ranges[l].clone() {
-                sphere_vs_obstacle(&mut h, o, &s.world[i], s.radii[i], s.radii0[i], delta, false);
+                sphere_vs_obstacle::<I>(&mut h, o, &s.world[i], s.radii[i], s.radii0[i], delta, false);
             }
-            let h = mask(&h) & active;
+            let h = I::bits(h) & active;
             if h != 0 {
                 // Rare (once per state in collision or near contact): the sure collisions.
-                let mut sure = [0; LANES];
+                let mut sure = I::none();
                 for i in s.ranges[l].clone() {
-                    sphere_vs_obstacle(&mut sure, o, &s.world[i], s.radii[i], s.radii0[i], delta, true);
+                    sphere_vs_obstacle::<I>(&mut sure, o, &s.world[i], s.radii[i], s.radii0[i], delta, true);
                 }
-                return (h, mask(&sure) & h);
+                return (h, I::bits(sure) & h);
             }
         }
     }
     let pairs = s.self_pairs;
     // The pairs' bounding spheres all at once first: most free states have no pair near.
-    let mut any = [0; LANES];
+    let mut any = I::none();
     for &(a, b) in pairs {
         let (ra, rb) = (s.bounds[a].1, s.bounds[b].1);
-        let (ba, bb) = (s.link_bound(a), s.link_bound(b));
-        pair_into(&mut any, &ba, &bb, (ra + rb) * (ra + rb));
+        let (ba, bb) = (s.link_bound::<I>(a), s.link_bound::<I>(b));
+        pair_into::<I>(&mut any, &ba, &bb, (ra + rb) * (ra + rb));
     }
-    if mask(&any) & active == 0 {
+    if I::bits(any) & active == 0 {
         return (0, 0);
     }
     for &(a, b) in pairs {
         let (ra, rb) = (s.bounds[a].1, s.bounds[b].1);
-        let (ba, bb) = (s.link_bound(a), s.link_bound(b));
-        let mut near = [0; LANES];
-        pair_into(&mut near, &ba, &bb, (ra + rb) * (ra + rb));
-        if mask(&near) & active == 0 {
+        let (ba, bb) = (s.link_bound::<I>(a), s.link_bound::<I>(b));
+        let mut near = I::none();
+        pair_into::<I>(&mut near, &ba, &bb, (ra + rb) * (ra + rb));
+        if I::bits(near) & active == 0 {
             continue;
         }
-        s.link_spheres(a);
-        s.link_spheres(b);
-        let mut h = [0; LANES];
+        s.link_spheres::<I>(a);
+        s.link_spheres::<I>(b);
+        let mut h = I::none();
         for i in s.ranges[a].clone() {
             let wi = s.world[i];
             let ri = s.radii[i];
-            let mut ni = [0; LANES];
-            pair_into(&mut ni, &wi, &bb, (ri + rb) * (ri + rb));
-            if mask(&ni) & active == 0 {
+            let mut ni = I::none();
+            pair_into::<I>(&mut ni, &wi, &bb, (ri + rb) * (ri + rb));
+            if I::bits(ni) & active == 0 {
                 continue;
             }
             for k in s.ranges[b].clone() {
                 let rr = ri + s.radii[k];
-                pair_into(&mut h, &wi, &s.world[k], rr * rr);
+                pair_into::<I>(&mut h, &wi, &s.world[k], rr * rr);
             }
         }
-        let h = mask(&h) & active;
+        let h = I::bits(h) & active;
         if h != 0 {
             // Each centre is within δ of its f64 value: the distance within 2δ.
-            let mut sure = [0; LANES];
+            let mut sure = I::none();
             for i in s.ranges[a].clone() {
                 for k in s.ranges[b].clone() {
                     let lo2 = sq_or_never(s.radii0[i] + s.radii0[k] - 2.0 * delta);
-                    pair_into(&mut sure, &s.world[i], &s.world[k], lo2);
+                    pair_into::<I>(&mut sure, &s.world[i], &s.world[k], lo2);
                 }
             }
-            return (h, mask(&sure) & h);
+            return (h, I::bits(sure) & h);
         }
     }
     (0, 0)

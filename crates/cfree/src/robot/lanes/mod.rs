@@ -36,6 +36,7 @@ use super::model::JointKind;
 use super::pose::{self, Iso};
 
 mod kernels;
+mod simd;
 #[cfg(test)]
 mod tests;
 
@@ -481,7 +482,7 @@ impl<'a> LaneChecker<'a> {
             // SAFETY: as in `fk`.
             return unsafe { flag_avx2(&mut s, active) };
         }
-        flag_body(&mut s, active)
+        flag_baseline(&mut s, active)
     }
 
     /// World sphere centres (f32, every sphere) for up to [`LANES`] configurations, for tests

@@ -244,3 +244,53 @@ fn robot_planning_through_lanes_returns_the_same_paths() {
         assert!(solved >= 4, "{r}: {solved} solved");
     }
 }
+
+/// Every vector operation of the explicit AVX2 kernels against the baseline loops, on random
+/// numbers and the special values (±0, ±∞, NaN, subnormals, ties of the compare): the same
+/// bits and the same masks.
+#[test]
+#[cfg(target_arch = "x86_64")]
+fn robot_lanes_simd_ops_give_the_baseline_bits() {
+    use super::simd::{Avx2, Baseline, Isa};
+    if !std::is_x86_feature_detected!("avx2") {
+        return;
+    }
+    #[target_feature(enable = "avx2")]
+    fn ops_avx2(a: &F, b: &F) -> ([F; 8], Mask) {
+        ops::<Avx2>(a, b)
+    }
+    #[inline(always)]
+    fn ops<I: Isa>(a: &F, b: &F) -> ([F; 8], Mask) {
+        let (x, y) = (I::load(a), I::load(b));
+        let vs =
+            [I::add(x, y), I::sub(x, y), I::mul(x, y), I::sqrt(x), I::abs(x), I::max0(x), I::splat(a[3]), y];
+        let mut out = [ZERO; 8];
+        for (v, o) in vs.into_iter().zip(&mut out) {
+            I::store(v, o);
+        }
+        let m = I::or(I::le(x, y), I::none());
+        (out, I::bits(m) | I::bits(I::le(y, x)) << 8)
+    }
+    let special =
+        [0.0, -0.0, 1.0, -1.0, f32::INFINITY, f32::NEG_INFINITY, f32::NAN, 1e-40, -1e-40, f32::MAX, 0.5];
+    let mut rng = Pcg64::seed_from_u64(23);
+    for round in 0..2000 {
+        let mut pick = |i: usize| -> f32 {
+            if round % 2 == 0 {
+                special[(i * 7 + round / 2) % special.len()]
+            } else {
+                ((uniform(&mut rng) - 0.5) * 8.0) as f32
+            }
+        };
+        let a: F = std::array::from_fn(&mut pick);
+        let mut b: F = std::array::from_fn(|i| pick(i + 3));
+        b[0] = a[0]; // a tie: ≤ holds both ways
+        let (va, ma) = ops::<Baseline>(&a, &b);
+        // SAFETY: AVX2 was detected above.
+        let (vb, mb) = unsafe { ops_avx2(&a, &b) };
+        assert_eq!(ma, mb, "masks of {a:?} {b:?}");
+        for (k, (x, y)) in va.iter().zip(&vb).enumerate() {
+            assert_eq!(x.map(f32::to_bits), y.map(f32::to_bits), "operation {k} of {a:?} {b:?}");
+        }
+    }
+}
