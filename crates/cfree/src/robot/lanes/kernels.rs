@@ -3,6 +3,7 @@
 //! baseline), with the f32 arithmetic they share and the `sin`/`cos` polynomial. No
 //! allocation; the cost is that of the module's doc (one FK and the culled tests a batch).
 
+use super::cull::{overlaps, sphere_lanes_box};
 #[cfg(target_arch = "x86_64")]
 use super::simd::Avx2;
 use super::simd::{Baseline, Isa};
@@ -20,6 +21,7 @@ pub(super) struct Scene<'s> {
     pub(super) plan: &'s [(usize, Vec<usize>)],
     pub(super) self_pairs: &'s [(usize, usize)],
     pub(super) obstacles: &'s [Obs],
+    pub(super) aabbs: &'s [[f32; 6]],
     pub(super) poses: &'s [[F; POSE_LEN]],
     pub(super) world: &'s mut [[F; 3]],
     pub(super) bworld: &'s mut [[F; 3]],
@@ -314,16 +316,25 @@ fn flag_body<I: Isa>(s: &mut Scene, active: Mask) -> (Mask, Mask) {
         let l = *l;
         let bw = s.link_bound::<I>(l);
         let br = s.bounds[l].1;
-        // One branch per link: its bounding sphere against all its obstacles at once (a
-        // branch per obstacle was mispredicted often enough to cost more than the tests).
+        // The box around the link's bounding sphere in all lanes (exact min/max, scalar:
+        // the same bits in both builds) culls the obstacles whose padded box it misses.
+        let lanes_box = sphere_lanes_box(&bw, br);
+        // One branch per link: its bounding sphere against all its remaining obstacles at
+        // once (a branch per lane test was mispredicted often enough to cost more than the
+        // tests).
         let mut any = I::none();
         for &k in near {
-            sphere_vs_obstacle::<I>(&mut any, &s.obstacles[k], &bw, br, -1.0, delta, false);
+            if overlaps(&lanes_box, &s.aabbs[k]) {
+                sphere_vs_obstacle::<I>(&mut any, &s.obstacles[k], &bw, br, -1.0, delta, false);
+            }
         }
         if I::bits(any) & active == 0 {
             continue;
         }
         for &k in near {
+            if !overlaps(&lanes_box, &s.aabbs[k]) {
+                continue;
+            }
             let o = &s.obstacles[k];
             let mut b = I::none();
             sphere_vs_obstacle::<I>(&mut b, o, &bw, br, -1.0, delta, false);

@@ -2,18 +2,22 @@
 //! [`LANES`] configurations at once (the states of one motion, as VAMP's "raked" motion
 //! validation), built at run time from the loaded model — no code generated per robot.
 //!
-//! Layout: structure of arrays over a fixed lane count, `[f32; LANES]` per number, in plain
-//! loops the compiler vectorises (8 lanes = one AVX2 register). The whole check is compiled
-//! twice from one `#[inline(always)]` body: once with `avx2` enabled, chosen at run time by
-//! `is_x86_feature_detected!`, and once for the x86-64 baseline (or any other target). Rust
-//! never contracts `a * b + c` into a fused multiply-add and the body calls no libm function,
-//! so both builds compute bit-identical numbers (tested).
+//! Layout: structure of arrays over a fixed lane count, `[f32; LANES]` per number (8 lanes =
+//! one AVX2 register). The whole check is compiled twice from one `#[inline(always)]` body:
+//! once with `avx2` enabled, chosen at run time by `is_x86_feature_detected!`, and once for
+//! the x86-64 baseline (or any other target). FK is plain loops the compiler vectorises; the
+//! sphere tests go through explicit per-instruction-set operations (`simd.rs`: `std::arch`
+//! AVX2 intrinsics, or loops), so their compare masks stay in vector registers. Rust never
+//! contracts `a * b + c` into a fused multiply-add and the body calls no libm function, so
+//! both builds compute bit-identical numbers (tested).
 //!
 //! Per batch: FK for the links that carry spheres (links above every planned joint, or
 //! below held joints only, are constants computed once; held joint values are folded into
 //! the joint's fixed origin); then links in the exact checker's order ([`Checker`]'s plan:
 //! tip first, each with the obstacles within its reach), each link's bounding sphere
-//! against each obstacle before its spheres (which go to world coordinates only when a lane
+//! against each obstacle before its spheres — an obstacle whose world box (padded by the
+//! margin) misses the box around that bounding sphere in all lanes is skipped, one scalar
+//! test for the 8 states (the states of one motion are close, so most obstacles go here) — (which go to world coordinates only when a lane
 //! needs them); then the self-collision pairs, link bounding spheres first, then each sphere
 //! of one link against the other link's bounding sphere, then sphere pairs. The first test
 //! that hits in any still-open lane ends the batch (early exit).
@@ -35,6 +39,7 @@ use super::fk::POSE_LEN;
 use super::model::JointKind;
 use super::pose::{self, Iso};
 
+mod cull;
 mod kernels;
 mod simd;
 #[cfg(test)]
@@ -112,6 +117,9 @@ pub struct LaneChecker<'a> {
     plan: Vec<(usize, Vec<usize>)>,
     self_pairs: Vec<(usize, usize)>,
     obstacles: Vec<Obs>,
+    /// Per obstacle: its world axis-aligned box, padded by the margin and rounded outwards
+    /// to f32 (lower x, y, z, upper x, y, z), for the link-batch culling of `flag`.
+    aabbs: Vec<[f32; 6]>,
     always_invalid: bool,
     /// Lanes are used (false: every check goes to the f64 checker, e.g. joint values too
     /// large for the f32 reduction).
@@ -254,6 +262,7 @@ impl<'a> LaneChecker<'a> {
             })
             .collect();
         scale += obs_scale;
+        let aabbs = env.obstacles.iter().map(|o| cull::padded_aabb(o, Self::margin_for(scale))).collect();
         if !scale.is_finite() || scale > 1e4 {
             enabled = false;
         }
@@ -279,6 +288,7 @@ impl<'a> LaneChecker<'a> {
             plan,
             self_pairs: s.self_pairs.clone(),
             obstacles,
+            aabbs,
             always_invalid,
             enabled,
             avx2: detect_avx2(),
@@ -471,6 +481,7 @@ impl<'a> LaneChecker<'a> {
             plan: &self.plan,
             self_pairs: &self.self_pairs,
             obstacles: &self.obstacles,
+            aabbs: &self.aabbs,
             poses: &self.poses,
             world: &mut self.world,
             bworld: &mut self.bworld,

@@ -294,3 +294,39 @@ fn robot_lanes_simd_ops_give_the_baseline_bits() {
         }
     }
 }
+
+/// The culling boxes of `flag` hold their obstacles: every sphere that meets an obstacle
+/// (the f64 test) has its box overlapping the obstacle's padded box, even with no padding;
+/// and spheres far from it (beyond the box by more than the padding) are culled.
+#[test]
+fn robot_lanes_obstacle_boxes_hold_every_sphere_that_meets_the_obstacle() {
+    let mut rng = Pcg64::seed_from_u64(24);
+    let (mut met, mut culled) = (0, 0);
+    for _ in 0..40 {
+        let env = random_env(&mut rng, 6);
+        for o in &env.obstacles {
+            let b = super::cull::padded_aabb(o, 0.0);
+            for _ in 0..400 {
+                let c = [
+                    2.4 * uniform(&mut rng) - 1.2,
+                    2.4 * uniform(&mut rng) - 1.2,
+                    1.8 * uniform(&mut rng) - 0.2,
+                ];
+                let r = 0.2 * uniform(&mut rng);
+                let sphere_box = [c[0] - r, c[1] - r, c[2] - r, c[0] + r, c[1] + r, c[2] + r];
+                let overlap =
+                    (0..3).all(|i| sphere_box[i] <= b[3 + i] as f64 && b[i] as f64 <= sphere_box[3 + i]);
+                if o.hits_sphere(c, r) {
+                    met += 1;
+                    assert!(
+                        overlap,
+                        "{o:?}: the sphere at {c:?}, radius {r}, meets it outside its box {b:?}"
+                    );
+                } else if !overlap {
+                    culled += 1;
+                }
+            }
+        }
+    }
+    assert!(met > 100 && culled > 10_000, "met {met}, culled {culled}");
+}
