@@ -103,8 +103,9 @@ impl Diff {
         Some(d)
     }
 
-    /// Whether the origin is in the difference (the polygons overlap; touching counts).
-    #[inline]
+    /// Whether the origin is in the difference (the polygons overlap; touching counts):
+    /// the tests' check of [`Diff::nearest`]'s None.
+    #[cfg(test)]
     pub(crate) fn contains_origin(&self) -> bool {
         (0..self.n).all(|k| (self.v[k + 1] - self.v[k]).perp_dot(-self.v[k]) >= 0.0)
     }
