@@ -8,6 +8,8 @@
 //! `python3 -m cfree.bench report` (the plots are matplotlib's, from the Python package:
 //! one implementation, see `python/cfree/bench.py`); `CFREE_PYTHON` names another interpreter.
 //!
+//! `cfree bench mbm --robot panda` plans MotionBenchMaker's problems (`bench_mbm.rs`).
+//!
 //! Cost: the runs; the bar redraws at most every 0.1 s and is hidden when stderr is not a
 //! terminal.
 
@@ -42,6 +44,10 @@ pub enum BenchCommand {
     /// Plots and statistics of a benchmark database (time distributions, success against
     /// time, path length; medians with bootstrap intervals), drawn by the Python package.
     Report(ReportArgs),
+    /// MotionBenchMaker's problems for panda, ur5 or fetch, planned on the sphere model
+    /// (VAMP's settings); prints valid / solved / total and the planning and simplification
+    /// times, as VAMP's evaluation does.
+    Mbm(crate::bench_mbm::MbmArgs),
 }
 
 /// Options of `cfree bench report`.
@@ -73,6 +79,7 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
 pub fn run(a: BenchArgs) -> Result<(), CliError> {
     match (&a.command, &a.config, &a.db) {
         (Some(BenchCommand::Report(r)), _, _) => report(r),
+        (Some(BenchCommand::Mbm(m)), _, _) => crate::bench_mbm::run(m),
         (None, Some(config), Some(db)) => run_config(config, db, a.log.as_deref()),
         _ => Err(CliError("cfree bench: give CONFIG and --db FILE (or `cfree bench report DB`)".into())),
     }

@@ -7,6 +7,7 @@
 //! the value; nothing panics on user input.
 
 mod bench_cmd;
+mod bench_mbm;
 mod demo_cmd;
 mod kino_cmd;
 mod plan_cmd;
@@ -57,7 +58,7 @@ impl<E: std::fmt::Display> From<E> for CliError {
 /// `cfree plan`: a kinodynamic scene (one with a `[system]` table) goes to `kino_cmd`, any
 /// other to `plan_cmd`.
 fn plan(args: plan_cmd::PlanArgs) -> Result<bool, CliError> {
-    let scene = cfree::scene::Scene::load(&args.scene)?;
+    let scene = plan_cmd::load(&args)?;
     if scene.kino.is_some() {
         kino_cmd::run(&scene, &args)
     } else {

@@ -12,8 +12,33 @@ use clap::Args;
 /// Options of `cfree plan` (each overrides the scene file's `[planner]` defaults).
 #[derive(Args, Debug, Clone, Default)]
 pub struct PlanArgs {
-    /// The scene file: TOML (see scenes/README.md), or an OMPL.app problem (.cfg).
-    pub scene: String,
+    /// The scene file: TOML (see scenes/README.md; an arm scene has a `[robot] urdf = ..`
+    /// table), or an OMPL.app problem (.cfg). Or give --mbm-scene and --mbm-request.
+    #[arg(required_unless_present = "mbm_scene", conflicts_with = "mbm_scene")]
+    pub scene: Option<String>,
+    /// A MotionBenchMaker scene YAML (the obstacles); with --mbm-request and --robot.
+    #[arg(long, requires = "mbm_request")]
+    pub mbm_scene: Option<String>,
+    /// A MotionBenchMaker request YAML (start state, goal joint constraints).
+    #[arg(long, requires = "mbm_scene")]
+    pub mbm_request: Option<String>,
+    /// The robot of a MotionBenchMaker pair: panda, ur5 or fetch (read from --data), or a
+    /// URDF path (with --srdf, --spheres, --group).
+    #[arg(long, default_value = "panda")]
+    pub robot: String,
+    /// The robot data folder, `<DIR>/<robot>/<robot>.urdf` (default: $CFREE_ROBOT_DATA, else
+    /// ../shared/data/robots).
+    #[arg(long, value_name = "DIR")]
+    pub data: Option<String>,
+    /// The SRDF of a --robot given as a URDF path.
+    #[arg(long)]
+    pub srdf: Option<String>,
+    /// The spherized URDF of a --robot given as a URDF path.
+    #[arg(long)]
+    pub spheres: Option<String>,
+    /// The planning group of a --robot given as a URDF path: an SRDF group or `base->tip`.
+    #[arg(long)]
+    pub group: Option<String>,
     /// rrt, rrtconnect, est, prm, lazyprm, rrtstar, prmstar, kpiece, bitrrt or lbkpiece (OMPL's
     /// names too: RRTConnect, RRTstar, KPIECE1, BiTRRT, LBKPIECE1).
     #[arg(long)]
@@ -142,13 +167,70 @@ pub fn options(scene: &Scene, a: &PlanArgs) -> Result<PlanOptions, CliError> {
     Ok(o)
 }
 
+/// The scene `cfree plan` names: a file, or a MotionBenchMaker pair for `--robot`.
+pub fn load(a: &PlanArgs) -> Result<Scene, CliError> {
+    match (&a.scene, &a.mbm_scene, &a.mbm_request) {
+        (Some(s), _, _) => Ok(Scene::load(s)?),
+        (None, Some(s), Some(r)) => {
+            let data = a.data.as_ref().map(std::path::PathBuf::from).unwrap_or_else(cfree::scene::robot_data_dir);
+            let mut files = cfree::scene::RobotFiles::named(&a.robot, &data);
+            let named = cfree::scene::MBM_ROBOTS.contains(&a.robot.as_str());
+            for (flag, given) in [("--srdf", &a.srdf), ("--spheres", &a.spheres), ("--group", &a.group)] {
+                if named && given.is_some() {
+                    return Err(CliError(format!(
+                        "{flag}: --robot {} brings its own files; {flag} is for a --robot given as a URDF path",
+                        a.robot
+                    )));
+                }
+            }
+            if !named {
+                files.srdf = a.srdf.as_ref().map(Into::into);
+                files.spheres = a.spheres.as_ref().map(Into::into);
+                files.group = a.group.as_deref().map(cfree::scene::GroupSpec::parse);
+            }
+            Ok(Scene::from_mbm(s.as_ref(), r.as_ref(), &files)?)
+        }
+        _ => Err(CliError("cfree plan: give a SCENE file, or --mbm-scene and --mbm-request".into())),
+    }
+}
+
+/// The fine step of the independent re-check of an arm's path (radians, L2).
+pub const ARM_RECHECK_STEP: f64 = 1.0 / 1024.0;
+
 /// Plans on a geometric scene (main.rs sends a kinodynamic one to `kino_cmd::run`).
 /// Returns whether the plan solved the scene (main.rs turns `false` into exit status 1).
+/// An arm's path is re-checked every [`ARM_RECHECK_STEP`] after planning: a motion in
+/// collision there is an error.
 pub fn run(scene: &Scene, a: &PlanArgs) -> Result<bool, CliError> {
     a.check_outputs()?;
+    if scene.arm.is_some() && (a.svg.is_some() || a.png.is_some()) {
+        return Err(CliError(
+            "--svg / --png draw scenes from above; an arm scene draws with --html (its links' spheres along the path)".into(),
+        ));
+    }
     let o = options(scene, a)?;
-    let r = scene.plan(&o)?;
+    let mut r = scene.plan(&o)?;
     println!("{}", summary(scene, &o, &r));
+    if let (Some(arm), true) = (&scene.arm, r.solved) {
+        let step = format!("1/{:.0} rad", 1.0 / ARM_RECHECK_STEP);
+        let mut bad = arm.bad_motions(&scene.space, &r.path, ARM_RECHECK_STEP);
+        if bad > 0 && o.simplify {
+            // Smoothing moved a motion between the states checked at the planner's step into
+            // an obstacle: the same search (same seed) without simplification.
+            println!("the simplified path has {bad} motions in collision at a re-check every {step}: planning again without simplification");
+            r = scene.plan(&PlanOptions { simplify: false, ..o.clone() })?;
+            println!("{}", summary(scene, &o, &r));
+            bad = if r.solved { arm.bad_motions(&scene.space, &r.path, ARM_RECHECK_STEP) } else { 0 };
+        }
+        let motions = r.states().len().saturating_sub(1);
+        println!("re-checked every {step}: {bad} of {motions} motions in collision");
+        if bad > 0 {
+            return Err(CliError(format!(
+                "{}: the returned path has {bad} motions in collision at a re-check every {step}",
+                scene.name
+            )));
+        }
+    }
     if let Some(path) = &a.json {
         let text =
             serde_json::to_string_pretty(&to_json(scene, &o, &r)).map_err(|e| CliError(e.to_string()))?;

@@ -7,7 +7,7 @@
 use super::kino::kino_model;
 #[cfg(feature = "physics")]
 use super::kino::sim_state;
-use super::schema::FileScene;
+use super::schema::{FilePlanner, FileScene};
 use super::shapes::shape;
 use super::{bad, fixed, KinoModel, KinoSetup, Placement, Scene};
 use crate::collide::{Pose, Robot, Shape, World};
@@ -21,7 +21,11 @@ use crate::{Error, Result};
 impl Scene {
     /// Parses scene text; `origin` names it in errors, `default_name` is used when the file
     /// has no `name`.
+    /// An arm scene (`[robot] urdf = ..`) goes to [`Scene::parse_arm`].
     pub fn parse(text: &str, origin: &str, default_name: &str) -> Result<Scene> {
+        if super::is_arm_scene(text) {
+            return Scene::parse_arm(text, origin, default_name);
+        }
         let file: FileScene = toml::from_str(text).map_err(|e| {
             let msg = e.to_string().replace('\n', " ").split_whitespace().collect::<Vec<_>>().join(" ");
             Error::invalid(format!("scene file {origin}"), "TOML", msg)
@@ -268,79 +272,8 @@ impl Scene {
                 "only kinodynamic scenes take goal coordinates",
             ));
         }
-        let mut planner = PlanOptions::default();
         let fp = file.planner.unwrap_or_default();
-        if kino.is_none() {
-            for (field, v) in [
-                ("planner.selection_radius", fp.selection_radius),
-                ("planner.pruning_radius", fp.pruning_radius),
-            ] {
-                if let Some(v) = v {
-                    return Err(bad(
-                        origin,
-                        field,
-                        v,
-                        "is an option of the kinodynamic SST (a scene with a [system] table)",
-                    ));
-                }
-            }
-        }
-        macro_rules! take {
-            ($($f:ident => $g:ident),*) => { $( if let Some(v) = fp.$f { planner.$g = v.into(); } )* };
-        }
-        take!(seed => seed, time_limit => time_limit, max_iterations => max_iterations, range => range,
-              resolution => resolution, k => k, radius => radius, simplify => simplify,
-              deterministic => deterministic);
-        if let Some(name) = fp.name.as_ref().filter(|_| kino.is_none()) {
-            planner.planner =
-                name.parse().map_err(|e: Error| bad(origin, "planner.name", name, &e.to_string()))?;
-        }
-        let names = fp.names(origin)?;
-        planner.sampler = names.sampler.unwrap_or(planner.sampler);
-        planner.rng = names.rng.unwrap_or(planner.rng);
-        planner.nn = names.nn.unwrap_or(planner.nn);
-        if fp.goal_bias.is_some() {
-            planner.goal_bias = fp.goal_bias;
-        }
-        if let Some(v) = fp.objective.as_ref().filter(|_| kino.is_none()) {
-            planner.objective =
-                v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
-        }
-        planner.cost_threshold = fp.cost_threshold;
-        if kino.is_some() {
-            for (field, given) in [
-                ("planner.valid_sampler", fp.valid_sampler.is_some()),
-                ("planner.samples", fp.samples.is_some()),
-            ] {
-                if given {
-                    return Err(bad(
-                        origin,
-                        field,
-                        "given",
-                        "a kinodynamic scene's planners sample controls, not states",
-                    ));
-                }
-            }
-        }
-        if let Some(v) = &fp.valid_sampler {
-            planner.valid_sampler =
-                Some(v.parse().map_err(|e: Error| bad(origin, "planner.valid_sampler", v, &e.to_string()))?);
-            if !planner.planner.takes_valid_sampler() {
-                let why = format!(
-                    "{} draws its own states (use rrt, rrtconnect, rrtstar or the prm family)",
-                    planner.planner.name()
-                );
-                return Err(bad(origin, "planner.valid_sampler", v, &why));
-            }
-        }
-        if let Some(n) = fp.samples {
-            if !planner.planner.takes_samples() {
-                let why =
-                    format!("{} does not sample in batches (use fmt or bitstar)", planner.planner.name());
-                return Err(bad(origin, "planner.samples", n, &why));
-            }
-            planner.samples = n;
-        }
+        let mut planner = planner_options(&fp, origin, kino.is_some())?;
         let robot = Robot { parts };
         // Certified validation is possible wherever the scene has a clearance query (every
         // rigid or point scene); `[planner] validation` picks.
@@ -379,6 +312,7 @@ impl Scene {
             kino,
             planar,
             omplapp: None,
+            arm: None,
         };
         for (what, v) in fields.iter().zip(std::iter::once(&scene.start).chain(&goals)) {
             let region = what.starts_with("query.goal") && goal_tolerance > 0.0;
@@ -446,4 +380,83 @@ pub(super) fn discrete_step_cap(space: &AnySpace, world: &World, robot: &Robot, 
         _ => return 0.0,
     };
     0.5 * s / per_step
+}
+
+/// The `[planner]` table's defaults (names parsed into their kinds; each error names the
+/// file and the field); `kino`: the scene has a `[system]` table. Validation and the
+/// discrete step are the caller's.
+pub(super) fn planner_options(fp: &FilePlanner, origin: &str, kino: bool) -> Result<PlanOptions> {
+    let mut planner = PlanOptions::default();
+    if !kino {
+        for (field, v) in [
+            ("planner.selection_radius", fp.selection_radius),
+            ("planner.pruning_radius", fp.pruning_radius),
+        ] {
+            if let Some(v) = v {
+                return Err(bad(
+                    origin,
+                    field,
+                    v,
+                    "is an option of the kinodynamic SST (a scene with a [system] table)",
+                ));
+            }
+        }
+    }
+    macro_rules! take {
+        ($($f:ident => $g:ident),*) => { $( if let Some(v) = fp.$f { planner.$g = v.into(); } )* };
+    }
+    take!(seed => seed, time_limit => time_limit, max_iterations => max_iterations, range => range,
+          resolution => resolution, k => k, radius => radius, simplify => simplify,
+          deterministic => deterministic);
+    if let Some(name) = fp.name.as_ref().filter(|_| !kino) {
+        planner.planner =
+            name.parse().map_err(|e: Error| bad(origin, "planner.name", name, &e.to_string()))?;
+    }
+    let names = fp.names(origin)?;
+    planner.sampler = names.sampler.unwrap_or(planner.sampler);
+    planner.rng = names.rng.unwrap_or(planner.rng);
+    planner.nn = names.nn.unwrap_or(planner.nn);
+    if fp.goal_bias.is_some() {
+        planner.goal_bias = fp.goal_bias;
+    }
+    if let Some(v) = fp.objective.as_ref().filter(|_| !kino) {
+        planner.objective =
+            v.parse().map_err(|e: Error| bad(origin, "planner.objective", v, &e.to_string()))?;
+    }
+    planner.cost_threshold = fp.cost_threshold;
+    if kino {
+        for (field, given) in [
+            ("planner.valid_sampler", fp.valid_sampler.is_some()),
+            ("planner.samples", fp.samples.is_some()),
+        ] {
+            if given {
+                return Err(bad(
+                    origin,
+                    field,
+                    "given",
+                    "a kinodynamic scene's planners sample controls, not states",
+                ));
+            }
+        }
+    }
+    if let Some(v) = &fp.valid_sampler {
+        planner.valid_sampler =
+            Some(v.parse().map_err(|e: Error| bad(origin, "planner.valid_sampler", v, &e.to_string()))?);
+        if !planner.planner.takes_valid_sampler() {
+            let why = format!(
+                "{} draws its own states (use rrt, rrtconnect, rrtstar or the prm family)",
+                planner.planner.name()
+            );
+            return Err(bad(origin, "planner.valid_sampler", v, &why));
+        }
+    }
+    if let Some(n) = fp.samples {
+        if !planner.planner.takes_samples() {
+            let why =
+                format!("{} does not sample in batches (use fmt or bitstar)", planner.planner.name());
+            return Err(bad(origin, "planner.samples", n, &why));
+        }
+        planner.samples = n;
+    }
+    Ok(planner)
 }

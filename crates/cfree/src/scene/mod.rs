@@ -54,10 +54,12 @@
 //! | `view.rs` | the interactive 3D viewer page (one HTML file: three.js, the scene, the path, the tree) |
 //! | `omplapp.rs` | [`Scene::parse_omplapp`]: OMPL.app problem files (`.cfg`, COLLADA meshes) → a [`Scene`] |
 //!
-//! [`Scene::load`] picks the format by extension: `.cfg` is OMPL.app's, anything else TOML.
-//! Formats to come (arm scenes, MotionBenchMaker YAML) join as siblings that build the same
-//! [`Scene`].
+//! | `arm.rs` | [`Scene::parse_arm`], [`Scene::from_mbm`]: robot arms from URDF (a `[robot] urdf = ..` table, or a MotionBenchMaker scene / request pair) → a [`Scene`] in joint space |
+//!
+//! [`Scene::load`] picks the format by extension: `.cfg` is OMPL.app's, anything else TOML
+//! (an arm scene when its `robot` is a table with `urdf`, see `arm.rs`).
 
+mod arm;
 mod build;
 mod footprint;
 mod kino;
@@ -66,6 +68,7 @@ mod schema;
 mod shapes;
 mod view;
 
+pub use arm::{robot_data_dir, ArmScene, GroupSpec, RobotFiles, ARM_MAX_STEP, MBM_ROBOTS, ROBOT_DATA_ENV};
 pub use footprint::footprint;
 pub use kino::{KinoModel, KinoSetup, SYSTEM_NAMES};
 pub use omplapp::{axis_angle, OmplApp, OMPL_PLANNERS, OMPL_SAMPLERS, ROTATION_WEIGHT_SCALE};
@@ -88,6 +91,9 @@ pub enum Placement {
     Planar,
     /// SE(3): `[x, y, z, qx, qy, qz, qw]`.
     Spatial,
+    /// An arm's joint values (this many), placing its links by forward kinematics
+    /// ([`Scene::arm`]).
+    Joints(usize),
 }
 
 /// A loaded scene.
@@ -127,6 +133,9 @@ pub struct Scene {
     /// What an OMPL.app `.cfg` gave beyond the scene (its meshes, planners, benchmark
     /// settings); `None` for a TOML scene.
     pub omplapp: Option<OmplApp>,
+    /// An arm scene's robot and obstacles ([`Scene::parse_arm`], [`Scene::from_mbm`]); then
+    /// `world` and `robot` are empty and validity is the arm's.
+    pub arm: Option<Box<ArmScene>>,
 }
 
 fn bad(origin: &str, field: &str, value: impl std::fmt::Display, why: &str) -> Error {
@@ -138,6 +147,13 @@ fn fixed<const N: usize>(origin: &str, field: &str, v: &[f64]) -> Result<[f64; N
         return Err(bad(origin, field, x, "values must be finite"));
     }
     v.try_into().map_err(|_| bad(origin, field, format!("{v:?}"), &format!("need exactly {N} values")))
+}
+
+/// Whether TOML text is an arm scene: its `robot` is a table (`[robot] urdf = ..`), not the
+/// rigid parts' array (`[[robot]]`). Text that is not TOML goes to [`Scene::parse`], which
+/// names the error.
+pub(super) fn is_arm_scene(text: &str) -> bool {
+    toml::from_str::<toml::Table>(text).is_ok_and(|t| t.get("robot").is_some_and(toml::Value::is_table))
 }
 
 /// The largest scene file read (bytes): 16 MiB (the shipped scenes are a few kB).
@@ -176,6 +192,11 @@ impl Scene {
             }
             Placement::Planar => Pose::from_se2(q),
             Placement::Spatial => Pose::from_se3(q),
+            Placement::Joints(_) => Err(Error::invalid(
+                "scene placement",
+                "joints",
+                "an arm's state places each link (forward kinematics), not one pose",
+            )),
         }
     }
 
@@ -220,6 +241,9 @@ impl Scene {
 
     /// [`Scene::is_valid`] for every kind of scene.
     fn is_valid_any(&self, q: &[f64]) -> bool {
+        if let Some(arm) = &self.arm {
+            return arm.is_valid(q);
+        }
         if self.kino.as_ref().is_some_and(|k| !matches!(k.model, KinoModel::Ode { .. })) {
             return self.space.check(q).is_ok();
         }
@@ -235,7 +259,7 @@ impl Scene {
     /// validity check gates the distance (a robot inside a solid mesh or a polygon has a
     /// positive distance to its outline), so a positive clearance means a free state.
     pub fn clearance(&self, q: &[f64], enough: f64) -> f64 {
-        if self.kino.is_some() || !self.is_valid(q) {
+        if self.kino.is_some() || self.arm.is_some() || !self.is_valid(q) {
             return 0.0;
         }
         let d = match &self.planar {
@@ -264,6 +288,9 @@ impl Scene {
     /// [`PlanOptions::validation`] says (the scene's default: certified where the scene has
     /// a clearance query).
     pub fn plan(&self, opts: &PlanOptions) -> Result<PlanResult> {
+        if let Some(arm) = &self.arm {
+            return arm.plan(&self.problem(), opts);
+        }
         plan_with_clearance(&self.problem(), |q| self.is_valid(q), self.clearance_query(), opts)
     }
 

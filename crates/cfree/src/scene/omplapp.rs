@@ -556,6 +556,7 @@ impl Scene {
                 objective_threshold,
                 sampler,
             }),
+            arm: None,
         };
         for (what, v) in [("problem.start", &scene.start), ("problem.goal", &scene.goal)] {
             let region = what == "problem.goal" && goal_tolerance > 0.0;

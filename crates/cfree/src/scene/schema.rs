@@ -184,3 +184,60 @@ impl FilePlanner {
         })
     }
 }
+
+/// An arm scene (`[robot] urdf = ...`, see `arm.rs`): the robot from files, obstacles as
+/// shapes and/or a MotionBenchMaker scene, the query as joint vectors or a request.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileArmScene {
+    pub(super) name: Option<String>,
+    pub(super) description: Option<String>,
+    pub(super) robot: FileArmRobot,
+    pub(super) world: Option<FileArmWorld>,
+    #[serde(default)]
+    pub(super) obstacles: Vec<FileShape>,
+    pub(super) query: FileArmQuery,
+    pub(super) planner: Option<FilePlanner>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileArmRobot {
+    pub(super) urdf: String,
+    pub(super) srdf: Option<String>,
+    pub(super) spheres: Option<String>,
+    /// An SRDF group name, `"base->tip"`, or a list of joint names.
+    pub(super) group: Option<toml::Value>,
+    /// Values of joints outside the group (fingers).
+    #[serde(default)]
+    pub(super) held: std::collections::BTreeMap<String, f64>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileArmWorld {
+    pub(super) mbm_scene: Option<String>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FileArmQuery {
+    pub(super) start: Option<Vec<f64>>,
+    pub(super) goal: Option<toml::Value>,
+    pub(super) goals: Option<toml::Value>,
+    pub(super) mbm_request: Option<String>,
+}
+
+impl FileArmQuery {
+    /// The goal states as [`FileQuery::goal_states`] reads them.
+    pub(super) fn goal_states(&self, origin: &str) -> Result<Vec<Vec<f64>>> {
+        FileQuery {
+            start: vec![],
+            goal: self.goal.clone(),
+            goals: self.goals.clone(),
+            goal_tolerance: None,
+            goal_coords: None,
+        }
+        .goal_states(origin)
+    }
+}
