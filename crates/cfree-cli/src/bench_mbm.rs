@@ -76,7 +76,8 @@ pub fn run(a: &MbmArgs) -> Result<(), CliError> {
     if !MBM_ROBOTS.contains(&a.robot.as_str()) {
         return Err(CliError(format!("--robot: '{}' is not one of {}", a.robot, MBM_ROBOTS.join(", "))));
     }
-    let sets: Vec<&str> = if a.sets.is_empty() { MBM_SETS.to_vec() } else { a.sets.iter().map(String::as_str).collect() };
+    let sets: Vec<&str> =
+        if a.sets.is_empty() { MBM_SETS.to_vec() } else { a.sets.iter().map(String::as_str).collect() };
     if let Some(s) = sets.iter().find(|s| !MBM_SETS.contains(s)) {
         return Err(CliError(format!("--set: '{s}' is not one of {}", MBM_SETS.join(", "))));
     }
@@ -92,27 +93,32 @@ pub fn run(a: &MbmArgs) -> Result<(), CliError> {
     }
     let files = RobotFiles::named(&a.robot, &data);
     let robot = files.load()?; // a missing or bad model is named once, before unpacking
-    let tmp = TempDir(std::env::temp_dir().join(format!("cfree-bench-mbm-{}-{}", a.robot, std::process::id())));
-    std::fs::create_dir_all(&tmp.0).map_err(|e| CliError(format!("cannot create {}: {e}", tmp.0.display())))?;
+    let tmp =
+        TempDir(std::env::temp_dir().join(format!("cfree-bench-mbm-{}-{}", a.robot, std::process::id())));
+    std::fs::create_dir_all(&tmp.0)
+        .map_err(|e| CliError(format!("cannot create {}: {e}", tmp.0.display())))?;
     let mut tar = std::process::Command::new("tar");
     tar.arg("xjf").arg(&archive).arg("-C").arg(&tmp.0);
     for s in &sets {
         tar.arg(format!("problems/{s}_{}", a.robot));
     }
-    let st = tar.status().map_err(|e| CliError(format!("cannot run tar to unpack {}: {e}", archive.display())))?;
+    let st =
+        tar.status().map_err(|e| CliError(format!("cannot run tar to unpack {}: {e}", archive.display())))?;
     if !st.success() {
         return Err(CliError(format!("tar could not unpack {}", archive.display())));
     }
     let per_set = a.limit.min(100);
     let n = (sets.len() * per_set) as u64;
     let bar = if std::io::stderr().is_terminal() {
-        let style = indicatif::ProgressStyle::with_template("{bar:24} {pos}/{len} problems · {msg} · ETA {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        let style =
+            indicatif::ProgressStyle::with_template("{bar:24} {pos}/{len} problems · {msg} · ETA {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
         indicatif::ProgressBar::new(n).with_style(style)
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let (mut total, mut valid, mut solved, mut bad_raw, mut bad_paths) = (0usize, 0usize, 0usize, 0usize, 0usize);
+    let (mut total, mut valid, mut solved, mut bad_raw, mut bad_paths) =
+        (0usize, 0usize, 0usize, 0usize, 0usize);
     let (mut plan_t, mut simp_t) = (Vec::new(), Vec::new());
     let t_all = Instant::now();
     for set in &sets {
@@ -120,7 +126,8 @@ pub fn run(a: &MbmArgs) -> Result<(), CliError> {
         for i in 1..=per_set {
             total += 1;
             bar.inc(1);
-            let (sy, ry) = (folder.join(format!("scene{i:04}.yaml")), folder.join(format!("request{i:04}.yaml")));
+            let (sy, ry) =
+                (folder.join(format!("scene{i:04}.yaml")), folder.join(format!("request{i:04}.yaml")));
             let scene = match Scene::from_mbm_robot(&sy, &ry, robot.clone(), files.range) {
                 Ok(s) => s,
                 // A start or goal in collision: not a valid problem (VAMP skips it too).

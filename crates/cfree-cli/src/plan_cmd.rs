@@ -172,7 +172,8 @@ pub fn load(a: &PlanArgs) -> Result<Scene, CliError> {
     match (&a.scene, &a.mbm_scene, &a.mbm_request) {
         (Some(s), _, _) => Ok(Scene::load(s)?),
         (None, Some(s), Some(r)) => {
-            let data = a.data.as_ref().map(std::path::PathBuf::from).unwrap_or_else(cfree::scene::robot_data_dir);
+            let data =
+                a.data.as_ref().map(std::path::PathBuf::from).unwrap_or_else(cfree::scene::robot_data_dir);
             let mut files = cfree::scene::RobotFiles::named(&a.robot, &data);
             let named = cfree::scene::MBM_ROBOTS.contains(&a.robot.as_str());
             for (flag, given) in [("--srdf", &a.srdf), ("--spheres", &a.spheres), ("--group", &a.group)] {

@@ -490,7 +490,15 @@ fn html_viewer_is_written_for_every_shipped_scene_with_its_data() {
         assert_eq!(times.len(), frames);
         assert!(times.windows(2).all(|w| w[0] <= w[1]) && times[frames - 1] > 0.0, "{name}");
         let bodies = v["bodies"].as_array().unwrap();
-        let want_bodies = if name.starts_with("push_box") { 2 } else { 1 };
+        let arm = name == "panda_shelf";
+        // An arm: a body per link with spheres (the Panda's 11), tip first.
+        let want_bodies = if name.starts_with("push_box") {
+            2
+        } else if arm {
+            11
+        } else {
+            1
+        };
         assert_eq!(bodies.len(), want_bodies, "{name}");
         for b in bodies {
             assert_eq!(f32s(&b["poses"]).len(), 7 * frames, "{name}");
@@ -505,7 +513,10 @@ fn html_viewer_is_written_for_every_shipped_scene_with_its_data() {
             r["path"].as_array().unwrap().last()
         };
         let last: Vec<f64> = last.unwrap().as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-        if !kino || frames == r["trajectory"].as_array().unwrap().len() {
+        if arm {
+            // The trace is the tip link's origin, within the Panda's reach of its base.
+            assert!(path.chunks(3).all(|p| p.iter().map(|x| x * x).sum::<f32>().sqrt() < 1.3), "{name}");
+        } else if !kino || frames == r["trajectory"].as_array().unwrap().len() {
             let (x, y) = (path[3 * frames - 3] as f64, path[3 * frames - 2] as f64);
             assert!(
                 (x - last[0]).abs() < 1e-4 && (y - last[1]).abs() < 1e-4,
@@ -541,7 +552,11 @@ fn html_viewer_is_written_for_every_shipped_scene_with_its_data() {
                 v["meshes"].as_array().unwrap().iter().map(|m| m["triangles"].as_u64().unwrap()).collect();
             assert!(tris.contains(&1536), "{tris:?}");
         }
-        assert_eq!(v["planar"], !matches!(name.as_str(), "mesh_ring" | "rigid_3d" | "push_box_3d"), "{name}");
+        assert_eq!(
+            v["planar"],
+            !matches!(name.as_str(), "mesh_ring" | "rigid_3d" | "push_box_3d" | "panda_shelf"),
+            "{name}"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -715,5 +730,108 @@ fn plan_takes_goal_states_a_valid_sampler_and_samples() {
             "{flags:?}: {err}"
         );
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `../shared/data/robots` beside the repository or a folder above it; `None`, saying so.
+fn robot_data() -> Option<std::path::PathBuf> {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let found = root
+        .ancestors()
+        .skip(1)
+        .map(|a| a.join("shared/data/robots"))
+        .find(|d| d.join("panda/panda.urdf").exists());
+    if found.is_none() {
+        println!("skipped: no shared/data/robots beside {} or a folder above it", root.display());
+    }
+    found
+}
+
+#[test]
+fn plan_takes_the_shipped_arm_scene_and_rechecks_its_path() {
+    let dir = std::env::temp_dir().join(format!("cfree-arm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("shelf.json");
+    let (code, out, err) =
+        cfree(&["plan", &scene("panda_shelf"), "--seed", "2", "--json", json.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("panda_shelf: rrtconnect") && out.contains("solved in"), "{out}");
+    assert!(out.contains("re-checked every 1/1024 rad: 0 of"), "{out}");
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let path = r["path"].as_array().unwrap();
+    assert!(r["solved"] == true && path.len() >= 2 && path.iter().all(|q| q.as_array().unwrap().len() == 7));
+    assert_eq!(r["validation"], "discrete");
+    // The start and goal are the file's.
+    let first: Vec<f64> = path[0].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert_eq!(first, [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+    // Arm scenes draw in the 3D viewer, not from above; certified validation is refused.
+    let (code, _, err) =
+        cfree(&["plan", &scene("panda_shelf"), "--png", dir.join("a.png").to_str().unwrap()]);
+    assert!(code == 2 && err.contains("--html"), "{err}");
+    let (code, _, err) = cfree(&["plan", &scene("panda_shelf"), "--validation", "certified"]);
+    assert!(code == 2 && err.contains("certified") && err.lines().count() == 1, "{err}");
+    // A scene file and a MotionBenchMaker pair at once: refused by name.
+    let (code, _, err) =
+        cfree(&["plan", &scene("panda_shelf"), "--mbm-scene", "s.yaml", "--mbm-request", "r.yaml"]);
+    assert!(code == 2 && err.contains("mbm-scene"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn plan_and_bench_take_motionbenchmaker_problems_where_the_data_is() {
+    let Some(data) = robot_data() else { return };
+    let dir = std::env::temp_dir().join(format!("cfree-mbm-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = data.to_str().unwrap();
+    let ok = Command::new("tar")
+        .arg("xjf")
+        .arg(data.join("panda/problems.tar.bz2"))
+        .arg("-C")
+        .arg(&dir)
+        .arg("problems/table_pick_panda/scene0001.yaml")
+        .arg("problems/table_pick_panda/request0001.yaml")
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(ok, "tar unpacks the Panda problems");
+    let p = dir.join("problems/table_pick_panda");
+    let (s, r) = (p.join("scene0001.yaml"), p.join("request0001.yaml"));
+    let (code, out, err) = cfree(&[
+        "plan",
+        "--mbm-scene",
+        s.to_str().unwrap(),
+        "--mbm-request",
+        r.to_str().unwrap(),
+        "--robot",
+        "panda",
+        "--data",
+        d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("scene0001: rrtconnect") && out.contains("re-checked every 1/1024 rad: 0 of"),
+        "{out}"
+    );
+    // A robot folder without the model: one line naming the file.
+    let (code, _, err) = cfree(&[
+        "plan",
+        "--mbm-scene",
+        s.to_str().unwrap(),
+        "--mbm-request",
+        r.to_str().unwrap(),
+        "--robot",
+        "panda",
+        "--data",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(code == 2 && err.contains("panda.urdf") && err.lines().count() == 1, "{err}");
+    // The benchmark: two problems of one set, what VAMP's evaluation prints.
+    let (code, out, err) =
+        cfree(&["bench", "mbm", "--robot", "panda", "--set", "table_pick", "--limit", "2", "--data", d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("valid 2 / solved 2 / total 2"), "{out}");
+    assert!(out.contains("planning time: median") && out.contains("simplification time: median"), "{out}");
+    assert!(out.contains("raw 0 of 2"), "{out}");
+    let (code, _, err) = cfree(&["bench", "mbm", "--robot", "kuka", "--data", d]);
+    assert!(code == 2 && err.contains("--robot") && err.contains("panda, ur5, fetch"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -74,10 +74,15 @@ impl Group {
         Ok(g)
     }
 
-    /// Every planned joint on the path from link `base` to link `tip`, base first.
+    /// Every planned joint on the path from link `base` to link `tip`, base first (fixed and
+    /// mimic joints on the way left out, as in an SRDF chain).
     pub fn chain(model: &Model, base: &str, tip: &str) -> Result<Group> {
         let names = chain_joints(model, base, tip)?;
-        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        let refs: Vec<&str> = names
+            .iter()
+            .filter(|n| model.joint_index(n).is_some_and(|j| model.joints[j].variable.is_some()))
+            .map(String::as_str)
+            .collect();
         Self::from_joints(model, &format!("{base}->{tip}"), &refs)
     }
 

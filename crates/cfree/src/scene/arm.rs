@@ -60,7 +60,9 @@ pub const ROBOT_DATA_ENV: &str = "CFREE_ROBOT_DATA";
 /// The robot data folder: `$CFREE_ROBOT_DATA`, else `../shared/data/robots` (relative to the
 /// working directory, as the repository's tests and examples run).
 pub fn robot_data_dir() -> PathBuf {
-    std::env::var_os(ROBOT_DATA_ENV).map(PathBuf::from).unwrap_or_else(|| PathBuf::from("../shared/data/robots"))
+    std::env::var_os(ROBOT_DATA_ENV)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("../shared/data/robots"))
 }
 
 /// The planning group of an arm: an SRDF group, a base → tip chain, or joint names.
@@ -123,7 +125,8 @@ impl RobotFiles {
     /// Loads the robot. Errors name the missing file (and for a named robot, the folder and
     /// [`ROBOT_DATA_ENV`]), the group, the joint.
     pub fn load(&self) -> Result<Robot> {
-        for (what, p) in [("URDF", Some(&self.urdf)), ("SRDF", self.srdf.as_ref()), ("spheres", self.spheres.as_ref())]
+        for (what, p) in
+            [("URDF", Some(&self.urdf)), ("SRDF", self.srdf.as_ref()), ("spheres", self.spheres.as_ref())]
         {
             if let Some(p) = p.filter(|p| !p.is_file()) {
                 return Err(Error::invalid(
@@ -137,8 +140,7 @@ impl RobotFiles {
             Some(GroupSpec::Named(g)) => Some(g.as_str()),
             _ => None,
         };
-        let mut robot =
-            Robot::from_urdf(&self.urdf, self.srdf.as_deref(), named, self.spheres.as_deref())?;
+        let mut robot = Robot::from_urdf(&self.urdf, self.srdf.as_deref(), named, self.spheres.as_deref())?;
         match &self.group {
             Some(GroupSpec::Chain(b, t)) => robot.group = Group::chain(&robot.model, b, t)?,
             Some(GroupSpec::Joints(js)) => {
@@ -257,13 +259,17 @@ impl Scene {
             None => None,
             Some(toml::Value::String(s)) => Some(GroupSpec::parse(s)),
             Some(toml::Value::Array(a)) => Some(GroupSpec::Joints(
-                a.iter()
-                    .map(|v| v.as_str().map(str::to_string))
-                    .collect::<Option<Vec<_>>>()
-                    .ok_or_else(|| bad(origin, "robot.group", &fr.group.as_ref().unwrap(), "joint names are strings"))?,
+                a.iter().map(|v| v.as_str().map(str::to_string)).collect::<Option<Vec<_>>>().ok_or_else(
+                    || bad(origin, "robot.group", &fr.group.as_ref().unwrap(), "joint names are strings"),
+                )?,
             )),
             Some(v) => {
-                return Err(bad(origin, "robot.group", v, "an SRDF group, \"base->tip\" or a list of joint names"))
+                return Err(bad(
+                    origin,
+                    "robot.group",
+                    v,
+                    "an SRDF group, \"base->tip\" or a list of joint names",
+                ))
             }
         };
         let files = RobotFiles {
@@ -277,14 +283,29 @@ impl Scene {
         for (j, &v) in &fr.held {
             let field = format!("robot.held.{j}");
             if robot.group.joint_names.iter().any(|n| n == j) {
-                return Err(bad(origin, &field, v, "is a planned joint of the group (hold joints outside it)"));
+                return Err(bad(
+                    origin,
+                    &field,
+                    v,
+                    "is a planned joint of the group (hold joints outside it)",
+                ));
             }
             robot.group.set_held(&robot.model, j, v).map_err(|e| bad(origin, &field, v, &e.to_string()))?;
+            let m = &robot.model;
+            if m.joint_index(j).is_some_and(|k| m.joints[k].variable.is_none()) {
+                return Err(bad(
+                    origin,
+                    &field,
+                    v,
+                    "is a fixed or mimic joint of this URDF: it has no value to hold",
+                ));
+            }
         }
         let mut env = Environment::default();
         let mbm_scene = file.world.as_ref().and_then(|w| w.mbm_scene.as_deref()).map(|p| relative(origin, p));
         if let Some(p) = &mbm_scene {
-            env = mbm::load_scene(p).map_err(|e| bad(origin, "world.mbm_scene", p.display(), &e.to_string()))?;
+            env = mbm::load_scene(p)
+                .map_err(|e| bad(origin, "world.mbm_scene", p.display(), &e.to_string()))?;
         }
         for (i, s) in file.obstacles.iter().enumerate() {
             env.obstacles.push(obstacle(origin, &format!("obstacles[{i}]"), s)?);
@@ -311,19 +332,35 @@ impl Scene {
                 let several = goals.len() > 1 || q.goals.is_some();
                 let gf = if q.goals.is_some() { "query.goals" } else { "query.goal" };
                 let fields = std::iter::once("query.start".to_string())
-                    .chain((0..goals.len()).map(|i| if several { format!("{gf}[{i}]") } else { gf.to_string() }))
+                    .chain(
+                        (0..goals.len()).map(|i| if several { format!("{gf}[{i}]") } else { gf.to_string() }),
+                    )
                     .collect();
                 (s.clone(), goals, fields)
             }
             (None, None) => {
-                return Err(bad(origin, "query.start", "missing", "give start = [..] and goal, or mbm_request"))
+                return Err(bad(
+                    origin,
+                    "query.start",
+                    "missing",
+                    "give start = [..] and goal, or mbm_request",
+                ))
             }
         };
         let fp = file.planner.unwrap_or_default();
         let planner = arm_planner(&fp, origin)?;
         let arm = ArmScene { robot, env, mbm_scene, mbm_request };
         let name = file.name.unwrap_or_else(|| default_name.to_string());
-        Scene::arm_from_parts(name, file.description.unwrap_or_default(), arm, start, goals, planner, origin, &fields)
+        Scene::arm_from_parts(
+            name,
+            file.description.unwrap_or_default(),
+            arm,
+            start,
+            goals,
+            planner,
+            origin,
+            &fields,
+        )
     }
 
     /// A scene from a MotionBenchMaker scene and request for `robot` (its group's held joints
@@ -374,10 +411,13 @@ impl Scene {
                 return Err(bad(origin, what, format!("{v:?}"), &why));
             }
             space.check(v).map_err(|e| bad(origin, what, format!("{v:?}"), &e.to_string()))?;
-            if let Some(i) = (0..g.dim()).find(|&i| !g.continuous[i] && !(g.lower[i]..=g.upper[i]).contains(&v[i]))
+            if let Some(i) =
+                (0..g.dim()).find(|&i| !g.continuous[i] && !(g.lower[i]..=g.upper[i]).contains(&v[i]))
             {
-                let why =
-                    format!("joint '{}' = {} lies outside its limits [{}, {}]", g.joint_names[i], v[i], g.lower[i], g.upper[i]);
+                let why = format!(
+                    "joint '{}' = {} lies outside its limits [{}, {}]",
+                    g.joint_names[i], v[i], g.lower[i], g.upper[i]
+                );
                 return Err(bad(origin, what, format!("{v:?}"), &why));
             }
             if !checker.is_valid(v) {
@@ -419,9 +459,15 @@ impl Scene {
 fn arm_planner(fp: &FilePlanner, origin: &str) -> Result<PlanOptions> {
     let mut o = planner_options(fp, origin, false)?;
     if let Some(v) = &fp.validation {
-        let v: Validation = v.parse().map_err(|e: Error| bad(origin, "planner.validation", v, &e.to_string()))?;
+        let v: Validation =
+            v.parse().map_err(|e: Error| bad(origin, "planner.validation", v, &e.to_string()))?;
         if v == Validation::Certified {
-            return Err(bad(origin, "planner.validation", v, "an arm scene has no clearance query: use discrete"));
+            return Err(bad(
+                origin,
+                "planner.validation",
+                v,
+                "an arm scene has no clearance query: use discrete",
+            ));
         }
     }
     o.validation = Validation::Discrete;

@@ -388,10 +388,9 @@ pub(super) fn discrete_step_cap(space: &AnySpace, world: &World, robot: &Robot, 
 pub(super) fn planner_options(fp: &FilePlanner, origin: &str, kino: bool) -> Result<PlanOptions> {
     let mut planner = PlanOptions::default();
     if !kino {
-        for (field, v) in [
-            ("planner.selection_radius", fp.selection_radius),
-            ("planner.pruning_radius", fp.pruning_radius),
-        ] {
+        for (field, v) in
+            [("planner.selection_radius", fp.selection_radius), ("planner.pruning_radius", fp.pruning_radius)]
+        {
             if let Some(v) = v {
                 return Err(bad(
                     origin,
@@ -425,10 +424,9 @@ pub(super) fn planner_options(fp: &FilePlanner, origin: &str, kino: bool) -> Res
     }
     planner.cost_threshold = fp.cost_threshold;
     if kino {
-        for (field, given) in [
-            ("planner.valid_sampler", fp.valid_sampler.is_some()),
-            ("planner.samples", fp.samples.is_some()),
-        ] {
+        for (field, given) in
+            [("planner.valid_sampler", fp.valid_sampler.is_some()), ("planner.samples", fp.samples.is_some())]
+        {
             if given {
                 return Err(bad(
                     origin,
@@ -452,8 +450,7 @@ pub(super) fn planner_options(fp: &FilePlanner, origin: &str, kino: bool) -> Res
     }
     if let Some(n) = fp.samples {
         if !planner.planner.takes_samples() {
-            let why =
-                format!("{} does not sample in batches (use fmt or bitstar)", planner.planner.name());
+            let why = format!("{} does not sample in batches (use fmt or bitstar)", planner.planner.name());
             return Err(bad(origin, "planner.samples", n, &why));
         }
         planner.samples = n;

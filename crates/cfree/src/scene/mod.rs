@@ -328,4 +328,6 @@ impl Clearance for SceneClearance<'_> {
 }
 
 #[cfg(test)]
+mod arm_tests;
+#[cfg(test)]
 mod tests;

@@ -116,11 +116,13 @@ enum Placed {
     Se2(usize),
     /// `[x, y, z]` at this offset of the state.
     Point(usize),
+    /// An arm scene's link (its index in the model), placed by forward kinematics.
+    Link(usize),
 }
 
 /// One moving body: its parts on the body frame and how the state places it.
 struct Body {
-    name: &'static str,
+    name: String,
     parts: Vec<(Shape, Pose)>,
     placed: Placed,
 }
@@ -149,10 +151,17 @@ impl Layout {
             ([-0.5, 5.0], [0.5, 5.5]),
             ([10.5, 5.0], [0.5, 5.5]),
         ];
+        if let Some(arm) = &scene.arm {
+            return arm_layout(arm);
+        }
         match scene.kino.as_ref().map(|k| &k.model) {
             None | Some(KinoModel::Ode { .. }) => Layout {
                 obstacles: scene.world.obstacles().map(|(s, p)| (s.clone(), *p)).collect(),
-                bodies: vec![Body { name: "robot", parts: scene.robot.parts.clone(), placed: Placed::Robot }],
+                bodies: vec![Body {
+                    name: "robot".into(),
+                    parts: scene.robot.parts.clone(),
+                    placed: Placed::Robot,
+                }],
                 planar: !matches!(scene.placement, Placement::Spatial | Placement::Point(3)),
                 goal_body: 0,
             },
@@ -160,12 +169,12 @@ impl Layout {
                 obstacles: walls2.iter().map(|(c, h)| cuboid([h[0], h[1], 0.3], [c[0], c[1], 0.0])).collect(),
                 bodies: vec![
                     Body {
-                        name: "robot",
+                        name: "robot".into(),
                         parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)],
                         placed: Placed::Se2(0),
                     },
                     Body {
-                        name: "box",
+                        name: "box".into(),
                         parts: vec![cuboid([0.4, 0.4, 0.3], [0.0; 3])],
                         placed: Placed::Se2(3),
                     },
@@ -187,12 +196,12 @@ impl Layout {
                     obstacles,
                     bodies: vec![
                         Body {
-                            name: "robot",
+                            name: "robot".into(),
                             parts: vec![(Shape::Sphere { radius: 0.3 }, Pose::IDENTITY)],
                             placed: Placed::Point(0),
                         },
                         Body {
-                            name: "box",
+                            name: "box".into(),
                             parts: vec![cuboid([0.4; 3], [0.0; 3])],
                             placed: Placed::Point(3),
                         },
@@ -219,7 +228,7 @@ impl Layout {
                 Layout {
                     obstacles,
                     bodies: vec![Body {
-                        name: "wheel",
+                        name: "wheel".into(),
                         // A disc and a spoke, so that its turning shows.
                         parts: vec![
                             (Shape::Cylinder { half_height: 0.1, radius: 0.3 }, Pose::IDENTITY),
@@ -248,6 +257,10 @@ impl Layout {
                 let v = at(i, 3)?;
                 Ok(Pose::from_translation([v[0], v[1], v[2]]))
             }
+            Placed::Link(l) => match &scene.arm {
+                Some(arm) => link_pose(arm, q, l),
+                None => Err(Error::invalid("view body", l, "a link body needs an arm scene")),
+            },
         };
         p.map_err(|e| Error::invalid("view state", format!("{q:?}"), e.to_string()))
     }
@@ -259,6 +272,71 @@ impl Layout {
             Err(_) => [q[0], q.get(1).copied().unwrap_or(0.0), 0.0],
         }
     }
+}
+
+/// An arm scene's page: its obstacles, and a body per link that has spheres (the link's
+/// spheres on its frame), tip first, so that the reference point of the path and the tree is
+/// the tip link's origin.
+fn arm_layout(arm: &super::ArmScene) -> Layout {
+    use crate::robot::Shape as S;
+    let obstacles = arm
+        .env
+        .obstacles
+        .iter()
+        .map(|o| {
+            let shape = match o.shape {
+                S::Box { half } => Shape::Cuboid { half_extents: half },
+                S::Sphere { radius } => Shape::Sphere { radius },
+                S::Cylinder { radius, half_length } => Shape::Cylinder { half_height: half_length, radius },
+            };
+            (shape, iso_pose(&o.pose))
+        })
+        .collect();
+    let s = &arm.robot.spheres;
+    let bodies = s
+        .check_order
+        .iter()
+        .filter(|&&l| !s.ranges[l].is_empty())
+        .map(|&l| Body {
+            name: arm.robot.model.links[l].name.clone(),
+            parts: s.ranges[l]
+                .clone()
+                .map(|i| {
+                    let c = [s.centers[3 * i], s.centers[3 * i + 1], s.centers[3 * i + 2]];
+                    (Shape::Sphere { radius: s.radii[i] }, Pose::from_translation(c))
+                })
+                .collect(),
+            placed: Placed::Link(l),
+        })
+        .collect();
+    Layout { obstacles, bodies, planar: false, goal_body: 0 }
+}
+
+/// A 12-number transform (rotation rows, translation) as a [`Pose`].
+fn iso_pose(r: &crate::robot::Iso) -> Pose {
+    let m = glam::DMat3::from_cols_array(&[r[0], r[3], r[6], r[1], r[4], r[7], r[2], r[5], r[8]]);
+    Pose {
+        rotation: glam::DQuat::from_mat3(&m).normalize(),
+        translation: glam::DVec3::new(r[9], r[10], r[11]),
+    }
+}
+
+/// Link `l`'s pose at the arm's group configuration `q` (forward kinematics).
+fn link_pose(arm: &super::ArmScene, q: &[f64], l: usize) -> Result<Pose> {
+    let (m, g) = (&arm.robot.model, &arm.robot.group);
+    if q.len() != g.dim() {
+        return Err(Error::invalid(
+            "view state",
+            format!("{q:?}"),
+            format!("the arm has {} joints", g.dim()),
+        ));
+    }
+    let mut vars = vec![0.0; m.dof()];
+    g.expand(q, &mut vars);
+    let mut poses = vec![0.0; m.links.len() * crate::robot::POSE_LEN];
+    m.fk(&vars, &mut poses)?;
+    let p: &crate::robot::Iso = poses[l * 12..l * 12 + 12].try_into().expect("12 numbers");
+    Ok(iso_pose(p))
 }
 
 /// Whether a result's states of dimension `dim` are states of `scene`'s space.
@@ -582,7 +660,7 @@ pub fn view_json(scene: &Scene, view: &ViewPath) -> Result<String> {
         start_poses.push(nums(&pose7(&start)));
         bodies.push(format!(
             "{{\"name\":{},\"parts\":[{}],\"poses\":{}}}",
-            string(body.name),
+            string(&body.name),
             parts.join(","),
             f32s(poses)
         ));
