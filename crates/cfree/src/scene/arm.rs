@@ -259,9 +259,10 @@ impl Scene {
             None => None,
             Some(toml::Value::String(s)) => Some(GroupSpec::parse(s)),
             Some(toml::Value::Array(a)) => Some(GroupSpec::Joints(
-                a.iter().map(|v| v.as_str().map(str::to_string)).collect::<Option<Vec<_>>>().ok_or_else(
-                    || bad(origin, "robot.group", &fr.group.as_ref().unwrap(), "joint names are strings"),
-                )?,
+                a.iter()
+                    .map(|v| v.as_str().map(str::to_string))
+                    .collect::<Option<Vec<_>>>()
+                    .ok_or_else(|| bad(origin, "robot.group", format!("{a:?}"), "joint names are strings"))?,
             )),
             Some(v) => {
                 return Err(bad(
