@@ -208,7 +208,9 @@ fn moved(v: &[DVec2], rel: &Pose) -> Option<([DVec2; 16], usize)> {
 }
 
 /// How two cores lie (margins ignored): overlapping (with their Minkowski difference when
-/// both are small polygons), or apart with (distance, nearest on A, nearest on B).
+/// both are small polygons), or apart with (distance, nearest on A, nearest on B). It lives
+/// on the stack for one query, so the large variant is not boxed (that would allocate).
+#[allow(clippy::large_enum_variant)]
 enum Relation {
     Overlap(Option<Diff>),
     Apart(f64, DVec2, DVec2),
