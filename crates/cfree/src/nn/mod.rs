@@ -8,7 +8,7 @@
 //! | structure | build | `add` | `remove` | query | when |
 //! |---|---|---|---|---|---|
 //! | [`Linear`] | O(n) | O(1) | O(1) | O(n) | small n, or any metric at all |
-//! | [`KdTree`] | O(d n log n) | O(log n) amortised | O(leaf) | ~O(log n) for n ≫ 2^d | R^n, SO(2), SO(3), SE(2), SE(3), compounds |
+//! | [`KdTree`] | O(n log n + d n) | O(log n) amortised | O(leaf) | ~O(log n) for n ≫ 2^d | R^n, SO(2), SO(3), SE(2), SE(3), compounds |
 //! | [`Gnat`] | O(n m log_m n) | O(m log_m n) | O(1) + amortised rebuild | ~logarithmic in practice | any metric, high dimension, clustered data |
 //!
 //! ```

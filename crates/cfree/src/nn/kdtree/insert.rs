@@ -114,7 +114,7 @@ impl<M: Metric> KdTree<M> {
         // The new root's contents move into slot n (its parent points there).
         self.nodes[n as usize] = self.nodes[new as usize].clone();
         self.sizes[n as usize] = self.sizes[new as usize];
-        let d = self.dim();
+        let d = self.box_dim;
         self.boxes.copy_within(new as usize * 2 * d..(new as usize + 1) * 2 * d, n as usize * 2 * d);
         if let Node::Leaf { .. } = self.nodes[n as usize] {
             for &i in &ids {

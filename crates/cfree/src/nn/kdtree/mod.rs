@@ -1,8 +1,12 @@
 //! A kd-tree with bucket leaves and tight bounding boxes, for every cfree space.
 //!
-//! **Construction** ([`build`]) splits at the median of the coordinate with the largest
-//! weighted spread (`select_nth_unstable`, O(d n log n) in all). Every node keeps the tight
-//! box of its points in *canonical* coordinates (angles wrapped, quaternions with w ≥ 0); a
+//! **Construction** ([`build`]) splits at the median of the coordinate along which the
+//! node's cell (the root's box clipped at the splits above) is widest, weighted
+//! (`select_nth_unstable`, O(n log n) in all, plus O(d n) for the leaves), into one
+//! allocation laid out before it starts, the halves of large subtrees on rayon's pool (the
+//! same tree whatever the number of threads). Every node keeps the tight box of its points
+//! in *canonical* coordinates (angles wrapped, quaternions with w ≥ 0), computed bottom up
+//! (a Euclidean tree keeps none: its search bounds by the split planes alone); a
 //! query prunes a subtree when the lower bound of [`super::bound`] from the query to its box
 //! exceeds the current best. Bounds come from the metric's [`Topology`], so the tree is exact
 //! for SO(2) wrap-around (an arc bound, not a line), for q ≡ −q quaternions (both signs
@@ -130,8 +134,11 @@ pub struct KdTree<M> {
     /// Canonical coordinates by id.
     canon: Vec<f64>,
     nodes: Vec<Node>,
-    /// Per node: `dim` lower then `dim` upper canonical coordinates.
+    /// Per node: `box_dim` lower then `box_dim` upper canonical coordinates.
     boxes: Vec<f64>,
+    /// Coordinates of a node's box: `dim` where a search reads boxes, 0 for the Euclidean
+    /// search, which bounds by the split planes alone (boxes would only cost their upkeep).
+    box_dim: usize,
     /// The leaves' arena: ids and coordinates by slot (`pts_dim` per slot). Slots of leaves
     /// that split or moved stay unused until the next rebuild, which lays leaves out afresh
     /// in depth-first order (the tree rebuilds as it doubles, so the arena stays O(n)).
@@ -193,6 +200,7 @@ impl<M: Metric> KdTree<M> {
         let search = Search::of(&bounder);
         let flat = search.flat().is_some();
         let pts_dim = if flat || bounder.is_euclidean() { d } else { 0 };
+        let box_dim = if bounder.is_euclidean() { 0 } else { d };
         let avx2 = has_avx2();
         KdTree {
             metric,
@@ -202,6 +210,7 @@ impl<M: Metric> KdTree<M> {
             canon: vec![],
             nodes: vec![],
             boxes: vec![],
+            box_dim,
             leaf_ids: vec![],
             leaf_pts: vec![],
             pts_dim,

@@ -8,7 +8,7 @@ use crate::space::Metric;
 
 pub(super) const NONE: u32 = u32::MAX;
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(super) enum Node {
     Inner {
         axis: u32,
@@ -78,8 +78,8 @@ impl<M: Metric> KdTree<M> {
         self.version += 1;
         self.nodes.push(node);
         self.sizes.push(size as u32);
-        self.boxes.extend_from_slice(lo);
-        self.boxes.extend_from_slice(hi);
+        self.boxes.extend_from_slice(&lo[..self.box_dim]);
+        self.boxes.extend_from_slice(&hi[..self.box_dim]);
         (self.nodes.len() - 1) as u32
     }
 
@@ -95,9 +95,13 @@ impl<M: Metric> KdTree<M> {
         b.split_at(d)
     }
 
-    /// Widens the box of node `n` to take canonical `c`.
+    /// Widens the box of node `n` (if the tree keeps boxes) to take canonical `c`.
+    #[inline]
     pub(super) fn widen(&mut self, n: u32, c: &[f64]) {
-        let d = self.dim();
+        let d = self.box_dim;
+        if d == 0 {
+            return;
+        }
         let b = &mut self.boxes[n as usize * 2 * d..(n as usize + 1) * 2 * d];
         // SE(2)'s three coordinates unrolled.
         match d {
