@@ -157,10 +157,9 @@ fn write_leaf(s: &Src, ids: &[u32], cap: usize, dst: Dst) {
         dst.ids[i] = id;
         let c = &s.canon[id as usize * d..(id as usize + 1) * d];
         // Plain comparisons (no NaN: every point is checked on the way in).
-        for k in 0..bd {
-            let x = c[k];
-            lo[k] = if x < lo[k] { x } else { lo[k] };
-            hi[k] = if x > hi[k] { x } else { hi[k] };
+        for ((l, h), &x) in lo.iter_mut().zip(hi.iter_mut()).zip(c) {
+            *l = if x < *l { x } else { *l };
+            *h = if x > *h { x } else { *h };
         }
         for (k, &x) in c[..pd].iter().enumerate() {
             dst.pts[k * cap + i] = x;
@@ -356,10 +355,11 @@ mod tests {
         assert_eq!(shape(100, usize::MAX, 16), (1, 100));
     }
 
-    /// What a build wrote, bit for bit.
-    fn layout<M: Metric>(t: &KdTree<M>) -> (Vec<super::Node>, Vec<u64>, Vec<u32>, Vec<u64>, Vec<u32>) {
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        (t.nodes.clone(), bits(&t.boxes), t.leaf_ids.clone(), bits(&t.leaf_pts), t.leaf_of.clone())
+    /// What a build wrote, bit for bit: nodes, then boxes and coordinates, then slot ids and
+    /// leaves by id.
+    fn layout<M: Metric>(t: &KdTree<M>) -> (Vec<super::Node>, Vec<u64>, Vec<u32>) {
+        let bits = t.boxes.iter().chain(&t.leaf_pts).map(|x| x.to_bits()).collect();
+        (t.nodes.clone(), bits, [&t.leaf_ids[..], &t.leaf_of[..]].concat())
     }
 
     /// Past [`PARALLEL_FROM`] points the build forks: the tree is the same on 1 and on 3
