@@ -4,7 +4,7 @@
 //!
 //! ```sh
 //! cargo run --release -p cfree --example mbm -- --robot panda [--data ../shared/data/robots]
-//!     [--planner rrtconnect] [--seed 0] [--simplify] [--csv out.csv] [--limit N] [--exact]
+//!     [--planner rrtconnect] [--seed 0] [--time-limit S] [--simplify] [--csv out.csv] [--limit N] [--exact]
 //!     [--state-cost]
 //! ```
 //!
@@ -46,6 +46,7 @@ struct Args {
     sets: Vec<String>,
     exact: bool,
     state_cost: bool,
+    time_limit: f64,
 }
 
 fn args() -> Result<Args, String> {
@@ -60,6 +61,7 @@ fn args() -> Result<Args, String> {
         sets: SETS.iter().map(|s| s.to_string()).collect(),
         exact: false,
         state_cost: false,
+        time_limit: PlanOptions::default().time_limit,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -73,6 +75,7 @@ fn args() -> Result<Args, String> {
             "--exact" => a.exact = true,
             "--state-cost" => a.state_cost = true,
             "--csv" => a.csv = Some(PathBuf::from(val()?)),
+            "--time-limit" => a.time_limit = val()?.parse().map_err(|e| format!("--time-limit: {e}"))?,
             "--limit" => a.limit = val()?.parse().map_err(|e| format!("--limit: {e}"))?,
             "--sets" => a.sets = val()?.split(',').map(str::to_string).collect(),
             _ => return Err(format!("unknown argument {k}")),
@@ -233,6 +236,7 @@ fn main() {
                 range,
                 max_step: 1.0 / 32.0,
                 max_iterations: 1_000_000,
+                time_limit: a.time_limit,
                 simplify: a.simplify,
                 ..PlanOptions::default()
             };
