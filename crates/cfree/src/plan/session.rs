@@ -97,11 +97,8 @@ impl<S: Space + Clone> Search<S> {
         V: FnMut(&[f64]) -> bool,
         B: FnMut(&[f64], &mut [bool]) + 'o,
     {
-        self.check(problem, opts)?;
-        let mut ctx = Ctx::resume(problem, is_valid, opts, self.solves, self.drawn)?;
-        ctx.batch = Some(Box::new(batch));
-        ctx.validator.set_batch_chunk(0);
-        self.run(ctx, problem)
+        // Whole motions to the batch: `plan_chunked`'s rows = 0.
+        self.plan_chunked(problem, is_valid, batch, 0, opts)
     }
 
     /// [`super::plan_chunked`], continuing this search.
