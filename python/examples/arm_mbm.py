@@ -1,7 +1,8 @@
 """Plans a MotionBenchMaker problem for a robot arm (the Panda by default) from Python.
 
-Loads the robot from its URDF, SRDF and sphere model, reads one problem (a MoveIt
-PlanningScene YAML and a MotionPlanRequest YAML) with cfree.mbm.load, plans it with
+Loads the robot from its URDF, SRDF and sphere model (cfree.mbm.robot), reads one problem (a
+MoveIt PlanningScene YAML and a MotionPlanRequest YAML) out of the data set's archive with
+cfree.mbm.problems, plans it with
 cfree.plan(robot=..., world=...), and re-checks the returned path with Robot.is_valid: on
 states 1/32 rad apart (the planner's own spacing: every one is free) and 1/256 rad apart
 (discrete validation can miss a contact grazed between checked states, more often on a
@@ -13,27 +14,13 @@ smoothed path: --no-simplify plans without smoothing). The data is ../shared/dat
 """
 
 import argparse
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
 import cfree
-
-GROUPS = {"panda": "panda_arm", "ur5": "manipulator", "fetch": "arm_with_torso"}
-RANGE = {"panda": 1.0, "ur5": 1.5, "fetch": 1.0}  # VAMP's RRT-Connect ranges
-
-
-def find_data():
-    for up in Path(__file__).resolve().parents:
-        d = up / "shared" / "data" / "robots"
-        if (d / "panda" / "panda.urdf").exists():
-            return d
-    return None
-
 
 def dense(path, step=1.0 / 256):
     """The path's states at most `step` apart (L2), its waypoints included."""
@@ -46,7 +33,7 @@ def dense(path, step=1.0 / 256):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--robot", default="panda", choices=sorted(GROUPS))
+    ap.add_argument("--robot", default="panda", choices=sorted(cfree.mbm.GROUPS))
     ap.add_argument("--set", default="box")
     ap.add_argument("--index", type=int, default=1)
     ap.add_argument("--planner", default="rrtconnect")
@@ -54,23 +41,20 @@ def main(argv=None):
     ap.add_argument("--data", type=Path, default=None)
     ap.add_argument("--no-simplify", action="store_true")
     a = ap.parse_args(argv)
-    data = a.data or find_data()
+    data = a.data or cfree.mbm.find_data(Path(__file__).parent)
     if data is None or not (data / a.robot / "problems.tar.bz2").exists():
         print("arm_mbm: no robot data (../shared/data/robots); give --data to run this example")
         return 0
-    d = data / a.robot
-    robot = cfree.Robot.from_urdf(
-        d / f"{a.robot}.urdf", srdf=d / f"{a.robot}.srdf", group=GROUPS[a.robot], spheres=d / f"{a.robot}_spherized.urdf"
-    )
-    with tempfile.TemporaryDirectory() as tmp:
-        names = [f"problems/{a.set}_{a.robot}/{k}{a.index:04d}.yaml" for k in ("scene", "request")]
-        subprocess.run(["tar", "xjf", str(d / "problems.tar.bz2"), "-C", tmp, *names], check=True)
-        folder = Path(tmp) / "problems" / f"{a.set}_{a.robot}"
-        world, start, goal = cfree.mbm.load(folder / names[0].rsplit("/", 1)[1], folder / names[1].rsplit("/", 1)[1], robot)
+    robot = cfree.mbm.robot(a.robot, data)
+    found = list(cfree.mbm.problems(robot, a.robot, data, sets=[a.set], indices=[a.index]))
+    if not found:
+        print(f"arm_mbm: no problem {a.index} in set {a.set}")
+        return 1
+    _, _, world, start, goal = found[0]
     print(f"{robot!r}; {world!r}")
     t = time.perf_counter()
     r = cfree.plan(
-        robot=robot, world=world, start=start, goal=goal, planner=a.planner, seed=a.seed, range=RANGE[a.robot],
+        robot=robot, world=world, start=start, goal=goal, planner=a.planner, seed=a.seed, range=cfree.mbm.RANGES[a.robot],
         simplify=not a.no_simplify,
     )  # fmt: skip
     dt = time.perf_counter() - t

@@ -11,16 +11,7 @@ import pytest
 import cfree
 
 
-def _data():
-    here = Path(__file__).resolve()
-    for up in here.parents:
-        d = up / "shared" / "data" / "robots"
-        if (d / "panda" / "panda.urdf").exists():
-            return d
-    return None
-
-
-DATA = _data()
+DATA = cfree.mbm.find_data(Path(__file__).parent)
 needs_data = pytest.mark.skipif(DATA is None, reason="no shared/data/robots beside the repository")
 ROBOTS = [("panda", "panda_arm"), ("ur5", "manipulator"), ("fetch", "arm_with_torso")]
 
@@ -86,6 +77,39 @@ def test_bad_input_raises_named_errors():
     with pytest.raises(ValueError, match="finite"):
         robot.fk(np.full(7, np.nan))
     assert robot.is_valid(np.full(7, np.nan)) is False
+
+
+@needs_data
+@pytest.mark.parametrize("name", [r for r, _ in ROBOTS])
+def test_mbm_problems_reads_every_problem(name):
+    robot = cfree.mbm.robot(name, DATA)
+    assert robot.name in (name, "ur5_robotiq85") and robot.dim == (8 if name == "fetch" else 6 if name == "ur5" else 7)
+    got = list(cfree.mbm.problems(robot, data=DATA))
+    assert len(got) == 700 and [p.set for p in got[::100]] == list(cfree.mbm.SETS)
+    assert [p.index for p in got[:3]] == [1, 2, 3] and got[-1].index == 100
+    for p in got[::50]:
+        assert p.start.shape == p.goal.shape == (robot.dim,) and len(p.world) > 0
+    # By name, one set, some numbers: the same problems as the full read's.
+    some = list(cfree.mbm.problems(name, data=DATA, sets=["cage"], indices=[2, 7]))
+    assert [(p.set, p.index) for p in some] == [("cage", 2), ("cage", 7)]
+    full = {(p.set, p.index): p for p in got}
+    for p in some:
+        assert np.array_equal(p.start, full[("cage", p.index)].start)
+        assert np.array_equal(p.goal, full[("cage", p.index)].goal)
+    with pytest.raises(ValueError, match="sets: 'shelf'"):
+        next(cfree.mbm.problems(robot, data=DATA, sets=["shelf"]))
+    with pytest.raises(ValueError, match="robot: 'kuka'"):
+        cfree.mbm.robot("kuka", DATA)
+
+
+def test_find_data_reads_the_environment(monkeypatch, tmp_path):
+    monkeypatch.setenv("CFREE_ROBOT_DATA", str(tmp_path))
+    assert cfree.mbm.find_data() is None  # no panda/panda.urdf there
+    (tmp_path / "panda").mkdir()
+    (tmp_path / "panda" / "panda.urdf").write_text("<robot name='panda'/>")
+    assert cfree.mbm.find_data() == tmp_path
+    with pytest.raises(FileNotFoundError, match="problems.tar.bz2"):
+        next(cfree.mbm.problems("panda"))
 
 
 @needs_data

@@ -8,7 +8,6 @@ f64 checker on thousands of random configurations of the three robots, and on od
 layouts. Needs the robot data in ../shared/data/robots (skipped without it)."""
 
 import importlib.util
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -16,44 +15,26 @@ import pytest
 
 import cfree
 
-SETS = ["table_pick", "table_under_pick", "box", "bookshelf_small", "bookshelf_tall", "bookshelf_thin", "cage"]
-GROUPS = {"panda": "panda_arm", "ur5": "manipulator", "fetch": "arm_with_torso"}
-RANGE = {"panda": 1.0, "ur5": 1.5, "fetch": 1.0}  # VAMP's RRT-Connect ranges
-
-
-def _data():
-    here = Path(__file__).resolve()
-    for up in here.parents:
-        d = up / "shared" / "data" / "robots"
-        if (d / "panda" / "panda.urdf").exists():
-            return d
-    return None
-
-
-DATA = _data()
+SETS = cfree.mbm.SETS
+GROUPS = cfree.mbm.GROUPS
+RANGE = cfree.mbm.RANGES  # VAMP's RRT-Connect ranges
+DATA = cfree.mbm.find_data(Path(__file__).parent)
 pytestmark = pytest.mark.skipif(DATA is None, reason="no shared/data/robots beside the repository")
 
 
 def load_robot(name):
-    d = DATA / name
-    return cfree.Robot.from_urdf(
-        d / f"{name}.urdf", srdf=d / f"{name}.srdf", group=GROUPS[name], spheres=d / f"{name}_spherized.urdf"
-    )
+    return cfree.mbm.robot(name, DATA)
 
 
 @pytest.fixture(scope="module")
-def problems(tmp_path_factory):
-    """Extracts problem 0001 of every set of every robot; returns a loader."""
-    tmp = tmp_path_factory.mktemp("mbm")
-    for name in GROUPS:
-        members = [f"problems/{s}_{name}/{k}0001.yaml" for s in SETS for k in ("scene", "request")]
-        subprocess.run(["tar", "xjf", str(DATA / name / "problems.tar.bz2"), "-C", str(tmp), *members], check=True)
+def problems():
+    """A loader of problem 0001 of a set (a fresh robot each call, its held joints set by
+    the problem's request; cfree.mbm keeps the archives' text after the first read)."""
 
     def get(name, s):
         robot = load_robot(name)
-        d = tmp / "problems" / f"{s}_{name}"
-        world, start, goal = cfree.mbm.load(d / "scene0001.yaml", d / "request0001.yaml", robot)
-        return robot, world, start, goal
+        (p,) = cfree.mbm.problems(robot, name, DATA, sets=[s], indices=[1])
+        return robot, p.world, p.start, p.goal
 
     return get
 

@@ -8,6 +8,7 @@ import pytest
 
 import cfree
 import cfree.kino
+import cfree.mbm
 
 PKG = Path(cfree.__file__).resolve().parent
 
@@ -24,7 +25,7 @@ def declared(pyi: Path) -> set[str]:
     return names
 
 
-@pytest.mark.parametrize("module,stub", [(cfree, "__init__.pyi"), (cfree.kino, "kino.pyi")])
+@pytest.mark.parametrize("module,stub", [(cfree, "__init__.pyi"), (cfree.kino, "kino.pyi"), (cfree.mbm, "mbm.pyi")])
 def test_every_public_name_has_a_stub(module, stub):
     names = declared(PKG / stub)
     missing = [n for n in module.__all__ if n not in names]
@@ -35,7 +36,7 @@ def test_every_public_name_has_a_stub(module, stub):
             assert hasattr(module, n), f"{stub} declares class {n}, which the module lacks"
 
 
-@pytest.mark.parametrize("module,stub", [(cfree, "__init__.pyi"), (cfree.kino, "kino.pyi")])
+@pytest.mark.parametrize("module,stub", [(cfree, "__init__.pyi"), (cfree.kino, "kino.pyi"), (cfree.mbm, "mbm.pyi")])
 def test_every_stubbed_method_exists(module, stub):
     # Methods and properties a stubbed class declares, its stubbed bases' included (Linear,
     # KDTree and GNAT inherit _NearestNeighbors's, their base class at run time too).

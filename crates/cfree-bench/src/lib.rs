@@ -100,7 +100,7 @@ struct FileConfig {
 }
 
 /// What a problem is; a new kind (an arm) is a new variant here and an
-/// arm in [`load_problem`].
+/// arm in `load_problem`.
 #[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum ProblemKind {

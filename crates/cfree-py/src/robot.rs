@@ -66,6 +66,12 @@ impl PyRobot {
         Ok(PyRobot { robot })
     }
 
+    /// The robot's name (the URDF's `<robot name>`).
+    #[getter]
+    fn name(&self) -> String {
+        self.robot.model.name.clone()
+    }
+
     /// The planning group's joint names, in configuration order.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
@@ -232,15 +238,38 @@ pub(crate) fn mbm_load<'py>(
 ) -> PyResult<MbmProblem<'py>> {
     let env = mbm::load_scene(&scene).map_err(value_err)?;
     let req = mbm::load_request(&request, &mut robot.robot).map_err(value_err)?;
+    problem(py, env, req)
+}
+
+/// The Python triple of a loaded problem.
+fn problem(py: Python<'_>, env: Environment, req: mbm::Request) -> PyResult<MbmProblem<'_>> {
     if req.start.is_empty() {
         return Err(PyValueError::new_err("request: the group has no joints"));
     }
     Ok((PyEnvironment { env }, vector(py, req.start), vector(py, req.goal)))
 }
 
+/// `mbm_load` from the files' text (`cfree.mbm.problems` reads them out of the archive);
+/// the names say where the text came from in errors.
+#[pyfunction]
+#[pyo3(signature = (scene_text, request_text, robot, scene_name, request_name))]
+pub(crate) fn mbm_load_text<'py>(
+    py: Python<'py>,
+    scene_text: &str,
+    request_text: &str,
+    mut robot: PyRefMut<'py, PyRobot>,
+    scene_name: PathBuf,
+    request_name: PathBuf,
+) -> PyResult<MbmProblem<'py>> {
+    let env = mbm::scene_from_str(scene_text, &scene_name).map_err(value_err)?;
+    let req = mbm::request_from_str(request_text, &request_name, &mut robot.robot).map_err(value_err)?;
+    problem(py, env, req)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRobot>()?;
     m.add_class::<PyEnvironment>()?;
     m.add_function(wrap_pyfunction!(mbm_load, m)?)?;
+    m.add_function(wrap_pyfunction!(mbm_load_text, m)?)?;
     Ok(())
 }
