@@ -33,6 +33,7 @@ mod simulator;
 mod sst;
 mod system;
 mod tree;
+mod twist;
 
 pub use control::ControlSpace;
 pub use integrate::{Integrator, Scratch, INTEGRATOR_NAMES};

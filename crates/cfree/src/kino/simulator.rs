@@ -158,8 +158,15 @@ impl<S: System> Simulator for OdeSimulator<S> {
             ));
         }
         let sub = dt / n;
-        for _ in 0..n as u64 {
-            self.integrator.step(&self.system, &mut self.x, &self.prepared, sub, &mut self.scratch);
+        match self.system.constant_twist(&self.prepared) {
+            Some(twist) if self.integrator == Integrator::Rk4 && self.x.len() == 3 => {
+                super::twist::rk4(&self.system, &mut self.x, twist, sub, n as u64)
+            }
+            _ => {
+                for _ in 0..n as u64 {
+                    self.integrator.step(&self.system, &mut self.x, &self.prepared, sub, &mut self.scratch);
+                }
+            }
         }
         if self.x.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid("state", format!("{:?}", self.x), "the integration diverged"));

@@ -34,6 +34,14 @@ pub trait System: std::fmt::Debug + Send + Sync {
     /// Brings a state back to its canonical form after a step (angles wrapped to (−π, π]).
     fn normalize(&self, _x: &mut [f64]) {}
 
+    /// The twist (v, ω) when the system is a planar body with a constant twist under the
+    /// prepared control `u`: state exactly (x, y, θ), ẋ = v cos θ, ẏ = v sin θ, θ̇ = ω. RK4
+    /// then steps it in closed trigonometric form (`kino/twist.rs`: the same method, one
+    /// sin/cos a step instead of four). Default `None` (the generic kernel).
+    fn constant_twist(&self, _u: &[f64]) -> Option<(f64, f64)> {
+        None
+    }
+
     /// The planar pose (x, y, θ) of the robot's body at state `x`, for collision checks in a
     /// 2D scene; `None` for systems without one (the pendulum).
     fn planar_pose(&self, _x: &[f64]) -> Option<[f64; 3]> {
@@ -125,6 +133,9 @@ impl System for Unicycle {
     fn derivative(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         planar_motion(x[2], u[0], u[1], dx);
     }
+    fn constant_twist(&self, u: &[f64]) -> Option<(f64, f64)> {
+        Some((u[0], u[1]))
+    }
     planar!();
 }
 
@@ -171,6 +182,9 @@ impl System for KinematicCar {
     fn prepare_control(&self, u: &[f64], out: &mut Vec<f64>) {
         out.clear();
         out.extend_from_slice(&[u[0], u[0] * u[1].tan() / self.wheelbase]);
+    }
+    fn constant_twist(&self, u: &[f64]) -> Option<(f64, f64)> {
+        Some((u[0], u[1]))
     }
     planar!();
 }
@@ -387,5 +401,8 @@ impl System for AnySystem {
     }
     fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
         each_system!(self, s => s.planar_pose(x))
+    }
+    fn constant_twist(&self, u: &[f64]) -> Option<(f64, f64)> {
+        each_system!(self, s => s.constant_twist(u))
     }
 }
