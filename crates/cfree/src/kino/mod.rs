@@ -5,7 +5,9 @@
 //! - [`ControlSpace`]: bounded controls, sampled by any engine or sequence.
 //! - [`System`]: ẋ = f(x, u), with the shipped [`Unicycle`], [`KinematicCar`],
 //!   [`SecondOrderCar`], [`DoubleIntegrator`] (2D / 3D) and [`Pendulum`].
-//! - [`Integrator`]: explicit Euler, midpoint, Runge–Kutta 4 at a fixed step.
+//! - [`Integrator`]: explicit Euler, midpoint, Runge–Kutta 4 at a fixed step; RK4 of a
+//!   planar constant-twist system ([`System::constant_twist`]: the unicycle, the kinematic
+//!   car) runs in closed trigonometric form (`twist.rs`: the same method, one sin/cos a step).
 //! - [`Simulator`]: save, restore, apply, step, read — [`OdeSimulator`] for systems, and a
 //!   physics engine (Rapier, with the `physics` cargo feature, on by default) or a Python
 //!   class behind the same interface.
