@@ -9,7 +9,8 @@
 //! - (b) batch: build from N points, 10k `nearest`, 10k `k_nearest(10)`;
 //! - (c) PRM-like: 10k `within_radius(r)` with r giving ~10 neighbours on average.
 //!
-//! kiddo handles only the Euclidean R^n rows. `--dump DIR` writes each dataset (points and
+//! `--no-gnat` skips cfree's GNAT and Linear rows (the kd-tree against kiddo only, a fifth of
+//! the run). kiddo handles only the Euclidean R^n rows. `--dump DIR` writes each dataset (points and
 //! queries, raw little-endian f64) for the OMPL and Python harnesses in this folder.
 
 use cfree::nn::{Gnat, KdTree, Linear, NearestNeighbors};
@@ -165,10 +166,11 @@ fn main() {
     let spaces: Vec<String> = get("--spaces", "r3,r7,se2,se3").split(',').map(String::from).collect();
     let dump = args.iter().position(|a| a == "--dump").and_then(|i| args.get(i + 1)).cloned();
     let rrt_max: usize = get("--rrt-max", "1000000").parse().unwrap();
+    let gnat = !args.iter().any(|a| a == "--no-gnat");
     println!("| space | N | structure | RRT-like µs/iter | nearest after incremental µs | build ms | nearest µs | knn(10) µs | radius µs |");
     println!("|---|---|---|---|---|---|---|---|---|");
     for sname in &spaces {
-        let opts = Opts { ns: &ns, dump: dump.as_deref(), rrt_max };
+        let opts = Opts { ns: &ns, dump: dump.as_deref(), rrt_max, gnat };
         match sname.as_str() {
             "r3" => run_space(sname, RealVector::unit_cube(3).unwrap(), &opts),
             "r6" => run_space(sname, RealVector::unit_cube(6).unwrap(), &opts),
@@ -184,6 +186,7 @@ struct Opts<'a> {
     ns: &'a [usize],
     dump: Option<&'a str>,
     rrt_max: usize,
+    gnat: bool,
 }
 
 fn run_space<S: Space + Clone + 'static>(sname: &str, sp: S, o: &Opts) {
@@ -215,10 +218,20 @@ fn run_space<S: Space + Clone + 'static>(sname: &str, sp: S, o: &Opts) {
             r,
             rrt,
         );
-        let gn =
-            run_cfree(&mut Gnat::new(sp.clone()), &|| Box::new(Gnat::new(sp.clone())), &pts, &qs, d, r, rrt);
-        let mut rows = vec![("cfree KdTree".to_string(), kd.clone()), ("cfree GNAT".to_string(), gn)];
-        if n <= 10_000 {
+        let mut rows = vec![("cfree KdTree".to_string(), kd.clone())];
+        if o.gnat {
+            let gn = run_cfree(
+                &mut Gnat::new(sp.clone()),
+                &|| Box::new(Gnat::new(sp.clone())),
+                &pts,
+                &qs,
+                d,
+                r,
+                rrt,
+            );
+            rows.push(("cfree GNAT".to_string(), gn));
+        }
+        if o.gnat && n <= 10_000 {
             rows.push((
                 "cfree Linear".into(),
                 run_cfree(

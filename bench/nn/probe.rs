@@ -9,6 +9,8 @@
 //! target/release/nn-probe se2-rrt [N=6000] [LEAF]    # SE(2) as an RRT grows it: insert one, query one
 //! target/release/nn-probe planner-tree [LEAF]        # SE(2): the vertices of an RRT-Connect run on the narrow passage
 //! target/release/nn-probe gnat [DIM=3]               # GNAT bulk build of 100k points in R^DIM (mean of 5)
+//! target/release/nn-probe build [DIM=3] [N=100000]    # kd-tree bulk build of N points in R^DIM (mean of 10)
+//! target/release/nn-probe rrt [DIM=3] [N=100000]      # R^DIM as an RRT grows it: query one, insert it
 //! ```
 //! LEAF defaults to the kd-tree's own leaf size (12 for `kdtree`). Every run is seeded (points seed 1, queries
 //! seed 2, engine pcg64), so two builds can be compared query for query.
@@ -25,7 +27,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if let Err(e) = run(&args) {
         eprintln!("error: {e}");
-        eprintln!("usage: nn-probe kdtree [DIM] [LEAF] | se2 [N] [LEAF] | se2-rrt [N] [LEAF] | planner-tree [LEAF] | gnat [DIM]");
+        eprintln!("usage: nn-probe kdtree [DIM] [LEAF] | se2 [N] [LEAF] | se2-rrt [N] [LEAF] | planner-tree [LEAF] | gnat [DIM] | build [DIM] [N] | rrt [DIM] [N]");
         std::process::exit(2);
     }
 }
@@ -142,6 +144,39 @@ fn run(args: &[String]) -> Result<(), String> {
             println!(
                 "GNAT R^{d} n=100000: build {:.1} ms, {evals} distance evaluations",
                 s.elapsed().as_secs_f64() * 1e3 / 5.0
+            );
+            Ok(())
+        }
+        Some("build") => {
+            let d = arg(args, 1, "DIM", Some(3))?.unwrap_or(3);
+            let n = arg(args, 2, "N", Some(100_000))?.unwrap_or(100_000);
+            let sp = RealVector::unit_cube(d).map_err(err)?;
+            let pts = draw(&sp, n, 1)?;
+            let s = Instant::now();
+            for _ in 0..10 {
+                let mut t = KdTree::new(sp.clone());
+                t.add_many(&pts).map_err(err)?;
+                black_box(&t);
+            }
+            println!("kd-tree R^{d} n={n}: bulk build {:.2} ms", s.elapsed().as_secs_f64() * 1e3 / 10.0);
+            Ok(())
+        }
+        Some("rrt") => {
+            let d = arg(args, 1, "DIM", Some(3))?.unwrap_or(3);
+            let n = arg(args, 2, "N", Some(100_000))?.unwrap_or(100_000);
+            let sp = RealVector::unit_cube(d).map_err(err)?;
+            let pts = draw(&sp, n, 1)?;
+            let mut t = KdTree::new(sp);
+            let s = Instant::now();
+            for p in pts.chunks_exact(d) {
+                black_box(t.nearest(p).map_err(err)?);
+                t.add(p).map_err(err)?;
+            }
+            println!(
+                "R^{d} rrt-like n={n} depth={}: {:.1} ns per query + insert, {:.1} evals/query",
+                t.depth(),
+                s.elapsed().as_secs_f64() * 1e9 / n as f64,
+                t.distance_evaluations() as f64 / n as f64
             );
             Ok(())
         }

@@ -1,5 +1,5 @@
 //! Every AVX2 piece of the kd-tree (x86-64 only; the portable code is the fallback): the
-//! builds of the flat walk and of the SE(2) sweep compiled for AVX2, and the kernels they
+//! builds of the flat walk, of the Euclidean walk and of the SE(2) sweep compiled for AVX2, and the kernels they
 //! inline — a box bound for three coordinates in one register, the scan of a leaf of exactly
 //! [`CHUNK`] slots in eight registers, and the sweep's bound of every leaf, four a register.
 //! No FMA anywhere, and every sum in the portable code's order, so the answers are the

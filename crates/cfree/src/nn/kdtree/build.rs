@@ -7,8 +7,11 @@
 //! box clipped at the splits above it, as in pykdtree and ANN, O(d) a node. The tight boxes
 //! the searches prune with are computed bottom up: a leaf's from its points as they are
 //! written to the arena, an inner node's as the union of its children's, O(d) a node. A
-//! build of n points is then O(n log n) for the median selections (`select_nth_unstable`,
-//! O(n) a level) and O(d n) for the leaves. Subtrees of at least [`PARALLEL_FROM`] points
+//! build of n points is then O(n log n) for the median selections and O(d n) for the
+//! leaves. A selection runs over a contiguous array of (key, id) pairs, the keys — the split
+//! coordinate in `total_cmp`'s order, as an integer — gathered first, one read of the points
+//! a pair a level (selecting the ids through comparisons that read both points, ~3 reads a
+//! point a level, is slower). Subtrees of at least [`PARALLEL_FROM`] points
 //! build their two halves on rayon's pool, each into its own part of the layout, so the tree
 //! is the same, bit for bit, whatever the number of threads.
 //!
@@ -48,12 +51,11 @@ struct Src<'a> {
     room: usize,
 }
 
-/// Where a build writes: its nodes in depth-first order, their boxes and sizes, its leaves'
+/// Where a build writes: its nodes in depth-first order, their boxes, its leaves'
 /// slots; `node0` and `slot0` are the tree's indices of the first of each.
 struct Dst<'a> {
     nodes: &'a mut [Node],
     boxes: &'a mut [f64],
-    sizes: &'a mut [u32],
     ids: &'a mut [u32],
     pts: &'a mut [f64],
     node0: u32,
@@ -66,7 +68,6 @@ impl Dst<'_> {
         Dst {
             nodes: &mut *self.nodes,
             boxes: &mut *self.boxes,
-            sizes: &mut *self.sizes,
             ids: &mut *self.ids,
             pts: &mut *self.pts,
             node0: self.node0,
@@ -78,16 +79,14 @@ impl Dst<'_> {
     fn split(self, nodes: usize, slots: usize, bd: usize, pd: usize) -> (Self, Self) {
         let (n1, n2) = self.nodes.split_at_mut(nodes);
         let (b1, b2) = self.boxes.split_at_mut(nodes * 2 * bd);
-        let (z1, z2) = self.sizes.split_at_mut(nodes);
         let (i1, i2) = self.ids.split_at_mut(slots);
         let (p1, p2) = self.pts.split_at_mut(slots * pd);
         let (node0, slot0) = (self.node0, self.slot0);
         (
-            Dst { nodes: n1, boxes: b1, sizes: z1, ids: i1, pts: p1, node0, slot0 },
+            Dst { nodes: n1, boxes: b1, ids: i1, pts: p1, node0, slot0 },
             Dst {
                 nodes: n2,
                 boxes: b2,
-                sizes: z2,
                 ids: i2,
                 pts: p2,
                 node0: node0 + nodes as u32,
@@ -137,6 +136,13 @@ fn widest(cell: &[f64], scale: &[f64]) -> usize {
     best.1
 }
 
+/// A coordinate as an integer in `f64::total_cmp`'s order (what a selection compares).
+#[inline(always)]
+fn ord_key(x: f64) -> i64 {
+    let b = x.to_bits() as i64;
+    b ^ (((b >> 63) as u64) >> 1) as i64
+}
+
 /// Puts the lower half (by coordinate `axis`) of `ids` first; returns the median value.
 fn median_split(canon: &[f64], d: usize, ids: &mut [u32], axis: usize) -> f64 {
     let mid = ids.len() / 2;
@@ -146,14 +152,29 @@ fn median_split(canon: &[f64], d: usize, ids: &mut [u32], axis: usize) -> f64 {
     canon[ids[mid] as usize * d + axis]
 }
 
+/// A build's working item: a point's id and the key of the coordinate being split.
+type Pair = (i64, u32);
+
+/// Puts the lower half (by coordinate `axis`) of `work` first; returns the median value.
+/// The keys are gathered first (one read of the coordinates a point), so the selection
+/// compares a contiguous array instead of reading two points through their ids a comparison.
+fn median_split_pairs(canon: &[f64], d: usize, work: &mut [Pair], axis: usize) -> f64 {
+    for p in work.iter_mut() {
+        p.0 = ord_key(canon[p.1 as usize * d + axis]);
+    }
+    let mid = work.len() / 2;
+    work.select_nth_unstable_by_key(mid, |p| p.0);
+    canon[work[mid].1 as usize * d + axis]
+}
+
 /// Writes the leaf of `ids` at the start of `dst` (`cap` slots): ids, coordinate columns
 /// and the tight box.
-fn write_leaf(s: &Src, ids: &[u32], cap: usize, dst: Dst) {
+fn write_leaf(s: &Src, ids: &[Pair], cap: usize, dst: Dst) {
     let (d, pd, bd) = (s.d, s.pts_dim, s.bd);
     let (lo, hi) = dst.boxes[..2 * bd].split_at_mut(bd);
     lo.fill(f64::INFINITY);
     hi.fill(f64::NEG_INFINITY);
-    for (i, &id) in ids.iter().enumerate() {
+    for (i, &(_, id)) in ids.iter().enumerate() {
         dst.ids[i] = id;
         let c = &s.canon[id as usize * d..(id as usize + 1) * d];
         // Plain comparisons (no NaN: every point is checked on the way in).
@@ -168,12 +189,11 @@ fn write_leaf(s: &Src, ids: &[u32], cap: usize, dst: Dst) {
     dst.ids[ids.len()..cap].fill(NONE);
     let len = ids.len() as u32;
     dst.nodes[0] = Node::Leaf { start: dst.slot0, len, cap: cap as u32, no_split_below: 2 * len };
-    dst.sizes[0] = len;
 }
 
 /// Builds the subtree of `ids` (cell `cell`: lower then upper, restored on return) at the
 /// start of `dst`; returns the nodes and slots it took.
-fn build_into(s: &Src, ids: &mut [u32], cell: &mut [f64], dst: Dst) -> (usize, usize) {
+fn build_into(s: &Src, ids: &mut [Pair], cell: &mut [f64], dst: Dst) -> (usize, usize) {
     let (d, m) = (s.d, ids.len());
     if m <= s.leaf_size {
         let cap = s.room.max(m);
@@ -181,7 +201,7 @@ fn build_into(s: &Src, ids: &mut [u32], cell: &mut [f64], dst: Dst) -> (usize, u
         return (1, cap);
     }
     let axis = widest(cell, s.scale);
-    let split = median_split(s.canon, d, ids, axis);
+    let split = median_split_pairs(s.canon, d, ids, axis);
     let (l, r) = ids.split_at_mut(m / 2);
     let (head, mut rest) = dst.split(1, 0, s.bd, s.pts_dim);
     let (lo_was, hi_was) = (cell[axis], cell[d + axis]);
@@ -210,7 +230,6 @@ fn build_into(s: &Src, ids: &mut [u32], cell: &mut [f64], dst: Dst) -> (usize, u
     }
     let (left, right) = (rest.node0, rest.node0 + ln as u32);
     head.nodes[0] = Node::Inner { axis: axis as u32, split, left, right };
-    head.sizes[0] = m as u32;
     (1 + ln + rn, ls + rs)
 }
 
@@ -243,7 +262,6 @@ impl<M: Metric> KdTree<M> {
         let (n0, s0) = (self.nodes.len(), self.leaf_ids.len());
         self.nodes.resize(n0 + nodes, UNSET);
         self.boxes.resize((n0 + nodes) * 2 * bd, 0.0);
-        self.sizes.resize(n0 + nodes, 0);
         self.leaf_ids.resize(s0 + slots, NONE);
         self.leaf_pts.resize((s0 + slots) * pd, 0.0);
         let (lo, hi) = self.bbox(ids);
@@ -260,13 +278,13 @@ impl<M: Metric> KdTree<M> {
         let dst = Dst {
             nodes: &mut self.nodes[n0..],
             boxes: &mut self.boxes[n0 * 2 * bd..],
-            sizes: &mut self.sizes[n0..],
             ids: &mut self.leaf_ids[s0..],
             pts: &mut self.leaf_pts[s0 * pd..],
             node0: n0 as u32,
             slot0: s0 as u32,
         };
-        let used = build_into(&src, ids, &mut cell, dst);
+        let mut work: Vec<Pair> = ids.iter().map(|&i| (0, i)).collect();
+        let used = build_into(&src, &mut work, &mut cell, dst);
         debug_assert_eq!(used, (nodes, slots));
         for n in n0..n0 + nodes {
             if let Node::Leaf { start, len, .. } = self.nodes[n] {
@@ -284,7 +302,7 @@ impl<M: Metric> KdTree<M> {
             self.put(start, cap, k, i);
         }
         let leaf = Node::Leaf { start, len: ids.len() as u32, cap, no_split_below: 2 * ids.len() as u32 };
-        let n = self.new_node(leaf, lo, hi, ids.len());
+        let n = self.new_node(leaf, lo, hi);
         for &i in ids {
             self.leaf_of[i as usize] = n;
         }
@@ -302,7 +320,6 @@ impl<M: Metric> KdTree<M> {
         let mut ids: Vec<u32> =
             (0..self.store.alive.len() as u32).filter(|&i| self.store.alive[i as usize]).collect();
         self.nodes.clear();
-        self.sizes.clear();
         self.garbage = 0;
         self.boxes.clear();
         self.leaf_ids.clear();

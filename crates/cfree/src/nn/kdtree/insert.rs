@@ -22,6 +22,29 @@ impl<M: Metric> KdTree<M> {
         id
     }
 
+    /// Stores the rows of `points` (checked) under new ids, with their canonical coordinates,
+    /// in one pass each (no reallocation per point); returns the first id.
+    pub(super) fn push_many(&mut self, points: &[f64]) -> usize {
+        let d = self.dim();
+        let first = self.store.alive.len();
+        let n = points.len() / d;
+        self.store.coords.extend_from_slice(points);
+        self.store.alive.resize(first + n, true);
+        self.store.live += n;
+        if self.bounder.is_euclidean() {
+            // Canonical coordinates are the points as given.
+            self.canon.extend_from_slice(points);
+        } else {
+            self.canon.resize(self.store.coords.len(), 0.0);
+            let canon = &mut self.canon[first * d..];
+            for (q, c) in points.chunks_exact(d).zip(canon.chunks_exact_mut(d)) {
+                self.bounder.canonical(q, c);
+            }
+        }
+        self.leaf_of.resize(first + n, NONE);
+        first
+    }
+
     /// Inserts stored point `id` into the tree.
     pub(super) fn insert(&mut self, id: usize) {
         let d = self.dim();
@@ -29,7 +52,7 @@ impl<M: Metric> KdTree<M> {
         let ci = &c[id * d..(id + 1) * d];
         if self.root == NONE {
             let (start, cap) = self.alloc(0);
-            self.root = self.new_node(Node::Leaf { start, len: 0, cap, no_split_below: 0 }, ci, ci, 0);
+            self.root = self.new_node(Node::Leaf { start, len: 0, cap, no_split_below: 0 }, ci, ci);
         }
         let mut n = self.root;
         let mut path = std::mem::take(&mut self.path);
@@ -37,7 +60,6 @@ impl<M: Metric> KdTree<M> {
         loop {
             self.widen(n, ci);
             path.push(n);
-            self.sizes[n as usize] += 1;
             match &self.nodes[n as usize] {
                 Node::Inner { axis, split, left, right } => {
                     n = if ci[*axis as usize] < *split { *left } else { *right };
@@ -85,17 +107,35 @@ impl<M: Metric> KdTree<M> {
 
     /// After an insertion along `path` (root first, the leaf last): rebuilds the lowest
     /// subtree on it that is too tall for its size, if the leaf is too deep for the tree.
+    /// Sizes are counted only then, from the leaf up (each ancestor's is its child's plus
+    /// its other child's, counted leaf by leaf), so an insertion writes nothing on its way
+    /// down, and the count costs no more than the rebuild it leads to (O(size / leaf)).
     pub(super) fn rebalance(&mut self, path: &[u32]) {
         let depth = path.len() - 1;
-        if self.leaf_size == usize::MAX || !self.too_tall(depth, self.sizes[self.root as usize]) {
+        if self.leaf_size == usize::MAX || !self.too_tall(depth, self.store.live as u32) {
             return;
         }
+        let mut size = self.count(path[depth]);
         for i in (0..depth).rev() {
-            if self.too_tall(depth - i, self.sizes[path[i] as usize]) {
+            let Node::Inner { left, right, .. } = self.nodes[path[i] as usize] else { unreachable!() };
+            size += self.count(if left == path[i + 1] { right } else { left });
+            if self.too_tall(depth - i, size) {
                 self.rebuild_subtree(path[i]);
                 return;
             }
         }
+    }
+
+    /// Points under node `n`.
+    fn count(&self, n: u32) -> u32 {
+        let (mut stack, mut size) = (vec![n], 0);
+        while let Some(m) = stack.pop() {
+            match self.nodes[m as usize] {
+                Node::Inner { left, right, .. } => stack.extend([left, right]),
+                Node::Leaf { len, .. } => size += len,
+            }
+        }
+        size
     }
 
     /// Rebuilds the subtree at node `n` in place from the points in its leaves.
@@ -113,7 +153,6 @@ impl<M: Metric> KdTree<M> {
         let new = self.build(&mut ids);
         // The new root's contents move into slot n (its parent points there).
         self.nodes[n as usize] = self.nodes[new as usize].clone();
-        self.sizes[n as usize] = self.sizes[new as usize];
         let d = self.box_dim;
         self.boxes.copy_within(new as usize * 2 * d..(new as usize + 1) * 2 * d, n as usize * 2 * d);
         if let Node::Leaf { .. } = self.nodes[n as usize] {

@@ -2,9 +2,9 @@
 //!
 //! **Construction** ([`build`]) splits at the median of the coordinate along which the
 //! node's cell (the root's box clipped at the splits above) is widest, weighted
-//! (`select_nth_unstable`, O(n log n) in all, plus O(d n) for the leaves), into one
-//! allocation laid out before it starts, the halves of large subtrees on rayon's pool (the
-//! same tree whatever the number of threads). Every node keeps the tight box of its points
+//! (`select_nth_unstable` over gathered (key, id) pairs, O(n log n) in all, plus O(d n) for
+//! the leaves), into one allocation laid out before it starts, the halves of large subtrees
+//! on rayon's pool (the same tree whatever the number of threads). Every node keeps the tight box of its points
 //! in *canonical* coordinates (angles wrapped, quaternions with w ≥ 0), computed bottom up
 //! (a Euclidean tree keeps none: its search bounds by the split planes alone); a
 //! query prunes a subtree when the lower bound of [`super::bound`] from the query to its box
@@ -16,8 +16,9 @@
 //!
 //! **Insertion** ([`insert`]) walks down by the split values, widens the boxes on the way
 //! (O(d log n)) and splits a leaf at its median when it overflows, keeping the lower half in
-//! place. Subtree sizes are kept and, as in a scapegoat tree (Galperin & Rivest), the lowest
-//! subtree on the path whose height exceeds log_{1/α}(size / leaf) + 2 (α = 0.7) is rebuilt,
+//! place. As in a scapegoat tree (Galperin & Rivest), the lowest subtree on the path whose
+//! height exceeds log_{1/α}(size / leaf) + 2 (α = 0.7; sizes counted only when the leaf is
+//! that deep for the whole tree) is rebuilt,
 //! so depth stays O(log n) even for sorted inserts (amortised O(log n) work a point). The
 //! whole tree is rebuilt each time it doubles past 16k points. **Removal** takes the point
 //! out of its leaf in O(leaf size); boxes stay valid (only looser) and the tree is rebuilt
@@ -38,8 +39,8 @@
 //!   layout and d = 3 are compiled in;
 //! - anything else: best-first on the topology's bounds ([`walk`]).
 //!
-//! On x86-64 CPUs with AVX2 (detected once per tree) the flat walk runs an AVX2 build
-//! ([`avx2`]: no FMA, so the same sums bit for bit), whose leaves have exactly
+//! On x86-64 CPUs with AVX2 (detected once per tree) the flat and the Euclidean walks run
+//! AVX2 builds ([`avx2`]: no FMA, so the same sums bit for bit), whose leaves have exactly
 //! [`CHUNK`](leaf_scan::CHUNK) = 32 slots and fill them before they split
 //! ([`KDTREE_FLAT_LEAF_SIZE`]). **The sweep** ([`sweep`]) is used for nearest queries on an
 //! SE(2) tree on AVX2 while it has at most [`SWEEP_MAX`](sweep::SWEEP_MAX) = 128 leaves
@@ -85,9 +86,9 @@ use sweep::Sweep;
 /// Default bucket size of a leaf.
 pub const KDTREE_DEFAULT_LEAF_SIZE: usize = 24;
 
-/// Default bucket size of a leaf of a flat weighted-L2 metric (SE(2), R^n × SO(2)^k) on a CPU
-/// with AVX2: a leaf then fills its 32 slots before it splits, since the scan computes all 32
-/// anyway.
+/// Default bucket size of a leaf of a flat weighted-L2 metric (SE(2), R^n × SO(2)^k) or of a
+/// Euclidean one on a CPU with AVX2: a leaf then fills its 32 slots before it splits, since
+/// the scan computes all 32 anyway.
 pub const KDTREE_FLAT_LEAF_SIZE: usize = leaf_scan::CHUNK - 1;
 
 /// The search a tree runs, chosen once from its metric's topology (see the module doc).
@@ -150,8 +151,6 @@ pub struct KdTree<M> {
     /// How much room a new leaf gets.
     room: LeafRoom,
     leaf_of: Vec<u32>,
-    /// Per node: points inserted under it since it was built (removals not subtracted).
-    sizes: Vec<u32>,
     /// Nodes left unreachable by partial rebuilds (dropped by the next full rebuild).
     garbage: usize,
     /// Scratch: the node path of the insertion in progress.
@@ -182,8 +181,8 @@ fn has_avx2() -> bool {
 
 impl<M: Metric> KdTree<M> {
     /// An empty tree over `metric` with the default leaf size ([`KDTREE_DEFAULT_LEAF_SIZE`];
-    /// [`KDTREE_FLAT_LEAF_SIZE`] for weighted-L2 products of reals and angles on a CPU with
-    /// AVX2, whose leaves are scanned a chunk of slots at a time).
+    /// [`KDTREE_FLAT_LEAF_SIZE`] for Euclidean metrics and weighted-L2 products of reals and
+    /// angles on a CPU with AVX2, whose leaves are scanned a chunk of slots at a time).
     pub fn new(metric: M) -> Self {
         let mut t = Self::with_leaf_size(metric, KDTREE_DEFAULT_LEAF_SIZE);
         t.leaf_size = t.room.default_leaf_size(t.leaf_size);
@@ -200,7 +199,8 @@ impl<M: Metric> KdTree<M> {
         let search = Search::of(&bounder);
         let flat = search.flat().is_some();
         let pts_dim = if flat || bounder.is_euclidean() { d } else { 0 };
-        let box_dim = if bounder.is_euclidean() { 0 } else { d };
+        let euclidean = bounder.is_euclidean();
+        let box_dim = if euclidean { 0 } else { d };
         let avx2 = has_avx2();
         KdTree {
             metric,
@@ -214,9 +214,8 @@ impl<M: Metric> KdTree<M> {
             leaf_ids: vec![],
             leaf_pts: vec![],
             pts_dim,
-            room: LeafRoom { whole_chunk: flat && avx2 },
+            room: LeafRoom { whole_chunk: (flat || euclidean) && avx2 },
             leaf_of: vec![],
-            sizes: vec![],
             garbage: 0,
             path: vec![],
             root: NONE,
@@ -300,7 +299,7 @@ impl<M: Metric> KdTree<M> {
     fn collect<C: Collect>(&self, q: &[f64], col: &C) -> Result<()> {
         self.metric.check(q)?;
         let evals = match &self.search {
-            Search::Euclidean => self.search_l2(q, col),
+            Search::Euclidean => self.search_l2(q, col, self.avx2),
             Search::Se2(f) => {
                 // Its layout is (x, y, θ), the one `canonical` writes out.
                 let c = Bounder::canonical_xy_theta(q);
@@ -345,7 +344,8 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
 
     fn add_many(&mut self, points: &[f64]) -> Result<Vec<usize>> {
         check_batch(&self.metric, points)?;
-        let ids: Vec<usize> = points.chunks_exact(self.store.dim).map(|q| self.push(q)).collect();
+        let first = self.push_many(points);
+        let ids: Vec<usize> = (first..first + points.len() / self.store.dim).collect();
         if ids.len() > 16 || self.root == NONE {
             self.rebuild();
         } else {
@@ -376,7 +376,6 @@ impl<M: Metric> NearestNeighbors for KdTree<M> {
         self.store.clear();
         self.canon.clear();
         self.nodes.clear();
-        self.sizes.clear();
         self.garbage = 0;
         self.boxes.clear();
         self.leaf_ids.clear();

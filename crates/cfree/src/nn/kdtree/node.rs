@@ -74,10 +74,9 @@ fn widen_box<const D: usize>(b: &mut [f64], c: &[f64]) {
 }
 
 impl<M: Metric> KdTree<M> {
-    pub(super) fn new_node(&mut self, node: Node, lo: &[f64], hi: &[f64], size: usize) -> u32 {
+    pub(super) fn new_node(&mut self, node: Node, lo: &[f64], hi: &[f64]) -> u32 {
         self.version += 1;
         self.nodes.push(node);
-        self.sizes.push(size as u32);
         self.boxes.extend_from_slice(&lo[..self.box_dim]);
         self.boxes.extend_from_slice(&hi[..self.box_dim]);
         (self.nodes.len() - 1) as u32
