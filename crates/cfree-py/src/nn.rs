@@ -164,7 +164,15 @@ impl PyNearestNeighbors {
             }
             return Ok(id.into_pyobject(py)?.into_any().unbind());
         }
-        let ids = self.inner.add_many(&p.data).map_err(|e| PyValueError::new_err(format!("points: {e}")))?;
+        // Over a cfree space the bulk build runs without the GIL (its large subtrees on
+        // rayon's pool); a Python metric needs the interpreter for every distance.
+        let ids = if self.parallel() {
+            let (inner, data) = (&mut self.inner, &p.data);
+            py.allow_threads(|| inner.add_many(data))
+        } else {
+            self.inner.add_many(&p.data)
+        };
+        let ids = ids.map_err(|e| PyValueError::new_err(format!("points: {e}")))?;
         if let Err(e) = self.raise_metric_error() {
             for &id in &ids {
                 let _ = self.inner.remove(id);
