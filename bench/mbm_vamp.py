@@ -3,6 +3,7 @@ one run.
 
     python bench/mbm_vamp.py --robot panda [--data ../shared/data/robots] [--seed 0]
         [--cfree PATH/TO/examples/mbm] [--limit N] [--out bench/results/mbm-DATE.md]
+        [--rrtc default|plain|all|straight,domain,balance,equal]
 
 Needs `vamp` (pip install ../shared/wheels/vamp_planner-0.6.4-*.whl), numpy and pyyaml, and
 the cfree example built: `cargo build --release -p cfree --example mbm`.
@@ -135,6 +136,8 @@ def run_cfree(args, out_csv):
     cmd = [args.cfree, "--robot", args.robot, "--data", str(args.data), "--seed", str(args.seed), "--csv", str(out_csv)]
     if args.limit < 100:
         cmd += ["--limit", str(args.limit)]
+    if args.rrtc:
+        cmd += ["--rrtc", args.rrtc]
     t = time.time()
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
@@ -152,6 +155,7 @@ def main():
     ap.add_argument("--cfree", default=str(Path(target) / "release" / "examples" / "mbm"))
     ap.add_argument("--limit", type=int, default=100, help="problems per set (default all 100)")
     ap.add_argument("--out", type=Path, help="append the table to this markdown file")
+    ap.add_argument("--rrtc", help="cfree's RRT-Connect mechanisms (the example's --rrtc; default: the library's rule)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)

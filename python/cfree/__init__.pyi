@@ -429,6 +429,7 @@ def plan(
     samples: int | None = None,
     robot: Robot | None = None,
     world: Environment | None = None,
+    rrtc: dict[str, bool] | None = None,
 ) -> PlanResult:
     """Plans on a Scene, on space/start/goal/is_valid, or for a robot arm on
     robot/world/start/goal.
@@ -446,6 +447,8 @@ def plan(
     space: a cfree.Space or an object of one's own (_UserSpace: dim, distance, interpolate,
     sample(u) mapping cfree's uniform numbers, so the same seed gives the same path).
     samples: the batch size of fmt (1000) and bitstar (100); other planners refuse it.
+    rrtc: RRT-Connect's mechanisms on or off by name ("straight_first", "dynamic_domain",
+    "balance", "equal_steps"; those not given: on); an unknown name is a ValueError.
 
     Defaults (a scene's [planner] table overrides them): planner "rrtconnect" (OMPL's names
     work too), time_limit 10 s, max_iterations 200000, range 0 = 0.2 × the space's extent,

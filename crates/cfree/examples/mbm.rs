@@ -5,8 +5,12 @@
 //! ```sh
 //! cargo run --release -p cfree --example mbm -- --robot panda [--data ../shared/data/robots]
 //!     [--planner rrtconnect] [--seed 0] [--time-limit S] [--simplify] [--csv out.csv] [--limit N] [--exact]
-//!     [--state-cost]
+//!     [--state-cost] [--rrtc default|plain|all|straight,domain,balance,equal]
 //! ```
+//!
+//! `--rrtc` sets RRT-Connect's optional mechanisms ([`RrtConnectOptions`]): `default` leaves
+//! them to the library's rule, `plain` turns all off, `all` all on, a list turns on those
+//! named and off the others.
 //!
 //! `--state-cost` also times, on each set's first problem, 80,000 random states checked
 //! by [`Checker`] one at a time and by [`LaneChecker`] 8 at a time, and prints ns per state.
@@ -28,7 +32,7 @@ use std::time::Instant;
 
 use std::cell::RefCell;
 
-use cfree::plan::{plan, plan_chunked, PlanOptions, PlannerKind, Problem};
+use cfree::plan::{plan, plan_chunked, PlanOptions, PlannerKind, Problem, RrtConnectOptions};
 use cfree::robot::{mbm, Checker, LaneChecker, Robot, LANES};
 use cfree::space::{Metric, Space};
 
@@ -47,6 +51,33 @@ struct Args {
     exact: bool,
     state_cost: bool,
     time_limit: f64,
+    rrtc: RrtConnectOptions,
+}
+
+/// `--rrtc`'s value.
+fn rrtc(v: &str) -> Result<RrtConnectOptions, String> {
+    Ok(match v {
+        "default" => RrtConnectOptions::default(),
+        "plain" => RrtConnectOptions::PLAIN,
+        "all" => RrtConnectOptions::ALL,
+        list => {
+            let mut o = RrtConnectOptions::PLAIN;
+            for k in list.split(',') {
+                match k {
+                    "straight" => o.straight_first = Some(true),
+                    "domain" => o.dynamic_domain = Some(true),
+                    "balance" => o.balance = Some(true),
+                    "equal" => o.equal_steps = Some(true),
+                    _ => {
+                        return Err(format!(
+                            "--rrtc: unknown mechanism {k} (straight, domain, balance, equal)"
+                        ))
+                    }
+                }
+            }
+            o
+        }
+    })
 }
 
 fn args() -> Result<Args, String> {
@@ -62,6 +93,7 @@ fn args() -> Result<Args, String> {
         exact: false,
         state_cost: false,
         time_limit: PlanOptions::default().time_limit,
+        rrtc: RrtConnectOptions::default(),
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -76,6 +108,7 @@ fn args() -> Result<Args, String> {
             "--state-cost" => a.state_cost = true,
             "--csv" => a.csv = Some(PathBuf::from(val()?)),
             "--time-limit" => a.time_limit = val()?.parse().map_err(|e| format!("--time-limit: {e}"))?,
+            "--rrtc" => a.rrtc = rrtc(&val()?)?,
             "--limit" => a.limit = val()?.parse().map_err(|e| format!("--limit: {e}"))?,
             "--sets" => a.sets = val()?.split(',').map(str::to_string).collect(),
             _ => return Err(format!("unknown argument {k}")),
@@ -197,8 +230,9 @@ fn main() {
             }
         };
     let range = if a.robot == "ur5" { 1.5 } else { 1.0 };
-    let mut csv =
-        String::from("set,index,valid,solved,time_s,iterations,checks,waypoints,length,bad_motions\n");
+    let mut csv = String::from(
+        "set,index,valid,solved,time_s,iterations,checks,waypoints,length,bad_motions,vertices\n",
+    );
     let (mut times, mut total, mut valid, mut solved, mut bad_paths) = (Vec::new(), 0, 0, 0, 0);
     let mut load_time = 0.0;
     let (mut lane_batches, mut confirmed) = (0u64, 0u64);
@@ -223,7 +257,7 @@ fn main() {
             let mut checker = LaneChecker::new(&robot, &env);
             let ok = checker.is_valid(&req.start) && checker.is_valid(&req.goal);
             if !ok {
-                csv.push_str(&format!("{set},{i},0,0,,,,,,\n"));
+                csv.push_str(&format!("{set},{i},0,0,,,,,,,\n"));
                 continue;
             }
             valid += 1;
@@ -238,6 +272,7 @@ fn main() {
                 max_iterations: 1_000_000,
                 time_limit: a.time_limit,
                 simplify: a.simplify,
+                rrtc: a.rrtc,
                 ..PlanOptions::default()
             };
             let problem = Problem::new(space.clone(), &req.start, &req.goal);
@@ -268,17 +303,21 @@ fn main() {
                     let bad = recheck(&space, &r.path, space.dim(), 1.0 / 1024.0, &mut checker);
                     bad_paths += usize::from(bad > 0);
                     csv.push_str(&format!(
-                        "{set},{i},1,1,{dt:.9},{},{},{},{:.6},{bad}\n",
+                        "{set},{i},1,1,{dt:.9},{},{},{},{:.6},{bad},{}\n",
                         r.iterations,
                         r.checks,
                         r.path.len() / space.dim(),
-                        r.length
+                        r.length,
+                        r.vertices
                     ));
                 }
-                Ok(r) => csv.push_str(&format!("{set},{i},1,0,{dt:.9},{},{},,,\n", r.iterations, r.checks)),
+                Ok(r) => csv.push_str(&format!(
+                    "{set},{i},1,0,{dt:.9},{},{},,,,{}\n",
+                    r.iterations, r.checks, r.vertices
+                )),
                 Err(e) => {
                     eprintln!("mbm: {set} {i}: {e}");
-                    csv.push_str(&format!("{set},{i},1,0,,,,,,\n"));
+                    csv.push_str(&format!("{set},{i},1,0,,,,,,,\n"));
                 }
             }
         }
@@ -287,12 +326,13 @@ fn main() {
     times.sort_by(f64::total_cmp);
     let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
     println!(
-        "cfree {} {} (sphere model, {}, seed {}{}): valid {valid} / solved {solved} / total {total}",
+        "cfree {} {} (sphere model, {}, seed {}{}, rrtc {:?}): valid {valid} / solved {solved} / total {total}",
         a.robot,
         a.planner.name(),
         if a.exact { "f64 scalar checks" } else { "f32x8 lane checks" },
         a.seed,
-        if a.simplify { ", simplified" } else { "" }
+        if a.simplify { ", simplified" } else { "" },
+        a.rrtc
     );
     println!(
         "planning time: median {:.1} us, mean {:.1} us, p95 {:.1} us, max {:.1} us",

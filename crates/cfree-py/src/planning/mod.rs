@@ -109,6 +109,13 @@ pub use scene::{view_html, PyScene};
 /// `scene`, `space`, `is_valid` and `clearance` do not go with `robot`. `cfree.Planner(robot=,
 /// world=, start=, goal=)` keeps the search across solves.
 ///
+/// `rrtc`: RRT-Connect's optional mechanisms, a dict of bools by name — "straight_first"
+/// (the straight motion start → goal before any tree grows), "dynamic_domain" (a node
+/// whose extension failed drops the samples beyond its radius), "balance" (the smaller
+/// tree goes on while the other has twice its nodes), "equal_steps" (connect in equal
+/// steps); those not given keep the default, all on (cfree.plan's Rust docs:
+/// `RrtConnectOptions`). Other planners ignore them.
+///
 /// `samples`: the batch size of the batch planners (fmt: its batch, 1000; bitstar: per
 /// batch, 100); the other planners refuse it by name.
 ///
@@ -139,7 +146,7 @@ pub use scene::{view_html, PyScene};
     k = None, radius = None, interpolate = false, batch = None, deterministic = None, validation = None,
     clearance = None, robot_radius = None, goal_distance = None, goal_sampler = None,
     valid_sampler = None, objective = None, cost_threshold = None, state_cost = None,
-    on_solution = None, samples = None, robot = None, world = None, _search = None))]
+    on_solution = None, samples = None, robot = None, world = None, rrtc = None, _search = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -178,6 +185,7 @@ pub fn plan(
     samples: Option<usize>,
     robot: Option<Bound<'_, PyAny>>,
     world: Option<Bound<'_, PyAny>>,
+    rrtc: Option<std::collections::HashMap<String, bool>>,
     _search: Option<Bound<'_, crate::planner_obj::PyPlanner>>,
 ) -> PyResult<PyPlanResult> {
     let mut o = match &scene {
@@ -275,6 +283,9 @@ pub fn plan(
         o.goal_bias = goal_bias;
     }
     o.interpolate = interpolate;
+    if let Some(m) = rrtc {
+        rrtc_arg(&mut o.rrtc, m)?;
+    }
     let interrupt = hooks.interrupt.clone();
     o.stop = Some(interrupt.hook());
     if let Some(f) = on_solution {
@@ -377,4 +388,26 @@ fn plan_space(scene: &Option<PyRef<'_, PyScene>>, space: &Option<AnySpace>) -> O
         (Some(sc), None) => Some(sc.inner.space.clone()),
         (None, None) => None,
     }
+}
+
+/// `rrtc=`: the named mechanisms of [`cfree::plan::RrtConnectOptions`] set on or off.
+fn rrtc_arg(
+    o: &mut cfree::plan::RrtConnectOptions,
+    m: std::collections::HashMap<String, bool>,
+) -> PyResult<()> {
+    for (k, v) in m {
+        let slot = match k.as_str() {
+            "straight_first" => &mut o.straight_first,
+            "dynamic_domain" => &mut o.dynamic_domain,
+            "balance" => &mut o.balance,
+            "equal_steps" => &mut o.equal_steps,
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "rrtc: unknown mechanism {k:?} (straight_first, dynamic_domain, balance, equal_steps)"
+                )))
+            }
+        };
+        *slot = Some(v);
+    }
+    Ok(())
 }

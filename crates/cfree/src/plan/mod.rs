@@ -79,6 +79,9 @@ pub use path::{
     DEFAULT_ROPE_EQUIVALENCE,
 };
 pub use prm::Roadmap;
+pub use rrt_connect::{
+    RrtConnectOptions, RrtConnectSettings, DOMAIN_ALPHA, DOMAIN_MIN_RADIUS, DOMAIN_RADIUS,
+};
 pub use session::{Search, Session};
 pub use simplify::{interpolate_path, path_length};
 
@@ -424,6 +427,9 @@ pub struct PlanOptions {
     /// its best solution, and once when a first-solution planner finds its path (OMPL's
     /// intermediate-solution callback); returning false stops the planner as a time limit does.
     pub on_solution: Option<SolutionHook>,
+    /// RRT-Connect's optional mechanisms (straight motion first, dynamic domain, tree
+    /// balance, equal connect steps): unset ones by [`RrtConnectOptions::resolve`]'s rule.
+    pub rrtc: RrtConnectOptions,
 }
 
 /// The function behind a [`SolutionHook`]: (path, cost) → whether to go on.
@@ -520,6 +526,7 @@ impl Default for PlanOptions {
             cost_threshold: None,
             samples: 0,
             on_solution: None,
+            rrtc: RrtConnectOptions::default(),
         }
     }
 }

@@ -512,8 +512,15 @@ fn every_planner_returns_within_its_time_limit_under_adversarial_parameters() {
             }
         }
     }
-    let o =
-        PlanOptions { time_limit: 1.0, max_iterations: usize::MAX, range: 1e-11, ..opts("rrtconnect", 1) };
+    // The straight motion start → goal runs along the slit (y = 0.5): valid, so RRT-Connect's
+    // straight motion first is off here, for the connect loop to meet the limit.
+    let o = PlanOptions {
+        time_limit: 1.0,
+        max_iterations: usize::MAX,
+        range: 1e-11,
+        rrtc: RrtConnectOptions { straight_first: Some(false), ..Default::default() },
+        ..opts("rrtconnect", 1)
+    };
     let t = std::time::Instant::now();
     let r = plan(&problem, wall, &o).unwrap();
     let elapsed = t.elapsed().as_secs_f64();
