@@ -365,7 +365,7 @@ fn turn(it: usize, lens: [usize; 2], balance: bool) -> (usize, usize) {
 /// distance cut into ⌈distance / range⌉ equal steps, padded by 1e-9 of a step so that
 /// rounding leaves no sliver of a last step.
 fn connect_step(equal: bool, distance: f64, range: f64) -> f64 {
-    if !equal || !(distance > range) || !distance.is_finite() {
+    if !equal || distance <= range || !distance.is_finite() {
         return range;
     }
     let n = (distance / range).ceil();
