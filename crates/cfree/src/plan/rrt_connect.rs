@@ -94,9 +94,9 @@ impl RrtConnectOptions {
 
     /// The choices, the unset ones by the default rule: **every mechanism on, in every
     /// space.** Measured (bench/results/mbm-2026-12-18e.md): on the arms they cut the
-    /// checked states 2–10× (Fetch's median planning time 3×); on the SE(2) scenes
-    /// (narrow passage, maze, bug trap; 100 seeds) the median iterations and checks move
-    /// within ±8%, both ways, the times within the noise. The dynamic domain is what
+    /// checked states ~3× and the mean planning time 3–6× (Panda, UR5, Fetch); on the
+    /// SE(2) scenes (narrow passage, maze, bug trap; 100 seeds) the median iterations and
+    /// checks move within ±8%, both ways, the times within the noise. The dynamic domain is what
     /// differs most between the two: its radii are multiples of the range, and a range of
     /// 0.2 × the extent (the default) gives radii of 0.8 × the extent, which drop few
     /// samples, while an arm's range of 1 rad in a space of extent ~10 drops most.
