@@ -10,7 +10,7 @@ use crate::space::{Metric, RealVector};
 
 /// The unit square with a wall at x ∈ [0.45, 0.55] open only for y ∈ [0.7, 0.8].
 fn wall(q: &[f64]) -> bool {
-    !((0.45..=0.55).contains(&q[0]) && !(0.7..=0.8).contains(&q[1]))
+    !(0.45..=0.55).contains(&q[0]) || (0.7..=0.8).contains(&q[1])
 }
 
 fn opts(rrtc: RrtConnectOptions, seed: u64) -> PlanOptions {
