@@ -436,8 +436,10 @@ def plan(
     robot: a cfree.Robot; the plan runs in its planning group's joint space, every state
     and motion checked by its sphere model (the 8-lane checker, Robot.is_valid's answers)
     among world (a cfree.Environment from cfree.mbm.load; None: self-collision only); goal
-    one configuration or an (n, dof) array of several; motions also checked at most 1/32 rad
-    apart. Not with scene, space, is_valid or clearance.
+    one configuration or an (n, dof) array of several; validation "discrete" (the default
+    with robot: motions checked at most 1/32 rad apart) or "certified" (every state of every
+    motion proven free by the sphere model's clearance; slower). Not with scene, space,
+    is_valid or clearance.
 
     goal: a state, an (n, d) array or list of states (any reached ends the search), or a
     callable goal(q) -> bool (a goal region; goal_distance(q) -> float and

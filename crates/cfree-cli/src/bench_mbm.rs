@@ -1,20 +1,24 @@
-//! `cfree bench mbm --robot panda|ur5|fetch [--set NAME]... [--limit N] [--data DIR]`: plans
-//! MotionBenchMaker's problems (`<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a
-//! temporary folder) with RRT-Connect (or `--planner`) on the robot's sphere model, VAMP's
-//! settings (motions checked every 1/32, range 1.0, 1.5 for the UR5, 1,000,000 iterations, no
-//! time limit), and prints what VAMP's evaluation script prints: valid / solved / total,
-//! median and mean planning time and simplification time; plus the 95th percentile and how
-//! many returned paths (raw and simplified) have a motion in collision at a re-check every
-//! 1/1024 rad (`cfree plan` falls back to the raw path when the simplified one fails it).
+//! `cfree bench mbm --robot panda|ur5|fetch [--set NAME]... [--limit N] [--data DIR]
+//! [--validation certified|discrete|both]`: plans MotionBenchMaker's problems
+//! (`<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a temporary folder) with
+//! RRT-Connect (or `--planner`) on the robot's sphere model, VAMP's settings (range 1.0, 1.5
+//! for the UR5, 1,000,000 iterations, no time limit), motions certified (the default, every
+//! state proven free) or discrete (checked every 1/32, VAMP's), and prints what VAMP's
+//! evaluation script prints: valid / solved / total, median and mean planning time and
+//! simplification time; plus the 95th percentile, the clearance queries per plan (certified)
+//! and how many returned paths (raw and simplified) have a motion in collision at a re-check
+//! every 1/1024 rad (`cfree plan` falls back to the raw path when the simplified one fails it).
+//! `--validation both` plans every problem both ways, one after the other (so a loaded
+//! machine slows both alike), and prints a block per mode and the ratio of the medians.
 //!
 //! Planning time is the wall time of the planner on the raw path (start and goal checks,
 //! planning, the re-check of every returned motion); simplification time is the same plan
 //! with simplification (same seed: the same search) less that time. A problem is valid when
-//! its start and goal are free. Cost: two plans per valid problem; the bar redraws at most
-//! every 0.1 s and is hidden when stderr is not a terminal.
+//! its start and goal are free. Cost: two plans per valid problem and mode; the bar redraws at
+//! most every 0.1 s and is hidden when stderr is not a terminal.
 
 use crate::CliError;
-use cfree::plan::{PlanOptions, PlannerKind};
+use cfree::plan::{PlanOptions, PlannerKind, Validation};
 use cfree::scene::{RobotFiles, Scene, MBM_ROBOTS};
 use clap::Args;
 use std::io::IsTerminal;
@@ -47,6 +51,21 @@ pub struct MbmArgs {
     /// Seed of every plan.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Motion validation: certified (every state proven free), discrete (states every 1/32,
+    /// VAMP's) or both (each problem both ways, interleaved).
+    #[arg(long, default_value = "certified")]
+    pub validation: String,
+}
+
+/// What one validation mode collects over the problems.
+#[derive(Default)]
+struct Tally {
+    solved: usize,
+    bad_raw: usize,
+    bad_paths: usize,
+    plan_t: Vec<f64>,
+    simp_t: Vec<f64>,
+    queries: Vec<f64>,
 }
 
 /// A temporary folder removed when dropped.
@@ -82,6 +101,12 @@ pub fn run(a: &MbmArgs) -> Result<(), CliError> {
         return Err(CliError(format!("--set: '{s}' is not one of {}", MBM_SETS.join(", "))));
     }
     let planner: PlannerKind = a.planner.parse()?;
+    let modes: Vec<Validation> = match a.validation.as_str() {
+        "both" => vec![Validation::Discrete, Validation::Certified],
+        v => vec![v.parse().map_err(|e: cfree::Error| {
+            CliError(format!("--validation: {e} (or 'both': each problem both ways)"))
+        })?],
+    };
     let data = a.data.as_ref().map(PathBuf::from).unwrap_or_else(cfree::scene::robot_data_dir);
     let archive = data.join(&a.robot).join("problems.tar.bz2");
     if !archive.is_file() {
@@ -117,9 +142,8 @@ pub fn run(a: &MbmArgs) -> Result<(), CliError> {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let (mut total, mut valid, mut solved, mut bad_raw, mut bad_paths) =
-        (0usize, 0usize, 0usize, 0usize, 0usize);
-    let (mut plan_t, mut simp_t) = (Vec::new(), Vec::new());
+    let (mut total, mut valid) = (0usize, 0usize);
+    let mut tallies: Vec<Tally> = modes.iter().map(|_| Tally::default()).collect();
     let t_all = Instant::now();
     for set in &sets {
         let folder = tmp.0.join("problems").join(format!("{set}_{}", a.robot));
@@ -135,47 +159,71 @@ pub fn run(a: &MbmArgs) -> Result<(), CliError> {
                 Err(e) => return Err(CliError(format!("{set} {i}: {e}"))),
             };
             valid += 1;
-            let raw = PlanOptions {
-                planner,
-                seed: a.seed,
-                time_limit: f64::INFINITY,
-                max_iterations: 1_000_000,
-                simplify: false,
-                ..scene.planner.clone()
-            };
-            let t = Instant::now();
-            let r = scene.plan(&raw)?;
-            let dt = t.elapsed().as_secs_f64();
-            if !r.solved {
-                continue;
-            }
-            let t = Instant::now();
-            let rs = scene.plan(&PlanOptions { simplify: true, ..raw.clone() })?;
-            let ds = t.elapsed().as_secs_f64();
-            solved += 1;
-            plan_t.push(dt);
-            simp_t.push((ds - dt).max(0.0));
             let arm = scene.arm.as_ref().expect("an MBM scene is an arm scene");
-            let step = crate::plan_cmd::ARM_RECHECK_STEP;
-            bad_raw += usize::from(arm.bad_motions(&scene.space, &r.path, step) > 0);
-            bad_paths += usize::from(arm.bad_motions(&scene.space, &rs.path, step) > 0);
-            bar.set_message(format!("solved {solved}/{valid} valid"));
+            let problem = scene.problem();
+            for (&validation, t) in modes.iter().zip(tallies.iter_mut()) {
+                let raw = PlanOptions {
+                    planner,
+                    seed: a.seed,
+                    time_limit: f64::INFINITY,
+                    max_iterations: 1_000_000,
+                    simplify: false,
+                    validation,
+                    ..scene.planner.clone()
+                };
+                let t0 = Instant::now();
+                let (r, queries) = arm.plan_counted(&problem, &raw)?;
+                let dt = t0.elapsed().as_secs_f64();
+                if !r.solved {
+                    continue;
+                }
+                let t0 = Instant::now();
+                let rs = arm.plan(&problem, &PlanOptions { simplify: true, ..raw.clone() })?;
+                let ds = t0.elapsed().as_secs_f64();
+                t.solved += 1;
+                t.plan_t.push(dt);
+                t.simp_t.push((ds - dt).max(0.0));
+                t.queries.push(queries as f64);
+                let step = crate::plan_cmd::ARM_RECHECK_STEP;
+                t.bad_raw += usize::from(arm.bad_motions(&scene.space, &r.path, step) > 0);
+                t.bad_paths += usize::from(arm.bad_motions(&scene.space, &rs.path, step) > 0);
+            }
+            bar.set_message(format!("solved {}/{valid} valid", tallies[0].solved));
         }
     }
     bar.finish_and_clear();
-    let (pm, pa, p95) = stats(&mut plan_t);
-    let (sm, sa, _) = stats(&mut simp_t);
-    println!(
-        "cfree bench mbm {} ({}, sphere model, seed {}): valid {valid} / solved {solved} / total {total}",
-        a.robot,
-        planner.name(),
-        a.seed
-    );
-    println!("planning time: median {:.1} us, mean {:.1} us, p95 {:.1} us", pm * 1e6, pa * 1e6, p95 * 1e6);
-    println!("simplification time: median {:.1} us, mean {:.1} us", sm * 1e6, sa * 1e6);
-    println!(
-        "paths with a motion in collision at a re-check every 1/1024 rad: raw {bad_raw} of {solved}, simplified {bad_paths} of {solved}; all {:.2} s",
-        t_all.elapsed().as_secs_f64()
-    );
+    let mut medians = Vec::new();
+    for (&validation, t) in modes.iter().zip(tallies.iter_mut()) {
+        let (pm, pa, p95) = stats(&mut t.plan_t);
+        let (sm, sa, _) = stats(&mut t.simp_t);
+        let (qm, qa, q95) = stats(&mut t.queries);
+        medians.push(pm);
+        let solved = t.solved;
+        println!(
+            "cfree bench mbm {} ({}, sphere model, {} motions, seed {}): valid {valid} / solved {solved} / total {total}",
+            a.robot,
+            planner.name(),
+            validation.name(),
+            a.seed
+        );
+        println!(
+            "planning time: median {:.1} us, mean {:.1} us, p95 {:.1} us",
+            pm * 1e6,
+            pa * 1e6,
+            p95 * 1e6
+        );
+        println!("simplification time: median {:.1} us, mean {:.1} us", sm * 1e6, sa * 1e6);
+        if validation == Validation::Certified {
+            println!("clearance queries per plan (raw): median {qm:.0}, mean {qa:.0}, p95 {q95:.0}");
+        }
+        println!(
+            "paths with a motion in collision at a re-check every 1/1024 rad: raw {} of {solved}, simplified {} of {solved}",
+            t.bad_raw, t.bad_paths
+        );
+    }
+    if medians.len() == 2 {
+        println!("median planning time, certified / discrete: {:.2}", medians[1] / medians[0]);
+    }
+    println!("all {:.2} s", t_all.elapsed().as_secs_f64());
     Ok(())
 }

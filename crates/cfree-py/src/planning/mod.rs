@@ -103,8 +103,10 @@ pub use scene::{view_html, PyScene};
 /// None: self-collision only), every state and motion checked by the robot's sphere model
 /// (the fused 8-lane checker, the same answers as `Robot.is_valid`), the GIL released.
 /// `start` is a joint configuration, `goal` one or an (n, dof) array of several (any reached
-/// ends the search). The options keep their meaning; motions are also checked at most every
-/// 1/32 rad (VAMP's resolution) apart. A start or goal of the wrong length, not finite,
+/// ends the search). The options keep their meaning; `validation="discrete"` (the default
+/// with robot=) checks motions at most every 1/32 rad (VAMP's resolution) apart,
+/// `validation="certified"` proves every state of every motion free with the sphere model's
+/// clearance (slower; `result.validation` says which ran). A start or goal of the wrong length, not finite,
 /// outside the joint limits or in collision is a ValueError naming `start` or `goal`;
 /// `scene`, `space`, `is_valid` and `clearance` do not go with `robot`. `cfree.Planner(robot=,
 /// world=, start=, goal=)` keeps the search across solves.
@@ -253,7 +255,9 @@ pub fn plan(
     // A boolean is_valid cannot be certified: discrete unless a clearance callable comes
     // with it, or certified was asked for (an error then, from cfree::plan, naming
     // `validation`).
-    if is_valid.is_some() || scene.is_none() {
+    if arm.is_some() {
+        o.validation = robot::ROBOT_VALIDATION;
+    } else if is_valid.is_some() || scene.is_none() {
         o.validation = if clearance.is_some() { Validation::Certified } else { Validation::Discrete };
     }
     if clearance.is_some() && is_valid.is_none() {

@@ -1,24 +1,34 @@
 //! `cfree.plan(robot=..., world=...)`: planning in a robot arm's configuration space with the
-//! fused lane checker.
+//! fused lane checker, motions certified by the sphere model's clearance.
 //!
 //! The space is the planning group's ([`cfree::robot::Group::space`]: R^n over the joint
-//! limits, L2, radians; SO(2) for continuous joints). States and motions are checked by
-//! [`LaneChecker`] (FK and sphere tests over [`LANES`] states of one motion at once, f32
-//! lanes confirmed in f64: exactly the answers of the f64 [`cfree::robot::Checker`]), the
-//! motions through [`cfree::plan::plan_chunked`] in chunks of [`LANES`] states, as
-//! `examples/mbm.rs` plans from Rust. Every option keeps its `cfree.plan` meaning; besides
-//! `resolution` (a fraction of the extent), motions are checked at most every
-//! [`ROBOT_MAX_STEP`] rad apart (VAMP's 1/32), the finer of the two winning. The returned path
-//! is re-checked by the planner's final check (the same lane checker, every motion).
+//! limits, L2, radians; SO(2) for continuous joints). States are checked by [`LaneChecker`]
+//! (FK and sphere tests over [`LANES`] states at once, f32 lanes confirmed in f64: exactly the
+//! answers of the f64 [`cfree::robot::Checker`]). Motions, by `validation`:
 //!
-//! Cost: one [`LaneChecker`] built per plan (O(links + spheres + obstacles)); then the core
-//! planner's, one batch of 8 states per chunk of a motion; the GIL is released throughout
-//! (callables given as hooks — `on_solution`, goal or sampler callables — take it back).
+//! - `"certified"`: every state on a motion proven free by
+//!   [`ArmClearance`] (exact sphere-to-obstacle distances and a bound on how fast any sphere
+//!   centre moves), through [`cfree::plan::plan_with_clearance`]; a returned path never passes
+//!   through an obstacle. A clearance objective (`objective="clearance"`) works with it.
+//! - `"discrete"` ([`ROBOT_VALIDATION`], the default: certified measured far more than 5× slower
+//!   on MotionBenchMaker, `bench/results/arm-certified-2026-12-18e.md`): states at most
+//!   [`ROBOT_MAX_STEP`] rad apart (VAMP's 1/32; `resolution`, a
+//!   fraction of the extent, when finer), in chunks of [`LANES`] states through
+//!   [`cfree::plan::plan_chunked`], as `examples/mbm.rs` plans from Rust: what lies between the
+//!   states is assumed free.
+//!
+//! The returned path is re-checked by the planner's final check (every motion, the same way).
+//!
+//! Cost: one [`LaneChecker`] (and for certified, one [`ArmClearance`]) built per plan
+//! (O(links + spheres × (joints + obstacles))); then the core planner's: a certified motion is
+//! one clearance query far from obstacles, about (its sweep near an obstacle) / (the distance)
+//! near one. The GIL is released throughout (callables given as hooks — `on_solution`, goal or
+//! sampler callables — take it back).
 
 use std::cell::RefCell;
 
-use cfree::plan::{plan_chunked, PlanOptions, PlanResult, Problem, Search};
-use cfree::robot::{Environment, LaneChecker, LANES};
+use cfree::plan::{plan_chunked, plan_with_clearance, PlanOptions, PlanResult, Problem, Search, Validation};
+use cfree::robot::{ArmClearance, Environment, LaneChecker, LANES};
 use cfree::space::AnySpace;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -29,6 +39,10 @@ use crate::value_err;
 /// The largest gap, in radians (L2 over the group's joints), between the states a motion
 /// is checked at: VAMP 0.6.4's resolution, so that the paths compare with its benchmark.
 pub(super) const ROBOT_MAX_STEP: f64 = 1.0 / 32.0;
+
+/// `validation` with `robot=` when none is given: discrete (VAMP's checks; certified is asked
+/// for by name — measured far slower, see the module doc).
+pub(super) const ROBOT_VALIDATION: Validation = Validation::Discrete;
 
 /// `robot=` and `world=` as given to `cfree.plan`.
 pub(super) struct RobotArgs<'py> {
@@ -114,8 +128,9 @@ pub(super) fn robot_options(o: &mut PlanOptions) {
     }
 }
 
-/// Plans `problem` for the robot among its world with the lane checker, the GIL released;
-/// continues `search` when a `cfree.Planner` solves.
+/// Plans `problem` for the robot among its world with the lane checker (motions certified or
+/// discrete as `o.validation` says), the GIL released; continues `search` when a
+/// `cfree.Planner` solves.
 pub(super) fn plan_robot(
     py: Python<'_>,
     args: &RobotArgs<'_>,
@@ -130,6 +145,13 @@ pub(super) fn plan_robot(
     let r = py.allow_threads(|| {
         let c = RefCell::new(LaneChecker::new(robot, env));
         let state = |q: &[f64]| c.borrow_mut().is_valid(q);
+        if o.validation == Validation::Certified || o.objective.needs_clearance() {
+            let clearance = ArmClearance::new(robot, env);
+            return match search {
+                Some(s) => s.plan_with_clearance(problem, state, clearance, o),
+                None => plan_with_clearance(problem, state, clearance, o),
+            };
+        }
         let motion = |s: &[f64], out: &mut [bool]| c.borrow_mut().motion_rows(s, out);
         match search {
             Some(s) => s.plan_chunked(problem, state, motion, LANES, o),

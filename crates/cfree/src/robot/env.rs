@@ -7,6 +7,10 @@
 //! distance √(max(ρ − R, 0)² + max(|p_z| − H, 0)²), ρ = √(p_x² + p_y²) — exact, not a
 //! capsule; a sphere at |p − c'| − r'. Each obstacle keeps a bounding sphere for a first
 //! cheap test. Cost per query: one test per obstacle (a rotation and a clamp), O(obstacles).
+//!
+//! [`Obstacle::distance`] is the same distance as a number (exact in f64, 0 inside the solid),
+//! for the clearance queries of certified arm motions (`clearance.rs`); the tests compare it
+//! with a sampled oracle.
 
 use super::pose::{self, Iso};
 use crate::{Error, Result};
@@ -108,6 +112,44 @@ impl Obstacle {
                 er * er + ez * ez <= r * r
             }
         }
+    }
+}
+
+impl Obstacle {
+    /// The exact distance from the point `c` to this solid obstacle (0 on or inside it): a
+    /// box |p − clamp(p, −h, h)|, a cylinder √(max(ρ − R, 0)² + max(|p_z| − H, 0)²), a
+    /// sphere max(|c − t| − r, 0), p = Rᵀ(c − t) in the obstacle's frame.
+    #[inline]
+    pub fn distance(&self, c: [f64; 3]) -> f64 {
+        match self.shape {
+            Shape::Sphere { radius } => {
+                let d = [c[0] - self.pose[9], c[1] - self.pose[10], c[2] - self.pose[11]];
+                ((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - radius).max(0.0)
+            }
+            Shape::Box { half } => {
+                let p = pose::apply_inverse(&self.pose, c);
+                let mut g = 0.0;
+                for i in 0..3 {
+                    let e = (p[i].abs() - half[i]).max(0.0);
+                    g += e * e;
+                }
+                g.sqrt()
+            }
+            Shape::Cylinder { radius, half_length } => {
+                let p = pose::apply_inverse(&self.pose, c);
+                let er = ((p[0] * p[0] + p[1] * p[1]).sqrt() - radius).max(0.0);
+                let ez = (p[2].abs() - half_length).max(0.0);
+                (er * er + ez * ez).sqrt()
+            }
+        }
+    }
+
+    /// A lower bound on [`Obstacle::distance`] from the bounding sphere alone:
+    /// |c − t| − bound (negative near or inside it).
+    #[inline(always)]
+    pub fn bound_distance(&self, c: [f64; 3]) -> f64 {
+        let d = [c[0] - self.pose[9], c[1] - self.pose[10], c[2] - self.pose[11]];
+        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - self.bound
     }
 }
 

@@ -11,6 +11,7 @@
 //! | `spheres.rs` | [`SphereModel`]: spheres per link, bounding spheres, self-collision pairs | O(spheres²), once |
 //! | `env.rs` | [`Environment`]: boxes, exact cylinders, spheres; exact sphere tests | O(obstacles) per sphere |
 //! | `check.rs` | [`Robot`], [`Checker`]: state validity with early exit and bounding-sphere culling | FK + O(spheres × obstacles) worst case |
+//! | `clearance.rs` | [`ArmClearance`]: exact sphere-model clearance (early exit at `enough`) and a joint-space bound on how fast any sphere centre moves, for certified motions | FK + the pairs not culled per query; O(spheres × dof) per motion bound |
 //! | `lanes/` | [`LaneChecker`]: FK and sphere checks fused over 8 configurations in f32 lanes (AVX2 chosen at run time), f64-confirmed: the same answers as [`Checker`] | one FK and the culled tests per 8 states |
 //! | `mbm.rs` | MotionBenchMaker scene and request YAML | O(file) |
 //!
@@ -21,6 +22,7 @@
 //! a [`Group`] picks some of them and holds the others.
 
 mod check;
+mod clearance;
 mod env;
 mod fk;
 mod group;
@@ -32,6 +34,7 @@ mod spheres;
 mod srdf;
 
 pub use check::{Checker, Robot};
+pub use clearance::ArmClearance;
 pub use env::{Environment, Obstacle, Shape};
 pub use fk::POSE_LEN;
 pub use group::Group;
@@ -41,5 +44,7 @@ pub use pose::Iso;
 pub use spheres::SphereModel;
 pub use srdf::{GroupMember, Srdf};
 
+#[cfg(test)]
+mod clearance_tests;
 #[cfg(test)]
 mod tests;

@@ -3,7 +3,7 @@
 //! ([`Scene::parse_arm`]) or from a MotionBenchMaker scene / request pair
 //! ([`Scene::from_mbm`]). Both build the same [`Scene`]: its space is the group's joint space,
 //! its [`Scene::arm`] holds the robot and the obstacles, and [`Scene::plan`] plans with the
-//! fused lane checker ([`LaneChecker`]) over chunks of a motion's states.
+//! fused lane checker ([`LaneChecker`]) and certifies its motions.
 //!
 //! ```toml
 //! name = "panda_shelf"
@@ -23,16 +23,21 @@
 //! [query]
 //! start = [0.0, -0.78, 0.0, -2.36, 0.0, 1.57, 0.78]   # group order
 //! goal = [...]               # or goals = [[...], [...]], or mbm_request = "request0001.yaml"
-//! [planner]                  # as in other scenes; validation is discrete
+//! [planner]                  # as in other scenes; validation = "certified" (default) | "discrete"
 //! ```
 //!
-//! Motions are validated discretely, states at most [`ARM_MAX_STEP`] apart (VAMP's
-//! resolution, L2 in radians / metres); there is no clearance query, so certified validation
-//! is refused. Every error names the file, the field and the value: a missing URDF, a held
-//! joint the robot lacks, a start or goal of the wrong length, with NaN, outside the limits or
-//! in collision. Cost: loading the files, O(size); [`Scene::is_valid`] on an arm scene builds a
-//! [`Checker`] per call (FK plus a reach filter over links × obstacles) — planners go through
-//! [`Scene::plan`], which builds its checker once.
+//! Motions are certified by default ([`Validation::Certified`]): every state on a motion is
+//! proven free by the sphere model's clearance queries ([`ArmClearance`]: exact sphere-to-box,
+//! -cylinder and -sphere distances and a joint-space bound on how fast any sphere centre moves),
+//! so a returned path never passes through an obstacle between its checked states. States
+//! (samples, start, goal) are still checked by the fused [`LaneChecker`]. `validation =
+//! "discrete"` checks states at most [`ARM_MAX_STEP`] apart instead (VAMP's resolution, L2 in
+//! radians / metres), in chunks of [`LANES`] states: faster, but what lies between the states
+//! is assumed free. Every error names the file, the field and the value: a missing URDF, a
+//! held joint the robot lacks, a start or goal of the wrong length, with NaN, outside the
+//! limits or in collision. Cost: loading the files, O(size); [`Scene::is_valid`] on an arm
+//! scene builds a [`Checker`] per call (FK plus a reach filter over links × obstacles) —
+//! planners go through [`Scene::plan`], which builds its checker (and clearance) once.
 
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -42,8 +47,10 @@ use super::schema::{FileArmScene, FilePlanner};
 use super::shapes::shape;
 use super::{bad, Placement, Scene};
 use crate::collide::{Robot as RigidRobot, Shape as RigidShape, World};
-use crate::plan::{plan_chunked, PlanOptions, PlanResult, Problem, Validation};
-use crate::robot::{mbm, pose, Checker, Environment, Group, LaneChecker, Obstacle, Robot, Shape, LANES};
+use crate::plan::{plan_chunked, plan_with_clearance, PlanOptions, PlanResult, Problem, Validation};
+use crate::robot::{
+    mbm, pose, ArmClearance, Checker, Environment, Group, LaneChecker, Obstacle, Robot, Shape, LANES,
+};
 use crate::space::{AnySpace, Metric, Space};
 use crate::{Error, Result};
 
@@ -173,24 +180,32 @@ impl ArmScene {
         Checker::new(&self.robot, &self.env).is_valid(q)
     }
 
-    /// Plans `problem` on the sphere model: states by [`LaneChecker::is_valid`], motions in
-    /// chunks of [`LANES`] states. Certified validation is refused (no clearance query).
+    /// Plans `problem` on the sphere model: states by [`LaneChecker::is_valid`]; motions
+    /// certified by [`ArmClearance`] ([`Validation::Certified`]) or checked discretely in
+    /// chunks of [`LANES`] states ([`Validation::Discrete`]), as `opts` says.
     pub fn plan(&self, problem: &Problem<AnySpace>, opts: &PlanOptions) -> Result<PlanResult> {
-        if opts.validation == Validation::Certified {
-            return Err(Error::invalid(
-                "validation",
-                "certified",
-                "an arm scene has no clearance query: use discrete (states at most 1/32 apart)",
-            ));
-        }
+        self.plan_counted(problem, opts).map(|(r, _)| r)
+    }
+
+    /// [`ArmScene::plan`], also handing back how many clearance queries it made (certified
+    /// motions, or an objective that needs clearance; 0 otherwise).
+    pub fn plan_counted(&self, problem: &Problem<AnySpace>, opts: &PlanOptions) -> Result<(PlanResult, u64)> {
         let c = RefCell::new(LaneChecker::new(&self.robot, &self.env));
-        plan_chunked(
+        if opts.validation == Validation::Certified || opts.objective.needs_clearance() {
+            // Discrete with a clearance objective: the states one at a time (no batch), the
+            // clearance serving the objective only.
+            let mut cl = ArmClearance::new(&self.robot, &self.env);
+            let r = plan_with_clearance(problem, |q: &[f64]| c.borrow_mut().is_valid(q), &mut cl, opts)?;
+            return Ok((r, cl.queries()));
+        }
+        let r = plan_chunked(
             problem,
             |q: &[f64]| c.borrow_mut().is_valid(q),
             |s: &[f64], o: &mut [bool]| c.borrow_mut().motion_rows(s, o),
             LANES,
             opts,
-        )
+        )?;
+        Ok((r, 0))
     }
 
     /// How many motions of `path` (states row after row) have a state in collision when
@@ -455,23 +470,14 @@ impl Scene {
     }
 }
 
-/// The `[planner]` defaults of an arm scene: discrete validation, states at most
-/// [`ARM_MAX_STEP`] apart.
+/// The `[planner]` defaults of an arm scene: certified validation (`validation = "discrete"`
+/// asks for states at most [`ARM_MAX_STEP`] apart, the step kept for it either way).
 fn arm_planner(fp: &FilePlanner, origin: &str) -> Result<PlanOptions> {
     let mut o = planner_options(fp, origin, false)?;
+    o.validation = Validation::Certified;
     if let Some(v) = &fp.validation {
-        let v: Validation =
-            v.parse().map_err(|e: Error| bad(origin, "planner.validation", v, &e.to_string()))?;
-        if v == Validation::Certified {
-            return Err(bad(
-                origin,
-                "planner.validation",
-                v,
-                "an arm scene has no clearance query: use discrete",
-            ));
-        }
+        o.validation = v.parse().map_err(|e: Error| bad(origin, "planner.validation", v, &e.to_string()))?;
     }
-    o.validation = Validation::Discrete;
     o.max_step = ARM_MAX_STEP;
     Ok(o)
 }

@@ -1,6 +1,7 @@
 //! Arm scenes: the shipped Panda scene loads and plans to a path that passes a fine re-check;
 //! every bad input is an error naming the file, the field and the value; MotionBenchMaker
-//! pairs load when the shared data is there.
+//! pairs load when the shared data is there, and certified plans on one problem per robot pass
+//! a re-check every 1/1024 rad, simplified or not.
 
 use super::*;
 use crate::plan::Validation;
@@ -59,24 +60,39 @@ fn the_shipped_panda_shelf_loads_plans_and_its_path_passes_a_fine_recheck() {
     assert_eq!(arm.env.obstacles.len(), 7);
     assert!(arm.env.obstacles.iter().any(|o| matches!(o.shape, crate::robot::Shape::Cylinder { .. })));
     assert!(s.is_valid(&s.start) && s.is_valid(&s.goal));
-    assert_eq!(s.planner.validation, Validation::Discrete);
+    // Certified by default; discrete (states 1/32 apart) when asked for.
+    assert_eq!(s.planner.validation, Validation::Certified);
     assert_eq!(s.planner.max_step, ARM_MAX_STEP);
-    for seed in 0..3 {
-        let r = s.plan(&PlanOptions { seed, ..s.planner.clone() }).unwrap();
+    for (seed, validation) in
+        [(0, Validation::Certified), (1, Validation::Discrete), (2, Validation::Certified)]
+    {
+        let r = s.plan(&PlanOptions { seed, validation, ..s.planner.clone() }).unwrap();
+        assert_eq!(r.validation, validation);
         assert!(r.solved, "seed {seed}");
         let st = r.states();
         assert_eq!((st[0], *st.last().unwrap()), (s.start.as_slice(), s.goal.as_slice()));
         // The straight line from start to goal collides (the shelf is in the way), so the
         // planner had work to do, and its path is free at a re-check 32 times finer.
         assert_eq!(arm.bad_motions(&s.space, &r.path, ARM_MAX_STEP / 32.0), 0, "seed {seed}");
-        let r2 = s.plan(&PlanOptions { seed, ..s.planner.clone() }).unwrap();
+        let r2 = s.plan(&PlanOptions { seed, validation, ..s.planner.clone() }).unwrap();
         assert_eq!(r.path, r2.path, "same seed, same path");
     }
     let direct = [s.start.clone(), s.goal.clone()].concat();
     assert!(arm.bad_motions(&s.space, &direct, ARM_MAX_STEP) > 0, "the direct motion is blocked");
-    // An arm scene validates discretely: certified is refused, naming it.
-    let e = s.plan(&PlanOptions { validation: Validation::Certified, ..s.planner.clone() }).unwrap_err();
-    assert!(e.to_string().contains("certified"), "{e}");
+    // A certified plan counts its clearance queries; a discrete one makes none.
+    let (r, queries) = arm.plan_counted(&s.problem(), &s.planner).unwrap();
+    assert!(r.solved && queries > 0);
+    let discrete = PlanOptions { validation: Validation::Discrete, ..s.planner.clone() };
+    assert_eq!(arm.plan_counted(&s.problem(), &discrete).unwrap().1, 0);
+    // `[planner] validation = "discrete"` asks for discrete checks.
+    let text = std::fs::read_to_string(scenes_dir().join("panda_shelf.toml")).unwrap();
+    let d = if text.contains("[planner]") {
+        text.replace("[planner]", "[planner]\nvalidation = \"discrete\"")
+    } else {
+        format!("{text}\n[planner]\nvalidation = \"discrete\"\n")
+    };
+    let origin = scenes_dir().join("panda_shelf.toml").display().to_string();
+    assert_eq!(Scene::parse(&d, &origin, "d").unwrap().planner.validation, Validation::Discrete);
 }
 
 #[test]
@@ -161,7 +177,7 @@ fn bad_arm_scenes_name_the_file_field_and_value() {
         (with(ROBOT, "", &format!("{q}\nmbm_request = \"r.yaml\"")), &["query.mbm_request", "not both"]),
         (with(ROBOT, "", &format!("goal = {OTHER}")), &["query.start", "missing"]),
         (with(ROBOT, "[world]\nmbm_scene = \"nope.yaml\"", &q), &["world.mbm_scene", "nope.yaml"]),
-        (with(ROBOT, "[planner]\nvalidation = \"certified\"", &q), &["planner.validation", "discrete"]),
+        (with(ROBOT, "[planner]\nvalidation = \"sometimes\"", &q), &["planner.validation", "sometimes"]),
         (with(ROBOT, "[space]\ntype = \"rn\"", &q), &["test_arm.toml", "space"]),
     ];
     for (text, want) in &cases {
@@ -216,5 +232,49 @@ fn a_motionbenchmaker_pair_loads_and_plans_where_the_data_is() {
     // A robot folder without the files: the error names the path and the variable.
     let e = Scene::from_mbm(&p.join("scene0001.yaml"), &rq, &RobotFiles::named("panda", &dir)).unwrap_err();
     assert!(e.to_string().contains("panda.urdf") && e.to_string().contains(ROBOT_DATA_ENV), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn certified_plans_on_one_problem_per_robot_pass_a_fine_recheck() {
+    let Some(data) = data() else { return };
+    let dir = std::env::temp_dir().join(format!("cfree-arm-certified-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // One problem per robot, from a set where discrete paths were seen to cut corners.
+    for (robot, set) in [("panda", "bookshelf_small"), ("ur5", "table_pick"), ("fetch", "table_pick")] {
+        let folder = format!("problems/{set}_{robot}");
+        let ok = std::process::Command::new("tar")
+            .arg("xjf")
+            .arg(data.join(robot).join("problems.tar.bz2"))
+            .arg("-C")
+            .arg(&dir)
+            .arg(format!("{folder}/scene0002.yaml"))
+            .arg(format!("{folder}/request0002.yaml"))
+            .status()
+            .is_ok_and(|s| s.success());
+        if !ok {
+            println!("skipped: tar could not unpack the {robot} problems");
+            continue;
+        }
+        let p = dir.join(&folder);
+        let files = RobotFiles::named(robot, &data);
+        let s = Scene::from_mbm(&p.join("scene0002.yaml"), &p.join("request0002.yaml"), &files).unwrap();
+        assert_eq!(s.planner.validation, Validation::Certified);
+        let arm = s.arm.as_ref().unwrap();
+        for simplify in [false, true] {
+            // Time-boxed: a plan that runs out of time is not solved, and checks nothing.
+            let o = PlanOptions { simplify, time_limit: 5.0, ..s.planner.clone() };
+            let t = std::time::Instant::now();
+            let (r, queries) = arm.plan_counted(&s.problem(), &o).unwrap();
+            println!(
+                "{robot} {set} 2, simplify {simplify}: solved {} in {:.3} s, {queries} clearance queries",
+                r.solved,
+                t.elapsed().as_secs_f64()
+            );
+            assert!(r.solved, "{robot}: solved");
+            assert_eq!(r.validation, Validation::Certified);
+            assert_eq!(arm.bad_motions(&s.space, &r.path, 1.0 / 1024.0), 0, "{robot}, simplify {simplify}");
+        }
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
