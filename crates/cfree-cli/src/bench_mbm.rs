@@ -1,5 +1,5 @@
 //! `cfree bench mbm --robot panda|ur5|fetch [--set NAME]... [--limit N] [--data DIR]
-//! [--validation certified|discrete|both]`: plans MotionBenchMaker's problems
+//! [--validation certified|discrete|both] [--time-limit S]`: plans MotionBenchMaker's problems
 //! (`<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a temporary folder) with
 //! RRT-Connect (or `--planner`) on the robot's sphere model, VAMP's settings (range 1.0, 1.5
 //! for the UR5, 1,000,000 iterations, no time limit), motions certified (the default, every
@@ -51,6 +51,9 @@ pub struct MbmArgs {
     /// Seed of every plan.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Seconds per plan (default: none, VAMP's setting; a plan out of time is not solved).
+    #[arg(long, default_value_t = f64::INFINITY)]
+    pub time_limit: f64,
     /// Motion validation: certified (every state proven free), discrete (states every 1/32,
     /// VAMP's) or both (each problem both ways, interleaved).
     #[arg(long, default_value = "certified")]
@@ -165,7 +168,7 @@ pub fn run(a: &MbmArgs) -> Result<(), CliError> {
                 let raw = PlanOptions {
                     planner,
                     seed: a.seed,
-                    time_limit: f64::INFINITY,
+                    time_limit: a.time_limit,
                     max_iterations: 1_000_000,
                     simplify: false,
                     validation,

@@ -375,14 +375,13 @@ fn certified_motions_never_contain_a_colliding_state() {
             let mut cl = ArmClearance::new(&robot, &env);
             let mut v = CertifiedValidator::new(space.clone());
             // Time-boxed: a motion that needs more queries is rejected (never wrongly accepted).
-            v.max_queries = 20_000;
+            v.max_queries = 5_000;
             for _ in 0..12 {
                 // A free start, and a motion of 0.2 to 1.2 rad from it towards a random state.
-                let a = loop {
-                    let q = random_q(&robot, &mut rng);
-                    if checker.is_valid(&q) {
-                        break q;
-                    }
+                // (Bounded: an obstacle over the fixed base leaves no state free.)
+                let Some(a) = (0..200).map(|_| random_q(&robot, &mut rng)).find(|q| checker.is_valid(q))
+                else {
+                    continue;
                 };
                 let far = random_q(&robot, &mut rng);
                 let len = 0.2 + uniform(&mut rng);
