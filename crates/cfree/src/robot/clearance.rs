@@ -283,7 +283,7 @@ impl<'a> ArmClearance<'a> {
 
     /// Link `l`'s spheres to world coordinates, once per query.
     #[inline]
-    fn to_world(&mut self, l: usize) {
+    fn place_spheres(&mut self, l: usize) {
         if self.done[l] {
             return;
         }
@@ -332,7 +332,7 @@ impl<'a> ArmClearance<'a> {
                     best = best.min(lb);
                     continue;
                 }
-                self.to_world(l);
+                self.place_spheres(l);
                 for i in s.ranges[l].clone() {
                     let c = [self.world[3 * i], self.world[3 * i + 1], self.world[3 * i + 2]];
                     let lb = o.bound_distance(c) - s.radii[i];
@@ -349,8 +349,8 @@ impl<'a> ArmClearance<'a> {
                 best = best.min(lb);
                 continue;
             }
-            self.to_world(a);
-            self.to_world(b);
+            self.place_spheres(a);
+            self.place_spheres(b);
             let cb = &self.bounds[3 * b..3 * b + 3];
             for i in s.ranges[a].clone() {
                 let wi = &self.world[3 * i..3 * i + 3];
