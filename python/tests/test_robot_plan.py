@@ -167,7 +167,7 @@ def test_bad_input_names_the_field(problems):
     raises(TypeError, "robot: must be a cfree.Robot", robot=object())
     raises(ValueError, "is_valid: not with robot", is_valid=lambda q: True)
     raises(ValueError, "space: not with robot", space=cfree.RealVector([0] * 7, [1] * 7))
-    raises(ValueError, "validation", validation="certified")
+    raises(ValueError, "validation", validation="exact")
     raises(ValueError, "start: required", start=None)
     raises(ValueError, "range", range=-1.0)
     raises(ValueError, "planner", planner="nope")

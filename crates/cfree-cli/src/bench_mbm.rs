@@ -2,8 +2,9 @@
 //! [--validation certified|discrete|both] [--time-limit S]`: plans MotionBenchMaker's problems
 //! (`<data>/<robot>/problems.tar.bz2`, unpacked with `tar` into a temporary folder) with
 //! RRT-Connect (or `--planner`) on the robot's sphere model, VAMP's settings (range 1.0, 1.5
-//! for the UR5, 1,000,000 iterations, no time limit), motions certified (the default, every
-//! state proven free) or discrete (checked every 1/32, VAMP's), and prints what VAMP's
+//! for the UR5, 1,000,000 iterations, no time limit), motions discrete (the default: checked
+//! every 1/32 rad, as VAMP checks them, so the times compare with VAMP's) or certified (every
+//! state proven free; `cfree plan`'s default for arm scenes), and prints what VAMP's
 //! evaluation script prints: valid / solved / total, median and mean planning time and
 //! simplification time; plus the 95th percentile, the clearance queries per plan (certified)
 //! and how many returned paths (raw and simplified) have a motion in collision at a re-check
@@ -54,9 +55,10 @@ pub struct MbmArgs {
     /// Seconds per plan (default: none, VAMP's setting; a plan out of time is not solved).
     #[arg(long, default_value_t = f64::INFINITY)]
     pub time_limit: f64,
-    /// Motion validation: certified (every state proven free), discrete (states every 1/32,
-    /// VAMP's) or both (each problem both ways, interleaved).
-    #[arg(long, default_value = "certified")]
+    /// Motion validation: discrete (states every 1/32 rad, VAMP's: the default, comparable
+    /// with VAMP's times), certified (every state proven free) or both (each problem both
+    /// ways, interleaved).
+    #[arg(long, default_value = "discrete")]
     pub validation: String,
 }
 

@@ -760,16 +760,19 @@ fn plan_takes_the_shipped_arm_scene_and_rechecks_its_path() {
     let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let path = r["path"].as_array().unwrap();
     assert!(r["solved"] == true && path.len() >= 2 && path.iter().all(|q| q.as_array().unwrap().len() == 7));
-    assert_eq!(r["validation"], "discrete");
+    assert_eq!(r["validation"], "certified", "arm scenes certify by default");
     // The start and goal are the file's.
     let first: Vec<f64> = path[0].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert_eq!(first, [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
-    // Arm scenes draw in the 3D viewer, not from above; certified validation is refused.
+    // Arm scenes draw in the 3D viewer, not from above; discrete validation is taken.
     let (code, _, err) =
         cfree(&["plan", &scene("panda_shelf"), "--png", dir.join("a.png").to_str().unwrap()]);
     assert!(code == 2 && err.contains("--html"), "{err}");
-    let (code, _, err) = cfree(&["plan", &scene("panda_shelf"), "--validation", "certified"]);
-    assert!(code == 2 && err.contains("certified") && err.lines().count() == 1, "{err}");
+    let (code, out, err) =
+        cfree(&["plan", &scene("panda_shelf"), "--validation", "discrete", "--json", json.to_str().unwrap()]);
+    assert!(code == 0 && out.contains("solved in"), "{err}");
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(r["validation"], "discrete");
     // A scene file and a MotionBenchMaker pair at once: refused by name.
     let (code, _, err) =
         cfree(&["plan", &scene("panda_shelf"), "--mbm-scene", "s.yaml", "--mbm-request", "r.yaml"]);
