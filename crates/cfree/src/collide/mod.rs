@@ -66,7 +66,7 @@ pub mod distance;
 pub mod intersect;
 
 pub use contact::{closest_points, contact, contacts, ClosestPoints, Contact};
-pub use distance::distance;
+pub use distance::{distance, distance_below};
 pub use intersect::intersects;
 pub use mesh::{icosphere, load_mesh, parse_obj, parse_stl, torus, Bv, Split, TriMesh};
 pub use pose::Pose;

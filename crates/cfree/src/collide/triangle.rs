@@ -135,7 +135,29 @@ pub(crate) fn tri_tri(a: &[DVec3; 3], b: &[DVec3; 3], eps: f64) -> bool {
 /// it cannot be below `bound²`: each triangle's plane first gives a lower bound (the other's
 /// vertices all beyond it). Intersecting triangles are the caller's to rule out.
 pub(crate) fn tri_tri_distance_sq(a: &[DVec3; 3], b: &[DVec3; 3], bound: f64) -> Option<f64> {
+    plane_bounds(a, b, bound)?;
+    features_sq(a, b, bound * bound)
+}
+
+/// The squared distance between two triangles, exact whether or not they meet: 0 when they
+/// cross or touch (Möller's test within `eps`, run only when each triangle straddles the
+/// other's plane, the one case where the feature distances miss a crossing), or None when
+/// it cannot be below `bound²`. What a distance query with no detection pass before it runs
+/// on a leaf pair. Cost: [`tri_tri_distance_sq`]'s, plus ~60 flops for a straddling pair.
+pub(crate) fn tri_tri_gap_sq(a: &[DVec3; 3], b: &[DVec3; 3], bound: f64, eps: f64) -> Option<f64> {
+    if plane_bounds(a, b, bound)? && tri_tri(a, b, eps) {
+        return Some(0.0);
+    }
+    features_sq(a, b, bound * bound)
+}
+
+/// Each triangle's plane as a lower bound on the distance: None when the other's vertices
+/// all lie `bound` or more beyond it, else whether both triangles straddle (or, degenerate,
+/// may straddle) the other's plane.
+#[inline]
+fn plane_bounds(a: &[DVec3; 3], b: &[DVec3; 3], bound: f64) -> Option<bool> {
     let b2 = bound * bound;
+    let mut straddle = true;
     for (s, t) in [(a, b), (b, a)] {
         let n = (s[1] - s[0]).cross(s[2] - s[0]);
         let l2 = n.length_squared();
@@ -151,8 +173,16 @@ pub(crate) fn tri_tri_distance_sq(a: &[DVec3; 3], b: &[DVec3; 3], bound: f64) ->
             if lo * lo >= b2 * l2 {
                 return None;
             }
+            straddle &= lo == 0.0;
         }
     }
+    Some(straddle)
+}
+
+/// The least squared distance over the nine edge–edge and six vertex–triangle feature
+/// pairs, when below `b2`.
+#[inline]
+fn features_sq(a: &[DVec3; 3], b: &[DVec3; 3], b2: f64) -> Option<f64> {
     let mut best = f64::INFINITY;
     for i in 0..3 {
         let (p1, q1) = (a[i], a[(i + 1) % 3]);

@@ -173,11 +173,14 @@ impl World {
     /// The clearance of `robot` at `pose`: its distance to the nearest obstacle (0 when it
     /// touches or overlaps one), exact below `enough` and otherwise some value ≥ `enough`.
     /// Obstacles whose box is at least the best distance so far (or `enough`) from the
-    /// part's box are skipped (the box gap is a lower bound of the distance). Cost: a box gap
-    /// per obstacle and part, a [`super::distance()`] query for the near ones.
+    /// part's box are skipped (the box gap is a lower bound of the distance), and the near
+    /// ones are asked [`super::distance_below`] the best so far, so a mesh pair stops
+    /// descending at that bound. Cost: a box gap per obstacle and part, a bounded distance
+    /// query for the near ones.
     ///
-    /// A mesh's distance is to its surface: a robot wholly inside a solid mesh has a
-    /// positive distance, so a caller that certifies motions gates this by [`World::is_free`].
+    /// In collision the answer is 0: crossing surfaces, and a shape inside a solid mesh.
+    /// Detection's touching tolerance (1e-12 · size) is not a distance's: a pair that
+    /// [`World::is_free`] calls touching may have a distance of that order.
     pub fn clearance(&self, robot: &Robot, pose: &Pose, enough: f64) -> Result<f64> {
         if !pose.is_finite() {
             return Err(Error::invalid("robot pose", format!("{pose:?}"), "poses must be finite"));
@@ -192,7 +195,7 @@ impl World {
                     continue;
                 }
                 let (os, op) = &self.obstacles[i];
-                best = best.min(super::distance(shape, &p, os, op)?);
+                best = best.min(super::distance_below(shape, &p, os, op, best)?);
                 if best <= 0.0 {
                     return Ok(0.0);
                 }

@@ -258,17 +258,33 @@ impl Scene {
 
     /// The clearance of the robot at `q`: its distance to the nearest obstacle, exact below
     /// `enough` (see [`World::clearance`]); 0 when `q` is in collision or malformed. The
-    /// validity check gates the distance (a robot inside a solid mesh or a polygon has a
-    /// positive distance to its outline), so a positive clearance means a free state.
+    /// validity check gates the distance (a robot inside a polygon has a positive distance
+    /// to its outline), so a positive clearance means a free state. A 3D world's distance is
+    /// 0 in collision already (crossing surfaces and solid containment included), so there
+    /// the check runs only on a distance found below 1e-6 · (1 + robot radius), where
+    /// detection's touching tolerance could disagree with it: a query answered `enough`
+    /// (nothing nearer) or a clear distance costs no detection pass.
     pub fn clearance(&self, q: &[f64], enough: f64) -> f64 {
-        if self.kino.is_some() || self.arm.is_some() || !self.is_valid(q) {
+        if self.kino.is_some() || self.arm.is_some() {
             return 0.0;
         }
-        let d = match &self.planar {
-            Some((w, r)) => self.planar_pose(q).and_then(|p| w.clearance(r, &p, enough)),
-            None => self.pose(q).and_then(|p| self.world.clearance(&self.robot, &p, enough)),
+        if self.planar.is_some() || self.placement != Placement::Spatial {
+            if !self.is_valid(q) {
+                return 0.0;
+            }
+            let d = match &self.planar {
+                Some((w, r)) => self.planar_pose(q).and_then(|p| w.clearance(r, &p, enough)),
+                None => self.pose(q).and_then(|p| self.world.clearance(&self.robot, &p, enough)),
+            };
+            return d.unwrap_or(0.0);
+        }
+        let Ok(d) = self.pose(q).and_then(|p| self.world.clearance(&self.robot, &p, enough)) else {
+            return 0.0;
         };
-        d.unwrap_or(0.0)
+        if d <= 0.0 || (d < enough && d <= 1e-6 * (1.0 + self.robot.radius()) && !self.is_valid(q)) {
+            return 0.0;
+        }
+        d
     }
 
     /// An upper bound on the distance from the robot's reference point to any of its points

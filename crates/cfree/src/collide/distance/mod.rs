@@ -12,13 +12,29 @@ use super::intersect::check_pose;
 use super::{Pose, Shape};
 use crate::Result;
 
+/// [`distance()`] when it is below `bound`, else some value ≥ `bound`: the question a
+/// clearance query asks (is the gap at least `bound`, and if not, what is it). Meshes stop
+/// early: node pairs `bound` apart are never descended (see `mesh/clearance.rs`); other
+/// pairs are measured whole. NaN bounds count as +∞.
+pub fn distance_below(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose, bound: f64) -> Result<f64> {
+    check_pose("pose of the first shape", pa)?;
+    check_pose("pose of the second shape", pb)?;
+    use Shape::*;
+    Ok(match (a, b) {
+        (Mesh(m), Mesh(n)) => super::mesh::mesh_mesh_clearance(m, pa, n, pb, bound),
+        (Mesh(m), s) => super::mesh::mesh_convex_clearance(m, pa, s, pb, bound),
+        (s, Mesh(m)) => super::mesh::mesh_convex_clearance(m, pb, s, pa, bound),
+        _ => distance(a, pa, b, pb)?,
+    })
+}
+
 /// The distance between `a` at `pa` and `b` at `pb` (≥ 0).
 pub fn distance(a: &Shape, pa: &Pose, b: &Shape, pb: &Pose) -> Result<f64> {
     check_pose("pose of the first shape", pa)?;
     check_pose("pose of the second shape", pb)?;
     use Shape::*;
     match (a, b) {
-        (Mesh(m), Mesh(n)) => return Ok(super::mesh::mesh_mesh_distance(m, pa, n, pb)),
+        (Mesh(m), Mesh(n)) => return Ok(super::mesh::mesh_mesh_clearance(m, pa, n, pb, f64::INFINITY)),
         (Mesh(m), s) => return Ok(super::mesh::mesh_convex_distance(m, pa, s, pb)),
         (s, Mesh(m)) => return Ok(super::mesh::mesh_convex_distance(m, pb, s, pa)),
         _ => {}

@@ -19,13 +19,15 @@
 //! counts a shape fully inside it as colliding, by ray parity. Cost: build O(n log n); a
 //! detection query O(log n + k) for k candidate triangles.
 
+mod clearance;
 mod generate;
 mod query;
 mod tree;
 
+pub(crate) use clearance::mesh_mesh_clearance;
 pub use generate::{icosphere, torus};
 pub(crate) use query::{
-    mesh_convex, mesh_convex_distance, mesh_mesh, mesh_mesh_distance, nearest_pair, nearest_to_convex,
+    mesh_convex, mesh_convex_clearance, mesh_convex_distance, mesh_mesh, nearest_pair, nearest_to_convex,
 };
 pub(crate) use tree::{leaf_pairs, moved_box};
 
@@ -98,6 +100,8 @@ pub struct TriMesh {
     bv: Bv,
     volumes: NodeVolumes,
     solid: bool,
+    /// The nearest leaf pair of the last clearance query: its warm start.
+    hint: clearance::Hint,
 }
 
 const LEAF: usize = 4;
@@ -166,6 +170,7 @@ impl TriMesh {
             bv: Bv::default(),
             volumes: NodeVolumes::default(),
             solid: false,
+            hint: clearance::Hint::new(),
         };
         m.build(split);
         m.corners = m.order.iter().map(|&t| m.triangle(t as usize)).collect();

@@ -116,19 +116,31 @@ pub(crate) fn mesh_mesh(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose) -> bool 
 /// Mesh–convex distance: branch and bound over the tree, nearer boxes first, pruned by the
 /// gap between boxes; GJK on candidate triangles. 0 when they touch (or, solid, contain).
 pub(crate) fn mesh_convex_distance(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose) -> f64 {
+    mesh_convex_clearance(m, pm, s, ps, f64::INFINITY)
+}
+
+/// [`mesh_convex_distance`] when below `bound`, else `bound`: triangles whose boxes are
+/// `bound` away are never measured.
+pub(crate) fn mesh_convex_clearance(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose, bound: f64) -> f64 {
     if mesh_convex(m, pm, s, ps) {
         return 0.0;
     }
-    nearest_to_convex(m, pm, s, ps).0
+    nearest_to_convex_below(m, pm, s, ps, bound).0.min(bound)
 }
 
 /// The least triangle–shape distance and the leaf position of that triangle (no solid
 /// containment, no early exit on contact).
 pub(crate) fn nearest_to_convex(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose) -> (f64, usize) {
+    nearest_to_convex_below(m, pm, s, ps, f64::INFINITY)
+}
+
+/// [`nearest_to_convex`] with the search bounded by `bound` (`bound` and position 0 when no
+/// triangle is nearer).
+fn nearest_to_convex_below(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose, bound: f64) -> (f64, usize) {
     let rel = pm.inv_mul(ps);
     let (lo, hi) = box_in(pm, s, ps);
     let support_s = |d: DVec3| rel.transform_point(s.local_support(rel.rotation.conjugate() * d));
-    let (mut best, mut arg) = (f64::INFINITY, 0);
+    let (mut best, mut arg) = (if bound.is_nan() { f64::INFINITY } else { bound }, 0);
     let mut stack = vec![0usize];
     while let Some(i) = stack.pop() {
         let n = m.nodes[i];
@@ -157,15 +169,6 @@ pub(crate) fn nearest_to_convex(m: &TriMesh, pm: &Pose, s: &Shape, ps: &Pose) ->
         }
     }
     (best, arg)
-}
-
-/// Mesh–mesh distance: both trees descended, pairs pruned by their boxes' gap (b's boxes in
-/// a's frame, so a lower bound); GJK on triangle pairs.
-pub(crate) fn mesh_mesh_distance(a: &TriMesh, pa: &Pose, b: &TriMesh, pb: &Pose) -> f64 {
-    if mesh_mesh(a, pa, b, pb) {
-        return 0.0;
-    }
-    nearest_pair(a, b, &pa.inv_mul(pb)).0
 }
 
 /// The least triangle–triangle distance between `a` and `b` (at `rel` in a's frame) and the

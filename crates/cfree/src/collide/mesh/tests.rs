@@ -459,3 +459,70 @@ fn every_bounding_volume_gives_the_brute_force_answer() {
     assert_eq!(a.clone().with_bv(Bv::Kdop18).bv(), Bv::Kdop18);
     assert_eq!(a.bv(), Bv::Obb, "the default");
 }
+
+/// `distance_below` on mesh pairs against the brute-force oracle (every triangle pair:
+/// Möller's test for crossings, else the feature distance): exact below the bound, the
+/// bound itself otherwise, 0 for colliding poses; along short walks of nearby poses (the
+/// warm start's case: the hint from the last query must never change an answer) and with
+/// a fresh copy of the meshes (no hint) answering the same.
+#[test]
+fn bounded_mesh_clearance_equals_the_brute_force_oracle() {
+    let mut rng = Pcg64::seed_from_u64(25);
+    let a = torus(0.6, 0.15, 20, 8, 0.3).unwrap();
+    let b = icosphere(0.35, 1).unwrap();
+    let (sa, sb) = (Shape::mesh(a.clone()), Shape::mesh(b.clone()));
+    let eps = 1e-12 * (1.0 + 2.0);
+    let (mut exact, mut capped, mut hits) = (0, 0, 0);
+    for _ in 0..60 {
+        let (pa, mut pb) = (random_pose(&mut rng, 0.8), random_pose(&mut rng, 0.8));
+        for _ in 0..5 {
+            // A nearby pose: the next query of a walk.
+            let step = random_pose(&mut rng, 0.05);
+            pb = Pose {
+                rotation: (step.rotation.slerp(glam::DQuat::IDENTITY, 0.9) * pb.rotation).normalize(),
+                translation: pb.translation + step.translation,
+            };
+            let ta: Vec<[DVec3; 3]> =
+                (0..a.len()).map(|i| a.triangle(i).map(|p| pa.transform_point(p))).collect();
+            let tb: Vec<[DVec3; 3]> =
+                (0..b.len()).map(|i| b.triangle(i).map(|p| pb.transform_point(p))).collect();
+            let crossing = ta.iter().any(|x| tb.iter().any(|y| crate::collide::triangle::tri_tri(x, y, eps)));
+            let least = if crossing {
+                0.0
+            } else {
+                ta.iter()
+                    .flat_map(|x| {
+                        tb.iter()
+                            .map(move |y| crate::collide::triangle::tri_tri_distance_sq(x, y, f64::INFINITY))
+                    })
+                    .map(|d2| d2.expect("finite bound").sqrt())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            hits += crossing as usize;
+            assert_eq!(intersects(&sa, &pa, &sb, &pb).unwrap(), crossing);
+            for bound in [f64::INFINITY, 2.0 * least, least * 0.5, 1e-9, rng.next_unit() * 0.3] {
+                let d = distance_below(&sa, &pa, &sb, &pb, bound).unwrap();
+                if least < bound {
+                    exact += 1;
+                    assert!(
+                        (d - least).abs() <= 1e-12 * (1.0 + least),
+                        "{d} vs brute force {least} (bound {bound})"
+                    );
+                } else {
+                    capped += 1;
+                    assert_eq!(d, bound, "nothing below the bound {bound} (least {least})");
+                }
+                // No hint (a fresh copy) gives the same answer, bit for bit.
+                let fresh = distance_below(&Shape::mesh(a.clone()), &pa, &Shape::mesh(b.clone()), &pb, bound)
+                    .unwrap();
+                assert_eq!(fresh.to_bits(), d.to_bits());
+            }
+            assert_eq!(
+                distance(&sa, &pa, &sb, &pb).unwrap(),
+                distance_below(&sa, &pa, &sb, &pb, f64::INFINITY).unwrap()
+            );
+        }
+    }
+    assert!(hits > 20 && hits < 250, "{hits} of 300 poses collide");
+    assert!(exact > 500 && capped > 300, "{exact} exact, {capped} capped");
+}
