@@ -8,6 +8,7 @@
 //! | `mod.rs` | the mesh: vertices, triangles, leaf-ordered corners and balls, per-node volumes ([`Bv`]) | O(n log n) to build |
 //! | `tree.rs` | the AABB tree: binned SAH or median split ([`Split`]), box queries, the simultaneous descent of two trees | O(log n + k) a query |
 //! | `query.rs` | mesh–convex and mesh–mesh detection and distance, point containment by ray parity | see below |
+//! | `clearance.rs` | mesh–mesh distance below a bound (what certified validation asks), warm-started, exact in collision | O(log n + k) for k pairs within the bound |
 //! | `generate.rs` | icospheres and (bumpy) tori | O(n) |
 //!
 //! Detection: mesh–convex walks the tree with the convex shape's box in the mesh's frame
@@ -15,7 +16,8 @@
 //! ends it); mesh–mesh descends both trees, a pair of nodes kept when their bounding volumes
 //! overlap — oriented boxes by default, or boxes, balls or 18-DOPs, see [`Bv`]; Möller's
 //! triangle–triangle test on leaf pairs. Distance: nearest-first branch and bound with exact
-//! triangle–triangle distances. A mesh declared solid (closed, consistently oriented) also
+//! triangle–triangle distances; below a bound (`clearance.rs`), node pairs that far apart
+//! are never descended and the last query's nearest pair is measured first. A mesh declared solid (closed, consistently oriented) also
 //! counts a shape fully inside it as colliding, by ray parity. Cost: build O(n log n); a
 //! detection query O(log n + k) for k candidate triangles.
 
