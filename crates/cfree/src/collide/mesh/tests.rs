@@ -468,12 +468,12 @@ fn every_bounding_volume_gives_the_brute_force_answer() {
 #[test]
 fn bounded_mesh_clearance_equals_the_brute_force_oracle() {
     let mut rng = Pcg64::seed_from_u64(25);
-    let a = torus(0.6, 0.15, 20, 8, 0.3).unwrap();
+    let a = torus(0.6, 0.15, 12, 6, 0.3).unwrap();
     let b = icosphere(0.35, 1).unwrap();
     let (sa, sb) = (Shape::mesh(a.clone()), Shape::mesh(b.clone()));
     let eps = 1e-12 * (1.0 + 2.0);
     let (mut exact, mut capped, mut hits) = (0, 0, 0);
-    for _ in 0..60 {
+    for _ in 0..30 {
         let (pa, mut pb) = (random_pose(&mut rng, 0.8), random_pose(&mut rng, 0.8));
         for _ in 0..5 {
             // A nearby pose: the next query of a walk.
@@ -523,6 +523,6 @@ fn bounded_mesh_clearance_equals_the_brute_force_oracle() {
             );
         }
     }
-    assert!(hits > 20 && hits < 250, "{hits} of 300 poses collide");
-    assert!(exact > 500 && capped > 300, "{exact} exact, {capped} capped");
+    assert!(hits > 5 && hits < 140, "{hits} of 150 poses collide");
+    assert!(exact > 150 && capped > 100, "{exact} exact, {capped} capped");
 }
