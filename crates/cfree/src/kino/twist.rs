@@ -56,8 +56,11 @@ mod tests {
         let mut worst = 0.0f64;
         for k in 0..2000 {
             let sys: &dyn System = if k % 2 == 0 { &car } else { &uni };
-            let x0 =
-                [unit(&mut rng) * 4.0 - 2.0, unit(&mut rng) * 4.0 - 2.0, (unit(&mut rng) * 2.0 - 1.0) * 3.14];
+            let x0 = [
+                unit(&mut rng) * 4.0 - 2.0,
+                unit(&mut rng) * 4.0 - 2.0,
+                (unit(&mut rng) * 2.0 - 1.0) * std::f64::consts::PI,
+            ];
             let u = [unit(&mut rng) * 3.0 - 1.0, (unit(&mut rng) * 2.0 - 1.0) * 0.6];
             let mut p = vec![];
             sys.prepare_control(&u, &mut p);
