@@ -360,6 +360,24 @@ fn the_motion_bound_covers_every_sphere_centres_motion() {
     }
 }
 
+/// `env` without the obstacles that meet the robot in every one of 64 sampled states free of
+/// self-collision: those overlap a link no group joint moves (the Fetch's base and torso
+/// column stand where `random_env` puts obstacles), and with one of them no state is free.
+fn reachable(robot: &Robot, env: Environment, rng: &mut Pcg64) -> Environment {
+    let none = Environment::default();
+    let mut own = Checker::new(robot, &none);
+    let qs: Vec<Vec<f64>> = (0..64).map(|_| random_q(robot, rng)).filter(|q| own.is_valid(q)).collect();
+    let mut out = Environment::default();
+    for o in env.obstacles {
+        let one = Environment { obstacles: vec![o.clone()] };
+        let mut c = Checker::new(robot, &one);
+        if qs.iter().any(|q| c.is_valid(q)) {
+            out.obstacles.push(o);
+        }
+    }
+    out
+}
+
 #[test]
 fn certified_motions_never_contain_a_colliding_state() {
     let Some(d) = data() else { return };
@@ -369,8 +387,12 @@ fn certified_motions_never_contain_a_colliding_state() {
         let robot = load(&d, r, g);
         let space = robot.group.space().unwrap();
         let (mut accepted, mut rejected, mut discrete_only) = (0, 0, 0);
-        for trial in 0..4 {
-            let env = random_env(&mut rng, 9);
+        // Until both answers are seen often enough (at most 12 random worlds).
+        for trial in 0..12 {
+            if accepted >= 20 && rejected >= 6 {
+                break;
+            }
+            let env = reachable(&robot, random_env(&mut rng, 9), &mut rng);
             let mut checker = Checker::new(&robot, &env);
             let mut cl = ArmClearance::new(&robot, &env);
             let mut v = CertifiedValidator::new(space.clone());
