@@ -20,6 +20,7 @@
 //!   its local planner. They live in `space::car` (a car space is a space); they are
 //!   re-exported here, where a car's local planner is looked for.
 
+mod arm;
 mod certified;
 pub use certified::{rigid_motion_bound, CertifiedValidator, Clearance, FnClearance};
 

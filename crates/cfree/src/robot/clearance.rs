@@ -55,7 +55,6 @@ use super::env::Environment;
 use super::fk::POSE_LEN;
 use super::model::JointKind;
 use super::pose;
-use crate::local::Clearance;
 use crate::space::wrap_angle;
 
 /// The clearance query and motion bound of a robot's sphere model among obstacles (see the
@@ -400,26 +399,5 @@ impl<'a> ArmClearance<'a> {
             rate = rate.max(v);
         }
         rate
-    }
-}
-
-impl Clearance for ArmClearance<'_> {
-    fn clearance(&mut self, q: &[f64], enough: f64) -> f64 {
-        self.clearance_of(q, enough)
-    }
-
-    fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
-        self.motion_bound_of(a, b)
-    }
-}
-
-/// A borrowed clearance, so that its caller reads [`ArmClearance::queries`] after a plan.
-impl Clearance for &mut ArmClearance<'_> {
-    fn clearance(&mut self, q: &[f64], enough: f64) -> f64 {
-        self.clearance_of(q, enough)
-    }
-
-    fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
-        self.motion_bound_of(a, b)
     }
 }
