@@ -19,7 +19,7 @@
 //! Cost: one pass over the node pairs nearer than the current best; O(log n) pairs for
 //! meshes far apart, O(k) for k triangle pairs within the bound.
 
-use super::tree::{area, box_gap, Mover};
+use super::tree::{box_gap, child_pairs, Mover};
 use super::TriMesh;
 use crate::collide::triangle::tri_tri_gap_sq;
 use crate::collide::Pose;
@@ -116,16 +116,7 @@ pub(crate) fn nearest_below(a: &TriMesh, b: &TriMesh, rel: &Pose, bound: f64) ->
             }
             continue;
         }
-        let split_a = nb.count > 0 || (na.count == 0 && area(na.lo, na.hi) >= area(nb.lo, nb.hi));
-        let (c1, c2) = if split_a {
-            let c = na.start as usize;
-            ((c, j), (c + 1, j))
-        } else {
-            let c = nb.start as usize;
-            ((i, c), (i, c + 1))
-        };
-        let (g1, g2) = (gap(c1.0, c1.1), gap(c2.0, c2.1));
-        let (near, far) = if g1 <= g2 { ((c1, g1), (c2, g2)) } else { ((c2, g2), (c1, g1)) };
+        let [near, far] = child_pairs(&na, &nb, i, j, gap);
         // The nearer pair popped first, so the bound tightens early.
         if far.1 < best {
             stack.push((far.0 .0 as u32, far.0 .1 as u32, far.1));

@@ -4,7 +4,7 @@
 //! balls and shadows as lower bounds; GJK or the exact triangle–triangle distance at the
 //! leaves). Cost: O(log n + k) for k candidate triangles (pairs, for two meshes).
 
-use super::tree::{area, box_gap, leaf_pairs, Mover};
+use super::tree::{box_gap, child_pairs, leaf_pairs, Mover};
 use super::TriMesh;
 use crate::collide::gjk::{gjk_distance, gjk_intersects};
 use crate::collide::triangle::{tri_box as triangle_box, tri_support, tri_tri, tri_tri_distance_sq};
@@ -224,16 +224,7 @@ pub(crate) fn nearest_pair(a: &TriMesh, b: &TriMesh, rel: &Pose) -> (f64, usize,
                 }
             }
             _ => {
-                let split_a = nb.count > 0 || (na.count == 0 && area(na.lo, na.hi) >= area(nb.lo, nb.hi));
-                let (c1, c2) = if split_a {
-                    let c = na.start as usize;
-                    ((c, j), (c + 1, j))
-                } else {
-                    let c = nb.start as usize;
-                    ((i, c), (i, c + 1))
-                };
-                let (g1, g2) = (gap(c1.0, c1.1), gap(c2.0, c2.1));
-                let (near, far) = if g1 <= g2 { ((c1, g1), (c2, g2)) } else { ((c2, g2), (c1, g1)) };
+                let [near, far] = child_pairs(&na, &nb, i, j, gap);
                 if far.1 < best {
                     stack.push((far.0 .0, far.0 .1, far.1));
                 }

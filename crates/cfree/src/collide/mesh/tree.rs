@@ -19,6 +19,32 @@ pub(super) fn area(lo: DVec3, hi: DVec3) -> f64 {
     e.x * e.y + e.y * e.z + e.z * e.x
 }
 
+/// The two child pairs of the node pair (i, j) = (`na`, `nb`) in a nearest-pair descent, each
+/// with its `gap`, the nearer first. `na` is split when `nb` is a leaf, or when neither is and
+/// `na`'s box is the larger (by [`area`]); else `nb`.
+pub(super) fn child_pairs(
+    na: &super::Node,
+    nb: &super::Node,
+    i: usize,
+    j: usize,
+    gap: impl Fn(usize, usize) -> f64,
+) -> [((usize, usize), f64); 2] {
+    let split_a = nb.count > 0 || (na.count == 0 && area(na.lo, na.hi) >= area(nb.lo, nb.hi));
+    let (c1, c2) = if split_a {
+        let c = na.start as usize;
+        ((c, j), (c + 1, j))
+    } else {
+        let c = nb.start as usize;
+        ((i, c), (i, c + 1))
+    };
+    let (g1, g2) = (gap(c1.0, c1.1), gap(c2.0, c2.1));
+    if g1 <= g2 {
+        [(c1, g1), (c2, g2)]
+    } else {
+        [(c2, g2), (c1, g1)]
+    }
+}
+
 /// The distance between boxes a and b (0 when they overlap): a lower bound on any distance
 /// between their contents.
 pub(super) fn box_gap(alo: DVec3, ahi: DVec3, blo: DVec3, bhi: DVec3) -> f64 {
